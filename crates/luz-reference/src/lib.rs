@@ -1,0 +1,223 @@
+//! The f64 CPU reference of luz: the spec's per-fragment lighting ([`shade`]) and a ray-cast
+//! renderer of whole scenes ([`render`]) that reproduces what a GPU rasterizer computes
+//! (pixel centres, back-face culling, depth range, perspective-correct interpolation), in f64.
+//!
+//! It shares no code with the shaders: it is the ground truth they are checked against.
+
+mod raster;
+
+pub use luz_scene::{Fog, Material, ViewLights};
+pub use raster::{Hit, Tracer};
+
+use glam::DVec3;
+use luz_scene::Scene;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU32, Ordering};
+
+/// The spec's per-fragment shading, in view space, in f64.
+///
+/// `p` is the view-space position of the fragment, `n` its unit normal (normalize it after
+/// interpolation; `shade` uses it as given). V = normalize(−p).
+///
+/// ```text
+/// c = Ia·Ka
+/// for every light: NdotL = N·L, diff = max(NdotL, 0), R = 2·NdotL·N − L,
+///     spec = NdotL > 0 ? (n == 0 ? 1 : max(R·V, 0)^n) : 0
+///     c += s · (clamp(Il·Kd·diff·fatt, 0, 1) + clamp(Il·Ks·spec·fatt, 0, 1))
+/// c = clamp(c, 0, 1), then fog: z = −p.z, f = clamp(exp(−(density·z)²), 0, 1),
+///     c = f·c + (1 − f)·fog_colour
+/// ```
+///
+/// Point and spot lights: d = ‖Pl − p‖, L = d > 0 ? (Pl − p)/d : N (a light exactly on the
+/// surface shines along the normal), fatt = 1/(k0 + k1·d + k2·d²). Directional lights:
+/// L = −D, fatt = 1. Spot factor s = 1 if −L·D > cos α, else 0 (D normalized).
+pub fn shade(
+    material: &Material,
+    ambient: DVec3,
+    lights: &ViewLights,
+    fog: Option<&Fog>,
+    p: DVec3,
+    n: DVec3,
+) -> DVec3 {
+    let v = (-p).normalize_or_zero();
+    let mut c = ambient * material.ka;
+    for l in &lights.point {
+        let (dir, d) = to_light(l.position, p, n);
+        c += light_terms(material, n, v, dir, l.intensity, fatt(l.attenuation, d));
+    }
+    for l in &lights.directional {
+        c += light_terms(material, n, v, -l.direction, l.intensity, 1.0);
+    }
+    for l in &lights.spot {
+        let (dir, d) = to_light(l.position, p, n);
+        if (-dir).dot(l.direction) > l.cos_cutoff {
+            c += light_terms(material, n, v, dir, l.intensity, fatt(l.attenuation, d));
+        }
+    }
+    let c = c.clamp(DVec3::ZERO, DVec3::ONE);
+    match fog {
+        Some(f) => apply_fog(c, f, p),
+        None => c,
+    }
+}
+
+/// Exponential-squared fog on the clamped colour `c` of a fragment at view-space `p`.
+pub fn apply_fog(c: DVec3, fog: &Fog, p: DVec3) -> DVec3 {
+    let z = -p.z;
+    let dz = fog.density * z;
+    let f = (-(dz * dz)).exp().clamp(0.0, 1.0);
+    f * c + (1.0 - f) * fog.color
+}
+
+/// Direction to a light at `pl` from `p` and the distance; along `n` when they coincide.
+fn to_light(pl: DVec3, p: DVec3, n: DVec3) -> (DVec3, f64) {
+    let to = pl - p;
+    let d = to.length();
+    if d > 0.0 { (to / d, d) } else { (n, 0.0) }
+}
+
+fn fatt(k: DVec3, d: f64) -> f64 {
+    1.0 / (k.x + k.y * d + k.z * d * d)
+}
+
+/// The diffuse and specular terms of one light, each clamped (without the cone factor).
+fn light_terms(m: &Material, n: DVec3, v: DVec3, l: DVec3, il: DVec3, fatt: f64) -> DVec3 {
+    let ndotl = n.dot(l);
+    let diff = ndotl.max(0.0);
+    let spec = if ndotl > 0.0 {
+        if m.shininess == 0.0 {
+            1.0
+        } else {
+            let r = 2.0 * ndotl * n - l;
+            r.dot(v).max(0.0).powf(m.shininess)
+        }
+    } else {
+        0.0
+    };
+    let unit = |x: DVec3| x.clamp(DVec3::ZERO, DVec3::ONE);
+    unit(il * m.kd * diff * fatt) + unit(il * m.ks * spec * fatt)
+}
+
+/// What a pixel shows: (mesh index, face id), or `None` for the background.
+pub type Surface = Option<(u32, u32)>;
+
+/// Options of [`render`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReferenceOptions {
+    /// n × n samples per pixel at the centres of an n × n grid inside the pixel, averaged
+    /// (after the clamp and the fog, before quantization). 1 = the pixel centre only, as the
+    /// GPU samples. 0 is taken as 1.
+    pub supersample: u32,
+}
+
+impl Default for ReferenceOptions {
+    fn default() -> Self {
+        ReferenceOptions { supersample: 1 }
+    }
+}
+
+/// A reference image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The final colour of each pixel (clamped, fogged, averaged over the samples; not
+    /// quantized), row-major, top row first.
+    pub color: Vec<DVec3>,
+    /// What the ray through each pixel's centre hit: (mesh index, face id), or `None` for
+    /// the background.
+    pub surface: Vec<Surface>,
+}
+
+impl ReferenceImage {
+    /// Index of pixel (x, y) in `color` and `surface`.
+    pub fn index(&self, x: u32, y: u32) -> usize {
+        y as usize * self.width as usize + x as usize
+    }
+
+    /// The colour of pixel (x, y), y = 0 at the top.
+    pub fn pixel(&self, x: u32, y: u32) -> DVec3 {
+        self.color[self.index(x, y)]
+    }
+
+    /// RGBA8 as an `Rgba8Unorm` target stores it: round(clamp(c, 0, 1)·255), alpha 255.
+    pub fn to_rgba8(&self) -> Vec<u8> {
+        let q = |x: f64| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
+        let mut out = Vec::with_capacity(self.color.len() * 4);
+        for c in &self.color {
+            out.extend_from_slice(&[q(c.x), q(c.y), q(c.z), 255]);
+        }
+        out
+    }
+
+    /// True where the pixel and its 8 neighbours all have the same `surface` (the same mesh
+    /// and face, or all background): away from silhouettes and face edges, where a
+    /// rasterizer and the reference must agree closely. Pixels on the image border are not
+    /// interior.
+    pub fn interior_mask(&self) -> Vec<bool> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let mut mask = vec![false; w * h];
+        for y in 1..h.saturating_sub(1) {
+            for x in 1..w.saturating_sub(1) {
+                let s = self.surface[y * w + x];
+                mask[y * w + x] = (y - 1..=y + 1)
+                    .all(|yy| (x - 1..=x + 1).all(|xx| self.surface[yy * w + xx] == s));
+            }
+        }
+        mask
+    }
+}
+
+/// Renders `scene` in f64 by casting a ray through each sample (see [`ReferenceOptions`]),
+/// in parallel over rows. `progress` is called after each row with the number of rows done
+/// so far (the total is `scene.height`); it may be called from several threads.
+pub fn render(
+    scene: &Scene,
+    options: &ReferenceOptions,
+    progress: &(dyn Fn(u32) + Sync),
+) -> ReferenceImage {
+    let tracer = Tracer::new(scene);
+    let (w, h) = (scene.width, scene.height);
+    let n = options.supersample.max(1);
+    let done = AtomicU32::new(0);
+    let rows: Vec<(Vec<DVec3>, Vec<Surface>)> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            let mut color = Vec::with_capacity(w as usize);
+            let mut surface = Vec::with_capacity(w as usize);
+            for x in 0..w {
+                let centre = tracer.trace_pixel(f64::from(x) + 0.5, f64::from(y) + 0.5);
+                surface.push(centre.map(|h| (h.mesh, h.face)));
+                if n == 1 {
+                    color.push(tracer.color_of(centre.as_ref()));
+                } else {
+                    let mut sum = DVec3::ZERO;
+                    for j in 0..n {
+                        for i in 0..n {
+                            let sx = f64::from(x) + (f64::from(i) + 0.5) / f64::from(n);
+                            let sy = f64::from(y) + (f64::from(j) + 0.5) / f64::from(n);
+                            sum += tracer.color_of(tracer.trace_pixel(sx, sy).as_ref());
+                        }
+                    }
+                    color.push(sum / f64::from(n * n));
+                }
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+            (color, surface)
+        })
+        .collect();
+    let mut color = Vec::with_capacity(w as usize * h as usize);
+    let mut surface = Vec::with_capacity(w as usize * h as usize);
+    for (c, s) in rows {
+        color.extend(c);
+        surface.extend(s);
+    }
+    ReferenceImage {
+        width: w,
+        height: h,
+        color,
+        surface,
+    }
+}

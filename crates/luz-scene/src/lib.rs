@@ -1,0 +1,471 @@
+//! Scene files of luz (TOML): parsing, validation with field, value, line and column, the
+//! camera and model matrices, the lights in view space, and the meshes of the shapes.
+//!
+//! The format is described in `docs/scenes.md`; the lighting model and the rules for bad
+//! parameters in `shared/spec/lighting-model.md`.
+//!
+//! ```
+//! let text = r#"
+//! ambient = [0.2, 0.2, 0.2]
+//! [[mesh]]
+//! shape = "cube"
+//! translate = [0, 0, -6]
+//! [mesh.material]
+//! kd = [0.8, 0.4, 0.2]
+//! [[point_light]]
+//! position = [0, 0, 1]
+//! "#;
+//! let scene = luz_scene::parse_scene(text, "inline.toml".as_ref()).unwrap();
+//! assert_eq!(scene.light_counts().point, 1);
+//! assert_eq!((scene.width, scene.height), (640, 480));
+//! ```
+
+mod error;
+mod mesh;
+mod raw;
+
+pub use error::{SceneError, SceneErrorKind, SourceContext, line_column, line_text};
+pub use mesh::{
+    DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, MeshData, RINGS_RANGE, SEGMENTS_RANGE,
+    SUBDIVISIONS_RANGE, Shape,
+};
+
+use glam::{DMat3, DMat4, DVec3, DVec4};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// Default values of optional fields (also listed in `docs/scenes.md`).
+pub mod defaults {
+    use glam::DVec3;
+
+    /// `image.width`.
+    pub const WIDTH: u32 = 640;
+    /// `image.height`.
+    pub const HEIGHT: u32 = 480;
+    /// `camera.eye`.
+    pub const EYE: DVec3 = DVec3::ZERO;
+    /// `camera.target`.
+    pub const TARGET: DVec3 = DVec3::new(0.0, 0.0, -1.0);
+    /// `camera.up`.
+    pub const UP: DVec3 = DVec3::Y;
+    /// `camera.fov`, degrees.
+    pub const FOV: f64 = 45.0;
+    /// `camera.near`.
+    pub const NEAR: f64 = 0.1;
+    /// `camera.far`.
+    pub const FAR: f64 = 100.0;
+    /// `intensity` of every light.
+    pub const INTENSITY: DVec3 = DVec3::ONE;
+    /// `attenuation` of point and spot lights: no attenuation.
+    pub const ATTENUATION: DVec3 = DVec3::new(1.0, 0.0, 0.0);
+    /// `material.shininess`.
+    pub const SHININESS: f64 = 32.0;
+}
+
+/// The camera. Angles in degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// Position of the eye (world space).
+    pub eye: DVec3,
+    /// The point looked at (world space).
+    pub target: DVec3,
+    /// The up vector, as written (not normalized; not parallel to `target − eye`).
+    pub up: DVec3,
+    /// Vertical field of view, degrees, in (0, 180).
+    pub fov: f64,
+    /// Distance of the near plane, > 0.
+    pub near: f64,
+    /// Distance of the far plane, > near.
+    pub far: f64,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            eye: defaults::EYE,
+            target: defaults::TARGET,
+            up: defaults::UP,
+            fov: defaults::FOV,
+            near: defaults::NEAR,
+            far: defaults::FAR,
+        }
+    }
+}
+
+impl Camera {
+    /// The vertical field of view in radians.
+    pub fn fov_radians(&self) -> f64 {
+        self.fov.to_radians()
+    }
+}
+
+/// A Phong material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Ambient reflectance Ka (RGB).
+    pub ka: DVec3,
+    /// Diffuse reflectance Kd (RGB).
+    pub kd: DVec3,
+    /// Specular reflectance Ks (RGB).
+    pub ks: DVec3,
+    /// Shininess n ≥ 0.
+    pub shininess: f64,
+}
+
+/// A mesh of the scene: a shape, its placement and its material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mesh {
+    /// The shape (object space).
+    pub shape: Shape,
+    /// Translation T.
+    pub translate: DVec3,
+    /// Rotation angles about X, Y and Z, degrees.
+    pub rotate: DVec3,
+    /// Scale factors S (each > 0).
+    pub scale: DVec3,
+    /// The material.
+    pub material: Material,
+}
+
+impl Mesh {
+    /// The model matrix M = T · Rz · Ry · Rx · S (column vectors).
+    pub fn model_matrix(&self) -> DMat4 {
+        let r = self.rotate;
+        DMat4::from_translation(self.translate)
+            * DMat4::from_rotation_z(r.z.to_radians())
+            * DMat4::from_rotation_y(r.y.to_radians())
+            * DMat4::from_rotation_x(r.x.to_radians())
+            * DMat4::from_scale(self.scale)
+    }
+}
+
+/// A point light (world space).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointLight {
+    /// Position Pl.
+    pub position: DVec3,
+    /// Intensity Il (RGB).
+    pub intensity: DVec3,
+    /// (k0, k1, k2): fatt = 1 / (k0 + k1·d + k2·d²); k0 > 0, k1, k2 ≥ 0.
+    pub attenuation: DVec3,
+}
+
+/// A directional light (world space).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DirectionalLight {
+    /// The way the light travels, normalized.
+    pub direction: DVec3,
+    /// Intensity Il (RGB).
+    pub intensity: DVec3,
+}
+
+/// A spot light (world space).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpotLight {
+    /// Position Pl.
+    pub position: DVec3,
+    /// Where it points, normalized.
+    pub direction: DVec3,
+    /// Cone half-angle α, degrees, in [0, 180].
+    pub half_angle: f64,
+    /// Intensity Il (RGB).
+    pub intensity: DVec3,
+    /// (k0, k1, k2), as for [`PointLight`].
+    pub attenuation: DVec3,
+}
+
+/// Exponential-squared fog.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fog {
+    /// Density ≥ 0 (per unit of view-space depth).
+    pub density: f64,
+    /// Fog colour (RGB); also the background.
+    pub color: DVec3,
+}
+
+/// A point light in view space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewPointLight {
+    /// View-space position.
+    pub position: DVec3,
+    /// Intensity Il (RGB).
+    pub intensity: DVec3,
+    /// (k0, k1, k2).
+    pub attenuation: DVec3,
+}
+
+/// A directional light in view space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewDirectionalLight {
+    /// View-space direction the light travels, unit length.
+    pub direction: DVec3,
+    /// Intensity Il (RGB).
+    pub intensity: DVec3,
+}
+
+/// A spot light in view space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewSpotLight {
+    /// View-space position.
+    pub position: DVec3,
+    /// View-space direction it points to, unit length.
+    pub direction: DVec3,
+    /// cos α.
+    pub cos_cutoff: f64,
+    /// Intensity Il (RGB).
+    pub intensity: DVec3,
+    /// (k0, k1, k2).
+    pub attenuation: DVec3,
+}
+
+/// All lights of a scene in view space, as the shaders get them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ViewLights {
+    /// Point lights.
+    pub point: Vec<ViewPointLight>,
+    /// Directional lights.
+    pub directional: Vec<ViewDirectionalLight>,
+    /// Spot lights.
+    pub spot: Vec<ViewSpotLight>,
+}
+
+/// How many lights of each kind a scene has, and whether it has fog: what a shader variant
+/// depends on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct LightCounts {
+    /// `NUM_PLIGHTS`.
+    pub point: usize,
+    /// `NUM_DLIGHTS`.
+    pub directional: usize,
+    /// `NUM_SLIGHTS`.
+    pub spot: usize,
+    /// Whether the scene has fog.
+    pub fog: bool,
+}
+
+/// What the device can do, for [`Scene::check_limits`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct SceneLimits {
+    /// Largest width or height of the image (wgpu's `max_texture_dimension_2d`).
+    pub max_dimension: u32,
+    /// Most point lights.
+    pub max_point_lights: usize,
+    /// Most directional lights.
+    pub max_directional_lights: usize,
+    /// Most spot lights.
+    pub max_spot_lights: usize,
+}
+
+/// Byte ranges in [`Scene::source`] of the values that [`Scene::check_limits`] reports.
+/// Ranges of fields left at their default point at their table, or are `0..0`.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Spans {
+    /// `image.width`.
+    pub width: Range<usize>,
+    /// `image.height`.
+    pub height: Range<usize>,
+    /// The `[[point_light]]` header of each point light.
+    pub point_light: Vec<Range<usize>>,
+    /// The `[[directional_light]]` header of each directional light.
+    pub directional_light: Vec<Range<usize>>,
+    /// The `[[spot_light]]` header of each spot light.
+    pub spot_light: Vec<Range<usize>>,
+}
+
+/// A validated scene. All numbers are finite (and within f32's range); angles in degrees.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// The file the scene came from (for messages).
+    pub path: PathBuf,
+    /// The text of the file (for messages).
+    pub source: String,
+    /// Image width in pixels, ≥ 1.
+    pub width: u32,
+    /// Image height in pixels, ≥ 1.
+    pub height: u32,
+    /// The camera.
+    pub camera: Camera,
+    /// Ambient light Ia (RGB).
+    pub ambient: DVec3,
+    /// The meshes, in file order.
+    pub meshes: Vec<Mesh>,
+    /// Point lights, in file order.
+    pub point_lights: Vec<PointLight>,
+    /// Directional lights, in file order.
+    pub directional_lights: Vec<DirectionalLight>,
+    /// Spot lights, in file order.
+    pub spot_lights: Vec<SpotLight>,
+    /// The fog, if any.
+    pub fog: Option<Fog>,
+    /// Where some values are in `source`.
+    pub spans: Spans,
+}
+
+/// Parses and validates the scene `text`; `path` is used in error messages.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    raw::parse(text, path)
+}
+
+/// Reads, parses and validates the scene file at `path`.
+pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, &e))?;
+    parse_scene(&text, path)
+}
+
+impl Scene {
+    /// Width / height.
+    pub fn aspect(&self) -> f64 {
+        f64::from(self.width) / f64::from(self.height)
+    }
+
+    /// The view matrix: right-handed look-at from `eye` to `target` with `up`.
+    pub fn view_matrix(&self) -> DMat4 {
+        let c = &self.camera;
+        glam::dcamera::rh::view::look_at_mat4(c.eye, c.target, c.up.normalize())
+    }
+
+    /// The projection: right-handed perspective, Y up, depth 0..1 (WebGPU).
+    pub fn projection(&self) -> DMat4 {
+        let c = &self.camera;
+        glam::dcamera::rh::proj::directx::perspective(c.fov_radians(), self.aspect(), c.near, c.far)
+    }
+
+    /// The model matrix of mesh `i` (panics if there is no such mesh).
+    pub fn model_matrix(&self, i: usize) -> DMat4 {
+        self.meshes[i].model_matrix()
+    }
+
+    /// view · model of mesh `i`.
+    pub fn model_view_matrix(&self, i: usize) -> DMat4 {
+        self.view_matrix() * self.model_matrix(i)
+    }
+
+    /// The normal matrix of mesh `i`: the inverse transpose of the upper 3×3 of view · model.
+    pub fn normal_matrix(&self, i: usize) -> DMat3 {
+        DMat3::from_mat4(self.model_view_matrix(i))
+            .inverse()
+            .transpose()
+    }
+
+    /// The lights in view space: positions transformed by the view matrix, directions
+    /// transformed as directions and normalized, `cos_cutoff = cos(half_angle)`.
+    pub fn lights_in_view_space(&self) -> ViewLights {
+        let v = self.view_matrix();
+        let point = |p: DVec3| (v * DVec4::from((p, 1.0))).truncate();
+        let dir = |d: DVec3| v.transform_vector3(d).normalize();
+        ViewLights {
+            point: self
+                .point_lights
+                .iter()
+                .map(|l| ViewPointLight {
+                    position: point(l.position),
+                    intensity: l.intensity,
+                    attenuation: l.attenuation,
+                })
+                .collect(),
+            directional: self
+                .directional_lights
+                .iter()
+                .map(|l| ViewDirectionalLight {
+                    direction: dir(l.direction),
+                    intensity: l.intensity,
+                })
+                .collect(),
+            spot: self
+                .spot_lights
+                .iter()
+                .map(|l| ViewSpotLight {
+                    position: point(l.position),
+                    direction: dir(l.direction),
+                    cos_cutoff: l.half_angle.to_radians().cos(),
+                    intensity: l.intensity,
+                    attenuation: l.attenuation,
+                })
+                .collect(),
+        }
+    }
+
+    /// How many lights of each kind, and whether there is fog.
+    pub fn light_counts(&self) -> LightCounts {
+        LightCounts {
+            point: self.point_lights.len(),
+            directional: self.directional_lights.len(),
+            spot: self.spot_lights.len(),
+            fog: self.fog.is_some(),
+        }
+    }
+
+    /// Checks the scene against what the device can do: the image size and the number of
+    /// lights of each kind. The error names the field and its line.
+    pub fn check_limits(&self, limits: &SceneLimits) -> Result<(), SceneError> {
+        let err = |span: &Range<usize>, field: &str, value: String, message: String| {
+            SceneError::at(
+                SceneErrorKind::Limit,
+                &self.path,
+                &self.source,
+                span.clone(),
+                field,
+                value,
+                message,
+            )
+        };
+        for (field, v, span) in [
+            ("image.width", self.width, &self.spans.width),
+            ("image.height", self.height, &self.spans.height),
+        ] {
+            if v > limits.max_dimension {
+                return Err(err(
+                    span,
+                    field,
+                    v.to_string(),
+                    format!(
+                        "the device's textures can be at most {} pixels wide and high",
+                        limits.max_dimension
+                    ),
+                ));
+            }
+        }
+        for (field, what, n, max, spans) in [
+            (
+                "point_light",
+                "point lights",
+                self.point_lights.len(),
+                limits.max_point_lights,
+                &self.spans.point_light,
+            ),
+            (
+                "directional_light",
+                "directional lights",
+                self.directional_lights.len(),
+                limits.max_directional_lights,
+                &self.spans.directional_light,
+            ),
+            (
+                "spot_light",
+                "spot lights",
+                self.spot_lights.len(),
+                limits.max_spot_lights,
+                &self.spans.spot_light,
+            ),
+        ] {
+            if n > max {
+                let first = spans.first().cloned().unwrap_or(0..0);
+                let excess = match spans.get(max) {
+                    Some(s) => format!(
+                        "; {field}[{max}], the first one too many, is at line {}",
+                        line_column(&self.source, s.start).0
+                    ),
+                    None => String::new(),
+                };
+                return Err(err(
+                    &first,
+                    field,
+                    format!("{n} entries"),
+                    format!("{n} {what}, but the device holds at most {max}{excess}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,653 @@
+//! The scene file as TOML gives it (with byte spans), and its validation into a [`Scene`].
+
+use crate::error::{SceneError, SceneErrorKind, line_column, line_text};
+use crate::mesh::{
+    DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, RINGS_RANGE, SEGMENTS_RANGE,
+    SUBDIVISIONS_RANGE, Shape,
+};
+use crate::{
+    Camera, DirectionalLight, Fog, Material, Mesh, PointLight, Scene, Spans, SpotLight, defaults,
+};
+use glam::DVec3;
+use serde::Deserialize;
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::Path;
+use toml::Spanned;
+
+type Sp<T> = Spanned<T>;
+type RawV3 = Sp<[Sp<f64>; 3]>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    ambient: Option<RawV3>,
+    image: Option<Sp<RawImage>>,
+    camera: Option<Sp<RawCamera>>,
+    #[serde(default)]
+    mesh: Vec<Sp<RawMesh>>,
+    #[serde(default)]
+    point_light: Vec<Sp<RawPointLight>>,
+    #[serde(default)]
+    directional_light: Vec<Sp<RawDirectionalLight>>,
+    #[serde(default)]
+    spot_light: Vec<Sp<RawSpotLight>>,
+    fog: Option<Sp<RawFog>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawImage {
+    width: Option<Sp<u32>>,
+    height: Option<Sp<u32>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    eye: Option<RawV3>,
+    target: Option<RawV3>,
+    up: Option<RawV3>,
+    fov: Option<Sp<f64>>,
+    near: Option<Sp<f64>>,
+    far: Option<Sp<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMesh {
+    shape: Sp<String>,
+    segments: Option<Sp<u32>>,
+    rings: Option<Sp<u32>>,
+    subdivisions: Option<Sp<u32>>,
+    translate: Option<RawV3>,
+    rotate: Option<RawV3>,
+    scale: Option<RawV3>,
+    material: Sp<RawMaterial>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMaterial {
+    ka: Option<RawV3>,
+    kd: RawV3,
+    ks: Option<RawV3>,
+    shininess: Option<Sp<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPointLight {
+    position: RawV3,
+    intensity: Option<RawV3>,
+    attenuation: Option<RawV3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDirectionalLight {
+    direction: RawV3,
+    intensity: Option<RawV3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpotLight {
+    position: RawV3,
+    direction: RawV3,
+    half_angle: Sp<f64>,
+    intensity: Option<RawV3>,
+    attenuation: Option<RawV3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFog {
+    density: Sp<f64>,
+    color: Option<RawV3>,
+}
+
+/// The explanation shared by every attenuation rule.
+const ATT_WHY: &str = "(the denominator k0 + k1·d + k2·d² must stay positive for every d ≥ 0)";
+
+struct Ctx<'a> {
+    path: &'a Path,
+    src: &'a str,
+}
+
+type R<T> = Result<T, SceneError>;
+
+impl Ctx<'_> {
+    fn text(&self, span: &Range<usize>) -> String {
+        self.src.get(span.clone()).unwrap_or("").to_string()
+    }
+
+    fn invalid(&self, span: Range<usize>, field: &str, message: impl Into<String>) -> SceneError {
+        let value = self.text(&span);
+        SceneError::at(
+            SceneErrorKind::Invalid,
+            self.path,
+            self.src,
+            span,
+            field,
+            value,
+            message,
+        )
+    }
+
+    /// A number: finite, and within f32's range (the GPU gets it as an f32).
+    fn num(&self, v: &Sp<f64>, field: &str) -> R<f64> {
+        let x = *v.get_ref();
+        if !x.is_finite() {
+            return Err(self.invalid(
+                v.span(),
+                field,
+                "not a finite number (TOML's inf and nan are not allowed in a scene)",
+            ));
+        }
+        if x.abs() > f64::from(f32::MAX) {
+            return Err(self.invalid(
+                v.span(),
+                field,
+                "beyond the range of f32 (±3.4028235e38): the GPU would see an infinity",
+            ));
+        }
+        Ok(x)
+    }
+
+    fn vec3(&self, v: &RawV3, field: &str) -> R<DVec3> {
+        let c = v.get_ref();
+        Ok(DVec3::new(
+            self.num(&c[0], &format!("{field}[0]"))?,
+            self.num(&c[1], &format!("{field}[1]"))?,
+            self.num(&c[2], &format!("{field}[2]"))?,
+        ))
+    }
+
+    fn vec3_or(&self, v: &Option<RawV3>, field: &str, default: DVec3) -> R<DVec3> {
+        match v {
+            Some(v) => self.vec3(v, field),
+            None => Ok(default),
+        }
+    }
+
+    fn num_or(&self, v: &Option<Sp<f64>>, field: &str, default: f64) -> R<f64> {
+        match v {
+            Some(v) => self.num(v, field),
+            None => Ok(default),
+        }
+    }
+
+    /// A direction: non-zero length (after normalization it must be a unit vector).
+    fn direction(&self, v: &RawV3, field: &str) -> R<DVec3> {
+        let d = self.vec3(v, field)?;
+        let n = d.normalize_or_zero();
+        if n == DVec3::ZERO {
+            return Err(self.invalid(v.span(), field, "a direction must have a non-zero length"));
+        }
+        Ok(n)
+    }
+
+    fn attenuation(&self, v: &Option<RawV3>, field: &str) -> R<DVec3> {
+        let Some(raw) = v else {
+            return Ok(defaults::ATTENUATION);
+        };
+        let k = self.vec3(raw, field)?;
+        if k.x <= 0.0 {
+            return Err(self.invalid(raw.span(), field, format!("k0 must be > 0 {ATT_WHY}")));
+        }
+        if k.y < 0.0 {
+            return Err(self.invalid(raw.span(), field, format!("k1 must be ≥ 0 {ATT_WHY}")));
+        }
+        if k.z < 0.0 {
+            return Err(self.invalid(raw.span(), field, format!("k2 must be ≥ 0 {ATT_WHY}")));
+        }
+        if (k.x as f32) < f32::MIN_POSITIVE {
+            return Err(self.invalid(
+                raw.span(),
+                field,
+                format!(
+                    "k0 = {:e} is below the smallest normal f32 ({:e}): on the GPU it would \
+                     round or flush to 0 and the denominator k0 + k1·d + k2·d² would reach 0 at d = 0",
+                    k.x,
+                    f32::MIN_POSITIVE
+                ),
+            ));
+        }
+        Ok(k)
+    }
+
+    fn dimension(&self, v: &Option<Sp<u32>>, field: &str, default: u32) -> R<u32> {
+        match v {
+            None => Ok(default),
+            Some(v) if *v.get_ref() == 0 => Err(self.invalid(
+                v.span(),
+                field,
+                "the image must be at least 1 pixel wide and high",
+            )),
+            Some(v) => Ok(*v.get_ref()),
+        }
+    }
+
+    fn count(&self, v: &Option<Sp<u32>>, field: &str, default: u32, range: (u32, u32)) -> R<u32> {
+        match v {
+            None => Ok(default),
+            Some(v) => {
+                let n = *v.get_ref();
+                if n < range.0 || n > range.1 {
+                    Err(self.invalid(
+                        v.span(),
+                        field,
+                        format!("must be within [{}, {}]", range.0, range.1),
+                    ))
+                } else {
+                    Ok(n)
+                }
+            }
+        }
+    }
+}
+
+/// Parses and validates a scene (see [`crate::parse_scene`]).
+pub(crate) fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    // A first pass for the syntax alone, so that syntax errors and format errors can be told
+    // apart.
+    if let Err(e) = text.parse::<toml::Table>() {
+        return Err(toml_error(&e, text, path, SceneErrorKind::Syntax));
+    }
+    let raw: RawScene =
+        toml::from_str(text).map_err(|e| toml_error(&e, text, path, SceneErrorKind::Format))?;
+    let cx = Ctx { path, src: text };
+    convert(&cx, raw)
+}
+
+fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
+    let ambient = cx.vec3_or(&raw.ambient, "ambient", DVec3::ZERO)?;
+
+    // Image.
+    let mut spans = Spans::default();
+    let (width, height) = match &raw.image {
+        None => (defaults::WIDTH, defaults::HEIGHT),
+        Some(img) => {
+            let i = img.get_ref();
+            spans.width = i.width.as_ref().map_or(img.span(), |w| w.span());
+            spans.height = i.height.as_ref().map_or(img.span(), |h| h.span());
+            (
+                cx.dimension(&i.width, "image.width", defaults::WIDTH)?,
+                cx.dimension(&i.height, "image.height", defaults::HEIGHT)?,
+            )
+        }
+    };
+
+    // Camera.
+    let camera = match &raw.camera {
+        None => Camera::default(),
+        Some(c) => camera(cx, c.get_ref())?,
+    };
+
+    // Meshes.
+    let mut meshes = Vec::with_capacity(raw.mesh.len());
+    for (i, m) in raw.mesh.iter().enumerate() {
+        meshes.push(mesh(cx, m.get_ref(), &format!("mesh[{i}]"))?);
+    }
+
+    // Lights.
+    let mut point_lights = Vec::new();
+    for (i, l) in raw.point_light.iter().enumerate() {
+        let f = format!("point_light[{i}]");
+        let r = l.get_ref();
+        point_lights.push(PointLight {
+            position: cx.vec3(&r.position, &format!("{f}.position"))?,
+            intensity: cx.vec3_or(&r.intensity, &format!("{f}.intensity"), defaults::INTENSITY)?,
+            attenuation: cx.attenuation(&r.attenuation, &format!("{f}.attenuation"))?,
+        });
+        spans.point_light.push(l.span());
+    }
+    let mut directional_lights = Vec::new();
+    for (i, l) in raw.directional_light.iter().enumerate() {
+        let f = format!("directional_light[{i}]");
+        let r = l.get_ref();
+        directional_lights.push(DirectionalLight {
+            direction: cx.direction(&r.direction, &format!("{f}.direction"))?,
+            intensity: cx.vec3_or(&r.intensity, &format!("{f}.intensity"), defaults::INTENSITY)?,
+        });
+        spans.directional_light.push(l.span());
+    }
+    let mut spot_lights = Vec::new();
+    for (i, l) in raw.spot_light.iter().enumerate() {
+        let f = format!("spot_light[{i}]");
+        let r = l.get_ref();
+        let position = cx.vec3(&r.position, &format!("{f}.position"))?;
+        let direction = cx.direction(&r.direction, &format!("{f}.direction"))?;
+        let hf = format!("{f}.half_angle");
+        let half_angle = cx.num(&r.half_angle, &hf)?;
+        if !(0.0..=180.0).contains(&half_angle) {
+            return Err(cx.invalid(
+                r.half_angle.span(),
+                &hf,
+                "the cone half-angle α must be within [0, 180] degrees",
+            ));
+        }
+        spot_lights.push(SpotLight {
+            position,
+            direction,
+            half_angle,
+            intensity: cx.vec3_or(&r.intensity, &format!("{f}.intensity"), defaults::INTENSITY)?,
+            attenuation: cx.attenuation(&r.attenuation, &format!("{f}.attenuation"))?,
+        });
+        spans.spot_light.push(l.span());
+    }
+
+    // Fog.
+    let fog = match &raw.fog {
+        None => None,
+        Some(f) => {
+            let r = f.get_ref();
+            let density = cx.num(&r.density, "fog.density")?;
+            if density < 0.0 {
+                return Err(cx.invalid(r.density.span(), "fog.density", "must be ≥ 0"));
+            }
+            Some(Fog {
+                density,
+                color: cx.vec3_or(&r.color, "fog.color", DVec3::ZERO)?,
+            })
+        }
+    };
+
+    Ok(Scene {
+        path: cx.path.to_path_buf(),
+        source: cx.src.to_string(),
+        width,
+        height,
+        camera,
+        ambient,
+        meshes,
+        point_lights,
+        directional_lights,
+        spot_lights,
+        fog,
+        spans,
+    })
+}
+
+fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
+    let d = Camera::default();
+    let eye = cx.vec3_or(&c.eye, "camera.eye", d.eye)?;
+    let target = cx.vec3_or(&c.target, "camera.target", d.target)?;
+    let up = cx.vec3_or(&c.up, "camera.up", d.up)?;
+    let fov = cx.num_or(&c.fov, "camera.fov", d.fov)?;
+    let near = cx.num_or(&c.near, "camera.near", d.near)?;
+    let far = cx.num_or(&c.far, "camera.far", d.far)?;
+    // A field's span, or the [camera] table's when it was left at its default.
+    let span_of = |v: &Option<RawV3>| v.as_ref().map(|v| v.span());
+    if let Some(f) = &c.fov {
+        if !(fov > 0.0 && fov < 180.0) {
+            return Err(cx.invalid(
+                f.span(),
+                "camera.fov",
+                "the vertical field of view must be within (0, 180) degrees",
+            ));
+        }
+    }
+    if let Some(n) = &c.near {
+        if near <= 0.0 {
+            return Err(cx.invalid(n.span(), "camera.near", "must be > 0"));
+        }
+    }
+    if far <= near {
+        let span = c
+            .far
+            .as_ref()
+            .or(c.near.as_ref())
+            .map(|v| v.span())
+            .unwrap_or(0..0);
+        return Err(cx.invalid(
+            span,
+            "camera.far",
+            format!("far must be greater than near ({near})"),
+        ));
+    }
+    if up.normalize_or_zero() == DVec3::ZERO {
+        return Err(cx.invalid(
+            span_of(&c.up).unwrap_or(0..0),
+            "camera.up",
+            "the up vector must have a non-zero length",
+        ));
+    }
+    let forward = target - eye;
+    if forward.normalize_or_zero() == DVec3::ZERO {
+        let span = span_of(&c.target).or(span_of(&c.eye)).unwrap_or(0..0);
+        return Err(cx.invalid(
+            span,
+            "camera.target",
+            format!(
+                "the target must differ from the eye [{}, {}, {}] (the view direction \
+                 target − eye has zero length)",
+                eye.x, eye.y, eye.z
+            ),
+        ));
+    }
+    let sin = forward.normalize().cross(up.normalize()).length();
+    if sin < 1e-6 {
+        let span = span_of(&c.up)
+            .or(span_of(&c.target))
+            .or(span_of(&c.eye))
+            .unwrap_or(0..0);
+        return Err(cx.invalid(
+            span,
+            "camera.up",
+            format!(
+                "the up vector is parallel to the view direction target − eye = [{}, {}, {}]: \
+                 the camera's roll is undefined",
+                forward.x, forward.y, forward.z
+            ),
+        ));
+    }
+    Ok(Camera {
+        eye,
+        target,
+        up,
+        fov,
+        near,
+        far,
+    })
+}
+
+fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
+    let name = m.shape.get_ref().as_str();
+    let only_for = |v: &Option<Sp<u32>>, key: &str, shape: &str| -> R<()> {
+        match v {
+            Some(v) if name != shape => Err(cx.invalid(
+                v.span(),
+                &format!("{f}.{key}"),
+                format!("`{key}` only applies to shape = \"{shape}\" (this mesh is a \"{name}\")"),
+            )),
+            _ => Ok(()),
+        }
+    };
+    let shape = match name {
+        "cube" => Shape::Cube,
+        "sphere" => Shape::Sphere {
+            segments: cx.count(
+                &m.segments,
+                &format!("{f}.segments"),
+                DEFAULT_SEGMENTS,
+                SEGMENTS_RANGE,
+            )?,
+            rings: cx.count(&m.rings, &format!("{f}.rings"), DEFAULT_RINGS, RINGS_RANGE)?,
+        },
+        "plane" => Shape::Plane {
+            subdivisions: cx.count(
+                &m.subdivisions,
+                &format!("{f}.subdivisions"),
+                DEFAULT_SUBDIVISIONS,
+                SUBDIVISIONS_RANGE,
+            )?,
+        },
+        other => {
+            return Err(cx.invalid(
+                m.shape.span(),
+                &format!("{f}.shape"),
+                format!("unknown shape \"{other}\": expected \"cube\", \"sphere\" or \"plane\""),
+            ));
+        }
+    };
+    only_for(&m.segments, "segments", "sphere")?;
+    only_for(&m.rings, "rings", "sphere")?;
+    only_for(&m.subdivisions, "subdivisions", "plane")?;
+
+    let translate = cx.vec3_or(&m.translate, &format!("{f}.translate"), DVec3::ZERO)?;
+    let rotate = cx.vec3_or(&m.rotate, &format!("{f}.rotate"), DVec3::ZERO)?;
+    let sf = format!("{f}.scale");
+    let scale = cx.vec3_or(&m.scale, &sf, DVec3::ONE)?;
+    if let Some(s) = &m.scale {
+        if scale.min_element() <= 0.0 {
+            return Err(cx.invalid(
+                s.span(),
+                &sf,
+                "every scale factor must be > 0 (a zero scale has no normal matrix, a negative \
+                 one turns the mesh inside out)",
+            ));
+        }
+    }
+
+    let mat = m.material.get_ref();
+    let mf = format!("{f}.material");
+    let shf = format!("{mf}.shininess");
+    let shininess = cx.num_or(&mat.shininess, &shf, defaults::SHININESS)?;
+    let material = Material {
+        ka: cx.vec3_or(&mat.ka, &format!("{mf}.ka"), DVec3::ZERO)?,
+        kd: cx.vec3(&mat.kd, &format!("{mf}.kd"))?,
+        ks: cx.vec3_or(&mat.ks, &format!("{mf}.ks"), DVec3::ZERO)?,
+        shininess,
+    };
+    if let Some(s) = &mat.shininess {
+        if shininess < 0.0 {
+            return Err(cx.invalid(s.span(), &shf, "the shininess n must be ≥ 0"));
+        }
+    }
+    Ok(Mesh {
+        shape,
+        translate,
+        rotate,
+        scale,
+        material,
+    })
+}
+
+/// Maps a TOML error (syntax, unknown field, missing field, wrong type) to a [`SceneError`].
+fn toml_error(e: &toml::de::Error, src: &str, path: &Path, kind: SceneErrorKind) -> SceneError {
+    let span = e.span().unwrap_or(0..0);
+    let message = e.message().trim().to_string();
+    let field = field_at(src, span.start, &message);
+    let named = message.starts_with("unknown field") || message.starts_with("missing field");
+    let value = if named || kind == SceneErrorKind::Syntax {
+        String::new()
+    } else {
+        src.get(span.clone()).unwrap_or("").to_string()
+    };
+    SceneError::at(kind, path, src, span, field, value, message)
+}
+
+/// The field path (`point_light[1].position`) of the place `offset` in `src`, worked out from
+/// the table headers above it and the key on its line. Best effort: it is used for messages.
+fn field_at(src: &str, offset: usize, message: &str) -> String {
+    let (line, column) = line_column(src, offset);
+    let mut counts: HashMap<String, usize> = HashMap::new();
+    let mut table = String::new();
+    for text in src.split('\n').take(line) {
+        let Some((name, array)) = header(text) else {
+            continue;
+        };
+        if array {
+            *counts.entry(name.join(".")).or_insert(0) += 1;
+        }
+        let mut p = String::new();
+        for i in 0..name.len() {
+            if i > 0 {
+                p.push('.');
+            }
+            p += &name[i];
+            if let Some(n) = counts.get(&name[..=i].join(".")) {
+                p += &format!("[{}]", n.saturating_sub(1));
+            }
+        }
+        table = p;
+    }
+    let join = |key: &str| {
+        if table.is_empty() {
+            key.to_string()
+        } else {
+            format!("{table}.{key}")
+        }
+    };
+    let on_header = header(line_text(src, line)).is_some();
+    if on_header && message.starts_with("unknown field `") {
+        // `[fogg]`: the unknown key is the header itself.
+        return table;
+    }
+    for prefix in ["unknown field `", "missing field `"] {
+        if let Some(rest) = message.strip_prefix(prefix) {
+            if let Some(end) = rest.find('`') {
+                return join(&rest[..end]);
+            }
+        }
+    }
+    let text = line_text(src, line);
+    if !on_header {
+        let before: String = text.chars().take(column.saturating_sub(1)).collect();
+        if let Some(eq) = before.find('=') {
+            let key = before[..eq].trim().trim_matches('"').trim_matches('\'');
+            if !key.is_empty() {
+                return join(key);
+            }
+        }
+    }
+    table
+}
+
+/// A table header line `[a.b]` or `[[a.b]]`: its dotted name and whether it is an array.
+fn header(line: &str) -> Option<(Vec<String>, bool)> {
+    let t = line.trim();
+    let t = match t.find('#') {
+        Some(i) => t[..i].trim_end(),
+        None => t,
+    };
+    let (inner, array) = if let Some(r) = t.strip_prefix("[[") {
+        (r.strip_suffix("]]")?, true)
+    } else {
+        (t.strip_prefix('[')?.strip_suffix(']')?, false)
+    };
+    let parts: Vec<String> = inner
+        .split('.')
+        .map(|s| s.trim().trim_matches('"').trim_matches('\'').to_string())
+        .collect();
+    if parts.iter().any(|p| {
+        p.is_empty()
+            || !p
+                .chars()
+                .all(|c| c.is_alphanumeric() || c == '_' || c == '-' || c == ' ')
+    }) {
+        return None;
+    }
+    Some((parts, array))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn field_paths_from_headers() {
+        let src = "a = 1\n[[mesh]]\nshape = \"cube\"\n[mesh.material]\nkd = 1\n[[mesh]]\n\
+                   [mesh.material]\nkx = 2\n";
+        let at = |s: &str| src.rfind(s).unwrap();
+        assert_eq!(field_at(src, 4, ""), "a");
+        assert_eq!(field_at(src, at("kd = 1") + 5, ""), "mesh[0].material.kd");
+        assert_eq!(
+            field_at(src, at("kx"), "unknown field `kx`, expected ..."),
+            "mesh[1].material.kx"
+        );
+        assert_eq!(field_at(src, at("[[mesh]]"), ""), "mesh[1]");
+    }
+}

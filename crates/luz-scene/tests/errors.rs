@@ -1,0 +1,518 @@
+//! Every rule under "Bad parameters" of the spec, TOML errors, and device limits: each error
+//! names the field as a path and the exact line (and column) of the value.
+
+use luz_scene::{SceneError, SceneErrorKind, SceneLimits, parse_scene};
+use std::path::Path;
+
+const BASE: &str = r#"ambient = [0.2, 0.2, 0.2]
+
+[image]
+width = 64
+height = 48
+
+[camera]
+eye = [0, 0, 0]
+target = [0, 0, -1]
+up = [0, 1, 0]
+fov = 45
+near = 0.1
+far = 100
+
+[[mesh]]
+shape = "cube"
+translate = [0, 0, -6]
+rotate = [20, -30, 0]
+[mesh.material]
+kd = [0.8, 0.4, 0.2]
+ks = [0.5, 0.5, 0.5]
+shininess = 32
+
+[[point_light]]
+position = [0, 0, 1]
+attenuation = [1, 0, 0.2]
+
+[[point_light]]
+position = [3, 0, -6]
+attenuation = [1, 0, 0.2]
+
+[[directional_light]]
+direction = [-1, -1, -1]
+
+[[spot_light]]
+position = [0, 4, -6]
+direction = [0, -1, 0]
+half_angle = 20
+attenuation = [1, 0, 0.2]
+
+[fog]
+density = 0.1
+color = [0, 0, 0]
+"#;
+
+/// The base scene with the `nth` (0-based) line equal to `old` replaced by `new`, and the
+/// 1-based number of that line.
+fn replace(old: &str, nth: usize, new: &str) -> (String, u32) {
+    let mut seen = 0;
+    let mut found = None;
+    let lines: Vec<String> = BASE
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if l == old {
+                seen += 1;
+                if seen == nth + 1 {
+                    found = Some(i + 1);
+                    return new.to_string();
+                }
+            }
+            l.to_string()
+        })
+        .collect();
+    (
+        lines.join("\n") + "\n",
+        found.expect("line not in the base scene") as u32,
+    )
+}
+
+fn parse(text: &str) -> Result<luz_scene::Scene, SceneError> {
+    parse_scene(text, Path::new("scenes/x.toml"))
+}
+
+/// Replaces a line, expects an error at that line, at the column where `at` starts in the new
+/// line, naming `field`.
+#[track_caller]
+fn bad(old: &str, nth: usize, new: &str, field: &str, at: &str) -> SceneError {
+    let (text, line) = replace(old, nth, new);
+    let e = parse(&text).expect_err("the scene must be rejected");
+    assert_eq!(e.field, field, "{e}");
+    assert_eq!(e.line, line, "{e}");
+    let col = new.find(at).expect("`at` not in the new line") as u32 + 1;
+    assert_eq!(e.column, col, "{e}");
+    assert_eq!(e.path, Path::new("scenes/x.toml"));
+    // The display starts with path:line:col: field and shows the line with a caret.
+    let shown = e.to_string();
+    assert!(
+        shown.starts_with(&format!("scenes/x.toml:{line}:{col}: {field}")),
+        "{shown}"
+    );
+    assert!(shown.contains(new), "{shown}");
+    let caret = shown.lines().last().unwrap();
+    assert_eq!(
+        caret.find('^').unwrap(),
+        caret.find('|').unwrap() + 1 + col as usize,
+        "{shown}"
+    );
+    e
+}
+
+#[test]
+fn base_scene_is_valid() {
+    parse(BASE).unwrap();
+}
+
+#[test]
+fn attenuation_k0_zero() {
+    let e = bad(
+        "attenuation = [1, 0, 0.2]",
+        1,
+        "attenuation = [0, 0, 0]",
+        "point_light[1].attenuation",
+        "[0",
+    );
+    assert_eq!(e.kind, SceneErrorKind::Invalid);
+    assert_eq!(e.value, "[0, 0, 0]");
+    assert!(e.message.contains("k0 must be > 0"), "{e}");
+    assert!(
+        e.to_string().starts_with(
+            "scenes/x.toml:30:15: point_light[1].attenuation = [0, 0, 0]: k0 must be > 0 (the \
+             denominator k0 + k1·d + k2·d² must stay positive for every d ≥ 0)"
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn attenuation_k0_negative() {
+    bad(
+        "attenuation = [1, 0, 0.2]",
+        0,
+        "attenuation = [-1, 0, 1]",
+        "point_light[0].attenuation",
+        "[",
+    );
+}
+
+#[test]
+fn attenuation_k1_negative() {
+    let e = bad(
+        "attenuation = [1, 0, 0.2]",
+        2,
+        "attenuation = [1, -0.5, 0.2]",
+        "spot_light[0].attenuation",
+        "[",
+    );
+    assert!(e.message.contains("k1"), "{e}");
+}
+
+#[test]
+fn attenuation_k2_negative() {
+    let e = bad(
+        "attenuation = [1, 0, 0.2]",
+        0,
+        "attenuation = [1, 0, -0.2]",
+        "point_light[0].attenuation",
+        "[",
+    );
+    assert!(e.message.contains("k2"), "{e}");
+}
+
+#[test]
+fn attenuation_tiny_k0_is_allowed_but_not_below_f32() {
+    let (text, _) = replace(
+        "attenuation = [1, 0, 0.2]",
+        0,
+        "attenuation = [1e-30, 0, 0]",
+    );
+    parse(&text).unwrap();
+    bad(
+        "attenuation = [1, 0, 0.2]",
+        0,
+        "attenuation = [1e-50, 0, 0]",
+        "point_light[0].attenuation",
+        "[",
+    );
+}
+
+#[test]
+fn shininess_negative() {
+    let e = bad(
+        "shininess = 32",
+        0,
+        "shininess = -1",
+        "mesh[0].material.shininess",
+        "-1",
+    );
+    assert_eq!(e.value, "-1");
+    // n = 0 is fine.
+    let (text, _) = replace("shininess = 32", 0, "shininess = 0");
+    parse(&text).unwrap();
+}
+
+#[test]
+fn half_angle_out_of_range() {
+    bad(
+        "half_angle = 20",
+        0,
+        "half_angle = 180.5",
+        "spot_light[0].half_angle",
+        "180.5",
+    );
+    bad(
+        "half_angle = 20",
+        0,
+        "half_angle = -1",
+        "spot_light[0].half_angle",
+        "-1",
+    );
+    for ok in ["half_angle = 0", "half_angle = 180"] {
+        let (text, _) = replace("half_angle = 20", 0, ok);
+        parse(&text).unwrap();
+    }
+}
+
+#[test]
+fn zero_length_directions() {
+    bad(
+        "direction = [-1, -1, -1]",
+        0,
+        "direction = [0, 0, 0]",
+        "directional_light[0].direction",
+        "[",
+    );
+    bad(
+        "direction = [0, -1, 0]",
+        0,
+        "direction = [0, 0.0, 0]",
+        "spot_light[0].direction",
+        "[",
+    );
+}
+
+#[test]
+fn zero_length_up() {
+    bad("up = [0, 1, 0]", 0, "up = [0, 0, 0]", "camera.up", "[");
+}
+
+#[test]
+fn eye_equals_target() {
+    bad(
+        "target = [0, 0, -1]",
+        0,
+        "target = [0, 0, 0]",
+        "camera.target",
+        "[",
+    );
+}
+
+#[test]
+fn up_parallel_to_the_view_direction() {
+    let e = bad("up = [0, 1, 0]", 0, "up = [0, 0, 3]", "camera.up", "[");
+    assert!(e.message.contains("parallel"), "{e}");
+}
+
+#[test]
+fn fog_density_negative() {
+    bad("density = 0.1", 0, "density = -0.1", "fog.density", "-0.1");
+}
+
+#[test]
+fn non_finite_numbers() {
+    let e = bad(
+        "position = [3, 0, -6]",
+        0,
+        "position = [3, inf, -6]",
+        "point_light[1].position[1]",
+        "inf",
+    );
+    assert_eq!(e.value, "inf");
+    bad("density = 0.1", 0, "density = nan", "fog.density", "nan");
+    bad(
+        "ambient = [0.2, 0.2, 0.2]",
+        0,
+        "ambient = [0.2, 0.2, -inf]",
+        "ambient[2]",
+        "-inf",
+    );
+    bad("fov = 45", 0, "fov = +inf", "camera.fov", "+inf");
+    bad(
+        "shininess = 32",
+        0,
+        "shininess = nan",
+        "mesh[0].material.shininess",
+        "nan",
+    );
+    // Finite in f64 but not in f32: the GPU would see an infinity.
+    bad(
+        "translate = [0, 0, -6]",
+        0,
+        "translate = [0, 0, -1e39]",
+        "mesh[0].translate[2]",
+        "-1e39",
+    );
+}
+
+#[test]
+fn zero_width_or_height() {
+    bad("width = 64", 0, "width = 0", "image.width", "0");
+    bad("height = 48", 0, "height = 0", "image.height", "0");
+}
+
+#[test]
+fn camera_fov_near_far() {
+    bad("fov = 45", 0, "fov = 180", "camera.fov", "180");
+    bad("fov = 45", 0, "fov = 0", "camera.fov", "0");
+    bad("near = 0.1", 0, "near = 0", "camera.near", "0");
+    bad("far = 100", 0, "far = 0.05", "camera.far", "0.05");
+}
+
+#[test]
+fn scale_must_be_positive() {
+    bad(
+        "translate = [0, 0, -6]",
+        0,
+        "scale = [1, 0, 1]",
+        "mesh[0].scale",
+        "[",
+    );
+}
+
+#[test]
+fn unknown_shape_and_misplaced_shape_fields() {
+    bad(
+        "shape = \"cube\"",
+        0,
+        "shape = \"torus\"",
+        "mesh[0].shape",
+        "\"torus\"",
+    );
+    bad(
+        "translate = [0, 0, -6]",
+        0,
+        "segments = 12",
+        "mesh[0].segments",
+        "12",
+    );
+    let (text, _) = replace("shape = \"cube\"", 0, "shape = \"sphere\"");
+    let text = text.replace("rotate = [20, -30, 0]", "rings = 1");
+    let e = parse(&text).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("mesh[0].rings", 18), "{e}");
+}
+
+#[test]
+fn unknown_field() {
+    let e = bad(
+        "attenuation = [1, 0, 0.2]",
+        1,
+        "attenuaton = [1, 0, 0.2]",
+        "point_light[1].attenuaton",
+        "attenuaton",
+    );
+    assert_eq!(e.kind, SceneErrorKind::Format);
+    assert!(e.message.contains("unknown field `attenuaton`"), "{e}");
+    // At top level, and in a nested table.
+    bad(
+        "ambient = [0.2, 0.2, 0.2]",
+        0,
+        "ambiant = [0.2, 0.2, 0.2]",
+        "ambiant",
+        "ambiant",
+    );
+    bad(
+        "ks = [0.5, 0.5, 0.5]",
+        0,
+        "kss = 1",
+        "mesh[0].material.kss",
+        "kss",
+    );
+    bad("[fog]", 0, "[fogg]", "fogg", "fogg");
+}
+
+#[test]
+fn missing_field() {
+    let (text, line) = replace("half_angle = 20", 0, "");
+    let e = parse(&text).unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Format);
+    assert_eq!(e.field, "spot_light[0].half_angle", "{e}");
+    // Reported at the table's header.
+    assert_eq!(e.line, line - 3, "{e}");
+    assert!(e.message.contains("missing field `half_angle`"), "{e}");
+}
+
+#[test]
+fn wrong_type_and_length() {
+    let e = bad("fov = 45", 0, "fov = \"wide\"", "camera.fov", "\"wide\"");
+    assert_eq!(e.kind, SceneErrorKind::Format);
+    bad(
+        "position = [0, 0, 1]",
+        0,
+        "position = [0, 1]",
+        "point_light[0].position",
+        "[",
+    );
+    bad("width = 64", 0, "width = -3", "image.width", "-3");
+    bad("width = 64", 0, "width = 64.5", "image.width", "64.5");
+}
+
+#[test]
+fn toml_syntax_errors_have_their_line() {
+    let (text, line) = replace("near = 0.1", 0, "near = = 0.1");
+    let e = parse(&text).unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Syntax);
+    assert_eq!(e.line, line, "{e}");
+    assert!(e.column > 1, "{e}");
+
+    let (text, line) = replace("[[spot_light]]", 0, "[[spot_light]");
+    let e = parse(&text).unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Syntax);
+    assert_eq!(e.line, line, "{e}");
+
+    let (text, line) = replace("fov = 45", 0, "near = 0.2");
+    let e = parse(&text).unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Syntax);
+    assert!(e.message.contains("duplicate"), "{e}");
+    assert_eq!(e.line, line + 1, "{e}"); // the second `near`
+}
+
+#[test]
+fn io_error() {
+    let e = luz_scene::load_scene("/nonexistent/scene.toml").unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Io);
+    assert_eq!((e.line, e.column), (0, 0));
+    assert!(
+        e.to_string().starts_with("/nonexistent/scene.toml: "),
+        "{e}"
+    );
+}
+
+const ROOMY: SceneLimits = SceneLimits {
+    max_dimension: 8192,
+    max_point_lights: 8,
+    max_directional_lights: 8,
+    max_spot_lights: 8,
+};
+
+#[test]
+fn limits_ok() {
+    parse(BASE).unwrap().check_limits(&ROOMY).unwrap();
+}
+
+#[test]
+fn limits_dimension() {
+    let s = parse(BASE).unwrap();
+    let e = s
+        .check_limits(&SceneLimits {
+            max_dimension: 50,
+            ..ROOMY
+        })
+        .unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Limit);
+    assert_eq!(
+        (e.field.as_str(), e.line, e.column),
+        ("image.width", 4, 9),
+        "{e}"
+    );
+    assert_eq!(e.value, "64");
+    let (text, _) = replace("width = 64", 0, "width = 32");
+    let e = parse(&text)
+        .unwrap()
+        .check_limits(&SceneLimits {
+            max_dimension: 40,
+            ..ROOMY
+        })
+        .unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("image.height", 5), "{e}");
+    assert!(e.to_string().contains("height = 48\n"), "{e}");
+}
+
+#[test]
+fn limits_lights() {
+    let s = parse(BASE).unwrap();
+    let e = s
+        .check_limits(&SceneLimits {
+            max_point_lights: 1,
+            ..ROOMY
+        })
+        .unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Limit);
+    assert_eq!(
+        (e.field.as_str(), e.line, e.column),
+        ("point_light", 24, 1),
+        "{e}"
+    );
+    assert!(e.message.contains("at most 1"), "{e}");
+    assert!(e.message.contains("point_light[1]"), "{e}");
+    assert!(e.message.contains("line 28"), "{e}");
+    let e = s
+        .check_limits(&SceneLimits {
+            max_directional_lights: 0,
+            ..ROOMY
+        })
+        .unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("directional_light", 32), "{e}");
+    let e = s
+        .check_limits(&SceneLimits {
+            max_spot_lights: 0,
+            ..ROOMY
+        })
+        .unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("spot_light", 35), "{e}");
+    // Zero lights of a kind pass with a limit of 0.
+    let no_spot = BASE.split("[[spot_light]]").next().unwrap().to_string();
+    parse(&no_spot)
+        .unwrap()
+        .check_limits(&SceneLimits {
+            max_spot_lights: 0,
+            ..ROOMY
+        })
+        .unwrap();
+}

@@ -1,0 +1,358 @@
+//! The result of a validation run and its three renderings: human text (codespan style), JSON
+//! lines and SARIF 2.1.0. The JSON and SARIF fields are documented in docs/validate.md.
+
+use std::collections::BTreeMap;
+
+use serde_json::{Value, json};
+
+use crate::diagnostic::{Diagnostic, Severity, SourceDb};
+use crate::source::ShaderSet;
+use crate::{Outcome, Stage};
+
+/// Every outcome of a run, the diagnostics not tied to one permutation (snapshots), and the
+/// texts the diagnostics point into.
+#[derive(Debug, Default)]
+pub struct Report {
+    pub outcomes: Vec<Outcome>,
+    pub other: Vec<Diagnostic>,
+    pub sources: SourceDb,
+    /// The external validators that ran.
+    pub external: Vec<&'static str>,
+    /// Snapshots checked and matched, when they were checked.
+    pub snapshots: Option<(usize, usize)>,
+}
+
+impl Report {
+    pub fn new(set: &ShaderSet, outcomes: Vec<Outcome>) -> Report {
+        let mut sources = SourceDb::default();
+        for outcome in &outcomes {
+            sources.extend(outcome.sources.clone());
+        }
+        let mut report = Report {
+            outcomes,
+            sources,
+            ..Report::default()
+        };
+        report.add_sources(set);
+        report
+    }
+
+    /// Makes the files of `set` available to the human rendering.
+    pub fn add_sources(&mut self, set: &ShaderSet) {
+        let files: Vec<String> = self
+            .diagnostics()
+            .flat_map(|d| d.location.iter().chain(d.labels.iter().map(|(l, _)| l)))
+            .map(|l| l.file.clone())
+            .collect();
+        let root = set.display_path("");
+        for file in files {
+            if let Some(rel) = file.strip_prefix(&root)
+                && let Some(text) = set.text_lossy(rel)
+            {
+                self.sources.insert(file.clone(), text);
+            }
+        }
+    }
+
+    /// Every diagnostic: per permutation, in plan order, then the others.
+    pub fn diagnostics(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.outcomes
+            .iter()
+            .flat_map(|o| o.diagnostics.iter())
+            .chain(self.other.iter())
+    }
+
+    pub fn error_count(&self) -> usize {
+        self.diagnostics()
+            .filter(|d| d.severity == Severity::Error)
+            .count()
+    }
+
+    pub fn invalid_count(&self) -> usize {
+        self.outcomes.iter().filter(|o| !o.is_valid()).count()
+    }
+
+    /// 0 when everything is valid, 1 otherwise (2, for usage and I/O errors, is the caller's).
+    pub fn exit_code(&self) -> i32 {
+        if self.error_count() == 0 { 0 } else { 1 }
+    }
+
+    /// The diagnostics to show: one per distinct (code, position, message); the same mistake in
+    /// a shared file fails many permutations, and is shown once with the count.
+    fn distinct(&self) -> Vec<(&Diagnostic, usize)> {
+        let mut seen: BTreeMap<(String, Option<String>, String), usize> = BTreeMap::new();
+        let mut order = Vec::new();
+        for d in self.diagnostics() {
+            let key = (d.code.to_string(), d.position(), d.message.clone());
+            match seen.get(&key) {
+                Some(&i) => {
+                    let entry: &mut (&Diagnostic, usize) = &mut order[i];
+                    entry.1 += 1;
+                }
+                None => {
+                    seen.insert(key, order.len());
+                    order.push((d, 1));
+                }
+            }
+        }
+        order
+    }
+
+    /// The human rendering: each distinct diagnostic with its source line and caret, then a
+    /// summary line.
+    pub fn to_human(&self) -> String {
+        let mut out = String::new();
+        for (d, count) in self.distinct() {
+            let rendered = self.sources.render(d);
+            out.push_str(rendered.trim_end());
+            out.push('\n');
+            if count > 1 {
+                out.push_str(&format!(
+                    "  = the same error in {} more permutations\n",
+                    count - 1
+                ));
+            }
+            out.push('\n');
+        }
+        out.push_str(&self.summary_line());
+        out.push('\n');
+        out
+    }
+
+    pub fn summary_line(&self) -> String {
+        let shaders = self.shader_counts();
+        let per_shader: Vec<String> = shaders.iter().map(|(s, n)| format!("{s} ×{n}")).collect();
+        let external = if self.external.is_empty() {
+            "naga only".to_string()
+        } else {
+            format!("naga, {}", self.external.join(", "))
+        };
+        let snapshots = match self.snapshots {
+            Some((checked, matched)) => format!("; snapshots: {matched} of {checked} match"),
+            None => String::new(),
+        };
+        let verdict = if self.error_count() == 0 {
+            "all valid".to_string()
+        } else {
+            format!(
+                "{} invalid, {}",
+                self.invalid_count(),
+                plural(self.error_count(), "error")
+            )
+        };
+        format!(
+            "{verdict}: {} of {} ({}) checked by {external}{snapshots}",
+            plural(self.outcomes.len(), "permutation"),
+            plural(shaders.len(), "shader"),
+            per_shader.join(", "),
+        )
+    }
+
+    fn shader_counts(&self) -> BTreeMap<&str, usize> {
+        let mut counts = BTreeMap::new();
+        for o in &self.outcomes {
+            *counts.entry(o.permutation.shader.as_str()).or_insert(0) += 1;
+        }
+        counts
+    }
+
+    /// JSON lines: one `permutation` object per permutation, one `diagnostic` object per
+    /// diagnostic, and a final `summary` object.
+    pub fn to_json_lines(&self, with_reflection: bool) -> String {
+        let mut out = String::new();
+        for o in &self.outcomes {
+            let mut v = permutation_json(o.stage, &o.permutation);
+            v["valid"] = json!(o.is_valid());
+            v["errors"] = json!(o.diagnostics.len());
+            if with_reflection && let Some(c) = &o.compiled {
+                v["reflection"] = serde_json::to_value(&c.reflection).unwrap_or(Value::Null);
+            }
+            out.push_str(&v.to_string());
+            out.push('\n');
+        }
+        for d in self.diagnostics() {
+            out.push_str(&self.diagnostic_json(d).to_string());
+            out.push('\n');
+        }
+        let shaders = self.shader_counts();
+        let summary = json!({
+            "kind": "summary",
+            "shaders": shaders.len(),
+            "permutations": self.outcomes.len(),
+            "valid": self.outcomes.len() - self.invalid_count(),
+            "invalid": self.invalid_count(),
+            "errors": self.error_count(),
+            "external": self.external,
+            "snapshots": self.snapshots.map(|(c, m)| json!({"checked": c, "matched": m})),
+            "exit_code": self.exit_code(),
+        });
+        out.push_str(&summary.to_string());
+        out.push('\n');
+        out
+    }
+
+    fn diagnostic_json(&self, d: &Diagnostic) -> Value {
+        let loc = |l: &crate::Location| {
+            json!({
+                "file": l.file,
+                "line": l.line,
+                "column": l.column,
+                "source_line": self.sources.source_line(l),
+            })
+        };
+        let mut v = json!({
+            "kind": "diagnostic",
+            "severity": d.severity,
+            "code": d.code,
+            "message": d.message,
+            "file": Value::Null,
+            "line": Value::Null,
+            "column": Value::Null,
+            "source_line": Value::Null,
+            "shader": d.shader,
+            "permutation": d.permutation,
+            "defines": defines_json(&d.defines),
+            "notes": d.notes,
+            "labels": d.labels.iter().map(|(l, m)| {
+                let mut v = loc(l);
+                v["message"] = json!(m);
+                v
+            }).collect::<Vec<_>>(),
+        });
+        if let Some(l) = &d.location {
+            for (k, x) in loc(l).as_object().into_iter().flatten() {
+                v[k] = x.clone();
+            }
+        }
+        v
+    }
+
+    /// SARIF 2.1.0: one run of the tool `luz`, one rule per diagnostic code, one result per
+    /// distinct diagnostic.
+    pub fn to_sarif(&self) -> String {
+        use serde_sarif::sarif;
+        let mut codes: Vec<&str> = self.diagnostics().map(|d| d.code).collect();
+        codes.sort();
+        codes.dedup();
+        let rules: Vec<sarif::ReportingDescriptor> = codes
+            .iter()
+            .map(|c| {
+                sarif::ReportingDescriptor::builder()
+                    .id(c.to_string())
+                    .short_description(
+                        sarif::MultiformatMessageString::builder()
+                            .text(rule_description(c))
+                            .build(),
+                    )
+                    .build()
+            })
+            .collect();
+        let results: Vec<sarif::Result> = self
+            .distinct()
+            .into_iter()
+            .map(|(d, count)| {
+                let mut text = d.message.clone();
+                if let Some(p) = d.permutation_summary() {
+                    text.push_str(&format!(" ({p}"));
+                    if count > 1 {
+                        text.push_str(&format!(", and {} more permutations", count - 1));
+                    }
+                    text.push(')');
+                }
+                let mut result = sarif::Result::builder()
+                    .rule_id(d.code.to_string())
+                    .level(match d.severity {
+                        Severity::Error => sarif::ResultLevel::Error,
+                        Severity::Warning => sarif::ResultLevel::Warning,
+                    })
+                    .message(sarif::Message::builder().text(text).build())
+                    .build();
+                if let Some(l) = &d.location {
+                    result.locations = Some(vec![
+                        sarif::Location::builder()
+                            .physical_location(
+                                sarif::PhysicalLocation::builder()
+                                    .artifact_location(
+                                        sarif::ArtifactLocation::builder()
+                                            .uri(l.file.clone())
+                                            .build(),
+                                    )
+                                    .region(
+                                        sarif::Region::builder()
+                                            .start_line(i64::from(l.line))
+                                            .start_column(i64::from(l.column))
+                                            .build(),
+                                    )
+                                    .build(),
+                            )
+                            .build(),
+                    ]);
+                }
+                result
+            })
+            .collect();
+        let run = sarif::Run::builder()
+            .tool(
+                sarif::Tool::builder()
+                    .driver(
+                        sarif::ToolComponent::builder()
+                            .name("luz".to_string())
+                            .version(env!("CARGO_PKG_VERSION").to_string())
+                            .rules(rules)
+                            .build(),
+                    )
+                    .build(),
+            )
+            .results(results)
+            .build();
+        let log = sarif::Sarif::builder()
+            .schema(sarif::SCHEMA_URL.to_string())
+            .version(json!("2.1.0"))
+            .runs(vec![run])
+            .build();
+        serde_json::to_string_pretty(&log).unwrap_or_default()
+    }
+}
+
+fn plural(n: usize, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
+}
+
+/// The `permutation` object of the JSON lines (also what `--list` prints).
+pub fn permutation_json(stage: Stage, p: &crate::Permutation) -> Value {
+    json!({
+        "kind": "permutation",
+        "shader": p.shader,
+        "stage": stage,
+        "permutation": p.name,
+        "defines": defines_json(&p.defines),
+    })
+}
+
+fn defines_json(defines: &[(String, String)]) -> Value {
+    Value::Object(defines.iter().map(|(k, v)| (k.clone(), json!(v))).collect())
+}
+
+/// What each diagnostic code means (the SARIF rules, and docs/validate.md).
+pub fn rule_description(code: &str) -> &'static str {
+    match code {
+        "glsl" => "naga's GLSL front end rejects the source",
+        "validate" => "naga's validator rejects the module",
+        "include" => "an #include cannot be resolved",
+        "include-cycle" => "includes form a cycle",
+        "not-utf8" => "a source file is not UTF-8",
+        "empty-file" => "a shader file is empty",
+        "wgsl-out" | "spirv-out" => "naga cannot emit the module",
+        "wgsl-reparse" | "wgsl-revalidate" => "the emitted WGSL does not read back or validate",
+        "spirv-reparse" | "spirv-revalidate" => "the emitted SPIR-V does not read back or validate",
+        "glslang" => "glslangValidator -V rejects the expanded source",
+        "spirv-val" => "spirv-val rejects the emitted SPIR-V",
+        "internal" => "naga or luz panicked (a bug, not the shader's fault)",
+        "snapshot" => "the emitted code differs from its reviewed snapshot",
+        _ => "luz diagnostic",
+    }
+}

@@ -1,0 +1,162 @@
+//! The reviewed snapshots of what naga emits: WGSL and a SPIR-V disassembly for a
+//! representative subset of the permutations (all of them are still validated).
+//!
+//! One list of cases serves both the insta test (`tests/snapshots.rs`, which writes and reviews
+//! them) and `cargo xtask validate` (which checks them without insta, and also refuses snapshot
+//! files that no case refers to).
+
+use std::path::Path;
+
+use crate::compile::Compiled;
+use crate::diagnostic::Diagnostic;
+
+/// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
+/// default scene's permutation, the largest of the default matrix, and the vertex shader.
+pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
+    ("phong.vert", "default"),
+    ("phong.frag", "p0-d0-s0-nofog"),
+    ("phong.frag", "p1-d0-s0-nofog"),
+    ("phong.frag", "p0-d1-s0-nofog"),
+    ("phong.frag", "p0-d0-s1-nofog"),
+    ("phong.frag", "p0-d0-s0-fog"),
+    ("phong.frag", "p2-d1-s1-fog"),
+    ("phong.frag", "p3-d3-s3-fog"),
+];
+
+/// Where the snapshot files are, relative to the workspace root.
+pub const SNAPSHOT_DIR: &str = "crates/luz-shader/tests/snapshots/output";
+
+/// One snapshot: its name (the file is `<name>.snap`) and its contents.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SnapshotCase {
+    pub name: String,
+    pub contents: String,
+}
+
+/// The snapshot cases among `compiled` (permutations not in [`SNAPSHOT_PERMUTATIONS`] are
+/// skipped).
+pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<SnapshotCase> {
+    let mut out = Vec::new();
+    for c in compiled {
+        let p = &c.permutation;
+        if !SNAPSHOT_PERMUTATIONS.contains(&(p.shader.as_str(), p.name.as_str())) {
+            continue;
+        }
+        let base = format!("{}@{}", p.shader.replace(['/', '.'], "_"), p.name);
+        out.push(SnapshotCase {
+            name: format!("{base}.wgsl"),
+            contents: c.wgsl.clone(),
+        });
+        out.push(SnapshotCase {
+            name: format!("{base}.spvasm"),
+            contents: disassemble(&c.spirv),
+        });
+    }
+    out.sort_by(|a, b| a.name.cmp(&b.name));
+    out
+}
+
+/// A readable disassembly of a SPIR-V module (rspirv's).
+pub fn disassemble(words: &[u32]) -> String {
+    use rspirv::binary::Disassemble;
+    match rspirv::dr::load_words(words) {
+        Ok(module) => module.disassemble(),
+        Err(e) => format!("; rspirv cannot load this module: {e}"),
+    }
+}
+
+/// The contents of an insta snapshot file (after its `---` metadata block), normalized as insta
+/// compares them: trailing whitespace trimmed, CRLF as LF.
+pub fn read_snapshot_file(text: &str) -> String {
+    let mut lines = text.split_inclusive('\n');
+    let mut body_start = 0;
+    if lines.next().is_some_and(|l| l.trim_end() == "---") {
+        let mut offset = text.find('\n').map_or(text.len(), |i| i + 1);
+        for line in lines {
+            offset += line.len();
+            if line.trim_end() == "---" {
+                body_start = offset;
+                break;
+            }
+        }
+    }
+    text[body_start.min(text.len())..]
+        .trim_end()
+        .replace("\r\n", "\n")
+}
+
+/// Compares `cases` with the snapshot files in `dir`: a missing, different or unreferenced
+/// snapshot is an error. Returns the diagnostics and how many snapshots matched.
+pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
+    let hint = "review with `cargo insta review` after `cargo test -p luz-shader --test snapshots` (see README)";
+    let mut out = Vec::new();
+    let mut matched = 0;
+    for case in cases {
+        let path = dir.join(format!("{}.snap", case.name));
+        match std::fs::read_to_string(&path) {
+            Ok(text) => {
+                if read_snapshot_file(&text) == case.contents.trim_end().replace("\r\n", "\n") {
+                    matched += 1;
+                } else {
+                    out.push(
+                        Diagnostic::error(
+                            "snapshot",
+                            format!(
+                                "{} differs from its reviewed snapshot {}",
+                                case.name,
+                                path.display()
+                            ),
+                        )
+                        .with_note(hint),
+                    );
+                }
+            }
+            Err(e) => out.push(
+                Diagnostic::error(
+                    "snapshot",
+                    format!(
+                        "no reviewed snapshot for {} ({}: {e})",
+                        case.name,
+                        path.display()
+                    ),
+                )
+                .with_note(hint),
+            ),
+        }
+    }
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        let mut names: Vec<String> = entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        for name in names {
+            let referenced = name
+                .strip_suffix(".snap")
+                .is_some_and(|n| cases.iter().any(|c| c.name == n));
+            let pending = name.ends_with(".snap.new") || name.ends_with(".pending-snap");
+            if !referenced {
+                out.push(Diagnostic::error(
+                    "snapshot",
+                    if pending {
+                        format!("{} is an unreviewed snapshot: accept or reject it with `cargo insta review`", dir.join(&name).display())
+                    } else {
+                        format!("{} is not referenced by any snapshotted permutation: delete it", dir.join(&name).display())
+                    },
+                ));
+            }
+        }
+    }
+    (out, matched)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snapshot_bodies_are_read_after_the_metadata() {
+        let text = "---\nsource: x.rs\nexpression: y\n---\nline 1\nline 2\n\n";
+        assert_eq!(read_snapshot_file(text), "line 1\nline 2");
+    }
+}

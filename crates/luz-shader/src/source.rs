@@ -1,0 +1,651 @@
+//! Shader sources: a folder of GLSL files, `#include` resolution and the line map.
+//!
+//! naga's GLSL front end has no `#include`, so a shader is expanded here into one translation
+//! unit before naga sees it. Every line of the expanded text remembers where it came from, so that
+//! a diagnostic against the expanded text points at the original file, line and column.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::ops::Range;
+use std::path::{Component, Path, PathBuf};
+
+use crate::diagnostic::{Diagnostic, Location};
+
+/// The stage of an entry-point shader, from its extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage {
+    Vertex,
+    Fragment,
+    Compute,
+}
+
+impl Stage {
+    /// The stage of a file named `*.vert`, `*.frag` or `*.comp`; `None` for anything else
+    /// (`*.glsl` files are only included).
+    pub fn from_path(path: &str) -> Option<Stage> {
+        match path.rsplit_once('.')?.1 {
+            "vert" => Some(Stage::Vertex),
+            "frag" => Some(Stage::Fragment),
+            "comp" => Some(Stage::Compute),
+            _ => None,
+        }
+    }
+
+    pub fn naga(self) -> naga::ShaderStage {
+        match self {
+            Stage::Vertex => naga::ShaderStage::Vertex,
+            Stage::Fragment => naga::ShaderStage::Fragment,
+            Stage::Compute => naga::ShaderStage::Compute,
+        }
+    }
+
+    /// The extension glslangValidator infers the stage from.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Stage::Vertex => "vert",
+            Stage::Fragment => "frag",
+            Stage::Compute => "comp",
+        }
+    }
+}
+
+impl fmt::Display for Stage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Stage::Vertex => "vertex",
+            Stage::Fragment => "fragment",
+            Stage::Compute => "compute",
+        })
+    }
+}
+
+/// A folder of shader files, read into memory: entry points (`.vert`, `.frag`, `.comp`) and the
+/// files they include (`.glsl`, or any other file an include names).
+#[derive(Clone, Debug)]
+pub struct ShaderSet {
+    /// How the folder is shown in diagnostics (`shaders`, or the path a user gave).
+    root: PathBuf,
+    /// Files by path relative to the root, `/`-separated.
+    files: BTreeMap<String, Vec<u8>>,
+}
+
+macro_rules! builtin_files {
+    ($($name:literal),* $(,)?) => {
+        &[$(($name, include_bytes!(concat!("../../../shaders/", $name)))),*]
+    };
+}
+
+/// The repository's shaders, compiled into the crate so that a built binary needs no checkout.
+const BUILTIN: &[(&str, &[u8])] = builtin_files![
+    "lighting.glsl",
+    "material.glsl",
+    "object.glsl",
+    "phong.frag",
+    "phong.vert",
+];
+
+impl ShaderSet {
+    /// Reads every file under `dir` (recursively).
+    pub fn load(dir: &Path) -> std::io::Result<ShaderSet> {
+        let mut files = BTreeMap::new();
+        let mut stack = vec![dir.to_path_buf()];
+        while let Some(d) = stack.pop() {
+            for entry in std::fs::read_dir(&d)? {
+                let entry = entry?;
+                let path = entry.path();
+                if entry.file_type()?.is_dir() {
+                    stack.push(path);
+                } else {
+                    let rel = path.strip_prefix(dir).expect("entry under its folder");
+                    let rel = rel
+                        .components()
+                        .map(|c| c.as_os_str().to_string_lossy())
+                        .collect::<Vec<_>>()
+                        .join("/");
+                    files.insert(rel, std::fs::read(&path)?);
+                }
+            }
+        }
+        Ok(ShaderSet {
+            root: dir.to_path_buf(),
+            files,
+        })
+    }
+
+    /// The repository's own shaders (`shaders/`), as compiled into this crate.
+    pub fn builtin() -> ShaderSet {
+        ShaderSet {
+            root: PathBuf::from("shaders"),
+            files: BUILTIN
+                .iter()
+                .map(|(name, bytes)| (name.to_string(), bytes.to_vec()))
+                .collect(),
+        }
+    }
+
+    /// A set made from in-memory files (for tests and tools).
+    pub fn from_files<I, S, B>(root: impl Into<PathBuf>, files: I) -> ShaderSet
+    where
+        I: IntoIterator<Item = (S, B)>,
+        S: Into<String>,
+        B: Into<Vec<u8>>,
+    {
+        ShaderSet {
+            root: root.into(),
+            files: files
+                .into_iter()
+                .map(|(s, b)| (s.into(), b.into()))
+                .collect(),
+        }
+    }
+
+    /// The same files, named under `label` in diagnostics (`shaders` rather than an absolute path).
+    pub fn shown_as(mut self, label: impl Into<PathBuf>) -> ShaderSet {
+        self.root = label.into();
+        self
+    }
+
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// The entry points, sorted by path: every `.vert`, `.frag` and `.comp` file.
+    pub fn entry_points(&self) -> Vec<(String, Stage)> {
+        self.files
+            .keys()
+            .filter_map(|p| Stage::from_path(p).map(|s| (p.clone(), s)))
+            .collect()
+    }
+
+    /// A file's bytes by its path relative to the root.
+    pub fn file(&self, rel: &str) -> Option<&[u8]> {
+        self.files.get(rel).map(Vec::as_slice)
+    }
+
+    /// How a file of the set is named in diagnostics: the root joined with its relative path.
+    pub fn display_path(&self, rel: &str) -> String {
+        let root = self.root.to_string_lossy();
+        if root.is_empty() || root == "." {
+            rel.to_string()
+        } else {
+            format!("{}/{}", root.trim_end_matches('/'), rel)
+        }
+    }
+
+    /// A file's text, as it is shown in diagnostics (invalid UTF-8 replaced).
+    pub fn text_lossy(&self, rel: &str) -> Option<String> {
+        self.file(rel)
+            .map(|b| String::from_utf8_lossy(b).into_owned())
+    }
+}
+
+/// Where one line of an expanded source came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LineOrigin {
+    /// Line `line` (1-based) of a file of the set.
+    File { file: String, line: u32 },
+    /// A line the expansion wrote itself (a `#define` of the permutation).
+    Define,
+}
+
+/// The expanded text of one shader, with the origin of each of its lines.
+#[derive(Clone, Debug)]
+pub struct Expanded {
+    /// The entry point's path relative to the root.
+    pub entry: String,
+    pub text: String,
+    origins: Vec<LineOrigin>,
+    line_starts: Vec<usize>,
+}
+
+impl Expanded {
+    /// Maps a byte range of the expanded text to a location in an original file, with the
+    /// column and range counted in that file. `set` supplies the file's display path.
+    pub fn locate(&self, set: &ShaderSet, range: Range<usize>) -> Location {
+        let start = range.start.min(self.text.len());
+        let line_index = match self.line_starts.binary_search(&start) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        };
+        let line_start = self.line_starts[line_index];
+        let line_text = self.line_text(line_index);
+        let col_bytes = start - line_start;
+        let len = range.end.saturating_sub(range.start).max(1);
+        let len = len.min(line_text.len().saturating_sub(col_bytes).max(1));
+        match &self.origins[line_index] {
+            LineOrigin::File { file, line } => {
+                let original = set.text_lossy(file).unwrap_or_default();
+                let original_line_start = line_offset(&original, *line);
+                Location::new(
+                    set.display_path(file),
+                    *line,
+                    column_of(line_text, col_bytes),
+                    original_line_start + col_bytes..original_line_start + col_bytes + len,
+                )
+            }
+            LineOrigin::Define => Location::new(
+                format!("<defines of {}>", set.display_path(&self.entry)),
+                line_index as u32 + 1,
+                column_of(line_text, col_bytes),
+                start..start + len,
+            ),
+        }
+    }
+
+    /// The origin of a 1-based line of the expanded text (glslangValidator reports those).
+    pub fn origin_of_line(&self, line: u32) -> Option<&LineOrigin> {
+        self.origins.get((line as usize).checked_sub(1)?)
+    }
+
+    /// The byte range of a 1-based line of the expanded text, without its newline.
+    pub fn line_range(&self, line: u32) -> Option<Range<usize>> {
+        let i = (line as usize).checked_sub(1)?;
+        let start = *self.line_starts.get(i)?;
+        Some(start..start + self.line_text(i).len())
+    }
+
+    fn line_text(&self, index: usize) -> &str {
+        let start = self.line_starts[index];
+        let end = self
+            .line_starts
+            .get(index + 1)
+            .copied()
+            .unwrap_or(self.text.len());
+        self.text[start..end].trim_end_matches(['\n', '\r'])
+    }
+
+    /// Whether the expanded text (with any defines) names `identifier` as a whole word.
+    pub fn mentions(&self, identifier: &str) -> bool {
+        let bytes = self.text.as_bytes();
+        let is_ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+        self.text.match_indices(identifier).any(|(i, m)| {
+            let before = i.checked_sub(1).map(|j| bytes[j]);
+            let after = bytes.get(i + m.len()).copied();
+            !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
+        })
+    }
+}
+
+/// The 1-based character column of byte offset `col_bytes` in `line`.
+fn column_of(line: &str, col_bytes: usize) -> u32 {
+    let col_bytes = col_bytes.min(line.len());
+    let mut end = col_bytes;
+    while !line.is_char_boundary(end) {
+        end -= 1;
+    }
+    line[..end].chars().count() as u32 + 1
+}
+
+/// The byte offset where 1-based `line` starts in `text`.
+fn line_offset(text: &str, line: u32) -> usize {
+    if line <= 1 {
+        return 0;
+    }
+    text.match_indices('\n')
+        .nth(line as usize - 2)
+        .map(|(i, _)| i + 1)
+        .unwrap_or(text.len())
+}
+
+/// Expands `entry`: resolves its includes and writes `defines` as `#define` lines right after
+/// its `#version` line. Include paths are relative to the including file; a path that leaves
+/// the shader root, a missing file, an include cycle, a file that is not UTF-8 and an empty
+/// entry point are errors located at the offending line.
+pub fn expand(
+    set: &ShaderSet,
+    entry: &str,
+    defines: &[(String, String)],
+) -> Result<Expanded, Diagnostic> {
+    let mut out = Expanded {
+        entry: entry.to_string(),
+        text: String::new(),
+        origins: Vec::new(),
+        line_starts: Vec::new(),
+    };
+    let text = read_utf8(set, entry, None)?;
+    if text.trim().is_empty() {
+        return Err(Diagnostic::error(
+            "empty-file",
+            format!(
+                "`{}` is empty: a shader needs at least `#version 450` and a `main` function",
+                set.display_path(entry)
+            ),
+        )
+        .at(Location::new(set.display_path(entry), 1, 1, 0..0)));
+    }
+    let mut stack = vec![entry.to_string()];
+    let mut pending_defines = Some(defines);
+    expand_into(
+        set,
+        entry,
+        &text,
+        &mut stack,
+        &mut pending_defines,
+        &mut out,
+    )?;
+    if let Some(defines) = pending_defines {
+        // No `#version` line: put the defines first, naga reports the missing version.
+        let mut with_defines = Expanded {
+            entry: out.entry.clone(),
+            text: String::new(),
+            origins: Vec::new(),
+            line_starts: Vec::new(),
+        };
+        for (name, value) in defines {
+            push_line(
+                &mut with_defines,
+                &format!("#define {name} {value}"),
+                LineOrigin::Define,
+            );
+        }
+        for i in 0..out.origins.len() {
+            let line = out.line_text(i).to_string();
+            push_line(&mut with_defines, &line, out.origins[i].clone());
+        }
+        return Ok(with_defines);
+    }
+    Ok(out)
+}
+
+fn push_line(out: &mut Expanded, line: &str, origin: LineOrigin) {
+    out.line_starts.push(out.text.len());
+    out.text.push_str(line);
+    out.text.push('\n');
+    out.origins.push(origin);
+}
+
+fn expand_into(
+    set: &ShaderSet,
+    file: &str,
+    text: &str,
+    stack: &mut Vec<String>,
+    pending_defines: &mut Option<&[(String, String)]>,
+    out: &mut Expanded,
+) -> Result<(), Diagnostic> {
+    for (index, line) in text.lines().enumerate() {
+        let line_no = index as u32 + 1;
+        let here = |col_bytes: usize, len: usize| {
+            let start = line_offset(text, line_no) + col_bytes;
+            Location::new(
+                set.display_path(file),
+                line_no,
+                column_of(line, col_bytes),
+                start..start + len,
+            )
+        };
+        match parse_include(line) {
+            None => {
+                push_line(
+                    out,
+                    line,
+                    LineOrigin::File {
+                        file: file.to_string(),
+                        line: line_no,
+                    },
+                );
+                if pending_defines.is_some() && line.trim_start().starts_with("#version") {
+                    for (name, value) in pending_defines.take().unwrap_or_default() {
+                        push_line(out, &format!("#define {name} {value}"), LineOrigin::Define);
+                    }
+                }
+            }
+            Some(Err(col)) => {
+                return Err(Diagnostic::error(
+                    "include",
+                    "malformed `#include`: expected `#include \"file\"` (a path in double quotes, relative to the including file)",
+                )
+                .at(here(col, line.len() - col)));
+            }
+            Some(Ok(include)) => {
+                let target = match resolve(file, include.path) {
+                    Some(t) => t,
+                    None => {
+                        return Err(Diagnostic::error(
+                            "include",
+                            format!(
+                                "`#include \"{}\"` leaves the shader root `{}`: includes must stay inside it",
+                                include.path,
+                                set.root().display()
+                            ),
+                        )
+                        .at(here(include.column, include.path.len() + 2)));
+                    }
+                };
+                if let Some(pos) = stack.iter().position(|f| *f == target) {
+                    let mut chain: Vec<String> =
+                        stack[pos..].iter().map(|f| set.display_path(f)).collect();
+                    chain.push(set.display_path(&target));
+                    return Err(Diagnostic::error(
+                        "include-cycle",
+                        format!("include cycle: {}", chain.join(" → ")),
+                    )
+                    .at(here(include.column, include.path.len() + 2)));
+                }
+                if set.file(&target).is_none() {
+                    return Err(Diagnostic::error(
+                        "include",
+                        format!(
+                            "cannot find `{}` (included as \"{}\")",
+                            set.display_path(&target),
+                            include.path
+                        ),
+                    )
+                    .at(here(include.column, include.path.len() + 2)));
+                }
+                let included = read_utf8(
+                    set,
+                    &target,
+                    Some(here(include.column, include.path.len() + 2)),
+                )?;
+                stack.push(target.clone());
+                expand_into(set, &target, &included, stack, pending_defines, out)?;
+                stack.pop();
+            }
+        }
+    }
+    Ok(())
+}
+
+struct Include<'a> {
+    path: &'a str,
+    /// Byte column of the opening quote.
+    column: usize,
+}
+
+/// `None` if the line is no include directive; `Some(Err(byte column))` if it is a malformed one.
+fn parse_include(line: &str) -> Option<Result<Include<'_>, usize>> {
+    let trimmed = line.trim_start();
+    let indent = line.len() - trimmed.len();
+    let rest = trimmed.strip_prefix('#')?;
+    let after_hash = rest.trim_start();
+    let directive = after_hash.strip_prefix("include")?;
+    if directive
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphanumeric() || c == '_')
+    {
+        return None;
+    }
+    let arg = directive.trim_start();
+    let column = line.len() - arg.len();
+    let Some(inner) = arg.strip_prefix('"') else {
+        return Some(Err(if arg.is_empty() { indent } else { column }));
+    };
+    let Some(end) = inner.find('"') else {
+        return Some(Err(column));
+    };
+    let tail = inner[end + 1..].trim();
+    if inner[..end].is_empty() || !(tail.is_empty() || tail.starts_with("//")) {
+        return Some(Err(column));
+    }
+    Some(Ok(Include {
+        path: &inner[..end],
+        column,
+    }))
+}
+
+/// Resolves `include` relative to the folder of `from`; `None` if it leaves the root.
+fn resolve(from: &str, include: &str) -> Option<String> {
+    if include.starts_with('/') || Path::new(include).is_absolute() {
+        return None;
+    }
+    let mut parts: Vec<&str> = from.split('/').collect();
+    parts.pop();
+    for component in Path::new(include).components() {
+        match component {
+            Component::Normal(c) => parts.push(c.to_str()?),
+            Component::CurDir => {}
+            Component::ParentDir => {
+                parts.pop()?;
+            }
+            Component::RootDir | Component::Prefix(_) => return None,
+        }
+    }
+    Some(parts.join("/"))
+}
+
+/// A file of the set as UTF-8, or an error at its first invalid byte.
+fn read_utf8(
+    set: &ShaderSet,
+    file: &str,
+    included_at: Option<Location>,
+) -> Result<String, Diagnostic> {
+    let bytes = set.file(file).unwrap_or_default();
+    match std::str::from_utf8(bytes) {
+        Ok(text) => Ok(text.to_string()),
+        Err(e) => {
+            let valid = &bytes[..e.valid_up_to()];
+            let line = valid.iter().filter(|&&b| b == b'\n').count() as u32 + 1;
+            let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let prefix = std::str::from_utf8(&valid[line_start..]).unwrap_or_default();
+            let column = prefix.chars().count() as u32 + 1;
+            let mut d = Diagnostic::error(
+                "not-utf8",
+                format!(
+                    "`{}` is not valid UTF-8: byte 0x{:02x} at line {line}, column {column}; GLSL sources must be UTF-8 (or ASCII)",
+                    set.display_path(file),
+                    bytes[e.valid_up_to()],
+                ),
+            )
+            .at(Location::new(
+                set.display_path(file),
+                line,
+                column,
+                e.valid_up_to()..e.valid_up_to() + 1,
+            ));
+            if let Some(at) = included_at {
+                d = d.with_note(format!(
+                    "included from {}:{}:{}",
+                    at.file, at.line, at.column
+                ));
+            }
+            Err(d)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn set(files: &[(&str, &str)]) -> ShaderSet {
+        ShaderSet::from_files("s", files.iter().map(|(a, b)| (*a, b.as_bytes())))
+    }
+
+    #[test]
+    fn includes_are_spliced_and_lines_map_back() {
+        let s = set(&[
+            (
+                "main.frag",
+                "#version 450\n#include \"lib/a.glsl\"\nvoid main() {}\n",
+            ),
+            ("lib/a.glsl", "// a\nfloat a() { return 1.0; }\n"),
+        ]);
+        let defines = vec![("N".to_string(), "2".to_string())];
+        let e = expand(&s, "main.frag", &defines).unwrap();
+        assert_eq!(
+            e.text,
+            "#version 450\n#define N 2\n// a\nfloat a() { return 1.0; }\nvoid main() {}\n"
+        );
+        let at = e.text.find("return").unwrap();
+        let loc = e.locate(&s, at..at + 6);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/lib/a.glsl", 2, 13)
+        );
+        assert_eq!(
+            &s.text_lossy("lib/a.glsl").unwrap()[loc.range.clone()],
+            "return"
+        );
+        let at = e.text.find("void").unwrap();
+        let loc = e.locate(&s, at..at + 4);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/main.frag", 3, 1)
+        );
+        assert_eq!(e.origin_of_line(2), Some(&LineOrigin::Define));
+    }
+
+    #[test]
+    fn cycles_escapes_and_missing_files_are_refused() {
+        let s = set(&[
+            ("main.frag", "#version 450\n#include \"a.glsl\"\n"),
+            ("a.glsl", "#include \"b.glsl\"\n"),
+            ("b.glsl", "\n  #include \"a.glsl\"\n"),
+            ("up.frag", "#version 450\n#include \"../x.glsl\"\n"),
+            ("missing.frag", "#version 450\n#include \"nope.glsl\"\n"),
+            ("bad.frag", "#version 450\n#include <x.glsl>\n"),
+        ]);
+        let d = expand(&s, "main.frag", &[]).unwrap_err();
+        assert_eq!(d.code, "include-cycle");
+        let loc = d.location.unwrap();
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/b.glsl", 2, 12)
+        );
+        assert!(
+            d.message.contains("s/a.glsl → s/b.glsl → s/a.glsl"),
+            "{}",
+            d.message
+        );
+        let d = expand(&s, "up.frag", &[]).unwrap_err();
+        assert!(
+            d.message.contains("leaves the shader root"),
+            "{}",
+            d.message
+        );
+        let d = expand(&s, "missing.frag", &[]).unwrap_err();
+        assert!(
+            d.message.contains("cannot find `s/nope.glsl`"),
+            "{}",
+            d.message
+        );
+        let d = expand(&s, "bad.frag", &[]).unwrap_err();
+        assert_eq!(d.location.unwrap().column, 10);
+    }
+
+    #[test]
+    fn non_utf8_and_empty_files_are_located() {
+        let s = ShaderSet::from_files(
+            "s",
+            [
+                ("x.frag", b"#version 450\n// caf\xe9\n".to_vec()),
+                ("e.frag", b"  \n".to_vec()),
+            ],
+        );
+        let d = expand(&s, "x.frag", &[]).unwrap_err();
+        let loc = d.location.unwrap();
+        assert_eq!((loc.line, loc.column), (2, 7));
+        let d = expand(&s, "e.frag", &[]).unwrap_err();
+        assert_eq!(d.code, "empty-file");
+    }
+
+    #[test]
+    fn mentions_whole_words_only() {
+        let s = set(&[("m.frag", "#version 450\n#if NUM_PLIGHTS_X > 0\n#endif\n")]);
+        let e = expand(&s, "m.frag", &[]).unwrap();
+        assert!(!e.mentions("NUM_PLIGHTS"));
+        assert!(e.mentions("NUM_PLIGHTS_X"));
+    }
+}

@@ -1,0 +1,129 @@
+// The lighting model of docs/lighting-model.md: Phong shading with point, directional and spot
+// lights and exponential-squared fog, computed in view space.
+//
+// Shared by every shader that lights something (the fragment shader, and probes and tests that
+// run the same functions). The light counts NUM_PLIGHTS, NUM_DLIGHTS, NUM_SLIGHTS and the switch
+// FOG are compile-time defines; a count of 0 (or FOG 0) removes that type's declarations and code.
+//
+// Every struct here is laid out as vec3 + float pairs, so that its std140 (GLSL) and WGSL uniform
+// layouts are the same and the Rust side can upload it byte for byte.
+
+#ifndef NUM_PLIGHTS
+#define NUM_PLIGHTS 0
+#endif
+#ifndef NUM_DLIGHTS
+#define NUM_DLIGHTS 0
+#endif
+#ifndef NUM_SLIGHTS
+#define NUM_SLIGHTS 0
+#endif
+#ifndef FOG
+#define FOG 0
+#endif
+
+// The largest finite f32, used to keep a huge attenuation finite (a tiny k0 is allowed).
+const float MAX_FINITE = 3.4028234e38;
+
+#include "material.glsl"
+
+// Specular factor max(dot(R, V), 0)^n, zero where the light is behind the surface.
+// x^0 is 1 (also for x = 0), reached without calling pow(0, 0), which GLSL leaves undefined.
+float specularFactor(vec3 N, vec3 L, vec3 V, float NdotL, float shininess) {
+    if (NdotL <= 0.0) {
+        return 0.0;
+    }
+    if (shininess == 0.0) {
+        return 1.0;
+    }
+    vec3 R = reflect(-L, N);
+    return pow(max(dot(R, V), 0.0), shininess);
+}
+
+// One light's diffuse and specular contribution, with the practical's per-term clamps.
+vec3 phongTerm(Material m, vec3 N, vec3 L, vec3 V, vec3 Il, float fatt) {
+    float NdotL = dot(N, L);
+    float diff = max(NdotL, 0.0);
+    float spec = specularFactor(N, L, V, NdotL, m.shininess);
+    return clamp(Il * m.kd * diff * fatt, 0.0, 1.0) + clamp(Il * m.ks * spec * fatt, 0.0, 1.0);
+}
+
+#if NUM_PLIGHTS > 0 || NUM_SLIGHTS > 0
+// fatt = 1 / (k0 + k1 d + k2 d^2), kept finite when the denominator is tiny.
+float distanceAttenuation(vec3 k, float d) {
+    return min(1.0 / (k.x + k.y * d + k.z * d * d), MAX_FINITE);
+}
+
+// The direction to a light at distance d along toLight; a light exactly on the surface shines
+// along the normal (normalize(vec3(0)) would be NaN).
+vec3 directionToLight(vec3 toLight, float d, vec3 N) {
+    return d > 0.0 ? toLight / d : N;
+}
+#endif
+
+#if NUM_PLIGHTS > 0
+struct PointLight {
+    vec3 position;    // view space
+    float _pad0;
+    vec3 intensity;
+    float _pad1;
+    vec3 attenuation; // k0, k1, k2
+    float _pad2;
+};
+
+vec3 shadePLight(PointLight light, Material m, vec3 P, vec3 N, vec3 V) {
+    vec3 toLight = light.position - P;
+    float d = length(toLight);
+    vec3 L = directionToLight(toLight, d, N);
+    return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
+}
+#endif
+
+#if NUM_DLIGHTS > 0
+struct DirLight {
+    vec3 direction;   // view space, normalized: the way the light travels
+    float _pad0;
+    vec3 intensity;
+    float _pad1;
+};
+
+vec3 shadeDLight(DirLight light, Material m, vec3 P, vec3 N, vec3 V) {
+    return phongTerm(m, N, -light.direction, V, light.intensity, 1.0);
+}
+#endif
+
+#if NUM_SLIGHTS > 0
+struct SpotLight {
+    vec3 position;    // view space
+    float cosCutoff;  // cos of the half-angle
+    vec3 direction;   // view space, normalized: where the light points
+    float _pad0;
+    vec3 intensity;
+    float _pad1;
+    vec3 attenuation; // k0, k1, k2
+    float _pad2;
+};
+
+vec3 shadeSLight(SpotLight light, Material m, vec3 P, vec3 N, vec3 V) {
+    vec3 toLight = light.position - P;
+    float d = length(toLight);
+    vec3 L = directionToLight(toLight, d, N);
+    if (dot(-L, light.direction) > light.cosCutoff) {
+        return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
+    }
+    return vec3(0.0);
+}
+#endif
+
+#if FOG
+struct Fog {
+    vec3 color;
+    float density;
+};
+
+// Exponential-squared fog over the depth along the camera axis, z = -P.z.
+vec3 applyFog(Fog fog, vec3 c, vec3 P) {
+    float dz = fog.density * -P.z;
+    float f = clamp(exp(-(dz * dz)), 0.0, 1.0);
+    return f * c + (1.0 - f) * fog.color;
+}
+#endif

@@ -1,0 +1,215 @@
+//! `cargo xtask validate`: every permutation of every shader through naga (and Khronos' tools),
+//! the snapshots checked, diagnostics as text, JSON lines or SARIF.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::ValueEnum;
+use luz_shader::report::permutation_json;
+use luz_shader::snapshot::{self, SNAPSHOT_DIR};
+use luz_shader::{
+    DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Report, ShaderSet, check_all,
+    plan,
+};
+
+use crate::{Failure, progress, workspace_root};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Human,
+    Json,
+    Sarif,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum External {
+    /// Run glslangValidator and spirv-val when they are on PATH.
+    Auto,
+    /// Run them; their absence is an error (CI uses this).
+    Require,
+    /// naga alone.
+    Off,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Validate this folder of shaders instead of the repository's (`.vert`, `.frag`, `.comp`
+    /// are entry points; snapshots and scenes are then not checked).
+    #[arg(long, value_name = "DIR")]
+    pub shaders: Option<PathBuf>,
+    /// Check every count 0..=N of each light type.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_LIGHTS)]
+    pub max_lights: u32,
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+    /// Write DIR/<shader>/<permutation>.{glsl,wgsl,spv} (the .glsl is the expanded source).
+    #[arg(long, value_name = "DIR")]
+    pub emit: Option<PathBuf>,
+    /// Print the permutations and their defines, and stop.
+    #[arg(long)]
+    pub list: bool,
+    /// Print each permutation's bindings and uniform-block layout.
+    #[arg(long)]
+    pub reflect: bool,
+    #[arg(long, value_enum, default_value_t = External::Auto)]
+    pub external: External,
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let root = workspace_root();
+    let repository = args.shaders.is_none();
+    let (set, extra) = match &args.shaders {
+        Some(dir) => {
+            let set = ShaderSet::load(dir).map_err(|e| {
+                Failure::usage(format!("cannot read shader folder {}: {e}", dir.display()))
+            })?;
+            (set, Vec::new())
+        }
+        None => {
+            let dir = root.join("shaders");
+            let set = ShaderSet::load(&dir)
+                .map_err(|e| Failure::usage(format!("cannot read {}: {e}", dir.display())))?
+                .shown_as("shaders");
+            (set, scene_configs(&root)?)
+        }
+    };
+    if set.entry_points().is_empty() {
+        return Err(Failure::usage(format!(
+            "no shaders in {}: entry points are files named *.vert, *.frag or *.comp",
+            set.root().display()
+        )));
+    }
+    let planned = plan(&set, args.max_lights, &extra);
+
+    if args.list {
+        let mut out = String::new();
+        for p in &planned {
+            match args.format {
+                Format::Json => {
+                    out.push_str(&format!("{}\n", permutation_json(p.stage, &p.permutation)))
+                }
+                _ => {
+                    let defines: Vec<String> = p
+                        .permutation
+                        .defines
+                        .iter()
+                        .map(|(k, v)| format!("{k}={v}"))
+                        .collect();
+                    out.push_str(&format!(
+                        "{:<16} {:<16} {}\n",
+                        p.permutation.shader,
+                        p.permutation.name,
+                        defines.join(" ")
+                    ));
+                }
+            }
+        }
+        print_out(&out);
+        return Ok(());
+    }
+
+    let mode = match args.external {
+        External::Auto => ExternalMode::Auto,
+        External::Require => ExternalMode::Require,
+        External::Off => ExternalMode::Off,
+    };
+    let tools = ExternalTools::find(mode).map_err(Failure::usage)?;
+
+    let bar = progress::bar(planned.len() as u64, "validating");
+    let outcomes = with_quiet_panics(|| check_all(&set, &planned, &tools, &|| bar.inc(1)));
+    bar.finish_and_clear();
+
+    let mut report = Report::new(&set, outcomes);
+    report.external = tools.names();
+    if repository {
+        let cases = snapshot::cases(report.outcomes.iter().filter_map(|o| o.compiled.as_ref()));
+        let (diagnostics, matched) = snapshot::check(&root.join(SNAPSHOT_DIR), &cases);
+        report.snapshots = Some((cases.len(), matched));
+        report.other.extend(diagnostics);
+    }
+    if let Some(dir) = &args.emit {
+        emit(dir, &report)
+            .map_err(|e| Failure::usage(format!("cannot write to {}: {e}", dir.display())))?;
+    }
+
+    let out = match args.format {
+        Format::Human => {
+            let mut out = String::new();
+            if args.reflect {
+                for o in &report.outcomes {
+                    if let Some(c) = &o.compiled {
+                        out.push_str(&format!(
+                            "{}\n{}\n",
+                            o.permutation.label(),
+                            c.reflection.to_text()
+                        ));
+                    }
+                }
+            }
+            out.push_str(&report.to_human());
+            out
+        }
+        Format::Json => report.to_json_lines(args.reflect),
+        Format::Sarif => report.to_sarif() + "\n",
+    };
+    print_out(&out);
+    match report.exit_code() {
+        0 => Ok(()),
+        _ => Err(Failure::invalid("")),
+    }
+}
+
+fn print_out(text: &str) {
+    let stdout = std::io::stdout();
+    let mut lock = stdout.lock();
+    // A closed pipe (`| head`) is not an error worth a panic.
+    let _ = lock.write_all(text.as_bytes());
+    let _ = lock.flush();
+}
+
+/// Runs `work` with the panic hook silenced: a naga panic is caught and reported as a
+/// diagnostic, so the default hook's message would only be noise.
+fn with_quiet_panics<T>(work: impl FnOnce() -> T) -> T {
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let out = work();
+    std::panic::set_hook(previous);
+    out
+}
+
+/// The light configurations that the scenes under `scenes/` need.
+fn scene_configs(root: &Path) -> Result<Vec<LightConfig>, Failure> {
+    let dir = root.join("scenes");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return Ok(Vec::new());
+    };
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    let mut configs = Vec::new();
+    for path in paths {
+        let scene = luz_scene::load_scene(&path).map_err(|e| Failure::invalid(e.to_string()))?;
+        configs.push(luz_render::light_config(&scene));
+    }
+    Ok(configs)
+}
+
+/// `--emit DIR`: the expanded GLSL, WGSL and SPIR-V of every permutation, written atomically.
+fn emit(dir: &Path, report: &Report) -> std::io::Result<()> {
+    for o in &report.outcomes {
+        let base = dir.join(&o.permutation.shader);
+        std::fs::create_dir_all(&base)?;
+        let file = |ext: &str| base.join(format!("{}.{ext}", o.permutation.name));
+        if let Some(e) = &o.expanded {
+            luz_render::write_atomic(&file("glsl"), e.text.as_bytes())?;
+        }
+        if let Some(c) = &o.compiled {
+            luz_render::write_atomic(&file("wgsl"), c.wgsl.as_bytes())?;
+            let bytes: Vec<u8> = c.spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
+            luz_render::write_atomic(&file("spv"), &bytes)?;
+        }
+    }
+    Ok(())
+}
