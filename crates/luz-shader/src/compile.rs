@@ -31,13 +31,13 @@ pub struct Failure {
     pub diagnostics: Vec<Diagnostic>,
     pub sources: SourceDb,
     /// The expanded source, when expansion got that far (for `--emit`).
-    pub expanded: Option<Expanded>,
+    pub expanded: Option<Box<Expanded>>,
 }
 
 impl Failure {
-    fn one(d: Diagnostic) -> Failure {
+    fn one(d: Box<Diagnostic>) -> Failure {
         Failure {
-            diagnostics: vec![d],
+            diagnostics: vec![*d],
             ..Failure::default()
         }
     }
@@ -98,7 +98,7 @@ pub fn guarded<T>(
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "(no message)".to_string());
-            Err(Failure::one(
+            Err(Failure::one(Box::new(
                 Diagnostic::error(
                     "internal",
                     format!(
@@ -108,7 +108,7 @@ pub fn guarded<T>(
                     ),
                 )
                 .with_note("this is a bug in naga or in luz, not in the shader: please report it with the expanded source (`--emit DIR`)"),
-            ))
+            )))
         }
     }
 }
@@ -122,7 +122,7 @@ fn compile_unguarded(
     let fail = |diagnostics: Vec<Diagnostic>, expanded: &Expanded| Failure {
         diagnostics,
         sources: SourceDb::default(),
-        expanded: Some(expanded.clone()),
+        expanded: Some(Box::new(expanded.clone())),
     };
 
     // GLSL in.
@@ -309,4 +309,63 @@ fn error_chain(e: &dyn std::error::Error) -> Vec<String> {
         cur = c.source();
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_becomes_an_internal_error_naming_the_shader_and_permutation() {
+        let set = ShaderSet::from_files("s", [("a.frag", "#version 450\n")]);
+        let permutation = Permutation::default_for("a.frag");
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let result: Result<(), Failure> =
+            guarded(&set, &permutation, || panic!("index out of bounds"));
+        std::panic::set_hook(previous);
+        let failure = result.unwrap_err();
+        assert_eq!(failure.diagnostics.len(), 1);
+        let d = &failure.diagnostics[0];
+        assert_eq!(d.code, "internal");
+        assert!(d.message.contains("s/a.frag (default)"), "{}", d.message);
+        assert!(d.message.contains("index out of bounds"), "{}", d.message);
+    }
+
+    #[test]
+    fn the_builtin_fragment_shader_reflects_its_blocks() {
+        let set = ShaderSet::builtin();
+        let lights = crate::LightConfig {
+            point: 2,
+            directional: 1,
+            spot: 1,
+            fog: true,
+        };
+        let c = compile(
+            &set,
+            Stage::Fragment,
+            &Permutation::with_lights("phong.frag", lights),
+        )
+        .unwrap();
+        let block = c
+            .reflection
+            .binding(0, 1)
+            .expect("Lights at set 0 binding 1");
+        assert_eq!(block.type_name, "Lights");
+        // ambient + pad, 2 point lights of 48 bytes, 1 directional of 32, 1 spot of 64, fog 16.
+        assert_eq!(block.size, 16 + 2 * 48 + 32 + 64 + 16);
+        assert_eq!(
+            block.field("plights[1].attenuation").unwrap().offset,
+            16 + 48 + 32
+        );
+        assert_eq!(
+            block.field("fog.density").unwrap().offset,
+            16 + 96 + 32 + 64 + 12
+        );
+        let object = c
+            .reflection
+            .binding(1, 0)
+            .expect("Object at set 1 binding 0");
+        assert_eq!(object.field("material.shininess").unwrap().offset, 128 + 12);
+    }
 }

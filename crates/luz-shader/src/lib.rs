@@ -113,7 +113,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
             stage: planned.stage,
             permutation: planned.permutation.clone(),
             compiled: None,
-            expanded: failure.expanded,
+            expanded: failure.expanded.map(|e| *e),
             diagnostics: failure.diagnostics,
             sources: failure.sources,
         },

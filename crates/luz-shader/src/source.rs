@@ -296,7 +296,7 @@ pub fn expand(
     set: &ShaderSet,
     entry: &str,
     defines: &[(String, String)],
-) -> Result<Expanded, Diagnostic> {
+) -> Result<Expanded, Box<Diagnostic>> {
     let mut out = Expanded {
         entry: entry.to_string(),
         text: String::new(),
@@ -305,14 +305,16 @@ pub fn expand(
     };
     let text = read_utf8(set, entry, None)?;
     if text.trim().is_empty() {
-        return Err(Diagnostic::error(
-            "empty-file",
-            format!(
-                "`{}` is empty: a shader needs at least `#version 450` and a `main` function",
-                set.display_path(entry)
-            ),
-        )
-        .at(Location::new(set.display_path(entry), 1, 1, 0..0)));
+        return Err(Box::new(
+            Diagnostic::error(
+                "empty-file",
+                format!(
+                    "`{}` is empty: a shader needs at least `#version 450` and a `main` function",
+                    set.display_path(entry)
+                ),
+            )
+            .at(Location::new(set.display_path(entry), 1, 1, 0..0)),
+        ));
     }
     let mut stack = vec![entry.to_string()];
     let mut pending_defines = Some(defines);
@@ -362,7 +364,7 @@ fn expand_into(
     stack: &mut Vec<String>,
     pending_defines: &mut Option<&[(String, String)]>,
     out: &mut Expanded,
-) -> Result<(), Diagnostic> {
+) -> Result<(), Box<Diagnostic>> {
     for (index, line) in text.lines().enumerate() {
         let line_no = index as u32 + 1;
         let here = |col_bytes: usize, len: usize| {
@@ -391,17 +393,17 @@ fn expand_into(
                 }
             }
             Some(Err(col)) => {
-                return Err(Diagnostic::error(
+                return Err(Box::new(Diagnostic::error(
                     "include",
                     "malformed `#include`: expected `#include \"file\"` (a path in double quotes, relative to the including file)",
                 )
-                .at(here(col, line.len() - col)));
+                .at(here(col, line.len() - col))));
             }
             Some(Ok(include)) => {
                 let target = match resolve(file, include.path) {
                     Some(t) => t,
                     None => {
-                        return Err(Diagnostic::error(
+                        return Err(Box::new(Diagnostic::error(
                             "include",
                             format!(
                                 "`#include \"{}\"` leaves the shader root `{}`: includes must stay inside it",
@@ -409,29 +411,33 @@ fn expand_into(
                                 set.root().display()
                             ),
                         )
-                        .at(here(include.column, include.path.len() + 2)));
+                        .at(here(include.column, include.path.len() + 2))));
                     }
                 };
                 if let Some(pos) = stack.iter().position(|f| *f == target) {
                     let mut chain: Vec<String> =
                         stack[pos..].iter().map(|f| set.display_path(f)).collect();
                     chain.push(set.display_path(&target));
-                    return Err(Diagnostic::error(
-                        "include-cycle",
-                        format!("include cycle: {}", chain.join(" → ")),
-                    )
-                    .at(here(include.column, include.path.len() + 2)));
+                    return Err(Box::new(
+                        Diagnostic::error(
+                            "include-cycle",
+                            format!("include cycle: {}", chain.join(" → ")),
+                        )
+                        .at(here(include.column, include.path.len() + 2)),
+                    ));
                 }
                 if set.file(&target).is_none() {
-                    return Err(Diagnostic::error(
-                        "include",
-                        format!(
-                            "cannot find `{}` (included as \"{}\")",
-                            set.display_path(&target),
-                            include.path
-                        ),
-                    )
-                    .at(here(include.column, include.path.len() + 2)));
+                    return Err(Box::new(
+                        Diagnostic::error(
+                            "include",
+                            format!(
+                                "cannot find `{}` (included as \"{}\")",
+                                set.display_path(&target),
+                                include.path
+                            ),
+                        )
+                        .at(here(include.column, include.path.len() + 2)),
+                    ));
                 }
                 let included = read_utf8(
                     set,
@@ -510,7 +516,7 @@ fn read_utf8(
     set: &ShaderSet,
     file: &str,
     included_at: Option<Location>,
-) -> Result<String, Diagnostic> {
+) -> Result<String, Box<Diagnostic>> {
     let bytes = set.file(file).unwrap_or_default();
     match std::str::from_utf8(bytes) {
         Ok(text) => Ok(text.to_string()),
@@ -540,7 +546,7 @@ fn read_utf8(
                     at.file, at.line, at.column
                 ));
             }
-            Err(d)
+            Err(Box::new(d))
         }
     }
 }
