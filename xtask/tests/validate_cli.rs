@@ -103,6 +103,51 @@ fn each_failing_fixture_exits_1_at_its_exact_line_and_column() {
 }
 
 #[test]
+fn glslang_catches_what_naga_lets_through_at_the_original_line() {
+    let path = "tests/fixtures/shaders/reserved-word";
+    let naga_only = xtask(&["validate", "--shaders", path, "--external", "off"]);
+    assert_eq!(
+        naga_only.status.code(),
+        Some(0),
+        "naga accepts the reserved word"
+    );
+    // CI installs glslang-tools and spirv-tools: `require` makes their absence a failure.
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--external",
+        "require",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines = json_lines(&out);
+    let d = lines
+        .iter()
+        .find(|v| v["kind"] == "diagnostic")
+        .expect("a diagnostic");
+    assert_eq!(d["code"], "glslang");
+    assert!(
+        d["message"].as_str().unwrap().contains("Reserved word"),
+        "{d}"
+    );
+    assert_eq!(
+        d["file"],
+        "tests/fixtures/shaders/reserved-word/reserved.frag"
+    );
+    assert_eq!(
+        (d["line"].as_u64(), d["column"].as_u64()),
+        (Some(5), Some(11))
+    );
+}
+
+#[test]
 fn the_practicals_fog_names_the_field_that_does_not_exist() {
     let out = xtask(&[
         "validate",
