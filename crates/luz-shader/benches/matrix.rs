@@ -15,27 +15,29 @@ use luz_shader::{DEFAULT_MAX_LIGHTS, ExternalTools, ShaderSet, check_all, plan, 
 use rayon::prelude::*;
 
 fn khronos_pipeline(dir: &Path, files: &[(String, &'static str)]) {
-    files.par_iter().for_each(|(name, stage)| {
-        let glsl = dir.join(name);
-        let spv = dir.join(format!("{name}.spv"));
-        let ok = Command::new("glslangValidator")
-            .args(["-V", "-S", stage, "-o"])
-            .arg(&spv)
-            .arg(&glsl)
-            .output()
-            .expect("glslangValidator (apt-get install glslang-tools)")
-            .status
-            .success();
-        assert!(ok, "glslangValidator rejects {name}");
-        let ok = Command::new("spirv-val")
-            .args(["--target-env", "vulkan1.1"])
-            .arg(&spv)
-            .output()
-            .expect("spirv-val (apt-get install spirv-tools)")
-            .status
-            .success();
-        assert!(ok, "spirv-val rejects {name}");
-    });
+    files.par_iter().for_each(|file| khronos_one(dir, file));
+}
+
+fn khronos_one(dir: &Path, (name, stage): &(String, &'static str)) {
+    let glsl = dir.join(name);
+    let spv = dir.join(format!("{name}.spv"));
+    let ok = Command::new("glslangValidator")
+        .args(["-V", "-S", stage, "-o"])
+        .arg(&spv)
+        .arg(&glsl)
+        .output()
+        .expect("glslangValidator (apt-get install glslang-tools)")
+        .status
+        .success();
+    assert!(ok, "glslangValidator rejects {name}");
+    let ok = Command::new("spirv-val")
+        .args(["--target-env", "vulkan1.1"])
+        .arg(&spv)
+        .output()
+        .expect("spirv-val (apt-get install spirv-tools)")
+        .status
+        .success();
+    assert!(ok, "spirv-val rejects {name}");
 }
 
 fn bench(c: &mut Criterion) {
@@ -81,13 +83,23 @@ fn bench(c: &mut Criterion) {
     let start = Instant::now();
     khronos_pipeline(dir.path(), &files);
     let theirs = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    for file in &files {
+        khronos_one(dir.path(), file);
+    }
+    let sequential = start.elapsed().as_secs_f64();
     println!(
-        "matrix of {n}: luz-shader {:.1} ms ({:.2} ms/permutation), glslangValidator + spirv-val {:.0} ms ({:.1} ms/permutation): {:.0}x",
+        "matrix of {n}: luz-shader {:.1} ms ({:.2} ms/permutation); glslangValidator + spirv-val \
+         in parallel {:.0} ms ({:.1} ms/permutation, {:.0}x), one after the other {:.0} ms \
+         ({:.1} ms/permutation, {:.0}x)",
         ours * 1e3,
         ours * 1e3 / n as f64,
         theirs * 1e3,
         theirs * 1e3 / n as f64,
-        theirs / ours
+        theirs / ours,
+        sequential * 1e3,
+        sequential * 1e3 / n as f64,
+        sequential / ours,
     );
 }
 
