@@ -2,10 +2,37 @@
 //!
 //! Must never depend on luz-reference outside its tests: the reference is the independent
 //! ground truth the GPU path is held against.
+//!
+//! - [`gpu`]: the adapter and device, and what scenes they can hold;
+//! - [`uniforms`]: the shaders' uniform blocks as `#[repr(C)]` structs, and their bytes;
+//! - [`render`]: pipeline, buffers, target, one frame read back;
+//! - [`pixels`] and [`output`]: images in memory, PNG and EXR written atomically;
+//! - [`compare`]: pixel statistics against the reference and FLIP against golden images.
+//!
+//! ```no_run
+//! let gpu = luz_render::Gpu::new(None)?;
+//! let scene = luz_scene::load_scene("scenes/practica2.toml")?;
+//! let timings = luz_render::render_to_file(&gpu, &scene, "out.png".as_ref())?;
+//! println!("{}: {timings}", gpu.adapter());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
+pub mod compare;
+pub mod error;
+pub mod gpu;
 pub mod output;
+pub mod pixels;
+pub mod render;
+pub mod uniforms;
 
-pub use output::write_atomic;
+pub use error::RenderError;
+pub use gpu::{AdapterSummary, Gpu, GpuOptions};
+pub use output::{OutputKind, Saved, encode, save, write_atomic};
+pub use pixels::{Image, ImageData};
+pub use render::{
+    ColorFormat, Frame, PendingShaders, Rendered, Renderer, SceneBuffers, Shaders, Target, Timings,
+    check_scene, format_for, render_scene, render_scene_with, render_to_file, render_to_file_with,
+};
 
 use luz_scene::Scene;
 use luz_shader::LightConfig;

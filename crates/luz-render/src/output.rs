@@ -1,8 +1,17 @@
 //! Writing outputs atomically: a temporary file beside the target, then a rename, so that a
 //! failed or interrupted write never leaves a half-written file (or destroys the old one).
+//!
+//! Images are encoded to memory first ([`encode`]), so that an encoder failure writes nothing
+//! either; [`save`] does both.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use image::ImageEncoder;
+
+use crate::error::RenderError;
+use crate::pixels::Image;
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
@@ -27,6 +36,111 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// The kinds of output file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum OutputKind {
+    /// 8-bit RGBA PNG, the spec's `Rgba8Unorm` result.
+    Png,
+    /// 32-bit float RGBA OpenEXR, the shader's exact f32 output.
+    Exr,
+}
+
+impl OutputKind {
+    /// The kind a path asks for by its extension (`.png` or `.exr`, any case).
+    pub fn from_path(path: &Path) -> Result<OutputKind, RenderError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("png") => Ok(OutputKind::Png),
+            Some("exr") => Ok(OutputKind::Exr),
+            _ => Err(RenderError::UnsupportedOutput(path.to_path_buf())),
+        }
+    }
+
+    /// `PNG` or `EXR`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OutputKind::Png => "PNG",
+            OutputKind::Exr => "EXR",
+        }
+    }
+}
+
+/// Encodes `image` as a PNG (8-bit RGBA; f32 images are quantized) or an EXR (f32 RGBA; 8-bit
+/// images are divided by 255), in memory.
+pub fn encode(image: &Image, kind: OutputKind) -> Result<Vec<u8>, RenderError> {
+    let fail = |e: image::ImageError| RenderError::Encode {
+        format: kind.name(),
+        message: e.to_string(),
+    };
+    let mut out = Vec::new();
+    match kind {
+        OutputKind::Png => {
+            let rgba = image.to_rgba8();
+            image::codecs::png::PngEncoder::new(&mut out)
+                .write_image(
+                    &rgba,
+                    image.width,
+                    image.height,
+                    image::ExtendedColorType::Rgba8,
+                )
+                .map_err(fail)?;
+        }
+        OutputKind::Exr => {
+            let rgba = image.to_rgba32f();
+            let mut cursor = std::io::Cursor::new(&mut out);
+            image::codecs::openexr::OpenExrEncoder::new(&mut cursor)
+                .write_image(
+                    bytemuck::cast_slice(&rgba),
+                    image.width,
+                    image.height,
+                    image::ExtendedColorType::Rgba32F,
+                )
+                .map_err(fail)?;
+        }
+    }
+    Ok(out)
+}
+
+/// What [`save`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Saved {
+    /// The file written.
+    pub path: PathBuf,
+    /// Its kind.
+    pub kind: OutputKind,
+    /// Its size in bytes.
+    pub bytes: usize,
+    /// The time encoding took.
+    pub encode: Duration,
+    /// The time writing took (temporary file, sync, rename).
+    pub write: Duration,
+}
+
+/// Encodes `image` as `path`'s extension asks and writes it atomically. Nothing is written when
+/// the extension is unknown or encoding fails.
+pub fn save(image: &Image, path: &Path) -> Result<Saved, RenderError> {
+    let kind = OutputKind::from_path(path)?;
+    let start = Instant::now();
+    let bytes = encode(image, kind)?;
+    let encode_time = start.elapsed();
+    let start = Instant::now();
+    write_atomic(path, &bytes).map_err(|source| RenderError::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(Saved {
+        path: path.to_path_buf(),
+        kind,
+        bytes: bytes.len(),
+        encode: encode_time,
+        write: start.elapsed(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -41,5 +155,44 @@ mod tests {
         let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(names.len(), 1);
         assert!(write_atomic(&dir.path().join("missing/b.txt"), b"x").is_err());
+    }
+
+    #[test]
+    fn the_extension_chooses_the_kind() {
+        assert_eq!(
+            OutputKind::from_path(Path::new("a/b.png")).unwrap(),
+            OutputKind::Png
+        );
+        assert_eq!(
+            OutputKind::from_path(Path::new("b.EXR")).unwrap(),
+            OutputKind::Exr
+        );
+        let err = OutputKind::from_path(Path::new("b.jpg")).unwrap_err();
+        assert!(err.to_string().contains(".png"), "{err}");
+        assert_eq!(err.exit_code(), 2);
+    }
+
+    #[test]
+    fn png_and_exr_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let values = vec![0.25f32, 0.5, 0.125, 1.0, 0.1, 0.2, 0.3, 1.0];
+        let img = Image::rgba32f(2, 1, values.clone());
+        let exr = dir.path().join("a.exr");
+        let saved = save(&img, &exr).unwrap();
+        assert_eq!(saved.kind, OutputKind::Exr);
+        let back = image::open(&exr).unwrap().into_rgba32f();
+        assert_eq!(back.as_raw(), &values);
+        let png = dir.path().join("a.png");
+        save(&img, &png).unwrap();
+        let back = image::open(&png).unwrap().into_rgba8();
+        assert_eq!(back.as_raw(), &img.to_rgba8());
+    }
+
+    #[test]
+    fn nothing_is_written_for_an_unknown_extension() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.bmp");
+        assert!(save(&Image::rgba8(1, 1, vec![0; 4]), &path).is_err());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 }

@@ -1,0 +1,509 @@
+//! Comparing images: pixel statistics of a GPU render against the reference over a mask
+//! ([`compare_rgba8`]), pictures of a failed comparison ([`write_comparison`]), and FLIP
+//! against golden images ([`flip`], [`check_golden`]).
+//!
+//! This module takes plain pixels and masks: the render crate does not depend on the
+//! reference renderer (its tests do).
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::output::{OutputKind, encode, write_atomic};
+use crate::pixels::Image;
+
+/// What comparing two RGBA8 images over a mask found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PixelStats {
+    /// Width of both images.
+    pub width: u32,
+    /// Height of both images.
+    pub height: u32,
+    /// Pixels compared (those the mask selects).
+    pub compared: usize,
+    /// Pixels equal in all four channels.
+    pub identical: usize,
+    /// Pixels whose channels differ by at most 1 (identical ones included).
+    pub within_one: usize,
+    /// The largest difference of any channel of a compared pixel.
+    pub max_difference: u8,
+    /// The first pixel (x, y) with that difference, if any differs.
+    pub worst: Option<(u32, u32)>,
+}
+
+impl PixelStats {
+    /// `identical / compared` (1 when nothing is compared).
+    pub fn identical_fraction(&self) -> f64 {
+        if self.compared == 0 {
+            1.0
+        } else {
+            self.identical as f64 / self.compared as f64
+        }
+    }
+
+    /// `within_one / compared` (1 when nothing is compared).
+    pub fn within_one_fraction(&self) -> f64 {
+        if self.compared == 0 {
+            1.0
+        } else {
+            self.within_one as f64 / self.compared as f64
+        }
+    }
+
+    /// At least `min_identical` of the compared pixels identical, and none differing by more
+    /// than `max_difference`.
+    pub fn meets(&self, min_identical: f64, max_difference: u8) -> bool {
+        self.identical_fraction() >= min_identical && self.max_difference <= max_difference
+    }
+}
+
+impl fmt::Display for PixelStats {
+    /// `307200 pixels of 640×480 compared: 306954 identical (99.920%), 307200 within 1 LSB (100.000%), max difference 1 (at 311, 200)`
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} pixels of {}×{} compared: {} identical ({:.3}%), {} within 1 LSB ({:.3}%), max difference {}",
+            self.compared,
+            self.width,
+            self.height,
+            self.identical,
+            100.0 * self.identical_fraction(),
+            self.within_one,
+            100.0 * self.within_one_fraction(),
+            self.max_difference
+        )?;
+        if let Some((x, y)) = self.worst {
+            write!(f, " (at {x}, {y})")?;
+        }
+        Ok(())
+    }
+}
+
+fn check_sizes(actual: &[u8], expected: &[u8], mask: Option<&[bool]>, width: u32, height: u32) {
+    let n = width as usize * height as usize;
+    assert_eq!(
+        actual.len(),
+        4 * n,
+        "actual image is not {width}×{height} RGBA8"
+    );
+    assert_eq!(
+        expected.len(),
+        4 * n,
+        "expected image is not {width}×{height} RGBA8"
+    );
+    if let Some(m) = mask {
+        assert_eq!(m.len(), n, "mask is not {width}×{height}");
+    }
+}
+
+/// Compares two RGBA8 images (tightly packed, top row first) over the pixels where `mask` is
+/// true (every pixel when it is `None`). Panics if the sizes do not agree.
+pub fn compare_rgba8(
+    actual: &[u8],
+    expected: &[u8],
+    mask: Option<&[bool]>,
+    width: u32,
+    height: u32,
+) -> PixelStats {
+    check_sizes(actual, expected, mask, width, height);
+    let mut stats = PixelStats {
+        width,
+        height,
+        compared: 0,
+        identical: 0,
+        within_one: 0,
+        max_difference: 0,
+        worst: None,
+    };
+    let pixels = actual.chunks_exact(4).zip(expected.chunks_exact(4));
+    for (i, (a, e)) in pixels.enumerate() {
+        if mask.is_some_and(|m| !m[i]) {
+            continue;
+        }
+        stats.compared += 1;
+        let d = a
+            .iter()
+            .zip(e)
+            .map(|(a, e)| a.abs_diff(*e))
+            .max()
+            .unwrap_or(0);
+        if d == 0 {
+            stats.identical += 1;
+        }
+        if d <= 1 {
+            stats.within_one += 1;
+        }
+        if d > stats.max_difference {
+            stats.max_difference = d;
+            stats.worst = Some((i as u32 % width, i as u32 / width));
+        }
+    }
+    stats
+}
+
+/// The absolute difference of two RGBA8 images, per channel, times `gain` (saturating), opaque;
+/// pixels outside `mask` are drawn dark blue so that the compared region shows.
+pub fn difference_image(
+    actual: &[u8],
+    expected: &[u8],
+    mask: Option<&[bool]>,
+    width: u32,
+    height: u32,
+    gain: u8,
+) -> Vec<u8> {
+    check_sizes(actual, expected, mask, width, height);
+    let mut out = Vec::with_capacity(actual.len());
+    let pixels = actual.chunks_exact(4).zip(expected.chunks_exact(4));
+    for (i, (a, e)) in pixels.enumerate() {
+        if mask.is_some_and(|m| !m[i]) {
+            out.extend_from_slice(&[0, 0, 48, 255]);
+        } else {
+            for c in 0..3 {
+                out.push(a[c].abs_diff(e[c]).saturating_mul(gain));
+            }
+            out.push(255);
+        }
+    }
+    out
+}
+
+/// The folder for pictures of failed comparisons: `$CARGO_TARGET_DIR/test-output`, or the
+/// workspace's `target/test-output`.
+pub fn test_output_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(dir) => PathBuf::from(dir).join("test-output"),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/test-output"),
+    }
+}
+
+fn write_png(path: &Path, width: u32, height: u32, rgba: Vec<u8>) -> Result<PathBuf, String> {
+    let bytes =
+        encode(&Image::rgba8(width, height, rgba), OutputKind::Png).map_err(|e| e.to_string())?;
+    write_atomic(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path.to_path_buf())
+}
+
+/// Writes `<name>-actual.png`, `<name>-expected.png` and `<name>-difference.png` (the
+/// difference amplified 64 times, outside the mask dark blue) into `dir`, creating it.
+/// Returns the three paths.
+pub fn write_comparison(
+    dir: &Path,
+    name: &str,
+    actual: &[u8],
+    expected: &[u8],
+    mask: Option<&[bool]>,
+    width: u32,
+    height: u32,
+) -> Result<[PathBuf; 3], String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let diff = difference_image(actual, expected, mask, width, height, 64);
+    Ok([
+        write_png(
+            &dir.join(format!("{name}-actual.png")),
+            width,
+            height,
+            actual.to_vec(),
+        )?,
+        write_png(
+            &dir.join(format!("{name}-expected.png")),
+            width,
+            height,
+            expected.to_vec(),
+        )?,
+        write_png(
+            &dir.join(format!("{name}-difference.png")),
+            width,
+            height,
+            diff,
+        )?,
+    ])
+}
+
+/// FLIP error statistics of a test image against a reference (errors in [0, 1]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlipStats {
+    /// Mean error over all pixels.
+    pub mean: f32,
+    /// 99.9th percentile of the per-pixel error.
+    pub p999: f32,
+    /// Largest per-pixel error.
+    pub max: f32,
+}
+
+impl fmt::Display for FlipStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "FLIP mean {:.5}, 99.9th percentile {:.4}, max {:.4}",
+            self.mean, self.p999, self.max
+        )
+    }
+}
+
+/// Upper bounds on [`FlipStats`]: a mean alone lets a dimmed highlight through, the
+/// percentile and the maximum do not.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlipTolerance {
+    /// Largest allowed mean.
+    pub mean: f32,
+    /// Largest allowed 99.9th percentile.
+    pub p999: f32,
+    /// Largest allowed maximum.
+    pub max: f32,
+}
+
+impl FlipStats {
+    /// Whether every figure is within `t`.
+    pub fn within(&self, t: &FlipTolerance) -> bool {
+        self.mean <= t.mean && self.p999 <= t.p999 && self.max <= t.max
+    }
+}
+
+fn rgb(rgba: &[u8]) -> Vec<u8> {
+    rgba.chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect()
+}
+
+/// FLIP (NVIDIA's perceptual difference, at the default 67 pixels per degree) of `test`
+/// against `reference`, both RGBA8 (alpha ignored; the values are taken as sRGB, as a viewer
+/// shows them). Returns the statistics and the per-pixel error map.
+pub fn flip(reference: &[u8], test: &[u8], width: u32, height: u32) -> (FlipStats, Vec<f32>) {
+    check_sizes(reference, test, None, width, height);
+    let r = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference));
+    let t = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test));
+    let map = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec();
+    let mut sorted = map.clone();
+    sorted.sort_by(f32::total_cmp);
+    let n = sorted.len();
+    let stats = if n == 0 {
+        FlipStats {
+            mean: 0.0,
+            p999: 0.0,
+            max: 0.0,
+        }
+    } else {
+        let at = ((0.999 * n as f64).ceil() as usize).clamp(1, n) - 1;
+        FlipStats {
+            mean: (map.iter().map(|&e| f64::from(e)).sum::<f64>() / n as f64) as f32,
+            p999: sorted[at],
+            max: sorted[n - 1],
+        }
+    };
+    (stats, map)
+}
+
+/// The FLIP error map as an RGBA8 picture with FLIP's magma colour map.
+pub fn flip_picture(map: &[f32], width: u32, height: u32) -> Vec<u8> {
+    let lut = nv_flip::magma_lut().to_vec();
+    map.iter()
+        .flat_map(|&e| {
+            let i = ((e.clamp(0.0, 1.0) * 255.0).round() as usize).min(255) * 3;
+            [lut[i], lut[i + 1], lut[i + 2], 255]
+        })
+        .take(4 * width as usize * height as usize)
+        .collect()
+}
+
+/// The environment variable that asks the golden tests to write missing or different golden
+/// images (`LUZ_BLESS=1`).
+pub const BLESS_VAR: &str = "LUZ_BLESS";
+
+/// Whether `LUZ_BLESS=1` is set.
+pub fn bless_requested() -> bool {
+    std::env::var(BLESS_VAR).is_ok_and(|v| v == "1")
+}
+
+/// What [`check_golden`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GoldenOutcome {
+    /// The image is within the tolerance of the golden image.
+    Matched(FlipStats),
+    /// `LUZ_BLESS=1`: the golden image was written from this render.
+    Blessed(PathBuf),
+}
+
+/// Holds the RGBA8 `actual` image (`width` × `height`) against the golden PNG at `golden`
+/// with FLIP. On failure the message gives the figures and the bounds, and the actual image,
+/// the golden one and the FLIP error map are written to `out_dir` as `<name>-actual.png`,
+/// `<name>-expected.png` and `<name>-difference.png`.
+///
+/// A missing golden image is a failure that says how to create it; it is written only when
+/// `bless` is true (pass [`bless_requested`]), which also overwrites a golden image that
+/// differs.
+#[allow(clippy::too_many_arguments)]
+pub fn check_golden(
+    name: &str,
+    golden: &Path,
+    actual: &[u8],
+    width: u32,
+    height: u32,
+    tolerance: &FlipTolerance,
+    out_dir: &Path,
+    bless: bool,
+) -> Result<GoldenOutcome, String> {
+    let write_golden = || -> Result<GoldenOutcome, String> {
+        if let Some(dir) = golden.parent() {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        }
+        write_png(golden, width, height, actual.to_vec())?;
+        Ok(GoldenOutcome::Blessed(golden.to_path_buf()))
+    };
+    if !golden.exists() {
+        if bless {
+            return write_golden();
+        }
+        return Err(format!(
+            "the golden image {} is missing. To create it from this render, run the test with \
+             {BLESS_VAR}=1 (e.g. `{BLESS_VAR}=1 cargo test -p luz-render --test golden`), look at \
+             the image, and commit it",
+            golden.display()
+        ));
+    }
+    let expected = image::open(golden)
+        .map_err(|e| format!("cannot read the golden image {}: {e}", golden.display()))?
+        .into_rgba8();
+    if expected.dimensions() != (width, height) {
+        if bless {
+            return write_golden();
+        }
+        return Err(format!(
+            "the golden image {} is {}×{} but the render is {width}×{height}",
+            golden.display(),
+            expected.width(),
+            expected.height()
+        ));
+    }
+    let (stats, map) = flip(expected.as_raw(), actual, width, height);
+    if stats.within(tolerance) {
+        return Ok(GoldenOutcome::Matched(stats));
+    }
+    if bless {
+        return write_golden();
+    }
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let written = [
+        write_png(
+            &out_dir.join(format!("{name}-actual.png")),
+            width,
+            height,
+            actual.to_vec(),
+        )?,
+        write_png(
+            &out_dir.join(format!("{name}-expected.png")),
+            width,
+            height,
+            expected.as_raw().clone(),
+        )?,
+        write_png(
+            &out_dir.join(format!("{name}-difference.png")),
+            width,
+            height,
+            flip_picture(&map, width, height),
+        )?,
+    ];
+    Err(format!(
+        "{name}: {stats} against {}, beyond the bounds (mean {}, 99.9th percentile {}, max {}); \
+         wrote {}",
+        golden.display(),
+        tolerance.mean,
+        tolerance.p999,
+        tolerance.max,
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn image(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> Vec<u8> {
+        let mut out = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                out.extend_from_slice(&f(x, y));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn statistics_count_over_the_mask() {
+        let a = image(4, 2, |x, _| [10 + x as u8, 20, 30, 255]);
+        let mut e = a.clone();
+        e[4] += 1; // pixel (1, 0) off by 1
+        e[4 * 2 + 1] += 5; // pixel (2, 0) off by 5
+        e[4 * 7 + 2] += 9; // pixel (3, 1) off by 9, masked out
+        let mask: Vec<bool> = (0..8).map(|i| i != 7).collect();
+        let s = compare_rgba8(&a, &e, Some(&mask), 4, 2);
+        assert_eq!((s.compared, s.identical, s.within_one), (7, 5, 6));
+        assert_eq!((s.max_difference, s.worst), (5, Some((2, 0))));
+        assert!(!s.meets(0.5, 1));
+        let text = s.to_string();
+        assert!(text.contains("5 identical (71.429%)"), "{text}");
+        let all = compare_rgba8(&a, &e, None, 4, 2);
+        assert_eq!(
+            (all.compared, all.max_difference, all.worst),
+            (8, 9, Some((3, 1)))
+        );
+        let d = difference_image(&a, &e, Some(&mask), 4, 2, 10);
+        assert_eq!(&d[4..8], &[10, 0, 0, 255]);
+        assert_eq!(&d[28..32], &[0, 0, 48, 255]);
+    }
+
+    #[test]
+    fn flip_is_zero_for_equal_images_and_sees_a_dimmed_spot() {
+        let a = image(64, 64, |x, y| {
+            let lit = (x as i32 - 32).pow(2) + (y as i32 - 32).pow(2) < 64;
+            if lit {
+                [250, 250, 250, 255]
+            } else {
+                [60, 30, 15, 255]
+            }
+        });
+        let (same, _) = flip(&a, &a, 64, 64);
+        assert_eq!((same.mean, same.max), (0.0, 0.0));
+        let b: Vec<u8> = a
+            .chunks_exact(4)
+            .flat_map(|p| {
+                if p[0] == 250 {
+                    [200, 200, 200, 255]
+                } else {
+                    [p[0], p[1], p[2], 255]
+                }
+            })
+            .collect();
+        let (dimmed, map) = flip(&a, &b, 64, 64);
+        assert!(dimmed.max > 0.1 && dimmed.p999 > 0.1, "{dimmed}");
+        assert_eq!(map.len(), 64 * 64);
+        assert_eq!(flip_picture(&map, 64, 64).len(), 64 * 64 * 4);
+    }
+
+    #[test]
+    fn a_missing_golden_fails_and_says_how_to_create_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let golden = dir.path().join("none.png");
+        let tol = FlipTolerance {
+            mean: 0.01,
+            p999: 0.1,
+            max: 0.5,
+        };
+        let err =
+            check_golden("none", &golden, &[0; 4], 1, 1, &tol, dir.path(), false).unwrap_err();
+        assert!(
+            err.contains("LUZ_BLESS=1") && err.contains("missing"),
+            "{err}"
+        );
+        assert!(!golden.exists());
+        let blessed = check_golden("none", &golden, &[0; 4], 1, 1, &tol, dir.path(), true);
+        assert_eq!(blessed, Ok(GoldenOutcome::Blessed(golden.clone())));
+        assert!(golden.exists());
+        let again = check_golden("none", &golden, &[0; 4], 1, 1, &tol, dir.path(), false);
+        assert!(matches!(again, Ok(GoldenOutcome::Matched(_))), "{again:?}");
+    }
+}

@@ -1,0 +1,311 @@
+//! The adapter and device: which one, how it was chosen, and what it can hold.
+//!
+//! Choice, in order:
+//! 1. `--adapter NAME` ([`GpuOptions::adapter`]): the first adapter whose name contains NAME,
+//!    case-insensitively;
+//! 2. else `WGPU_ADAPTER_NAME`, with the same semantics as
+//!    `wgpu::util::initialize_adapter_from_env` (lower-cased substring of the name, first match in
+//!    wgpu's enumeration order) — but an error instead of a panic when nothing matches;
+//! 3. else the first adapter on which a device opens, non-CPU adapters before CPU ones
+//!    (lavapipe is fine) and wgpu's enumeration order (Vulkan first) otherwise.
+//!
+//! The backends are `WGPU_BACKEND` when it is set (`wgpu::Backends::from_env`). When it is not,
+//! the primary backends (Vulkan, Metal, DX12) are tried first and GL only when they have no
+//! adapter that fits: starting GL's EGL costs about 10 ms on every run, which is a sixth of the
+//! whole render of the default scene.
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+use luz_scene::SceneLimits;
+
+use crate::error::RenderError;
+use crate::uniforms;
+
+/// How to choose the adapter.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GpuOptions {
+    /// The backends to enumerate; `None` = primary backends first, then GL.
+    pub backends: Option<wgpu::Backends>,
+    /// `--adapter NAME`: a case-insensitive part of the adapter's name.
+    pub adapter: Option<String>,
+    /// `WGPU_ADAPTER_NAME`, used when `adapter` is `None`.
+    pub adapter_from_env: Option<String>,
+}
+
+impl GpuOptions {
+    /// Options from the environment (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME`) and `--adapter`.
+    pub fn from_env(adapter: Option<&str>) -> GpuOptions {
+        GpuOptions {
+            backends: wgpu::Backends::from_env(),
+            adapter: adapter.map(str::to_string),
+            adapter_from_env: std::env::var("WGPU_ADAPTER_NAME")
+                .ok()
+                .filter(|s| !s.is_empty()),
+        }
+    }
+}
+
+/// The adapter in use, for printing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AdapterSummary {
+    /// `llvmpipe (LLVM 15.0.6, 256 bits)`.
+    pub name: String,
+    /// `vulkan`, `gl`, ...
+    pub backend: wgpu::Backend,
+    /// `Cpu`, `DiscreteGpu`, ...
+    pub device_type: wgpu::DeviceType,
+    /// The driver's name and version, when the backend reports them (may be empty).
+    pub driver: String,
+}
+
+impl AdapterSummary {
+    fn of(info: &wgpu::AdapterInfo) -> AdapterSummary {
+        let driver = match (info.driver.is_empty(), info.driver_info.is_empty()) {
+            (false, false) => format!("{} {}", info.driver, info.driver_info),
+            (false, true) => info.driver.clone(),
+            (true, false) => info.driver_info.clone(),
+            (true, true) => String::new(),
+        };
+        AdapterSummary {
+            name: info.name.clone(),
+            backend: info.backend,
+            device_type: info.device_type,
+            driver,
+        }
+    }
+
+    /// The device type as a reader would say it.
+    pub fn device_type_name(&self) -> &'static str {
+        match self.device_type {
+            wgpu::DeviceType::DiscreteGpu => "discrete GPU",
+            wgpu::DeviceType::IntegratedGpu => "integrated GPU",
+            wgpu::DeviceType::VirtualGpu => "virtual GPU",
+            wgpu::DeviceType::Cpu => "CPU",
+            wgpu::DeviceType::Other => "other",
+        }
+    }
+}
+
+impl fmt::Display for AdapterSummary {
+    /// `llvmpipe (LLVM 15.0.6, 256 bits), vulkan, CPU`
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}, {}, {}",
+            self.name,
+            self.backend,
+            self.device_type_name()
+        )
+    }
+}
+
+/// An open device on the chosen adapter, with its queue.
+#[derive(Debug)]
+pub struct Gpu {
+    /// Kept alive for the device's lifetime.
+    _instance: wgpu::Instance,
+    adapter: wgpu::Adapter,
+    /// The device (with the adapter's own limits, not wgpu's defaults).
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    summary: AdapterSummary,
+    startup: Duration,
+}
+
+impl Gpu {
+    /// Opens a device: `adapter` is `--adapter NAME`; the rest comes from the environment
+    /// (see the module docs).
+    pub fn new(adapter: Option<&str>) -> Result<Gpu, RenderError> {
+        Gpu::with_options(&GpuOptions::from_env(adapter))
+    }
+
+    /// Opens a device as `options` say.
+    pub fn with_options(options: &GpuOptions) -> Result<Gpu, RenderError> {
+        let start = Instant::now();
+        let wanted = options
+            .adapter
+            .as_deref()
+            .map(|n| ("--adapter", n))
+            .or(options
+                .adapter_from_env
+                .as_deref()
+                .map(|n| ("WGPU_ADAPTER_NAME", n)));
+        // One instance per group of backends, in the order they are tried.
+        let groups = match options.backends {
+            Some(b) => vec![b],
+            None => vec![wgpu::Backends::PRIMARY, wgpu::Backends::SECONDARY],
+        };
+        let mut tried = wgpu::Backends::empty();
+        let mut available = Vec::new();
+        let mut failures = Vec::new();
+        for backends in groups {
+            tried |= backends;
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));
+            available.extend(
+                adapters
+                    .iter()
+                    .map(|a| AdapterSummary::of(&a.get_info()).to_string()),
+            );
+            match wanted {
+                Some((_, name)) => {
+                    let name = name.to_lowercase();
+                    adapters.retain(|a| a.get_info().name.to_lowercase().contains(&name));
+                    adapters.truncate(1);
+                }
+                // Stable: wgpu's order within a device type.
+                None => adapters.sort_by_key(|a| type_rank(a.get_info().device_type)),
+            }
+            for adapter in adapters {
+                match open(&adapter) {
+                    Ok((device, queue)) => {
+                        let summary = AdapterSummary::of(&adapter.get_info());
+                        return Ok(Gpu {
+                            _instance: instance,
+                            adapter,
+                            device,
+                            queue,
+                            summary,
+                            startup: start.elapsed(),
+                        });
+                    }
+                    Err(e) => {
+                        failures.push(format!("{}: {e}", AdapterSummary::of(&adapter.get_info())))
+                    }
+                }
+            }
+        }
+        if !failures.is_empty() {
+            return Err(RenderError::Device { failures });
+        }
+        match wanted {
+            Some((what, name)) if !available.is_empty() => Err(RenderError::AdapterNotFound {
+                wanted: name.to_string(),
+                what,
+                available,
+            }),
+            _ => Err(RenderError::NoAdapter {
+                backends: backend_names(tried),
+                from_env: options.backends.is_some(),
+            }),
+        }
+    }
+
+    /// The adapter in use.
+    pub fn adapter(&self) -> &AdapterSummary {
+        &self.summary
+    }
+
+    /// wgpu's full description of the adapter.
+    pub fn adapter_info(&self) -> wgpu::AdapterInfo {
+        self.adapter.get_info()
+    }
+
+    /// The time [`Gpu::new`] took: instance, enumeration, device.
+    pub fn startup_time(&self) -> Duration {
+        self.startup
+    }
+
+    /// What a scene may ask of this device: the image size is bounded by
+    /// `max_texture_dimension_2d`; the lights by `max_uniform_buffer_binding_size`, each type's
+    /// count the most that fits with no light of the other types (and with fog, the worst case).
+    /// [`crate::render::check_scene`] also checks that a scene's lights fit all together.
+    pub fn scene_limits(&self) -> SceneLimits {
+        scene_limits(&self.device.limits())
+    }
+}
+
+/// [`Gpu::scene_limits`] for given device limits.
+pub fn scene_limits(limits: &wgpu::Limits) -> SceneLimits {
+    let ubo = usize::try_from(limits.max_uniform_buffer_binding_size).unwrap_or(usize::MAX);
+    let fixed = uniforms::LIGHTS_FIXED_BYTES;
+    let most = |per: usize| ubo.saturating_sub(fixed) / per;
+    SceneLimits {
+        max_dimension: limits.max_texture_dimension_2d,
+        max_point_lights: most(uniforms::POINT_LIGHT_BYTES),
+        max_directional_lights: most(uniforms::DIR_LIGHT_BYTES),
+        max_spot_lights: most(uniforms::SPOT_LIGHT_BYTES),
+    }
+}
+
+/// Opens a device with the adapter's own limits (the largest textures and uniform blocks it has).
+fn open(adapter: &wgpu::Adapter) -> Result<(wgpu::Device, wgpu::Queue), wgpu::RequestDeviceError> {
+    let desc = wgpu::DeviceDescriptor {
+        label: Some("luz"),
+        required_limits: adapter.limits(),
+        ..Default::default()
+    };
+    pollster::block_on(adapter.request_device(&desc))
+}
+
+/// Non-CPU adapters first.
+fn type_rank(t: wgpu::DeviceType) -> u8 {
+    match t {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Other => 3,
+        wgpu::DeviceType::Cpu => 4,
+    }
+}
+
+fn backend_names(b: wgpu::Backends) -> String {
+    let names: Vec<&str> = [
+        (wgpu::Backends::VULKAN, "vulkan"),
+        (wgpu::Backends::METAL, "metal"),
+        (wgpu::Backends::DX12, "dx12"),
+        (wgpu::Backends::GL, "gl"),
+        (wgpu::Backends::BROWSER_WEBGPU, "webgpu"),
+    ]
+    .into_iter()
+    .filter(|(flag, _)| b.contains(*flag))
+    .map(|(_, n)| n)
+    .collect();
+    if names.is_empty() {
+        "none".to_string()
+    } else {
+        names.join(", ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limits_follow_the_uniform_block_size() {
+        let limits = wgpu::Limits {
+            max_texture_dimension_2d: 8192,
+            max_uniform_buffer_binding_size: 65536,
+            ..wgpu::Limits::default()
+        };
+        let s = scene_limits(&limits);
+        assert_eq!(s.max_dimension, 8192);
+        // 16 bytes of ambient, 16 of fog, then 48, 32 and 64 bytes a light.
+        assert_eq!(s.max_point_lights, (65536 - 32) / 48);
+        assert_eq!(s.max_directional_lights, (65536 - 32) / 32);
+        assert_eq!(s.max_spot_lights, (65536 - 32) / 64);
+    }
+
+    #[test]
+    fn backends_without_adapters_say_what_to_install() {
+        let options = GpuOptions {
+            backends: Some(wgpu::Backends::METAL | wgpu::Backends::DX12),
+            adapter: None,
+            adapter_from_env: None,
+        };
+        let err = Gpu::with_options(&options).unwrap_err();
+        assert!(matches!(err, RenderError::NoAdapter { .. }), "{err}");
+        assert_eq!(err.exit_code(), 2);
+        let text = err.to_string();
+        assert!(
+            text.contains("apt-get install -y mesa-vulkan-drivers"),
+            "{text}"
+        );
+        assert!(text.contains("WGPU_BACKEND"), "{text}");
+    }
+}

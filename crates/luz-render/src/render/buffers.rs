@@ -1,0 +1,179 @@
+//! A scene's data on the GPU: its meshes (positions and normals as f32, interleaved), the
+//! uniform buffers laid out as [`crate::uniforms`] says, and the bind groups of sets 0 and 1.
+
+use std::time::{Duration, Instant};
+
+use luz_scene::Scene;
+use luz_shader::LightConfig;
+use wgpu::util::DeviceExt;
+
+use super::{ColorFormat, Renderer, scoped};
+use crate::error::RenderError;
+use crate::gpu::Gpu;
+use crate::light_config;
+use crate::pixels::quantize;
+use crate::uniforms::{self, CameraUniform, ObjectUniform};
+
+/// One mesh on the GPU.
+#[derive(Debug)]
+pub(super) struct MeshBuffers {
+    pub(super) vertices: wgpu::Buffer,
+    pub(super) indices: wgpu::Buffer,
+    pub(super) index_count: u32,
+    /// Kept alive with its bind group.
+    _object: wgpu::Buffer,
+    pub(super) group: wgpu::BindGroup,
+}
+
+/// A scene's buffers and bind groups, for the [`Renderer`] of its light configuration.
+#[derive(Debug)]
+pub struct SceneBuffers {
+    pub(super) config: LightConfig,
+    pub(super) clear: wgpu::Color,
+    _camera: wgpu::Buffer,
+    _lights: wgpu::Buffer,
+    pub(super) frame_group: wgpu::BindGroup,
+    pub(super) meshes: Vec<MeshBuffers>,
+    upload_time: Duration,
+}
+
+/// The background: the fog colour (black without fog). For an 8-bit target it is cleared to
+/// the quantized value exactly (q / 255), so that the background is round(c·255) as the spec
+/// says, whatever way the device converts a clear colour.
+fn clear_color(scene: &Scene, format: ColorFormat) -> wgpu::Color {
+    let c = scene.fog.map_or(glam::DVec3::ZERO, |f| f.color);
+    let c = match format {
+        ColorFormat::Rgba8Unorm => {
+            let q = |x: f64| f64::from(quantize(x as f32)) / 255.0;
+            glam::DVec3::new(q(c.x), q(c.y), q(c.z))
+        }
+        // The f32 the shader would write for this colour.
+        ColorFormat::Rgba32Float => c.as_vec3().as_dvec3(),
+    };
+    wgpu::Color {
+        r: c.x,
+        g: c.y,
+        b: c.z,
+        a: 1.0,
+    }
+}
+
+fn check_size(block: &'static str, actual: usize, expected: u64) -> Result<(), RenderError> {
+    if actual as u64 == expected {
+        Ok(())
+    } else {
+        Err(RenderError::Layout {
+            block,
+            actual,
+            expected: expected as u32,
+        })
+    }
+}
+
+impl SceneBuffers {
+    /// Uploads `scene`'s meshes (positions and normals as f32) and uniforms for `renderer`.
+    pub fn new(gpu: &Gpu, renderer: &Renderer, scene: &Scene) -> Result<SceneBuffers, RenderError> {
+        let start = Instant::now();
+        let config = light_config(scene);
+        if config != renderer.config {
+            return Err(RenderError::Mismatch(format!(
+                "the scene needs the permutation {} but the pipeline is {}",
+                config.name(),
+                renderer.config.name()
+            )));
+        }
+        let camera_bytes = bytemuck::bytes_of(&CameraUniform::of(scene)).to_vec();
+        let lights_bytes = uniforms::scene_lights_bytes(scene);
+        for (block, bytes, expected) in [
+            ("Camera", &camera_bytes, renderer.sizes.camera),
+            ("Lights", &lights_bytes, renderer.sizes.lights),
+        ] {
+            check_size(block, bytes.len(), expected)?;
+        }
+        check_size("Object", size_of::<ObjectUniform>(), renderer.sizes.object)?;
+        let device = &gpu.device;
+        let buffers = scoped(gpu, "uploading the scene", || {
+            let uniform = |label: &str, contents: &[u8]| {
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage: wgpu::BufferUsages::UNIFORM,
+                })
+            };
+            let camera = uniform("camera", &camera_bytes);
+            let lights = uniform("lights", &lights_bytes);
+            let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("set 0"),
+                layout: &renderer.frame_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: camera.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: lights.as_entire_binding(),
+                    },
+                ],
+            });
+            let meshes = scene
+                .meshes
+                .iter()
+                .enumerate()
+                .map(|(i, mesh)| {
+                    let data = mesh.shape.mesh();
+                    let vertices: Vec<f32> = data
+                        .positions
+                        .iter()
+                        .zip(&data.normals)
+                        .flat_map(|(p, n)| {
+                            let (p, n) = (p.as_vec3(), n.as_vec3());
+                            [p.x, p.y, p.z, n.x, n.y, n.z]
+                        })
+                        .collect();
+                    let object =
+                        uniform("object", bytemuck::bytes_of(&ObjectUniform::of(scene, i)));
+                    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                        label: Some("set 1"),
+                        layout: &renderer.object_layout,
+                        entries: &[wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: object.as_entire_binding(),
+                        }],
+                    });
+                    MeshBuffers {
+                        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                            label: Some("vertices"),
+                            contents: bytemuck::cast_slice(&vertices),
+                            usage: wgpu::BufferUsages::VERTEX,
+                        }),
+                        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                            label: Some("indices"),
+                            contents: bytemuck::cast_slice(&data.indices),
+                            usage: wgpu::BufferUsages::INDEX,
+                        }),
+                        index_count: data.indices.len() as u32,
+                        _object: object,
+                        group,
+                    }
+                })
+                .collect();
+            (camera, lights, frame_group, meshes)
+        })?;
+        let (camera, lights, frame_group, meshes) = buffers;
+        Ok(SceneBuffers {
+            config,
+            clear: clear_color(scene, renderer.format),
+            _camera: camera,
+            _lights: lights,
+            frame_group,
+            meshes,
+            upload_time: start.elapsed(),
+        })
+    }
+
+    /// The time the upload took (meshes built, buffers created).
+    pub fn upload_time(&self) -> Duration {
+        self.upload_time
+    }
+}

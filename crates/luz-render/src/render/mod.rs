@@ -1,0 +1,222 @@
+//! Scenes drawn offscreen with wgpu: the permutation a scene needs, compiled by the shader
+//! crate and handed to wgpu as a naga module (one front end: the GLSL is parsed once), the
+//! scene's meshes and uniforms uploaded, one frame drawn and read back.
+//!
+//! The parts are kept apart so that a benchmark can draw many frames with one pipeline:
+//! - [`Shaders`] ([`shaders`]): the permutation compiled by the shader crate;
+//! - [`Renderer`] ([`pipeline`]): the pipeline of one light configuration and colour format;
+//! - [`SceneBuffers`] ([`buffers`]): a scene's vertex, index and uniform buffers and its bind
+//!   groups;
+//! - [`Target`] ([`target`]): the colour and depth textures of one size and the readback
+//!   buffer;
+//! - [`Renderer::draw`]: one frame into a target, read back to tightly packed pixels;
+//! - [`Timings`] ([`timings`]): where the time went.
+//!
+//! [`render_scene`] and [`render_to_file`] do all of it for one scene, after [`check_scene`].
+
+pub mod buffers;
+pub mod pipeline;
+pub mod shaders;
+pub mod target;
+pub mod timings;
+
+use std::path::Path;
+use std::time::Duration;
+
+use luz_scene::{Scene, SceneError, SceneErrorKind};
+
+use crate::error::RenderError;
+use crate::gpu::Gpu;
+use crate::light_config;
+use crate::output::{OutputKind, save};
+use crate::pixels::Image;
+use crate::uniforms;
+
+pub use buffers::SceneBuffers;
+pub use pipeline::{BlockSizes, DEPTH_FORMAT, Renderer};
+pub use shaders::{FRAGMENT_SHADER, PendingShaders, Shaders, VERTEX_SHADER};
+pub use target::{Target, padded_bytes_per_row};
+pub use timings::Timings;
+
+/// The colour target's format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ColorFormat {
+    /// `Rgba8Unorm`: the spec's quantized result (PNG).
+    Rgba8Unorm,
+    /// `Rgba32Float`: the shader's exact f32 output (EXR).
+    Rgba32Float,
+}
+
+impl ColorFormat {
+    /// The wgpu format.
+    pub fn wgpu(self) -> wgpu::TextureFormat {
+        match self {
+            ColorFormat::Rgba8Unorm => wgpu::TextureFormat::Rgba8Unorm,
+            ColorFormat::Rgba32Float => wgpu::TextureFormat::Rgba32Float,
+        }
+    }
+
+    /// Bytes per pixel.
+    pub fn bytes_per_pixel(self) -> u32 {
+        match self {
+            ColorFormat::Rgba8Unorm => 4,
+            ColorFormat::Rgba32Float => 16,
+        }
+    }
+}
+
+/// Runs `work` inside validation and out-of-memory error scopes; their first error becomes a
+/// [`RenderError::Gpu`] for `stage`.
+pub(crate) fn scoped<T>(
+    gpu: &Gpu,
+    stage: &'static str,
+    work: impl FnOnce() -> T,
+) -> Result<T, RenderError> {
+    let oom = gpu.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let value = work();
+    let errors = [
+        pollster::block_on(validation.pop()),
+        pollster::block_on(oom.pop()),
+    ];
+    match errors.into_iter().flatten().next() {
+        Some(e) => Err(RenderError::Gpu {
+            stage,
+            message: e.to_string(),
+        }),
+        None => Ok(value),
+    }
+}
+
+/// One frame drawn and read back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// The pixels, tightly packed, top row first.
+    pub image: Image,
+    /// From command encoding to the pixels read back (submit, the GPU's work, the map).
+    pub time: Duration,
+}
+
+/// A rendered scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rendered {
+    /// The pixels.
+    pub image: Image,
+    /// Where the time went (`adapter`, `encode` and `write` are `None`).
+    pub timings: Timings,
+}
+
+/// Checks that the device can hold `scene`: [`Scene::check_limits`] with the device's
+/// [`Gpu::scene_limits`], and then that all its lights fit in one uniform block together.
+/// The error names the field and its line.
+pub fn check_scene(gpu: &Gpu, scene: &Scene) -> Result<(), RenderError> {
+    scene.check_limits(&gpu.scene_limits())?;
+    let size = uniforms::lights_size(light_config(scene)) as u64;
+    let max = gpu.device.limits().max_uniform_buffer_binding_size;
+    if size > max {
+        let spans = &scene.spans;
+        let span = [
+            &spans.point_light,
+            &spans.directional_light,
+            &spans.spot_light,
+        ]
+        .into_iter()
+        .find_map(|s| s.first().cloned())
+        .unwrap_or(0..0);
+        let c = scene.light_counts();
+        return Err(SceneError::at(
+            SceneErrorKind::Limit,
+            &scene.path,
+            &scene.source,
+            span,
+            "point_light, directional_light, spot_light",
+            format!("{} + {} + {} entries", c.point, c.directional, c.spot),
+            format!(
+                "{} point, {} directional and {} spot lights take {size} bytes of uniform \
+                 data ({} + {} + {} a light, {} for ambient and fog), but the device's uniform \
+                 blocks hold at most {max} bytes",
+                c.point,
+                c.directional,
+                c.spot,
+                uniforms::POINT_LIGHT_BYTES,
+                uniforms::DIR_LIGHT_BYTES,
+                uniforms::SPOT_LIGHT_BYTES,
+                uniforms::LIGHTS_FIXED_BYTES,
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// Renders `scene` on `gpu` to `format`: [`check_scene`] first, then the shaders, the
+/// pipeline, the buffers, a target and one frame.
+pub fn render_scene(
+    gpu: &Gpu,
+    scene: &Scene,
+    format: ColorFormat,
+) -> Result<Rendered, RenderError> {
+    check_scene(gpu, scene)?;
+    render_scene_with(gpu, scene, format, Shaders::compile(light_config(scene))?)
+}
+
+/// As [`render_scene`] with the scene's shaders already compiled (by [`Shaders::spawn`]).
+pub fn render_scene_with(
+    gpu: &Gpu,
+    scene: &Scene,
+    format: ColorFormat,
+    shaders: Shaders,
+) -> Result<Rendered, RenderError> {
+    check_scene(gpu, scene)?;
+    let renderer = Renderer::from_shaders(gpu, shaders, format)?;
+    let buffers = SceneBuffers::new(gpu, &renderer, scene)?;
+    let target = Target::new(gpu, scene.width, scene.height, format)?;
+    let frame = renderer.draw(gpu, &buffers, &target)?;
+    Ok(Rendered {
+        image: frame.image,
+        timings: Timings {
+            adapter: None,
+            compile: renderer.compile_time(),
+            compile_overlapped: false,
+            pipeline: renderer.pipeline_time(),
+            upload: buffers.upload_time(),
+            frame: frame.time,
+            encode: None,
+            write: None,
+        },
+    })
+}
+
+/// The colour format an output file asks for: `.png` → `Rgba8Unorm`, `.exr` → `Rgba32Float`.
+pub fn format_for(path: &Path) -> Result<ColorFormat, RenderError> {
+    Ok(match OutputKind::from_path(path)? {
+        OutputKind::Png => ColorFormat::Rgba8Unorm,
+        OutputKind::Exr => ColorFormat::Rgba32Float,
+    })
+}
+
+/// Renders `scene` to `path` (`.png`: `Rgba8Unorm`; `.exr`: `Rgba32Float`), written atomically.
+/// The extension and the scene are checked before anything is drawn; nothing is written when
+/// anything fails.
+pub fn render_to_file(gpu: &Gpu, scene: &Scene, path: &Path) -> Result<Timings, RenderError> {
+    format_for(path)?;
+    check_scene(gpu, scene)?;
+    render_to_file_with(gpu, scene, path, Shaders::compile(light_config(scene))?)
+}
+
+/// As [`render_to_file`] with the scene's shaders already compiled (by [`Shaders::spawn`]).
+pub fn render_to_file_with(
+    gpu: &Gpu,
+    scene: &Scene,
+    path: &Path,
+    shaders: Shaders,
+) -> Result<Timings, RenderError> {
+    let rendered = render_scene_with(gpu, scene, format_for(path)?, shaders)?;
+    let saved = save(&rendered.image, path)?;
+    Ok(Timings {
+        adapter: Some(gpu.startup_time()),
+        encode: Some(saved.encode),
+        write: Some(saved.write),
+        ..rendered.timings
+    })
+}

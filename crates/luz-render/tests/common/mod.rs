@@ -1,0 +1,103 @@
+//! Helpers shared by the integration tests: one device per test binary, the repository's
+//! scenes, and where pictures of failures go.
+#![allow(dead_code)] // Each test binary uses its own part of these.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use luz_render::Gpu;
+use luz_scene::Scene;
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    root.canonicalize().unwrap_or(root)
+}
+
+/// The device all tests of a binary share. These tests need an adapter; CI has lavapipe.
+/// Without one they fail with the message that says what to install: they are never skipped.
+pub fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| match Gpu::new(None) {
+        Ok(gpu) => {
+            eprintln!("adapter: {}", gpu.adapter());
+            gpu
+        }
+        Err(e) => panic!("{e}"),
+    })
+}
+
+/// `scenes/<name>.toml`.
+pub fn scene(name: &str) -> Scene {
+    let path = root().join("scenes").join(format!("{name}.toml"));
+    luz_scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A scene from TOML text.
+pub fn parse(text: &str, name: &str) -> Scene {
+    luz_scene::parse_scene(text, Path::new(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Where pictures of failed comparisons go.
+pub fn output_dir() -> PathBuf {
+    luz_render::compare::test_output_dir()
+}
+
+/// A scene with three shapes, directional and point lights, no fog (another permutation, a
+/// black background, a coarse sphere whose facets show in the highlights).
+pub const SHAPES: &str = r#"
+ambient = [0.15, 0.15, 0.15]
+[image]
+width = 320
+height = 240
+[camera]
+eye = [0, 2, 6]
+target = [0, 0, 0]
+fov = 40
+[[mesh]]
+shape = "cube"
+translate = [-1.6, 0, 0]
+rotate = [0, 35, 0]
+scale = [0.7, 0.7, 0.7]
+[mesh.material]
+ka = [0.6, 0.2, 0.2]
+kd = [0.7, 0.25, 0.2]
+ks = [0.6, 0.6, 0.6]
+shininess = 16
+[[mesh]]
+shape = "sphere"
+segments = 12
+rings = 6
+translate = [1.4, 0, 0]
+scale = [0.9, 0.9, 0.9]
+[mesh.material]
+ka = [0.2, 0.5, 0.3]
+kd = [0.25, 0.6, 0.35]
+ks = [0.8, 0.8, 0.8]
+shininess = 48
+[[mesh]]
+shape = "plane"
+subdivisions = 4
+translate = [0, -0.8, 0]
+scale = [4, 1, 3]
+[mesh.material]
+ka = [0.3, 0.3, 0.35]
+kd = [0.4, 0.4, 0.45]
+ks = [0.2, 0.2, 0.2]
+shininess = 0
+[[directional_light]]
+direction = [-0.4, -1, -0.5]
+intensity = [0.5, 0.5, 0.45]
+[[directional_light]]
+direction = [1, -0.3, -0.2]
+intensity = [0.2, 0.25, 0.35]
+[[point_light]]
+position = [0, 2.5, 2]
+intensity = [0.9, 0.9, 0.9]
+attenuation = [1, 0.05, 0.05]
+"#;
+
+/// The [`SHAPES`] scene.
+pub fn shapes() -> Scene {
+    parse(SHAPES, "shapes.toml")
+}

@@ -1,0 +1,99 @@
+//! The GPU path held against the f64 reference: on the default scene and the sphere scene,
+//! at least 99.9% of the interior pixels identical after quantization and every one of them
+//! within 1 LSB.
+
+mod common;
+
+use luz_reference::{ReferenceOptions, render};
+use luz_render::compare::{compare_rgba8, write_comparison};
+use luz_render::{ColorFormat, render_scene};
+
+/// The least fraction of interior pixels that must be identical.
+const MIN_IDENTICAL: f64 = 0.999;
+/// The largest difference of any channel of an interior pixel.
+const MAX_DIFFERENCE: u8 = 1;
+/// The largest difference, in LSB (1/255), of the shader's f32 output from the f64 colour on
+/// the interior: so small that the quantized images can differ only where the f64 value is
+/// within this much of a rounding tie (k + ½)/255.
+const MAX_F32_ERROR_LSB: f64 = 0.01;
+
+fn gpu_matches_reference(name: &str, scene: &luz_scene::Scene) {
+    let gpu = common::gpu();
+    let rendered =
+        render_scene(gpu, scene, ColorFormat::Rgba8Unorm).unwrap_or_else(|e| panic!("{e}"));
+    let actual = rendered.image.as_rgba8().expect("an 8-bit render");
+    let reference = render(scene, &ReferenceOptions::default(), &|_| {});
+    let expected = reference.to_rgba8();
+    let mask = reference.interior_mask();
+    let stats = compare_rgba8(actual, &expected, Some(&mask), scene.width, scene.height);
+    // The same over the surfaces alone: the background matches trivially and must not make
+    // up for the shaded pixels.
+    let surfaces: Vec<bool> = mask
+        .iter()
+        .zip(&reference.surface)
+        .map(|(&m, s)| m && s.is_some())
+        .collect();
+    let shaded = compare_rgba8(
+        actual,
+        &expected,
+        Some(&surfaces),
+        scene.width,
+        scene.height,
+    );
+    eprintln!("{name}: interior: {stats}");
+    eprintln!("{name}: interior of the surfaces: {shaded}");
+    assert!(
+        shaded.compared > (scene.width * scene.height / 20) as usize,
+        "{name}: too few shaded interior pixels: {shaded}"
+    );
+    // The unquantized output: how far the f32 shader is from the f64 formulas.
+    let floats =
+        render_scene(gpu, scene, ColorFormat::Rgba32Float).unwrap_or_else(|e| panic!("{e}"));
+    let floats = floats.image.as_rgba32f().expect("an f32 render");
+    let f32_error = reference
+        .color
+        .iter()
+        .zip(floats.chunks_exact(4))
+        .zip(&mask)
+        .filter(|(_, m)| **m)
+        .flat_map(|((r, g), _)| (0..3).map(move |c| (r[c] - f64::from(g[c])).abs() * 255.0))
+        .fold(0.0, f64::max);
+    eprintln!("{name}: largest f32 − f64 difference on the interior: {f32_error:.2e} LSB");
+    if !stats.meets(MIN_IDENTICAL, MAX_DIFFERENCE)
+        || !shaded.meets(MIN_IDENTICAL, MAX_DIFFERENCE)
+        || f32_error > MAX_F32_ERROR_LSB
+    {
+        let dir = common::output_dir();
+        let written = write_comparison(
+            &dir,
+            name,
+            actual,
+            &expected,
+            Some(&mask),
+            scene.width,
+            scene.height,
+        );
+        panic!(
+            "{name}: the GPU render does not match the reference (need {:.1}% identical and all \
+             within {MAX_DIFFERENCE} LSB, f32 output within {MAX_F32_ERROR_LSB} LSB of f64): \
+             interior: {stats}; surfaces: {shaded}; f32 error {f32_error:.2e} LSB; pictures: {written:?}",
+            100.0 * MIN_IDENTICAL
+        );
+    }
+}
+
+#[test]
+fn practica2_matches_the_reference() {
+    gpu_matches_reference("practica2", &common::scene("practica2"));
+}
+
+#[test]
+fn spheres_match_the_reference() {
+    gpu_matches_reference("spheres", &common::scene("spheres"));
+}
+
+/// Three shapes, no fog, a shininess of 0 on the floor.
+#[test]
+fn three_shapes_match_the_reference() {
+    gpu_matches_reference("shapes", &common::shapes());
+}
