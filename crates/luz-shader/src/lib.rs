@@ -47,15 +47,20 @@ pub struct Planned {
 pub fn plan(set: &ShaderSet, max_lights: u32, extra: &[LightConfig]) -> Vec<Planned> {
     let mut out = Vec::new();
     for (entry, stage) in set.entry_points() {
-        // A shader whose expansion fails gets one permutation, which reports the failure.
-        let uses = source::expand(set, &entry, &[])
-            .map(|e| LIGHT_DEFINES.iter().any(|d| e.mentions(d)))
-            .unwrap_or(false);
+        let uses = uses_light_defines(set, &entry);
         for permutation in permutations_of(&entry, uses, max_lights, extra) {
             out.push(Planned { stage, permutation });
         }
     }
     out
+}
+
+/// Whether `entry` (with its includes) mentions any light define. A shader whose expansion fails
+/// counts as not: it gets one permutation, which reports the failure.
+fn uses_light_defines(set: &ShaderSet, entry: &str) -> bool {
+    source::expand(set, entry, &[])
+        .map(|e| LIGHT_DEFINES.iter().any(|d| e.mentions(d)))
+        .unwrap_or(false)
 }
 
 /// What checking one permutation found.
@@ -124,10 +129,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
 /// the render crate: the naga module it hands to wgpu, and the reflection it lays data out by.
 pub fn compile_for(set: &ShaderSet, shader: &str, lights: LightConfig) -> Result<Compiled, Report> {
     let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
-    let uses = source::expand(set, shader, &[])
-        .map(|e| LIGHT_DEFINES.iter().any(|d| e.mentions(d)))
-        .unwrap_or(false);
-    let permutation = if uses {
+    let permutation = if uses_light_defines(set, shader) {
         Permutation::with_lights(shader, lights)
     } else {
         Permutation::default_for(shader)
