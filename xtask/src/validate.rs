@@ -122,16 +122,29 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let mut report = Report::new(&set, outcomes);
     report.external = tools.names();
     if repository {
-        let cases = snapshot::cases(report.outcomes.iter().filter_map(|o| o.compiled.as_ref()));
+        // The snapshotted permutations are checked whatever the matrix: those a narrower
+        // `--max-lights` left out are compiled for the comparison alone.
+        let missing: Vec<_> = snapshot::planned(&set)
+            .into_iter()
+            .filter(|p| {
+                !report
+                    .outcomes
+                    .iter()
+                    .any(|o| o.permutation == p.permutation)
+            })
+            .map(|p| luz_shader::check_one(&set, &p, &ExternalTools::default()))
+            .collect();
+        let cases = snapshot::cases(
+            report
+                .outcomes
+                .iter()
+                .chain(&missing)
+                .filter_map(|o| o.compiled.as_ref()),
+        );
         let (diagnostics, matched) = snapshot::check(&root.join(SNAPSHOT_DIR), &cases);
         report.snapshots = Some((cases.len(), matched));
         report.other.extend(diagnostics);
     }
-    if let Some(dir) = &args.emit {
-        emit(dir, &report)
-            .map_err(|e| Failure::usage(format!("cannot write to {}: {e}", dir.display())))?;
-    }
-
     let out = match args.format {
         Format::Human => {
             let mut out = String::new();
@@ -153,6 +166,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Format::Sarif => report.to_sarif() + "\n",
     };
     print_out(&out);
+    // The report is out before anything is written: a failing --emit loses none of it.
+    if let Some(dir) = &args.emit {
+        emit(dir, &report)
+            .map_err(|e| Failure::usage(format!("cannot write to {}: {e}", dir.display())))?;
+    }
     match report.exit_code() {
         0 => Ok(()),
         _ => Err(Failure::invalid("")),

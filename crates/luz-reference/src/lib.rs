@@ -77,7 +77,8 @@ fn to_light(pl: DVec3, p: DVec3, n: DVec3) -> (DVec3, f64) {
 }
 
 fn fatt(k: DVec3, d: f64) -> f64 {
-    1.0 / (k.x + k.y * d + k.z * d * d)
+    // Kept finite when the denominator is tiny (a tiny k0 > 0 is allowed), as the shader does.
+    (1.0 / (k.x + k.y * d + k.z * d * d)).min(f64::MAX)
 }
 
 /// The diffuse and specular terms of one light, each clamped (without the cone factor).

@@ -97,3 +97,29 @@ fn spheres_match_the_reference() {
 fn three_shapes_match_the_reference() {
     gpu_matches_reference("shapes", &common::shapes());
 }
+
+/// A light with a tiny k0 (below f32's range: the GPU flushes it to 0) right in front of the
+/// cube: the attenuation is huge but finite, the terms clamp, and no pixel is NaN.
+#[test]
+fn a_tiny_k0_still_gives_finite_colours_that_match_the_reference() {
+    let text = common::SHAPES.replacen(
+        "attenuation = [1, 0.05, 0.05]",
+        "attenuation = [1e-45, 0, 0]",
+        1,
+    );
+    assert_ne!(
+        text,
+        common::SHAPES,
+        "the shapes scene has the light to change"
+    );
+    let scene = common::parse(&text, "tiny-k0.toml");
+    let floats = render_scene(common::gpu(), &scene, ColorFormat::Rgba32Float)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let floats = floats.image.as_rgba32f().expect("an f32 render");
+    assert!(
+        floats
+            .iter()
+            .all(|c| c.is_finite() && (0.0..=1.0).contains(c))
+    );
+    gpu_matches_reference("tiny-k0", &scene);
+}

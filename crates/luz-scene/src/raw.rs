@@ -202,18 +202,6 @@ impl Ctx<'_> {
         if k.z < 0.0 {
             return Err(self.invalid(raw.span(), field, format!("k2 must be ≥ 0 {ATT_WHY}")));
         }
-        if (k.x as f32) < f32::MIN_POSITIVE {
-            return Err(self.invalid(
-                raw.span(),
-                field,
-                format!(
-                    "k0 = {:e} is below the smallest normal f32 ({:e}): on the GPU it would \
-                     round or flush to 0 and the denominator k0 + k1·d + k2·d² would reach 0 at d = 0",
-                    k.x,
-                    f32::MIN_POSITIVE
-                ),
-            ));
-        }
         Ok(k)
     }
 

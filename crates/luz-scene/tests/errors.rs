@@ -167,20 +167,17 @@ fn attenuation_k2_negative() {
 }
 
 #[test]
-fn attenuation_tiny_k0_is_allowed_but_not_below_f32() {
-    let (text, _) = replace(
-        "attenuation = [1, 0, 0.2]",
-        0,
-        "attenuation = [1e-30, 0, 0]",
-    );
-    parse(&text).unwrap();
-    bad(
-        "attenuation = [1, 0, 0.2]",
-        0,
-        "attenuation = [1e-50, 0, 0]",
-        "point_light[0].attenuation",
-        "[",
-    );
+fn attenuation_tiny_k0_is_allowed() {
+    // The spec allows any k0 > 0, however small (even below f32's range: the shader keeps the
+    // attenuation finite when the GPU flushes k0 to 0).
+    for k0 in ["1e-30", "1e-50", "5e-324"] {
+        let (text, _) = replace(
+            "attenuation = [1, 0, 0.2]",
+            0,
+            &format!("attenuation = [{k0}, 0, 0]"),
+        );
+        parse(&text).unwrap();
+    }
 }
 
 #[test]

@@ -153,7 +153,10 @@ fn compile_unguarded(
         Ok(info) => info,
         Err(e) => {
             // naga nests the cause (`Function 'main' is invalid` ← `The type of [5] doesn't
-            // match…`): the message names both; the narrowest span is the primary location.
+            // match…`): the message names both. naga's first span is the enclosing function's
+            // signature; the primary location is the narrowest span from there on (an
+            // expression of its body, not a global declared before it), or the narrowest of
+            // all if there is none.
             let causes = error_chain(e.as_inner());
             let mut message = e.as_inner().to_string();
             if let Some(cause) = causes.last() {
@@ -164,7 +167,15 @@ fn compile_unguarded(
                 .spans()
                 .filter_map(|(s, m)| Some((s.to_range()?, m.clone())))
                 .collect();
-            if let Some(primary) = (0..spans.len()).min_by_key(|&i| spans[i].0.len()) {
+            let inside_first = |i: usize| i > 0 && spans[0].0.start <= spans[i].0.start;
+            let candidates: Vec<usize> = match (0..spans.len())
+                .filter(|&i| inside_first(i))
+                .collect::<Vec<_>>()
+            {
+                inner if !inner.is_empty() => inner,
+                _ => (0..spans.len()).collect(),
+            };
+            if let Some(primary) = candidates.into_iter().min_by_key(|&i| spans[i].0.len()) {
                 let (range, label) = spans.remove(primary);
                 d = d.at(expanded.locate(set, range));
                 d = d.with_note(format!("at {}", readable_label(&label)));

@@ -9,6 +9,7 @@ use std::path::Path;
 
 use crate::compile::Compiled;
 use crate::diagnostic::Diagnostic;
+use crate::{DEFAULT_MAX_LIGHTS, Planned, ShaderSet, plan};
 
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
 /// default scene's permutation, the largest of the default matrix, and the vertex shader.
@@ -33,6 +34,33 @@ pub struct SnapshotCase {
     pub contents: String,
 }
 
+/// The snapshotted permutations of `set`, whatever matrix a run checks.
+pub fn planned(set: &ShaderSet) -> Vec<Planned> {
+    plan(set, DEFAULT_MAX_LIGHTS, &[])
+        .into_iter()
+        .filter(|p| {
+            SNAPSHOT_PERMUTATIONS
+                .contains(&(p.permutation.shader.as_str(), p.permutation.name.as_str()))
+        })
+        .collect()
+}
+
+/// The file stem shared by a permutation's snapshots: `phong_frag@p1-d0-s0-nofog`.
+fn base_name(shader: &str, permutation: &str) -> String {
+    format!("{}@{permutation}", shader.replace(['/', '.'], "_"))
+}
+
+/// The names of every snapshot the list calls for (what a snapshot file must be to be referenced).
+pub fn expected_names() -> Vec<String> {
+    SNAPSHOT_PERMUTATIONS
+        .iter()
+        .flat_map(|(shader, name)| {
+            let base = base_name(shader, name);
+            [format!("{base}.wgsl"), format!("{base}.spvasm")]
+        })
+        .collect()
+}
+
 /// The snapshot cases among `compiled` (permutations not in [`SNAPSHOT_PERMUTATIONS`] are
 /// skipped).
 pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<SnapshotCase> {
@@ -42,7 +70,7 @@ pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<Snapsh
         if !SNAPSHOT_PERMUTATIONS.contains(&(p.shader.as_str(), p.name.as_str())) {
             continue;
         }
-        let base = format!("{}@{}", p.shader.replace(['/', '.'], "_"), p.name);
+        let base = base_name(&p.shader, &p.name);
         out.push(SnapshotCase {
             name: format!("{base}.wgsl"),
             contents: c.wgsl.clone(),
@@ -124,6 +152,7 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
             ),
         }
     }
+    let expected = expected_names();
     if let Ok(entries) = std::fs::read_dir(dir) {
         let mut names: Vec<String> = entries
             .filter_map(|e| e.ok())
@@ -133,7 +162,7 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
         for name in names {
             let referenced = name
                 .strip_suffix(".snap")
-                .is_some_and(|n| cases.iter().any(|c| c.name == n));
+                .is_some_and(|n| expected.iter().any(|e| e == n));
             let pending = name.ends_with(".snap.new") || name.ends_with(".pending-snap");
             if !referenced {
                 out.push(Diagnostic::error(

@@ -2,19 +2,15 @@
 //! permutations of `luz_shader::snapshot::SNAPSHOT_PERMUTATIONS`. `cargo xtask validate` checks
 //! the same files, and refuses any that no case refers to.
 
-use luz_shader::snapshot::{SNAPSHOT_PERMUTATIONS, cases};
-use luz_shader::{DEFAULT_MAX_LIGHTS, ExternalTools, ShaderSet, check_one, plan};
+use luz_shader::snapshot::{SNAPSHOT_PERMUTATIONS, cases, expected_names, planned};
+use luz_shader::{ExternalTools, ShaderSet, check_one};
 
 #[test]
 fn emitted_code_matches_the_reviewed_snapshots() {
     let set = ShaderSet::builtin();
-    let outcomes: Vec<_> = plan(&set, DEFAULT_MAX_LIGHTS, &[])
-        .into_iter()
-        .filter(|p| {
-            SNAPSHOT_PERMUTATIONS
-                .contains(&(p.permutation.shader.as_str(), p.permutation.name.as_str()))
-        })
-        .map(|p| check_one(&set, &p, &ExternalTools::default()))
+    let outcomes: Vec<_> = planned(&set)
+        .iter()
+        .map(|p| check_one(&set, p, &ExternalTools::default()))
         .collect();
     assert_eq!(outcomes.len(), SNAPSHOT_PERMUTATIONS.len());
     let compiled: Vec<_> = outcomes
@@ -26,7 +22,11 @@ fn emitted_code_matches_the_reviewed_snapshots() {
         })
         .collect();
     let cases = cases(compiled);
-    assert_eq!(cases.len(), 2 * SNAPSHOT_PERMUTATIONS.len());
+    assert_eq!(cases.iter().map(|c| c.name.clone()).collect::<Vec<_>>(), {
+        let mut names = expected_names();
+        names.sort();
+        names
+    });
     insta::with_settings!({
         snapshot_path => "snapshots/output",
         prepend_module_to_snapshot => false,
