@@ -368,19 +368,19 @@ fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
     let far = cx.num_or(&c.far, "camera.far", d.far)?;
     // A field's span, or the [camera] table's when it was left at its default.
     let span_of = |v: &Option<RawV3>| v.as_ref().map(|v| v.span());
-    if let Some(f) = &c.fov {
-        if !(fov > 0.0 && fov < 180.0) {
-            return Err(cx.invalid(
-                f.span(),
-                "camera.fov",
-                "the vertical field of view must be within (0, 180) degrees",
-            ));
-        }
+    if let Some(f) = &c.fov
+        && !(fov > 0.0 && fov < 180.0)
+    {
+        return Err(cx.invalid(
+            f.span(),
+            "camera.fov",
+            "the vertical field of view must be within (0, 180) degrees",
+        ));
     }
-    if let Some(n) = &c.near {
-        if near <= 0.0 {
-            return Err(cx.invalid(n.span(), "camera.near", "must be > 0"));
-        }
+    if let Some(n) = &c.near
+        && near <= 0.0
+    {
+        return Err(cx.invalid(n.span(), "camera.near", "must be > 0"));
     }
     if far <= near {
         let span = c
@@ -488,15 +488,15 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
     let rotate = cx.vec3_or(&m.rotate, &format!("{f}.rotate"), DVec3::ZERO)?;
     let sf = format!("{f}.scale");
     let scale = cx.vec3_or(&m.scale, &sf, DVec3::ONE)?;
-    if let Some(s) = &m.scale {
-        if scale.min_element() <= 0.0 {
-            return Err(cx.invalid(
-                s.span(),
-                &sf,
-                "every scale factor must be > 0 (a zero scale has no normal matrix, a negative \
+    if let Some(s) = &m.scale
+        && scale.min_element() <= 0.0
+    {
+        return Err(cx.invalid(
+            s.span(),
+            &sf,
+            "every scale factor must be > 0 (a zero scale has no normal matrix, a negative \
                  one turns the mesh inside out)",
-            ));
-        }
+        ));
     }
 
     let mat = m.material.get_ref();
@@ -509,10 +509,10 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
         ks: cx.vec3_or(&mat.ks, &format!("{mf}.ks"), DVec3::ZERO)?,
         shininess,
     };
-    if let Some(s) = &mat.shininess {
-        if shininess < 0.0 {
-            return Err(cx.invalid(s.span(), &shf, "the shininess n must be ≥ 0"));
-        }
+    if let Some(s) = &mat.shininess
+        && shininess < 0.0
+    {
+        return Err(cx.invalid(s.span(), &shf, "the shininess n must be ≥ 0"));
     }
     Ok(Mesh {
         shape,
@@ -575,10 +575,10 @@ fn field_at(src: &str, offset: usize, message: &str) -> String {
         return table;
     }
     for prefix in ["unknown field `", "missing field `"] {
-        if let Some(rest) = message.strip_prefix(prefix) {
-            if let Some(end) = rest.find('`') {
-                return join(&rest[..end]);
-            }
+        if let Some(rest) = message.strip_prefix(prefix)
+            && let Some(end) = rest.find('`')
+        {
+            return join(&rest[..end]);
         }
     }
     let text = line_text(src, line);

@@ -148,10 +148,10 @@ fn run_glslang(tool: &PathBuf, set: &ShaderSet, compiled: &Compiled) -> Vec<Diag
             continue;
         }
         let mut d = Diagnostic::error("glslang", format!("glslangValidator: {message}"));
-        if let Ok(line_no) = line_no.trim().parse::<u32>() {
-            if let Some(loc) = glslang_location(set, compiled, line_no, message) {
-                d = d.at(loc);
-            }
+        if let Ok(line_no) = line_no.trim().parse::<u32>()
+            && let Some(loc) = glslang_location(set, compiled, line_no, message)
+        {
+            d = d.at(loc);
         }
         out.push(d);
     }
