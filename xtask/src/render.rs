@@ -63,6 +63,18 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
     };
     let kind = OutputKind::from_path(&out).map_err(|e| Failure::usage(e.to_string()))?;
+    // A folder that is not there fails now, not after the render.
+    if let Some(dir) = out
+        .parent()
+        .filter(|d| !default_out && !d.as_os_str().is_empty())
+        && !dir.is_dir()
+    {
+        return Err(Failure::usage(format!(
+            "--out {}: the folder {} does not exist",
+            out.display(),
+            dir.display()
+        )));
+    }
 
     let mut scene = luz_scene::load_scene(&scene_path).map_err(|e| {
         let message = e.to_string();

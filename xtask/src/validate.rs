@@ -14,6 +14,9 @@ use luz_shader::{
 
 use crate::{Failure, progress, workspace_root};
 
+/// The widest matrix `--max-lights` allows: (N + 1)³ × 2 permutations, 9826 at 16.
+const MAX_MAX_LIGHTS: u32 = 16;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Human,
@@ -38,7 +41,8 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub shaders: Option<PathBuf>,
     /// Check every count 0..=N of each light type.
-    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_LIGHTS)]
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_LIGHTS,
+          value_parser = clap::value_parser!(u32).range(0..=MAX_MAX_LIGHTS as i64))]
     pub max_lights: u32,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
@@ -82,6 +86,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let planned = plan(&set, args.max_lights, &extra);
 
     if args.list {
+        if args.format == Format::Sarif {
+            return Err(Failure::usage(
+                "--list prints permutations, not findings: use --format human or json with it",
+            ));
+        }
         let mut out = String::new();
         for p in &planned {
             match args.format {

@@ -103,6 +103,9 @@ fn usage_errors_exit_2_and_write_nothing() {
     let out = xtask(&["render", "--scene", "tests/fixtures/scenes/missing.toml"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing.toml"));
+    let out = xtask(&["render", "--out", "/no/such/folder/x.png"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("does not exist"));
     let out = xtask(&["render", "--adapter", "no-such-adapter-anywhere"]);
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);

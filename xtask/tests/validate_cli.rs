@@ -264,9 +264,45 @@ fn sarif_output_is_sarif_2_1_0_with_regions() {
 }
 
 #[test]
+fn a_narrower_matrix_still_checks_every_snapshot() {
+    let out = xtask(&[
+        "validate",
+        "--max-lights",
+        "1",
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let summary = json_lines(&out).pop().unwrap();
+    assert!(summary["permutations"].as_u64().unwrap() < 129);
+    assert_eq!(
+        summary["snapshots"]["matched"],
+        summary["snapshots"]["checked"]
+    );
+    assert!(summary["snapshots"]["checked"].as_u64().unwrap() >= 16);
+}
+
+#[test]
 fn usage_and_io_errors_exit_2() {
     assert_eq!(
         xtask(&["validate", "--format", "yaml"]).status.code(),
+        Some(2)
+    );
+    assert_eq!(
+        xtask(&["validate", "--max-lights", "17"]).status.code(),
+        Some(2)
+    );
+    assert_eq!(
+        xtask(&["validate", "--list", "--format", "sarif"])
+            .status
+            .code(),
         Some(2)
     );
     let out = xtask(&["validate", "--shaders", "tests/fixtures/no-such-folder"]);

@@ -24,6 +24,12 @@ pub enum RenderError {
         from_env: bool,
     },
 
+    /// `WGPU_BACKEND` is set but names no backend wgpu knows.
+    #[error(
+        "WGPU_BACKEND=`{0}` names no backend wgpu knows: use a comma-separated list of vulkan, gl, metal, dx12, webgpu (or unset it)"
+    )]
+    UnknownBackend(String),
+
     /// `--adapter NAME` or `WGPU_ADAPTER_NAME` matched no adapter.
     #[error(
         "no adapter matches {what} `{wanted}` (a case-insensitive part of the name); available: {}",
@@ -137,6 +143,7 @@ impl RenderError {
         match self {
             RenderError::NoAdapter { .. }
             | RenderError::AdapterNotFound { .. }
+            | RenderError::UnknownBackend(_)
             | RenderError::Device { .. }
             | RenderError::UnsupportedOutput(_)
             | RenderError::Write { .. } => 2,

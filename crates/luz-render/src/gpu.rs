@@ -124,6 +124,10 @@ impl Gpu {
     /// Opens a device as `options` say.
     pub fn with_options(options: &GpuOptions) -> Result<Gpu, RenderError> {
         let start = Instant::now();
+        if options.backends.is_some_and(|b| b.is_empty()) {
+            let value = std::env::var("WGPU_BACKEND").unwrap_or_default();
+            return Err(RenderError::UnknownBackend(value));
+        }
         let wanted = options
             .adapter
             .as_deref()

@@ -122,10 +122,18 @@ impl Report {
     pub fn summary_line(&self) -> String {
         let shaders = self.shader_counts();
         let per_shader: Vec<String> = shaders.iter().map(|(s, n)| format!("{s} ×{n}")).collect();
+        let accepted = self
+            .outcomes
+            .iter()
+            .filter(|o| o.compiled.is_some())
+            .count();
         let external = if self.external.is_empty() {
             "naga only".to_string()
         } else {
-            format!("naga, {}", self.external.join(", "))
+            format!(
+                "naga, and by {} on the {accepted} naga accepted",
+                self.external.join(" and ")
+            )
         };
         let snapshots = match self.snapshots {
             Some((checked, matched)) => format!("; snapshots: {matched} of {checked} match"),
@@ -274,7 +282,7 @@ impl Report {
                                 sarif::PhysicalLocation::builder()
                                     .artifact_location(
                                         sarif::ArtifactLocation::builder()
-                                            .uri(l.file.clone())
+                                            .uri(sarif_uri(&l.file))
                                             .build(),
                                     )
                                     .region(
@@ -311,6 +319,16 @@ impl Report {
             .runs(vec![run])
             .build();
         serde_json::to_string_pretty(&log).unwrap_or_default()
+    }
+}
+
+/// A file as a SARIF URI: relative paths as they are (relative to where luz ran), absolute
+/// ones as `file://` URIs.
+fn sarif_uri(file: &str) -> String {
+    if file.starts_with('/') {
+        format!("file://{file}")
+    } else {
+        file.to_string()
     }
 }
 

@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use crate::compile::Compiled;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Location};
 use crate::{DEFAULT_MAX_LIGHTS, Planned, ShaderSet, plan};
 
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
@@ -165,6 +165,7 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
                 .is_some_and(|n| expected.iter().any(|e| e == n));
             let pending = name.ends_with(".snap.new") || name.ends_with(".pending-snap");
             if !referenced {
+                let file = dir.join(&name).display().to_string();
                 out.push(Diagnostic::error(
                     "snapshot",
                     if pending {
@@ -172,7 +173,7 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
                     } else {
                         format!("{} is not referenced by any snapshotted permutation: delete it", dir.join(&name).display())
                     },
-                ));
+                ).at(Location::new(file, 1, 1, 0..0)));
             }
         }
     }

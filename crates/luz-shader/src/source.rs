@@ -76,6 +76,11 @@ macro_rules! builtin_files {
     };
 }
 
+/// The extensions of the files [`ShaderSet::load`] reads: entry points, and what they include.
+pub const SOURCE_EXTENSIONS: &[&str] = &[
+    "vert", "frag", "comp", "glsl", "geom", "tesc", "tese", "inc", "h",
+];
+
 /// The repository's shaders, compiled into the crate so that a built binary needs no checkout.
 const BUILTIN: &[(&str, &[u8])] = builtin_files![
     "lighting.glsl",
@@ -86,7 +91,9 @@ const BUILTIN: &[(&str, &[u8])] = builtin_files![
 ];
 
 impl ShaderSet {
-    /// Reads every file under `dir` (recursively).
+    /// Reads the GLSL files under `dir` (recursively): entry points and the files they can
+    /// include, by extension ([`SOURCE_EXTENSIONS`]). Hidden folders and `target/` are skipped,
+    /// so that pointing at a project root does not read its build output.
     pub fn load(dir: &Path) -> std::io::Result<ShaderSet> {
         let mut files = BTreeMap::new();
         let mut stack = vec![dir.to_path_buf()];
@@ -94,9 +101,15 @@ impl ShaderSet {
             for entry in std::fs::read_dir(&d)? {
                 let entry = entry?;
                 let path = entry.path();
+                let name = entry.file_name().to_string_lossy().into_owned();
                 if entry.file_type()?.is_dir() {
-                    stack.push(path);
-                } else {
+                    if !name.starts_with('.') && name != "target" {
+                        stack.push(path);
+                    }
+                } else if name
+                    .rsplit_once('.')
+                    .is_some_and(|(_, ext)| SOURCE_EXTENSIONS.contains(&ext))
+                {
                     let rel = path.strip_prefix(dir).expect("entry under its folder");
                     let rel = rel
                         .components()
