@@ -355,7 +355,7 @@ mod tests {
         let c = compile(
             &set,
             Stage::Fragment,
-            &Permutation::with_lights("phong.frag", lights),
+            &Permutation::with_lights("phong.frag", crate::UsedDefines::ALL, lights),
         )
         .unwrap();
         let block = c

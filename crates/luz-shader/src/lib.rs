@@ -26,7 +26,7 @@ use rayon::prelude::*;
 pub use compile::{Compiled, Failure, compile};
 pub use diagnostic::{Diagnostic, Location, Severity, SourceDb};
 pub use external::{ExternalMode, ExternalTools};
-pub use permutation::{LIGHT_DEFINES, LightConfig, Permutation, permutations_of};
+pub use permutation::{LIGHT_DEFINES, LightConfig, Permutation, UsedDefines, permutations_of};
 pub use reflect::Reflection;
 pub use report::Report;
 pub use source::{ShaderSet, Stage};
@@ -47,20 +47,21 @@ pub struct Planned {
 pub fn plan(set: &ShaderSet, max_lights: u32, extra: &[LightConfig]) -> Vec<Planned> {
     let mut out = Vec::new();
     for (entry, stage) in set.entry_points() {
-        let uses = uses_light_defines(set, &entry);
-        for permutation in permutations_of(&entry, uses, max_lights, extra) {
+        let used = used_defines(set, &entry);
+        for permutation in permutations_of(&entry, used, max_lights, extra) {
             out.push(Planned { stage, permutation });
         }
     }
     out
 }
 
-/// Whether `entry` (with its includes) mentions any light define. A shader whose expansion fails
-/// counts as not: it gets one permutation, which reports the failure.
-fn uses_light_defines(set: &ShaderSet, entry: &str) -> bool {
-    source::expand(set, entry, &[])
-        .map(|e| LIGHT_DEFINES.iter().any(|d| e.mentions(d)))
-        .unwrap_or(false)
+/// Which light defines `entry` (with its includes) mentions outside comments. A shader whose
+/// expansion fails uses none: it gets one permutation, which reports the failure.
+pub fn used_defines(set: &ShaderSet, entry: &str) -> UsedDefines {
+    match source::expand(set, entry, &[]) {
+        Ok(e) => UsedDefines(LIGHT_DEFINES.map(|d| e.mentions(d))),
+        Err(_) => UsedDefines::default(),
+    }
 }
 
 /// What checking one permutation found.
@@ -129,11 +130,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
 /// the render crate: the naga module it hands to wgpu, and the reflection it lays data out by.
 pub fn compile_for(set: &ShaderSet, shader: &str, lights: LightConfig) -> Result<Compiled, Report> {
     let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
-    let permutation = if uses_light_defines(set, shader) {
-        Permutation::with_lights(shader, lights)
-    } else {
-        Permutation::default_for(shader)
-    };
+    let permutation = Permutation::with_lights(shader, used_defines(set, shader), lights);
     let planned = Planned { stage, permutation };
     let mut outcome = check_one(set, &planned, &ExternalTools::default());
     match outcome.compiled.take() {

@@ -1,13 +1,38 @@
 //! Permutations: a shader plus the define set it is compiled with.
 //!
 //! The light shaders take four defines: `NUM_PLIGHTS`, `NUM_DLIGHTS`, `NUM_SLIGHTS` (array
-//! lengths, 0 removes the type's code) and `FOG` (0 or 1). A shader that mentions none of them
-//! has one permutation, `default`.
+//! lengths, 0 removes the type's code) and `FOG` (0 or 1). A shader is specialized over the ones
+//! it mentions ([`UsedDefines`]) and no others; one that mentions none has one permutation,
+//! `default`.
 
 use serde::Serialize;
 
 /// The defines a light shader is specialized by, in the order they are written.
 pub const LIGHT_DEFINES: [&str; 4] = ["NUM_PLIGHTS", "NUM_DLIGHTS", "NUM_SLIGHTS", "FOG"];
+
+/// Which of [`LIGHT_DEFINES`] a shader mentions, in that order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct UsedDefines(pub [bool; 4]);
+
+impl UsedDefines {
+    pub const ALL: UsedDefines = UsedDefines([true; 4]);
+
+    pub fn none(&self) -> bool {
+        !self.0.iter().any(|&u| u)
+    }
+
+    /// `lights` with the counts of unused defines set to 0 and fog off (what the shader
+    /// compiles the same whatever they are).
+    pub fn project(&self, lights: LightConfig) -> LightConfig {
+        let [p, d, s, f] = self.0;
+        LightConfig {
+            point: if p { lights.point } else { 0 },
+            directional: if d { lights.directional } else { 0 },
+            spot: if s { lights.spot } else { 0 },
+            fog: f && lights.fog,
+        }
+    }
+}
 
 /// The light counts and fog switch of a permutation (or of a scene: what it needs compiled).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -19,18 +44,35 @@ pub struct LightConfig {
 }
 
 impl LightConfig {
-    /// The permutation name: `p2-d1-s1-fog`, `p0-d0-s0-nofog`.
+    /// The permutation name over all four defines: `p2-d1-s1-fog`, `p0-d0-s0-nofog`.
     pub fn name(&self) -> String {
-        format!(
-            "p{}-d{}-s{}-{}",
-            self.point,
-            self.directional,
-            self.spot,
-            if self.fog { "fog" } else { "nofog" }
-        )
+        self.name_over(UsedDefines::ALL)
     }
 
+    /// The name over the defines a shader uses: `p2-d1-s1-fog`, or `p2` for a shader that
+    /// mentions only `NUM_PLIGHTS`.
+    pub fn name_over(&self, used: UsedDefines) -> String {
+        let parts = [
+            format!("p{}", self.point),
+            format!("d{}", self.directional),
+            format!("s{}", self.spot),
+            (if self.fog { "fog" } else { "nofog" }).to_string(),
+        ];
+        parts
+            .into_iter()
+            .zip(used.0)
+            .filter_map(|(part, u)| u.then_some(part))
+            .collect::<Vec<_>>()
+            .join("-")
+    }
+
+    /// All four defines with their values.
     pub fn defines(&self) -> Vec<(String, String)> {
+        self.defines_over(UsedDefines::ALL)
+    }
+
+    /// The defines a shader uses, with their values.
+    pub fn defines_over(&self, used: UsedDefines) -> Vec<(String, String)> {
         let values = [
             self.point.to_string(),
             self.directional.to_string(),
@@ -40,7 +82,9 @@ impl LightConfig {
         LIGHT_DEFINES
             .iter()
             .zip(values)
-            .map(|(k, v)| (k.to_string(), v))
+            .zip(used.0)
+            .filter(|(_, u)| *u)
+            .map(|((k, v), _)| (k.to_string(), v))
             .collect()
     }
 
@@ -87,11 +131,16 @@ impl Permutation {
         }
     }
 
-    pub fn with_lights(shader: &str, lights: LightConfig) -> Permutation {
+    /// The permutation of a shader that uses `used` for `lights` (projected onto `used`).
+    pub fn with_lights(shader: &str, used: UsedDefines, lights: LightConfig) -> Permutation {
+        if used.none() {
+            return Permutation::default_for(shader);
+        }
+        let lights = used.project(lights);
         Permutation {
             shader: shader.to_string(),
-            name: lights.name(),
-            defines: lights.defines(),
+            name: lights.name_over(used),
+            defines: lights.defines_over(used),
             lights: Some(lights),
         }
     }
@@ -103,25 +152,27 @@ impl Permutation {
 }
 
 /// The permutations of one shader: one if it uses no light define, otherwise the matrix up to
-/// `max_lights` of each type plus every `extra` configuration (what scenes need), without repeats.
+/// `max_lights` of each type it uses, plus every `extra` configuration (what scenes need),
+/// without repeats.
 pub fn permutations_of(
     shader: &str,
-    uses_light_defines: bool,
+    used: UsedDefines,
     max_lights: u32,
     extra: &[LightConfig],
 ) -> Vec<Permutation> {
-    if !uses_light_defines {
+    if used.none() {
         return vec![Permutation::default_for(shader)];
     }
-    let mut configs = LightConfig::matrix(max_lights);
-    for e in extra {
-        if !configs.contains(e) {
-            configs.push(*e);
+    let mut configs: Vec<LightConfig> = Vec::new();
+    for c in LightConfig::matrix(max_lights).iter().chain(extra) {
+        let c = used.project(*c);
+        if !configs.contains(&c) {
+            configs.push(c);
         }
     }
     configs
         .into_iter()
-        .map(|c| Permutation::with_lights(shader, c))
+        .map(|c| Permutation::with_lights(shader, used, c))
         .collect()
 }
 
@@ -131,7 +182,7 @@ mod tests {
 
     #[test]
     fn the_default_matrix_has_128_permutations() {
-        let p = permutations_of("phong.frag", true, 3, &[]);
+        let p = permutations_of("phong.frag", UsedDefines::ALL, 3, &[]);
         assert_eq!(p.len(), 128);
         let names: std::collections::BTreeSet<_> = p.iter().map(|p| p.name.clone()).collect();
         assert_eq!(names.len(), 128);
@@ -152,7 +203,7 @@ mod tests {
             spot: 1,
             fog: true,
         };
-        let p = permutations_of("phong.frag", true, 3, &[big, inside]);
+        let p = permutations_of("phong.frag", UsedDefines::ALL, 3, &[big, inside]);
         assert_eq!(p.len(), 129);
         assert_eq!(p.last().unwrap().name, "p8-d0-s0-fog");
         assert_eq!(
@@ -164,6 +215,33 @@ mod tests {
                 ("FOG".into(), "1".into()),
             ]
         );
-        assert_eq!(permutations_of("phong.vert", false, 3, &[big]).len(), 1);
+        assert_eq!(
+            permutations_of("phong.vert", UsedDefines::default(), 3, &[big]).len(),
+            1
+        );
+    }
+
+    #[test]
+    fn a_shader_is_specialized_over_the_defines_it_uses_only() {
+        let point_only = UsedDefines([true, false, false, false]);
+        let big = LightConfig {
+            point: 8,
+            directional: 2,
+            spot: 0,
+            fog: true,
+        };
+        let p = permutations_of("points.frag", point_only, 3, &[big]);
+        let names: Vec<&str> = p.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["p0", "p1", "p2", "p3", "p8"]);
+        assert_eq!(
+            p[4].defines,
+            vec![("NUM_PLIGHTS".to_string(), "8".to_string())]
+        );
+        let fog_only = UsedDefines([false, false, false, true]);
+        let names: Vec<String> = permutations_of("fog.frag", fog_only, 3, &[])
+            .into_iter()
+            .map(|p| p.name)
+            .collect();
+        assert_eq!(names, ["nofog", "fog"]);
     }
 }

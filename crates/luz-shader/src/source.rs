@@ -268,16 +268,40 @@ impl Expanded {
         self.text[start..end].trim_end_matches(['\n', '\r'])
     }
 
-    /// Whether the expanded text (with any defines) names `identifier` as a whole word.
+    /// Whether the expanded text (with any defines) names `identifier` as a whole word outside
+    /// comments.
     pub fn mentions(&self, identifier: &str) -> bool {
-        let bytes = self.text.as_bytes();
+        let code = without_comments(&self.text);
+        let bytes = code.as_bytes();
         let is_ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
-        self.text.match_indices(identifier).any(|(i, m)| {
+        code.match_indices(identifier).any(|(i, m)| {
             let before = i.checked_sub(1).map(|j| bytes[j]);
             let after = bytes.get(i + m.len()).copied();
             !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
         })
     }
+}
+
+/// `text` with its `//` and `/* */` comments replaced by spaces.
+fn without_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while !rest.is_empty() {
+        if let Some(after) = rest.strip_prefix("//") {
+            let end = after.find('\n').unwrap_or(after.len());
+            out.push(' ');
+            rest = &after[end..];
+        } else if let Some(after) = rest.strip_prefix("/*") {
+            let end = after.find("*/").map_or(after.len(), |i| i + 2);
+            out.push(' ');
+            rest = &after[end..];
+        } else {
+            let c = rest.chars().next().expect("not empty");
+            out.push(c);
+            rest = &rest[c.len_utf8()..];
+        }
+    }
+    out
 }
 
 /// The 1-based character column of byte offset `col_bytes` in `line`.
@@ -662,9 +686,15 @@ mod tests {
 
     #[test]
     fn mentions_whole_words_only() {
-        let s = set(&[("m.frag", "#version 450\n#if NUM_PLIGHTS_X > 0\n#endif\n")]);
+        let s = set(&[(
+            "m.frag",
+            "#version 450\n#if NUM_PLIGHTS_X > 0\n#endif\n// FOG\n/* NUM_SLIGHTS */ int a;\n",
+        )]);
         let e = expand(&s, "m.frag", &[]).unwrap();
         assert!(!e.mentions("NUM_PLIGHTS"));
         assert!(e.mentions("NUM_PLIGHTS_X"));
+        assert!(!e.mentions("FOG"), "comments do not count");
+        assert!(!e.mentions("NUM_SLIGHTS"), "comments do not count");
+        assert!(e.mentions("int"));
     }
 }
