@@ -383,17 +383,20 @@ fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
         return Err(cx.invalid(n.span(), "camera.near", "must be > 0"));
     }
     if far <= near {
-        let span = c
-            .far
-            .as_ref()
-            .or(c.near.as_ref())
-            .map(|v| v.span())
-            .unwrap_or(0..0);
-        return Err(cx.invalid(
-            span,
-            "camera.far",
-            format!("far must be greater than near ({near})"),
-        ));
+        // Name the field that is written in the file (the other may be its default).
+        return Err(match (&c.far, &c.near) {
+            (Some(f), _) => cx.invalid(
+                f.span(),
+                "camera.far",
+                format!("far must be greater than near ({near})"),
+            ),
+            (None, Some(n)) => cx.invalid(
+                n.span(),
+                "camera.near",
+                format!("near must be less than far (the default far, {far})"),
+            ),
+            (None, None) => cx.invalid(0..0, "camera.far", "far must be greater than near"),
+        });
     }
     if up.normalize_or_zero() == DVec3::ZERO {
         return Err(cx.invalid(
@@ -404,16 +407,25 @@ fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
     }
     let forward = target - eye;
     if forward.normalize_or_zero() == DVec3::ZERO {
-        let span = span_of(&c.target).or(span_of(&c.eye)).unwrap_or(0..0);
-        return Err(cx.invalid(
-            span,
-            "camera.target",
-            format!(
-                "the target must differ from the eye [{}, {}, {}] (the view direction \
-                 target − eye has zero length)",
-                eye.x, eye.y, eye.z
+        let why = "(the view direction target − eye has zero length)";
+        return Err(match (span_of(&c.target), span_of(&c.eye)) {
+            (Some(span), _) => cx.invalid(
+                span,
+                "camera.target",
+                format!(
+                    "the target must differ from the eye [{}, {}, {}] {why}",
+                    eye.x, eye.y, eye.z
+                ),
             ),
-        ));
+            (None, span) => cx.invalid(
+                span.unwrap_or(0..0),
+                "camera.eye",
+                format!(
+                    "the eye must differ from the target (the default target [{}, {}, {}]) {why}",
+                    target.x, target.y, target.z
+                ),
+            ),
+        });
     }
     let sin = forward.normalize().cross(up.normalize()).length();
     if sin < 1e-6 {

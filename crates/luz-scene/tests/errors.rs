@@ -513,3 +513,18 @@ fn limits_lights() {
         })
         .unwrap();
 }
+
+/// When one of a pair of camera fields is left at its default, the error names the one the file
+/// has, at its line.
+#[test]
+fn camera_errors_name_the_field_written_in_the_file() {
+    let e = parse_scene("[camera]\nnear = 200\n", Path::new("n.toml")).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line, e.column), ("camera.near", 2, 8));
+    assert!(e.message.contains("default far"), "{}", e.message);
+    let e = parse_scene("[camera]\nfar = 0.01\n", Path::new("f.toml")).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("camera.far", 2));
+    let e = parse_scene("[camera]\neye = [0, 0, -1]\n", Path::new("e.toml")).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line, e.column), ("camera.eye", 2, 7));
+    let e = parse_scene("[camera]\ntarget = [0, 0, 0]\n", Path::new("t.toml")).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("camera.target", 2));
+}
