@@ -137,7 +137,8 @@ fn compile_unguarded(
                 .errors
                 .iter()
                 .map(|e| {
-                    let mut d = Diagnostic::error("glsl", e.kind.to_string());
+                    let mut d =
+                        Diagnostic::error("glsl", readable_glsl_message(&e.kind.to_string()));
                     if let Some(range) = e.meta.to_range() {
                         d = d.at(expanded.locate(set, range));
                     }
@@ -302,6 +303,32 @@ pub fn locate_in(name: &str, text: &str, range: std::ops::Range<usize>) -> Locat
     Location::new(name, line, column, start..range.end.max(start))
 }
 
+/// Some of naga's GLSL messages print an internal expression with `{:?}`
+/// (`HirExpr { kind: Literal(F32(1.0)), meta: Span { .. } } cannot be in the left hand side`):
+/// the expression is what the caret points at, so it is named as "this expression".
+fn readable_glsl_message(message: &str) -> String {
+    let Some(start) = message.find("HirExpr {") else {
+        return message.to_string();
+    };
+    let mut depth = 0usize;
+    let mut end = message.len();
+    for (i, c) in message[start..].char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    end = start + i + 1;
+                    break;
+                }
+            }
+            _ => {}
+        }
+    }
+    let rest = readable_glsl_message(&message[end..]);
+    format!("{}this expression{rest}", &message[..start])
+}
+
 /// naga labels spans with IR names (`naga::ir::Expression [5]`): shorten them to `expression [5]`.
 fn readable_label(label: &str) -> String {
     let short = label.strip_prefix("naga::ir::").unwrap_or(label);
@@ -325,6 +352,19 @@ fn error_chain(e: &dyn std::error::Error) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn internal_expressions_in_glsl_messages_are_named_plainly() {
+        let raw = "HirExpr { kind: Literal(F32(1.0)), meta: Span { start: 95, end: 98 } } cannot be in the left hand side";
+        assert_eq!(
+            readable_glsl_message(raw),
+            "this expression cannot be in the left hand side"
+        );
+        assert_eq!(
+            readable_glsl_message("Unknown field: df"),
+            "Unknown field: df"
+        );
+    }
 
     #[test]
     fn a_panic_becomes_an_internal_error_naming_the_shader_and_permutation() {
