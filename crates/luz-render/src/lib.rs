@@ -7,7 +7,8 @@
 //! - [`uniforms`]: the shaders' uniform blocks as `#[repr(C)]` structs, and their bytes;
 //! - [`render`]: pipeline, buffers, target, one frame read back;
 //! - [`pixels`] and [`output`]: images in memory, PNG and EXR written atomically;
-//! - [`compare`]: pixel statistics against the reference and FLIP against golden images.
+//! - [`compare`]: pixel statistics against the reference and FLIP against golden images;
+//! - [`probe`]: the lighting functions run by a compute shader at chosen inputs.
 //!
 //! ```no_run
 //! let gpu = luz_render::Gpu::new(None)?;
@@ -22,6 +23,7 @@ pub mod error;
 pub mod gpu;
 pub mod output;
 pub mod pixels;
+pub mod probe;
 pub mod render;
 pub mod uniforms;
 

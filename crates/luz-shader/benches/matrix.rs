@@ -42,7 +42,12 @@ fn khronos_one(dir: &Path, (name, stage): &(String, &'static str)) {
 
 fn bench(c: &mut Criterion) {
     let set = ShaderSet::builtin();
-    let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
+    // The matrix: the light shaders (phong.frag's 128 permutations and phong.vert);
+    // `validate` also checks the lighting probe's 128.
+    let planned: Vec<_> = plan(&set, DEFAULT_MAX_LIGHTS, &[])
+        .into_iter()
+        .filter(|p| p.permutation.shader.starts_with("phong."))
+        .collect();
     let n = planned.len();
 
     // The Khronos pipeline reads files: the expanded sources are written once, outside the timing.

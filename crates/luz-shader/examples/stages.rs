@@ -22,7 +22,10 @@ const STAGES: [&str; 8] = [
 
 fn main() {
     let set = ShaderSet::builtin();
-    let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
+    let planned: Vec<_> = plan(&set, DEFAULT_MAX_LIGHTS, &[])
+        .into_iter()
+        .filter(|p| p.permutation.shader.starts_with("phong."))
+        .collect();
     let validator = || Validator::new(ValidationFlags::all(), Capabilities::default());
     let mut seconds = [0f64; STAGES.len()];
     for _ in 0..PASSES {

@@ -12,7 +12,8 @@ use crate::diagnostic::{Diagnostic, Location};
 use crate::{DEFAULT_MAX_LIGHTS, Planned, ShaderSet, plan};
 
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
-/// default scene's permutation, the largest of the default matrix, and the vertex shader.
+/// default scene's permutation, the largest of the default matrix, the vertex shader, and the
+/// lighting probe with one light of each type.
 pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
     ("phong.vert", "default"),
     ("phong.frag", "p0-d0-s0-nofog"),
@@ -22,6 +23,7 @@ pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
     ("phong.frag", "p0-d0-s0-fog"),
     ("phong.frag", "p2-d1-s1-fog"),
     ("phong.frag", "p3-d3-s3-fog"),
+    ("probe.comp", "p1-d1-s1-fog"),
 ];
 
 /// Where the snapshot files are, relative to the workspace root.

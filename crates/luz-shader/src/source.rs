@@ -84,10 +84,13 @@ pub const SOURCE_EXTENSIONS: &[&str] = &[
 /// The repository's shaders, compiled into the crate so that a built binary needs no checkout.
 const BUILTIN: &[(&str, &[u8])] = builtin_files![
     "lighting.glsl",
+    "lights_block.glsl",
     "material.glsl",
     "object.glsl",
     "phong.frag",
     "phong.vert",
+    "probe.comp",
+    "shade.glsl",
 ];
 
 impl ShaderSet {

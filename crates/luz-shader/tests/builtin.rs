@@ -8,8 +8,8 @@ fn every_default_permutation_is_valid() {
     let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
     assert_eq!(
         planned.len(),
-        129,
-        "128 fragment permutations and the vertex shader"
+        257,
+        "128 fragment permutations, the vertex shader, 128 of the lighting probe"
     );
     let outcomes = check_all(&set, &planned, &ExternalTools::default(), &|| {});
     let report = luz_shader::Report::new(&set, outcomes);

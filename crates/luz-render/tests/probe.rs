@@ -1,0 +1,184 @@
+//! The lighting functions on the adapter (`probe.comp` runs `shadeFragment`, the fragment
+//! shader's own function) against the f64 reference, at inputs chosen to sit on the model's
+//! edges: a light exactly on the surface, shininess 0 where R·V ≤ 0 (GLSL's undefined
+//! `pow(0, 0)`, which lavapipe makes 0), just inside and just outside a cone, a tiny k0, fog of
+//! density 0 and 10⁶, a light far beyond f32's d².
+
+mod common;
+
+use glam::{DVec3, dvec3};
+use luz_reference::shade;
+use luz_render::probe::{ProbeCase, run_probe};
+use luz_scene::{Fog, Material, ViewDirectionalLight, ViewLights, ViewPointLight, ViewSpotLight};
+
+/// The largest difference allowed between the f32 probe and f64, per channel: a few f32 ULP
+/// of the terms, and lavapipe's `pow` (about 250 ULP off).
+const TOLERANCE: f64 = 1e-4;
+
+fn material(shininess: f64) -> Material {
+    Material {
+        ka: dvec3(0.8, 0.4, 0.2),
+        kd: dvec3(0.8, 0.4, 0.2),
+        ks: dvec3(0.5, 0.5, 0.5),
+        shininess,
+    }
+}
+
+fn case(position: DVec3, normal: DVec3, shininess: f64) -> ProbeCase {
+    ProbeCase {
+        position,
+        normal: normal.normalize(),
+        material: material(shininess),
+    }
+}
+
+/// Runs the cases on the adapter and compares each with `luz_reference::shade`; returns the
+/// probe's colours.
+fn probe(name: &str, lights: &ViewLights, fog: Option<&Fog>, cases: &[ProbeCase]) -> Vec<DVec3> {
+    let ambient = dvec3(0.1, 0.1, 0.1);
+    let gpu =
+        run_probe(common::gpu(), ambient, lights, fog, cases).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(gpu.len(), cases.len());
+    let mut out = Vec::new();
+    for (i, (c, g)) in cases.iter().zip(&gpu).enumerate() {
+        let g = dvec3(f64::from(g[0]), f64::from(g[1]), f64::from(g[2]));
+        let want = shade(&c.material, ambient, lights, fog, c.position, c.normal);
+        assert!(g.is_finite(), "{name} case {i}: the adapter gives {g}");
+        let error = (g - want).abs().max_element();
+        eprintln!("{name} case {i}: adapter {g:.6}, f64 {want:.6}, error {error:.1e}");
+        assert!(
+            error <= TOLERANCE,
+            "{name} case {i}: adapter {g}, f64 {want}, error {error:e}"
+        );
+        out.push(g);
+    }
+    out
+}
+
+fn point(position: DVec3, attenuation: DVec3) -> ViewLights {
+    ViewLights {
+        point: vec![ViewPointLight {
+            position,
+            intensity: DVec3::ONE,
+            attenuation,
+        }],
+        directional: vec![],
+        spot: vec![],
+    }
+}
+
+#[test]
+fn a_light_exactly_on_the_surface_shines_along_the_normal() {
+    let p = dvec3(0.25, -0.5, -5.0);
+    let lights = point(p, dvec3(1.0, 0.0, 0.2));
+    let got = probe("on-surface", &lights, None, &[case(p, DVec3::Z, 32.0)]);
+    // L = N, fatt = 1: ambient + clamp(Kd) + clamp(Ks · (R·V)^32); in red 0.08 + 0.8 + 0.5·…
+    assert!(got[0].x > 0.8, "{}", got[0]);
+}
+
+#[test]
+fn shininess_zero_gives_a_full_highlight_where_r_dot_v_is_not_positive() {
+    // V = normalize(−P) = (−1, 0, 1)/√2 at P = (5, 0, −5) with N = +Z; a light from
+    // L ∝ (−1.01, 0, 1) gives N·L > 0 and R·V slightly below 0: max(R·V, 0)^0 = 1 by the spec.
+    let p = dvec3(5.0, 0.0, -5.0);
+    let l = dvec3(-1.01, 0.0, 1.0).normalize();
+    let lights = ViewLights {
+        point: vec![],
+        directional: vec![ViewDirectionalLight {
+            direction: -l,
+            intensity: DVec3::ONE,
+        }],
+        spot: vec![],
+    };
+    let n = DVec3::Z;
+    let v = (-p).normalize();
+    let r = 2.0 * n.dot(l) * n - l;
+    assert!(n.dot(l) > 0.0 && r.dot(v) < 0.0);
+    let got = probe(
+        "shininess-0",
+        &lights,
+        None,
+        &[case(p, n, 0.0), case(p, n, 32.0)],
+    );
+    // With n = 0 the specular term is Ks = 0.5 in blue (Kd·diff adds 0.2·N·L, ambient 0.02).
+    assert!(
+        got[0].z - got[1].z > 0.49,
+        "n = 0: {}, n = 32: {}",
+        got[0],
+        got[1]
+    );
+}
+
+#[test]
+fn just_inside_and_just_outside_a_cone() {
+    let half_angle = 20f64.to_radians();
+    let lights = ViewLights {
+        point: vec![],
+        directional: vec![],
+        spot: vec![ViewSpotLight {
+            position: dvec3(0.0, 0.0, 0.0),
+            direction: dvec3(0.0, 0.0, -1.0),
+            cos_cutoff: half_angle.cos(),
+            intensity: DVec3::ONE,
+            attenuation: dvec3(1.0, 0.0, 0.0),
+        }],
+    };
+    // Points on the plane z = −5 at 1e-3 rad inside and outside the cone's edge.
+    let at = |angle: f64| dvec3(5.0 * angle.tan(), 0.0, -5.0);
+    let cases = [
+        case(at(half_angle - 1e-3), DVec3::Z, 8.0),
+        case(at(half_angle + 1e-3), DVec3::Z, 8.0),
+    ];
+    let got = probe("cone-edge", &lights, None, &cases);
+    assert!(got[0].x > 0.5 && (got[1].x - 0.08).abs() < 1e-6, "{got:?}");
+}
+
+#[test]
+fn a_tiny_k0_and_a_light_beyond_f32s_distance_squared_stay_finite() {
+    let p = dvec3(0.0, 0.0, -5.0);
+    let tiny = point(dvec3(0.0, 0.0, -4.0), dvec3(1e-45, 0.0, 0.0));
+    probe(
+        "tiny-k0",
+        &tiny,
+        None,
+        &[case(p, DVec3::Z, 32.0), case(p, DVec3::NEG_Z, 32.0)],
+    );
+    let far = point(dvec3(0.0, 0.0, 1e20), dvec3(1.0, 0.0, 0.2));
+    probe("far", &far, None, &[case(p, DVec3::Z, 32.0)]);
+}
+
+#[test]
+fn fog_of_density_zero_and_a_million() {
+    let lights = point(dvec3(0.0, 0.0, 1.0), dvec3(1.0, 0.0, 0.2));
+    let cases = [
+        case(dvec3(0.0, 0.0, -5.0), DVec3::Z, 32.0),
+        case(dvec3(0.0, 0.0, -1e4), DVec3::Z, 32.0),
+    ];
+    let color = dvec3(0.2, 0.25, 0.4);
+    let none = probe(
+        "fog-0",
+        &lights,
+        Some(&Fog {
+            density: 0.0,
+            color,
+        }),
+        &cases,
+    );
+    let clear = probe("no-fog", &lights, None, &cases);
+    assert_eq!(none, clear, "density 0 is no fog");
+    let thick = probe(
+        "fog-1e6",
+        &lights,
+        Some(&Fog {
+            density: 1e6,
+            color,
+        }),
+        &cases,
+    );
+    assert!(
+        thick
+            .iter()
+            .all(|c| (*c - color).abs().max_element() < 1e-6),
+        "{thick:?}"
+    );
+}
