@@ -4,7 +4,6 @@
 //! rarely hits exactly (a light on the surface, R·V = 0 with shininess 0, a cone's edge).
 
 use std::borrow::Cow;
-use std::sync::mpsc;
 
 use bytemuck::{Pod, Zeroable};
 use glam::DVec3;
@@ -14,7 +13,7 @@ use wgpu::util::DeviceExt;
 
 use crate::error::RenderError;
 use crate::gpu::Gpu;
-use crate::render::scoped;
+use crate::render::{map_for_reading, scoped};
 use crate::uniforms::{MaterialUniform, lights_bytes};
 
 /// The probe's entry point among the built-in shaders.
@@ -169,27 +168,18 @@ pub fn run_probe(
         gpu.queue.submit([encoder.finish()]);
     })?;
 
-    let read_error = |message: String| RenderError::Gpu {
-        stage: "reading the probe back",
-        message,
-    };
     let slice = readback.slice(..);
-    let (send, receive) = mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = send.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| read_error(e.to_string()))?;
-    match receive.recv() {
-        Ok(Ok(())) => {}
-        Ok(Err(e)) => return Err(read_error(e.to_string())),
-        Err(_) => return Err(read_error("the map callback was dropped".into())),
-    }
+    map_for_reading(
+        gpu,
+        &slice,
+        "waiting for the probe",
+        "reading the probe back",
+    )?;
     let out = {
-        let view = slice
-            .get_mapped_range()
-            .map_err(|e| read_error(e.to_string()))?;
+        let view = slice.get_mapped_range().map_err(|e| RenderError::Gpu {
+            stage: "reading the probe back",
+            message: e.to_string(),
+        })?;
         bytemuck::cast_slice::<u8, [f32; 4]>(&view)
             .iter()
             .map(|c| [c[0], c[1], c[2]])

@@ -65,6 +65,35 @@ impl ColorFormat {
     }
 }
 
+/// Maps `slice` for reading and waits until it is mapped. `waiting` and `reading` name the two
+/// stages in errors ("waiting for the frame", "reading the frame back").
+pub(crate) fn map_for_reading(
+    gpu: &Gpu,
+    slice: &wgpu::BufferSlice<'_>,
+    waiting: &'static str,
+    reading: &'static str,
+) -> Result<(), RenderError> {
+    let (send, receive) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = send.send(r);
+    });
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Gpu {
+            stage: waiting,
+            message: e.to_string(),
+        })?;
+    let read_error = |message: String| RenderError::Gpu {
+        stage: reading,
+        message,
+    };
+    match receive.recv() {
+        Ok(Ok(())) => Ok(()),
+        Ok(Err(e)) => Err(read_error(e.to_string())),
+        Err(_) => Err(read_error("the map callback was dropped".into())),
+    }
+}
+
 /// Runs `work` inside validation and out-of-memory error scopes; their first error becomes a
 /// [`RenderError::Gpu`] for `stage`.
 pub(crate) fn scoped<T>(

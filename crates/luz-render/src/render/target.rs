@@ -2,9 +2,7 @@
 //! texture through a buffer whose rows are padded to wgpu's 256-byte alignment, gathered back
 //! into tightly packed rows.
 
-use std::sync::mpsc;
-
-use super::{ColorFormat, DEPTH_FORMAT, scoped};
+use super::{ColorFormat, DEPTH_FORMAT, map_for_reading, scoped};
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 use crate::pixels::Image;
@@ -154,29 +152,17 @@ impl Target {
             })?;
             let used = u64::from(self.padded_row) * u64::from(rows);
             let slice = self.readback.slice(..used);
-            let (send, receive) = mpsc::channel();
-            slice.map_async(wgpu::MapMode::Read, move |r| {
-                let _ = send.send(r);
-            });
-            gpu.device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|e| RenderError::Gpu {
-                    stage: "waiting for the frame",
+            map_for_reading(
+                gpu,
+                &slice,
+                "waiting for the frame",
+                "reading the frame back",
+            )?;
+            {
+                let view = slice.get_mapped_range().map_err(|e| RenderError::Gpu {
+                    stage: "reading the frame back",
                     message: e.to_string(),
                 })?;
-            let read_error = |message: String| RenderError::Gpu {
-                stage: "reading the frame back",
-                message,
-            };
-            match receive.recv() {
-                Ok(Ok(())) => {}
-                Ok(Err(e)) => return Err(read_error(e.to_string())),
-                Err(_) => return Err(read_error("the map callback was dropped".into())),
-            }
-            {
-                let view = slice
-                    .get_mapped_range()
-                    .map_err(|e| read_error(e.to_string()))?;
                 for r in view.chunks_exact(self.padded_row as usize) {
                     bytes.extend_from_slice(&r[..row]);
                 }
