@@ -60,6 +60,23 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    let result = check(args);
+    // With --format json, a failure before any report (a usage or I/O error, a bad scene) is
+    // also one JSON object on stdout, so that a consumer of the lines always gets an answer.
+    if let (Format::Json, Err(f)) = (args.format, &result)
+        && !f.message.is_empty()
+    {
+        let error = serde_json::json!({
+            "kind": "error",
+            "message": f.message,
+            "exit_code": f.code,
+        });
+        print_out(&format!("{error}\n"));
+    }
+    result
+}
+
+fn check(args: &Args) -> Result<(), Failure> {
     let root = workspace_root();
     let repository = args.shaders.is_none();
     let (set, extra) = match &args.shaders {

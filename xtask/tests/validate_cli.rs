@@ -261,6 +261,14 @@ fn sarif_output_is_sarif_2_1_0_with_regions() {
     assert_eq!(location["region"]["startLine"], 6);
     assert_eq!(location["region"]["startColumn"], 5);
     assert_eq!(log["runs"][0]["tool"]["driver"]["name"], "luz");
+    assert_eq!(location["artifactLocation"]["uriBaseId"], "SRCROOT");
+    let base = log["runs"][0]["originalUriBaseIds"]["SRCROOT"]["uri"]
+        .as_str()
+        .unwrap();
+    assert!(
+        base.starts_with("file:///") && base.ends_with('/'),
+        "{base}"
+    );
 }
 
 #[test]
@@ -308,6 +316,24 @@ fn usage_and_io_errors_exit_2() {
     let out = xtask(&["validate", "--shaders", "tests/fixtures/no-such-folder"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-folder"));
+    // With --format json the error is a JSON object on stdout too.
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        "tests/fixtures/no-such-folder",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let error = &json_lines(&out)[0];
+    assert_eq!(error["kind"], "error");
+    assert_eq!(error["exit_code"], 2);
+    assert!(
+        error["message"]
+            .as_str()
+            .unwrap()
+            .contains("no-such-folder")
+    );
 }
 
 #[test]

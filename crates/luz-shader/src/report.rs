@@ -280,11 +280,7 @@ impl Report {
                         sarif::Location::builder()
                             .physical_location(
                                 sarif::PhysicalLocation::builder()
-                                    .artifact_location(
-                                        sarif::ArtifactLocation::builder()
-                                            .uri(sarif_uri(&l.file))
-                                            .build(),
-                                    )
+                                    .artifact_location(artifact_location(&l.file))
                                     .region(
                                         sarif::Region::builder()
                                             .start_line(i64::from(l.line))
@@ -313,6 +309,14 @@ impl Report {
             )
             .results(results)
             .build();
+        let mut run = run;
+        // Relative paths are relative to the folder luz ran in: say which, as SARIF wants.
+        if let Ok(cwd) = std::env::current_dir() {
+            let base = sarif::ArtifactLocation::builder()
+                .uri(format!("file://{}/", cwd.display()))
+                .build();
+            run.original_uri_base_ids = Some([(SRCROOT.to_string(), base)].into_iter().collect());
+        }
         let log = sarif::Sarif::builder()
             .schema(sarif::SCHEMA_URL.to_string())
             .version(json!("2.1.0"))
@@ -322,13 +326,22 @@ impl Report {
     }
 }
 
-/// A file as a SARIF URI: relative paths as they are (relative to where luz ran), absolute
-/// ones as `file://` URIs.
-fn sarif_uri(file: &str) -> String {
+/// The `uriBaseId` of relative paths: the folder luz ran in.
+const SRCROOT: &str = "SRCROOT";
+
+/// A file as a SARIF artifact location: a relative path against [`SRCROOT`], an absolute one
+/// as a `file://` URI.
+fn artifact_location(file: &str) -> serde_sarif::sarif::ArtifactLocation {
+    use serde_sarif::sarif::ArtifactLocation;
     if file.starts_with('/') {
-        format!("file://{file}")
+        ArtifactLocation::builder()
+            .uri(format!("file://{file}"))
+            .build()
     } else {
-        file.to_string()
+        ArtifactLocation::builder()
+            .uri(file.to_string())
+            .uri_base_id(SRCROOT.to_string())
+            .build()
     }
 }
 
