@@ -13,8 +13,9 @@ use wgpu::util::DeviceExt;
 
 use crate::error::RenderError;
 use crate::gpu::Gpu;
+use crate::render::shaders::compile_builtin;
 use crate::render::{map_for_reading, scoped};
-use crate::uniforms::{MaterialUniform, lights_bytes};
+use crate::uniforms::{MaterialUniform, lights_bytes, v3};
 
 /// The probe's entry point among the built-in shaders.
 pub const PROBE_SHADER: &str = "probe.comp";
@@ -42,11 +43,10 @@ pub struct ProbeCaseUniform {
 
 impl ProbeCaseUniform {
     pub fn of(case: &ProbeCase) -> ProbeCaseUniform {
-        let v = |v: DVec3| [v.x as f32, v.y as f32, v.z as f32];
         ProbeCaseUniform {
-            position: v(case.position),
+            position: v3(case.position),
             _pad0: 0.0,
-            normal: v(case.normal),
+            normal: v3(case.normal),
             _pad1: 0.0,
             material: MaterialUniform::of(&case.material),
         }
@@ -68,13 +68,7 @@ pub fn run_probe(
         spot: lights.spot.len() as u32,
         fog: fog.is_some(),
     };
-    let compiled =
-        luz_shader::compile_for(&ShaderSet::builtin(), PROBE_SHADER, config).map_err(|report| {
-            RenderError::Shader {
-                permutation: format!("{PROBE_SHADER} [{}]", config.name()),
-                report: report.to_human(),
-            }
-        })?;
+    let compiled = compile_builtin(&ShaderSet::builtin(), PROBE_SHADER, config)?;
     if cases.is_empty() {
         return Ok(Vec::new());
     }

@@ -156,7 +156,7 @@ pub fn lights_size(config: LightConfig) -> usize {
         }
 }
 
-fn v3(v: DVec3) -> [f32; 3] {
+pub(crate) fn v3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
 }
 

@@ -5,7 +5,11 @@
 
 use std::time::Instant;
 
-use luz_shader::{DEFAULT_MAX_LIGHTS, Reflection, ShaderSet, compile::spirv_options, plan, source};
+use luz_shader::{
+    DEFAULT_MAX_LIGHTS, Reflection, ShaderSet,
+    compile::{spirv_in_options, spirv_options},
+    plan, source,
+};
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 
 const PASSES: usize = 3;
@@ -60,12 +64,7 @@ fn main() {
                     .unwrap();
             lap(5);
             let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
-            let spv_in = naga::front::spv::Options {
-                adjust_coordinate_space: false,
-                strict_capabilities: true,
-                block_ctx_dump_prefix: None,
-            };
-            let back = naga::front::spv::parse_u8_slice(&bytes, &spv_in).unwrap();
+            let back = naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).unwrap();
             validator().validate(&back).unwrap();
             lap(6);
             Reflection::of(&module).unwrap();

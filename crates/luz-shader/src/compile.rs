@@ -59,6 +59,16 @@ pub fn spirv_options() -> naga::back::spv::Options<'static> {
     }
 }
 
+/// The SPIR-V front end's options for reading back what naga emitted: as written (no flip of
+/// the coordinate space), capabilities checked.
+pub fn spirv_in_options() -> naga::front::spv::Options {
+    naga::front::spv::Options {
+        adjust_coordinate_space: false,
+        strict_capabilities: true,
+        block_ctx_dump_prefix: None,
+    }
+}
+
 fn validator() -> Validator {
     Validator::new(ValidationFlags::all(), Capabilities::default())
 }
@@ -254,12 +264,7 @@ fn compile_unguarded(
             )
         })?;
     let bytes: Vec<u8> = spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
-    let spv_in = naga::front::spv::Options {
-        adjust_coordinate_space: false,
-        strict_capabilities: true,
-        block_ctx_dump_prefix: None,
-    };
-    let reparsed = naga::front::spv::parse_u8_slice(&bytes, &spv_in).map_err(|e| {
+    let reparsed = naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
         fail(
             vec![Diagnostic::error(
                 "spirv-reparse",

@@ -46,14 +46,8 @@ impl Shaders {
     pub fn compile(config: LightConfig) -> Result<Shaders, RenderError> {
         let start = Instant::now();
         let set = ShaderSet::builtin();
-        let one = |shader: &str, config: LightConfig| {
-            luz_shader::compile_for(&set, shader, config).map_err(|report| RenderError::Shader {
-                permutation: format!("{shader} [{}]", config.name()),
-                report: report.to_human(),
-            })
-        };
-        let vertex = one(VERTEX_SHADER, config)?;
-        let fragment = one(FRAGMENT_SHADER, config)?;
+        let vertex = compile_builtin(&set, VERTEX_SHADER, config)?;
+        let fragment = compile_builtin(&set, FRAGMENT_SHADER, config)?;
         Ok(Shaders {
             config,
             vertex,
@@ -85,4 +79,17 @@ impl Shaders {
                 ))
             })
     }
+}
+
+/// The permutation of `shader` (a built-in entry point) that `config` selects, or the shader
+/// crate's report as a [`RenderError::Shader`].
+pub(crate) fn compile_builtin(
+    set: &ShaderSet,
+    shader: &str,
+    config: LightConfig,
+) -> Result<luz_shader::Compiled, RenderError> {
+    luz_shader::compile_for(set, shader, config).map_err(|report| RenderError::Shader {
+        permutation: format!("{shader} [{}]", config.name()),
+        report: report.to_human(),
+    })
 }
