@@ -21,6 +21,19 @@
 #define FOG 0
 #endif
 
+// How many lights of each kind the loops run over: the compile-time counts here. The
+// uber-shader (uber.frag) defines these first, as the counts of its uniform block bounded by
+// the compile-time maxima.
+#ifndef PLIGHTS_COUNT
+#define PLIGHTS_COUNT NUM_PLIGHTS
+#endif
+#ifndef DLIGHTS_COUNT
+#define DLIGHTS_COUNT NUM_DLIGHTS
+#endif
+#ifndef SLIGHTS_COUNT
+#define SLIGHTS_COUNT NUM_SLIGHTS
+#endif
+
 // The largest finite f32, used to keep a huge attenuation finite (a tiny k0 is allowed).
 const float MAX_FINITE = 3.4028234e38;
 
@@ -78,7 +91,7 @@ vec3 shadePLight(PointLight light, Material m, vec3 P, vec3 N, vec3 V) {
 }
 
 #define PLIGHTS_MEMBER PointLight plights[NUM_PLIGHTS];
-#define PLIGHTS_SHADE for (int i = 0; i < NUM_PLIGHTS; i++) { c += shadePLight(lights.plights[i], m, P, N, V); }
+#define PLIGHTS_SHADE for (int i = 0; i < PLIGHTS_COUNT; i++) { c += shadePLight(lights.plights[i], m, P, N, V); }
 #else
 #define PLIGHTS_MEMBER
 #define PLIGHTS_SHADE
@@ -97,7 +110,7 @@ vec3 shadeDLight(DirLight light, Material m, vec3 P, vec3 N, vec3 V) {
 }
 
 #define DLIGHTS_MEMBER DirLight dlights[NUM_DLIGHTS];
-#define DLIGHTS_SHADE for (int i = 0; i < NUM_DLIGHTS; i++) { c += shadeDLight(lights.dlights[i], m, P, N, V); }
+#define DLIGHTS_SHADE for (int i = 0; i < DLIGHTS_COUNT; i++) { c += shadeDLight(lights.dlights[i], m, P, N, V); }
 #else
 #define DLIGHTS_MEMBER
 #define DLIGHTS_SHADE
@@ -126,7 +139,7 @@ vec3 shadeSLight(SpotLight light, Material m, vec3 P, vec3 N, vec3 V) {
 }
 
 #define SLIGHTS_MEMBER SpotLight slights[NUM_SLIGHTS];
-#define SLIGHTS_SHADE for (int i = 0; i < NUM_SLIGHTS; i++) { c += shadeSLight(lights.slights[i], m, P, N, V); }
+#define SLIGHTS_SHADE for (int i = 0; i < SLIGHTS_COUNT; i++) { c += shadeSLight(lights.slights[i], m, P, N, V); }
 #else
 #define SLIGHTS_MEMBER
 #define SLIGHTS_SHADE

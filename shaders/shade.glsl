@@ -4,13 +4,17 @@
 // it for each pixel; the compute probe calls it at chosen inputs to hold it against the f64
 // reference.
 
+#ifndef FOG_APPLY
+#define FOG_APPLY c = applyFog(lights.fog, c, P);
+#endif
+
 vec3 shadeFragment(Material m, vec3 P, vec3 N) {
     vec3 V = normalize(-P);
     vec3 c = lights.ambient * m.ka;
     SHADE_LIGHTS // every light of every kind (lighting.glsl)
     c = clamp(c, 0.0, 1.0);
 #if FOG
-    c = applyFog(lights.fog, c, P);
+    FOG_APPLY // c = applyFog(lights.fog, c, P), or only when the uber-shader's switch is on
 #endif
     return c;
 }

@@ -6,6 +6,7 @@
 mod ci;
 mod progress;
 mod render;
+mod tradeoff;
 mod validate;
 
 use std::path::PathBuf;
@@ -29,6 +30,9 @@ enum Command {
     Validate(validate::Args),
     /// Render a scene headless on wgpu (or with the f64 reference) to a PNG or EXR.
     Render(render::Args),
+    /// Time every quality tier of every scene and measure its error against the f64 reference:
+    /// a table, tradeoff.json, tradeoff.md and charts (docs/tradeoff.md).
+    Tradeoff(tradeoff::Args),
     /// What CI runs: formatting, clippy (warnings denied), the tests, `validate --external require`.
     Ci,
 }
@@ -75,6 +79,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Validate(args) => validate::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Tradeoff(args) => tradeoff::run(&args),
         Command::Ci => ci::run(),
     };
     match result {

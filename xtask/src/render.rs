@@ -9,13 +9,19 @@ use std::time::{Duration, Instant};
 use clap::ValueEnum;
 use luz_reference::{ReferenceOptions, render as reference_render};
 use luz_render::{
-    AdapterSummary, Gpu, Image, OutputKind, RenderError, Shaders, Timings, check_scene,
-    render_to_file_with, save,
+    AdapterSummary, Gpu, GpuTier, Image, OutputKind, RenderError, Shaders, Tier, Timings,
+    check_scene, render_to_file_with, save,
 };
 use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
 
 use crate::{Failure, error_json, progress, workspace_root};
+
+/// `--tier`'s parser: a tier's name, or the list of names.
+pub fn parse_tier(s: &str) -> Result<Tier, String> {
+    s.parse()
+        .map_err(|e: luz_render::UnknownTier| e.to_string())
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -45,15 +51,22 @@ pub struct Args {
     /// Image height in pixels, instead of the scene's.
     #[arg(long, value_name = "H", value_parser = clap::value_parser!(u32).range(1..))]
     pub height: Option<u32>,
-    /// Render with the f64 CPU reference instead of the GPU.
+    /// The quality tier, instead of the scene's `render.tier`: vertex (Gouraud), fragment
+    /// (per-pixel Phong), msaa4 (4x multisampled), reference (the f64 CPU reference,
+    /// `render.supersample` samples a side).
+    #[arg(long, value_name = "TIER", value_parser = parse_tier, conflicts_with = "reference")]
+    pub tier: Option<Tier>,
+    /// Render with the f64 CPU reference instead of the GPU, one sample a pixel (the pixel
+    /// centre, as the GPU samples) unless --supersample says otherwise.
     #[arg(long)]
     pub reference: bool,
     /// The adapter to use: a case-insensitive part of its name (else WGPU_ADAPTER_NAME, else
     /// the first that works). WGPU_BACKEND restricts the backends.
     #[arg(long, value_name = "NAME", conflicts_with = "reference")]
     pub adapter: Option<String>,
-    /// With --reference: N × N samples a pixel, averaged (anti-aliased ground truth).
-    #[arg(long, value_name = "N", requires = "reference", value_parser = clap::value_parser!(u32).range(1..=16))]
+    /// With --reference or --tier reference: N × N samples a pixel, averaged (anti-aliased
+    /// ground truth).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=16))]
     pub supersample: Option<u32>,
     /// The output: human text, or JSON objects on stdout (see docs/render.md).
     #[arg(long, value_enum, default_value_t = Format::Human)]
@@ -228,16 +241,28 @@ fn render(args: &Args) -> Result<Done, Problem> {
     scene.width = args.width.unwrap_or(scene.width);
     scene.height = args.height.unwrap_or(scene.height);
 
-    let written = if args.reference {
-        render_reference(
-            &scene,
-            args.supersample.unwrap_or(1),
-            &out,
-            default_out,
-            human,
-        )?
-    } else {
-        render_gpu(args, &scene, &out, default_out, human)?
+    let tier = match (args.reference, args.tier) {
+        (true, _) => Tier::Reference,
+        (false, Some(t)) => t,
+        (false, None) => scene.render.tier,
+    };
+    let written = match tier.gpu() {
+        None => {
+            let default = if args.reference {
+                1
+            } else {
+                scene.render.supersample
+            };
+            let supersample = args.supersample.unwrap_or(default);
+            render_reference(&scene, supersample, &out, default_out, human)?
+        }
+        Some(_) if args.supersample.is_some() => {
+            return Err(Failure::usage(format!(
+                "--supersample is for the reference tier; this render is the {tier} tier"
+            ))
+            .into());
+        }
+        Some(gpu_tier) => render_gpu(args, &scene, gpu_tier, &out, default_out, human)?,
     };
     let path = shown(&written.path, &root);
     let elapsed = ms(started.elapsed());
@@ -248,7 +273,11 @@ fn render(args: &Args) -> Result<Done, Problem> {
         kind.name(),
         written.bytes,
     );
-    let renderer = if args.reference { "reference" } else { "gpu" };
+    let renderer = if tier == Tier::Reference {
+        "reference"
+    } else {
+        "gpu"
+    };
     let json = json!({
         "kind": "render",
         "out": path,
@@ -257,6 +286,7 @@ fn render(args: &Args) -> Result<Done, Problem> {
         "height": scene.height,
         "bytes": written.bytes,
         "renderer": renderer,
+        "tier": tier.name(),
         "adapter": written.adapter.as_ref().map(|a| json!({
             "name": a.name,
             "backend": a.backend.to_string(),
@@ -271,12 +301,13 @@ fn render(args: &Args) -> Result<Done, Problem> {
 fn render_gpu(
     args: &Args,
     scene: &Scene,
+    tier: GpuTier,
     out: &Path,
     default_out: bool,
     human: bool,
 ) -> Result<Written, Problem> {
     // naga compiles the scene's permutation while the driver starts.
-    let shaders = Shaders::spawn(scene.light_config());
+    let shaders = Shaders::spawn(scene.light_config(), tier);
     let gpu = Gpu::new(args.adapter.as_deref())?;
     let adapter = gpu.adapter();
     if human {
@@ -344,7 +375,14 @@ fn render_reference(
     }
     let bar = progress::bar(u64::from(scene.height), "reference");
     let start = Instant::now();
-    let image = reference_render(scene, &ReferenceOptions { supersample }, &|_| bar.inc(1));
+    let image = reference_render(
+        scene,
+        &ReferenceOptions {
+            supersample,
+            ..Default::default()
+        },
+        &|_| bar.inc(1),
+    );
     let render_time = start.elapsed();
     bar.finish_and_clear();
     let picture = match OutputKind::from_path(out)? {

@@ -99,6 +99,7 @@ const OURS: &[&str] = &[
     "luz-reference",
     "luz-render",
     "luz-compare",
+    "luz-tradeoff",
     "xtask",
 ];
 
@@ -136,6 +137,21 @@ fn crates_depend_only_on_what_the_architecture_allows() {
             false,
         ),
         ("luz-compare", &["luz-io"], false, false, true),
+        (
+            "luz-tradeoff",
+            &[
+                "luz-model",
+                "luz-io",
+                "luz-scene",
+                "luz-shader",
+                "luz-reference",
+                "luz-render",
+                "luz-compare",
+            ],
+            true,
+            true,
+            true,
+        ),
         (
             "xtask",
             &[

@@ -143,6 +143,70 @@ pub fn compare_rgba8(
     stats
 }
 
+/// How far an RGBA8 image is from the reference colours it approximates, over the pixels
+/// where a mask is true: the error measures of `cargo xtask tradeoff`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ErrorStats {
+    /// Pixels compared.
+    pub compared: usize,
+    /// Mean absolute difference over the R, G and B channels, in 8-bit LSB (1/255).
+    pub mean_abs_lsb: f64,
+    /// Largest absolute difference of any channel, in LSB.
+    pub max_abs_lsb: f64,
+    /// Peak signal-to-noise ratio over R, G and B, in dB (infinite for identical images).
+    pub psnr_db: f64,
+}
+
+impl fmt::Display for ErrorStats {
+    /// `mean 0.012 LSB, max 1 LSB, PSNR 67.1 dB over 307200 pixels`
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "mean {:.3} LSB, max {} LSB, PSNR {:.1} dB over {} pixels",
+            self.mean_abs_lsb, self.max_abs_lsb, self.psnr_db, self.compared
+        )
+    }
+}
+
+/// The [`ErrorStats`] of `actual` (RGBA8) against `expected` (RGBA8, the reference quantized
+/// the same way) over `mask` (every pixel when `None`). Alpha is not compared. Panics if the
+/// sizes do not agree.
+pub fn error_stats(
+    actual: &[u8],
+    expected: &[u8],
+    mask: Option<&[bool]>,
+    width: u32,
+    height: u32,
+) -> ErrorStats {
+    check_sizes(actual, expected, mask, width, height);
+    let (mut compared, mut sum, mut squares, mut max) = (0usize, 0u64, 0u64, 0u8);
+    let pixels = actual.chunks_exact(4).zip(expected.chunks_exact(4));
+    for (i, (a, e)) in pixels.enumerate() {
+        if mask.is_some_and(|m| !m[i]) {
+            continue;
+        }
+        compared += 1;
+        for c in 0..3 {
+            let d = a[c].abs_diff(e[c]);
+            sum += u64::from(d);
+            squares += u64::from(d) * u64::from(d);
+            max = max.max(d);
+        }
+    }
+    let channels = (3 * compared).max(1) as f64;
+    let mse = squares as f64 / channels;
+    ErrorStats {
+        compared,
+        mean_abs_lsb: sum as f64 / channels,
+        max_abs_lsb: f64::from(max),
+        psnr_db: if mse == 0.0 {
+            f64::INFINITY
+        } else {
+            10.0 * (255.0f64 * 255.0 / mse).log10()
+        },
+    }
+}
+
 /// The absolute difference of two RGBA8 images, per channel, times `gain` (saturating), opaque;
 /// pixels outside `mask` are drawn dark blue so that the compared region shows.
 pub fn difference_image(
@@ -442,6 +506,22 @@ mod tests {
             }
         }
         out
+    }
+
+    #[test]
+    fn error_statistics_average_the_colour_channels_over_the_mask() {
+        let a = image(2, 1, |_, _| [100, 100, 100, 255]);
+        let mut e = a.clone();
+        e[0] += 3; // pixel 0, red off by 3
+        e[3] = 0; // alpha is not compared
+        e[4 + 1] += 50; // pixel 1, masked out
+        let s = error_stats(&a, &e, Some(&[true, false]), 2, 1);
+        assert_eq!(s.compared, 1);
+        assert_eq!(s.mean_abs_lsb, 1.0);
+        assert_eq!(s.max_abs_lsb, 3.0);
+        // MSE = 9 / 3 = 3.
+        assert!((s.psnr_db - 10.0 * (65025.0f64 / 3.0).log10()).abs() < 1e-12);
+        assert_eq!(error_stats(&a, &a, None, 2, 1).psnr_db, f64::INFINITY);
     }
 
     #[test]

@@ -7,7 +7,8 @@
 //!   reference all read it;
 //! - [`config`]: [`LightConfig`], how many lights of each kind and whether there is fog: what a
 //!   shader permutation is compiled for and what a scene needs;
-//! - [`gpu`]: the GPU vector and matrix types and the std140/WGSL layout derivation (encase).
+//! - [`gpu`]: the GPU vector and matrix types and the std140/WGSL layout derivation (encase);
+//! - [`tier`]: the quality tiers (Gouraud, per-pixel Phong, MSAA, the f64 reference).
 //!
 //! Depends on no other crate of luz, and on no GPU crate: the scene crate, the shader crate and
 //! the reference may all use it.
@@ -15,7 +16,9 @@
 pub mod config;
 pub mod gpu;
 pub mod kinds;
+pub mod tier;
 
 pub use config::LightConfig;
+pub use tier::{GpuTier, Shading, Tier, UnknownTier};
 // Every name of the table, so that a new kind's view-space struct needs no line here.
 pub use kinds::*;

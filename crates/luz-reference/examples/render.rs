@@ -21,7 +21,10 @@ fn main() {
     let start = Instant::now();
     let img = luz_reference::render(
         &scene,
-        &luz_reference::ReferenceOptions { supersample },
+        &luz_reference::ReferenceOptions {
+            supersample,
+            ..Default::default()
+        },
         &|_| {},
     );
     let took = start.elapsed();

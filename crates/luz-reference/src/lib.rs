@@ -7,6 +7,7 @@
 pub mod lights;
 mod raycast;
 
+pub use luz_model::Shading;
 pub use luz_scene::{Fog, Material, ViewLights};
 pub use raycast::{Hit, Tracer};
 
@@ -71,11 +72,17 @@ pub struct ReferenceOptions {
     /// (after the clamp and the fog, before quantization). 1 = the pixel centre only, as the
     /// GPU samples. 0 is taken as 1.
     pub supersample: u32,
+    /// Where the lighting is evaluated: per fragment (the spec's method), or per vertex and
+    /// interpolated (what the `vertex` tier draws, to test that tier apart from its error).
+    pub shading: Shading,
 }
 
 impl Default for ReferenceOptions {
     fn default() -> Self {
-        ReferenceOptions { supersample: 1 }
+        ReferenceOptions {
+            supersample: 1,
+            shading: Shading::Fragment,
+        }
     }
 }
 
@@ -141,7 +148,7 @@ pub fn render(
     options: &ReferenceOptions,
     progress: &(dyn Fn(u32) + Sync),
 ) -> ReferenceImage {
-    let tracer = Tracer::new(scene);
+    let tracer = Tracer::with_shading(scene, options.shading);
     let (w, h) = (scene.width, scene.height);
     let n = options.supersample.max(1);
     let done = AtomicU32::new(0);

@@ -3,6 +3,7 @@
 
 use crate::shade;
 use glam::{DMat3, DVec3, DVec4};
+use luz_model::Shading;
 use luz_scene::{Fog, Material, Scene, ViewLights};
 
 /// Side of a screen tile, pixels.
@@ -29,6 +30,8 @@ pub struct Hit {
     /// Perspective-correct barycentric coordinates of the hit (weights of the triangle's
     /// first, second and third vertex).
     pub barycentric: DVec3,
+    /// The triangle's index among the tracer's triangles.
+    pub id: u32,
 }
 
 /// A front-facing view-space triangle.
@@ -38,11 +41,15 @@ struct Tri {
     e1: DVec3,
     e2: DVec3,
     n: [DVec3; 3],
+    /// The colour lit at each vertex (per-vertex shading only).
+    vertex_colors: [DVec3; 3],
     /// Screen-space bounding box (min x, min y, max x, max y), in pixels, with a margin.
     bbox: [f64; 4],
     mesh: u32,
     face: u32,
     index: u32,
+    /// Its index in `Tracer::tris`.
+    id: u32,
 }
 
 /// A scene prepared for ray casting: view-space triangles, tiles, lights, materials.
@@ -63,12 +70,22 @@ pub struct Tracer {
     ambient: DVec3,
     lights: ViewLights,
     fog: Option<Fog>,
+    shading: Shading,
 }
 
 impl Tracer {
     /// Transforms every mesh of `scene` to view space (f64), culls back faces and triangles
-    /// wholly outside the depth range, and bins the rest to screen tiles.
+    /// wholly outside the depth range, and bins the rest to screen tiles. Hits are shaded per
+    /// fragment.
     pub fn new(scene: &Scene) -> Tracer {
+        Tracer::with_shading(scene, Shading::Fragment)
+    }
+
+    /// As [`Tracer::new`], shading hits as `shading` says: per fragment (the interpolated
+    /// normal, normalized, lit at the hit), or per vertex (each vertex lit with its own
+    /// normal, normalized, and the colours interpolated with the hit's perspective-correct
+    /// barycentric weights: Gouraud, as the `vertex` tier draws).
+    pub fn with_shading(scene: &Scene, shading: Shading) -> Tracer {
         let (w, h) = (scene.width, scene.height);
         let tan_y = (scene.camera.fov_radians() / 2.0).tan();
         let tan_x = tan_y * scene.aspect();
@@ -91,6 +108,7 @@ impl Tracer {
             ambient: scene.ambient,
             lights: scene.lights_in_view_space(),
             fog: scene.fog,
+            shading,
         };
         for (mi, mesh) in scene.meshes.iter().enumerate() {
             let mv = view * mesh.model_matrix();
@@ -146,15 +164,25 @@ impl Tracer {
                     continue;
                 }
                 let id = tracer.tris.len() as u32;
+                let n = [nrm[ia], nrm[ib], nrm[ic]];
+                let vertex_colors = match shading {
+                    Shading::Fragment => [DVec3::ZERO; 3],
+                    Shading::Vertex => {
+                        let lit = |p: DVec3, n: DVec3| tracer.shade_at(mi, p, n.normalize());
+                        [lit(a, n[0]), lit(b, n[1]), lit(c, n[2])]
+                    }
+                };
                 tracer.tris.push(Tri {
                     a,
                     e1,
                     e2,
-                    n: [nrm[ia], nrm[ib], nrm[ic]],
+                    n,
+                    vertex_colors,
                     bbox,
                     mesh: mi as u32,
                     face: data.face_ids[t],
                     index: t as u32,
+                    id,
                 });
                 let (tx0, ty0) = tracer.tile_of(bbox[0], bbox[1]);
                 let (tx1, ty1) = tracer.tile_of(bbox[2], bbox[3]);
@@ -264,6 +292,7 @@ impl Tracer {
                 position: t * d,
                 normal,
                 barycentric: DVec3::new(w0, u, v),
+                id: tri.id,
             }
         })
     }
@@ -271,17 +300,27 @@ impl Tracer {
     /// The shaded colour of a hit (the spec's shading, clamp and fog), or the background
     /// (the fog colour, black without fog).
     pub fn color_of(&self, hit: Option<&Hit>) -> DVec3 {
-        match hit {
-            Some(h) => shade(
-                &self.materials[h.mesh as usize],
-                self.ambient,
-                &self.lights,
-                self.fog.as_ref(),
-                h.position,
-                h.normal,
-            ),
-            None => self.background(),
+        match (hit, self.shading) {
+            (Some(h), Shading::Fragment) => self.shade_at(h.mesh as usize, h.position, h.normal),
+            (Some(h), Shading::Vertex) => {
+                let c = &self.tris[h.id as usize].vertex_colors;
+                let w = h.barycentric;
+                w.x * c[0] + w.y * c[1] + w.z * c[2]
+            }
+            (None, _) => self.background(),
         }
+    }
+
+    /// The spec's shading of mesh `mesh`'s material at view-space `p` with unit normal `n`.
+    fn shade_at(&self, mesh: usize, p: DVec3, n: DVec3) -> DVec3 {
+        shade(
+            &self.materials[mesh],
+            self.ambient,
+            &self.lights,
+            self.fog.as_ref(),
+            p,
+            n,
+        )
     }
 
     /// The background colour: the fog colour, or black without fog.

@@ -17,7 +17,14 @@ fn scene(name: &str) -> Scene {
 }
 
 fn draw(s: &Scene, supersample: u32) -> ReferenceImage {
-    render(s, &ReferenceOptions { supersample }, &|_| {})
+    render(
+        s,
+        &ReferenceOptions {
+            supersample,
+            ..Default::default()
+        },
+        &|_| {},
+    )
 }
 
 fn ndc(s: &Scene, x: f64, y: f64) -> (f64, f64) {

@@ -139,14 +139,35 @@ pub enum RenderError {
         pipeline: String,
     },
 
-    /// A pipeline was asked to draw to a target of another colour format.
-    #[error("internal error: a {pipeline:?} pipeline cannot draw to a {target:?} target")]
+    /// A pipeline was asked to draw to a target of another colour format or sample count.
+    #[error(
+        "internal error: a {pipeline:?} pipeline ({samples} samples a pixel) cannot draw to a {target:?} target ({target_samples} samples)",
+        pipeline = pipeline.0,
+        samples = pipeline.1,
+        target = target.0,
+        target_samples = target.1
+    )]
     FormatMismatch {
-        /// The pipeline's format.
-        pipeline: ColorFormat,
-        /// The target's format.
-        target: ColorFormat,
+        /// The pipeline's format and samples a pixel.
+        pipeline: (ColorFormat, u32),
+        /// The target's format and samples a pixel.
+        target: (ColorFormat, u32),
     },
+
+    /// A multisampled tier asked of a colour format that cannot be multisampled and resolved.
+    #[error(
+        "{samples}× multisampling is not available in {format:?} (an .exr output): use a .png output, or a tier with one sample a pixel"
+    )]
+    Samples {
+        /// The samples a pixel asked for.
+        samples: u32,
+        /// The colour format.
+        format: ColorFormat,
+    },
+
+    /// A GPU function was asked to draw the CPU reference's tier.
+    #[error("the {0} tier is rendered by the f64 CPU reference, not the GPU")]
+    NotAGpuTier(luz_model::Tier),
 
     /// A target of a size the device cannot hold (the scene's check should have refused it).
     #[error(
@@ -218,6 +239,8 @@ impl RenderError {
             | RenderError::UnknownBackend(_)
             | RenderError::Device { .. }
             | RenderError::UnsupportedOutput(_)
+            | RenderError::Samples { .. }
+            | RenderError::NotAGpuTier(_)
             | RenderError::Write { .. } => 2,
             RenderError::Scene(_)
             | RenderError::Shader { .. }
@@ -347,10 +370,10 @@ mod tests {
             ),
             (
                 RenderError::FormatMismatch {
-                    pipeline: ColorFormat::Rgba8Unorm,
-                    target: ColorFormat::Rgba32Float,
+                    pipeline: (ColorFormat::Rgba8Unorm, 4),
+                    target: (ColorFormat::Rgba32Float, 1),
                 },
-                "internal error: a Rgba8Unorm pipeline cannot draw to a Rgba32Float target",
+                "internal error: a Rgba8Unorm pipeline (4 samples a pixel) cannot draw to a Rgba32Float target (1 samples)",
             ),
             (
                 RenderError::PermutationMismatch {
@@ -363,6 +386,26 @@ mod tests {
         for (err, text) in cases {
             assert_eq!(err.to_string(), text);
             assert_eq!(err.exit_code(), 1);
+        }
+    }
+
+    #[test]
+    fn what_a_tier_cannot_do_is_a_usage_error() {
+        let samples = RenderError::Samples {
+            samples: 4,
+            format: ColorFormat::Rgba32Float,
+        };
+        assert_eq!(
+            samples.to_string(),
+            "4× multisampling is not available in Rgba32Float (an .exr output): use a .png output, or a tier with one sample a pixel"
+        );
+        let cpu = RenderError::NotAGpuTier(luz_model::Tier::Reference);
+        assert_eq!(
+            cpu.to_string(),
+            "the reference tier is rendered by the f64 CPU reference, not the GPU"
+        );
+        for e in [samples, cpu] {
+            assert_eq!(e.exit_code(), 2, "{e}");
         }
     }
 }

@@ -214,6 +214,12 @@ impl Gpu {
         self.startup
     }
 
+    /// Whether the device has f16 arithmetic in shaders (`SHADER_F16`, requested when the
+    /// adapter offers it).
+    pub fn has_shader_f16(&self) -> bool {
+        self.device.features().contains(wgpu::Features::SHADER_F16)
+    }
+
     /// What a scene may ask of this device: the image size is bounded by
     /// `max_texture_dimension_2d`; the lights by `max_uniform_buffer_binding_size`, each type's
     /// count the most that fits with no light of the other types (and with fog, the worst case).
@@ -233,11 +239,18 @@ pub fn scene_limits(limits: &wgpu::Limits) -> SceneLimits {
     }
 }
 
-/// Opens a device with the adapter's own limits (the largest textures and uniform blocks it has).
+/// The optional features luz uses where the adapter has them: GPU timestamps (frame times of
+/// `cargo xtask tradeoff`) and f16 arithmetic in shaders (its half-precision row).
+pub const OPTIONAL_FEATURES: wgpu::Features =
+    wgpu::Features::TIMESTAMP_QUERY.union(wgpu::Features::SHADER_F16);
+
+/// Opens a device with the adapter's own limits (the largest textures and uniform blocks it has)
+/// and those of [`OPTIONAL_FEATURES`] it offers.
 fn open(adapter: &wgpu::Adapter) -> Result<(wgpu::Device, wgpu::Queue), wgpu::RequestDeviceError> {
     let desc = wgpu::DeviceDescriptor {
         label: Some("luz"),
         required_limits: adapter.limits(),
+        required_features: adapter.features() & OPTIONAL_FEATURES,
         ..Default::default()
     };
     pollster::block_on(adapter.request_device(&desc))

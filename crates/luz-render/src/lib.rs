@@ -27,10 +27,12 @@ pub mod uniforms;
 
 pub use error::RenderError;
 pub use gpu::{AdapterSummary, Gpu, GpuOptions};
+pub use luz_model::{GpuTier, Shading, Tier, UnknownTier};
 pub use output::{OutputKind, Saved, encode, save};
 pub use pixels::{Image, ImageData};
 pub use render::{
-    CheckedScene, ColorFormat, Frame, PendingShaders, Rendered, Renderer, SceneBuffers, Shaders,
-    Target, Timings, check_scene, format_for, render_scene, render_scene_with, render_to_file,
-    render_to_file_with,
+    CheckedScene, ColorFormat, FRAGMENT_TIER, Frame, FrameTime, FrameTimer, PendingShaders,
+    Rendered, Renderer, SceneBuffers, Shaders, Specialization, Target, Timings, UBER_MAX,
+    check_scene, format_for, render_scene, render_scene_tier, render_scene_with, render_to_file,
+    render_to_file_with, scene_tier,
 };

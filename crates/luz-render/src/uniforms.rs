@@ -143,6 +143,55 @@ pub fn lights_bytes(ambient: DVec3, lights: &ViewLights, fog: Option<&Fog>) -> V
     out
 }
 
+/// Bytes of the uber-shader's `ivec4 counts` after its lights and fog.
+pub const UBER_COUNTS_BYTES: usize = 16;
+// `counts` holds a count per kind and the fog switch: a fourth kind needs a wider block in
+// uber.frag and here.
+const _: () = assert!(
+    luz_model::LightKind::COUNT < 4,
+    "uber.frag's ivec4 counts holds three kinds and the fog switch"
+);
+
+/// The size of the uber-shader's `Lights` block compiled at `max` (fog always declared).
+pub fn uber_lights_size(max: LightConfig) -> usize {
+    lights_size(max.with_fog(true)) + UBER_COUNTS_BYTES
+}
+
+/// The bytes of the uber-shader's `Lights` block compiled at `max`: each kind's array at its
+/// maximum (the scene's lights first, zeros after), the fog (zeros without), then the counts
+/// (point, directional, spot, fog on) as i32. `None` when the lights exceed `max`.
+pub fn uber_lights_bytes(
+    ambient: DVec3,
+    lights: &ViewLights,
+    fog: Option<&Fog>,
+    max: LightConfig,
+) -> Option<Vec<u8>> {
+    let mut out = Vec::with_capacity(uber_lights_size(max));
+    out.extend(uniform_bytes(&LightsHeader {
+        ambient: v3(ambient),
+    }));
+    let mut counts = [0i32; 4];
+    for (i, k) in KINDS.iter().enumerate() {
+        let n = lights.count(k.kind);
+        let room = max.count(k.kind) as usize;
+        if n > room {
+            return None;
+        }
+        for light in lights.of_kind(k.kind) {
+            out.extend(light.gpu_bytes());
+        }
+        out.resize(out.len() + (room - n) * k.gpu_size, 0);
+        counts[i] = n as i32;
+    }
+    match fog {
+        Some(f) => out.extend(uniform_bytes(&FogUniform::of(f))),
+        None => out.resize(out.len() + uniform_size::<FogUniform>(), 0),
+    }
+    counts[3] = i32::from(fog.is_some());
+    out.extend(counts.iter().flat_map(|c| c.to_le_bytes()));
+    Some(out)
+}
+
 /// The bytes of the scene's `Lights` block (lights in view space).
 pub fn scene_lights_bytes(scene: &Scene) -> Vec<u8> {
     lights_bytes(

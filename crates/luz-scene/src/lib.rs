@@ -29,8 +29,8 @@ mod raw;
 pub use error::{SceneError, SceneErrorKind, SourceContext, line_column, line_text};
 // Each kind's world-space and view-space light, so that a new kind needs no line here.
 pub use lights::*;
-pub use luz_model::LightConfig;
 pub use luz_model::kinds::*;
+pub use luz_model::{LightConfig, Tier};
 pub use mesh::{
     DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, MeshData, RINGS_RANGE, SEGMENTS_RANGE,
     SUBDIVISIONS_RANGE, Shape,
@@ -60,6 +60,10 @@ pub mod defaults {
     pub const NEAR: f64 = 0.1;
     /// `camera.far`.
     pub const FAR: f64 = 100.0;
+    /// `render.supersample`: samples a side of a pixel of the reference tier.
+    pub const SUPERSAMPLE: u32 = 4;
+    /// The values `render.supersample` may take.
+    pub const SUPERSAMPLE_RANGE: std::ops::RangeInclusive<u32> = 1..=16;
     /// `intensity` of every light.
     pub const INTENSITY: DVec3 = DVec3::ONE;
     /// `attenuation` of point and spot lights: no attenuation.
@@ -217,8 +221,29 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// The fog, if any.
     pub fog: Option<Fog>,
+    /// The `[render]` table: the quality tier.
+    pub render: RenderSettings,
     /// Where some values are in `source`.
     pub spans: Spans,
+}
+
+/// The `[render]` table: how the scene is drawn unless the command line says otherwise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RenderSettings {
+    /// `render.tier` (default `fragment`).
+    pub tier: Tier,
+    /// `render.supersample`: n × n samples a pixel for the `reference` tier (default
+    /// [`defaults::SUPERSAMPLE`]).
+    pub supersample: u32,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            tier: Tier::default(),
+            supersample: defaults::SUPERSAMPLE,
+        }
+    }
 }
 
 /// Parses and validates the scene `text`; `path` is used in error messages.

@@ -6,7 +6,7 @@ use crate::mesh::{
     DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, RINGS_RANGE, SEGMENTS_RANGE,
     SUBDIVISIONS_RANGE, Shape,
 };
-use crate::{Camera, Fog, Material, Mesh, Scene, Spans, defaults};
+use crate::{Camera, Fog, Material, Mesh, RenderSettings, Scene, Spans, defaults};
 use glam::DVec3;
 use luz_model::LightKind;
 use serde::Deserialize;
@@ -35,6 +35,7 @@ macro_rules! raw_scene {
                 $key: Vec<Sp<$raw>>,
             )*
             fog: Option<Sp<RawFog>>,
+            render: Option<Sp<RawRender>>,
         }
 
         impl RawScene {
@@ -98,6 +99,13 @@ struct RawMaterial {
 struct RawFog {
     density: Sp<f64>,
     color: Option<RawV3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRender {
+    tier: Option<Sp<String>>,
+    supersample: Option<Sp<u32>>,
 }
 
 /// The explanation shared by every attenuation rule.
@@ -298,6 +306,11 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
         }
     };
 
+    let render = match &raw.render {
+        None => RenderSettings::default(),
+        Some(r) => render_settings(cx, r.get_ref())?,
+    };
+
     Ok(Scene {
         path: cx.path.to_path_buf(),
         source: cx.src.to_string(),
@@ -308,8 +321,39 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
         meshes,
         lights,
         fog,
+        render,
         spans,
     })
+}
+
+/// The `[render]` table: the quality tier and the reference's supersampling.
+fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
+    let d = RenderSettings::default();
+    let tier = match &r.tier {
+        None => d.tier,
+        Some(t) => t.get_ref().parse().map_err(|e: luz_model::UnknownTier| {
+            cx.invalid(t.span(), "render.tier", e.to_string())
+        })?,
+    };
+    let supersample = match &r.supersample {
+        None => d.supersample,
+        Some(n) => {
+            let v = *n.get_ref();
+            if !defaults::SUPERSAMPLE_RANGE.contains(&v) {
+                return Err(cx.invalid(
+                    n.span(),
+                    "render.supersample",
+                    format!(
+                        "must be between {} and {} (samples a side of each pixel of the reference tier)",
+                        defaults::SUPERSAMPLE_RANGE.start(),
+                        defaults::SUPERSAMPLE_RANGE.end()
+                    ),
+                ));
+            }
+            v
+        }
+    };
+    Ok(RenderSettings { tier, supersample })
 }
 
 fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {

@@ -13,9 +13,12 @@ use crate::diagnostic::{Diagnostic, Location};
 use crate::{DEFAULT_MAX_LIGHTS, Planned, ShaderSet, plan};
 
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
-/// default scene's permutation, the largest of the default matrix, the vertex shader, and the
-/// lighting probe with one light of each type.
+/// default scene's permutation, the largest of the default matrix, the vertex shader, the
+/// Gouraud (vertex tier) pair in the default scene's permutation, the lighting probe with one
+/// light of each type, and the uber-shader at the matrix's maxima.
 pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
+    ("gouraud.frag", "default"),
+    ("gouraud.vert", "p2-d1-s1-fog"),
     ("phong.vert", "default"),
     ("phong.frag", "p0-d0-s0-nofog"),
     ("phong.frag", "p1-d0-s0-nofog"),
@@ -25,6 +28,7 @@ pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
     ("phong.frag", "p2-d1-s1-fog"),
     ("phong.frag", "p3-d3-s3-fog"),
     ("probe.comp", "p1-d1-s1-fog"),
+    ("uber.frag", "p3-d3-s3-fog"),
 ];
 
 /// Where the snapshot files are, relative to the workspace root.

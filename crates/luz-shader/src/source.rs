@@ -84,6 +84,8 @@ pub const SOURCE_EXTENSIONS: &[&str] = &[
 
 /// The repository's shaders, compiled into the crate so that a built binary needs no checkout.
 const BUILTIN: &[(&str, &[u8])] = builtin_files![
+    "gouraud.frag",
+    "gouraud.vert",
     "lighting.glsl",
     "lights_block.glsl",
     "material.glsl",
@@ -92,6 +94,7 @@ const BUILTIN: &[(&str, &[u8])] = builtin_files![
     "phong.vert",
     "probe.comp",
     "shade.glsl",
+    "uber.frag",
 ];
 
 impl ShaderSet {

@@ -7,6 +7,7 @@ use luz_scene::Scene;
 use luz_shader::LightConfig;
 use wgpu::util::DeviceExt;
 
+use super::shaders::Specialization;
 use super::{CheckedScene, ColorFormat, Renderer, scoped};
 use crate::error::RenderError;
 use crate::gpu::Gpu;
@@ -120,6 +121,28 @@ fn check_size(block: &'static str, actual: usize, expected: u64) -> Result<(), R
     }
 }
 
+/// The bytes of the `Lights` block `renderer` reads for `scene`: the scene's permutation must
+/// be the pipeline's, or within the uber-shader's maxima.
+fn lights_for(renderer: &Renderer, scene: &CheckedScene<'_>) -> Result<Vec<u8>, RenderError> {
+    let mismatch = || RenderError::PermutationMismatch {
+        scene: scene.config().name(),
+        pipeline: renderer.config.name(),
+    };
+    match renderer.specialization {
+        Specialization::Specialized if scene.config() == renderer.config => {
+            Ok(uniforms::scene_lights_bytes(scene))
+        }
+        Specialization::Specialized => Err(mismatch()),
+        Specialization::Uber => uniforms::uber_lights_bytes(
+            scene.ambient,
+            &scene.lights_in_view_space(),
+            scene.fog.as_ref(),
+            renderer.config,
+        )
+        .ok_or_else(mismatch),
+    }
+}
+
 impl SceneBuffers {
     /// Uploads `scene`'s meshes (positions and normals as f32) and uniforms for `renderer`.
     pub fn new(
@@ -128,16 +151,10 @@ impl SceneBuffers {
         scene: &CheckedScene<'_>,
     ) -> Result<SceneBuffers, RenderError> {
         let start = Instant::now();
-        let config = scene.config();
+        let config = renderer.config;
+        let lights_bytes = lights_for(renderer, scene)?;
         let scene = scene.scene();
-        if config != renderer.config {
-            return Err(RenderError::PermutationMismatch {
-                scene: config.name(),
-                pipeline: renderer.config.name(),
-            });
-        }
         let camera_bytes = uniform_bytes(&CameraUniform::of(scene));
-        let lights_bytes = uniforms::scene_lights_bytes(scene);
         for (block, bytes, expected) in [
             ("Camera", &camera_bytes, renderer.sizes.camera),
             ("Lights", &lights_bytes, renderer.sizes.lights),

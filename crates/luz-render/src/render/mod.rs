@@ -4,7 +4,8 @@
 //!
 //! The parts are kept apart so that a benchmark can draw many frames with one pipeline:
 //! - [`Shaders`] ([`shaders`]): the permutation compiled by the shader crate;
-//! - [`Renderer`] ([`pipeline`]): the pipeline of one light configuration and colour format;
+//! - [`Renderer`] ([`pipeline`]): the pipeline of one light configuration, tier
+//!   ([`luz_model::Tier`]: where the lighting is evaluated, samples a pixel) and colour format;
 //! - [`SceneBuffers`] ([`buffers`]): a scene's vertex, index and uniform buffers and its bind
 //!   groups;
 //! - [`Target`] ([`target`]): the colour and depth textures of one size and the readback
@@ -30,11 +31,14 @@ use crate::gpu::Gpu;
 use crate::output::{OutputKind, save};
 use crate::pixels::Image;
 use crate::uniforms;
-use luz_model::{KINDS, KindInfo, LightConfig};
+use luz_model::{GpuTier, KINDS, KindInfo, LightConfig};
 
 pub use buffers::SceneBuffers;
-pub use pipeline::{BlockSizes, DEPTH_FORMAT, Renderer};
-pub use shaders::{FRAGMENT_SHADER, PendingShaders, Shaders, VERTEX_SHADER};
+pub use pipeline::{BlockSizes, DEPTH_FORMAT, FrameTime, FrameTimer, Renderer};
+pub use shaders::{
+    FRAGMENT_SHADER, FRAGMENT_TIER, PendingShaders, Shaders, Specialization, UBER_MAX, UBER_SHADER,
+    VERTEX_SHADER,
+};
 pub use target::{Target, padded_bytes_per_row};
 pub use timings::Timings;
 
@@ -219,15 +223,37 @@ fn lights_too_large(scene: &Scene, config: LightConfig, size: u64, max: u64) -> 
     )
 }
 
-/// Renders `scene` on `gpu` to `format`: [`check_scene`] first, then the shaders, the
-/// pipeline, the buffers, a target and one frame.
+/// The GPU tier a scene's `[render]` table asks for; the `reference` tier is not drawn by the
+/// GPU.
+pub fn scene_tier(scene: &Scene) -> Result<GpuTier, RenderError> {
+    let tier = scene.render.tier;
+    tier.gpu().ok_or(RenderError::NotAGpuTier(tier))
+}
+
+/// Renders `scene` on `gpu` to `format` in the tier of its `[render]` table: [`check_scene`]
+/// first, then the shaders, the pipeline, the buffers, a target and one frame.
 pub fn render_scene(
     gpu: &Gpu,
     scene: &Scene,
     format: ColorFormat,
 ) -> Result<Rendered, RenderError> {
+    render_scene_tier(gpu, scene, format, scene_tier(scene)?)
+}
+
+/// As [`render_scene`] in `tier`, whatever the scene's table says.
+pub fn render_scene_tier(
+    gpu: &Gpu,
+    scene: &Scene,
+    format: ColorFormat,
+    tier: GpuTier,
+) -> Result<Rendered, RenderError> {
     let scene = check_scene(gpu, scene)?;
-    render_scene_with(gpu, &scene, format, Shaders::compile(scene.config())?)
+    render_scene_with(
+        gpu,
+        &scene,
+        format,
+        Shaders::compile_tier(scene.config(), tier)?,
+    )
 }
 
 /// As [`render_scene`] for a checked scene whose shaders are already compiled (by
@@ -238,9 +264,10 @@ pub fn render_scene_with(
     format: ColorFormat,
     shaders: Shaders,
 ) -> Result<Rendered, RenderError> {
+    let samples = shaders.tier.samples;
     let renderer = Renderer::from_shaders(gpu, shaders, format)?;
     let buffers = SceneBuffers::new(gpu, &renderer, scene)?;
-    let target = Target::new(gpu, scene, format)?;
+    let target = Target::multisampled(gpu, scene.width, scene.height, format, samples)?;
     let frame = renderer.draw(gpu, &buffers, &target)?;
     Ok(Rendered {
         image: frame.image,
@@ -265,13 +292,19 @@ pub fn format_for(path: &Path) -> Result<ColorFormat, RenderError> {
     })
 }
 
-/// Renders `scene` to `path` (`.png`: `Rgba8Unorm`; `.exr`: `Rgba32Float`), written atomically.
-/// The extension and the scene are checked before anything is drawn; nothing is written when
-/// anything fails.
+/// Renders `scene` to `path` (`.png`: `Rgba8Unorm`; `.exr`: `Rgba32Float`) in the tier of its
+/// `[render]` table, written atomically. The extension and the scene are checked before
+/// anything is drawn; nothing is written when anything fails.
 pub fn render_to_file(gpu: &Gpu, scene: &Scene, path: &Path) -> Result<Timings, RenderError> {
     format_for(path)?;
+    let tier = scene_tier(scene)?;
     let scene = check_scene(gpu, scene)?;
-    render_to_file_with(gpu, &scene, path, Shaders::compile(scene.config())?)
+    render_to_file_with(
+        gpu,
+        &scene,
+        path,
+        Shaders::compile_tier(scene.config(), tier)?,
+    )
 }
 
 /// As [`render_to_file`] for a checked scene whose shaders are already compiled (by

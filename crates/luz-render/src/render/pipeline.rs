@@ -1,15 +1,16 @@
 //! The render pipeline: shader modules from the naga modules (no second parse), the bind
-//! group layouts of sets 0 and 1, depth32 less-than, back faces culled (front = CCW), and the
-//! draw of one frame.
+//! group layouts of sets 0 and 1, depth32 less-than, back faces culled (front = CCW), the
+//! tier's samples a pixel, and the draw of one frame.
 
 use std::borrow::Cow;
 use std::num::NonZeroU64;
 use std::time::{Duration, Instant};
 
+use luz_model::GpuTier;
 use luz_shader::{Compiled, LightConfig};
 
-use super::shaders::{FRAGMENT_SHADER, Shaders, VERTEX_SHADER};
-use super::{CheckedScene, ColorFormat, Frame, SceneBuffers, Target, scoped};
+use super::shaders::{Shaders, Specialization};
+use super::{CheckedScene, ColorFormat, Frame, SceneBuffers, Target, map_for_reading, scoped};
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 
@@ -27,11 +28,13 @@ pub struct BlockSizes {
     pub object: u64,
 }
 
-/// The render pipeline of one light configuration and colour format, with its bind group
+/// The render pipeline of one light configuration, tier and colour format, with its bind group
 /// layouts: set 0 (camera at binding 0, lights at binding 1) and set 1 (the object).
 #[derive(Debug)]
 pub struct Renderer {
     pub(super) config: LightConfig,
+    pub(super) tier: GpuTier,
+    pub(super) specialization: Specialization,
     pub(super) format: ColorFormat,
     pipeline: wgpu::RenderPipeline,
     pub(super) frame_layout: wgpu::BindGroupLayout,
@@ -64,13 +67,24 @@ const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
 
 impl Renderer {
-    /// Compiles the shaders a checked scene needs and creates the pipeline for `format`.
+    /// Compiles the shaders a checked scene needs (per-pixel Phong, one sample a pixel) and
+    /// creates the pipeline for `format`.
     pub fn new(
         gpu: &Gpu,
         scene: &CheckedScene<'_>,
         format: ColorFormat,
     ) -> Result<Renderer, RenderError> {
         Renderer::from_shaders(gpu, Shaders::compile(scene.config())?, format)
+    }
+
+    /// As [`Renderer::new`] for a GPU tier.
+    pub fn with_tier(
+        gpu: &Gpu,
+        scene: &CheckedScene<'_>,
+        tier: GpuTier,
+        format: ColorFormat,
+    ) -> Result<Renderer, RenderError> {
+        Renderer::from_shaders(gpu, Shaders::compile_tier(scene.config(), tier)?, format)
     }
 
     /// Creates the pipeline from shaders already compiled.
@@ -80,8 +94,11 @@ impl Renderer {
         format: ColorFormat,
     ) -> Result<Renderer, RenderError> {
         let start = Instant::now();
-        let (config, compile_time) = (shaders.config, shaders.compile_time);
+        let (config, tier, compile_time) = (shaders.config, shaders.tier, shaders.compile_time);
+        let specialization = shaders.specialization;
+        check_samples(gpu, tier, format)?;
         let sizes = block_sizes(&shaders)?;
+        let lights_stage = shaders.lights_stage();
         let device = &gpu.device;
         let built = scoped(gpu, "creating the render pipeline", || {
             let module = |label: &str, compiled: Compiled| {
@@ -90,13 +107,14 @@ impl Renderer {
                     source: wgpu::ShaderSource::Naga(Cow::Owned(compiled.module)),
                 })
             };
-            let vs = module(VERTEX_SHADER, shaders.vertex);
-            let fs = module(FRAGMENT_SHADER, shaders.fragment);
+            let (vs, fs) = (shaders.vertex, shaders.fragment);
+            let vs = module(&vs.permutation.label(), vs);
+            let fs = module(&fs.permutation.label(), fs);
             let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("set 0: camera, lights"),
                 entries: &[
                     uniform_entry(0, wgpu::ShaderStages::VERTEX, sizes.camera),
-                    uniform_entry(1, wgpu::ShaderStages::FRAGMENT, sizes.lights),
+                    uniform_entry(1, lights_stage, sizes.lights),
                 ],
             });
             let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -112,12 +130,14 @@ impl Renderer {
                 bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
                 immediate_size: 0,
             });
-            let pipeline = render_pipeline(device, &layout, &vs, &fs, format);
+            let pipeline = render_pipeline(device, &layout, (&vs, &fs), format, tier.samples);
             (pipeline, frame_layout, object_layout)
         })?;
         let (pipeline, frame_layout, object_layout) = built;
         Ok(Renderer {
             config,
+            tier,
+            specialization,
             format,
             pipeline,
             frame_layout,
@@ -131,6 +151,16 @@ impl Renderer {
     /// The light configuration the pipeline was compiled for.
     pub fn config(&self) -> LightConfig {
         self.config
+    }
+
+    /// The tier it draws: where it shades, and the samples a pixel.
+    pub fn tier(&self) -> GpuTier {
+        self.tier
+    }
+
+    /// The scene's own permutation, or the uber-shader.
+    pub fn specialization(&self) -> Specialization {
+        self.specialization
     }
 
     /// The colour format it draws to.
@@ -160,10 +190,60 @@ impl Renderer {
         scene: &SceneBuffers,
         target: &Target,
     ) -> Result<Frame, RenderError> {
-        if target.format != self.format {
+        let start = Instant::now();
+        let encoder = self.encode(gpu, scene, target, None)?;
+        let pixels = target.read_back(gpu, encoder)?;
+        Ok(Frame {
+            image: pixels,
+            time: start.elapsed(),
+        })
+    }
+
+    /// Draws one frame of `scene` into `target` without reading it back, and measures it: the
+    /// wall time from the submit to the GPU's work done, and with `timer` the GPU's own
+    /// timestamps around the render pass.
+    pub fn time_frame(
+        &self,
+        gpu: &Gpu,
+        scene: &SceneBuffers,
+        target: &Target,
+        timer: Option<&FrameTimer>,
+    ) -> Result<FrameTime, RenderError> {
+        let mut encoder = self.encode(gpu, scene, target, timer)?;
+        if let Some(t) = timer {
+            t.resolve(&mut encoder);
+        }
+        let start = Instant::now();
+        scoped(gpu, "drawing the frame", || {
+            gpu.queue.submit([encoder.finish()]);
+        })?;
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::gpu("waiting for the frame", e))?;
+        let wall = start.elapsed();
+        let gpu_time = match timer {
+            Some(t) => Some(t.read(gpu)?),
+            None => None,
+        };
+        Ok(FrameTime {
+            wall,
+            gpu: gpu_time,
+        })
+    }
+
+    /// The command encoder with one frame's render pass recorded (timestamps written around
+    /// it when `timer` is given).
+    fn encode(
+        &self,
+        gpu: &Gpu,
+        scene: &SceneBuffers,
+        target: &Target,
+        timer: Option<&FrameTimer>,
+    ) -> Result<wgpu::CommandEncoder, RenderError> {
+        if target.format != self.format || target.samples != self.tier.samples {
             return Err(RenderError::FormatMismatch {
-                pipeline: self.format,
-                target: target.format,
+                pipeline: (self.format, self.tier.samples),
+                target: (target.format, target.samples),
             });
         }
         if scene.config != self.config {
@@ -172,18 +252,17 @@ impl Renderer {
                 pipeline: self.config.name(),
             });
         }
-        let start = Instant::now();
         let device = &gpu.device;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
         });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("phong"),
+                label: Some("lighting"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target.color_view,
+                    view: target.attachment(),
                     depth_slice: None,
-                    resolve_target: None,
+                    resolve_target: target.resolve_target(),
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(scene.clear),
                         store: wgpu::StoreOp::Store,
@@ -197,7 +276,7 @@ impl Renderer {
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: timer.map(FrameTimer::pass_writes),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -210,41 +289,150 @@ impl Renderer {
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }
         }
-        let pixels = target.read_back(gpu, encoder)?;
-        Ok(Frame {
-            image: pixels,
-            time: start.elapsed(),
-        })
+        Ok(encoder)
     }
 }
 
-/// The sizes of the three uniform blocks as the shaders reflect them; the `Object` block must be
-/// the same in both stages.
+/// The time of one frame drawn by [`Renderer::time_frame`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameTime {
+    /// From the submit to the GPU's work done (the frame's work, and the driver's overhead).
+    pub wall: Duration,
+    /// Between the GPU's timestamps at the start and the end of the render pass, when the
+    /// frame was timed with a [`FrameTimer`].
+    pub gpu: Option<Duration>,
+}
+
+/// GPU timestamps around a render pass: a query set of two, resolved into a buffer and read
+/// back. Only on devices with `TIMESTAMP_QUERY` ([`FrameTimer::new`] says `None` otherwise).
+#[derive(Debug)]
+pub struct FrameTimer {
+    queries: wgpu::QuerySet,
+    resolved: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    period_ns: f32,
+}
+
+impl FrameTimer {
+    /// A timer, if the device can write timestamps.
+    pub fn new(gpu: &Gpu) -> Option<FrameTimer> {
+        if !gpu
+            .device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
+        {
+            return None;
+        }
+        let device = &gpu.device;
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 16,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        Some(FrameTimer {
+            queries: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("frame timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            }),
+            resolved: buffer(
+                "timestamps",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            readback: buffer(
+                "timestamps, read back",
+                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            ),
+            period_ns: gpu.queue.get_timestamp_period(),
+        })
+    }
+
+    fn pass_writes(&self) -> wgpu::RenderPassTimestampWrites<'_> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(0),
+            end_of_pass_write_index: Some(1),
+        }
+    }
+
+    fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.resolve_query_set(&self.queries, 0..2, &self.resolved, 0);
+        encoder.copy_buffer_to_buffer(&self.resolved, 0, &self.readback, 0, 16);
+    }
+
+    fn read(&self, gpu: &Gpu) -> Result<Duration, RenderError> {
+        let slice = self.readback.slice(..);
+        map_for_reading(
+            gpu,
+            &slice,
+            "waiting for the timestamps",
+            "reading the timestamps",
+        )?;
+        let ticks: [u64; 2] = {
+            let view = slice
+                .get_mapped_range()
+                .map_err(|e| RenderError::gpu("reading the timestamps", e))?;
+            bytemuck::pod_read_unaligned(&view[..16])
+        };
+        self.readback.unmap();
+        let ns = ticks[1].saturating_sub(ticks[0]) as f64 * f64::from(self.period_ns);
+        Ok(Duration::from_secs_f64(ns * 1e-9))
+    }
+}
+
+/// The sizes of the three uniform blocks as the shaders reflect them (`Lights` from the stage
+/// that shades); the `Object` block must be the same in both stages where both declare it.
 fn block_sizes(shaders: &Shaders) -> Result<BlockSizes, RenderError> {
     let sizes = BlockSizes {
         camera: Shaders::block_size(&shaders.vertex, 0, 0)?,
-        lights: Shaders::block_size(&shaders.fragment, 0, 1)?,
-        object: Shaders::block_size(&shaders.fragment, 1, 0)?,
+        lights: Shaders::block_size(shaders.lighting(), 0, 1)?,
+        object: Shaders::block_size(&shaders.vertex, 1, 0)?,
     };
-    let vertex_object = Shaders::block_size(&shaders.vertex, 1, 0)?;
-    if vertex_object != sizes.object {
+    if let Some(fragment) = Shaders::declared_size(&shaders.fragment, 1, 0)
+        && fragment != sizes.object
+    {
         return Err(RenderError::StageLayout {
             block: "Object",
-            vertex: vertex_object,
-            fragment: sizes.object,
+            vertex: sizes.object,
+            fragment,
         });
     }
     Ok(sizes)
 }
 
-/// The Phong pipeline: interleaved position + normal, back faces culled, depth less-than, one
-/// colour target of `format`.
+/// Refuses a tier whose samples a pixel `format` cannot be drawn with and resolved from. Only
+/// WebGPU's guarantees count (luz requests no adapter-specific format features): `Rgba8Unorm`
+/// and `Depth32Float` take 4 samples; `Rgba32Float` takes 1.
+fn check_samples(gpu: &Gpu, tier: GpuTier, format: ColorFormat) -> Result<(), RenderError> {
+    let features = gpu.device.features();
+    let color = format.wgpu().guaranteed_format_features(features).flags;
+    let depth = DEPTH_FORMAT.guaranteed_format_features(features).flags;
+    let resolves =
+        tier.samples == 1 || color.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE);
+    if color.sample_count_supported(tier.samples)
+        && depth.sample_count_supported(tier.samples)
+        && resolves
+    {
+        Ok(())
+    } else {
+        Err(RenderError::Samples {
+            samples: tier.samples,
+            format,
+        })
+    }
+}
+
+/// The lighting pipeline: interleaved position + normal, back faces culled, depth less-than, one
+/// colour target of `format`, `samples` a pixel.
 fn render_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
-    vs: &wgpu::ShaderModule,
-    fs: &wgpu::ShaderModule,
+    (vs, fs): (&wgpu::ShaderModule, &wgpu::ShaderModule),
     format: ColorFormat,
+    samples: u32,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("phong"),
@@ -272,7 +460,10 @@ fn render_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: Default::default(),
+        multisample: wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        },
         fragment: Some(wgpu::FragmentState {
             module: fs,
             entry_point: Some("main"),

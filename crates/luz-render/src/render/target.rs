@@ -1,6 +1,7 @@
-//! The render target: colour and depth textures of one size, and the readback of the colour
-//! texture through a buffer whose rows are padded to wgpu's 256-byte alignment, gathered back
-//! into tightly packed rows.
+//! The render target: colour and depth textures of one size (multisampled ones beside a
+//! single-sampled colour texture they resolve into, for the `msaa4` tier), and the readback of
+//! the colour texture through a buffer whose rows are padded to wgpu's 256-byte alignment,
+//! gathered back into tightly packed rows.
 
 use super::{CheckedScene, ColorFormat, DEPTH_FORMAT, map_for_reading, scoped};
 use crate::error::RenderError;
@@ -11,14 +12,20 @@ use crate::pixels::Image;
 /// bands of rows.
 const MAX_READBACK_BYTES: u64 = 64 << 20;
 
-/// The colour and depth textures of one size and format, and the readback buffer.
+/// The colour and depth textures of one size, format and sample count, and the readback
+/// buffer.
 #[derive(Debug)]
 pub struct Target {
     width: u32,
     height: u32,
     pub(super) format: ColorFormat,
+    pub(super) samples: u32,
+    /// The single-sampled colour texture that is read back.
     color: wgpu::Texture,
-    pub(super) color_view: wgpu::TextureView,
+    color_view: wgpu::TextureView,
+    /// With more than one sample a pixel: the multisampled colour texture drawn into and
+    /// resolved into `color`.
+    multisampled: Option<(wgpu::Texture, wgpu::TextureView)>,
     _depth: wgpu::Texture,
     pub(super) depth_view: wgpu::TextureView,
     /// Bytes per row in the readback buffer: a multiple of 256.
@@ -51,6 +58,18 @@ impl Target {
         height: u32,
         format: ColorFormat,
     ) -> Result<Target, RenderError> {
+        Target::multisampled(gpu, width, height, format, 1)
+    }
+
+    /// As [`Target::with_size`], with `samples` a pixel (1, or what the renderer's tier draws:
+    /// 4 for `msaa4`).
+    pub fn multisampled(
+        gpu: &Gpu,
+        width: u32,
+        height: u32,
+        format: ColorFormat,
+        samples: u32,
+    ) -> Result<Target, RenderError> {
         let limits = gpu.device.limits();
         let max = limits.max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
@@ -68,12 +87,12 @@ impl Target {
                 height,
                 depth_or_array_layers: 1,
             };
-            let texture = |label: &str, format: wgpu::TextureFormat, usage| {
+            let texture = |label: &str, format: wgpu::TextureFormat, usage, sample_count| {
                 device.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
                     size,
                     mip_level_count: 1,
-                    sample_count: 1,
+                    sample_count,
                     dimension: wgpu::TextureDimension::D2,
                     format,
                     usage,
@@ -84,11 +103,23 @@ impl Target {
                 "colour",
                 format.wgpu(),
                 wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                1,
             );
+            let multisampled = (samples > 1).then(|| {
+                let t = texture(
+                    "colour, multisampled",
+                    format.wgpu(),
+                    wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    samples,
+                );
+                let view = t.create_view(&Default::default());
+                (t, view)
+            });
             let depth = texture(
                 "depth",
                 DEPTH_FORMAT,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
+                samples,
             );
             let readback = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("readback"),
@@ -100,8 +131,10 @@ impl Target {
                 width,
                 height,
                 format,
+                samples,
                 color_view: color.create_view(&Default::default()),
                 color,
+                multisampled,
                 depth_view: depth.create_view(&Default::default()),
                 _depth: depth,
                 padded_row,
@@ -119,6 +152,23 @@ impl Target {
     /// Height in pixels.
     pub fn height(&self) -> u32 {
         self.height
+    }
+
+    /// Samples a pixel.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// The colour attachment drawn into: the multisampled texture when there is one.
+    pub(super) fn attachment(&self) -> &wgpu::TextureView {
+        self.multisampled
+            .as_ref()
+            .map_or(&self.color_view, |m| &m.1)
+    }
+
+    /// Where the multisampled texture resolves, when there is one.
+    pub(super) fn resolve_target(&self) -> Option<&wgpu::TextureView> {
+        self.multisampled.as_ref().map(|_| &self.color_view)
     }
 
     /// Submits `encoder` with copies of the colour texture to the readback buffer, a band of

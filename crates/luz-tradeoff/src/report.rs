@@ -1,0 +1,215 @@
+//! The results: one [`Row`] per scene × tier × size (and per scaling step), printed as a table
+//! and written as `tradeoff.json` and `tradeoff.md`.
+
+use serde::Serialize;
+
+use crate::errors::Errors;
+use crate::measure::Measured;
+
+/// One measurement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    /// What the row belongs to: `tiers` (a scene's tiers), `lights` or `pixels` (scaling).
+    pub study: &'static str,
+    /// The scene's name (its file stem).
+    pub scene: String,
+    /// The tier's name.
+    pub tier: String,
+    /// The approximation on top of the tier, if any.
+    pub approximation: Option<String>,
+    /// `specialized` (the permutation the scene needs) or `uber`; `null` for the CPU
+    /// reference, which runs no shader.
+    pub shader: Option<&'static str>,
+    pub width: u32,
+    pub height: u32,
+    /// The scene's lights, every kind.
+    pub lights: usize,
+    /// Median frame time, ms.
+    pub frame_ms: f64,
+    /// Frames timed.
+    pub frames: usize,
+    /// Shader modules and pipeline created, ms.
+    pub pipeline_ms: f64,
+    /// Permutation compiled by the shader crate, ms.
+    pub compile_ms: f64,
+    /// Readback beyond the frame, ms.
+    pub readback_ms: f64,
+    /// Shading error: mean absolute, LSB, interior pixels, against the reference at the pixel
+    /// centres.
+    pub mean_abs_lsb: f64,
+    /// Shading error: largest, LSB.
+    pub max_abs_lsb: f64,
+    /// Image error: mean absolute, LSB, every pixel, against the supersampled reference.
+    pub image_mean_abs_lsb: f64,
+    /// Image error: largest, LSB.
+    pub image_max_abs_lsb: f64,
+    /// PSNR of the image, dB (`null` when identical to the reference).
+    pub psnr_db: Option<f64>,
+    /// FLIP of the image: mean.
+    pub flip_mean: f64,
+    /// FLIP of the image: largest.
+    pub flip_max: f64,
+    /// On its scene's time–error (image error) front.
+    pub pareto: bool,
+    /// The rendered image's file in the output folder, if written.
+    pub image: Option<String>,
+}
+
+/// What identifies a row besides its figures.
+#[derive(Debug, Clone)]
+pub struct RowKey {
+    pub study: &'static str,
+    pub scene: String,
+    pub tier: String,
+    pub approximation: Option<String>,
+    pub shader: Option<&'static str>,
+    pub width: u32,
+    pub height: u32,
+    pub lights: usize,
+}
+
+impl Row {
+    /// A row from its key, what was measured and its errors (`pareto` false, no image yet).
+    pub fn new(key: RowKey, m: &Measured, e: &Errors) -> Row {
+        Row {
+            study: key.study,
+            scene: key.scene,
+            tier: key.tier,
+            approximation: key.approximation,
+            shader: key.shader,
+            width: key.width,
+            height: key.height,
+            lights: key.lights,
+            frame_ms: m.frame_ms,
+            frames: m.frames,
+            pipeline_ms: m.pipeline_ms,
+            compile_ms: m.compile_ms,
+            readback_ms: m.readback_ms,
+            mean_abs_lsb: e.shading.mean_abs_lsb,
+            max_abs_lsb: e.shading.max_abs_lsb,
+            image_mean_abs_lsb: e.image.mean_abs_lsb,
+            image_max_abs_lsb: e.image.max_abs_lsb,
+            psnr_db: Some(e.image.psnr_db).filter(|p| p.is_finite()),
+            flip_mean: f64::from(e.flip.mean),
+            flip_max: f64::from(e.flip.max),
+            pareto: false,
+            image: None,
+        }
+    }
+
+    /// `tier`, or `tier + approximation`, with `(uber)` for the uber-shader.
+    pub fn label(&self) -> String {
+        let mut s = self.tier.clone();
+        if let Some(a) = &self.approximation {
+            s = format!("{s} + {a}");
+        }
+        if self.shader == Some("uber") {
+            s.push_str(" (uber)");
+        }
+        s
+    }
+}
+
+/// A whole run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The adapter's name.
+    pub adapter: String,
+    /// Its backend (`vulkan`, `gl`).
+    pub backend: String,
+    /// How GPU frame times were taken: `gpu-timestamps` or `submit-to-done`.
+    pub timing: &'static str,
+    /// Whether the adapter has f16 arithmetic in shaders.
+    pub shader_f16: bool,
+    /// Every row.
+    pub rows: Vec<Row>,
+}
+
+const HEADER: [&str; 12] = [
+    "scene",
+    "tier",
+    "shader",
+    "size",
+    "lights",
+    "frame ms",
+    "pipeline ms",
+    "shading mean/max LSB",
+    "image mean/max LSB",
+    "PSNR dB",
+    "FLIP mean/max",
+    "pareto",
+];
+
+fn cells(r: &Row) -> [String; 12] {
+    [
+        r.scene.clone(),
+        r.label(),
+        r.shader.unwrap_or("-").to_string(),
+        format!("{}x{}", r.width, r.height),
+        r.lights.to_string(),
+        format!("{:.3}", r.frame_ms),
+        format!("{:.1}", r.pipeline_ms),
+        format!("{:.3} / {}", r.mean_abs_lsb, r.max_abs_lsb),
+        format!("{:.3} / {}", r.image_mean_abs_lsb, r.image_max_abs_lsb),
+        r.psnr_db.map_or("∞".into(), |p| format!("{p:.1}")),
+        format!("{:.4} / {:.3}", r.flip_mean, r.flip_max),
+        if r.pareto { "yes" } else { "" }.to_string(),
+    ]
+}
+
+impl Report {
+    /// The opening line: adapter, backend and how frames were timed.
+    pub fn heading(&self) -> String {
+        format!(
+            "adapter: {} ({}); frame times: {}; f16 in shaders: {}",
+            self.adapter,
+            self.backend,
+            self.timing,
+            if self.shader_f16 { "yes" } else { "no" }
+        )
+    }
+
+    /// The rows as a Markdown table, with the heading above it.
+    pub fn markdown(&self) -> String {
+        let mut out = format!("# cargo xtask tradeoff\n\n{}\n\n", self.heading());
+        out.push_str(&format!("| {} |\n", HEADER.join(" | ")));
+        out.push_str(&format!("|{}\n", " --- |".repeat(HEADER.len())));
+        for r in &self.rows {
+            out.push_str(&format!("| {} |\n", cells(r).join(" | ")));
+        }
+        out
+    }
+
+    /// The rows as an aligned text table for a terminal.
+    pub fn table(&self) -> String {
+        let rows: Vec<[String; 12]> = self.rows.iter().map(cells).collect();
+        let width = |i: usize| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .chain([HEADER[i].chars().count()])
+                .max()
+                .unwrap_or(0)
+        };
+        let widths: Vec<usize> = (0..HEADER.len()).map(width).collect();
+        let line = |c: &[String]| {
+            c.iter()
+                .zip(&widths)
+                .map(|(s, w)| format!("{s:<w$}"))
+                .collect::<Vec<_>>()
+                .join("  ")
+                .trim_end()
+                .to_string()
+        };
+        let mut out = line(&HEADER.map(String::from));
+        for r in &rows {
+            out.push('\n');
+            out.push_str(&line(r));
+        }
+        out
+    }
+
+    /// `tradeoff.json`.
+    pub fn json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a report serializes")
+    }
+}

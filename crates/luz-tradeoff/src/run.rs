@@ -1,0 +1,356 @@
+//! The command line and a whole run: scenes read, every tier measured at every size, the
+//! Pareto fronts marked, the table printed, the files written.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use luz_render::{FrameTimer, Gpu, RenderError, Tier};
+use luz_scene::SceneError;
+
+use crate::chart;
+use crate::errors::{References, errors_of};
+use crate::measure::{self, Frames, Measured, Timing};
+use crate::pareto;
+use crate::plan::{Plan, PlannedScene, Size, scene_name, scenes_in};
+use crate::report::{Report, Row, RowKey};
+
+/// Where scenes are found when no `--scene` is given (relative to the workspace root).
+pub const DEFAULT_SCENES: &str = "scenes";
+/// Where the files go when no `--out` is given (relative to the workspace root).
+pub const DEFAULT_OUT: &str = "target/luz/tradeoff";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A table for a person.
+    Human,
+    /// `tradeoff.json`'s object on stdout.
+    Json,
+}
+
+/// `cargo xtask tradeoff`: every quality tier of every scene, timed on the adapter and held
+/// against the f64 reference.
+#[derive(Parser, Debug)]
+#[command(name = "cargo xtask tradeoff")]
+pub struct Args {
+    /// A scene file (repeat for more) [default: every scenes/*.toml].
+    #[arg(long, value_name = "FILE")]
+    pub scene: Vec<PathBuf>,
+    /// The tiers to measure, comma-separated [default: vertex,fragment,msaa4,reference].
+    #[arg(long, value_name = "TIERS", value_delimiter = ',', value_parser = parse_tier)]
+    pub tiers: Vec<Tier>,
+    /// An image size WxH (repeat for more) [default: each scene's own].
+    #[arg(long, value_name = "WxH")]
+    pub size: Vec<Size>,
+    /// Frames timed after the warm-up; the median is reported.
+    #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub frames: u32,
+    /// The output on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+    /// The folder for tradeoff.json, tradeoff.md, the charts and the images [default:
+    /// target/luz/tradeoff in the workspace].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// The adapter: a case-insensitive part of its name (else WGPU_ADAPTER_NAME).
+    #[arg(long, value_name = "NAME")]
+    pub adapter: Option<String>,
+}
+
+fn parse_tier(s: &str) -> Result<Tier, String> {
+    s.parse()
+        .map_err(|e: luz_render::UnknownTier| e.to_string())
+}
+
+/// Why a run failed: its exit code (1 a scene or shader is invalid, 2 usage, I/O, no adapter)
+/// and the message.
+#[derive(Debug)]
+pub struct Failure {
+    pub code: u8,
+    pub message: String,
+}
+
+impl From<RenderError> for Failure {
+    fn from(e: RenderError) -> Failure {
+        Failure {
+            code: e.exit_code(),
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<SceneError> for Failure {
+    fn from(e: SceneError) -> Failure {
+        let code = if e.kind == luz_scene::SceneErrorKind::Io {
+            2
+        } else {
+            1
+        };
+        let colour = std::io::stderr().is_terminal();
+        Failure {
+            code,
+            message: e.draw(colour),
+        }
+    }
+}
+
+fn io_failure(what: &Path, e: impl std::fmt::Display) -> Failure {
+    Failure {
+        code: 2,
+        message: format!("{}: {e}", what.display()),
+    }
+}
+
+/// The workspace root: `LUZ_WORKSPACE` (set by `cargo xtask`), else the current folder.
+fn root() -> PathBuf {
+    std::env::var_os("LUZ_WORKSPACE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+/// The plan of `args`: the scenes read and checked, the tiers, the sizes.
+pub fn plan(args: &Args) -> Result<Plan, Failure> {
+    let paths = if args.scene.is_empty() {
+        let dir = root().join(DEFAULT_SCENES);
+        scenes_in(&dir).map_err(|e| io_failure(&dir, e))?
+    } else {
+        args.scene.clone()
+    };
+    let mut scenes = Vec::with_capacity(paths.len());
+    for path in &paths {
+        scenes.push(PlannedScene {
+            name: scene_name(path),
+            scene: luz_scene::load_scene(path)?,
+        });
+    }
+    let mut tiers = if args.tiers.is_empty() {
+        Tier::ALL.to_vec()
+    } else {
+        args.tiers.clone()
+    };
+    tiers.dedup();
+    Ok(Plan {
+        scenes,
+        tiers,
+        sizes: args.size.clone(),
+        frames: args.frames as usize,
+        warm_up: 3,
+    })
+}
+
+/// A progress bar on a terminal (never in CI or when piped).
+fn progress(len: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() || std::env::var_os("CI").is_some() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template("{msg:32} [{bar:40}] {pos}/{len} {elapsed}") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// The run's context: the device, the timer, the output folder.
+pub struct Session {
+    pub gpu: Gpu,
+    pub timer: Option<FrameTimer>,
+    pub out: PathBuf,
+    pub frames: Frames,
+}
+
+impl Session {
+    /// How GPU frames are timed here.
+    pub fn timing(&self) -> Timing {
+        if self.timer.is_some() {
+            Timing::Timestamps
+        } else {
+            Timing::SubmitToDone
+        }
+    }
+
+    /// Measures `tier` on `scene` (already at its size), the reference tier from `refs`.
+    fn measure(
+        &self,
+        scene: &luz_scene::Scene,
+        tier: Tier,
+        refs: &References,
+    ) -> Result<Measured, Failure> {
+        Ok(match tier.gpu() {
+            Some(t) => measure::gpu_tier(&self.gpu, scene, t, self.frames, self.timer.as_ref())?,
+            None => measure::reference_tier(&refs.truth, refs.truth_time),
+        })
+    }
+}
+
+/// The rows of one scene's tiers at one size; images written at the scene's own size.
+fn scene_rows(
+    session: &Session,
+    planned: &PlannedScene,
+    size: Size,
+    tiers: &[Tier],
+    bar: &ProgressBar,
+) -> Result<Vec<Row>, Failure> {
+    let scene = planned.at(size);
+    bar.set_message(format!("{} {size}: references", planned.name));
+    let refs = References::of(&scene, scene.render.supersample);
+    let mut rows = Vec::with_capacity(tiers.len());
+    for &tier in tiers {
+        bar.set_message(format!("{} {size}: {tier}", planned.name));
+        let m = session.measure(&scene, tier, &refs)?;
+        let e = errors_of(&m.image, &refs);
+        let key = RowKey {
+            study: "tiers",
+            scene: planned.name.clone(),
+            tier: tier.name().into(),
+            approximation: None,
+            shader: tier.gpu().map(|_| "specialized"),
+            width: size.width,
+            height: size.height,
+            lights: scene.lights.len(),
+        };
+        let mut row = Row::new(key, &m, &e);
+        if size == planned.size() {
+            let name = format!("{}-{}.png", planned.name, tier.name());
+            write_png(&session.out.join(&name), size, &m.image)?;
+            row.image = Some(name);
+        }
+        rows.push(row);
+        bar.inc(1);
+    }
+    Ok(rows)
+}
+
+fn write_png(path: &Path, size: Size, rgba: &[u8]) -> Result<(), Failure> {
+    let png =
+        luz_compare::encode_png(size.width, size.height, rgba).map_err(|e| io_failure(path, e))?;
+    luz_io::write_atomic(path, &png).map_err(|e| io_failure(path, e))
+}
+
+/// Marks the Pareto front (frame time, image error) of each scene and size among `rows`.
+pub fn mark_fronts(rows: &mut [Row]) {
+    let mut groups: Vec<(&'static str, String, u32, u32)> = rows
+        .iter()
+        .map(|r| (r.study, r.scene.clone(), r.width, r.height))
+        .collect();
+    groups.dedup();
+    for g in groups {
+        let members: Vec<usize> = (0..rows.len())
+            .filter(|&i| {
+                let r = &rows[i];
+                (r.study, &r.scene, r.width, r.height) == (g.0, &g.1, g.2, g.3)
+            })
+            .collect();
+        let points: Vec<(f64, f64)> = members
+            .iter()
+            .map(|&i| (rows[i].frame_ms, rows[i].image_mean_abs_lsb))
+            .collect();
+        for (&i, on) in members.iter().zip(pareto::front(&points)) {
+            rows[i].pareto = on;
+        }
+    }
+}
+
+/// Measures the whole plan.
+pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, Failure> {
+    let steps: usize = plan
+        .scenes
+        .iter()
+        .map(|s| plan.sizes_of(s).len() * plan.tiers.len())
+        .sum();
+    let bar = progress(steps as u64);
+    let mut rows = Vec::new();
+    for planned in &plan.scenes {
+        for size in plan.sizes_of(planned) {
+            rows.extend(scene_rows(session, planned, size, &plan.tiers, &bar)?);
+        }
+    }
+    bar.finish_and_clear();
+    mark_fronts(&mut rows);
+    Ok(rows)
+}
+
+/// Writes tradeoff.json, tradeoff.md and each scene's chart (at its first size).
+pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let mut written = Vec::new();
+    let mut put = |name: &str, bytes: &[u8]| -> Result<(), Failure> {
+        let path = out.join(name);
+        luz_io::write_atomic(&path, bytes).map_err(|e| io_failure(&path, e))?;
+        written.push(path);
+        Ok(())
+    };
+    put("tradeoff.json", report.json().as_bytes())?;
+    put("tradeoff.md", report.markdown().as_bytes())?;
+    for planned in &plan.scenes {
+        let size = plan.sizes_of(planned)[0];
+        let rows: Vec<&Row> = report
+            .rows
+            .iter()
+            .filter(|r| r.study == "tiers" && r.scene == planned.name)
+            .filter(|r| (r.width, r.height) == (size.width, size.height))
+            .collect();
+        let c = chart::scene_chart(&planned.name, &rows);
+        let paths =
+            chart::write(out, &format!("{}-chart", planned.name), &c).map_err(|m| Failure {
+                code: 2,
+                message: m,
+            })?;
+        written.extend(paths);
+    }
+    Ok(written)
+}
+
+/// A whole run: the report, with every file written.
+pub fn run(args: &Args) -> Result<Report, Failure> {
+    let plan = plan(args)?;
+    let out = args.out.clone().unwrap_or_else(|| root().join(DEFAULT_OUT));
+    std::fs::create_dir_all(&out).map_err(|e| io_failure(&out, e))?;
+    let gpu = Gpu::new(args.adapter.as_deref())?;
+    let session = Session {
+        timer: FrameTimer::new(&gpu),
+        frames: Frames {
+            warm_up: plan.warm_up,
+            frames: plan.frames,
+        },
+        out: out.clone(),
+        gpu,
+    };
+    let rows = measure_all(&session, &plan)?;
+    let adapter = session.gpu.adapter();
+    let report = Report {
+        adapter: adapter.name.clone(),
+        backend: adapter.backend.to_string(),
+        timing: session.timing().name(),
+        shader_f16: session.gpu.has_shader_f16(),
+        rows,
+    };
+    write_files(&report, &plan, &out)?;
+    Ok(report)
+}
+
+/// The command: runs, prints, and returns the exit code.
+pub fn main(args: &Args) -> ExitCode {
+    match run(args) {
+        Ok(report) => {
+            match args.format {
+                Format::Human => {
+                    println!("{}", report.heading());
+                    println!("{}", report.table());
+                }
+                Format::Json => println!("{}", report.json()),
+            }
+            ExitCode::SUCCESS
+        }
+        Err(f) => {
+            match args.format {
+                Format::Human => eprintln!("{}", f.message),
+                Format::Json => println!(
+                    "{}",
+                    serde_json::json!({"kind": "error", "message": f.message, "exit_code": f.code})
+                ),
+            }
+            ExitCode::from(f.code)
+        }
+    }
+}

@@ -1,0 +1,38 @@
+#version 450
+// The uber-shader: the alternative to specialization that a user would otherwise write. One
+// shader for every scene, compiled once at the maximum count of each light kind (NUM_PLIGHTS,
+// NUM_DLIGHTS, NUM_SLIGHTS) with fog (FOG 1); the scene's own counts and its fog switch are
+// read from the uniform block at run time (`counts`: point, directional, spot, fog on). The
+// lighting is the same lighting.glsl and shade.glsl as phong.frag's: only the loop bounds and
+// the fog test differ. cargo xtask tradeoff times it against the specialized phong.frag.
+
+#define PLIGHTS_COUNT min(lights.counts.x, NUM_PLIGHTS)
+#define DLIGHTS_COUNT min(lights.counts.y, NUM_DLIGHTS)
+#define SLIGHTS_COUNT min(lights.counts.z, NUM_SLIGHTS)
+#define FOG_APPLY if (lights.counts.w != 0) { c = applyFog(lights.fog, c, P); }
+
+#include "lighting.glsl"
+#include "object.glsl"
+
+// The Lights block of lights_block.glsl with the run-time counts after it: every array at its
+// maximum, the lights past a kind's count ignored.
+layout(set = 0, binding = 1) uniform Lights {
+    vec3 ambient;
+    float _pad0;
+    LIGHTS_MEMBERS
+#if FOG
+    Fog fog;
+#endif
+    ivec4 counts;
+} lights;
+
+#include "shade.glsl"
+
+layout(location = 0) in vec3 vPosition;
+layout(location = 1) in vec3 vNormal;
+
+layout(location = 0) out vec4 fragColor;
+
+void main() {
+    fragColor = vec4(shadeFragment(object.material, vPosition, normalize(vNormal)), 1.0);
+}
