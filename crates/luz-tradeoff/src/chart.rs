@@ -190,10 +190,14 @@ pub fn write(dir: &Path, stem: &str, chart: &Chart) -> Result<[PathBuf; 2], Stri
 pub fn scene_chart(scene: &str, rows: &[&Row]) -> Chart {
     let point = |r: &Row, label: bool| {
         let name = if label { r.label() } else { String::new() };
-        (r.frame_ms.max(1e-6), r.image_mean_abs_lsb, name)
+        (
+            r.frame_ms.max(1e-6),
+            r.image_mean_abs_lsb.unwrap_or(0.0),
+            name,
+        )
     };
-    let mut front: Vec<_> = rows
-        .iter()
+    let measured = || rows.iter().filter(|r| r.image_mean_abs_lsb.is_some());
+    let mut front: Vec<_> = measured()
         .filter(|r| r.pareto)
         .map(|r| point(r, false))
         .collect();
@@ -207,7 +211,7 @@ pub fn scene_chart(scene: &str, rows: &[&Row]) -> Chart {
         series: vec![
             Series {
                 name: "tiers".into(),
-                points: rows.iter().map(|r| point(r, true)).collect(),
+                points: measured().map(|r| point(r, true)).collect(),
                 line: false,
             },
             Series {
@@ -216,6 +220,31 @@ pub fn scene_chart(scene: &str, rows: &[&Row]) -> Chart {
                 line: true,
             },
         ],
+    }
+}
+
+/// A scaling study's chart: frame time against `x` (lights, or megapixels), one line per
+/// shader (specialized, uber), both axes logarithmic.
+pub fn scaling_chart(title: &str, x_desc: &str, rows: &[&Row], x: fn(&Row) -> f64) -> Chart {
+    let series = ["specialized", "uber"]
+        .into_iter()
+        .map(|shader| Series {
+            name: shader.to_string(),
+            points: rows
+                .iter()
+                .filter(|r| r.shader == Some(shader))
+                .map(|r| (x(r), r.frame_ms.max(1e-6), String::new()))
+                .collect(),
+            line: true,
+        })
+        .collect();
+    Chart {
+        title: title.to_string(),
+        x_desc: x_desc.to_string(),
+        y_desc: "frame time (ms, log scale)".into(),
+        log_x: true,
+        log_y: true,
+        series,
     }
 }
 

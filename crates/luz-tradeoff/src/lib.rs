@@ -24,6 +24,7 @@ pub mod pareto;
 pub mod plan;
 pub mod report;
 pub mod run;
+pub mod scaling;
 
 pub use plan::{Plan, Size};
 pub use report::{Report, Row};

@@ -66,50 +66,151 @@ pub fn median(mut values: Vec<f64>) -> f64 {
     }
 }
 
-/// Frames to draw: `warm_up` untimed, then `frames` timed.
+/// Frames to draw: `warm_up` untimed, then up to `frames` timed, stopping early (after at
+/// least [`MIN_FRAMES`]) once the timed frames took `budget`: a slow configuration (256 lights
+/// on a CPU rasterizer) is timed over fewer frames rather than for minutes.
 #[derive(Debug, Clone, Copy)]
 pub struct Frames {
     pub warm_up: usize,
     pub frames: usize,
+    pub budget: Duration,
 }
 
-/// Measures the GPU tier `tier` on `scene` (at its size) into an RGBA8 target.
-pub fn gpu_tier(
+/// The fewest frames timed, whatever the budget.
+pub const MIN_FRAMES: usize = 5;
+
+/// Which shaders draw a GPU tier.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShaderChoice {
+    /// The scene's own permutation of the tier's entry points.
+    Specialized,
+    /// The uber-shader (per-pixel tiers only).
+    Uber,
+}
+
+impl ShaderChoice {
+    /// `specialized` or `uber`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShaderChoice::Specialized => "specialized",
+            ShaderChoice::Uber => "uber",
+        }
+    }
+}
+
+/// A GPU configuration ready to draw: its pipeline, buffers and target, and its first frame
+/// (which also compiles the driver's shaders: it is neither timed nor warm).
+pub struct Prepared {
+    renderer: Renderer,
+    buffers: SceneBuffers,
+    target: Target,
+    compile_ms: f64,
+    image: Vec<u8>,
+    warm: Duration,
+}
+
+/// Compiles, creates and uploads `choice`'s shaders for `tier` on `scene` (at its size), RGBA8,
+/// and draws the first frame.
+pub fn prepare(
     gpu: &Gpu,
     scene: &Scene,
-    tier: GpuTier,
-    frames: Frames,
-    timer: Option<&FrameTimer>,
-) -> Result<Measured, RenderError> {
+    (tier, choice): (GpuTier, ShaderChoice),
+) -> Result<Prepared, RenderError> {
     let checked = check_scene(gpu, scene)?;
     let format = ColorFormat::Rgba8Unorm;
-    let shaders = Shaders::compile_tier(checked.config(), tier)?;
+    let shaders = match choice {
+        ShaderChoice::Specialized => Shaders::compile_tier(checked.config(), tier)?,
+        ShaderChoice::Uber => Shaders::compile_uber(tier.samples)?,
+    };
     let compile_ms = ms(shaders.compile_time);
     let renderer = Renderer::from_shaders(gpu, shaders, format)?;
     let buffers = SceneBuffers::new(gpu, &renderer, &checked)?;
     let target = Target::multisampled(gpu, scene.width, scene.height, format, tier.samples)?;
-    // The first frame also compiles the driver's shaders: it is neither timed nor warm.
-    let image = renderer.draw(gpu, &buffers, &target)?.image;
-    for _ in 0..frames.warm_up {
-        renderer.time_frame(gpu, &buffers, &target, None)?;
-    }
-    let mut times = Vec::with_capacity(frames.frames);
-    let mut walls = Vec::with_capacity(frames.frames);
-    for _ in 0..frames.frames.max(1) {
-        let t = renderer.time_frame(gpu, &buffers, &target, timer)?;
-        walls.push(ms(t.wall));
-        times.push(ms(t.gpu.unwrap_or(t.wall)));
-    }
-    let wall = median(walls);
-    let read = renderer.draw(gpu, &buffers, &target)?;
-    Ok(Measured {
-        image: image.as_rgba8().map(<[u8]>::to_vec).unwrap_or_default(),
-        frame_ms: median(times),
-        frames: frames.frames.max(1),
-        pipeline_ms: ms(renderer.pipeline_time()),
+    let first = renderer.draw(gpu, &buffers, &target)?;
+    Ok(Prepared {
+        image: first
+            .image
+            .as_rgba8()
+            .map(<[u8]>::to_vec)
+            .unwrap_or_default(),
+        warm: first.time,
+        renderer,
+        buffers,
+        target,
         compile_ms,
-        readback_ms: (ms(read.time) - wall).max(0.0),
     })
+}
+
+impl Prepared {
+    fn frame(&self, gpu: &Gpu, timer: Option<&FrameTimer>) -> Result<(f64, f64), RenderError> {
+        let t = self
+            .renderer
+            .time_frame(gpu, &self.buffers, &self.target, timer)?;
+        Ok((ms(t.gpu.unwrap_or(t.wall)), ms(t.wall)))
+    }
+}
+
+/// Times `configs` frame by frame, interleaved (one frame of each in turn), so that they share
+/// whatever else loads the machine: the warm-up first (the frames asked for, at most a second
+/// each), then up to `frames.frames` rounds, stopping after [`MIN_FRAMES`] once the rounds
+/// took `frames.budget`. Returns each configuration's measurement.
+pub fn interleaved(
+    gpu: &Gpu,
+    configs: &mut [Prepared],
+    frames: Frames,
+    timer: Option<&FrameTimer>,
+) -> Result<Vec<Measured>, RenderError> {
+    for c in configs.iter_mut() {
+        for _ in 0..frames.warm_up {
+            if c.warm > Duration::from_secs(1) {
+                break;
+            }
+            c.warm += Duration::from_secs_f64(c.frame(gpu, None)?.1 / 1e3);
+        }
+    }
+    let mut times = vec![Vec::new(); configs.len()];
+    let mut walls = vec![Vec::new(); configs.len()];
+    let mut spent = 0.0;
+    let mut rounds = 0;
+    while rounds < frames.frames.max(1)
+        && (rounds < MIN_FRAMES.min(frames.frames) || spent < frames.budget.as_secs_f64() * 1e3)
+    {
+        for (i, c) in configs.iter().enumerate() {
+            let (t, wall) = c.frame(gpu, timer)?;
+            spent += wall;
+            times[i].push(t);
+            walls[i].push(wall);
+        }
+        rounds += 1;
+    }
+    let mut out = Vec::with_capacity(configs.len());
+    for ((c, t), w) in configs.iter().zip(times).zip(walls) {
+        let wall = median(w);
+        let read = c.renderer.draw(gpu, &c.buffers, &c.target)?;
+        out.push(Measured {
+            image: c.image.clone(),
+            frame_ms: median(t),
+            frames: rounds,
+            pipeline_ms: ms(c.renderer.pipeline_time()),
+            compile_ms: c.compile_ms,
+            readback_ms: (ms(read.time) - wall).max(0.0),
+        });
+    }
+    Ok(out)
+}
+
+/// Measures the GPU tier `tier` on `scene` (at its size) into an RGBA8 target, drawn by the
+/// specialized shaders or the uber-shader.
+pub fn gpu_tier(
+    gpu: &Gpu,
+    scene: &Scene,
+    config: (GpuTier, ShaderChoice),
+    frames: Frames,
+    timer: Option<&FrameTimer>,
+) -> Result<Measured, RenderError> {
+    let mut prepared = [prepare(gpu, scene, config)?];
+    let mut m = interleaved(gpu, &mut prepared, frames, timer)?;
+    Ok(m.remove(0))
 }
 
 /// Renders the f64 reference of `scene` with `supersample` × `supersample` samples a pixel,

@@ -82,6 +82,8 @@ pub struct Plan {
     pub frames: usize,
     /// Frames drawn and not timed first.
     pub warm_up: usize,
+    /// Whether the scaling studies run (on the first scene for the pixel counts).
+    pub scaling: bool,
 }
 
 impl Plan {

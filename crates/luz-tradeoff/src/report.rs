@@ -39,16 +39,17 @@ pub struct Row {
     pub mean_abs_lsb: f64,
     /// Shading error: largest, LSB.
     pub max_abs_lsb: f64,
-    /// Image error: mean absolute, LSB, every pixel, against the supersampled reference.
-    pub image_mean_abs_lsb: f64,
+    /// Image error: mean absolute, LSB, every pixel, against the supersampled reference
+    /// (`null` in the scaling studies, which do not measure it).
+    pub image_mean_abs_lsb: Option<f64>,
     /// Image error: largest, LSB.
-    pub image_max_abs_lsb: f64,
-    /// PSNR of the image, dB (`null` when identical to the reference).
+    pub image_max_abs_lsb: Option<f64>,
+    /// PSNR of the image, dB (`null` when identical to the reference, or not measured).
     pub psnr_db: Option<f64>,
     /// FLIP of the image: mean.
-    pub flip_mean: f64,
+    pub flip_mean: Option<f64>,
     /// FLIP of the image: largest.
-    pub flip_max: f64,
+    pub flip_max: Option<f64>,
     /// On its scene's time–error (image error) front.
     pub pareto: bool,
     /// The rendered image's file in the output folder, if written.
@@ -87,11 +88,11 @@ impl Row {
             readback_ms: m.readback_ms,
             mean_abs_lsb: e.shading.mean_abs_lsb,
             max_abs_lsb: e.shading.max_abs_lsb,
-            image_mean_abs_lsb: e.image.mean_abs_lsb,
-            image_max_abs_lsb: e.image.max_abs_lsb,
-            psnr_db: Some(e.image.psnr_db).filter(|p| p.is_finite()),
-            flip_mean: f64::from(e.flip.mean),
-            flip_max: f64::from(e.flip.max),
+            image_mean_abs_lsb: e.image.map(|i| i.stats.mean_abs_lsb),
+            image_max_abs_lsb: e.image.map(|i| i.stats.max_abs_lsb),
+            psnr_db: e.image.map(|i| i.stats.psnr_db).filter(|p| p.is_finite()),
+            flip_mean: e.image.map(|i| f64::from(i.flip.mean)),
+            flip_max: e.image.map(|i| f64::from(i.flip.max)),
             pareto: false,
             image: None,
         }
@@ -150,9 +151,19 @@ fn cells(r: &Row) -> [String; 12] {
         format!("{:.3}", r.frame_ms),
         format!("{:.1}", r.pipeline_ms),
         format!("{:.3} / {}", r.mean_abs_lsb, r.max_abs_lsb),
-        format!("{:.3} / {}", r.image_mean_abs_lsb, r.image_max_abs_lsb),
-        r.psnr_db.map_or("∞".into(), |p| format!("{p:.1}")),
-        format!("{:.4} / {:.3}", r.flip_mean, r.flip_max),
+        match (r.image_mean_abs_lsb, r.image_max_abs_lsb) {
+            (Some(mean), Some(max)) => format!("{mean:.3} / {max}"),
+            _ => "-".into(),
+        },
+        match (r.psnr_db, r.image_mean_abs_lsb) {
+            (Some(p), _) => format!("{p:.1}"),
+            (None, Some(_)) => "∞".into(),
+            (None, None) => "-".into(),
+        },
+        match (r.flip_mean, r.flip_max) {
+            (Some(mean), Some(max)) => format!("{mean:.4} / {max:.3}"),
+            _ => "-".into(),
+        },
         if r.pareto { "yes" } else { "" }.to_string(),
     ]
 }

@@ -7,15 +7,23 @@ use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use luz_render::{FrameTimer, Gpu, RenderError, Tier};
+use luz_render::{FrameTimer, Gpu, RenderError, Shading, Tier};
 use luz_scene::SceneError;
 
 use crate::chart;
 use crate::errors::{References, errors_of};
-use crate::measure::{self, Frames, Measured, Timing};
+use crate::measure::{self, Frames, Measured, ShaderChoice, Timing};
 use crate::pareto;
 use crate::plan::{Plan, PlannedScene, Size, scene_name, scenes_in};
 use crate::report::{Report, Row, RowKey};
+use crate::scaling::{self, LIGHT_STEPS, LIGHTS_SCENE, PIXEL_STEPS};
+
+/// How long the timed frames of one measurement may take before it stops (after at least
+/// [`measure::MIN_FRAMES`]).
+pub const FRAME_BUDGET: std::time::Duration = std::time::Duration::from_millis(1500);
+
+/// The scene of the pixels study when the run has it (else the run's first scene).
+pub const PIXELS_SCENE: &str = "practica2";
 
 /// Where scenes are found when no `--scene` is given (relative to the workspace root).
 pub const DEFAULT_SCENES: &str = "scenes";
@@ -44,7 +52,8 @@ pub struct Args {
     /// An image size WxH (repeat for more) [default: each scene's own].
     #[arg(long, value_name = "WxH")]
     pub size: Vec<Size>,
-    /// Frames timed after the warm-up; the median is reported.
+    /// Frames timed after the warm-up, at most (a measurement stops after 1.5 s of frames,
+    /// with at least 5); the median is reported.
     #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub frames: u32,
     /// The output on stdout.
@@ -54,6 +63,10 @@ pub struct Args {
     /// target/luz/tradeoff in the workspace].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Leave out the scaling studies (frame time against 1 to 256 point lights and against
+    /// 320x240 to 1920x1080 pixels, specialized and uber).
+    #[arg(long)]
+    pub no_scaling: bool,
     /// The adapter: a case-insensitive part of its name (else WGPU_ADAPTER_NAME).
     #[arg(long, value_name = "NAME")]
     pub adapter: Option<String>,
@@ -137,6 +150,7 @@ pub fn plan(args: &Args) -> Result<Plan, Failure> {
         sizes: args.size.clone(),
         frames: args.frames as usize,
         warm_up: 3,
+        scaling: !args.no_scaling,
     })
 }
 
@@ -160,6 +174,45 @@ pub struct Session {
     pub frames: Frames,
 }
 
+/// One thing to measure on a scene: a tier, drawn by the specialized shaders or the
+/// uber-shader (`None` for the reference, which runs no shader).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Variant {
+    pub tier: Tier,
+    pub shader: Option<ShaderChoice>,
+}
+
+impl Variant {
+    /// The variants of `tier`: specialized, and for the per-pixel tiers the uber-shader too
+    /// (measured together, frame by frame interleaved); the reference alone.
+    pub fn of(tier: Tier) -> Vec<Variant> {
+        match tier.gpu() {
+            None => vec![Variant { tier, shader: None }],
+            Some(g) => {
+                let mut choices = vec![ShaderChoice::Specialized];
+                if g.shading == Shading::Fragment {
+                    choices.push(ShaderChoice::Uber);
+                }
+                choices
+                    .into_iter()
+                    .map(|c| Variant {
+                        tier,
+                        shader: Some(c),
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    /// The stem of the variant's image file: `fragment`, `fragment-uber`.
+    fn stem(self) -> String {
+        match self.shader {
+            Some(ShaderChoice::Uber) => format!("{}-uber", self.tier.name()),
+            _ => self.tier.name().to_string(),
+        }
+    }
+}
+
 impl Session {
     /// How GPU frames are timed here.
     pub fn timing(&self) -> Timing {
@@ -170,17 +223,67 @@ impl Session {
         }
     }
 
-    /// Measures `tier` on `scene` (already at its size), the reference tier from `refs`.
+    /// Measures the variants of one tier on `scene` (already at its size), the GPU ones
+    /// interleaved; the reference tier from `refs`.
     fn measure(
         &self,
         scene: &luz_scene::Scene,
+        variants: &[Variant],
+        refs: &References,
+    ) -> Result<Vec<Measured>, Failure> {
+        let mut prepared = Vec::with_capacity(variants.len());
+        for v in variants {
+            match (v.tier.gpu(), v.shader, &refs.truth) {
+                (Some(t), Some(choice), _) => {
+                    prepared.push(measure::prepare(&self.gpu, scene, (t, choice))?)
+                }
+                (None, _, Some(truth)) if variants.len() == 1 => {
+                    return Ok(vec![measure::reference_tier(&truth.image, truth.time)]);
+                }
+                _ => {
+                    return Err(Failure {
+                        code: 2,
+                        message: format!("internal error: nothing measures {variants:?}"),
+                    });
+                }
+            }
+        }
+        let timer = self.timer.as_ref();
+        Ok(measure::interleaved(
+            &self.gpu,
+            &mut prepared,
+            self.frames,
+            timer,
+        )?)
+    }
+
+    /// Measures `tier`'s variants on `scene` and makes their rows.
+    fn rows(
+        &self,
+        study: &'static str,
+        name: &str,
+        scene: &luz_scene::Scene,
         tier: Tier,
         refs: &References,
-    ) -> Result<Measured, Failure> {
-        Ok(match tier.gpu() {
-            Some(t) => measure::gpu_tier(&self.gpu, scene, t, self.frames, self.timer.as_ref())?,
-            None => measure::reference_tier(&refs.truth, refs.truth_time),
-        })
+    ) -> Result<Vec<(Variant, Row, Measured)>, Failure> {
+        let variants = Variant::of(tier);
+        let measured = self.measure(scene, &variants, refs)?;
+        let mut out = Vec::with_capacity(variants.len());
+        for (variant, m) in variants.into_iter().zip(measured) {
+            let e = errors_of(&m.image, refs);
+            let key = RowKey {
+                study,
+                scene: name.to_string(),
+                tier: tier.name().into(),
+                approximation: None,
+                shader: variant.shader.map(ShaderChoice::name),
+                width: scene.width,
+                height: scene.height,
+                lights: scene.lights.len(),
+            };
+            out.push((variant, Row::new(key, &m, &e), m));
+        }
+        Ok(out)
     }
 }
 
@@ -194,30 +297,44 @@ fn scene_rows(
 ) -> Result<Vec<Row>, Failure> {
     let scene = planned.at(size);
     bar.set_message(format!("{} {size}: references", planned.name));
-    let refs = References::of(&scene, scene.render.supersample);
-    let mut rows = Vec::with_capacity(tiers.len());
+    let refs = References::of(&scene, Some(scene.render.supersample));
+    let mut rows = Vec::new();
     for &tier in tiers {
         bar.set_message(format!("{} {size}: {tier}", planned.name));
-        let m = session.measure(&scene, tier, &refs)?;
-        let e = errors_of(&m.image, &refs);
-        let key = RowKey {
-            study: "tiers",
-            scene: planned.name.clone(),
-            tier: tier.name().into(),
-            approximation: None,
-            shader: tier.gpu().map(|_| "specialized"),
-            width: size.width,
-            height: size.height,
-            lights: scene.lights.len(),
-        };
-        let mut row = Row::new(key, &m, &e);
-        if size == planned.size() {
-            let name = format!("{}-{}.png", planned.name, tier.name());
-            write_png(&session.out.join(&name), size, &m.image)?;
-            row.image = Some(name);
+        for (variant, mut row, m) in session.rows("tiers", &planned.name, &scene, tier, &refs)? {
+            if size == planned.size() {
+                let name = format!("{}-{}.png", planned.name, variant.stem());
+                write_png(&session.out.join(&name), size, &m.image)?;
+                row.image = Some(name);
+            }
+            rows.push(row);
         }
-        rows.push(row);
         bar.inc(1);
+    }
+    Ok(rows)
+}
+
+/// The scaling studies: the fragment tier, specialized and uber, over [`LIGHT_STEPS`] point
+/// lights (640 × 480) and over [`PIXEL_STEPS`] sizes of `pixels_scene`.
+fn scaling_rows(
+    session: &Session,
+    pixels_scene: &PlannedScene,
+    bar: &ProgressBar,
+) -> Result<Vec<Row>, Failure> {
+    let mut rows = Vec::new();
+    let mut study = |study: &'static str, name: &str, scene: luz_scene::Scene| {
+        bar.set_message(format!("{study}: {name} {}x{}", scene.width, scene.height));
+        let refs = References::of(&scene, None);
+        let measured = session.rows(study, name, &scene, Tier::Fragment, &refs)?;
+        rows.extend(measured.into_iter().map(|(_, row, _)| row));
+        bar.inc(1);
+        Ok::<(), Failure>(())
+    };
+    for n in LIGHT_STEPS {
+        study("lights", LIGHTS_SCENE, scaling::lights_scene(n))?;
+    }
+    for size in PIXEL_STEPS {
+        study("pixels", &pixels_scene.name, pixels_scene.at(size))?;
     }
     Ok(rows)
 }
@@ -228,23 +345,30 @@ fn write_png(path: &Path, size: Size, rgba: &[u8]) -> Result<(), Failure> {
     luz_io::write_atomic(path, &png).map_err(|e| io_failure(path, e))
 }
 
-/// Marks the Pareto front (frame time, image error) of each scene and size among `rows`.
+/// Marks the Pareto front (frame time, image error) of each scene and size of the tiers study
+/// among `rows`; the scaling studies have no front.
 pub fn mark_fronts(rows: &mut [Row]) {
-    let mut groups: Vec<(&'static str, String, u32, u32)> = rows
+    let mut groups: Vec<(String, u32, u32)> = rows
         .iter()
-        .map(|r| (r.study, r.scene.clone(), r.width, r.height))
+        .filter(|r| r.study == "tiers")
+        .map(|r| (r.scene.clone(), r.width, r.height))
         .collect();
     groups.dedup();
     for g in groups {
         let members: Vec<usize> = (0..rows.len())
             .filter(|&i| {
                 let r = &rows[i];
-                (r.study, &r.scene, r.width, r.height) == (g.0, &g.1, g.2, g.3)
+                r.study == "tiers" && (&r.scene, r.width, r.height) == (&g.0, g.1, g.2)
             })
             .collect();
         let points: Vec<(f64, f64)> = members
             .iter()
-            .map(|&i| (rows[i].frame_ms, rows[i].image_mean_abs_lsb))
+            .map(|&i| {
+                (
+                    rows[i].frame_ms,
+                    rows[i].image_mean_abs_lsb.unwrap_or(f64::INFINITY),
+                )
+            })
             .collect();
         for (&i, on) in members.iter().zip(pareto::front(&points)) {
             rows[i].pareto = on;
@@ -252,19 +376,31 @@ pub fn mark_fronts(rows: &mut [Row]) {
     }
 }
 
-/// Measures the whole plan.
+/// Measures the whole plan, and the scaling studies when `plan.scaling` (on the first scene).
 pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, Failure> {
-    let steps: usize = plan
+    let mut steps: usize = plan
         .scenes
         .iter()
         .map(|s| plan.sizes_of(s).len() * plan.tiers.len())
         .sum();
+    let pixels_scene = plan
+        .scenes
+        .iter()
+        .find(|s| s.name == PIXELS_SCENE)
+        .or(plan.scenes.first())
+        .filter(|_| plan.scaling);
+    if pixels_scene.is_some() {
+        steps += LIGHT_STEPS.len() + PIXEL_STEPS.len();
+    }
     let bar = progress(steps as u64);
     let mut rows = Vec::new();
     for planned in &plan.scenes {
         for size in plan.sizes_of(planned) {
             rows.extend(scene_rows(session, planned, size, &plan.tiers, &bar)?);
         }
+    }
+    if let Some(p) = pixels_scene {
+        rows.extend(scaling_rows(session, p, &bar)?);
     }
     bar.finish_and_clear();
     mark_fronts(&mut rows);
@@ -298,6 +434,40 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
             })?;
         written.extend(paths);
     }
+    let study =
+        |name: &str| -> Vec<&Row> { report.rows.iter().filter(|r| r.study == name).collect() };
+    let (lights, pixels) = (study("lights"), study("pixels"));
+    let charts = [
+        (
+            "scaling-lights",
+            chart::scaling_chart(
+                "frame time against point lights (640x480, fragment tier)",
+                "point lights (log scale)",
+                &lights,
+                |r| r.lights as f64,
+            ),
+            lights.is_empty(),
+        ),
+        (
+            "scaling-pixels",
+            chart::scaling_chart(
+                "frame time against pixels (fragment tier)",
+                "megapixels (log scale)",
+                &pixels,
+                |r| f64::from(r.width) * f64::from(r.height) / 1e6,
+            ),
+            pixels.is_empty(),
+        ),
+    ];
+    for (stem, c, empty) in charts {
+        if !empty {
+            let paths = chart::write(out, stem, &c).map_err(|m| Failure {
+                code: 2,
+                message: m,
+            })?;
+            written.extend(paths);
+        }
+    }
     Ok(written)
 }
 
@@ -312,6 +482,7 @@ pub fn run(args: &Args) -> Result<Report, Failure> {
         frames: Frames {
             warm_up: plan.warm_up,
             frames: plan.frames,
+            budget: FRAME_BUDGET,
         },
         out: out.clone(),
         gpu,

@@ -27,6 +27,7 @@ fn a_run_writes_the_table_the_json_the_charts_and_the_images() {
         "160x120",
         "--frames",
         "2",
+        "--no-scaling",
         "--format",
         "json",
         "--out",
@@ -75,10 +76,25 @@ fn a_run_writes_the_table_the_json_the_charts_and_the_images() {
         );
         assert!(row["frame_ms"].as_f64().unwrap() > 0.0, "{row}");
     }
+    // The per-pixel tiers are also drawn by the uber-shader, to the same image.
+    for tier in ["fragment", "msaa4"] {
+        let of = |shader: &str| {
+            rows.iter()
+                .find(|r| r["tier"] == tier && r["shader"] == shader)
+                .unwrap_or_else(|| panic!("no {shader} {tier} row"))
+        };
+        let (s, u) = (of("specialized"), of("uber"));
+        assert_eq!(s["image_mean_abs_lsb"], u["image_mean_abs_lsb"], "{s}\n{u}");
+    }
+    assert!(
+        rows.iter().all(|r| r["study"] == "tiers"),
+        "--no-scaling ran a study"
+    );
     // Something is on the front, and the reference (no error) always is.
     let reference = rows.iter().find(|r| r["tier"] == "reference").unwrap();
     assert_eq!(reference["pareto"], true, "{reference}");
     assert_eq!(reference["image_max_abs_lsb"], 0.0, "{reference}");
+    assert!(reference["shader"].is_null(), "{reference}");
     for file in [
         "tradeoff.json",
         "tradeoff.md",
