@@ -48,8 +48,19 @@ float specularFactor(vec3 N, vec3 L, vec3 V, float NdotL, float shininess) {
     if (shininess == 0.0) {
         return 1.0;
     }
+#ifdef SPECULAR_BLINN
+    // Blinn-Phong (the `blinn-phong` approximation): N·H with H the half vector, and the
+    // exponent times 4, which keeps a highlight about the size of Phong's R·V one.
+    vec3 H = L + V;
+    float h = length(H);
+    if (h == 0.0) {
+        return 0.0;
+    }
+    return pow(max(dot(N, H / h), 0.0), 4.0 * shininess);
+#else
     vec3 R = reflect(-L, N);
     return pow(max(dot(R, V), 0.0), shininess);
+#endif
 }
 
 // One light's diffuse and specular contribution, with the practical's per-term clamps.
@@ -65,6 +76,21 @@ vec3 phongTerm(Material m, vec3 N, vec3 L, vec3 V, vec3 Il, float fatt) {
 float distanceAttenuation(vec3 k, float d) {
     return min(1.0 / (k.x + k.y * d + k.z * d * d), MAX_FINITE);
 }
+
+#ifdef CULL_LIGHTS
+// Light culling with a stated bound (the `cull` approximation): a light whose whole
+// contribution Il·(kd + ks)·fatt is below CULL_EPSILON in every channel is skipped. Its
+// diffuse and specular terms are at most Il·kd·fatt and Il·ks·fatt, so skipping it changes
+// each channel by less than CULL_EPSILON; this is the test d > reach, reach the distance at
+// which fatt falls to CULL_EPSILON / max(Il·(kd + ks)).
+#ifndef CULL_EPSILON
+#define CULL_EPSILON (0.25 / 255.0)
+#endif
+bool culled(vec3 intensity, Material m, float fatt) {
+    vec3 whole = intensity * (m.kd + m.ks) * fatt;
+    return max(whole.x, max(whole.y, whole.z)) < CULL_EPSILON;
+}
+#endif
 
 // The direction to a light at distance d along toLight; a light exactly on the surface shines
 // along the normal (normalize(vec3(0)) would be NaN).
@@ -86,6 +112,11 @@ struct PointLight {
 vec3 shadePLight(PointLight light, Material m, vec3 P, vec3 N, vec3 V) {
     vec3 toLight = light.position - P;
     float d = length(toLight);
+#ifdef CULL_LIGHTS
+    if (culled(light.intensity, m, distanceAttenuation(light.attenuation, d))) {
+        return vec3(0.0);
+    }
+#endif
     vec3 L = directionToLight(toLight, d, N);
     return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
 }
@@ -131,6 +162,11 @@ struct SpotLight {
 vec3 shadeSLight(SpotLight light, Material m, vec3 P, vec3 N, vec3 V) {
     vec3 toLight = light.position - P;
     float d = length(toLight);
+#ifdef CULL_LIGHTS
+    if (culled(light.intensity, m, distanceAttenuation(light.attenuation, d))) {
+        return vec3(0.0);
+    }
+#endif
     vec3 L = directionToLight(toLight, d, N);
     if (dot(-L, light.direction) > light.cosCutoff) {
         return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));

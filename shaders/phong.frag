@@ -1,17 +1,4 @@
 #version 450
-// Per-pixel Phong shading of docs/lighting-model.md, for NUM_PLIGHTS point lights, NUM_DLIGHTS
-// directional lights, NUM_SLIGHTS spot lights and, when FOG is 1, exponential-squared fog.
+// Per-pixel Phong shading of docs/lighting-model.md (the `fragment` and `msaa4` tiers).
 
-#include "lighting.glsl"
-#include "object.glsl"
-#include "lights_block.glsl"
-#include "shade.glsl"
-
-layout(location = 0) in vec3 vPosition;
-layout(location = 1) in vec3 vNormal;
-
-layout(location = 0) out vec4 fragColor;
-
-void main() {
-    fragColor = vec4(shadeFragment(object.material, vPosition, normalize(vNormal)), 1.0);
-}
+#include "phong_main.glsl"

@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 use clap::ValueEnum;
 use luz_reference::{ReferenceOptions, render as reference_render};
 use luz_render::{
-    AdapterSummary, Gpu, GpuTier, Image, OutputKind, RenderError, Shaders, Tier, Timings,
-    check_scene, render_to_file_with, save,
+    AdapterSummary, Approximation, Gpu, GpuTier, Image, OutputKind, RenderError, Shaders, Tier,
+    Timings, check_scene, render_to_file_with, save,
 };
 use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
@@ -21,6 +21,11 @@ use crate::{Failure, error_json, progress, workspace_root};
 pub fn parse_tier(s: &str) -> Result<Tier, String> {
     s.parse()
         .map_err(|e: luz_render::UnknownTier| e.to_string())
+}
+
+/// `--approximation`'s parser.
+pub fn parse_approximation(s: &str) -> Result<Approximation, String> {
+    s.parse()
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -56,6 +61,11 @@ pub struct Args {
     /// `render.supersample` samples a side).
     #[arg(long, value_name = "TIER", value_parser = parse_tier, conflicts_with = "reference")]
     pub tier: Option<Tier>,
+    /// An approximation on top of a per-pixel tier, instead of the scene's
+    /// `render.approximation`: cull (skip lights whose contribution is below 0.25/255),
+    /// blinn-phong.
+    #[arg(long, value_name = "NAME", value_parser = parse_approximation)]
+    pub approximation: Option<Approximation>,
     /// Render with the f64 CPU reference instead of the GPU, one sample a pixel (the pixel
     /// centre, as the GPU samples) unless --supersample says otherwise.
     #[arg(long)]
@@ -262,7 +272,11 @@ fn render(args: &Args) -> Result<Done, Problem> {
             ))
             .into());
         }
-        Some(gpu_tier) => render_gpu(args, &scene, gpu_tier, &out, default_out, human)?,
+        Some(gpu_tier) => {
+            let approximation = args.approximation.or(scene.render.approximation);
+            let gpu_tier = gpu_tier.with(approximation);
+            render_gpu(args, &scene, gpu_tier, &out, default_out, human)?
+        }
     };
     let path = shown(&written.path, &root);
     let elapsed = ms(started.elapsed());

@@ -19,6 +19,6 @@ pub mod kinds;
 pub mod tier;
 
 pub use config::LightConfig;
-pub use tier::{GpuTier, Shading, Tier, UnknownTier};
+pub use tier::{Approximation, CULL_EPSILON, GpuTier, Shading, Tier, UnknownTier};
 // Every name of the table, so that a new kind's view-space struct needs no line here.
 pub use kinds::*;

@@ -37,6 +37,121 @@ pub struct GpuTier {
     pub shading: Shading,
     /// Samples per pixel of the colour and depth targets (1 or 4).
     pub samples: u32,
+    /// An approximation of the lighting on top of the tier, if any.
+    pub approximation: Option<Approximation>,
+}
+
+/// An approximation a user would reach for, on top of a per-pixel tier, each with its error
+/// measured by `cargo xtask tradeoff`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Approximation {
+    /// Light culling with a stated bound: a point or spot light whose whole contribution
+    /// Il·(kd + ks)·fatt is below ε = 0.25/255 at a fragment is skipped there.
+    Cull,
+    /// Blinn-Phong: N·H with the exponent times 4 in place of Phong's R·V.
+    BlinnPhong,
+    /// f16 arithmetic in the lighting.
+    Half,
+}
+
+/// The culling bound ε of [`Approximation::Cull`]: a skipped light changes a channel by less
+/// than this (`CULL_EPSILON` in lighting.glsl).
+pub const CULL_EPSILON: f64 = 0.25 / 255.0;
+
+impl Approximation {
+    /// Every approximation.
+    pub const ALL: [Approximation; 3] = [
+        Approximation::Cull,
+        Approximation::BlinnPhong,
+        Approximation::Half,
+    ];
+
+    /// The name in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Approximation::Cull => "cull",
+            Approximation::BlinnPhong => "blinn-phong",
+            Approximation::Half => "half",
+        }
+    }
+
+    /// The fragment shader that implements it, if one does.
+    pub fn fragment_shader(self) -> Option<&'static str> {
+        match self {
+            Approximation::Cull => Some("phong_cull.frag"),
+            Approximation::BlinnPhong => Some("phong_blinn.frag"),
+            Approximation::Half => None,
+        }
+    }
+
+    /// Why it cannot be drawn, when no shader implements it.
+    pub fn unavailable(self) -> Option<&'static str> {
+        match self {
+            Approximation::Half => Some(
+                "not implemented: naga 30's GLSL front end reads f16 types (f16vec3, float16_t) \
+                 but has none of the built-ins' f16 overloads (dot(f16vec3, f16vec3) is \
+                 'Unknown function'), so lighting.glsl cannot be written in f16 for it; \
+                 glslangValidator accepts the same shader",
+            ),
+            _ => None,
+        }
+    }
+
+    /// The names of every approximation, for messages.
+    pub fn names() -> String {
+        Approximation::ALL.map(Approximation::name).join(", ")
+    }
+}
+
+impl fmt::Display for Approximation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Approximation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Approximation, String> {
+        Approximation::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| {
+                format!(
+                    "unknown approximation {s:?}: expected one of {}",
+                    Approximation::names()
+                )
+            })
+    }
+}
+
+impl GpuTier {
+    /// The tier with `approximation` on top.
+    pub fn with(self, approximation: Option<Approximation>) -> GpuTier {
+        GpuTier {
+            approximation,
+            ..self
+        }
+    }
+
+    /// The vertex and fragment entry points of the built-in shaders; `Err` says why a
+    /// combination has none (an approximation on the vertex tier, or one not implemented).
+    pub fn entry_points(self) -> Result<(&'static str, &'static str), String> {
+        let (vertex, fragment) = self.shading.entry_points();
+        match (self.approximation, self.shading) {
+            (None, _) => Ok((vertex, fragment)),
+            (Some(a), Shading::Fragment) => match a.fragment_shader() {
+                Some(f) => Ok((vertex, f)),
+                None => Err(format!(
+                    "the {a} approximation: {}",
+                    a.unavailable().unwrap_or("no shader")
+                )),
+            },
+            (Some(a), Shading::Vertex) => Err(format!(
+                "the {a} approximation applies to the per-pixel tiers (fragment, msaa4), not to \
+                 the vertex tier"
+            )),
+        }
+    }
 }
 
 impl Tier {
@@ -71,7 +186,11 @@ impl Tier {
             Tier::Msaa4 => (Shading::Fragment, 4),
             Tier::Reference => return None,
         };
-        Some(GpuTier { shading, samples })
+        Some(GpuTier {
+            shading,
+            samples,
+            approximation: None,
+        })
     }
 
     /// The names of every tier, for messages: `vertex, fragment, msaa4, reference`.
@@ -138,6 +257,37 @@ mod tests {
             "unknown tier \"phong\": expected one of vertex, fragment, msaa4, reference"
         );
         assert_eq!(Tier::default(), Tier::Fragment);
+    }
+
+    #[test]
+    fn approximations_have_shaders_on_the_per_pixel_tiers_only() {
+        let fragment = Tier::Fragment.gpu().unwrap();
+        assert_eq!(
+            fragment.with(Some(Approximation::Cull)).entry_points(),
+            Ok(("phong.vert", "phong_cull.frag"))
+        );
+        assert!(
+            Tier::Vertex
+                .gpu()
+                .unwrap()
+                .with(Some(Approximation::BlinnPhong))
+                .entry_points()
+                .is_err()
+        );
+        let half = fragment
+            .with(Some(Approximation::Half))
+            .entry_points()
+            .unwrap_err();
+        assert!(half.contains("f16"), "{half}");
+        for a in Approximation::ALL {
+            assert_eq!(a.name().parse::<Approximation>(), Ok(a));
+        }
+        assert!(
+            "fast"
+                .parse::<Approximation>()
+                .unwrap_err()
+                .contains("cull, blinn-phong, half")
+        );
     }
 
     #[test]

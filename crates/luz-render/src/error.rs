@@ -165,6 +165,10 @@ pub enum RenderError {
         format: ColorFormat,
     },
 
+    /// An approximation that has no shader for the tier asked.
+    #[error("{0}")]
+    Approximation(String),
+
     /// A GPU function was asked to draw the CPU reference's tier.
     #[error("the {0} tier is rendered by the f64 CPU reference, not the GPU")]
     NotAGpuTier(luz_model::Tier),
@@ -241,6 +245,7 @@ impl RenderError {
             | RenderError::UnsupportedOutput(_)
             | RenderError::Samples { .. }
             | RenderError::NotAGpuTier(_)
+            | RenderError::Approximation(_)
             | RenderError::Write { .. } => 2,
             RenderError::Scene(_)
             | RenderError::Shader { .. }

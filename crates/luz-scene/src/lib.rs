@@ -30,7 +30,7 @@ pub use error::{SceneError, SceneErrorKind, SourceContext, line_column, line_tex
 // Each kind's world-space and view-space light, so that a new kind needs no line here.
 pub use lights::*;
 pub use luz_model::kinds::*;
-pub use luz_model::{LightConfig, Tier};
+pub use luz_model::{Approximation, LightConfig, Tier};
 pub use mesh::{
     DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, MeshData, RINGS_RANGE, SEGMENTS_RANGE,
     SUBDIVISIONS_RANGE, Shape,
@@ -232,6 +232,8 @@ pub struct Scene {
 pub struct RenderSettings {
     /// `render.tier` (default `fragment`).
     pub tier: Tier,
+    /// `render.approximation` (default none): culling, Blinn-Phong, ... on a per-pixel tier.
+    pub approximation: Option<Approximation>,
     /// `render.supersample`: n × n samples a pixel for the `reference` tier (default
     /// [`defaults::SUPERSAMPLE`]).
     pub supersample: u32,
@@ -241,6 +243,7 @@ impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
             tier: Tier::default(),
+            approximation: None,
             supersample: defaults::SUPERSAMPLE,
         }
     }

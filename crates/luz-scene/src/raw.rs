@@ -105,6 +105,7 @@ struct RawFog {
 #[serde(deny_unknown_fields)]
 struct RawRender {
     tier: Option<Sp<String>>,
+    approximation: Option<Sp<String>>,
     supersample: Option<Sp<u32>>,
 }
 
@@ -353,7 +354,19 @@ fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
             v
         }
     };
-    Ok(RenderSettings { tier, supersample })
+    let approximation = match &r.approximation {
+        None => None,
+        Some(a) => Some(
+            a.get_ref()
+                .parse()
+                .map_err(|e: String| cx.invalid(a.span(), "render.approximation", e))?,
+        ),
+    };
+    Ok(RenderSettings {
+        tier,
+        approximation,
+        supersample,
+    })
 }
 
 fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {

@@ -8,9 +8,10 @@ fn every_default_permutation_is_valid() {
     let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
     assert_eq!(
         planned.len(),
-        514,
-        "128 permutations each of phong.frag, gouraud.vert (the vertex tier), uber.frag and the \
-         lighting probe; phong.vert and gouraud.frag, which use no light define"
+        770,
+        "128 permutations each of phong.frag, its approximations phong_cull.frag and \
+         phong_blinn.frag, gouraud.vert (the vertex tier), uber.frag and the lighting probe; \
+         phong.vert and gouraud.frag, which use no light define"
     );
     let outcomes = check_all(&set, &planned, &ExternalTools::default(), &|| {});
     let report = luz_shader::Report::new(&set, outcomes);

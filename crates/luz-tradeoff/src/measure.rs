@@ -77,7 +77,7 @@ pub struct Frames {
 }
 
 /// The fewest frames timed, whatever the budget.
-pub const MIN_FRAMES: usize = 5;
+pub const MIN_FRAMES: usize = 3;
 
 /// Which shaders draw a GPU tier.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

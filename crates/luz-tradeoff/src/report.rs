@@ -52,6 +52,11 @@ pub struct Row {
     pub flip_max: Option<f64>,
     /// On its scene's time–error (image error) front.
     pub pareto: bool,
+    /// For an approximation: the largest difference from the exact shader's image (the same
+    /// tier without it), LSB.
+    pub against_exact_max_lsb: Option<f64>,
+    /// For an approximation with a stated bound (culling): the bound on that difference, LSB.
+    pub bound_lsb: Option<f64>,
     /// The rendered image's file in the output folder, if written.
     pub image: Option<String>,
 }
@@ -94,6 +99,8 @@ impl Row {
             flip_mean: e.image.map(|i| f64::from(i.flip.mean)),
             flip_max: e.image.map(|i| f64::from(i.flip.max)),
             pareto: false,
+            against_exact_max_lsb: None,
+            bound_lsb: None,
             image: None,
         }
     }
@@ -124,9 +131,18 @@ pub struct Report {
     pub shader_f16: bool,
     /// Every row.
     pub rows: Vec<Row>,
+    /// The approximations that could not be measured, and why.
+    pub unavailable: Vec<Unavailable>,
 }
 
-const HEADER: [&str; 12] = [
+/// An approximation without a row, and the reason.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unavailable {
+    pub approximation: &'static str,
+    pub reason: String,
+}
+
+const HEADER: [&str; 13] = [
     "scene",
     "tier",
     "shader",
@@ -138,10 +154,11 @@ const HEADER: [&str; 12] = [
     "image mean/max LSB",
     "PSNR dB",
     "FLIP mean/max",
+    "vs exact / bound LSB",
     "pareto",
 ];
 
-fn cells(r: &Row) -> [String; 12] {
+fn cells(r: &Row) -> [String; 13] {
     [
         r.scene.clone(),
         r.label(),
@@ -163,6 +180,11 @@ fn cells(r: &Row) -> [String; 12] {
         match (r.flip_mean, r.flip_max) {
             (Some(mean), Some(max)) => format!("{mean:.4} / {max:.3}"),
             _ => "-".into(),
+        },
+        match (r.against_exact_max_lsb, r.bound_lsb) {
+            (Some(d), Some(b)) => format!("{d} / {b}"),
+            (Some(d), None) => format!("{d} / -"),
+            _ => String::new(),
         },
         if r.pareto { "yes" } else { "" }.to_string(),
     ]
@@ -188,12 +210,21 @@ impl Report {
         for r in &self.rows {
             out.push_str(&format!("| {} |\n", cells(r).join(" | ")));
         }
+        out.push_str(&self.unavailable_lines());
         out
+    }
+
+    /// A line per approximation that could not be measured.
+    pub fn unavailable_lines(&self) -> String {
+        self.unavailable
+            .iter()
+            .map(|u| format!("\nnot measured: {}: {}\n", u.approximation, u.reason))
+            .collect()
     }
 
     /// The rows as an aligned text table for a terminal.
     pub fn table(&self) -> String {
-        let rows: Vec<[String; 12]> = self.rows.iter().map(cells).collect();
+        let rows: Vec<[String; 13]> = self.rows.iter().map(cells).collect();
         let width = |i: usize| {
             rows.iter()
                 .map(|r| r[i].chars().count())

@@ -7,7 +7,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use luz_render::{FrameTimer, Gpu, RenderError, Shading, Tier};
+use luz_compare::error_stats;
+use luz_render::{Approximation, CULL_EPSILON, FrameTimer, Gpu, RenderError, Shading, Tier};
+use luz_scene::LightKind;
 use luz_scene::SceneError;
 
 use crate::chart;
@@ -15,7 +17,7 @@ use crate::errors::{References, errors_of};
 use crate::measure::{self, Frames, Measured, ShaderChoice, Timing};
 use crate::pareto;
 use crate::plan::{Plan, PlannedScene, Size, scene_name, scenes_in};
-use crate::report::{Report, Row, RowKey};
+use crate::report::{Report, Row, RowKey, Unavailable};
 use crate::scaling::{self, LIGHT_STEPS, LIGHTS_SCENE, PIXEL_STEPS};
 
 /// How long the timed frames of one measurement may take before it stops (after at least
@@ -53,7 +55,7 @@ pub struct Args {
     #[arg(long, value_name = "WxH")]
     pub size: Vec<Size>,
     /// Frames timed after the warm-up, at most (a measurement stops after 1.5 s of frames,
-    /// with at least 5); the median is reported.
+    /// with at least 3); the median is reported.
     #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub frames: u32,
     /// The output on stdout.
@@ -175,42 +177,68 @@ pub struct Session {
 }
 
 /// One thing to measure on a scene: a tier, drawn by the specialized shaders or the
-/// uber-shader (`None` for the reference, which runs no shader).
+/// uber-shader (`None` for the reference, which runs no shader), with an approximation or not.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Variant {
     pub tier: Tier,
     pub shader: Option<ShaderChoice>,
+    pub approximation: Option<Approximation>,
 }
 
 impl Variant {
-    /// The variants of `tier`: specialized, and for the per-pixel tiers the uber-shader too
-    /// (measured together, frame by frame interleaved); the reference alone.
+    /// The variants of `tier`, measured together (frame by frame interleaved): specialized;
+    /// for the per-pixel tiers the uber-shader too; for the fragment tier each approximation
+    /// that has a shader. The reference alone.
     pub fn of(tier: Tier) -> Vec<Variant> {
-        match tier.gpu() {
-            None => vec![Variant { tier, shader: None }],
-            Some(g) => {
-                let mut choices = vec![ShaderChoice::Specialized];
-                if g.shading == Shading::Fragment {
-                    choices.push(ShaderChoice::Uber);
+        let plain = |shader| Variant {
+            tier,
+            shader,
+            approximation: None,
+        };
+        let Some(g) = tier.gpu() else {
+            return vec![plain(None)];
+        };
+        let mut out = vec![plain(Some(ShaderChoice::Specialized))];
+        if g.shading == Shading::Fragment {
+            out.push(plain(Some(ShaderChoice::Uber)));
+        }
+        if tier == Tier::Fragment {
+            for a in Approximation::ALL {
+                if a.fragment_shader().is_some() {
+                    out.push(Variant {
+                        approximation: Some(a),
+                        ..plain(Some(ShaderChoice::Specialized))
+                    });
                 }
-                choices
-                    .into_iter()
-                    .map(|c| Variant {
-                        tier,
-                        shader: Some(c),
-                    })
-                    .collect()
             }
         }
+        out
     }
 
-    /// The stem of the variant's image file: `fragment`, `fragment-uber`.
+    /// The stem of the variant's image file: `fragment`, `fragment-uber`, `fragment-cull`.
     fn stem(self) -> String {
-        match self.shader {
-            Some(ShaderChoice::Uber) => format!("{}-uber", self.tier.name()),
-            _ => self.tier.name().to_string(),
+        let mut s = self.tier.name().to_string();
+        if self.shader == Some(ShaderChoice::Uber) {
+            s.push_str("-uber");
         }
+        if let Some(a) = self.approximation {
+            s = format!("{s}-{a}");
+        }
+        s
     }
+}
+
+/// The approximations that no shader implements, and why: reported rather than left out.
+pub fn unavailable() -> Vec<Unavailable> {
+    Approximation::ALL
+        .into_iter()
+        .filter_map(|a| {
+            a.unavailable().map(|why| Unavailable {
+                approximation: a.name(),
+                reason: why.to_string(),
+            })
+        })
+        .collect()
 }
 
 impl Session {
@@ -234,9 +262,11 @@ impl Session {
         let mut prepared = Vec::with_capacity(variants.len());
         for v in variants {
             match (v.tier.gpu(), v.shader, &refs.truth) {
-                (Some(t), Some(choice), _) => {
-                    prepared.push(measure::prepare(&self.gpu, scene, (t, choice))?)
-                }
+                (Some(t), Some(choice), _) => prepared.push(measure::prepare(
+                    &self.gpu,
+                    scene,
+                    (t.with(v.approximation), choice),
+                )?),
                 (None, _, Some(truth)) if variants.len() == 1 => {
                     return Ok(vec![measure::reference_tier(&truth.image, truth.time)]);
                 }
@@ -257,17 +287,23 @@ impl Session {
         )?)
     }
 
-    /// Measures `tier`'s variants on `scene` and makes their rows.
+    /// Measures `variants` (of one tier) on `scene` and makes their rows.
     fn rows(
         &self,
         study: &'static str,
         name: &str,
         scene: &luz_scene::Scene,
-        tier: Tier,
+        variants: Vec<Variant>,
         refs: &References,
     ) -> Result<Vec<(Variant, Row, Measured)>, Failure> {
-        let variants = Variant::of(tier);
+        let Some(tier) = variants.first().map(|v| v.tier) else {
+            return Ok(Vec::new());
+        };
         let measured = self.measure(scene, &variants, refs)?;
+        let exact = measured
+            .first()
+            .map(|m| m.image.clone())
+            .unwrap_or_default();
         let mut out = Vec::with_capacity(variants.len());
         for (variant, m) in variants.into_iter().zip(measured) {
             let e = errors_of(&m.image, refs);
@@ -275,13 +311,19 @@ impl Session {
                 study,
                 scene: name.to_string(),
                 tier: tier.name().into(),
-                approximation: None,
+                approximation: variant.approximation.map(|a| a.name().to_string()),
                 shader: variant.shader.map(ShaderChoice::name),
                 width: scene.width,
                 height: scene.height,
                 lights: scene.lights.len(),
             };
-            out.push((variant, Row::new(key, &m, &e), m));
+            let mut row = Row::new(key, &m, &e);
+            if let Some(a) = variant.approximation {
+                let against = error_stats(&m.image, &exact, None, scene.width, scene.height);
+                row.against_exact_max_lsb = Some(against.max_abs_lsb);
+                row.bound_lsb = bound_lsb(a, scene);
+            }
+            out.push((variant, row, m));
         }
         Ok(out)
     }
@@ -301,7 +343,10 @@ fn scene_rows(
     let mut rows = Vec::new();
     for &tier in tiers {
         bar.set_message(format!("{} {size}: {tier}", planned.name));
-        for (variant, mut row, m) in session.rows("tiers", &planned.name, &scene, tier, &refs)? {
+        let variants = Variant::of(tier);
+        for (variant, mut row, m) in
+            session.rows("tiers", &planned.name, &scene, variants, &refs)?
+        {
             if size == planned.size() {
                 let name = format!("{}-{}.png", planned.name, variant.stem());
                 write_png(&session.out.join(&name), size, &m.image)?;
@@ -325,7 +370,11 @@ fn scaling_rows(
     let mut study = |study: &'static str, name: &str, scene: luz_scene::Scene| {
         bar.set_message(format!("{study}: {name} {}x{}", scene.width, scene.height));
         let refs = References::of(&scene, None);
-        let measured = session.rows(study, name, &scene, Tier::Fragment, &refs)?;
+        let variants = Variant::of(Tier::Fragment)
+            .into_iter()
+            .filter(|v| v.approximation.is_none())
+            .collect();
+        let measured = session.rows(study, name, &scene, variants, &refs)?;
         rows.extend(measured.into_iter().map(|(_, row, _)| row));
         bar.inc(1);
         Ok::<(), Failure>(())
@@ -337,6 +386,23 @@ fn scaling_rows(
         study("pixels", &pixels_scene.name, pixels_scene.at(size))?;
     }
     Ok(rows)
+}
+
+/// The stated bound of `a` on `scene`, in LSB of the 8-bit image against the exact shader's:
+/// for culling, each culled point or spot light changes a channel by less than ε = 0.25/255
+/// before quantization, and rounding adds at most 1 LSB.
+fn bound_lsb(a: Approximation, scene: &luz_scene::Scene) -> Option<f64> {
+    match a {
+        Approximation::Cull => {
+            let cullable = scene
+                .lights
+                .iter()
+                .filter(|l| matches!(l.kind(), LightKind::Point | LightKind::Spot))
+                .count();
+            Some((cullable as f64 * CULL_EPSILON * 255.0).floor() + 1.0)
+        }
+        Approximation::BlinnPhong | Approximation::Half => None,
+    }
 }
 
 fn write_png(path: &Path, size: Size, rgba: &[u8]) -> Result<(), Failure> {
@@ -495,6 +561,7 @@ pub fn run(args: &Args) -> Result<Report, Failure> {
         timing: session.timing().name(),
         shader_f16: session.gpu.has_shader_f16(),
         rows,
+        unavailable: unavailable(),
     };
     write_files(&report, &plan, &out)?;
     Ok(report)
@@ -508,6 +575,7 @@ pub fn main(args: &Args) -> ExitCode {
                 Format::Human => {
                     println!("{}", report.heading());
                     println!("{}", report.table());
+                    print!("{}", report.unavailable_lines());
                 }
                 Format::Json => println!("{}", report.json()),
             }

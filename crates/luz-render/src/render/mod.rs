@@ -223,11 +223,12 @@ fn lights_too_large(scene: &Scene, config: LightConfig, size: u64, max: u64) -> 
     )
 }
 
-/// The GPU tier a scene's `[render]` table asks for; the `reference` tier is not drawn by the
-/// GPU.
+/// The GPU tier a scene's `[render]` table asks for, with its approximation; the `reference`
+/// tier is not drawn by the GPU.
 pub fn scene_tier(scene: &Scene) -> Result<GpuTier, RenderError> {
     let tier = scene.render.tier;
-    tier.gpu().ok_or(RenderError::NotAGpuTier(tier))
+    let gpu = tier.gpu().ok_or(RenderError::NotAGpuTier(tier))?;
+    Ok(gpu.with(scene.render.approximation))
 }
 
 /// Renders `scene` on `gpu` to `format` in the tier of its `[render]` table: [`check_scene`]

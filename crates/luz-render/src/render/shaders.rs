@@ -49,6 +49,7 @@ impl Specialization {
 pub const FRAGMENT_TIER: GpuTier = GpuTier {
     shading: Shading::Fragment,
     samples: 1,
+    approximation: None,
 };
 
 /// The vertex and fragment shaders of one light configuration and tier, compiled by the shader
@@ -94,7 +95,7 @@ impl Shaders {
     pub fn compile_tier(config: LightConfig, tier: GpuTier) -> Result<Shaders, RenderError> {
         let start = Instant::now();
         let set = ShaderSet::builtin();
-        let (vertex, fragment) = tier.shading.entry_points();
+        let (vertex, fragment) = tier.entry_points().map_err(RenderError::Approximation)?;
         let vertex = compile_builtin(&set, vertex, config)?;
         let fragment = compile_builtin(&set, fragment, config)?;
         Ok(Shaders {
@@ -119,6 +120,7 @@ impl Shaders {
             tier: GpuTier {
                 shading: Shading::Fragment,
                 samples,
+                approximation: None,
             },
             specialization: Specialization::Uber,
             vertex,

@@ -1,0 +1,91 @@
+//! The approximations, each held to what it claims:
+//! - `cull` skips a light only where its whole contribution is below ε = 0.25/255, so its f32
+//!   output differs from the exact shader's by less than ε per culled light, in every channel of
+//!   every pixel; and on the many-lights scene it does skip lights;
+//! - `blinn-phong` lights the same scene as Phong except the highlights;
+//! - what has no shader (`half`, an approximation on the vertex tier) is refused clearly.
+
+mod common;
+
+use luz_render::{Approximation, CULL_EPSILON, ColorFormat, RenderError, Tier, render_scene_tier};
+use luz_scene::{LightKind, Scene};
+
+fn draw_f32(scene: &Scene, approximation: Option<Approximation>) -> Vec<f32> {
+    let tier = Tier::Fragment.gpu().unwrap().with(approximation);
+    let r = render_scene_tier(common::gpu(), scene, ColorFormat::Rgba32Float, tier)
+        .unwrap_or_else(|e| panic!("{approximation:?}: {e}"));
+    r.image.as_rgba32f().unwrap().to_vec()
+}
+
+fn max_difference(a: &[f32], b: &[f32]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn culling_stays_within_its_stated_bound_and_culls() {
+    let scene = common::scene("many-lights");
+    let cullable = scene
+        .lights
+        .iter()
+        .filter(|l| matches!(l.kind(), LightKind::Point | LightKind::Spot))
+        .count();
+    let exact = draw_f32(&scene, None);
+    let culled = draw_f32(&scene, Some(Approximation::Cull));
+    let d = max_difference(&exact, &culled);
+    let bound = cullable as f64 * CULL_EPSILON;
+    eprintln!("cull: max difference {d:e} (bound {bound:e}, {cullable} lights)");
+    assert!(
+        f64::from(d) <= bound,
+        "culling broke its bound: {d} > {bound}"
+    );
+    assert!(d > 0.0, "nothing was culled on the many-lights scene");
+    // Nothing is culled where every light is near: the practical's scene is unchanged.
+    let practica = common::scene("practica2");
+    let d = max_difference(
+        &draw_f32(&practica, None),
+        &draw_f32(&practica, Some(Approximation::Cull)),
+    );
+    assert_eq!(d, 0.0, "culling changed the practical's scene");
+}
+
+#[test]
+fn blinn_phong_changes_the_highlights_only() {
+    let scene = common::scene("practica2");
+    let phong = draw_f32(&scene, None);
+    let blinn = draw_f32(&scene, Some(Approximation::BlinnPhong));
+    let d = max_difference(&phong, &blinn);
+    eprintln!("blinn-phong against phong: max difference {d}");
+    assert!(d > 0.0, "Blinn-Phong drew Phong");
+    // Without specular reflection the two are the same model.
+    let matte = common::parse(
+        "[[mesh]]\nshape = \"sphere\"\ntranslate = [0, 0, -4]\n[mesh.material]\nkd = [0.8, 0.5, 0.2]\nks = [0, 0, 0]\n[[point_light]]\nposition = [2, 2, 0]\n",
+        "matte.toml",
+    );
+    assert_eq!(
+        max_difference(
+            &draw_f32(&matte, None),
+            &draw_f32(&matte, Some(Approximation::BlinnPhong))
+        ),
+        0.0
+    );
+}
+
+#[test]
+fn approximations_without_a_shader_are_refused() {
+    let scene = common::scene("practica2");
+    let gpu = common::gpu();
+    for tier in [
+        Tier::Fragment
+            .gpu()
+            .unwrap()
+            .with(Some(Approximation::Half)),
+        Tier::Vertex.gpu().unwrap().with(Some(Approximation::Cull)),
+    ] {
+        let err = render_scene_tier(gpu, &scene, ColorFormat::Rgba8Unorm, tier).unwrap_err();
+        assert!(matches!(err, RenderError::Approximation(_)), "{err}");
+        assert_eq!(err.exit_code(), 2);
+    }
+}
