@@ -257,6 +257,13 @@ fn render(args: &Args) -> Result<Done, Problem> {
         (false, None) => scene.render.tier,
     };
     let written = match tier.gpu() {
+        None if args.approximation.is_some() => {
+            return Err(Failure::usage(
+                "--approximation is for the per-pixel tiers (fragment, msaa4); this render is the \
+                 reference tier",
+            )
+            .into());
+        }
         None => {
             let default = if args.reference {
                 1
@@ -301,6 +308,10 @@ fn render(args: &Args) -> Result<Done, Problem> {
         "bytes": written.bytes,
         "renderer": renderer,
         "tier": tier.name(),
+        "approximation": tier
+            .gpu()
+            .and(args.approximation.or(scene.render.approximation))
+            .map(|a| a.name()),
         "adapter": written.adapter.as_ref().map(|a| json!({
             "name": a.name,
             "backend": a.backend.to_string(),
