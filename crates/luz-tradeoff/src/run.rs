@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use clap::{Parser, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use luz_compare::error_stats;
-use luz_render::{Approximation, CULL_EPSILON, FrameTimer, Gpu, RenderError, Shading, Tier};
+use luz_render::{
+    Approximation, CULL_EPSILON, FrameTimer, Gpu, RenderError, Shading, Tier, UBER_MAX,
+};
 use luz_scene::LightKind;
 use luz_scene::SceneError;
 
@@ -126,7 +128,20 @@ fn root() -> PathBuf {
 }
 
 /// The plan of `args`: the scenes read and checked, the tiers, the sizes.
+/// The largest image `tradeoff` measures: every size is also rendered by the f64 reference,
+/// supersampled.
+pub const MAX_PIXELS: u64 = 3840 * 2160;
+
 pub fn plan(args: &Args) -> Result<Plan, Failure> {
+    if let Some(big) = args.size.iter().find(|s| s.pixels() > MAX_PIXELS) {
+        return Err(Failure {
+            code: 2,
+            message: format!(
+                "--size {big}: tradeoff renders the f64 reference at every size, and measures \
+                 at most 3840x2160 ({MAX_PIXELS} pixels)"
+            ),
+        });
+    }
     let paths = if args.scene.is_empty() {
         let dir = root().join(DEFAULT_SCENES);
         scenes_in(&dir).map_err(|e| io_failure(&dir, e))?
@@ -226,6 +241,14 @@ impl Variant {
         }
         s
     }
+}
+
+/// Whether the uber-shader (compiled at [`UBER_MAX`]) can draw `scene`.
+pub fn fits_uber(scene: &luz_scene::Scene) -> bool {
+    let config = scene.light_config();
+    LightKind::ALL
+        .iter()
+        .all(|&k| config.count(k) <= UBER_MAX.count(k))
 }
 
 /// The approximations that no shader implements, and why: reported rather than left out.
@@ -338,12 +361,17 @@ fn scene_rows(
     bar: &ProgressBar,
 ) -> Result<Vec<Row>, Failure> {
     let scene = planned.at(size);
+    // The device's limits first: the f64 references of a size it refuses are not rendered.
+    luz_render::check_scene(&session.gpu, &scene)?;
     bar.set_message(format!("{} {size}: references", planned.name));
     let refs = References::of(&scene, Some(scene.render.supersample));
     let mut rows = Vec::new();
     for &tier in tiers {
         bar.set_message(format!("{} {size}: {tier}", planned.name));
-        let variants = Variant::of(tier);
+        let variants = Variant::of(tier)
+            .into_iter()
+            .filter(|v| v.shader != Some(ShaderChoice::Uber) || fits_uber(&scene))
+            .collect();
         for (variant, mut row, m) in
             session.rows("tiers", &planned.name, &scene, variants, &refs)?
         {

@@ -118,6 +118,8 @@ fn bad_arguments_are_usage_errors() {
         &["--size", "640"],
         &["--frames", "0"],
         &["--bogus"],
+        // The reference is rendered at every size: a huge one is refused before any work.
+        &["--size", "100000x100000"],
     ] {
         let o = tradeoff(args);
         assert_eq!(
