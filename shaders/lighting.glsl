@@ -28,6 +28,8 @@ const float MAX_FINITE = 3.4028234e38;
 
 // Specular factor max(dot(R, V), 0)^n, zero where the light is behind the surface.
 // x^0 is 1 (also for x = 0), reached without calling pow(0, 0), which GLSL leaves undefined.
+// R·V ≤ 1 for unit vectors; it is clamped to 1 as well, so that a normal that is not quite unit
+// length (or R·V rounded above 1) cannot raise the factor above 1 or, with a large n, to +inf.
 float specularFactor(vec3 N, vec3 L, vec3 V, float NdotL, float shininess) {
     if (NdotL <= 0.0) {
         return 0.0;
@@ -36,7 +38,7 @@ float specularFactor(vec3 N, vec3 L, vec3 V, float NdotL, float shininess) {
         return 1.0;
     }
     vec3 R = reflect(-L, N);
-    return pow(max(dot(R, V), 0.0), shininess);
+    return pow(clamp(dot(R, V), 0.0, 1.0), shininess);
 }
 
 // One light's diffuse and specular contribution, with the practical's per-term clamps.
@@ -115,11 +117,17 @@ struct SpotLight {
     float _pad2;
 };
 
+// The cone test: the way from the light to the fragment, -L, lies inside the cone of
+// half-angle α around the spot's direction D (cosCutoff = cos α). The edge itself is outside.
+bool insideCone(vec3 L, vec3 D, float cosCutoff) {
+    return dot(-L, D) > cosCutoff;
+}
+
 vec3 shadeSLight(SpotLight light, Material m, vec3 P, vec3 N, vec3 V) {
     vec3 toLight = light.position - P;
     float d = length(toLight);
     vec3 L = directionToLight(toLight, d, N);
-    if (dot(-L, light.direction) > light.cosCutoff) {
+    if (insideCone(L, light.direction, light.cosCutoff)) {
         return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
     }
     return vec3(0.0);

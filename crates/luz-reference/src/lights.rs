@@ -19,7 +19,7 @@ pub fn contribution(m: &Material, light: &ViewLight, p: DVec3, n: DVec3, v: DVec
 /// Point light: L = normalize(Pl − p), fatt = 1/(k0 + k1·d + k2·d²).
 pub fn point(m: &Material, l: &ViewPointLight, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
     let (dir, d) = to_light(l.position, p, n);
-    light_terms(m, n, v, dir, l.intensity, fatt(l.attenuation, d))
+    light_terms(m, n, v, dir, l.intensity, attenuation(l.attenuation, d))
 }
 
 /// Directional light: L = −D, fatt = 1.
@@ -30,21 +30,28 @@ pub fn directional(m: &Material, l: &ViewDirectionalLight, n: DVec3, v: DVec3) -
 /// Spot light: as a point light inside the cone −L·D > cos α, nothing outside.
 pub fn spot(m: &Material, l: &ViewSpotLight, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
     let (dir, d) = to_light(l.position, p, n);
-    if (-dir).dot(l.direction) > l.cos_cutoff {
-        light_terms(m, n, v, dir, l.intensity, fatt(l.attenuation, d))
+    if inside_cone(dir, l.direction, l.cos_cutoff) {
+        light_terms(m, n, v, dir, l.intensity, attenuation(l.attenuation, d))
     } else {
         DVec3::ZERO
     }
 }
 
+/// The cone test: −L inside the cone of half-angle α around `d` (`cos_cutoff` = cos α); the
+/// edge itself is outside.
+pub fn inside_cone(l: DVec3, d: DVec3, cos_cutoff: f64) -> bool {
+    (-l).dot(d) > cos_cutoff
+}
+
 /// Direction to a light at `pl` from `p` and the distance; along `n` when they coincide.
-fn to_light(pl: DVec3, p: DVec3, n: DVec3) -> (DVec3, f64) {
+pub fn to_light(pl: DVec3, p: DVec3, n: DVec3) -> (DVec3, f64) {
     let to = pl - p;
     let d = to.length();
     if d > 0.0 { (to / d, d) } else { (n, 0.0) }
 }
 
-fn fatt(k: DVec3, d: f64) -> f64 {
+/// The distance attenuation fatt = 1/(k0 + k1·d + k2·d²).
+pub fn attenuation(k: DVec3, d: f64) -> f64 {
     // Kept finite when the denominator is tiny (a tiny k0 > 0 is allowed), as the shader does.
     (1.0 / (k.x + k.y * d + k.z * d * d)).min(f64::MAX)
 }
@@ -53,16 +60,21 @@ fn fatt(k: DVec3, d: f64) -> f64 {
 fn light_terms(m: &Material, n: DVec3, v: DVec3, l: DVec3, il: DVec3, fatt: f64) -> DVec3 {
     let ndotl = n.dot(l);
     let diff = ndotl.max(0.0);
-    let spec = if ndotl > 0.0 {
-        if m.shininess == 0.0 {
-            1.0
-        } else {
-            let r = 2.0 * ndotl * n - l;
-            r.dot(v).max(0.0).powf(m.shininess)
-        }
-    } else {
-        0.0
-    };
+    let spec = specular_factor(n, l, v, ndotl, m.shininess);
     let unit = |x: DVec3| x.clamp(DVec3::ZERO, DVec3::ONE);
     unit(il * m.kd * diff * fatt) + unit(il * m.ks * spec * fatt)
+}
+
+/// The specular factor max(R·V, 0)^shininess with R = 2·NdotL·N − L; 0 where NdotL ≤ 0, and
+/// 1 for shininess 0 (x⁰ = 1, also for x = 0). R·V is also held at most 1, which it is for unit
+/// vectors: a normal that is not unit length cannot raise the factor above 1.
+pub fn specular_factor(n: DVec3, l: DVec3, v: DVec3, ndotl: f64, shininess: f64) -> f64 {
+    if ndotl <= 0.0 {
+        0.0
+    } else if shininess == 0.0 {
+        1.0
+    } else {
+        let r = 2.0 * ndotl * n - l;
+        r.dot(v).clamp(0.0, 1.0).powf(shininess)
+    }
 }
