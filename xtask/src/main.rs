@@ -4,6 +4,7 @@
 //! errors and missing prerequisites.
 
 mod ci;
+mod probe;
 mod progress;
 mod render;
 mod validate;
@@ -29,6 +30,9 @@ enum Command {
     Validate(validate::Args),
     /// Render a scene headless on wgpu (or with the f64 reference) to a PNG or EXR.
     Render(render::Args),
+    /// Each lighting function on the adapter (compute and fragment) against f64, within the
+    /// Vulkan precision bounds (docs/precision.md).
+    Probe(probe::Args),
     /// What CI runs: formatting, clippy (warnings denied), the tests, `validate --external require`.
     Ci,
 }
@@ -75,6 +79,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Validate(args) => validate::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Probe(args) => probe::run(&args),
         Command::Ci => ci::run(),
     };
     match result {

@@ -5,6 +5,7 @@
 //! It shares no code with the shaders: it is the ground truth they are checked against.
 
 pub mod lights;
+pub mod precision;
 mod raycast;
 
 pub use luz_scene::{Fog, Material, ViewLights};

@@ -2,6 +2,11 @@
 //! fragment shader calls — on the adapter at chosen view-space positions and normals, so that
 //! the GPU's f32 lighting can be held against the f64 reference at inputs a rendered image
 //! rarely hits exactly (a light on the surface, R·V = 0 with shininess 0, a cone's edge).
+//!
+//! [`functions`] evaluates each function of `lighting.glsl` on its own, in the compute and
+//! the fragment stage: what `cargo xtask probe` measures.
+
+pub mod functions;
 
 use std::borrow::Cow;
 

@@ -172,3 +172,134 @@ fn fog_of_density_zero_and_a_million() {
         "{thick:?}"
     );
 }
+
+mod functions {
+    //! The function probe (`probe.glsl`, both stages) at points whose results are known.
+
+    use super::*;
+    use luz_render::probe::functions::{
+        FunctionSample, PROBE_ARGS, ProbeFunction, ProbeLights, ProbeStage, run_functions,
+    };
+
+    fn all_kinds() -> ProbeLights {
+        ProbeLights {
+            ambient: dvec3(0.1, 0.1, 0.1),
+            lights: ViewLights::new([
+                ViewLight::Point(ViewPointLight {
+                    position: dvec3(1.0, 1.0, 0.0),
+                    intensity: DVec3::ONE,
+                    attenuation: dvec3(1.0, 0.0, 0.2),
+                }),
+                ViewLight::Directional(ViewDirectionalLight {
+                    direction: DVec3::NEG_Z,
+                    intensity: dvec3(0.5, 0.5, 0.5),
+                }),
+                ViewLight::Spot(ViewSpotLight {
+                    position: DVec3::ZERO,
+                    direction: DVec3::NEG_Z,
+                    cos_cutoff: 0.9,
+                    intensity: DVec3::ONE,
+                    attenuation: dvec3(1.0, 0.0, 0.0),
+                }),
+            ]),
+            fog: Some(Fog {
+                density: 0.1,
+                color: dvec3(0.2, 0.25, 0.4),
+            }),
+        }
+    }
+
+    fn sample(function: ProbeFunction, args: &[f32]) -> FunctionSample {
+        let mut x = [0.0; PROBE_ARGS];
+        x[..args.len()].copy_from_slice(args);
+        FunctionSample { function, x }
+    }
+
+    fn run(stage: ProbeStage, samples: &[FunctionSample]) -> Vec<[f32; 4]> {
+        run_functions(common::gpu(), stage, &all_kinds(), samples).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn known_values_in_both_stages() {
+        use ProbeFunction::*;
+        let samples = [
+            sample(Attenuation, &[1.0, 0.0, 0.2, 0.0]),
+            sample(Attenuation, &[0.0, 0.0, 0.5, 2.0]),
+            // n = 0 with N·L > 0: 1, without calling pow(0, 0)
+            sample(
+                Specular,
+                &[0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0],
+            ),
+            // N·L < 0: 0
+            sample(
+                Specular,
+                &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 8.0],
+            ),
+            // a light at the origin pointing down −Z, the point straight below: inside
+            sample(
+                Cone,
+                &[
+                    0.0, 0.0, 0.0, 0.0, 0.0, -5.0, 0.0, 0.0, -1.0, 0.9, 0.0, 0.0, 1.0,
+                ],
+            ),
+            // the point beside it: outside
+            sample(
+                Cone,
+                &[
+                    0.0, 0.0, 0.0, 5.0, 0.0, -5.0, 0.0, 0.0, -1.0, 0.9, 0.0, 0.0, 1.0,
+                ],
+            ),
+            // fog of density 0 leaves the colour as it is
+            sample(Fog, &[0.2, 0.25, 0.4, 0.0, 0.3, 0.6, 0.9, 0.0, 0.0, -7.0]),
+        ];
+        for stage in ProbeStage::ALL {
+            let got = run(stage, &samples);
+            let name = stage.name();
+            assert_eq!(got[0][0], 1.0, "{name}");
+            assert_eq!(got[1][0], 0.5, "{name}");
+            assert_eq!(got[2][0], 1.0, "{name}");
+            assert_eq!(got[3][0], 0.0, "{name}");
+            assert_eq!(got[4][0], 1.0, "{name}");
+            assert_eq!(got[5][0], 0.0, "{name}");
+            assert_eq!(&got[6][..3], &[0.3, 0.6, 0.9], "{name}");
+        }
+    }
+
+    #[test]
+    fn shade_fragment_is_the_same_as_the_compute_probes() {
+        let lights = all_kinds();
+        let cases = [
+            case(dvec3(0.3, -0.2, -4.0), dvec3(0.1, 0.2, 1.0), 32.0),
+            case(dvec3(-1.0, 0.5, -9.0), dvec3(-0.3, 0.1, 1.0), 0.0),
+        ];
+        let old = run_probe(
+            common::gpu(),
+            lights.ambient,
+            &lights.lights,
+            lights.fog.as_ref(),
+            &cases,
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        let samples: Vec<FunctionSample> = cases
+            .iter()
+            .map(|c| {
+                let m = &c.material;
+                let mut args = vec![
+                    m.ka.x as f32,
+                    m.ka.y as f32,
+                    m.ka.z as f32,
+                    m.shininess as f32,
+                ];
+                args.extend(m.kd.to_array().map(|f| f as f32));
+                args.extend(m.ks.to_array().map(|f| f as f32));
+                args.extend(c.position.to_array().map(|f| f as f32));
+                args.extend(c.normal.to_array().map(|f| f as f32));
+                sample(ProbeFunction::Shade, &args)
+            })
+            .collect();
+        let new = run(ProbeStage::Compute, &samples);
+        for (o, n) in old.iter().zip(&new) {
+            assert_eq!(o, &n[..3]);
+        }
+    }
+}
