@@ -265,6 +265,32 @@ mod functions {
         }
     }
 
+    /// A normal twice unit length makes R·V = 7 where L = V = N/|N|: 7^100 was +inf before
+    /// specularFactor clamped R·V to [0, 1].
+    #[test]
+    fn a_normal_that_is_not_unit_length_keeps_the_specular_factor_in_0_1() {
+        let samples = [
+            sample(
+                ProbeFunction::Specular,
+                &[0.0, 0.0, 2.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 100.0],
+            ),
+            sample(
+                ProbeFunction::Specular,
+                &[0.0, 0.0, 1.0001, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1e6],
+            ),
+        ];
+        for stage in ProbeStage::ALL {
+            for got in run(stage, &samples) {
+                assert!(
+                    (0.0..=1.0).contains(&got[0]),
+                    "{}: {}",
+                    stage.name(),
+                    got[0]
+                );
+            }
+        }
+    }
+
     #[test]
     fn shade_fragment_is_the_same_as_the_compute_probes() {
         let lights = all_kinds();

@@ -340,6 +340,20 @@ fn fragment_pipeline(gpu: &Gpu, [vertex, fragment]: [Compiled; 2]) -> wgpu::Rend
         })
 }
 
+/// The fragment probe's `Rgba32Float` target.
+fn float_target(gpu: &Gpu, size: wgpu::Extent3d) -> wgpu::Texture {
+    gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("probe target"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
 /// The fragment stage: one pixel per sample, `FRAGMENT_WIDTH` pixels a row.
 fn fragment_run(
     gpu: &Gpu,
@@ -374,16 +388,7 @@ fn fragment_run(
             height: rows,
             depth_or_array_layers: 1,
         };
-        let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("probe target"),
-            size: extent,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba32Float,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let target = float_target(gpu, extent);
         let view = target.create_view(&Default::default());
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
