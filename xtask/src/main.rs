@@ -4,6 +4,7 @@
 //! errors and missing prerequisites.
 
 mod ci;
+mod probe;
 mod progress;
 mod render;
 mod tradeoff;
@@ -33,6 +34,9 @@ enum Command {
     /// Time every quality tier of every scene and measure its error against the f64 reference:
     /// a table, tradeoff.json, tradeoff.md and charts (docs/tradeoff.md).
     Tradeoff(tradeoff::Args),
+    /// Each lighting function on the adapter (compute and fragment) against f64, within the
+    /// Vulkan precision bounds (docs/precision.md).
+    Probe(probe::Args),
     /// What CI runs: formatting, clippy (warnings denied), the tests, `validate --external require`.
     Ci,
 }
@@ -80,6 +84,7 @@ fn main() -> ExitCode {
         Command::Validate(args) => validate::run(&args),
         Command::Render(args) => render::run(&args),
         Command::Tradeoff(args) => tradeoff::run(&args),
+        Command::Probe(args) => probe::run(&args),
         Command::Ci => ci::run(),
     };
     match result {
