@@ -8,6 +8,7 @@ mod progress;
 mod render;
 mod validate;
 
+use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -16,6 +17,7 @@ use clap::{Parser, Subcommand};
 #[derive(Parser)]
 #[command(
     name = "cargo xtask",
+    bin_name = "cargo xtask",
     about = "luz: GLSL lighting shaders, validated, transpiled and rendered"
 )]
 struct Cli {
@@ -70,8 +72,58 @@ impl Failure {
     }
 }
 
+/// A command line clap refuses (a missing, repeated or unknown argument, a value out of
+/// range): clap's message with the usage on stderr, exit 2; under `--format json` also one
+/// `error` object on stdout, as every other failure. `--help` and `--version` print and exit 0.
+fn refused(e: &clap::Error, args: &[OsString]) -> ExitCode {
+    if !e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let code = 2;
+    let message = with_usage(&e.render().to_string(), args);
+    if asks_for_json(args) {
+        println!("{}", error_json(&message, code));
+    }
+    eprintln!("{message}");
+    ExitCode::from(code)
+}
+
+/// clap's message, with the usage of the subcommand (or of `cargo xtask`) where clap left it
+/// out (`a value is required for '--scene <FILE>'` has none).
+fn with_usage(message: &str, args: &[OsString]) -> String {
+    let message = message.trim_end();
+    if message.contains("Usage:") {
+        return message.to_string();
+    }
+    let mut command = <Cli as clap::CommandFactory>::command();
+    command.build();
+    let sub = args.get(1).and_then(|a| a.to_str());
+    let usage = match sub.and_then(|s| command.find_subcommand_mut(s)) {
+        Some(sub) => sub.render_usage(),
+        None => command.render_usage(),
+    };
+    match message.split_once("\n\nFor more information") {
+        Some((error, rest)) => format!("{error}\n\n{usage}\n\nFor more information{rest}"),
+        None => format!("{message}\n\n{usage}"),
+    }
+}
+
+/// Whether the command line asks for `--format json` (`--format json` or `--format=json`),
+/// even when it is refused for another argument.
+fn asks_for_json(args: &[OsString]) -> bool {
+    let args: Vec<&str> = args.iter().filter_map(|a| a.to_str()).collect();
+    args.windows(2)
+        .any(|w| w[0] == "--format" && w[1] == "json")
+        || args.contains(&"--format=json")
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let args: Vec<OsString> = std::env::args_os().collect();
+    let cli = match Cli::try_parse_from(&args) {
+        Ok(cli) => cli,
+        Err(e) => return refused(&e, &args),
+    };
     let result = match cli.command {
         Command::Validate(args) => validate::run(&args),
         Command::Render(args) => render::run(&args),

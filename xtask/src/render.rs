@@ -224,11 +224,13 @@ fn render(args: &Args) -> Result<Done, Problem> {
         .into());
     }
 
+    refuse_overwriting_the_scene(&scene_path, &out)?;
     let mut scene = luz_scene::load_scene(&scene_path).map_err(|e| Problem::Scene(Box::new(e)))?;
     scene.width = args.width.unwrap_or(scene.width);
     scene.height = args.height.unwrap_or(scene.height);
 
     let written = if args.reference {
+        check_reference_limits(args, &scene)?;
         render_reference(
             &scene,
             args.supersample.unwrap_or(1),
@@ -287,17 +289,11 @@ fn render_gpu(
             adapter.device_type_name()
         );
     }
-    // A size given on the command line is checked here, so that the message names the option
-    // (the scene's own check would point at the file's line).
-    let max = gpu.scene_limits().max_dimension;
-    for (option, value) in [("--width", args.width), ("--height", args.height)] {
-        if let Some(v) = value.filter(|&v| v > max) {
-            return Err(Failure::invalid(format!(
-                "{option} {v}: the device's textures can be at most {max} pixels wide and high"
-            ))
-            .into());
-        }
-    }
+    check_size_options(
+        args,
+        gpu.scene_limits().max_dimension,
+        "the device's textures",
+    )?;
     let scene = check_scene(&gpu, scene)?;
     prepare_out_dir(out, default_out)?;
     let shaders = shaders.wait()?;
@@ -312,6 +308,94 @@ fn render_gpu(
         adapter: Some(adapter.clone()),
         timings: gpu_timings_json(&timings),
     })
+}
+
+/// A size given on the command line is checked apart, so that the message names the option
+/// (the scene's own check would point at the file's line).
+fn check_size_options(args: &Args, max: u32, what: &str) -> Result<(), Failure> {
+    for (option, value) in [("--width", args.width), ("--height", args.height)] {
+        if let Some(v) = value.filter(|&v| v > max) {
+            return Err(Failure::invalid(format!(
+                "{option} {v}: {what} can be at most {max} pixels wide and high"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The limits the reference holds a scene to: those of the GPU path on a device with WebGPU's
+/// default limits, which every adapter wgpu opens meets (8192 pixels a side, 64 KiB of
+/// uniform data for the lights). So a reference image can always be held against a GPU
+/// render, and a size or a number of lights that no device holds is refused before any
+/// memory is taken or any time spent, as the GPU path refuses it.
+fn reference_limits() -> (luz_scene::SceneLimits, u64) {
+    let limits = wgpu::Limits::default();
+    (
+        luz_render::gpu::scene_limits(&limits),
+        limits.max_uniform_buffer_binding_size,
+    )
+}
+
+/// `--reference`: the command line's size, then the scene's size and lights, against
+/// [`reference_limits`].
+fn check_reference_limits(args: &Args, scene: &Scene) -> Result<(), Problem> {
+    let (limits, max_bytes) = reference_limits();
+    let what = "the reference (held to the limits every GPU device has)";
+    check_size_options(args, limits.max_dimension, what)?;
+    scene
+        .check_limits(&limits)
+        .map_err(|e| Problem::Scene(Box::new(e)))?;
+    let config = scene.light_config();
+    let bytes = luz_render::uniforms::lights_size(config) as u64;
+    if bytes > max_bytes {
+        let span = scene.spans.lights.first().cloned().unwrap_or(0..0);
+        return Err(Problem::Scene(Box::new(SceneError::at(
+            SceneErrorKind::Limit,
+            &scene.path,
+            &scene.source,
+            span,
+            "lights",
+            format!("{} lights", scene.lights.len()),
+            format!(
+                "the lights take {bytes} bytes of uniform data together, but the GPU path's \
+                 uniform blocks hold at most {max_bytes} bytes on every device, and the \
+                 reference is held to the same limit"
+            ),
+        ))));
+    }
+    Ok(())
+}
+
+/// Refuses `--out` naming the scene file itself (the same file by any path: a link, `./`,
+/// another spelling), which the render would replace by the image.
+fn refuse_overwriting_the_scene(scene: &Path, out: &Path) -> Result<(), Failure> {
+    if same_file(scene, out) {
+        return Err(Failure::usage(format!(
+            "--out {}: that is the scene file {}; the image would replace it. Choose another \
+             output file",
+            out.display(),
+            scene.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` are the same existing file: the same canonical path, or (on Unix) the
+/// same device and inode (hard links).
+fn same_file(a: &Path, b: &Path) -> bool {
+    if let (Ok(x), Ok(y)) = (a.canonicalize(), b.canonicalize())
+        && x == y
+    {
+        return true;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return x.dev() == y.dev() && x.ino() == y.ino();
+        }
+    }
+    false
 }
 
 /// The GPU's timings in milliseconds (`null` for a part that did not run).

@@ -2,6 +2,7 @@
 
 mod common;
 
+use std::path::Path;
 use std::process::Output;
 
 use common::xtask;
@@ -283,4 +284,312 @@ fn json_errors_without_a_place_are_error_objects_with_their_exit_code() {
     assert_eq!(lines[0]["file"], "tests/fixtures/scenes/missing.toml");
     assert!(lines[0]["line"].is_null());
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+/// The bad scenes of `tests/fixtures/scenes/`: (file, code, field, line, column).
+const SCENE_FIXTURES: &[(&str, &str, Option<&str>, u64, u64)] = &[
+    (
+        "zero-attenuation.toml",
+        "scene-invalid",
+        Some("point_light[0].attenuation"),
+        16,
+        15,
+    ),
+    ("long-vector.toml", "scene-format", Some("camera.eye"), 3, 7),
+    (
+        "long-position.toml",
+        "scene-format",
+        Some("point_light[0].position"),
+        3,
+        12,
+    ),
+    (
+        "inline-table.toml",
+        "scene-format",
+        Some("mesh[0].material.kd"),
+        5,
+        19,
+    ),
+    ("dotted-key.toml", "scene-format", Some("camera.up"), 3, 1),
+    ("not-utf8.toml", "scene-syntax", None, 2, 5),
+    (
+        "near-1e-12.toml",
+        "scene-invalid",
+        Some("camera.near"),
+        3,
+        8,
+    ),
+    ("fov-1e-30.toml", "scene-invalid", Some("camera.fov"), 3, 7),
+    (
+        "scale-1e-45.toml",
+        "scene-invalid",
+        Some("mesh[0].scale"),
+        6,
+        9,
+    ),
+];
+
+#[test]
+fn each_bad_scene_fixture_exits_1_at_its_field_line_and_column_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    for &(file, code, field, line, column) in SCENE_FIXTURES {
+        let scene = format!("tests/fixtures/scenes/{file}");
+        for renderer in [&[][..], &["--reference"][..]] {
+            let png = dir.path().join("out.png");
+            let args = [
+                &["render", "--format", "json", "--scene", &scene][..],
+                &["--out", png.to_str().unwrap()][..],
+                renderer,
+            ]
+            .concat();
+            let out = xtask(&args);
+            assert_eq!(
+                out.status.code(),
+                Some(1),
+                "{file} {renderer:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let lines = json_lines(&out);
+            assert_eq!(lines.len(), 1, "{file}: {}", stdout(&out));
+            let d = &lines[0];
+            assert_eq!(d["code"], code, "{file}: {d}");
+            assert_eq!(d["field"].as_str(), field, "{file}: {d}");
+            assert_eq!(d["file"], scene, "{file}");
+            assert_eq!(
+                (d["line"].as_u64(), d["column"].as_u64()),
+                (Some(line), Some(column)),
+                "{file}: {d}"
+            );
+            assert!(!png.exists(), "{file}: an image was written");
+        }
+    }
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn the_reference_refuses_what_no_device_holds_at_once_and_names_the_option_or_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("huge.png");
+    let png = png.to_str().unwrap();
+    // Sizes on the command line: the overflow that panicked, the allocation that aborted.
+    for (w, h) in [("4294967295", "4294967295"), ("100000", "100000")] {
+        let out = xtask(&[
+            "render",
+            "--reference",
+            "--width",
+            w,
+            "--height",
+            h,
+            "--out",
+            png,
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{w}×{h}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(&format!("--width {w}: ")), "{err}");
+        assert!(err.contains("at most 8192 pixels"), "{err}");
+    }
+    // The same sizes in the file, and 200,000 point lights: refused at their line.
+    let scene = dir.path().join("big.toml");
+    std::fs::write(&scene, "[image]\nwidth = 64\nheight = 100000\n").unwrap();
+    let out = xtask(&[
+        "render",
+        "--reference",
+        "--format",
+        "json",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        png,
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let d = &json_lines(&out)[0];
+    assert_eq!(
+        (d["code"].as_str(), d["field"].as_str()),
+        (Some("scene-limit"), Some("image.height"))
+    );
+    assert_eq!(d["line"], 3);
+    let lights = "[[point_light]]\nposition = [0, 0, 1]\n".repeat(200_000);
+    std::fs::write(&scene, format!("ambient = [0.1, 0.1, 0.1]\n{lights}")).unwrap();
+    let started = std::time::Instant::now();
+    let out = xtask(&[
+        "render",
+        "--reference",
+        "--format",
+        "json",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        png,
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let d = &json_lines(&out)[0];
+    assert_eq!(
+        (d["code"].as_str(), d["field"].as_str()),
+        (Some("scene-limit"), Some("point_light"))
+    );
+    assert_eq!(d["line"], 2);
+    assert!(
+        d["message"]
+            .as_str()
+            .unwrap()
+            .contains("200000 point lights"),
+        "{d}"
+    );
+    eprintln!("200,000 point lights refused in {:?}", started.elapsed());
+    assert!(!Path::new(png).exists());
+    // What the GPU path accepts, the reference renders: the same bound, 8192.
+    let out = xtask(&[
+        "render",
+        "--reference",
+        "--width",
+        "8193",
+        "--height",
+        "8",
+        "--out",
+        png,
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn the_output_may_not_be_the_scene_file_by_any_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("scene.png");
+    let text = std::fs::read_to_string(common::root().join("scenes/practica2.toml")).unwrap();
+    std::fs::write(&scene, &text).unwrap();
+    let link = dir.path().join("link.png");
+    std::os::unix::fs::symlink(&scene, &link).unwrap();
+    let hard = dir.path().join("hard.png");
+    std::fs::hard_link(&scene, &hard).unwrap();
+    let dotted = dir.path().join(".").join("scene.png");
+    for renderer in [&[][..], &["--reference"][..]] {
+        for out_path in [&scene, &link, &hard, &dotted] {
+            for format in ["human", "json"] {
+                let args = [
+                    &[
+                        "render",
+                        "--format",
+                        format,
+                        "--scene",
+                        scene.to_str().unwrap(),
+                    ][..],
+                    &["--out", out_path.to_str().unwrap()][..],
+                    renderer,
+                ]
+                .concat();
+                let out = xtask(&args);
+                assert_eq!(out.status.code(), Some(2), "{out_path:?} {renderer:?}");
+                let err = String::from_utf8_lossy(&out.stderr);
+                assert!(err.contains("that is the scene file"), "{err}");
+                if format == "json" {
+                    assert_eq!(json_lines(&out)[0]["kind"], "error");
+                }
+                assert_eq!(
+                    std::fs::read_to_string(&scene).unwrap(),
+                    text,
+                    "the scene was overwritten"
+                );
+            }
+        }
+    }
+}
+
+/// Command lines clap refuses, for a subcommand: (arguments after the subcommand, a part of
+/// clap's message).
+const REFUSED: &[(&str, &[&str], &str)] = &[
+    ("render", &["--scene"], "a value is required"),
+    ("render", &["--out"], "a value is required"),
+    (
+        "render",
+        &["--scene", "a.toml", "--scene", "b.toml"],
+        "cannot be used multiple times",
+    ),
+    (
+        "render",
+        &["--reference", "--reference"],
+        "cannot be used multiple times",
+    ),
+    ("render", &["--width", "wide"], "invalid value"),
+    ("render", &["--width", "0"], "invalid value"),
+    ("render", &["--width", "-5"], "unexpected argument"),
+    ("render", &["--height", "4294967296"], "invalid value"),
+    ("render", &["--supersample", "4"], "--reference"),
+    (
+        "render",
+        &["--reference", "--supersample", "99"],
+        "invalid value",
+    ),
+    (
+        "render",
+        &["--reference", "--adapter", "llvmpipe"],
+        "cannot be used with",
+    ),
+    ("render", &["--format", "xml"], "invalid value"),
+    ("render", &["--bogus"], "unexpected argument"),
+    ("render", &["scene.toml"], "unexpected argument"),
+    ("validate", &["--shaders"], "a value is required"),
+    (
+        "validate",
+        &["--max-lights", "1", "--max-lights", "2"],
+        "cannot be used multiple times",
+    ),
+    ("validate", &["--max-lights", "many"], "invalid value"),
+    ("validate", &["--max-lights", "-1"], "unexpected argument"),
+    ("validate", &["--external", "sometimes"], "invalid value"),
+    (
+        "validate",
+        &["--list", "--list"],
+        "cannot be used multiple times",
+    ),
+    ("validate", &["--bogus"], "unexpected argument"),
+    ("validate", &["shaders"], "unexpected argument"),
+];
+
+#[test]
+fn refused_command_lines_exit_2_with_the_usage_in_either_format() {
+    for &(command, args, says) in REFUSED {
+        for json in [false, true] {
+            let mut line = vec![command];
+            if json && !args.contains(&"--format") {
+                line.extend(["--format", "json"]);
+            }
+            line.extend(args);
+            let out = xtask(&line);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{line:?}: {err}");
+            assert!(err.contains(says), "{line:?}: {err}");
+            assert!(
+                err.contains(&format!("Usage: cargo xtask {command}")),
+                "{line:?}: {err}"
+            );
+            if json && !args.contains(&"--format") {
+                let lines = json_lines(&out);
+                assert_eq!(lines.len(), 1, "{line:?}: {}", stdout(&out));
+                assert_eq!(lines[0]["kind"], "error", "{line:?}");
+                assert_eq!(lines[0]["exit_code"], 2, "{line:?}");
+                let message = lines[0]["message"].as_str().unwrap();
+                assert!(
+                    message.contains(says) && message.contains("Usage:"),
+                    "{message}"
+                );
+            } else {
+                assert_eq!(stdout(&out), "", "{line:?}");
+            }
+        }
+    }
+    // No subcommand, or an unknown one.
+    for line in [&[][..], &["paint"][..]] {
+        let out = xtask(line);
+        assert_eq!(out.status.code(), Some(2), "{line:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("Usage: cargo xtask"));
+    }
+    // --help is not an error.
+    let out = xtask(&["render", "--help"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(stdout(&out).contains("--reference"));
 }

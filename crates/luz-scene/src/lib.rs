@@ -22,6 +22,8 @@
 //! ```
 
 mod error;
+pub mod f32_limits;
+mod field;
 pub mod lights;
 mod mesh;
 mod raw;
@@ -226,11 +228,37 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     raw::parse(text, path)
 }
 
-/// Reads, parses and validates the scene file at `path`.
+/// Reads, parses and validates the scene file at `path`. A file that is not UTF-8 is a
+/// [`SceneErrorKind::Syntax`] error at its first invalid byte (TOML is UTF-8), as a shader
+/// that is not is reported at its first invalid byte.
 pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, &e))?;
-    parse_scene(&text, path)
+    let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, &e))?;
+    match String::from_utf8(bytes) {
+        Ok(text) => parse_scene(&text, path),
+        Err(e) => Err(not_utf8(path, e.as_bytes(), e.utf8_error())),
+    }
+}
+
+/// The error for a file that is not UTF-8: at its first invalid byte, with the line shown
+/// with that byte replaced.
+fn not_utf8(path: &Path, bytes: &[u8], e: std::str::Utf8Error) -> SceneError {
+    let at = e.valid_up_to();
+    let byte = bytes.get(at).copied().unwrap_or(0);
+    // The text before `at` is valid, so offsets up to it are the same in the lossy text.
+    let text = String::from_utf8_lossy(bytes);
+    SceneError::at(
+        SceneErrorKind::Syntax,
+        path,
+        &text,
+        at..at + 1,
+        "",
+        "",
+        format!(
+            "the scene file is not valid UTF-8: byte 0x{byte:02X} at offset {at} (TOML files \
+             are UTF-8; save the scene as UTF-8 or ASCII)"
+        ),
+    )
 }
 
 impl Scene {
@@ -261,11 +289,20 @@ impl Scene {
         self.view_matrix() * self.model_matrix(i)
     }
 
-    /// The normal matrix of mesh `i`: the inverse transpose of the upper 3×3 of view · model.
+    /// The normal matrix of mesh `i`: the inverse transpose of the upper 3×3 of view · model,
+    /// divided by its largest entry's magnitude. Normals are directions (the shader normalizes
+    /// them), so the factor changes nothing but keeps the matrix within f32: the inverse of a
+    /// scale of 1e-30 would be 1e30, whose square overflows f32 in `normalize`.
     pub fn normal_matrix(&self, i: usize) -> DMat3 {
-        DMat3::from_mat4(self.model_view_matrix(i))
+        let m = DMat3::from_mat4(self.model_view_matrix(i))
             .inverse()
-            .transpose()
+            .transpose();
+        let largest = m.abs().to_cols_array().into_iter().fold(0.0, f64::max);
+        if largest > 0.0 && largest.is_finite() {
+            m * (1.0 / largest)
+        } else {
+            m
+        }
     }
 
     /// The lights of one kind, in file order: `scene.lights_of::<SpotLight>()`.
@@ -325,6 +362,14 @@ impl Scene {
                     ),
                 ));
             }
+        }
+        if let Some(why) = f32_limits::pixel_size(self.camera.fov, self.height) {
+            return Err(err(
+                &self.spans.height,
+                "image.height",
+                self.height.to_string(),
+                why,
+            ));
         }
         let config = self.light_config();
         for kind in LightKind::ALL {

@@ -6,7 +6,7 @@ use crate::mesh::{
     DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, RINGS_RANGE, SEGMENTS_RANGE,
     SUBDIVISIONS_RANGE, Shape,
 };
-use crate::{Camera, Fog, Material, Mesh, Scene, Spans, defaults};
+use crate::{Camera, Fog, Material, Mesh, Scene, Spans, defaults, f32_limits};
 use glam::DVec3;
 use luz_model::LightKind;
 use serde::Deserialize;
@@ -16,7 +16,43 @@ use std::path::Path;
 use toml::Spanned;
 
 pub(crate) type Sp<T> = Spanned<T>;
-pub(crate) type RawV3 = Sp<[Sp<f64>; 3]>;
+pub(crate) type RawV3 = Sp<Triple>;
+
+/// Three numbers, as every vector of the format is: a shorter or a longer array is refused (a
+/// `[f64; 3]` alone would drop the elements after the third unread).
+pub(crate) struct Triple(pub [Sp<f64>; 3]);
+
+impl<'de> Deserialize<'de> for Triple {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Triple, D::Error> {
+        struct Visit;
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = Triple;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an array of 3 numbers")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Triple, A::Error> {
+                use serde::de::{Error, IgnoredAny};
+                let mut next = |i: usize| -> Result<Sp<f64>, A::Error> {
+                    seq.next_element()?
+                        .ok_or_else(|| Error::invalid_length(i, &self))
+                };
+                let v = [next(0)?, next(1)?, next(2)?];
+                let mut n = 3;
+                while seq.next_element::<IgnoredAny>()?.is_some() {
+                    n += 1;
+                }
+                if n > 3 {
+                    return Err(Error::invalid_length(n, &self));
+                }
+                Ok(Triple(v))
+            }
+        }
+        d.deserialize_seq(Visit)
+    }
+}
 
 /// `RawScene`, with one `[[key]]` field per light kind of [`lights::light_tables`] (the scene
 /// definition of the kinds), and the conversion of all the lights.
@@ -154,7 +190,7 @@ impl Ctx<'_> {
     }
 
     pub(crate) fn vec3(&self, v: &RawV3, field: &str) -> R<DVec3> {
-        let c = v.get_ref();
+        let c = &v.get_ref().0;
         Ok(DVec3::new(
             self.num(&c[0], &format!("{field}[0]"))?,
             self.num(&c[1], &format!("{field}[1]"))?,
@@ -271,6 +307,8 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
         Some(c) => camera(cx, c.get_ref())?,
     };
 
+    check_pixel_size(cx, &raw, camera.fov, height)?;
+
     // Meshes.
     let mut meshes = Vec::with_capacity(raw.mesh.len());
     for (i, m) in raw.mesh.iter().enumerate() {
@@ -322,6 +360,7 @@ fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
     let far = cx.num_or(&c.far, "camera.far", d.far)?;
     check_frustum(cx, c, fov, near, far)?;
     check_orientation(cx, c, eye, target, up)?;
+    check_depth_precision(cx, c, near, far)?;
     Ok(Camera {
         eye,
         target,
@@ -365,6 +404,45 @@ fn check_frustum(cx: &Ctx<'_>, c: &RawCamera, fov: f64, near: f64, far: f64) -> 
         });
     }
     Ok(())
+}
+
+/// far/near within what the f32 depth buffer resolves ([`f32_limits::depth_range`]), named
+/// at the field written in the file (near first: it is the one that is usually too small).
+fn check_depth_precision(cx: &Ctx<'_>, c: &RawCamera, near: f64, far: f64) -> R<()> {
+    let Some(why) = f32_limits::depth_range(near, far) else {
+        return Ok(());
+    };
+    // When both are written, the one farther from its default (in orders of magnitude).
+    let off = |x: f64, default: f64| (x / default).log10().abs();
+    let (span, field) = match (&c.near, &c.far) {
+        (Some(_), Some(f)) if off(far, defaults::FAR) > off(near, defaults::NEAR) => {
+            (f.span(), "camera.far")
+        }
+        (Some(n), _) => (n.span(), "camera.near"),
+        (None, Some(f)) => (f.span(), "camera.far"),
+        (None, None) => (0..0, "camera.near"),
+    };
+    Err(cx.invalid(span, field, why))
+}
+
+/// The field of view against the image's height ([`f32_limits::pixel_size`]), at `camera.fov`
+/// (or `image.height` when the field of view is the default).
+fn check_pixel_size(cx: &Ctx<'_>, raw: &RawScene, fov: f64, height: u32) -> R<()> {
+    let Some(why) = f32_limits::pixel_size(fov, height) else {
+        return Ok(());
+    };
+    let fov_span = raw
+        .camera
+        .as_ref()
+        .and_then(|c| c.get_ref().fov.as_ref().map(|f| f.span()));
+    let height_span = raw
+        .image
+        .as_ref()
+        .and_then(|i| i.get_ref().height.as_ref().map(|h| h.span()));
+    Err(match (fov_span, height_span) {
+        (Some(span), _) => cx.invalid(span, "camera.fov", why),
+        (None, span) => cx.invalid(span.unwrap_or(0..0), "image.height", why),
+    })
 }
 
 /// A non-zero up vector and view direction, not parallel to each other.
@@ -476,6 +554,11 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
                  one turns the mesh inside out)",
         ));
     }
+    if let Some(s) = &m.scale
+        && let Some(why) = f32_limits::scale(scale.to_array())
+    {
+        return Err(cx.invalid(s.span(), &sf, why));
+    }
 
     let mat = m.material.get_ref();
     let mf = format!("{f}.material");
@@ -503,9 +586,17 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
 
 /// Maps a TOML error (syntax, unknown field, missing field, wrong type) to a [`SceneError`].
 fn toml_error(e: &toml::de::Error, src: &str, path: &Path, kind: SceneErrorKind) -> SceneError {
-    let span = e.span().unwrap_or(0..0);
+    let mut span = e.span().unwrap_or(0..0);
+    if kind == SceneErrorKind::Syntax
+        && let Some(open) = unclosed_before(src, span.start)
+    {
+        span = open..open + 1;
+    }
     let message = e.message().trim().to_string();
-    let field = field_at(src, span.start, &message);
+    let field = match kind {
+        SceneErrorKind::Syntax => field_at(src, span.start, &message),
+        _ => format_field(src, &span, &message),
+    };
     let named = message.starts_with("unknown field") || message.starts_with("missing field");
     let value = if named || kind == SceneErrorKind::Syntax {
         String::new()
@@ -513,6 +604,69 @@ fn toml_error(e: &toml::de::Error, src: &str, path: &Path, kind: SceneErrorKind)
         src.get(span.clone()).unwrap_or("").to_string()
     };
     SceneError::at(kind, path, src, span, field, value, message)
+}
+
+/// A syntax error that TOML reports at a table header, because the value on the line before
+/// it was left open (`kd = [1, 1, 1` then `[[point_light]]`), belongs to that value: the offset
+/// of its unclosed `[` or `{`. `None` when the error is not on a header line or the line before
+/// closes what it opens.
+fn unclosed_before(src: &str, offset: usize) -> Option<usize> {
+    let (line, _) = line_column(src, offset);
+    header(line_text(src, line))?;
+    let previous = (1..line).rev().find(|&l| {
+        let t = line_text(src, l).trim();
+        !t.is_empty() && !t.starts_with('#')
+    })?;
+    let text = line_text(src, previous);
+    let start = src
+        .split('\n')
+        .take(previous - 1)
+        .map(|l| l.len() + 1)
+        .sum::<usize>();
+    let mut open = Vec::new();
+    let mut quote = None;
+    for (i, c) in text.char_indices() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '#') => break,
+            (None, '[' | '{') => open.push(i),
+            (None, ']' | '}') => {
+                open.pop();
+            }
+            _ => {}
+        }
+    }
+    // Only a value's bracket (after the `=`), not a header's.
+    let eq = text.find('=')?;
+    open.into_iter().find(|&i| i > eq).map(|i| start + i)
+}
+
+/// The field of a format error (valid TOML), from the document's spans (`field::field_path`):
+/// the key or value at the error, and for a missing field the table it is missing from with
+/// the field's name. The header heuristic of [`field_at`] only where the spans name nothing.
+fn format_field(src: &str, span: &Range<usize>, message: &str) -> String {
+    let quoted = |prefix: &str| {
+        let rest = message.strip_prefix(prefix)?;
+        Some(rest[..rest.find('`')?].to_string())
+    };
+    let Some(path) = crate::field::field_path(src, span.start) else {
+        return field_at(src, span.start, message);
+    };
+    if let Some(missing) = quoted("missing field `") {
+        return if path.is_empty() {
+            missing
+        } else {
+            format!("{path}.{missing}")
+        };
+    }
+    if let Some(unknown) = quoted("unknown field `")
+        && !(path == unknown || path.ends_with(&format!(".{unknown}")))
+    {
+        return format!("{path}.{unknown}");
+    }
+    path
 }
 
 /// The field path (`point_light[1].position`) of the place `offset` in `src`, worked out from
@@ -561,12 +715,20 @@ fn field_at(src: &str, offset: usize, message: &str) -> String {
     }
     let text = line_text(src, line);
     if !on_header {
+        // The key before the `=` that precedes the place, or, for an error on the key itself
+        // (a duplicate key), the key of the line.
         let before: String = text.chars().take(column.saturating_sub(1)).collect();
-        if let Some(eq) = before.find('=') {
-            let key = before[..eq].trim().trim_matches('"').trim_matches('\'');
-            if !key.is_empty() {
-                return join(key);
-            }
+        let key = match before.find('=') {
+            Some(eq) => &before[..eq],
+            None => text
+                .split('=')
+                .next()
+                .filter(|_| text.contains('='))
+                .unwrap_or(""),
+        };
+        let key = key.trim().trim_matches('"').trim_matches('\'');
+        if !key.is_empty() {
+            return join(key);
         }
     }
     table

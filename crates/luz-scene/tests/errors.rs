@@ -547,3 +547,194 @@ fn every_code_is_documented() {
         );
     }
 }
+
+#[test]
+fn arrays_longer_than_three_are_refused_at_their_field() {
+    // Short ones always were; long ones lost their extra elements unread.
+    for (old, new, field) in [
+        ("eye = [0, 0, 0]", "eye = [0, 0, 0, 0]", "camera.eye"),
+        ("up = [0, 1, 0]", "up = [0, 1, 0, 1]", "camera.up"),
+        (
+            "position = [0, 0, 1]",
+            "position = [0, 0, 1, 99, \"junk\"]",
+            "point_light[0].position",
+        ),
+        (
+            "kd = [0.8, 0.4, 0.2]",
+            "kd = [0.8, 0.4, 0.2, 1]",
+            "mesh[0].material.kd",
+        ),
+        (
+            "ambient = [0.2, 0.2, 0.2]",
+            "ambient = [0.2, 0.2, 0.2, []]",
+            "ambient",
+        ),
+        (
+            "color = [0, 0, 0]",
+            "color = [0, 0, 0, 0, 0, 0]",
+            "fog.color",
+        ),
+    ] {
+        let e = bad(old, 0, new, field, "[");
+        assert_eq!(e.kind, SceneErrorKind::Format, "{e}");
+        assert!(e.message.contains("expected an array of 3 numbers"), "{e}");
+        let n = new.matches(',').count() + 1;
+        assert!(e.message.contains(&format!("invalid length {n}")), "{e}");
+    }
+}
+
+#[test]
+fn inline_tables_and_dotted_keys_name_the_whole_field() {
+    let e = parse("[[mesh]]\nshape = \"cube\"\nmaterial = { kd = [1, 1] }\n").unwrap_err();
+    assert_eq!(
+        (e.field.as_str(), e.line, e.column),
+        ("mesh[0].material.kd", 3, 19),
+        "{e}"
+    );
+    let e =
+        parse("[[mesh]]\nshape = \"cube\"\nmaterial = { kd = [1, 1, 1], ks = 2 }\n").unwrap_err();
+    assert_eq!(e.field, "mesh[0].material.ks", "{e}");
+    let e = parse("[[mesh]]\nshape = \"cube\"\nmaterial = { ks = [1, 1, 1] }\n").unwrap_err();
+    assert_eq!(e.field, "mesh[0].material.kd", "{e}");
+    assert!(e.message.contains("missing field `kd`"), "{e}");
+    let e =
+        parse("[[mesh]]\nshape = \"cube\"\nmaterial = { kd = [1, 1, 1], kx = 1 }\n").unwrap_err();
+    assert_eq!(e.field, "mesh[0].material.kx", "{e}");
+    let e = parse("[camera]\nup.x = 1\n").unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("camera.up", 2), "{e}");
+    let e = parse("camera.fov = \"wide\"\n").unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("camera.fov", 1), "{e}");
+    let e = parse("point_light = [{ position = [0, 0] }]\n").unwrap_err();
+    assert_eq!(e.field, "point_light[0].position", "{e}");
+    let e = parse("[camera]\neye = [0, \"a\", 0]\n").unwrap_err();
+    assert_eq!(e.field, "camera.eye[1]", "{e}");
+}
+
+#[test]
+fn an_error_is_named_after_its_own_table_not_the_next_one() {
+    // A table missing a field, followed by another table: the field of the first.
+    let text = "[[mesh]]\nshape = \"cube\"\n\n[[point_light]]\nposition = [0, 0, 1]\n";
+    let e = parse(text).unwrap_err();
+    assert_eq!(e.field, "mesh[0].material", "{e}");
+    assert_eq!(e.line, 1, "{e}");
+    let text =
+        "[[mesh]]\nshape = \"cube\"\n[mesh.material]\nks = [1, 1, 1]\n\n[fog]\ndensity = 1\n";
+    let e = parse(text).unwrap_err();
+    assert_eq!(e.field, "mesh[0].material.kd", "{e}");
+    assert_eq!(e.line, 3, "{e}");
+    // An array left open at the end of a table: TOML sees the error at the next header; it
+    // is the open array's, at its `[`.
+    let text = "[[mesh]]\nshape = \"cube\"\n[mesh.material]\nkd = [1, 1, 1\n\n[[point_light]]\n";
+    let e = parse(text).unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Syntax);
+    assert_eq!(
+        (e.field.as_str(), e.line, e.column),
+        ("mesh[0].material.kd", 4, 6),
+        "{e}"
+    );
+    let text = "[camera]\neye = { x = 1\n# a comment\n[fog]\ndensity = 1\n";
+    let e = parse(text).unwrap_err();
+    assert_eq!(
+        (e.field.as_str(), e.line, e.column),
+        ("camera.eye", 2, 7),
+        "{e}"
+    );
+    // A duplicate key is named with its table.
+    let e = parse("[camera]\nfov = 45\nfov = 50\n").unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("camera.fov", 3), "{e}");
+    // A header that is itself wrong stays at the header.
+    let e = parse("[camera]\nfov = 45\n[camera]\n").unwrap_err();
+    assert_eq!(e.line, 3, "{e}");
+}
+
+#[test]
+fn a_scene_that_is_not_utf8_is_a_syntax_error_at_its_first_invalid_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("latin1.toml");
+    std::fs::write(&path, b"ambient = [0.2, 0.2, 0.2]\n# Fr\xe9d\xe9ric\n").unwrap();
+    let e = luz_scene::load_scene(&path).unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Syntax, "{e}");
+    assert_eq!((e.line, e.column), (2, 5), "{e}");
+    assert!(
+        e.message
+            .contains("not valid UTF-8: byte 0xE9 at offset 30"),
+        "{e}"
+    );
+    assert!(
+        e.to_string().contains("2 │ # Fr\u{fffd}d\u{fffd}ric"),
+        "{e}"
+    );
+}
+
+#[test]
+fn scenes_that_f32_cannot_render_are_refused_with_the_reason() {
+    let e = bad("near = 0.1", 0, "near = 1e-12", "camera.near", "1e-12");
+    assert!(
+        e.message
+            .starts_with("the near/far ratio 1e-14 leaves no depth precision in f32"),
+        "{e}"
+    );
+    let e = bad("far = 100", 0, "far = 1e30", "camera.far", "1e30");
+    assert!(e.message.contains("near/far ratio 1e-31"), "{e}");
+    // At the bound itself: accepted.
+    let near = 100.0 / luz_scene::f32_limits::MAX_FAR_OVER_NEAR;
+    parse(&replace("near = 0.1", 0, &format!("near = {near:e}")).0).unwrap();
+
+    let e = bad("fov = 45", 0, "fov = 1e-30", "camera.fov", "1e-30");
+    assert!(
+        e.message.contains("the field of view must be at least"),
+        "{e}"
+    );
+    // The base image is 48 pixels high: 2·tan(fov/2)/48 ≥ 2^-18.
+    let min = 2.0
+        * (48.0 * luz_scene::f32_limits::MIN_PIXEL_SIZE / 2.0f64)
+            .atan()
+            .to_degrees();
+    parse(&replace("fov = 45", 0, &format!("fov = {}", min * 1.0001)).0).unwrap();
+    bad(
+        "fov = 45",
+        0,
+        &format!("fov = {}", min * 0.999),
+        "camera.fov",
+        "0.0",
+    );
+
+    let e = bad(
+        "rotate = [20, -30, 0]",
+        0,
+        "scale = [1e-45, 1, 1]",
+        "mesh[0].scale",
+        "[",
+    );
+    assert!(
+        e.message
+            .contains("1e-45 is below f32's smallest normal number"),
+        "{e}"
+    );
+    let e = bad(
+        "rotate = [20, -30, 0]",
+        0,
+        "scale = [1e-10, 1e10, 1]",
+        "mesh[0].scale",
+        "[",
+    );
+    assert!(e.message.contains("1e20 apart"), "{e}");
+    parse(&replace("rotate = [20, -30, 0]", 0, "scale = [1e-9, 1e9, 1]").0).unwrap();
+}
+
+#[test]
+fn a_height_that_makes_the_pixels_too_small_is_refused_by_the_limits_check() {
+    // A --height on the command line changes the scene after it was parsed: check_limits
+    // holds the field of view against the final height.
+    let (text, _) = replace("fov = 45", 0, "fov = 0.1");
+    let mut scene = parse(&text).unwrap();
+    scene.check_limits(&ROOMY).unwrap();
+    scene.height = 4000;
+    let e = scene.check_limits(&ROOMY).unwrap_err();
+    assert_eq!(
+        (e.kind, e.field.as_str()),
+        (SceneErrorKind::Limit, "image.height"),
+        "{e}"
+    );
+    assert!(e.message.contains("4000-pixel-high"), "{e}");
+}

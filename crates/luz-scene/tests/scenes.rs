@@ -291,3 +291,27 @@ fn spots(v: &ViewLights) -> Vec<ViewSpotLight> {
         })
         .collect()
 }
+
+#[test]
+fn the_normal_matrix_is_rescaled_into_f32s_range_whatever_the_scale() {
+    // The inverse transpose of a uniform scale s is 1/s: 1e20 and 1e-20 would give entries
+    // whose squares leave f32 (normalize overflows or flushes to 0). Rescaled so that the
+    // largest entry is 1, the directions are the same.
+    for s in ["1e-20", "1e20", "1"] {
+        let text = format!(
+            "[[mesh]]\nshape = \"cube\"\nrotate = [10, 20, 30]\nscale = [{s}, {s}, {s}]\n\
+             [mesh.material]\nkd = [1, 1, 1]\n"
+        );
+        let scene = parse_scene(&text, Path::new("n.toml")).unwrap();
+        let nm = scene.normal_matrix(0);
+        let largest = nm.abs().to_cols_array().into_iter().fold(0.0, f64::max);
+        assert!((largest - 1.0).abs() < 1e-12, "{s}: {nm}");
+        let exact = DMat3::from_mat4(scene.model_view_matrix(0))
+            .inverse()
+            .transpose();
+        for n in [dvec3(1.0, 0.0, 0.0), dvec3(0.3, -0.5, 0.8)] {
+            let (a, b) = ((nm * n).normalize(), (exact * n).normalize());
+            assert!((a - b).length() < 1e-12, "{s}: {a} vs {b}");
+        }
+    }
+}
