@@ -548,6 +548,7 @@ const REFUSED: &[(&str, &[&str], &str)] = &[
     ),
     ("validate", &["--bogus"], "unexpected argument"),
     ("validate", &["shaders"], "unexpected argument"),
+    ("ci", &["--bogus"], "unexpected argument"),
 ];
 
 #[test]

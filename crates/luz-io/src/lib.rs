@@ -6,18 +6,24 @@
 //!
 //! The temporary of `out.png` is `.out.png.tmp-PID`, PID being the writing process. A process
 //! killed between the create and the rename (SIGKILL, or SIGTERM, which runs no destructor)
-//! cannot remove it; the next [`write_atomic`] to the same target removes every such
-//! temporary whose process is gone (on Linux, where `/proc` says which processes run; other
-//! systems keep them).
+//! cannot remove it; the first [`write_atomic`] of a later process into the same folder removes
+//! every such temporary whose process is gone (on Linux, where `/proc` says which processes
+//! run; other systems keep them). Each folder is listed once per process, so that writing many
+//! files into one folder (`validate --emit`) stays linear.
 
+use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
-/// Temporaries of the same target left by processes that died mid-write are removed first.
+/// Temporaries left in that folder by processes that died mid-write are removed first (once
+/// per folder and process).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let (dir, name) = dir_and_name(path);
-    remove_stale_temporaries(dir, &name);
+    if first_write_into(dir) {
+        remove_stale_temporaries(dir);
+    }
     let tmp = temporary(dir, &name, std::process::id());
     let result = (|| {
         let mut file = std::fs::File::create(&tmp)?;
@@ -49,20 +55,30 @@ pub fn temporary(dir: &Path, name: &str, pid: u32) -> PathBuf {
     dir.join(format!(".{name}.tmp-{pid}"))
 }
 
+/// Whether this process writes into `dir` for the first time (and remembers that it has).
+fn first_write_into(dir: &Path) -> bool {
+    static SEEN: Mutex<BTreeSet<PathBuf>> = Mutex::new(BTreeSet::new());
+    let dir = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
+    SEEN.lock().map_or(true, |mut seen| seen.insert(dir))
+}
+
+/// The process id of a temporary's file name `.NAME.tmp-PID` (NAME not empty).
+fn temporary_pid(file: &str) -> Option<u32> {
+    let (name, pid) = file.strip_prefix('.')?.rsplit_once(".tmp-")?;
+    if name.is_empty() {
+        return None;
+    }
+    pid.parse().ok()
+}
+
 /// Removes the temporaries `.NAME.tmp-PID` of `dir` whose process `PID` no longer runs.
 /// Best effort: a folder that cannot be listed, or a file that cannot be removed, is left.
-fn remove_stale_temporaries(dir: &Path, name: &str) {
+fn remove_stale_temporaries(dir: &Path) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
-    let prefix = format!(".{name}.tmp-");
     for entry in entries.flatten() {
-        let file = entry.file_name();
-        let Some(pid) = file
-            .to_str()
-            .and_then(|f| f.strip_prefix(&prefix))
-            .and_then(|p| p.parse::<u32>().ok())
-        else {
+        let Some(pid) = entry.file_name().to_str().and_then(temporary_pid) else {
             continue;
         };
         if pid != std::process::id() && process_is_gone(pid) == Some(true) {
@@ -98,6 +114,21 @@ mod tests {
     }
 
     #[test]
+    fn only_names_of_temporaries_give_a_pid() {
+        assert_eq!(temporary_pid(".out.png.tmp-42"), Some(42));
+        assert_eq!(temporary_pid(".a.tmp-b.tmp-7"), Some(7));
+        for name in [
+            "out.png.tmp-42",
+            "..tmp-42",
+            ".out.png.tmp-",
+            ".out.png.tmp-x",
+            ".out",
+        ] {
+            assert_eq!(temporary_pid(name), None, "{name}");
+        }
+    }
+
+    #[test]
     fn a_failed_write_keeps_the_old_file() {
         let dir = tempfile::tempdir().unwrap();
         // A folder where the file should be: the rename fails, nothing is lost.
@@ -126,23 +157,36 @@ mod tests {
         // What a writer killed by SIGTERM between the create and the rename leaves.
         let dead = temporary(dir.path(), "out.png", ended_pid());
         std::fs::write(&dead, b"half").unwrap();
-        // A writer that still runs keeps its temporary; another target's is not touched.
+        // Another target's, of a dead writer too, goes; a writer that still runs keeps its
+        // temporary; a file that only looks like one is left.
+        let other = temporary(dir.path(), "other.png", ended_pid());
+        std::fs::write(&other, b"other").unwrap();
         let mut alive = std::process::Command::new("sleep")
             .arg("30")
             .spawn()
             .unwrap();
         let running = temporary(dir.path(), "out.png", alive.id());
         std::fs::write(&running, b"busy").unwrap();
-        let other = temporary(dir.path(), "other.png", ended_pid());
-        std::fs::write(&other, b"other").unwrap();
+        let lookalike = dir.path().join("notes.tmp-12");
+        std::fs::write(&lookalike, b"mine").unwrap();
 
         write_atomic(&path, b"new").unwrap();
-        let still = (running.exists(), other.exists());
+        let still = (running.exists(), lookalike.exists());
         alive.kill().unwrap();
         alive.wait().unwrap();
         assert!(!dead.exists(), "the dead writer's temporary is still there");
+        assert!(
+            !other.exists(),
+            "another dead writer's temporary is still there"
+        );
         assert_eq!(still, (true, true));
         assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        // The folder is listed once per process: a temporary left now stays until the next
+        // process writes there.
+        let later = temporary(dir.path(), "out.png", ended_pid());
+        std::fs::write(&later, b"half").unwrap();
+        write_atomic(&path, b"newer").unwrap();
+        assert!(later.exists());
     }
 
     #[cfg(target_os = "linux")]
