@@ -82,8 +82,17 @@ fn refused(e: &clap::Error, args: &[OsString]) -> ExitCode {
     }
     let code = 2;
     let message = with_usage(&e.render().to_string(), args);
-    if asks_for_json(args) {
-        println!("{}", error_json(&message, code));
+    match asked_format(args) {
+        Some("json") => println!("{}", error_json(&message, code)),
+        Some("sarif") => {
+            let cwd = std::env::current_dir().unwrap_or_else(|_| workspace_root());
+            let paths = luz_shader::SarifPaths::new(&cwd, &cwd);
+            println!(
+                "{}",
+                luz_shader::sarif::failure_log(&message, i32::from(code), &paths)
+            );
+        }
+        _ => {}
     }
     eprintln!("{message}");
     ExitCode::from(code)
@@ -109,13 +118,14 @@ fn with_usage(message: &str, args: &[OsString]) -> String {
     }
 }
 
-/// Whether the command line asks for `--format json` (`--format json` or `--format=json`),
-/// even when it is refused for another argument.
-fn asks_for_json(args: &[OsString]) -> bool {
+/// The machine format the command line asks for (`--format json`, `--format=sarif`), even
+/// when it is refused for another argument.
+fn asked_format(args: &[OsString]) -> Option<&'static str> {
     let args: Vec<&str> = args.iter().filter_map(|a| a.to_str()).collect();
-    args.windows(2)
-        .any(|w| w[0] == "--format" && w[1] == "json")
-        || args.contains(&"--format=json")
+    ["json", "sarif"].into_iter().find(|f| {
+        args.windows(2).any(|w| w[0] == "--format" && w[1] == *f)
+            || args.contains(&format!("--format={f}").as_str())
+    })
 }
 
 fn main() -> ExitCode {

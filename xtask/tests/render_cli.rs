@@ -583,6 +583,16 @@ fn refused_command_lines_exit_2_with_the_usage_in_either_format() {
             }
         }
     }
+    // validate's SARIF gets a log whose invocation failed, with the usage.
+    let out = xtask(&["validate", "--format=sarif", "--max-lights", "many"]);
+    assert_eq!(out.status.code(), Some(2));
+    let log: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
+    let invocation = &log["runs"][0]["invocations"][0];
+    assert_eq!(invocation["executionSuccessful"], false, "{log}");
+    assert!(
+        log.to_string().contains("Usage: cargo xtask validate"),
+        "{log}"
+    );
     // No subcommand, or an unknown one.
     for line in [&[][..], &["paint"][..]] {
         let out = xtask(line);
