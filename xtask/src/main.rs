@@ -10,6 +10,7 @@ mod render;
 mod tradeoff;
 mod validate;
 
+use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -18,6 +19,7 @@ use clap::{Parser, Subcommand};
 #[derive(Parser)]
 #[command(
     name = "cargo xtask",
+    bin_name = "cargo xtask",
     about = "luz: GLSL lighting shaders, validated, transpiled and rendered"
 )]
 struct Cli {
@@ -78,8 +80,68 @@ impl Failure {
     }
 }
 
+/// A command line clap refuses (a missing, repeated or unknown argument, a value out of
+/// range): clap's message with the usage on stderr, exit 2; under `--format json` also one
+/// `error` object on stdout, as every other failure. `--help` and `--version` print and exit 0.
+fn refused(e: &clap::Error, args: &[OsString]) -> ExitCode {
+    if !e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let code = 2;
+    let message = with_usage(&e.render().to_string(), args);
+    match asked_format(args) {
+        Some("json") => println!("{}", error_json(&message, code)),
+        Some("sarif") => {
+            let cwd = std::env::current_dir().unwrap_or_else(|_| workspace_root());
+            let paths = luz_shader::SarifPaths::new(&cwd, &cwd);
+            println!(
+                "{}",
+                luz_shader::sarif::failure_log(&message, i32::from(code), &paths)
+            );
+        }
+        _ => {}
+    }
+    eprintln!("{message}");
+    ExitCode::from(code)
+}
+
+/// clap's message, with the usage of the subcommand (or of `cargo xtask`) where clap left it
+/// out (`a value is required for '--scene <FILE>'` has none).
+fn with_usage(message: &str, args: &[OsString]) -> String {
+    let message = message.trim_end();
+    if message.contains("Usage:") {
+        return message.to_string();
+    }
+    let mut command = <Cli as clap::CommandFactory>::command();
+    command.build();
+    let sub = args.get(1).and_then(|a| a.to_str());
+    let usage = match sub.and_then(|s| command.find_subcommand_mut(s)) {
+        Some(sub) => sub.render_usage(),
+        None => command.render_usage(),
+    };
+    match message.split_once("\n\nFor more information") {
+        Some((error, rest)) => format!("{error}\n\n{usage}\n\nFor more information{rest}"),
+        None => format!("{message}\n\n{usage}"),
+    }
+}
+
+/// The machine format the command line asks for (`--format json`, `--format=sarif`), even
+/// when it is refused for another argument.
+fn asked_format(args: &[OsString]) -> Option<&'static str> {
+    let args: Vec<&str> = args.iter().filter_map(|a| a.to_str()).collect();
+    ["json", "sarif"].into_iter().find(|f| {
+        args.windows(2).any(|w| w[0] == "--format" && w[1] == *f)
+            || args.contains(&format!("--format={f}").as_str())
+    })
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let args: Vec<OsString> = std::env::args_os().collect();
+    let cli = match Cli::try_parse_from(&args) {
+        Ok(cli) => cli,
+        Err(e) => return refused(&e, &args),
+    };
     let result = match cli.command {
         Command::Validate(args) => validate::run(&args),
         Command::Render(args) => render::run(&args),
