@@ -1199,8 +1199,11 @@ fn figure(x: f64) -> String {
     }
 }
 
-fn print_human(reports: &[CaseReport], summary: &Value) {
-    println!(
+fn human(reports: &[CaseReport], summary: &Value) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
         "{:<8} {:<20} {:<42} {:>9} {:>9} {:>9} {:>9} {:>7} {:>4} {:>5} {:>6} {:>5} {:>5}",
         "stage",
         "function",
@@ -1218,7 +1221,8 @@ fn print_human(reports: &[CaseReport], summary: &Value) {
     );
     for r in reports {
         let worst = r.worst.as_ref().map_or(0.0, |(_, o)| o.ulp);
-        println!(
+        let _ = writeln!(
+            out,
             "{:<8} {:<20} {:<42} {:>9} {:>9} {:>9} {:>9.2e} {:>7} {:>4} {:>5} {:>6} {:>5} {:>5}",
             r.stage.name(),
             r.function.glsl_name(),
@@ -1236,7 +1240,8 @@ fn print_human(reports: &[CaseReport], summary: &Value) {
         );
     }
     for r in reports.iter().filter(|r| r.failed()) {
-        println!(
+        let _ = writeln!(
+            out,
             "FAILED {} {} [{}]: worst {}",
             r.stage.name(),
             r.function.glsl_name(),
@@ -1244,7 +1249,20 @@ fn print_human(reports: &[CaseReport], summary: &Value) {
             case_json(r)["worst"]
         );
     }
-    println!("{summary}");
+    let _ = writeln!(out, "{summary}");
+    out
+}
+
+/// Writes `text` to stdout; a reader that went away (`probe | head`) is not an error.
+fn write_stdout(text: &str) -> Result<(), Failure> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Failure::usage(format!("probe: writing the report: {e}")))
+        }
+        _ => Ok(()),
+    }
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -1261,15 +1279,15 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         reports.extend(run_stage(&gpu, stage, &regions, &inputs)?);
     }
     let summary = summary_json(&reports, &adapter, args.samples, args.seed);
-    match args.format {
+    let text = match args.format {
         Format::Json => {
-            for r in &reports {
-                println!("{}", case_json(r));
-            }
-            println!("{summary}");
+            let mut lines: Vec<String> = reports.iter().map(|r| case_json(r).to_string()).collect();
+            lines.push(summary.to_string());
+            lines.join("\n") + "\n"
         }
-        Format::Human => print_human(&reports, &summary),
-    }
+        Format::Human => human(&reports, &summary),
+    };
+    write_stdout(&text)?;
     if reports.iter().any(CaseReport::failed) {
         return Err(Failure::invalid(format!(
             "probe: {} of {} cases broke a bound or gave an output that is not finite or not in range",
