@@ -327,6 +327,13 @@ const SCENE_FIXTURES: &[(&str, &str, Option<&str>, u64, u64)] = &[
         6,
         9,
     ),
+    (
+        "far-light-1e20.toml",
+        "scene-invalid",
+        Some("point_light[0].position"),
+        10,
+        12,
+    ),
 ];
 
 #[test]

@@ -88,6 +88,29 @@ pub fn scale(s: [f64; 3]) -> Option<String> {
     })
 }
 
+/// The largest magnitude of a coordinate (a position, a translation, the eye, the target) or a
+/// scale factor: 2^60. Then every distance between two points of the scene has components
+/// below about 2^62 and its square below 3·2^124, within f32's 2^128: the shader's
+/// `length(Pl − P)` cannot overflow (beyond it, a light at d ≥ 2^64 gets d = inf, L = 0, and
+/// lights nothing even with constant attenuation).
+pub const MAX_COORDINATE: f64 = 1_152_921_504_606_846_976.0;
+
+/// A contribution below this (a quarter of an 8-bit step) is nothing in the image: a light
+/// beyond [`MAX_COORDINATE`] whose attenuation leaves less of it is taken, and lights nothing
+/// on the GPU as in f64.
+pub const NEGLIGIBLE: f64 = 0.25 / 255.0;
+
+/// Why a point or a scale is beyond f32's distances, if it is.
+pub fn coordinate(v: [f64; 3]) -> Option<String> {
+    let max = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    (max > MAX_COORDINATE).then(|| {
+        format!(
+            "{max:e} is beyond 2^60 (1.15e18): distances in the scene would square beyond f32's \
+             range on the GPU (docs/scenes.md, \"f32 limits\")"
+        )
+    })
+}
+
 /// A number with 4 significant digits, for messages.
 fn short(x: f64) -> String {
     let s = format!("{x:.4e}");

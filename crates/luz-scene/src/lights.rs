@@ -201,14 +201,17 @@ pub(crate) struct RawPointLight {
 
 impl RawLight for RawPointLight {
     fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light> {
+        let intensity = cx.vec3_or(
+            &self.intensity,
+            &format!("{f}.intensity"),
+            defaults::INTENSITY,
+        )?;
+        let attenuation = cx.attenuation(&self.attenuation, &format!("{f}.attenuation"))?;
+        let field = format!("{f}.position");
         Ok(Light::Point(PointLight {
-            position: cx.vec3(&self.position, &format!("{f}.position"))?,
-            intensity: cx.vec3_or(
-                &self.intensity,
-                &format!("{f}.intensity"),
-                defaults::INTENSITY,
-            )?,
-            attenuation: cx.attenuation(&self.attenuation, &format!("{f}.attenuation"))?,
+            position: cx.light_position(&self.position, &field, intensity, attenuation)?,
+            intensity,
+            attenuation,
         }))
     }
 }
@@ -245,7 +248,14 @@ pub(crate) struct RawSpotLight {
 
 impl RawLight for RawSpotLight {
     fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light> {
-        let position = cx.vec3(&self.position, &format!("{f}.position"))?;
+        let intensity = cx.vec3_or(
+            &self.intensity,
+            &format!("{f}.intensity"),
+            defaults::INTENSITY,
+        )?;
+        let attenuation = cx.attenuation(&self.attenuation, &format!("{f}.attenuation"))?;
+        let field = format!("{f}.position");
+        let position = cx.light_position(&self.position, &field, intensity, attenuation)?;
         let direction = cx.direction(&self.direction, &format!("{f}.direction"))?;
         let hf = format!("{f}.half_angle");
         let half_angle = cx.num(&self.half_angle, &hf)?;
@@ -260,12 +270,8 @@ impl RawLight for RawSpotLight {
             position,
             direction,
             half_angle,
-            intensity: cx.vec3_or(
-                &self.intensity,
-                &format!("{f}.intensity"),
-                defaults::INTENSITY,
-            )?,
-            attenuation: cx.attenuation(&self.attenuation, &format!("{f}.attenuation"))?,
+            intensity,
+            attenuation,
         }))
     }
 }

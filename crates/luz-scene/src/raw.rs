@@ -207,6 +207,46 @@ impl Ctx<'_> {
         ))
     }
 
+    /// A point (or a scale): within [`f32_limits::MAX_COORDINATE`] in every component.
+    pub(crate) fn point(&self, v: &RawV3, field: &str) -> R<DVec3> {
+        let p = self.vec3(v, field)?;
+        match f32_limits::coordinate(p.to_array()) {
+            Some(why) => Err(self.invalid(v.span(), field, why)),
+            None => Ok(p),
+        }
+    }
+
+    /// A light's position: as [`Ctx::point`], except that a light beyond
+    /// [`f32_limits::MAX_COORDINATE`] is taken when its attenuation leaves nothing of it there
+    /// (the GPU's d = inf gives fatt = 0, and the f64 contribution is below 0.25/255 too).
+    pub(crate) fn light_position(
+        &self,
+        v: &RawV3,
+        field: &str,
+        intensity: DVec3,
+        attenuation: DVec3,
+    ) -> R<DVec3> {
+        let p = self.vec3(v, field)?;
+        let far = f32_limits::MAX_COORDINATE;
+        let k = attenuation;
+        let left = intensity.max_element() / (k.x + k.y * far + k.z * far * far);
+        match f32_limits::coordinate(p.to_array()) {
+            Some(why) if left >= f32_limits::NEGLIGIBLE => Err(self.invalid(
+                v.span(),
+                field,
+                format!("{why}; this light's attenuation still leaves {left:e} of it there"),
+            )),
+            _ => Ok(p),
+        }
+    }
+
+    pub(crate) fn point_or(&self, v: &Option<RawV3>, field: &str, default: DVec3) -> R<DVec3> {
+        match v {
+            Some(v) => self.point(v, field),
+            None => Ok(default),
+        }
+    }
+
     pub(crate) fn vec3_or(&self, v: &Option<RawV3>, field: &str, default: DVec3) -> R<DVec3> {
         match v {
             Some(v) => self.vec3(v, field),
@@ -409,8 +449,8 @@ fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
 
 fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
     let d = Camera::default();
-    let eye = cx.vec3_or(&c.eye, "camera.eye", d.eye)?;
-    let target = cx.vec3_or(&c.target, "camera.target", d.target)?;
+    let eye = cx.point_or(&c.eye, "camera.eye", d.eye)?;
+    let target = cx.point_or(&c.target, "camera.target", d.target)?;
     let up = cx.vec3_or(&c.up, "camera.up", d.up)?;
     let fov = cx.num_or(&c.fov, "camera.fov", d.fov)?;
     let near = cx.num_or(&c.near, "camera.near", d.near)?;
@@ -597,10 +637,10 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
     only_for(&m.rings, "rings", "sphere")?;
     only_for(&m.subdivisions, "subdivisions", "plane")?;
 
-    let translate = cx.vec3_or(&m.translate, &format!("{f}.translate"), DVec3::ZERO)?;
+    let translate = cx.point_or(&m.translate, &format!("{f}.translate"), DVec3::ZERO)?;
     let rotate = cx.vec3_or(&m.rotate, &format!("{f}.rotate"), DVec3::ZERO)?;
     let sf = format!("{f}.scale");
-    let scale = cx.vec3_or(&m.scale, &sf, DVec3::ONE)?;
+    let scale = cx.point_or(&m.scale, &sf, DVec3::ONE)?;
     if let Some(s) = &m.scale
         && scale.min_element() <= 0.0
     {
