@@ -3,14 +3,15 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use clap::ValueEnum;
 use luz_shader::report::permutation_json;
 use luz_shader::sarif;
-use luz_shader::snapshot::{self, SNAPSHOT_DIR};
+use luz_shader::snapshot::{self, SNAPSHOT_DIR, SNAPSHOT_PERMUTATIONS};
 use luz_shader::{
     DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Planned, Report, SarifPaths,
-    ShaderSet, check_all, plan,
+    Outcome, ShaderSet, Targets, check_streaming, plan,
 };
 
 use crate::{Failure, error_json, progress, workspace_root};
@@ -48,7 +49,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
     /// Write DIR/<shader>/<permutation>.{glsl,wgsl,spv} (the .glsl is the expanded source).
-    #[arg(long, value_name = "DIR")]
+    /// DIR must be outside the shader folder.
+    #[arg(long, value_name = "DIR", conflicts_with = "list")]
     pub emit: Option<PathBuf>,
     /// Print the permutations and their defines, and stop.
     #[arg(long)]
@@ -58,6 +60,10 @@ pub struct Args {
     pub reflect: bool,
     #[arg(long, value_enum, default_value_t = External::Auto)]
     pub external: External,
+    /// What the shaders are validated for, comma-separated: `spirv` (Vulkan), `wgsl`. The
+    /// validator allows what the targets can express (push constants, f16; f64 with SPIR-V).
+    #[arg(long, value_name = "LIST", default_value = "spirv,wgsl", value_parser = Targets::parse)]
+    pub targets: Targets,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -70,7 +76,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         && !f.message.is_empty()
     {
         match args.format {
-            Format::Json => {
+            // After the report, its summary already carries the failure and its exit code.
+            Format::Json if !reported => {
                 print_out(&format!("{}\n", error_json(&f.message, f.code)));
             }
             Format::Sarif if !reported => {
@@ -100,7 +107,14 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     let root = workspace_root();
     let repository = args.shaders.is_none();
     let (set, extra) = load_shaders(args, &root)?;
-    let planned = plan(&set, args.max_lights, &extra);
+    if let Some(dir) = &args.emit {
+        let shader_dir = args.shaders.clone().unwrap_or_else(|| root.join("shaders"));
+        prepare_emit(dir, &shader_dir)?;
+    }
+    let mut planned = plan(&set, args.max_lights, &extra);
+    for p in &mut planned {
+        p.targets = args.targets;
+    }
     if args.list {
         return list(args, &planned);
     }
@@ -113,14 +127,36 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     let tools = ExternalTools::find(mode).map_err(Failure::usage)?;
 
     let bar = progress::bar(planned.len() as u64, "validating");
-    let outcomes = with_quiet_panics(|| check_all(&set, &planned, &tools, &|| bar.inc(1)));
+    // Each permutation's files are written as soon as it is checked (the first failure is
+    // kept for the report); only the outcomes the report needs whole keep their code.
+    let emit_error = Mutex::new(None);
+    let done = |o: &Outcome| {
+        bar.inc(1);
+        if let Some(dir) = &args.emit
+            && let Err(e) = emit(dir, o)
+        {
+            emit_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+        }
+    };
+    let keep = |o: &Outcome| {
+        args.reflect
+            || (repository
+                && SNAPSHOT_PERMUTATIONS
+                    .contains(&(o.permutation.shader.as_str(), o.permutation.name.as_str())))
+    };
+    let outcomes =
+        with_quiet_panics(|| check_streaming(&set, &planned, &tools, &done, &keep));
     bar.finish_and_clear();
 
     let mut report = Report::new(&set, outcomes);
     report.external = tools.names();
+    report.other.extend(set.problems().iter().cloned());
+    report.add_sources(&set);
     if repository {
         check_snapshots(&set, &root, &mut report);
     }
+    // The report (its summary's exit code, the SARIF invocation) tells of a failed write.
+    report.io_error = emit_error.into_inner().unwrap_or_else(|p| p.into_inner());
     let out = match args.format {
         Format::Human => {
             let mut out = String::new();
@@ -135,10 +171,8 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     };
     print_out(&out);
     *reported = true;
-    // The report is out before anything is written: a failing --emit loses none of it.
-    if let Some(dir) = &args.emit {
-        emit(dir, &report)
-            .map_err(|e| Failure::usage(format!("cannot write to {}: {e}", dir.display())))?;
+    if let Some(e) = &report.io_error {
+        return Err(Failure::usage(e.clone()));
     }
     match report.exit_code() {
         0 => Ok(()),
@@ -152,14 +186,14 @@ fn load_shaders(args: &Args, root: &Path) -> Result<(ShaderSet, Vec<LightConfig>
     let (set, extra) = match &args.shaders {
         Some(dir) => {
             let set = ShaderSet::load(dir).map_err(|e| {
-                Failure::usage(format!("cannot read shader folder {}: {e}", dir.display()))
+                Failure::usage(format!("{e} (in the shader folder {})", dir.display()))
             })?;
             (set, Vec::new())
         }
         None => {
             let dir = root.join("shaders");
             let set = ShaderSet::load(&dir)
-                .map_err(|e| Failure::usage(format!("cannot read {}: {e}", dir.display())))?
+                .map_err(|e| Failure::usage(e.to_string()))?
                 .shown_as("shaders");
             (set, scene_configs(root)?)
         }
@@ -193,12 +227,23 @@ fn list(args: &Args, planned: &[Planned]) -> Result<(), Failure> {
                     .iter()
                     .map(|(k, v)| format!("{k}={v}"))
                     .collect();
-                out.push_str(&format!(
-                    "{:<16} {:<16} {}\n",
+                let mut line = format!(
+                    "{:<16} {:<16} {}",
                     p.permutation.shader,
                     p.permutation.name,
                     defines.join(" ")
-                ));
+                );
+                if !p.permutation.fixed.is_empty() {
+                    let fixed: Vec<String> = p
+                        .permutation
+                        .fixed
+                        .iter()
+                        .map(|(k, v)| format!("{k}={v}"))
+                        .collect();
+                    line.push_str(&format!(" (fixed by the file: {})", fixed.join(" ")));
+                }
+                out.push_str(line.trim_end());
+                out.push('\n');
             }
         }
     }
@@ -283,20 +328,56 @@ fn scene_configs(root: &Path) -> Result<Vec<LightConfig>, Failure> {
     Ok(configs)
 }
 
-/// `--emit DIR`: the expanded GLSL, WGSL and SPIR-V of every permutation, written atomically.
-fn emit(dir: &Path, report: &Report) -> std::io::Result<()> {
-    for o in &report.outcomes {
-        let base = dir.join(&o.permutation.shader);
-        std::fs::create_dir_all(&base)?;
-        let file = |ext: &str| base.join(format!("{}.{ext}", o.permutation.name));
-        if let Some(e) = &o.expanded {
-            luz_io::write_atomic(&file("glsl"), e.text.as_bytes())?;
+/// `--emit DIR`, before the run: DIR must not be the shader folder or inside it (the emitted
+/// `<shader>/` folders would collide with the shaders, and their `.glsl` be read as shaders
+/// the next run), and it must be creatable. Both fail now, not after the whole run.
+fn prepare_emit(dir: &Path, shader_dir: &Path) -> Result<(), Failure> {
+    let shaders = std::fs::canonicalize(shader_dir).unwrap_or_else(|_| shader_dir.to_path_buf());
+    if real_path(dir).starts_with(&shaders) {
+        return Err(Failure::usage(format!(
+            "--emit {}: that is inside the shader folder {}: the emitted files would be mixed with the shaders; choose a folder outside it",
+            dir.display(),
+            shader_dir.display()
+        )));
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::usage(format!("--emit {}: cannot create it: {e}", dir.display())))
+}
+
+/// The real path of `path`, which may not exist yet: its longest existing ancestor resolved,
+/// the rest joined as written.
+fn real_path(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    for ancestor in absolute.ancestors() {
+        if let Ok(real) = std::fs::canonicalize(ancestor) {
+            let rest = absolute.strip_prefix(ancestor).unwrap_or(Path::new(""));
+            return real.join(rest);
         }
-        if let Some(c) = &o.compiled {
-            luz_io::write_atomic(&file("wgsl"), c.wgsl.as_bytes())?;
-            let bytes: Vec<u8> = c.spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
-            luz_io::write_atomic(&file("spv"), &bytes)?;
-        }
+    }
+    absolute
+}
+
+/// `--emit DIR`: the expanded GLSL, WGSL and SPIR-V of a permutation, written atomically.
+/// An error names the file or folder it happened on.
+fn emit(dir: &Path, o: &Outcome) -> Result<(), String> {
+    let named = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: std::io::Error| format!("cannot write {}: {e}", path.display())
+    };
+    let base = dir.join(&o.permutation.shader);
+    std::fs::create_dir_all(&base).map_err(named(&base))?;
+    let file = |ext: &str| base.join(format!("{}.{ext}", o.permutation.name));
+    let write =
+        |path: PathBuf, bytes: &[u8]| luz_io::write_atomic(&path, bytes).map_err(named(&path));
+    if let Some(e) = &o.expanded {
+        write(file("glsl"), e.text.as_bytes())?;
+    }
+    if let Some(wgsl) = o.compiled.as_ref().and_then(|c| c.wgsl.as_ref()) {
+        write(file("wgsl"), wgsl.as_bytes())?;
+    }
+    if let Some(spirv) = o.compiled.as_ref().and_then(|c| c.spirv.as_ref()) {
+        let bytes: Vec<u8> = spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
+        write(file("spv"), &bytes)?;
     }
     Ok(())
 }

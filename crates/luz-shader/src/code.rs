@@ -16,13 +16,16 @@ pub enum Code {
     Include,
     IncludeCycle,
     NotUtf8,
+    BadCharacter,
     EmptyFile,
+    Limit,
     WgslOut,
     SpirvOut,
     WgslReparse,
     WgslRevalidate,
     SpirvReparse,
     SpirvRevalidate,
+    TargetUnsupported,
     Glslang,
     SpirvVal,
     Internal,
@@ -31,19 +34,22 @@ pub enum Code {
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 16] = [
+    pub const ALL: [Code; 19] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
         Code::IncludeCycle,
         Code::NotUtf8,
+        Code::BadCharacter,
         Code::EmptyFile,
+        Code::Limit,
         Code::WgslOut,
         Code::SpirvOut,
         Code::WgslReparse,
         Code::WgslRevalidate,
         Code::SpirvReparse,
         Code::SpirvRevalidate,
+        Code::TargetUnsupported,
         Code::Glslang,
         Code::SpirvVal,
         Code::Internal,
@@ -58,13 +64,16 @@ impl Code {
             Code::Include => "include",
             Code::IncludeCycle => "include-cycle",
             Code::NotUtf8 => "not-utf8",
+            Code::BadCharacter => "bad-character",
             Code::EmptyFile => "empty-file",
+            Code::Limit => "limit",
             Code::WgslOut => "wgsl-out",
             Code::SpirvOut => "spirv-out",
             Code::WgslReparse => "wgsl-reparse",
             Code::WgslRevalidate => "wgsl-revalidate",
             Code::SpirvReparse => "spirv-reparse",
             Code::SpirvRevalidate => "spirv-revalidate",
+            Code::TargetUnsupported => "target-unsupported",
             Code::Glslang => "glslang",
             Code::SpirvVal => "spirv-val",
             Code::Internal => "internal",
@@ -84,14 +93,17 @@ impl Code {
             Code::Validate => "naga's validator rejects the module",
             Code::Include => "an #include cannot be resolved",
             Code::IncludeCycle => "includes form a cycle",
-            Code::NotUtf8 => "a source file is not UTF-8",
+            Code::NotUtf8 => "a source file (or its name) is not UTF-8",
+            Code::BadCharacter => "a source file holds a control character (a NUL byte)",
             Code::EmptyFile => "a shader file is empty",
+            Code::Limit => "a shader passes one of luz's stated bounds",
             Code::WgslOut => "naga cannot emit the module as WGSL",
             Code::SpirvOut => "naga cannot emit the module as SPIR-V",
             Code::WgslReparse => "the emitted WGSL does not read back",
             Code::WgslRevalidate => "the emitted WGSL does not validate",
             Code::SpirvReparse => "the emitted SPIR-V does not read back",
             Code::SpirvRevalidate => "the emitted SPIR-V does not validate",
+            Code::TargetUnsupported => "a target (WGSL, SPIR-V) cannot express the shader",
             Code::Glslang => "glslangValidator -V rejects the expanded source",
             Code::SpirvVal => "spirv-val rejects the emitted SPIR-V",
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
@@ -124,7 +136,20 @@ impl Code {
             }
             Code::NotUtf8 => {
                 "A source file is not valid UTF-8; the location is the first invalid byte. Save \
-                 GLSL sources as UTF-8 (or ASCII)."
+                 GLSL sources as UTF-8 (or ASCII). A file whose name is not UTF-8 is not read \
+                 and reported under this code too: rename it."
+            }
+            Code::BadCharacter => {
+                "A source file holds a control character other than tab, line feed, carriage \
+                 return, vertical tab and form feed (a NUL byte, say): GLSL allows none. The \
+                 location is the character; remove it."
+            }
+            Code::Limit => {
+                "The shader passes one of the bounds luz states (docs/robustness.md): its \
+                 expansion is larger than 4 MiB, brackets nest deeper than 256, one statement \
+                 has more than 200,000 operands, or its macros expand to more than 2^20 tokens. \
+                 They keep a hostile input from exhausting the stack, the memory or the time of \
+                 a run; split the shader or guard its includes."
             }
             Code::EmptyFile => {
                 "An entry point (.vert, .frag, .comp) is empty: a shader needs at least \
@@ -155,6 +180,11 @@ impl Code {
             Code::SpirvRevalidate => {
                 "The SPIR-V that naga emitted parses back but the resulting module does not \
                  validate in naga (a naga bug)."
+            }
+            Code::TargetUnsupported => {
+                "The shader is valid, but one of the targets it is validated for cannot express \
+                 it: WGSL has no gl_PointSize and no f64, say. If you do not target it, choose \
+                 the targets with --targets spirv (or wgsl); both are checked by default."
             }
             Code::Glslang => {
                 "Khronos' reference compiler, glslangValidator -V, rejects the expanded source \

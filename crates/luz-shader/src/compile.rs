@@ -22,9 +22,98 @@ pub struct Compiled {
     /// The module naga built from the GLSL: what the render crate hands to wgpu.
     pub module: naga::Module,
     pub info: ModuleInfo,
-    pub wgsl: String,
-    pub spirv: Vec<u32>,
+    /// The WGSL, when WGSL is a target.
+    pub wgsl: Option<String>,
+    /// The SPIR-V, when SPIR-V is a target.
+    pub spirv: Option<Vec<u32>>,
     pub reflection: Reflection,
+    /// The targets that cannot express the shader ([`Code::TargetUnsupported`]): the shader is
+    /// valid, and the other target's output was still produced and checked.
+    pub unsupported: Vec<Diagnostic>,
+}
+
+/// What a shader is validated for: SPIR-V (Vulkan) and WGSL, both by default
+/// (`--targets spirv,wgsl`). The validator allows what the targets can express
+/// ([`Targets::capabilities`]); each target's output is read back and validated with its own
+/// capabilities, and a target that cannot express a shader is reported as exactly that
+/// ([`Code::TargetUnsupported`]), not as an invalid shader.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Targets {
+    pub spirv: bool,
+    pub wgsl: bool,
+}
+
+impl Default for Targets {
+    fn default() -> Targets {
+        Targets {
+            spirv: true,
+            wgsl: true,
+        }
+    }
+}
+
+/// What SPIR-V for Vulkan can express beyond naga's defaults (each a Vulkan feature or
+/// extension that spirv-val and glslangValidator accept): push constants, f64, f16, 64- and
+/// 16-bit integers, clip and cull distances, multiview, primitive index, early depth test,
+/// dual-source blending.
+pub const SPIRV_CAPABILITIES: Capabilities = Capabilities::MULTISAMPLED_SHADING
+    .union(Capabilities::CUBE_ARRAY_TEXTURES)
+    .union(Capabilities::IMMEDIATES)
+    .union(Capabilities::FLOAT64)
+    .union(Capabilities::SHADER_FLOAT16)
+    .union(Capabilities::SHADER_INT64)
+    .union(Capabilities::SHADER_INT16)
+    .union(Capabilities::CLIP_DISTANCES)
+    .union(Capabilities::CULL_DISTANCE)
+    .union(Capabilities::MULTIVIEW)
+    .union(Capabilities::PRIMITIVE_INDEX)
+    .union(Capabilities::EARLY_DEPTH_TEST)
+    .union(Capabilities::DUAL_SOURCE_BLENDING);
+
+/// What WGSL (with the extensions wgpu implements) can express beyond naga's defaults:
+/// push constants (`var<immediate>`), f16 (`enable f16`), clip distances, dual-source
+/// blending, primitive index. Not f64, nor 64-bit integers.
+pub const WGSL_CAPABILITIES: Capabilities = Capabilities::MULTISAMPLED_SHADING
+    .union(Capabilities::CUBE_ARRAY_TEXTURES)
+    .union(Capabilities::IMMEDIATES)
+    .union(Capabilities::SHADER_FLOAT16)
+    .union(Capabilities::CLIP_DISTANCES)
+    .union(Capabilities::DUAL_SOURCE_BLENDING)
+    .union(Capabilities::PRIMITIVE_INDEX);
+
+impl Targets {
+    /// `spirv`, `wgsl` or both, comma-separated.
+    pub fn parse(list: &str) -> Result<Targets, String> {
+        let mut t = Targets {
+            spirv: false,
+            wgsl: false,
+        };
+        for name in list.split(',').map(str::trim) {
+            match name {
+                "spirv" => t.spirv = true,
+                "wgsl" => t.wgsl = true,
+                other => {
+                    return Err(format!(
+                        "unknown target `{other}`: the targets are `spirv` and `wgsl` (comma-separated)"
+                    ));
+                }
+            }
+        }
+        Ok(t)
+    }
+
+    /// The validator's capabilities: those of any target (each output is then held to its own
+    /// target's on read-back).
+    pub fn capabilities(self) -> Capabilities {
+        let mut c = Capabilities::default();
+        if self.spirv {
+            c |= SPIRV_CAPABILITIES;
+        }
+        if self.wgsl {
+            c |= WGSL_CAPABILITIES;
+        }
+        c
+    }
 }
 
 /// Why a permutation did not compile: its diagnostics, and any generated text they point into.
@@ -62,25 +151,69 @@ pub fn spirv_options() -> naga::back::spv::Options<'static> {
 }
 
 /// The SPIR-V front end's options for reading back what naga emitted: as written (no flip of
-/// the coordinate space), capabilities checked.
+/// the coordinate space), capabilities not checked (spirv-val checks them).
 pub fn spirv_in_options() -> naga::front::spv::Options {
     naga::front::spv::Options {
         adjust_coordinate_space: false,
-        strict_capabilities: true,
+        // Which capabilities a module may declare is spirv-val's to judge; naga's front end
+        // knows fewer than the back end writes (StorageInputOutput16 for f16).
+        strict_capabilities: false,
         block_ctx_dump_prefix: None,
     }
 }
 
-fn validator() -> Validator {
-    Validator::new(ValidationFlags::all(), Capabilities::default())
+fn validator(capabilities: Capabilities) -> Validator {
+    Validator::new(ValidationFlags::all(), capabilities)
 }
 
-/// Compiles one permutation. A panic inside naga is caught and reported as an internal error
-/// that names the shader and permutation.
+/// The stack of the thread a permutation is compiled on. naga's parser, lowering and writers
+/// recurse once per level of an expression; within luz's bounds (`scan::MAX_NESTING`,
+/// `scan::MAX_OPERANDS`) this is room enough, measured in docs/robustness.md. Only the pages
+/// used are committed.
+pub const COMPILE_STACK_BYTES: usize = 1 << 30;
+
+/// Compiles one permutation, on a thread with a stack of [`COMPILE_STACK_BYTES`]. A panic
+/// inside naga is caught and reported as an internal error that names the shader and
+/// permutation.
 pub fn compile(
     set: &ShaderSet,
     stage: Stage,
     permutation: &Permutation,
+) -> Result<Compiled, Failure> {
+    compile_for_targets(set, stage, permutation, Targets::default())
+}
+
+/// [`compile`] for chosen targets.
+pub fn compile_for_targets(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+    targets: Targets,
+) -> Result<Compiled, Failure> {
+    std::thread::scope(|scope| {
+        let spawned = std::thread::Builder::new()
+            .name("luz-compile".to_string())
+            .stack_size(COMPILE_STACK_BYTES)
+            .spawn_scoped(scope, || compile_here(set, stage, permutation, targets));
+        match spawned {
+            Ok(handle) => handle.join().unwrap_or_else(|_| {
+                Err(Failure::many(vec![Diagnostic::error(
+                    Code::Internal,
+                    "internal error: the compiling thread stopped without an answer",
+                )]))
+            }),
+            // No thread to be had (the system's limit): on this one.
+            Err(_) => compile_here(set, stage, permutation, targets),
+        }
+    })
+}
+
+/// [`compile`] on the current thread.
+fn compile_here(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+    targets: Targets,
 ) -> Result<Compiled, Failure> {
     let tag = |mut f: Failure| {
         f.diagnostics = f
@@ -91,7 +224,7 @@ pub fn compile(
         f
     };
     guarded(set, permutation, || {
-        compile_unguarded(set, stage, permutation)
+        compile_unguarded(set, stage, permutation, targets)
     })
     .map_err(tag)
 }
@@ -131,6 +264,7 @@ fn compile_unguarded(
     set: &ShaderSet,
     stage: Stage,
     permutation: &Permutation,
+    targets: Targets,
 ) -> Result<Compiled, Failure> {
     let expanded = expand(set, &permutation.shader, &permutation.defines)
         .map_err(|d| Failure::many(vec![*d]))?;
@@ -138,21 +272,43 @@ fn compile_unguarded(
         f.expanded = Some(Box::new(expanded.clone()));
         f
     };
+    expanded
+        .check_bounds(set)
+        .map_err(|d| with_source(Failure::many(vec![*d])))?;
     let module = parse_glsl(set, stage, &expanded).map_err(with_source)?;
-    let info = validate_module(set, &expanded, &module).map_err(with_source)?;
+    let info = validate_module(set, &expanded, &module, targets.capabilities())
+        .map_err(with_source)?;
     let reflection = Reflection::of(&module)
         .map_err(|e| with_source(Failure::many(vec![Diagnostic::error(Code::Internal, e)])))?;
 
-    let wgsl = write_wgsl(&module, &info).map_err(with_source)?;
-    let wgsl_name = format!(
-        "{} [{}].wgsl (emitted)",
-        set.display_path(&permutation.shader),
-        permutation.name
-    );
-    read_back_wgsl(&wgsl_name, &wgsl).map_err(with_source)?;
+    let mut unsupported = Vec::new();
+    let wgsl = if targets.wgsl {
+        let wgsl_name = format!(
+            "{} [{}].wgsl (emitted)",
+            set.display_path(&permutation.shader),
+            permutation.name
+        );
+        let checked = write_wgsl(&module, &info)
+            .and_then(|wgsl| read_back_wgsl(&wgsl_name, &wgsl).map(|()| wgsl));
+        match checked {
+            Ok(wgsl) => Some(wgsl),
+            Err(f) if f.diagnostics.iter().all(|d| d.code == Code::TargetUnsupported) => {
+                unsupported.extend(f.diagnostics);
+                None
+            }
+            Err(f) => return Err(with_source(f)),
+        }
+    } else {
+        None
+    };
 
-    let spirv = write_spirv(stage, &module, &info).map_err(with_source)?;
-    read_back_spirv(&spirv).map_err(with_source)?;
+    let spirv = if targets.spirv {
+        let spirv = write_spirv(stage, &module, &info).map_err(with_source)?;
+        read_back_spirv(&spirv).map_err(with_source)?;
+        Some(spirv)
+    } else {
+        None
+    };
 
     Ok(Compiled {
         permutation: permutation.clone(),
@@ -163,6 +319,7 @@ fn compile_unguarded(
         wgsl,
         spirv,
         reflection,
+        unsupported,
     })
 }
 
@@ -173,7 +330,7 @@ fn parse_glsl(set: &ShaderSet, stage: Stage, expanded: &Expanded) -> Result<naga
     frontend
         .parse(
             &naga::front::glsl::Options::from(stage.naga()),
-            &expanded.text,
+            &expanded.naga_text(),
         )
         .map_err(|errors| {
             Failure::many(
@@ -187,7 +344,7 @@ fn parse_glsl(set: &ShaderSet, stage: Stage, expanded: &Expanded) -> Result<naga
                         );
                         match e.meta.to_range() {
                             Some(range) => d.at(expanded.locate(set, range)),
-                            None => d,
+                            None => place_without_span(set, expanded, d),
                         }
                     })
                     .collect(),
@@ -195,20 +352,44 @@ fn parse_glsl(set: &ShaderSet, stage: Stage, expanded: &Expanded) -> Result<naga
         })
 }
 
+/// A front-end error naga gives no span: a 64-bit literal (which naga's preprocessor refuses)
+/// is shown at the first such literal, anything else at `main` ([`Expanded::best_place`]).
+fn place_without_span(set: &ShaderSet, expanded: &Expanded, mut d: Diagnostic) -> Diagnostic {
+    if d.message.contains("64BitLiteral") {
+        d.message = "a 64-bit literal (`1ul`, `1.0lf`): naga's GLSL front end does not read them"
+            .to_string();
+        let is_64_bit = |t: &str| {
+            t.starts_with(|c: char| c.is_ascii_digit())
+                && ["l", "L", "lf", "LF", "ul", "UL", "uL", "Ul"]
+                    .iter()
+                    .any(|s| t.ends_with(s))
+        };
+        if let Some(location) = expanded.find_token(set, is_64_bit) {
+            return d.at(location);
+        }
+    }
+    d.at(expanded.best_place(set))
+}
+
 /// Validation: naga's validator, all flags, on the module the front end built.
 fn validate_module(
     set: &ShaderSet,
     expanded: &Expanded,
     module: &naga::Module,
+    capabilities: Capabilities,
 ) -> Result<ModuleInfo, Failure> {
-    validator().validate(module).map_err(|e| {
+    validator(capabilities).validate(module).map_err(|e| {
         let spans = e
             .spans()
             .filter_map(|(s, m)| Some((s.to_range()?, m.clone())))
             .collect();
-        Failure::many(vec![validation_diagnostic(e.as_inner(), spans, |range| {
+        let mut d = validation_diagnostic(e.as_inner(), spans, |range| {
             expanded.locate(set, range)
-        })])
+        });
+        if d.location.is_none() {
+            d = d.at(expanded.best_place(set));
+        }
+        Failure::many(vec![d])
     })
 }
 
@@ -258,14 +439,29 @@ fn primary_span(spans: &[Range<usize>]) -> Option<usize> {
 
 /// Back end: the module as WGSL.
 fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Failure> {
+    use naga::back::wgsl::Error;
     naga::back::wgsl::write_string(module, info, naga::back::wgsl::WriterFlags::empty()).map_err(
         |e| {
-            Failure::many(vec![Diagnostic::error(
-                Code::WgslOut,
-                format!("naga's WGSL back end failed: {e}"),
-            )])
+            Failure::many(vec![match e {
+                Error::Unsupported { .. } | Error::UnsupportedRelationalFunction(_) => {
+                    cannot_express("WGSL", &e.to_string())
+                }
+                _ => Diagnostic::error(Code::WgslOut, format!("naga's WGSL back end failed: {e}")),
+            }])
         },
     )
+}
+
+/// A target that cannot express a shader (not an invalid shader).
+fn cannot_express(target: &str, why: &str) -> Diagnostic {
+    let other = if target == "WGSL" { "spirv" } else { "wgsl" };
+    Diagnostic::error(
+        Code::TargetUnsupported,
+        format!("{target} cannot express this shader: {why}"),
+    )
+    .with_note(format!(
+        "the shader may be valid for the other target: if you do not target {target}, validate with `--targets {other}`"
+    ))
 }
 
 /// Read-back: the emitted WGSL through naga's WGSL front end and the validator again. Its
@@ -288,7 +484,17 @@ fn read_back_wgsl(name: &str, wgsl: &str) -> Result<(), Failure> {
         }
         with_text(d)
     })?;
-    validator().validate(&reparsed).map(drop).map_err(|e| {
+    validator(WGSL_CAPABILITIES).validate(&reparsed).map(drop).map_err(|e| {
+        // Valid with every capability: it is what WGSL lacks, not a broken round trip.
+        if validator(Capabilities::all()).validate(&reparsed).is_ok() {
+            let cause = error_chain(e.as_inner())
+                .pop()
+                .unwrap_or_else(|| e.as_inner().to_string());
+            return Failure::many(vec![cannot_express(
+                "WGSL",
+                &format!("it needs a capability WGSL lacks: {cause}"),
+            )]);
+        }
         let mut d = Diagnostic::error(
             Code::WgslRevalidate,
             format!("the emitted WGSL does not validate: {}", e.as_inner()),
@@ -332,7 +538,7 @@ fn read_back_spirv(spirv: &[u32]) -> Result<(), Failure> {
             format!("naga cannot read back the SPIR-V it emitted: {e}"),
         )])
     })?;
-    validator().validate(&reparsed).map(drop).map_err(|e| {
+    validator(SPIRV_CAPABILITIES).validate(&reparsed).map(drop).map_err(|e| {
         Failure::many(vec![Diagnostic::error(
             Code::SpirvRevalidate,
             format!(

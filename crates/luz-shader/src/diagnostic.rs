@@ -25,6 +25,10 @@ pub struct Location {
     pub column: u32,
     #[serde(skip)]
     pub range: Range<usize>,
+    /// The file's path as the operating system names it, when `file` cannot (a name that is
+    /// not UTF-8, shown escaped): SARIF's URI is made from it.
+    #[serde(skip)]
+    pub os_path: Option<std::path::PathBuf>,
 }
 
 impl Location {
@@ -34,6 +38,7 @@ impl Location {
             line,
             column,
             range,
+            os_path: None,
         }
     }
 }

@@ -8,7 +8,7 @@ use std::process::{Command, Stdio};
 use crate::code::Code;
 use crate::compile::Compiled;
 use crate::diagnostic::{Diagnostic, Location};
-use crate::source::ShaderSet;
+use crate::source::{Expanded, ShaderSet, Stage};
 
 /// When the external validators run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -77,15 +77,28 @@ impl ExternalTools {
     pub fn check(&self, set: &ShaderSet, compiled: &Compiled) -> Vec<Diagnostic> {
         let mut out = Vec::new();
         if let Some(glslang) = &self.glslang {
-            out.extend(run_glslang(glslang, set, compiled));
+            out.extend(run_glslang(glslang, set, compiled.stage, &compiled.expanded));
         }
-        if let Some(spirv_val) = &self.spirv_val {
-            out.extend(run_spirv_val(spirv_val, compiled));
+        if let (Some(spirv_val), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
+            out.extend(run_spirv_val(spirv_val, spirv));
         }
         let p = &compiled.permutation;
         out.into_iter()
             .map(|d| d.in_permutation(&p.shader, &p.name, &p.defines))
             .collect()
+    }
+
+    /// What glslangValidator says of a permutation that naga rejected: `None` when it is not
+    /// available, else whether it accepts the expanded source. So that a user can tell a real
+    /// error from a limitation of naga.
+    pub fn glslang_verdict(
+        &self,
+        set: &ShaderSet,
+        stage: Stage,
+        expanded: &Expanded,
+    ) -> Option<bool> {
+        let glslang = self.glslang.as_ref()?;
+        Some(run_glslang(glslang, set, stage, expanded).is_empty())
     }
 }
 
@@ -114,17 +127,16 @@ fn run_with_input(mut command: Command, input: &[u8]) -> std::io::Result<(bool, 
     Ok((output.status.success(), text))
 }
 
-fn run_glslang(tool: &PathBuf, set: &ShaderSet, compiled: &Compiled) -> Vec<Diagnostic> {
+fn run_glslang(
+    tool: &PathBuf,
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &Expanded,
+) -> Vec<Diagnostic> {
     let mut command = Command::new(tool);
-    command.args([
-        "-V",
-        "--stdin",
-        "-S",
-        compiled.stage.extension(),
-        "-o",
-        "/dev/null",
-    ]);
-    let (ok, text) = match run_with_input(command, compiled.expanded.text.as_bytes()) {
+    command.args(["-V", "--stdin", "-S", stage.extension(), "-o", "/dev/null"]);
+    let input = without_line_directives(&expanded.text);
+    let (ok, text) = match run_with_input(command, input.as_bytes()) {
         Ok(r) => r,
         Err(e) => {
             return vec![Diagnostic::error(
@@ -138,7 +150,11 @@ fn run_glslang(tool: &PathBuf, set: &ShaderSet, compiled: &Compiled) -> Vec<Diag
     }
     let mut out = Vec::new();
     for line in text.lines() {
-        let Some(rest) = line.strip_prefix("ERROR: stdin:") else {
+        let Some(rest) = line.strip_prefix("ERROR: ") else {
+            continue;
+        };
+        // `stdin:12: message`, or after a `#line N S` directive `S:12: message`.
+        let Some((_, rest)) = rest.split_once(':') else {
             continue;
         };
         let Some((line_no, message)) = rest.split_once(':') else {
@@ -150,7 +166,7 @@ fn run_glslang(tool: &PathBuf, set: &ShaderSet, compiled: &Compiled) -> Vec<Diag
         }
         let mut d = Diagnostic::error(Code::Glslang, format!("glslangValidator: {message}"));
         if let Ok(line_no) = line_no.trim().parse::<u32>()
-            && let Some(loc) = glslang_location(set, compiled, line_no, message)
+            && let Some(loc) = glslang_location(set, expanded, line_no, message)
         {
             d = d.at(loc);
         }
@@ -165,15 +181,30 @@ fn run_glslang(tool: &PathBuf, set: &ShaderSet, compiled: &Compiled) -> Vec<Diag
     out
 }
 
+/// The expanded text with each `#line` directive made an empty line: glslang then reports the
+/// lines of the expanded text (which luz maps back to the files) instead of the numbers and
+/// source strings the directive sets. Every other line is as it was.
+fn without_line_directives(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_block = false;
+    for line in text.lines() {
+        let code = crate::scan::blank_comments(line, &mut in_block);
+        if !matches!(crate::scan::directive(&code), Some(("line", _))) {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// glslang reports a line of the expanded source and no column: map the line back, and point
 /// at the token it quotes (`'foo' : undeclared identifier`) when that is on the line.
 fn glslang_location(
     set: &ShaderSet,
-    compiled: &Compiled,
+    expanded: &Expanded,
     line: u32,
     message: &str,
 ) -> Option<Location> {
-    let expanded = &compiled.expanded;
     let range = expanded.line_range(line)?;
     let line_text = &expanded.text[range.clone()];
     let token = message
@@ -181,7 +212,17 @@ fn glslang_location(
         .and_then(|m| m.split_once('\''))
         .map(|(t, _)| t)
         .filter(|t| !t.is_empty());
-    let (col, len) = match token.and_then(|t| line_text.find(t).map(|c| (c, t.len()))) {
+    // `'' : numeric literal too big` names no token: the line's first number is the literal.
+    let literal = || {
+        message.contains("literal").then(|| {
+            crate::scan::tokens(line_text)
+                .into_iter()
+                .find(|(_, t)| t.starts_with(|c: char| c.is_ascii_digit()))
+                .map(|(c, t)| (c, t.len()))
+        })?
+    };
+    let found = token.and_then(|t| line_text.find(t).map(|c| (c, t.len())));
+    let (col, len) = match found.or_else(literal) {
         Some(found) => found,
         None => {
             let indent = line_text.len() - line_text.trim_start().len();
@@ -191,14 +232,10 @@ fn glslang_location(
     Some(expanded.locate(set, range.start + col..range.start + col + len))
 }
 
-fn run_spirv_val(tool: &PathBuf, compiled: &Compiled) -> Vec<Diagnostic> {
+fn run_spirv_val(tool: &PathBuf, spirv: &[u32]) -> Vec<Diagnostic> {
     let mut command = Command::new(tool);
     command.args(["--target-env", SPIRV_TARGET_ENV, "-"]);
-    let bytes: Vec<u8> = compiled
-        .spirv
-        .iter()
-        .flat_map(|w| w.to_le_bytes())
-        .collect();
+    let bytes: Vec<u8> = spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
     match run_with_input(command, &bytes) {
         Ok((true, _)) => Vec::new(),
         Ok((false, text)) => vec![Diagnostic::error(
@@ -212,5 +249,19 @@ fn run_spirv_val(tool: &PathBuf, compiled: &Compiled) -> Vec<Diagnostic> {
             Code::SpirvVal,
             format!("cannot run {}: {e}", tool.display()),
         )],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_directives_are_blanked_for_glslang_and_nothing_else() {
+        let text = "#version 450\n  #line 100 5\n/* #line 3 */ int a;\nint b;\n";
+        assert_eq!(
+            without_line_directives(text),
+            "#version 450\n\n/* #line 3 */ int a;\nint b;\n"
+        );
     }
 }

@@ -22,13 +22,14 @@ pub mod permutation;
 pub mod reflect;
 pub mod report;
 pub mod sarif;
+pub mod scan;
 pub mod snapshot;
 pub mod source;
 
 use rayon::prelude::*;
 
 pub use code::Code;
-pub use compile::{Compiled, Failure, compile};
+pub use compile::{Compiled, Failure, Targets, compile, compile_for_targets};
 pub use diagnostic::{Diagnostic, Location, Severity, SourceDb};
 pub use external::{ExternalMode, ExternalTools};
 pub use luz_model::{LightConfig, LightKind};
@@ -46,6 +47,8 @@ pub const DEFAULT_MAX_LIGHTS: u32 = 3;
 pub struct Planned {
     pub stage: Stage,
     pub permutation: Permutation,
+    /// What it is validated for (both targets unless the user chose).
+    pub targets: Targets,
 }
 
 /// The permutations of every entry point of `set`: the light matrix up to `max_lights` (plus
@@ -54,20 +57,39 @@ pub struct Planned {
 pub fn plan(set: &ShaderSet, max_lights: u32, extra: &[LightConfig]) -> Vec<Planned> {
     let mut out = Vec::new();
     for (entry, stage) in set.entry_points() {
-        let used = used_defines(set, &entry);
+        let (used, fixed) = define_use(set, &entry);
         for permutation in permutations_of(&entry, used, max_lights, extra) {
-            out.push(Planned { stage, permutation });
+            let permutation = permutation.fixed_by_file(fixed.clone());
+            out.push(Planned {
+                stage,
+                permutation,
+                targets: Targets::default(),
+            });
         }
     }
     out
 }
 
-/// Which light defines `entry` (with its includes) mentions outside comments. A shader whose
-/// expansion fails uses none: it gets one permutation, which reports the failure.
+/// Which light defines `entry` (with its includes) mentions outside comments and leaves open:
+/// those the matrix spans. A shader whose expansion fails uses none: it gets one permutation,
+/// which reports the failure.
 pub fn used_defines(set: &ShaderSet, entry: &str) -> UsedDefines {
+    define_use(set, entry).0
+}
+
+/// The light defines `entry` leaves open ([`used_defines`]), and those its files set
+/// unconditionally (`#define NUM_PLIGHTS 2` outside any `#if`): the file's choice, validated
+/// as written and not spanned by the matrix.
+pub fn define_use(set: &ShaderSet, entry: &str) -> (UsedDefines, Vec<(String, String)>) {
     match source::expand(set, entry, &[]) {
-        Ok(e) => UsedDefines::from_fn(|d| e.mentions(d)),
-        Err(_) => UsedDefines::default(),
+        Ok(e) => {
+            let names: Vec<&str> = light_defines().collect();
+            let fixed = e.fixed_defines(&names);
+            let used =
+                UsedDefines::from_fn(|d| e.mentions(d) && !fixed.iter().any(|(f, _)| f == d));
+            (used, fixed)
+        }
+        Err(_) => (UsedDefines::default(), Vec::new()),
     }
 }
 
@@ -82,37 +104,70 @@ pub struct Outcome {
     pub expanded: Option<source::Expanded>,
     pub diagnostics: Vec<Diagnostic>,
     pub sources: SourceDb,
+    /// Whether naga accepted it (kept when [`Outcome::slimmed`] drops the compiled code).
+    pub accepted: bool,
 }
 
 impl Outcome {
     pub fn is_valid(&self) -> bool {
-        self.compiled.is_some() && self.diagnostics.is_empty()
+        self.accepted && self.diagnostics.is_empty()
+    }
+
+    /// The outcome without its compiled code and expanded source: what a report needs (the
+    /// diagnostics, and whether naga accepted it), a few hundred bytes instead of hundreds of
+    /// kilobytes.
+    pub fn slimmed(mut self) -> Outcome {
+        self.compiled = None;
+        self.expanded = None;
+        self
     }
 }
 
 /// Compiles and checks every planned permutation, in parallel; `progress` is called once per
-/// permutation done.
+/// permutation done. Every outcome keeps its compiled code.
 pub fn check_all(
     set: &ShaderSet,
     planned: &[Planned],
     tools: &ExternalTools,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Outcome> {
+    check_streaming(set, planned, tools, &|_| progress(), &|_| true)
+}
+
+/// [`check_all`], streamed: `done` is given each outcome as soon as it is checked (to write
+/// its files, say), and only the outcomes `keep` chooses keep their compiled code and source;
+/// the others are [`Outcome::slimmed`] at once, so that memory stays flat whatever the matrix.
+pub fn check_streaming(
+    set: &ShaderSet,
+    planned: &[Planned],
+    tools: &ExternalTools,
+    done: &(dyn Fn(&Outcome) + Sync),
+    keep: &(dyn Fn(&Outcome) -> bool + Sync),
+) -> Vec<Outcome> {
     planned
         .par_iter()
         .map(|p| {
             let outcome = check_one(set, p, tools);
-            progress();
-            outcome
+            done(&outcome);
+            if keep(&outcome) {
+                outcome
+            } else {
+                outcome.slimmed()
+            }
         })
         .collect()
 }
 
 /// Compiles and checks one permutation.
 pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> Outcome {
-    match compile(set, planned.stage, &planned.permutation) {
-        Ok(compiled) => {
-            let diagnostics = tools.check(set, &compiled);
+    match compile_for_targets(set, planned.stage, &planned.permutation, planned.targets) {
+        Ok(mut compiled) => {
+            let mut diagnostics = std::mem::take(&mut compiled.unsupported);
+            let p = &planned.permutation;
+            for d in &mut diagnostics {
+                *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
+            }
+            diagnostics.extend(tools.check(set, &compiled));
             Outcome {
                 stage: planned.stage,
                 permutation: planned.permutation.clone(),
@@ -120,16 +175,62 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
                 compiled: Some(compiled),
                 diagnostics,
                 sources: SourceDb::default(),
+                accepted: true,
             }
         }
-        Err(failure) => Outcome {
-            stage: planned.stage,
-            permutation: planned.permutation.clone(),
-            compiled: None,
-            expanded: failure.expanded.map(|e| *e),
-            diagnostics: failure.diagnostics,
-            sources: failure.sources,
-        },
+        Err(mut failure) => {
+            if let Some(expanded) = &failure.expanded {
+                second_opinion(set, planned.stage, expanded, tools, &mut failure.diagnostics);
+            }
+            Outcome {
+                stage: planned.stage,
+                permutation: planned.permutation.clone(),
+                compiled: None,
+                expanded: failure.expanded.map(|e| *e),
+                diagnostics: failure.diagnostics,
+                sources: failure.sources,
+                accepted: false,
+            }
+        }
+    }
+}
+
+/// The codes of naga's own rejections, on which glslangValidator's opinion is asked.
+const NAGA_REJECTIONS: &[Code] = &[
+    Code::Glsl,
+    Code::Validate,
+    Code::WgslOut,
+    Code::SpirvOut,
+    Code::WgslReparse,
+    Code::WgslRevalidate,
+    Code::SpirvReparse,
+    Code::SpirvRevalidate,
+];
+
+/// glslangValidator on a permutation naga rejected (when it is available), so that a user
+/// can tell a real error from a limitation of naga: each of naga's diagnostics gets a note
+/// saying whether glslang agrees. Not asked for what luz refused before naga (a bound, an
+/// include), which glslang would not be given.
+fn second_opinion(
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &source::Expanded,
+    tools: &ExternalTools,
+    diagnostics: &mut [Diagnostic],
+) {
+    if diagnostics.is_empty() || !diagnostics.iter().all(|d| NAGA_REJECTIONS.contains(&d.code)) {
+        return;
+    }
+    let Some(accepts) = tools.glslang_verdict(set, stage, expanded) else {
+        return;
+    };
+    let note = if accepts {
+        "naga rejects; glslangValidator accepts: this may be a limitation of naga rather than an error in the shader"
+    } else {
+        "glslangValidator rejects it too"
+    };
+    for d in diagnostics {
+        d.notes.push(note.to_string());
     }
 }
 
@@ -137,8 +238,13 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
 /// the render crate: the naga module it hands to wgpu, and the reflection it lays data out by.
 pub fn compile_for(set: &ShaderSet, shader: &str, lights: LightConfig) -> Result<Compiled, Report> {
     let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
-    let permutation = Permutation::with_lights(shader, used_defines(set, shader), lights);
-    let planned = Planned { stage, permutation };
+    let (used, fixed) = define_use(set, shader);
+    let permutation = Permutation::with_lights(shader, used, lights).fixed_by_file(fixed);
+    let planned = Planned {
+        stage,
+        permutation,
+        targets: Targets::default(),
+    };
     let mut outcome = check_one(set, &planned, &ExternalTools::default());
     match outcome.compiled.take() {
         Some(c) if outcome.diagnostics.is_empty() => Ok(c),

@@ -80,6 +80,9 @@ pub struct Permutation {
     /// `default`, or the light configuration's name.
     pub name: String,
     pub defines: Vec<(String, String)>,
+    /// The light defines the shader's own files set unconditionally (`#define NUM_PLIGHTS 2`):
+    /// not written by luz, not spanned by the matrix, shown with the permutation.
+    pub fixed: Vec<(String, String)>,
     #[serde(skip)]
     pub lights: Option<LightConfig>,
 }
@@ -90,6 +93,7 @@ impl Permutation {
             shader: shader.to_string(),
             name: "default".to_string(),
             defines: Vec::new(),
+            fixed: Vec::new(),
             lights: None,
         }
     }
@@ -104,8 +108,32 @@ impl Permutation {
             shader: shader.to_string(),
             name: used.name_of(lights),
             defines: used.defines_of(lights),
+            fixed: Vec::new(),
             lights: Some(lights),
         }
+    }
+
+    /// The same permutation of a shader whose files set `fixed` themselves: its light
+    /// configuration then holds the counts the file chose (those that are plain numbers).
+    pub fn fixed_by_file(mut self, fixed: Vec<(String, String)>) -> Permutation {
+        if fixed.is_empty() {
+            return self;
+        }
+        let mut lights = self.lights.unwrap_or_else(LightConfig::none);
+        for (define, value) in &fixed {
+            let Ok(n) = value.parse::<u32>() else {
+                continue;
+            };
+            if define == FOG_DEFINE {
+                lights = lights.with_fog(n != 0);
+            } else if let Some(kind) = LightKind::ALL.into_iter().find(|k| k.info().define == define)
+            {
+                lights = lights.with(kind, n);
+            }
+        }
+        self.lights = Some(lights);
+        self.fixed = fixed;
+        self
     }
 
     /// `phong.frag [p2-d1-s1-fog]`

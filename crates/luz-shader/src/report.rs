@@ -21,6 +21,8 @@ pub struct Report {
     pub external: Vec<&'static str>,
     /// Snapshots checked and matched, when they were checked.
     pub snapshots: Option<(usize, usize)>,
+    /// An I/O error after the checks (a failed `--emit`): the run's exit code is then 2.
+    pub io_error: Option<String>,
 }
 
 impl Report {
@@ -73,9 +75,16 @@ impl Report {
         self.outcomes.iter().filter(|o| !o.is_valid()).count()
     }
 
-    /// 0 when everything is valid, 1 otherwise (2, for usage and I/O errors, is the caller's).
+    /// 0 when everything is valid, 1 otherwise, 2 after an I/O error ([`Report::io_error`];
+    /// for usage errors before a report, 2 is the caller's).
     pub fn exit_code(&self) -> i32 {
-        if self.error_count() == 0 { 0 } else { 1 }
+        if self.io_error.is_some() {
+            2
+        } else if self.error_count() == 0 {
+            0
+        } else {
+            1
+        }
     }
 
     /// The diagnostics to show: one per distinct (code, position, message); the same mistake in
@@ -122,11 +131,17 @@ impl Report {
 
     pub fn summary_line(&self) -> String {
         let shaders = self.shader_counts();
-        let per_shader: Vec<String> = shaders.iter().map(|(s, n)| format!("{s} ×{n}")).collect();
+        let per_shader: Vec<String> = shaders
+            .iter()
+            .map(|(s, n)| match self.fixed_of(s) {
+                Some(fixed) => format!("{s} ×{n}, {fixed} fixed by the file"),
+                None => format!("{s} ×{n}"),
+            })
+            .collect();
         let accepted = self
             .outcomes
             .iter()
-            .filter(|o| o.compiled.is_some())
+            .filter(|o| o.accepted)
             .count();
         let external = if self.external.is_empty() {
             "naga only".to_string()
@@ -155,6 +170,20 @@ impl Report {
             plural(shaders.len(), "shader"),
             per_shader.join(", "),
         )
+    }
+
+    /// The light defines a shader's files fix themselves, as `NUM_PLIGHTS=2 FOG=1`.
+    fn fixed_of(&self, shader: &str) -> Option<String> {
+        let p = &self
+            .outcomes
+            .iter()
+            .find(|o| o.permutation.shader == shader)?
+            .permutation;
+        if p.fixed.is_empty() {
+            return None;
+        }
+        let fixed: Vec<String> = p.fixed.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        Some(fixed.join(" "))
     }
 
     fn shader_counts(&self) -> BTreeMap<&str, usize> {
@@ -194,6 +223,7 @@ impl Report {
             "external": self.external,
             "snapshots": self.snapshots.map(|(c, m)| json!({"checked": c, "matched": m})),
             "exit_code": self.exit_code(),
+            "error": self.io_error,
         });
         out.push_str(&summary.to_string());
         out.push('\n');
@@ -261,6 +291,7 @@ pub fn permutation_json(stage: Stage, p: &crate::Permutation) -> Value {
         "stage": stage,
         "permutation": p.name,
         "defines": defines_json(&p.defines),
+        "fixed_by_file": defines_json(&p.fixed),
     })
 }
 

@@ -64,7 +64,20 @@ impl SarifPaths {
     /// A file as a SARIF artifact location: a relative, percent-encoded URI against `SRCROOT`
     /// when the file is under it, an absolute `file://` URI otherwise.
     pub fn artifact_location(&self, file: &str) -> sarif::ArtifactLocation {
-        let path = normalize(&self.files_relative_to.join(file));
+        self.artifact_location_of(file, Path::new(file))
+    }
+
+    /// [`SarifPaths::artifact_location`] of a location: from the path the operating system
+    /// names the file by, when the location has one (a file name that is not UTF-8).
+    pub fn location_artifact(&self, l: &Location) -> sarif::ArtifactLocation {
+        match &l.os_path {
+            Some(path) => self.artifact_location_of(&l.file, path),
+            None => self.artifact_location(&l.file),
+        }
+    }
+
+    fn artifact_location_of(&self, file: &str, os_path: &Path) -> sarif::ArtifactLocation {
+        let path = normalize(&self.files_relative_to.join(os_path));
         let file_url = Url::from_file_path(&path).ok();
         // Through a symbolic link the path may name a file under SRCROOT by another way:
         // compare the real paths too.
@@ -217,13 +230,24 @@ impl Report {
             .into_iter()
             .map(|(d, count)| self.sarif_result(d, count, paths))
             .collect();
+        let invocation = match &self.io_error {
+            None => sarif::Invocation::builder()
+                .execution_successful(true)
+                .build(),
+            Some(e) => sarif::Invocation::builder()
+                .execution_successful(false)
+                .exit_code(i64::from(self.exit_code()))
+                .tool_execution_notifications(vec![
+                    sarif::Notification::builder()
+                        .level(json!("error"))
+                        .message(message(e.clone()))
+                        .build(),
+                ])
+                .build(),
+        };
         let run = sarif::Run::builder()
             .tool(driver(rules))
-            .invocations(vec![
-                sarif::Invocation::builder()
-                    .execution_successful(true)
-                    .build(),
-            ])
+            .invocations(vec![invocation])
             .column_kind(json!("unicodeCodePoints"))
             .original_uri_base_ids(base_ids(paths))
             .results(results)
@@ -236,7 +260,7 @@ impl Report {
         sarif::Location::builder()
             .physical_location(
                 sarif::PhysicalLocation::builder()
-                    .artifact_location(paths.artifact_location(&l.file))
+                    .artifact_location(paths.location_artifact(l))
                     .region(
                         sarif::Region::builder()
                             .start_line(i64::from(l.line))

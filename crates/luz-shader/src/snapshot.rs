@@ -74,14 +74,18 @@ pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<Snapsh
             continue;
         }
         let base = base_name(&p.shader, &p.name);
-        out.push(SnapshotCase {
-            name: format!("{base}.wgsl"),
-            contents: c.wgsl.clone(),
-        });
-        out.push(SnapshotCase {
-            name: format!("{base}.spvasm"),
-            contents: disassemble(&c.spirv),
-        });
+        if let Some(wgsl) = &c.wgsl {
+            out.push(SnapshotCase {
+                name: format!("{base}.wgsl"),
+                contents: wgsl.clone(),
+            });
+        }
+        if let Some(spirv) = &c.spirv {
+            out.push(SnapshotCase {
+                name: format!("{base}.spvasm"),
+                contents: disassemble(spirv),
+            });
+        }
     }
     out.sort_by(|a, b| a.name.cmp(&b.name));
     out
@@ -159,7 +163,10 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
                         path.display()
                     ),
                 )
-                .with_note(hint),
+                .with_note(hint)
+                // Where the snapshot is to be: SARIF consumers take no result without a
+                // location (the differing snapshot is shown at its file too).
+                .at(Location::new(path.display().to_string(), 1, 1, 0..0)),
             ),
         }
     }

@@ -11,6 +11,7 @@ use std::path::{Component, Path, PathBuf};
 
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
+use crate::scan;
 
 /// The stage of an entry-point shader, from its extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
@@ -67,8 +68,62 @@ impl fmt::Display for Stage {
 pub struct ShaderSet {
     /// How the folder is shown in diagnostics (`shaders`, or the path a user gave).
     root: PathBuf,
-    /// Files by path relative to the root, `/`-separated.
+    /// Files by path relative to the root, `/`-separated; their bytes as [`normalized`].
     files: BTreeMap<String, Vec<u8>>,
+    /// Files that are symbolic links to a place outside the root, with their real path: not
+    /// read, and refused where they are included.
+    outside: BTreeMap<String, PathBuf>,
+    /// What the set could not take, as diagnostics (a file name that is not UTF-8).
+    problems: Vec<Diagnostic>,
+}
+
+/// Why [`ShaderSet::load`] failed: the file or folder, and the error.
+#[derive(Debug)]
+pub struct LoadError {
+    pub path: PathBuf,
+    pub error: std::io::Error,
+}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "cannot read {}: {}", self.path.display(), self.error)
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+fn at(path: &Path) -> impl FnOnce(std::io::Error) -> LoadError + '_ {
+    move |error| LoadError {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+/// A file's bytes as luz reads them: a leading UTF-8 byte-order mark dropped (as glslang does),
+/// and a lone carriage return (old Mac line ends) made a line feed, which keeps every byte
+/// offset and makes each such line a line for naga, glslang and the diagnostics alike.
+pub fn normalized(mut bytes: Vec<u8>) -> Vec<u8> {
+    if bytes.starts_with(b"\xEF\xBB\xBF") {
+        bytes.drain(..3);
+    }
+    for i in 0..bytes.len() {
+        if bytes[i] == b'\r' && bytes.get(i + 1) != Some(&b'\n') {
+            bytes[i] = b'\n';
+        }
+    }
+    bytes
+}
+
+/// `bytes` as text, each byte that is not UTF-8 written `\xNN` (a file name as shown).
+fn escaped(bytes: &[u8]) -> String {
+    let mut out = String::new();
+    for chunk in bytes.utf8_chunks() {
+        out.push_str(chunk.valid());
+        for b in chunk.invalid() {
+            out.push_str(&format!("\\x{b:02x}"));
+        }
+    }
+    out
 }
 
 macro_rules! builtin_files {
@@ -97,16 +152,20 @@ const BUILTIN: &[(&str, &[u8])] = builtin_files![
 impl ShaderSet {
     /// Reads the GLSL files under `dir` (recursively): entry points and the files they can
     /// include, by extension ([`SOURCE_EXTENSIONS`]). Hidden folders and `target/` are skipped,
-    /// so that pointing at a project root does not read its build output.
-    pub fn load(dir: &Path) -> std::io::Result<ShaderSet> {
-        let mut files = BTreeMap::new();
+    /// so that pointing at a project root does not read its build output. Symbolic links are
+    /// resolved: one whose real path is outside `dir` is not read, and one to a folder is not
+    /// followed. An error names the file or folder it happened on.
+    pub fn load(dir: &Path) -> Result<ShaderSet, LoadError> {
+        let real_root = std::fs::canonicalize(dir).map_err(at(dir))?;
+        let mut set = ShaderSet::from_files(dir, Vec::<(String, Vec<u8>)>::new());
         let mut stack = vec![dir.to_path_buf()];
         while let Some(d) = stack.pop() {
-            for entry in std::fs::read_dir(&d)? {
-                let entry = entry?;
+            for entry in std::fs::read_dir(&d).map_err(at(&d))? {
+                let entry = entry.map_err(at(&d))?;
                 let path = entry.path();
+                let kind = entry.file_type().map_err(at(&path))?;
                 let name = entry.file_name().to_string_lossy().into_owned();
-                if entry.file_type()?.is_dir() {
+                if kind.is_dir() {
                     if !name.starts_with('.') && name != "target" {
                         stack.push(path);
                     }
@@ -114,20 +173,65 @@ impl ShaderSet {
                     .rsplit_once('.')
                     .is_some_and(|(_, ext)| SOURCE_EXTENSIONS.contains(&ext))
                 {
-                    let rel = path.strip_prefix(dir).expect("entry under its folder");
-                    let rel = rel
-                        .components()
-                        .map(|c| c.as_os_str().to_string_lossy())
-                        .collect::<Vec<_>>()
-                        .join("/");
-                    files.insert(rel, std::fs::read(&path)?);
+                    set.add_file(dir, &real_root, &path, kind.is_symlink())?;
                 }
             }
         }
-        Ok(ShaderSet {
-            root: dir.to_path_buf(),
-            files,
-        })
+        Ok(set)
+    }
+
+    /// Adds the file at `path` (under `dir`, whose real path is `real_root`).
+    fn add_file(
+        &mut self,
+        dir: &Path,
+        real_root: &Path,
+        path: &Path,
+        is_link: bool,
+    ) -> Result<(), LoadError> {
+        let rel_path = path.strip_prefix(dir).expect("entry under its folder");
+        let Some(rel) = rel_path
+            .components()
+            .map(|c| c.as_os_str().to_str())
+            .collect::<Option<Vec<_>>>()
+            .map(|parts| parts.join("/"))
+        else {
+            self.problems.push(self.bad_name(dir, rel_path));
+            return Ok(());
+        };
+        if is_link {
+            let real = std::fs::canonicalize(path).map_err(at(path))?;
+            if !real.starts_with(real_root) {
+                self.outside.insert(rel, real);
+                return Ok(());
+            }
+            if real.is_dir() {
+                return Ok(());
+            }
+        }
+        let bytes = std::fs::read(path).map_err(at(path))?;
+        self.files.insert(rel, normalized(bytes));
+        Ok(())
+    }
+
+    /// A file whose name is not UTF-8, as a diagnostic: shown with its bytes escaped, and with
+    /// its real path for SARIF's URI.
+    fn bad_name(&self, dir: &Path, rel: &Path) -> Diagnostic {
+        let shown = self.display_path(&escaped(rel.as_os_str().as_encoded_bytes()));
+        let mut location = Location::new(shown.clone(), 1, 1, 0..0);
+        location.os_path = Some(dir.join(rel));
+        Diagnostic::error(
+            Code::NotUtf8,
+            format!(
+                "the file name `{shown}` is not valid UTF-8: luz names every file in its reports, so it does not read this one; rename it"
+            ),
+        )
+        .at(location)
+    }
+
+    /// What the set could not take, as diagnostics for the report (a file name that is not
+    /// UTF-8: it is not read, and reported rather than skipped).
+    pub fn problems(&self) -> &[Diagnostic] {
+        &self.problems
     }
 
     /// The repository's own shaders (`shaders/`), as compiled into this crate.
@@ -136,8 +240,10 @@ impl ShaderSet {
             root: PathBuf::from("shaders"),
             files: BUILTIN
                 .iter()
-                .map(|(name, bytes)| (name.to_string(), bytes.to_vec()))
+                .map(|(name, bytes)| (name.to_string(), normalized(bytes.to_vec())))
                 .collect(),
+            outside: BTreeMap::new(),
+            problems: Vec::new(),
         }
     }
 
@@ -152,8 +258,10 @@ impl ShaderSet {
             root: root.into(),
             files: files
                 .into_iter()
-                .map(|(s, b)| (s.into(), b.into()))
+                .map(|(s, b)| (s.into(), normalized(b.into())))
                 .collect(),
+            outside: BTreeMap::new(),
+            problems: Vec::new(),
         }
     }
 
@@ -167,12 +275,22 @@ impl ShaderSet {
         &self.root
     }
 
-    /// The entry points, sorted by path: every `.vert`, `.frag` and `.comp` file.
+    /// The entry points, sorted by path: every `.vert`, `.frag` and `.comp` file (those that
+    /// link outside the root too: they are reported, not skipped).
     pub fn entry_points(&self) -> Vec<(String, Stage)> {
-        self.files
+        let mut out: Vec<(String, Stage)> = self
+            .files
             .keys()
+            .chain(self.outside.keys())
             .filter_map(|p| Stage::from_path(p).map(|s| (p.clone(), s)))
-            .collect()
+            .collect();
+        out.sort();
+        out
+    }
+
+    /// The real path of a file that is a symbolic link to a place outside the root.
+    pub fn outside_root(&self, rel: &str) -> Option<&Path> {
+        self.outside.get(rel).map(PathBuf::as_path)
     }
 
     /// A file's bytes by its path relative to the root.
@@ -212,6 +330,8 @@ pub struct Expanded {
     /// The entry point's path relative to the root.
     pub entry: String,
     pub text: String,
+    /// The defines the expansion wrote after `#version`.
+    pub defines: Vec<(String, String)>,
     origins: Vec<LineOrigin>,
     line_starts: Vec<usize>,
 }
@@ -223,6 +343,7 @@ impl Expanded {
         let start = range.start.min(self.text.len());
         let line_index = match self.line_starts.binary_search(&start) {
             Ok(i) => i,
+            Err(0) => return Location::new(set.display_path(&self.entry), 1, 1, 0..0),
             Err(i) => i - 1,
         };
         let line_start = self.line_starts[line_index];
@@ -241,13 +362,124 @@ impl Expanded {
                     original_line_start + col_bytes..original_line_start + col_bytes + len,
                 )
             }
-            LineOrigin::Define => Location::new(
-                format!("<defines of {}>", set.display_path(&self.entry)),
-                line_index as u32 + 1,
-                column_of(line_text, col_bytes),
-                start..start + len,
-            ),
+            // A line luz wrote: the place it was written at, the entry point's `#version`
+            // line (or its first line), never a file that does not exist.
+            LineOrigin::Define => {
+                let version = self.origins[..line_index]
+                    .iter()
+                    .rposition(|o| matches!(o, LineOrigin::File { .. }));
+                match version {
+                    Some(i) => {
+                        let at = self.line_starts[i];
+                        self.locate(set, at..at + self.line_text(i).len())
+                    }
+                    None => Location::new(set.display_path(&self.entry), 1, 1, 0..0),
+                }
+            }
         }
+    }
+
+    /// The text naga parses: [`Expanded::text`] with each use of a define luz wrote replaced
+    /// by its value in place ([`scan::substitute_defines`]), so that every byte keeps its
+    /// offset and an error on a line that uses a light define is placed on that line.
+    pub fn naga_text(&self) -> String {
+        if self.defines.is_empty() {
+            return self.text.clone();
+        }
+        let mut out = String::with_capacity(self.text.len());
+        let mut in_block = false;
+        for i in 0..self.origins.len() {
+            let line = self.line_text(i);
+            let code = scan::blank_comments(line, &mut in_block);
+            match self.origins[i] {
+                LineOrigin::Define => out.push_str(line),
+                LineOrigin::File { .. } => {
+                    out.push_str(&scan::substitute_defines(line, &code, &self.defines))
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// The first token of the code (comments left out) for which `is` holds.
+    pub fn find_token(&self, set: &ShaderSet, is: impl Fn(&str) -> bool) -> Option<Location> {
+        for (i, line) in scan::code_lines(&self.text).iter().enumerate() {
+            if let Some((col, t)) = scan::tokens(line).into_iter().find(|(_, t)| is(t)) {
+                let start = self.line_starts[i] + col;
+                return Some(self.locate(set, start..start + t.len()));
+            }
+        }
+        None
+    }
+
+    /// Where an error that names no place of its own is shown: the entry point's `main`
+    /// (`void main(`), or else the entry point's first line.
+    pub fn best_place(&self, set: &ShaderSet) -> Location {
+        let lines = scan::code_lines(&self.text);
+        for (i, line) in lines.iter().enumerate() {
+            let toks = scan::tokens(line);
+            let at_main = toks.windows(3).find(|w| {
+                w[0].1 == "void" && w[1].1 == "main" && w[2].1 == "("
+            });
+            if let Some(w) = at_main {
+                let start = self.line_starts[i] + w[1].0;
+                return self.locate(set, start..start + 4);
+            }
+        }
+        Location::new(set.display_path(&self.entry), 1, 1, 0..0)
+    }
+
+    /// The light defines (of `names`) that the shader's own files set unconditionally, with
+    /// their values ([`scan::fixed_defines`]).
+    pub fn fixed_defines(&self, names: &[&str]) -> Vec<(String, String)> {
+        scan::fixed_defines(&scan::code_lines(&self.text), names)
+    }
+
+    /// The stated bounds of [`scan`]: nesting depth, operands of one expression, macro
+    /// expansion. The first one exceeded, as an error at the place it was exceeded.
+    pub fn check_bounds(&self, set: &ShaderSet) -> Result<(), Box<Diagnostic>> {
+        let lines = scan::code_lines(&self.text);
+        let at = |(line, col): (usize, usize)| {
+            let start = self.line_starts[line] + col;
+            self.locate(set, start..start + 1)
+        };
+        let refuse = |message: String, place| {
+            Err(Box::new(
+                Diagnostic::error(Code::Limit, message).at(at(place)),
+            ))
+        };
+        match scan::excess(&lines, scan::MAX_NESTING, scan::MAX_OPERANDS) {
+            Some((scan::Excess::Nesting, place)) => {
+                return refuse(
+                    format!(
+                        "brackets nest deeper than luz's limit of {} levels here (naga's parser recurses once per level): split the expression",
+                        scan::MAX_NESTING
+                    ),
+                    place,
+                );
+            }
+            Some((scan::Excess::Operands, place)) => {
+                return refuse(
+                    format!(
+                        "this statement passes luz's limit of {} operands here (naga recurses once per operand): split it into several",
+                        scan::MAX_OPERANDS
+                    ),
+                    place,
+                );
+            }
+            None => {}
+        }
+        if let Some(line) = scan::macro_bomb(&lines, scan::MAX_MACRO_TOKENS) {
+            return refuse(
+                format!(
+                    "macros expand to more than luz's limit of {} tokens by this line (a macro that uses another twice doubles with each level)",
+                    scan::MAX_MACRO_TOKENS
+                ),
+                (line, 0),
+            );
+        }
+        Ok(())
     }
 
     /// The origin of a 1-based line of the expanded text (glslangValidator reports those).
@@ -341,9 +573,13 @@ pub fn expand(
     let mut out = Expanded {
         entry: entry.to_string(),
         text: String::new(),
+        defines: defines.to_vec(),
         origins: Vec::new(),
         line_starts: Vec::new(),
     };
+    if let Some(real) = set.outside_root(entry) {
+        return Err(Box::new(outside_root(set, entry, real, None)));
+    }
     let text = read_utf8(set, entry, None)?;
     if text.trim().is_empty() {
         return Err(Box::new(
@@ -372,6 +608,7 @@ pub fn expand(
         let mut with_defines = Expanded {
             entry: out.entry.clone(),
             text: String::new(),
+            defines: defines.to_vec(),
             origins: Vec::new(),
             line_starts: Vec::new(),
         };
@@ -406,6 +643,7 @@ fn expand_into(
     pending_defines: &mut Option<&[(String, String)]>,
     out: &mut Expanded,
 ) -> Result<(), Box<Diagnostic>> {
+    let mut in_block = false;
     for (index, line) in text.lines().enumerate() {
         let line_no = index as u32 + 1;
         let here = |col_bytes: usize, len: usize| {
@@ -417,7 +655,12 @@ fn expand_into(
                 start..start + len,
             )
         };
-        match parse_include(line) {
+        if out.text.len() > scan::MAX_EXPANDED_BYTES {
+            return Err(Box::new(too_large(set, stack, here(0, line.len()))));
+        }
+        // Comments blanked, so that an `#include` inside `/* */` is no directive.
+        let code = scan::blank_comments(line, &mut in_block);
+        match parse_include(&code) {
             None => {
                 push_line(
                     out,
@@ -427,7 +670,7 @@ fn expand_into(
                         line: line_no,
                     },
                 );
-                if pending_defines.is_some() && line.trim_start().starts_with("#version") {
+                if pending_defines.is_some() && code.trim_start().starts_with("#version") {
                     for (name, value) in pending_defines.take().unwrap_or_default() {
                         push_line(out, &format!("#define {name} {value}"), LineOrigin::Define);
                     }
@@ -467,6 +710,10 @@ fn expand_into(
                         .at(here(include.column, include.path.len() + 2)),
                     ));
                 }
+                let here_include = here(include.column, include.path.len() + 2);
+                if let Some(real) = set.outside_root(&target) {
+                    return Err(Box::new(outside_root(set, &target, real, Some(here_include))));
+                }
                 if set.file(&target).is_none() {
                     return Err(Box::new(
                         Diagnostic::error(
@@ -488,10 +735,52 @@ fn expand_into(
                 stack.push(target.clone());
                 expand_into(set, &target, &included, stack, pending_defines, out)?;
                 stack.pop();
+                if in_block {
+                    // The include's line opens a comment that goes on: so does the expansion.
+                    push_line(
+                        out,
+                        "/*",
+                        LineOrigin::File {
+                            file: file.to_string(),
+                            line: line_no,
+                        },
+                    );
+                }
             }
         }
     }
     Ok(())
+}
+
+/// The error of an expansion past [`scan::MAX_EXPANDED_BYTES`], at the line it passed it on.
+fn too_large(set: &ShaderSet, stack: &[String], at: Location) -> Diagnostic {
+    let chain: Vec<String> = stack.iter().map(|f| set.display_path(f)).collect();
+    Diagnostic::error(
+        Code::Limit,
+        format!(
+            "the expansion of `{}` passes luz's limit of {} MiB here: a file included again and again without a guard (`#ifndef`) repeats its text each time",
+            chain[0],
+            scan::MAX_EXPANDED_BYTES >> 20
+        ),
+    )
+    .at(at)
+    .with_note(format!("included as {}", chain.join(" → ")))
+}
+
+/// The error of a file that is a symbolic link out of the root: its text is not read, so that
+/// it cannot be echoed into the diagnostics.
+fn outside_root(set: &ShaderSet, file: &str, real: &Path, included_at: Option<Location>) -> Diagnostic {
+    let message = format!(
+        "`{}` is a symbolic link to `{}`, outside the shader root `{}`: files must stay inside it",
+        set.display_path(file),
+        real.display(),
+        set.root().display()
+    );
+    let d = Diagnostic::error(Code::Include, message);
+    match included_at {
+        Some(at) => d.at(at),
+        None => d.at(Location::new(set.display_path(file), 1, 1, 0..0)),
+    }
 }
 
 struct Include<'a> {
@@ -560,7 +849,10 @@ fn read_utf8(
 ) -> Result<String, Box<Diagnostic>> {
     let bytes = set.file(file).unwrap_or_default();
     match std::str::from_utf8(bytes) {
-        Ok(text) => Ok(text.to_string()),
+        Ok(text) => match scan::forbidden_character(text) {
+            None => Ok(text.to_string()),
+            Some((offset, c)) => Err(Box::new(forbidden(set, file, text, offset, c, included_at))),
+        },
         Err(e) => {
             let valid = &bytes[..e.valid_up_to()];
             let line = valid.iter().filter(|&&b| b == b'\n').count() as u32 + 1;
@@ -590,6 +882,34 @@ fn read_utf8(
             Err(Box::new(d))
         }
     }
+}
+
+/// The error of a control character GLSL cannot contain (a NUL byte), at its place.
+fn forbidden(
+    set: &ShaderSet,
+    file: &str,
+    text: &str,
+    offset: usize,
+    c: char,
+    included_at: Option<Location>,
+) -> Diagnostic {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() as u32 + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() as u32 + 1;
+    let mut d = Diagnostic::error(
+        Code::BadCharacter,
+        format!(
+            "`{}` contains the control character U+{:04X} at line {line}, column {column}: GLSL sources may hold no control characters but tab and line ends",
+            set.display_path(file),
+            u32::from(c)
+        ),
+    )
+    .at(Location::new(set.display_path(file), line, column, offset..offset + c.len_utf8()));
+    if let Some(at) = included_at {
+        d = d.with_note(format!("included from {}:{}:{}", at.file, at.line, at.column));
+    }
+    d
 }
 
 #[cfg(test)]

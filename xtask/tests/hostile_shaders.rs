@@ -1,0 +1,365 @@
+//! `cargo xtask validate` on shaders it was not written for (issue 9): each input a user can
+//! write is refused with a place, or accepted, and never crashes the run or loses the other
+//! shaders' results. The large inputs are generated into a temporary folder.
+
+mod common;
+
+use std::path::Path;
+use std::process::Output;
+
+use common::xtask;
+use serde_json::Value;
+
+fn json_lines(out: &Output) -> Vec<Value> {
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
+        .collect()
+}
+
+fn validate_json(dir: &Path, extra: &[&str]) -> (Option<i32>, Vec<Value>) {
+    let mut args = vec![
+        "validate",
+        "--shaders",
+        dir.to_str().unwrap(),
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ];
+    args.extend_from_slice(extra);
+    let out = xtask(&args);
+    (out.status.code(), json_lines(&out))
+}
+
+fn diagnostics(lines: &[Value]) -> Vec<&Value> {
+    lines.iter().filter(|v| v["kind"] == "diagnostic").collect()
+}
+
+fn summary(lines: &[Value]) -> &Value {
+    let last = lines.last().expect("a summary");
+    assert_eq!(last["kind"], "summary", "{lines:?}");
+    last
+}
+
+/// (code, file name, line, column) of a diagnostic.
+fn place(d: &Value) -> (String, String, u64, u64) {
+    let file = d["file"].as_str().unwrap_or("<none>");
+    (
+        d["code"].as_str().unwrap().to_string(),
+        file.rsplit('/').next().unwrap().to_string(),
+        d["line"].as_u64().unwrap_or(0),
+        d["column"].as_u64().unwrap_or(0),
+    )
+}
+
+const HEAD: &str = "#version 450\nlayout(location = 0) out vec4 fragColor;\n";
+
+/// A folder with `good.frag` (valid) and the given files beside it.
+fn folder(files: &[(&str, &[u8])]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let good = format!("{HEAD}void main() {{ fragColor = vec4(1.0); }}\n");
+    std::fs::write(dir.path().join("good.frag"), good).unwrap();
+    for (name, bytes) in files {
+        let path = dir.path().join(name);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, bytes).unwrap();
+    }
+    dir
+}
+
+/// The other shader's result is kept: `good.frag` has its valid permutation in the report.
+fn assert_good_kept(lines: &[Value]) {
+    assert!(
+        lines
+            .iter()
+            .any(|v| v["kind"] == "permutation" && v["shader"] == "good.frag" && v["valid"] == true),
+        "{lines:?}"
+    );
+}
+
+#[test]
+fn twenty_thousand_parentheses_are_refused_at_the_limit_not_a_stack_overflow() {
+    let deep = format!(
+        "{HEAD}void main() {{\n    float x = {}1.0{};\n    fragColor = vec4(x);\n}}\n",
+        "(".repeat(20_000),
+        ")".repeat(20_000)
+    );
+    let dir = folder(&[("deep.frag", deep.as_bytes())]);
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(1), "{lines:?}");
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    // The 256th parenthesis is the last allowed (the block's `{` is the first level).
+    assert_eq!(place(d[0]), ("limit".into(), "deep.frag".into(), 4, 15 + 256 - 1));
+    assert_good_kept(&lines);
+}
+
+#[test]
+fn a_sum_of_a_hundred_thousand_terms_validates() {
+    let terms = vec!["v"; 100_000].join(" + ");
+    let sum = format!(
+        "{HEAD}layout(location = 0) in float v;\nvoid main() {{\n    float x = {terms};\n    fragColor = vec4(x);\n}}\n"
+    );
+    assert!(sum.len() > 400_000);
+    let dir = folder(&[("sum.frag", sum.as_bytes())]);
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(0), "{:?}", diagnostics(&lines));
+    assert_eq!(summary(&lines)["valid"], 2);
+}
+
+#[test]
+fn a_statement_past_the_operand_limit_is_refused_at_the_operand() {
+    let terms = vec!["v"; 200_001].join(" + ");
+    let sum = format!(
+        "{HEAD}layout(location = 0) in float v;\nvoid main() {{\n    float x = {terms};\n    fragColor = vec4(x);\n}}\n"
+    );
+    let dir = folder(&[("sum.frag", sum.as_bytes())]);
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(1));
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    // `float` and `x` are the first two operands: the limit is passed at the 199,999th `v`.
+    let column = 5 + "float x = ".len() as u64 + 4 * (200_000 - 2);
+    assert_eq!(place(d[0]), ("limit".into(), "sum.frag".into(), 5, column));
+    assert_good_kept(&lines);
+}
+
+#[test]
+fn an_include_bomb_is_refused_by_the_expansion_bound() {
+    let mut files: Vec<(String, Vec<u8>)> = vec![(
+        "bomb.frag".into(),
+        format!("{HEAD}#include \"l0.glsl\"\nvoid main() {{ fragColor = vec4(1.0); }}\n").into(),
+    )];
+    for i in 0..30 {
+        let text = format!("#include \"l{}.glsl\"\n#include \"l{}.glsl\"\n", i + 1, i + 1);
+        files.push((format!("l{i}.glsl"), text.into()));
+    }
+    files.push(("l30.glsl".into(), b"// a leaf of the include tree\n".to_vec()));
+    let refs: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let dir = folder(&refs);
+    let started = std::time::Instant::now();
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(1), "{lines:?}");
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["code"], "limit");
+    assert!(d[0]["message"].as_str().unwrap().contains("4 MiB"), "{}", d[0]);
+    assert!(d[0]["file"].as_str().unwrap().ends_with(".glsl"), "{}", d[0]);
+    assert_good_kept(&lines);
+    // Not a benchmark: only that 2^30 copies were not made (that takes hours).
+    assert!(started.elapsed().as_secs() < 120);
+}
+
+#[test]
+fn a_macro_bomb_is_refused_at_the_line_that_expands_it() {
+    let mut text = format!("{HEAD}#define A0 1.0\n");
+    for i in 1..=30 {
+        text.push_str(&format!("#define A{i} A{} + A{}\n", i - 1, i - 1));
+    }
+    text.push_str("void main() {\n    float x = A30;\n    fragColor = vec4(x);\n}\n");
+    let dir = folder(&[("macros.frag", text.as_bytes())]);
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(1));
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(place(d[0]), ("limit".into(), "macros.frag".into(), 35, 1));
+    assert_good_kept(&lines);
+}
+
+#[test]
+fn a_symbolic_link_out_of_the_root_is_refused_unread() {
+    let outside = tempfile::tempdir().unwrap();
+    let secret = outside.path().join("secret.glsl");
+    std::fs::write(&secret, "THE RUNNER'S SECRET\n").unwrap();
+    let dir = folder(&[(
+        "main.frag",
+        format!("{HEAD}#include \"lib.glsl\"\nvoid main() {{ fragColor = vec4(1.0); }}\n")
+            .as_bytes(),
+    )]);
+    std::os::unix::fs::symlink(&secret, dir.path().join("lib.glsl")).unwrap();
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!text.contains("SECRET"), "{text}");
+    assert_eq!(out.status.code(), Some(1));
+    let lines = json_lines(&out);
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(place(d[0]), ("include".into(), "main.frag".into(), 3, 10));
+    assert!(d[0]["message"].as_str().unwrap().contains("outside the shader root"));
+}
+
+#[test]
+fn names_that_are_not_utf8_are_each_reported_with_their_own_uri() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = folder(&[]);
+    // Two names that a lossy conversion makes the same (`caf�.frag`), one of them broken.
+    let broken = format!("{HEAD}void main() {{ fragColor = vec4(1.0) }}\n");
+    let valid = format!("{HEAD}void main() {{ fragColor = vec4(1.0); }}\n");
+    let a = dir.path().join(std::ffi::OsStr::from_bytes(b"caf\xe9.frag"));
+    let b = dir.path().join(std::ffi::OsStr::from_bytes(b"caf\xe8.frag"));
+    std::fs::write(&a, broken).unwrap();
+    std::fs::write(&b, valid).unwrap();
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(1), "{lines:?}");
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 2, "{d:?}");
+    let files: Vec<&str> = d.iter().map(|d| d["file"].as_str().unwrap()).collect();
+    assert!(files[0].ends_with("caf\\xe8.frag") && files[1].ends_with("caf\\xe9.frag"), "{files:?}");
+    assert!(d.iter().all(|d| d["code"] == "not-utf8"));
+    // SARIF: each URI is the file's own bytes, percent-encoded.
+    let out = common::xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "off",
+        "--format",
+        "sarif",
+    ]);
+    let log: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let uris: Vec<String> = log["runs"][0]["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    assert_eq!(uris.len(), 2);
+    assert!(uris[0].ends_with("/caf%E8.frag") && uris[1].ends_with("/caf%E9.frag"), "{uris:?}");
+}
+
+#[test]
+fn an_unreadable_file_deep_inside_the_folder_is_named() {
+    let dir = folder(&[]);
+    let deep = dir.path().join("a/b");
+    std::fs::create_dir_all(&deep).unwrap();
+    // A dangling link: unreadable whoever runs the test (a permission is no obstacle to root).
+    std::os::unix::fs::symlink(dir.path().join("gone.glsl"), deep.join("lib.glsl")).unwrap();
+    let out = xtask(&["validate", "--shaders", dir.path().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("a/b/lib.glsl"), "{err}");
+}
+
+#[test]
+fn list_with_emit_is_a_usage_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = xtask(&["validate", "--list", "--emit", dir.path().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--emit") && err.contains("--list"), "{err}");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn emit_into_the_shader_folder_is_refused_before_the_run() {
+    let dir = folder(&[]);
+    for target in [dir.path().to_path_buf(), dir.path().join("out")] {
+        let out = xtask(&[
+            "validate",
+            "--shaders",
+            dir.path().to_str().unwrap(),
+            "--emit",
+            target.to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(2));
+        let lines = json_lines(&out);
+        // Refused before the run: no report, one error.
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        assert_eq!(lines[0]["kind"], "error");
+        assert!(lines[0]["message"].as_str().unwrap().contains("inside the shader folder"));
+    }
+    assert!(!dir.path().join("out").exists());
+    assert!(!dir.path().join("good.frag").is_dir());
+}
+
+#[test]
+fn a_failed_emit_is_in_the_report_with_exit_code_2() {
+    let dir = folder(&[]);
+    let emit = tempfile::tempdir().unwrap();
+    // `good.frag` must become a folder of the emitted files: a file there makes that fail.
+    std::fs::write(emit.path().join("good.frag"), "in the way").unwrap();
+    let (code, lines) = validate_json(dir.path(), &["--emit", emit.path().to_str().unwrap()]);
+    assert_eq!(code, Some(2));
+    let s = summary(&lines);
+    assert_eq!(s["exit_code"], 2, "{s}");
+    assert!(s["error"].as_str().unwrap().contains("good.frag"), "{s}");
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "off",
+        "--format",
+        "sarif",
+        "--emit",
+        emit.path().to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let log: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let invocation = &log["runs"][0]["invocations"][0];
+    assert_eq!(invocation["executionSuccessful"], false);
+    assert_eq!(invocation["exitCode"], 2);
+}
+
+#[test]
+fn the_file_s_own_light_counts_are_its_choice() {
+    let path = "tests/fixtures/shaders/own-defines";
+    let out = xtask(&["validate", "--shaders", path, "--external", "off", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+    let lines = json_lines(&out);
+    let permutations: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "permutation").collect();
+    // FOG is left open (a default under #ifndef): two permutations, not 128.
+    let names: Vec<&str> = permutations.iter().map(|p| p["permutation"].as_str().unwrap()).collect();
+    assert_eq!(names, ["nofog", "fog"]);
+    assert_eq!(
+        permutations[0]["fixed_by_file"],
+        serde_json::json!({"NUM_PLIGHTS": "2", "NUM_DLIGHTS": "1", "NUM_SLIGHTS": "1"})
+    );
+    let human = xtask(&["validate", "--shaders", path, "--external", "off"]);
+    let text = String::from_utf8_lossy(&human.stdout);
+    assert!(
+        text.contains("NUM_PLIGHTS=2 NUM_DLIGHTS=1 NUM_SLIGHTS=1 fixed by the file"),
+        "{text}"
+    );
+}
+
+#[test]
+fn the_trailing_carriage_return_moves_no_column_between_human_and_json() {
+    let path = "tests/fixtures/shaders/trailing-cr";
+    let out = xtask(&["validate", "--shaders", path, "--external", "off", "--format", "json"]);
+    let lines = json_lines(&out);
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    let (_, _, line, column) = place(d[0]);
+    let human = xtask(&["validate", "--shaders", path, "--external", "off"]);
+    let text = String::from_utf8_lossy(&human.stdout);
+    assert!(text.contains(&format!("trailing.frag:{line}:{column}")), "{text}\n{:?}", d[0]);
+}
+
+#[test]
+fn a_line_directive_does_not_lose_glslangs_file_and_line() {
+    // CI installs glslang-tools: `require` makes its absence a failure.
+    let path = "tests/fixtures/shaders/line-directive";
+    let out = xtask(&["validate", "--shaders", path, "--external", "require", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines = json_lines(&out);
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(place(d[0]), ("glslang".into(), "line.frag".into(), 8, 11));
+}
