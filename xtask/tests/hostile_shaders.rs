@@ -96,15 +96,44 @@ fn twenty_thousand_parentheses_are_refused_at_the_limit_not_a_stack_overflow() {
 }
 
 #[test]
-fn a_sum_of_a_hundred_thousand_terms_validates() {
+fn a_sum_of_a_hundred_thousand_terms_validates_for_spirv_and_wgsl_says_it_cannot() {
     let terms = vec!["v"; 100_000].join(" + ");
     let sum = format!(
         "{HEAD}layout(location = 0) in float v;\nvoid main() {{\n    float x = {terms};\n    fragColor = vec4(x);\n}}\n"
     );
     assert!(sum.len() > 400_000);
     let dir = folder(&[("sum.frag", sum.as_bytes())]);
+    let (code, lines) = validate_json(dir.path(), &["--targets", "spirv"]);
+    assert_eq!(code, Some(0), "{:?}", diagnostics(&lines));
+    assert_eq!(summary(&lines)["valid"], 2);
+    // naga's WGSL reader stops at 200 levels: WGSL is reported as the target that cannot take
+    // it, not as a crash nor as an invalid shader.
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(1));
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["code"], "target-unsupported");
+    assert_good_kept(&lines);
+}
+
+#[test]
+fn five_thousand_functions_validate_with_the_spirv_read_back_skipped() {
+    let mut text = String::from(HEAD);
+    for i in 0..5000 {
+        text.push_str(&format!("float f{i}(float x) {{ return x * {i}.0 + 1.0; }}\n"));
+    }
+    text.push_str("void main() {\n    float x = 0.0;\n");
+    for i in 0..5000 {
+        text.push_str(&format!("    x += f{i}(x);\n"));
+    }
+    text.push_str("    fragColor = vec4(x);\n}\n");
+    let dir = folder(&[("many.frag", text.as_bytes())]);
     let (code, lines) = validate_json(dir.path(), &[]);
     assert_eq!(code, Some(0), "{:?}", diagnostics(&lines));
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["code"], "read-back-skipped");
+    assert_eq!(d[0]["severity"], "warning");
     assert_eq!(summary(&lines)["valid"], 2);
 }
 

@@ -51,6 +51,11 @@ const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
         2,
         10,
     ),
+    // Issue 9: a NUL byte, old Mac line ends, a missing `main` and a trailing carriage return.
+    ("nul-byte", "bad-character", "nul-byte/nul.frag", 4, 27),
+    ("cr-only", "glsl", "cr-only/cr.frag", 5, 29),
+    ("no-main", "glsl", "no-main/nomain.frag", 1, 1),
+    ("trailing-cr", "glsl", "trailing-cr/trailing.frag", 4, 29),
 ];
 
 #[test]

@@ -26,6 +26,7 @@ pub enum Code {
     SpirvReparse,
     SpirvRevalidate,
     TargetUnsupported,
+    ReadBackSkipped,
     Glslang,
     SpirvVal,
     Internal,
@@ -34,7 +35,7 @@ pub enum Code {
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 19] = [
+    pub const ALL: [Code; 20] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -50,6 +51,7 @@ impl Code {
         Code::SpirvReparse,
         Code::SpirvRevalidate,
         Code::TargetUnsupported,
+        Code::ReadBackSkipped,
         Code::Glslang,
         Code::SpirvVal,
         Code::Internal,
@@ -74,6 +76,7 @@ impl Code {
             Code::SpirvReparse => "spirv-reparse",
             Code::SpirvRevalidate => "spirv-revalidate",
             Code::TargetUnsupported => "target-unsupported",
+            Code::ReadBackSkipped => "read-back-skipped",
             Code::Glslang => "glslang",
             Code::SpirvVal => "spirv-val",
             Code::Internal => "internal",
@@ -104,6 +107,7 @@ impl Code {
             Code::SpirvReparse => "the emitted SPIR-V does not read back",
             Code::SpirvRevalidate => "the emitted SPIR-V does not validate",
             Code::TargetUnsupported => "a target (WGSL, SPIR-V) cannot express the shader",
+            Code::ReadBackSkipped => "a warning: the SPIR-V of a large module was not read back",
             Code::Glslang => "glslangValidator -V rejects the expanded source",
             Code::SpirvVal => "spirv-val rejects the emitted SPIR-V",
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
@@ -185,6 +189,12 @@ impl Code {
                 "The shader is valid, but one of the targets it is validated for cannot express \
                  it: WGSL has no gl_PointSize and no f64, say. If you do not target it, choose \
                  the targets with --targets spirv (or wgsl); both are checked by default."
+            }
+            Code::ReadBackSkipped => {
+                "A warning, not an error: the module has more than 500 functions, and naga's \
+                 SPIR-V front end takes time and memory that grow with the square of the \
+                 function count, so its SPIR-V was not read back by naga. spirv-val still \
+                 checks it when it runs."
             }
             Code::Glslang => {
                 "Khronos' reference compiler, glslangValidator -V, rejects the expanded source \

@@ -27,8 +27,9 @@ pub struct Compiled {
     /// The SPIR-V, when SPIR-V is a target.
     pub spirv: Option<Vec<u32>>,
     pub reflection: Reflection,
-    /// The targets that cannot express the shader ([`Code::TargetUnsupported`]): the shader is
-    /// valid, and the other target's output was still produced and checked.
+    /// The targets that cannot express the shader ([`Code::TargetUnsupported`]; the shader is
+    /// valid, and the other target's output was still produced and checked), and the warning of
+    /// a read-back skipped for the module's size ([`Code::ReadBackSkipped`]).
     pub unsupported: Vec<Diagnostic>,
 }
 
@@ -292,6 +293,13 @@ fn compile_unguarded(
             .and_then(|wgsl| read_back_wgsl(&wgsl_name, &wgsl).map(|()| wgsl));
         match checked {
             Ok(wgsl) => Some(wgsl),
+            Err(f) if f.diagnostics.iter().any(|d| d.message.contains("internal WGSL front end error")) => {
+                unsupported.push(cannot_express(
+                    "WGSL",
+                    "naga's WGSL front end cannot read back what its WGSL back end wrote: it stops at 200 levels of recursion, and the emitted WGSL nests one level of parentheses per operator of a long expression (a sum of more than about 200 terms, say)",
+                ));
+                None
+            }
             Err(f) if f.diagnostics.iter().all(|d| d.code == Code::TargetUnsupported) => {
                 unsupported.extend(f.diagnostics);
                 None
@@ -304,7 +312,11 @@ fn compile_unguarded(
 
     let spirv = if targets.spirv {
         let spirv = write_spirv(stage, &module, &info).map_err(with_source)?;
-        read_back_spirv(&spirv).map_err(with_source)?;
+        if module.functions.len() <= MAX_SPIRV_READ_BACK_FUNCTIONS {
+            read_back_spirv(&spirv).map_err(with_source)?;
+        } else {
+            unsupported.push(read_back_skipped(module.functions.len()));
+        }
         Some(spirv)
     } else {
         None
@@ -450,6 +462,25 @@ fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Failur
             }])
         },
     )
+}
+
+/// The most functions a module may have for naga's SPIR-V front end to read its SPIR-V back:
+/// that front end's time and memory grow with the square of the function count (5 GB at
+/// 5,000 functions, docs/robustness.md). Beyond, the read-back is skipped with a warning;
+/// spirv-val still checks the SPIR-V.
+pub const MAX_SPIRV_READ_BACK_FUNCTIONS: usize = 500;
+
+/// The warning of a SPIR-V read-back skipped for the size of the module.
+fn read_back_skipped(functions: usize) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        Code::ReadBackSkipped,
+        format!(
+            "the SPIR-V of this shader ({functions} functions) was not read back by naga: its SPIR-V front end takes time and memory that grow with the square of the function count, so luz reads back modules of up to {MAX_SPIRV_READ_BACK_FUNCTIONS} functions only"
+        ),
+    )
+    .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
+    d.severity = crate::diagnostic::Severity::Warning;
+    d
 }
 
 /// A target that cannot express a shader (not an invalid shader).

@@ -109,8 +109,9 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    /// Accepted by naga, and no error (warnings allowed).
     pub fn is_valid(&self) -> bool {
-        self.accepted && self.diagnostics.is_empty()
+        self.accepted && !self.diagnostics.iter().any(|d| d.severity == Severity::Error)
     }
 
     /// The outcome without its compiled code and expanded source: what a report needs (the
@@ -247,7 +248,7 @@ pub fn compile_for(set: &ShaderSet, shader: &str, lights: LightConfig) -> Result
     };
     let mut outcome = check_one(set, &planned, &ExternalTools::default());
     match outcome.compiled.take() {
-        Some(c) if outcome.diagnostics.is_empty() => Ok(c),
+        Some(c) if outcome.is_valid() => Ok(c),
         compiled => {
             outcome.compiled = compiled;
             Err(Report::new(set, vec![outcome]))

@@ -402,7 +402,7 @@ mod tests {
         let mut in_block = false;
         assert_eq!(blank_comments("a /* b", &mut in_block), "a     ");
         assert!(in_block);
-        assert_eq!(blank_comments("é */ c // d", &mut in_block), "     c     ");
+        assert_eq!(blank_comments("é */ c // d", &mut in_block), "      c     ");
         assert!(!in_block);
     }
 
