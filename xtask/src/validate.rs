@@ -10,8 +10,8 @@ use luz_shader::report::permutation_json;
 use luz_shader::sarif;
 use luz_shader::snapshot::{self, SNAPSHOT_DIR, SNAPSHOT_PERMUTATIONS};
 use luz_shader::{
-    DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Planned, Report, SarifPaths,
-    Outcome, ShaderSet, Targets, check_streaming, plan,
+    DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Outcome, Planned, Report,
+    SarifPaths, ShaderSet, Targets, check_streaming, plan,
 };
 
 use crate::{Failure, error_json, progress, workspace_root};
@@ -135,7 +135,10 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
         if let Some(dir) = &args.emit
             && let Err(e) = emit(dir, o)
         {
-            emit_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+            emit_error
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .get_or_insert(e);
         }
     };
     let keep = |o: &Outcome| {
@@ -144,8 +147,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
                 && SNAPSHOT_PERMUTATIONS
                     .contains(&(o.permutation.shader.as_str(), o.permutation.name.as_str())))
     };
-    let outcomes =
-        with_quiet_panics(|| check_streaming(&set, &planned, &tools, &done, &keep));
+    let outcomes = with_quiet_panics(|| check_streaming(&set, &planned, &tools, &done, &keep));
     bar.finish_and_clear();
 
     let mut report = Report::new(&set, outcomes);

@@ -71,9 +71,9 @@ fn folder(files: &[(&str, &[u8])]) -> tempfile::TempDir {
 /// The other shader's result is kept: `good.frag` has its valid permutation in the report.
 fn assert_good_kept(lines: &[Value]) {
     assert!(
-        lines
-            .iter()
-            .any(|v| v["kind"] == "permutation" && v["shader"] == "good.frag" && v["valid"] == true),
+        lines.iter().any(|v| v["kind"] == "permutation"
+            && v["shader"] == "good.frag"
+            && v["valid"] == true),
         "{lines:?}"
     );
 }
@@ -91,7 +91,10 @@ fn twenty_thousand_parentheses_are_refused_at_the_limit_not_a_stack_overflow() {
     let d = diagnostics(&lines);
     assert_eq!(d.len(), 1, "{d:?}");
     // The 256th parenthesis is the last allowed (the block's `{` is the first level).
-    assert_eq!(place(d[0]), ("limit".into(), "deep.frag".into(), 4, 15 + 256 - 1));
+    assert_eq!(
+        place(d[0]),
+        ("limit".into(), "deep.frag".into(), 4, 15 + 256 - 1)
+    );
     assert_good_kept(&lines);
 }
 
@@ -120,7 +123,9 @@ fn a_sum_of_a_hundred_thousand_terms_validates_for_spirv_and_wgsl_says_it_cannot
 fn five_thousand_functions_validate_with_the_spirv_read_back_skipped() {
     let mut text = String::from(HEAD);
     for i in 0..5000 {
-        text.push_str(&format!("float f{i}(float x) {{ return x * {i}.0 + 1.0; }}\n"));
+        text.push_str(&format!(
+            "float f{i}(float x) {{ return x * {i}.0 + 1.0; }}\n"
+        ));
     }
     text.push_str("void main() {\n    float x = 0.0;\n");
     for i in 0..5000 {
@@ -161,11 +166,21 @@ fn an_include_bomb_is_refused_by_the_expansion_bound() {
         format!("{HEAD}#include \"l0.glsl\"\nvoid main() {{ fragColor = vec4(1.0); }}\n").into(),
     )];
     for i in 0..30 {
-        let text = format!("#include \"l{}.glsl\"\n#include \"l{}.glsl\"\n", i + 1, i + 1);
+        let text = format!(
+            "#include \"l{}.glsl\"\n#include \"l{}.glsl\"\n",
+            i + 1,
+            i + 1
+        );
         files.push((format!("l{i}.glsl"), text.into()));
     }
-    files.push(("l30.glsl".into(), b"// a leaf of the include tree\n".to_vec()));
-    let refs: Vec<(&str, &[u8])> = files.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    files.push((
+        "l30.glsl".into(),
+        b"// a leaf of the include tree\n".to_vec(),
+    ));
+    let refs: Vec<(&str, &[u8])> = files
+        .iter()
+        .map(|(n, b)| (n.as_str(), b.as_slice()))
+        .collect();
     let dir = folder(&refs);
     let started = std::time::Instant::now();
     let (code, lines) = validate_json(dir.path(), &[]);
@@ -173,8 +188,16 @@ fn an_include_bomb_is_refused_by_the_expansion_bound() {
     let d = diagnostics(&lines);
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(d[0]["code"], "limit");
-    assert!(d[0]["message"].as_str().unwrap().contains("4 MiB"), "{}", d[0]);
-    assert!(d[0]["file"].as_str().unwrap().ends_with(".glsl"), "{}", d[0]);
+    assert!(
+        d[0]["message"].as_str().unwrap().contains("10000 includes"),
+        "{}",
+        d[0]
+    );
+    assert!(
+        d[0]["file"].as_str().unwrap().ends_with(".glsl"),
+        "{}",
+        d[0]
+    );
     assert_good_kept(&lines);
     // Not a benchmark: only that 2^30 copies were not made (that takes hours).
     assert!(started.elapsed().as_secs() < 120);
@@ -223,7 +246,12 @@ fn a_symbolic_link_out_of_the_root_is_refused_unread() {
     let d = diagnostics(&lines);
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(place(d[0]), ("include".into(), "main.frag".into(), 3, 10));
-    assert!(d[0]["message"].as_str().unwrap().contains("outside the shader root"));
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("outside the shader root")
+    );
 }
 
 #[test]
@@ -233,8 +261,12 @@ fn names_that_are_not_utf8_are_each_reported_with_their_own_uri() {
     // Two names that a lossy conversion makes the same (`caf�.frag`), one of them broken.
     let broken = format!("{HEAD}void main() {{ fragColor = vec4(1.0) }}\n");
     let valid = format!("{HEAD}void main() {{ fragColor = vec4(1.0); }}\n");
-    let a = dir.path().join(std::ffi::OsStr::from_bytes(b"caf\xe9.frag"));
-    let b = dir.path().join(std::ffi::OsStr::from_bytes(b"caf\xe8.frag"));
+    let a = dir
+        .path()
+        .join(std::ffi::OsStr::from_bytes(b"caf\xe9.frag"));
+    let b = dir
+        .path()
+        .join(std::ffi::OsStr::from_bytes(b"caf\xe8.frag"));
     std::fs::write(&a, broken).unwrap();
     std::fs::write(&b, valid).unwrap();
     let (code, lines) = validate_json(dir.path(), &[]);
@@ -242,7 +274,10 @@ fn names_that_are_not_utf8_are_each_reported_with_their_own_uri() {
     let d = diagnostics(&lines);
     assert_eq!(d.len(), 2, "{d:?}");
     let files: Vec<&str> = d.iter().map(|d| d["file"].as_str().unwrap()).collect();
-    assert!(files[0].ends_with("caf\\xe8.frag") && files[1].ends_with("caf\\xe9.frag"), "{files:?}");
+    assert!(
+        files[0].ends_with("caf\\xe8.frag") && files[1].ends_with("caf\\xe9.frag"),
+        "{files:?}"
+    );
     assert!(d.iter().all(|d| d["code"] == "not-utf8"));
     // SARIF: each URI is the file's own bytes, percent-encoded.
     let out = common::xtask(&[
@@ -267,7 +302,10 @@ fn names_that_are_not_utf8_are_each_reported_with_their_own_uri() {
         })
         .collect();
     assert_eq!(uris.len(), 2);
-    assert!(uris[0].ends_with("/caf%E8.frag") && uris[1].ends_with("/caf%E9.frag"), "{uris:?}");
+    assert!(
+        uris[0].ends_with("/caf%E8.frag") && uris[1].ends_with("/caf%E9.frag"),
+        "{uris:?}"
+    );
 }
 
 #[test]
@@ -311,7 +349,12 @@ fn emit_into_the_shader_folder_is_refused_before_the_run() {
         // Refused before the run: no report, one error.
         assert_eq!(lines.len(), 1, "{lines:?}");
         assert_eq!(lines[0]["kind"], "error");
-        assert!(lines[0]["message"].as_str().unwrap().contains("inside the shader folder"));
+        assert!(
+            lines[0]["message"]
+                .as_str()
+                .unwrap()
+                .contains("inside the shader folder")
+        );
     }
     assert!(!dir.path().join("out").exists());
     assert!(!dir.path().join("good.frag").is_dir());
@@ -349,12 +392,31 @@ fn a_failed_emit_is_in_the_report_with_exit_code_2() {
 #[test]
 fn the_file_s_own_light_counts_are_its_choice() {
     let path = "tests/fixtures/shaders/own-defines";
-    let out = xtask(&["validate", "--shaders", path, "--external", "off", "--format", "json"]);
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     let lines = json_lines(&out);
-    let permutations: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "permutation").collect();
+    let permutations: Vec<&Value> = lines
+        .iter()
+        .filter(|v| v["kind"] == "permutation")
+        .collect();
     // FOG is left open (a default under #ifndef): two permutations, not 128.
-    let names: Vec<&str> = permutations.iter().map(|p| p["permutation"].as_str().unwrap()).collect();
+    let names: Vec<&str> = permutations
+        .iter()
+        .map(|p| p["permutation"].as_str().unwrap())
+        .collect();
     assert_eq!(names, ["nofog", "fog"]);
     assert_eq!(
         permutations[0]["fixed_by_file"],
@@ -371,24 +433,229 @@ fn the_file_s_own_light_counts_are_its_choice() {
 #[test]
 fn the_trailing_carriage_return_moves_no_column_between_human_and_json() {
     let path = "tests/fixtures/shaders/trailing-cr";
-    let out = xtask(&["validate", "--shaders", path, "--external", "off", "--format", "json"]);
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ]);
     let lines = json_lines(&out);
     let d = diagnostics(&lines);
     assert_eq!(d.len(), 1, "{d:?}");
     let (_, _, line, column) = place(d[0]);
     let human = xtask(&["validate", "--shaders", path, "--external", "off"]);
     let text = String::from_utf8_lossy(&human.stdout);
-    assert!(text.contains(&format!("trailing.frag:{line}:{column}")), "{text}\n{:?}", d[0]);
+    assert!(
+        text.contains(&format!("trailing.frag:{line}:{column}")),
+        "{text}\n{:?}",
+        d[0]
+    );
 }
 
 #[test]
 fn a_line_directive_does_not_lose_glslangs_file_and_line() {
     // CI installs glslang-tools: `require` makes its absence a failure.
     let path = "tests/fixtures/shaders/line-directive";
-    let out = xtask(&["validate", "--shaders", path, "--external", "require", "--format", "json"]);
-    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--external",
+        "require",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let lines = json_lines(&out);
     let d = diagnostics(&lines);
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(place(d[0]), ("glslang".into(), "line.frag".into(), 8, 11));
+}
+
+#[test]
+fn a_bom_and_a_commented_include_are_accepted() {
+    for path in [
+        "tests/fixtures/shaders/bom",
+        "tests/fixtures/shaders/include-in-comment",
+    ] {
+        let out = xtask(&[
+            "validate",
+            "--shaders",
+            path,
+            "--external",
+            "off",
+            "--format",
+            "json",
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{path}: {}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert_eq!(summary(&json_lines(&out))["valid"], 1, "{path}");
+    }
+}
+
+#[test]
+fn an_error_on_a_line_using_a_light_define_is_shown_on_that_line() {
+    let path = "tests/fixtures/shaders/define-use";
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let lines = json_lines(&out);
+    let d = diagnostics(&lines);
+    // One per permutation (p0 … p3), each on the user's line, at the define's name.
+    assert_eq!(d.len(), 4, "{d:?}");
+    for d in d {
+        assert_eq!(place(d), ("glsl".into(), "uses.frag".into(), 8, 5), "{d}");
+    }
+    let sarif = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--external",
+        "off",
+        "--format",
+        "sarif",
+    ]);
+    assert!(!String::from_utf8_lossy(&sarif.stdout).contains("<defines"));
+}
+
+/// (code, line, column) of each diagnostic of one shader `s.frag`/`s.vert` validated with `args`.
+fn diagnose(
+    name: &str,
+    text: &str,
+    args: &[&str],
+) -> (Option<i32>, Vec<(String, u64, u64)>, Vec<Value>) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(name), text).unwrap();
+    let mut all = vec![
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--format",
+        "json",
+    ];
+    all.extend_from_slice(args);
+    let out = xtask(&all);
+    let lines = json_lines(&out);
+    let d: Vec<Value> = diagnostics(&lines).into_iter().cloned().collect();
+    let places = d.iter().map(|d| {
+        let (code, _, line, column) = place(d);
+        (code, line, column)
+    });
+    (out.status.code(), places.collect(), d)
+}
+
+#[test]
+fn capabilities_follow_the_targets() {
+    let push = format!(
+        "{HEAD}layout(push_constant) uniform P {{ vec4 c; }} pc;\nvoid main() {{ fragColor = pc.c; }}\n"
+    );
+    let f16 = format!(
+        "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : enable\nlayout(location = 0) out vec4 fragColor;\nvoid main() {{ float16_t h = float16_t(fragColor.x); fragColor = vec4(float(h * h)); }}\n"
+    );
+    let f64 = format!(
+        "{HEAD}void main() {{ double d = double(fragColor.x); fragColor = vec4(float(d * 2.0)); }}\n"
+    );
+    // CI installs the Khronos tools: `require` makes them part of the verdict.
+    for (what, text) in [("push constants", &push), ("f16", &f16)] {
+        let (code, places, _) = diagnose("s.frag", text, &["--external", "require"]);
+        assert_eq!((code, places), (Some(0), vec![]), "{what}");
+    }
+    let (code, places, _) = diagnose(
+        "s.frag",
+        &f64,
+        &["--external", "require", "--targets", "spirv"],
+    );
+    assert_eq!((code, places), (Some(0), vec![]), "f64 for SPIR-V");
+    let (code, places, d) = diagnose("s.frag", &f64, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places.len(), 1);
+    assert_eq!(places[0].0, "target-unsupported", "{d:?}");
+    assert!(
+        d[0]["message"].as_str().unwrap().contains("FLOAT64"),
+        "{d:?}"
+    );
+}
+
+#[test]
+fn a_point_size_is_what_wgsl_cannot_express_and_spirv_still_checks_it() {
+    let text =
+        "#version 450\nvoid main() {\n    gl_PointSize = 2.0;\n    gl_Position = vec4(0.0);\n}\n";
+    let (code, places, d) = diagnose("s.vert", text, &["--external", "require"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places.len(), 1, "{d:?}");
+    assert_eq!(places[0].0, "target-unsupported");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("WGSL cannot express"),
+        "{d:?}"
+    );
+    let (code, places, _) = diagnose(
+        "s.vert",
+        text,
+        &["--external", "require", "--targets", "spirv"],
+    );
+    assert_eq!((code, places), (Some(0), vec![]));
+}
+
+#[test]
+fn literals_naga_or_glslang_refuse_are_placed_at_the_literal() {
+    let text =
+        format!("{HEAD}void main() {{\n    uint i = 1ul;\n    fragColor = vec4(float(i));\n}}\n");
+    let (code, places, _) = diagnose("s.frag", &text, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places[0], ("glsl".into(), 4, 14));
+    // naga takes an overflowing literal; glslang refuses it without naming it.
+    let text = format!(
+        "{HEAD}void main() {{\n    int i = 99999999999;\n    fragColor = vec4(float(i));\n}}\n"
+    );
+    let (code, places, _) = diagnose("s.frag", &text, &["--external", "require"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("glslang".into(), 4, 13)]);
+}
+
+#[test]
+fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
+    // naga's preprocessor refuses the `lf` suffix; glslang takes it.
+    let text = format!(
+        "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
+    );
+    let (_, _, d) = diagnose(
+        "s.frag",
+        &text,
+        &["--external", "require", "--targets", "spirv"],
+    );
+    let notes = d[0]["notes"].to_string();
+    assert!(
+        notes.contains("naga rejects; glslangValidator accepts"),
+        "{d:?}"
+    );
+    let text = format!("{HEAD}void main() {{ fragColor = vec4(nope); }}\n");
+    let (_, _, d) = diagnose("s.frag", &text, &["--external", "require"]);
+    assert!(
+        d[0]["notes"]
+            .to_string()
+            .contains("glslangValidator rejects it too"),
+        "{d:?}"
+    );
 }

@@ -277,8 +277,8 @@ fn compile_unguarded(
         .check_bounds(set)
         .map_err(|d| with_source(Failure::many(vec![*d])))?;
     let module = parse_glsl(set, stage, &expanded).map_err(with_source)?;
-    let info = validate_module(set, &expanded, &module, targets.capabilities())
-        .map_err(with_source)?;
+    let info =
+        validate_module(set, &expanded, &module, targets.capabilities()).map_err(with_source)?;
     let reflection = Reflection::of(&module)
         .map_err(|e| with_source(Failure::many(vec![Diagnostic::error(Code::Internal, e)])))?;
 
@@ -293,14 +293,22 @@ fn compile_unguarded(
             .and_then(|wgsl| read_back_wgsl(&wgsl_name, &wgsl).map(|()| wgsl));
         match checked {
             Ok(wgsl) => Some(wgsl),
-            Err(f) if f.diagnostics.iter().any(|d| d.message.contains("internal WGSL front end error")) => {
+            Err(f)
+                if f.diagnostics
+                    .iter()
+                    .any(|d| d.message.contains("internal WGSL front end error")) =>
+            {
                 unsupported.push(cannot_express(
                     "WGSL",
                     "naga's WGSL front end cannot read back what its WGSL back end wrote: it stops at 200 levels of recursion, and the emitted WGSL nests one level of parentheses per operator of a long expression (a sum of more than about 200 terms, say)",
                 ));
                 None
             }
-            Err(f) if f.diagnostics.iter().all(|d| d.code == Code::TargetUnsupported) => {
+            Err(f)
+                if f.diagnostics
+                    .iter()
+                    .all(|d| d.code == Code::TargetUnsupported) =>
+            {
                 unsupported.extend(f.diagnostics);
                 None
             }
@@ -395,9 +403,7 @@ fn validate_module(
             .spans()
             .filter_map(|(s, m)| Some((s.to_range()?, m.clone())))
             .collect();
-        let mut d = validation_diagnostic(e.as_inner(), spans, |range| {
-            expanded.locate(set, range)
-        });
+        let mut d = validation_diagnostic(e.as_inner(), spans, |range| expanded.locate(set, range));
         if d.location.is_none() {
             d = d.at(expanded.best_place(set));
         }
@@ -515,26 +521,29 @@ fn read_back_wgsl(name: &str, wgsl: &str) -> Result<(), Failure> {
         }
         with_text(d)
     })?;
-    validator(WGSL_CAPABILITIES).validate(&reparsed).map(drop).map_err(|e| {
-        // Valid with every capability: it is what WGSL lacks, not a broken round trip.
-        if validator(Capabilities::all()).validate(&reparsed).is_ok() {
-            let cause = error_chain(e.as_inner())
-                .pop()
-                .unwrap_or_else(|| e.as_inner().to_string());
-            return Failure::many(vec![cannot_express(
-                "WGSL",
-                &format!("it needs a capability WGSL lacks: {cause}"),
-            )]);
-        }
-        let mut d = Diagnostic::error(
-            Code::WgslRevalidate,
-            format!("the emitted WGSL does not validate: {}", e.as_inner()),
-        );
-        if let Some(range) = first_span(e.spans().map(|(s, _)| s.to_range())) {
-            d = d.at(locate_in(name, wgsl, range));
-        }
-        with_text(d)
-    })
+    validator(WGSL_CAPABILITIES)
+        .validate(&reparsed)
+        .map(drop)
+        .map_err(|e| {
+            // Valid with every capability: it is what WGSL lacks, not a broken round trip.
+            if validator(Capabilities::all()).validate(&reparsed).is_ok() {
+                let cause = error_chain(e.as_inner())
+                    .pop()
+                    .unwrap_or_else(|| e.as_inner().to_string());
+                return Failure::many(vec![cannot_express(
+                    "WGSL",
+                    &format!("it needs a capability WGSL lacks: {cause}"),
+                )]);
+            }
+            let mut d = Diagnostic::error(
+                Code::WgslRevalidate,
+                format!("the emitted WGSL does not validate: {}", e.as_inner()),
+            );
+            if let Some(range) = first_span(e.spans().map(|(s, _)| s.to_range())) {
+                d = d.at(locate_in(name, wgsl, range));
+            }
+            with_text(d)
+        })
 }
 
 /// The first span that has a range (where a re-validation error is shown).
@@ -569,15 +578,18 @@ fn read_back_spirv(spirv: &[u32]) -> Result<(), Failure> {
             format!("naga cannot read back the SPIR-V it emitted: {e}"),
         )])
     })?;
-    validator(SPIRV_CAPABILITIES).validate(&reparsed).map(drop).map_err(|e| {
-        Failure::many(vec![Diagnostic::error(
-            Code::SpirvRevalidate,
-            format!(
-                "the emitted SPIR-V does not validate in naga: {}",
-                e.as_inner()
-            ),
-        )])
-    })
+    validator(SPIRV_CAPABILITIES)
+        .validate(&reparsed)
+        .map(drop)
+        .map_err(|e| {
+            Failure::many(vec![Diagnostic::error(
+                Code::SpirvRevalidate,
+                format!(
+                    "the emitted SPIR-V does not validate in naga: {}",
+                    e.as_inner()
+                ),
+            )])
+        })
 }
 
 /// A location in a generated text (1-based line and column from a byte range).

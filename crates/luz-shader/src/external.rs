@@ -77,7 +77,12 @@ impl ExternalTools {
     pub fn check(&self, set: &ShaderSet, compiled: &Compiled) -> Vec<Diagnostic> {
         let mut out = Vec::new();
         if let Some(glslang) = &self.glslang {
-            out.extend(run_glslang(glslang, set, compiled.stage, &compiled.expanded));
+            out.extend(run_glslang(
+                glslang,
+                set,
+                compiled.stage,
+                &compiled.expanded,
+            ));
         }
         if let (Some(spirv_val), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
             out.extend(run_spirv_val(spirv_val, spirv));

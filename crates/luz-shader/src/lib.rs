@@ -111,7 +111,11 @@ pub struct Outcome {
 impl Outcome {
     /// Accepted by naga, and no error (warnings allowed).
     pub fn is_valid(&self) -> bool {
-        self.accepted && !self.diagnostics.iter().any(|d| d.severity == Severity::Error)
+        self.accepted
+            && !self
+                .diagnostics
+                .iter()
+                .any(|d| d.severity == Severity::Error)
     }
 
     /// The outcome without its compiled code and expanded source: what a report needs (the
@@ -181,7 +185,13 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
         }
         Err(mut failure) => {
             if let Some(expanded) = &failure.expanded {
-                second_opinion(set, planned.stage, expanded, tools, &mut failure.diagnostics);
+                second_opinion(
+                    set,
+                    planned.stage,
+                    expanded,
+                    tools,
+                    &mut failure.diagnostics,
+                );
             }
             Outcome {
                 stage: planned.stage,
@@ -219,7 +229,11 @@ fn second_opinion(
     tools: &ExternalTools,
     diagnostics: &mut [Diagnostic],
 ) {
-    if diagnostics.is_empty() || !diagnostics.iter().all(|d| NAGA_REJECTIONS.contains(&d.code)) {
+    if diagnostics.is_empty()
+        || !diagnostics
+            .iter()
+            .all(|d| NAGA_REJECTIONS.contains(&d.code))
+    {
         return;
     }
     let Some(accepts) = tools.glslang_verdict(set, stage, expanded) else {

@@ -126,7 +126,9 @@ impl Permutation {
             };
             if define == FOG_DEFINE {
                 lights = lights.with_fog(n != 0);
-            } else if let Some(kind) = LightKind::ALL.into_iter().find(|k| k.info().define == define)
+            } else if let Some(kind) = LightKind::ALL
+                .into_iter()
+                .find(|k| k.info().define == define)
             {
                 lights = lights.with(kind, n);
             }

@@ -138,11 +138,7 @@ impl Report {
                 None => format!("{s} ×{n}"),
             })
             .collect();
-        let accepted = self
-            .outcomes
-            .iter()
-            .filter(|o| o.accepted)
-            .count();
+        let accepted = self.outcomes.iter().filter(|o| o.accepted).count();
         let external = if self.external.is_empty() {
             "naga only".to_string()
         } else {

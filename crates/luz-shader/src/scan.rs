@@ -10,6 +10,10 @@ use std::collections::HashMap;
 /// The largest expanded source luz hands to naga, in bytes (includes resolved).
 pub const MAX_EXPANDED_BYTES: usize = 4 << 20;
 
+/// The most `#include` directives one expansion resolves (a file included twice by each of 30
+/// levels of files would be 2^30).
+pub const MAX_INCLUDES: usize = 10_000;
+
 /// The deepest nesting of `(`, `[` and `{` luz hands to naga.
 pub const MAX_NESTING: usize = 256;
 
@@ -202,7 +206,8 @@ pub fn macro_bomb(lines: &[String], limit: u64) -> Option<usize> {
 
 fn parse_define(rest: &str) -> Option<(String, Macro)> {
     let rest = rest.trim_start();
-    let end = rest.find(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+    let end = rest
+        .find(|c: char| !c.is_ascii_alphanumeric() && c != '_')
         .unwrap_or(rest.len());
     let name = rest[..end].to_string();
     if name.is_empty() {
@@ -221,7 +226,10 @@ fn parse_define(rest: &str) -> Option<(String, Macro)> {
         }
         None => (None, after),
     };
-    let body = tokens(body).into_iter().map(|(_, t)| t.to_string()).collect();
+    let body = tokens(body)
+        .into_iter()
+        .map(|(_, t)| t.to_string())
+        .collect();
     Some((name, Macro { params, body }))
 }
 
@@ -425,7 +433,9 @@ mod tests {
         assert_eq!(macro_bomb(&lines, 1 << 20), Some(31));
         let lines = code_lines("#define N 3\n#define F(x) (x + N)\nfloat y = F(F(2));\n");
         assert_eq!(macro_bomb(&lines, 1 << 20), None);
-        let lines = code_lines("#define D(x) x x\nfloat y = D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(1)))))))))))))))))))));\n");
+        let lines = code_lines(
+            "#define D(x) x x\nfloat y = D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(1)))))))))))))))))))));\n",
+        );
         assert_eq!(macro_bomb(&lines, 1 << 20), Some(1));
     }
 

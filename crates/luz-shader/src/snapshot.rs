@@ -203,6 +203,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_missing_snapshot_has_a_location_for_sarif() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = SnapshotCase {
+            name: "phong_frag@p0-d0-s0-nofog.wgsl".to_string(),
+            contents: "fn main() {}".to_string(),
+        };
+        let (diagnostics, matched) = check(dir.path(), &[case]);
+        assert_eq!(matched, 0);
+        let missing = diagnostics
+            .iter()
+            .find(|d| d.message.starts_with("no reviewed snapshot"))
+            .expect("the missing snapshot is reported");
+        let location = missing.location.as_ref().expect("a location");
+        assert!(
+            location
+                .file
+                .ends_with("phong_frag@p0-d0-s0-nofog.wgsl.snap")
+        );
+    }
+
+    #[test]
     fn snapshot_bodies_are_read_after_the_metadata() {
         let text = "---\nsource: x.rs\nexpression: y\n---\nline 1\nline 2\n\n";
         assert_eq!(read_snapshot_file(text), "line 1\nline 2");

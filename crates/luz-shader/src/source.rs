@@ -334,6 +334,8 @@ pub struct Expanded {
     pub defines: Vec<(String, String)>,
     origins: Vec<LineOrigin>,
     line_starts: Vec<usize>,
+    /// How many `#include` directives the expansion resolved.
+    includes: usize,
 }
 
 impl Expanded {
@@ -419,9 +421,9 @@ impl Expanded {
         let lines = scan::code_lines(&self.text);
         for (i, line) in lines.iter().enumerate() {
             let toks = scan::tokens(line);
-            let at_main = toks.windows(3).find(|w| {
-                w[0].1 == "void" && w[1].1 == "main" && w[2].1 == "("
-            });
+            let at_main = toks
+                .windows(3)
+                .find(|w| w[0].1 == "void" && w[1].1 == "main" && w[2].1 == "(");
             if let Some(w) = at_main {
                 let start = self.line_starts[i] + w[1].0;
                 return self.locate(set, start..start + 4);
@@ -576,6 +578,7 @@ pub fn expand(
         defines: defines.to_vec(),
         origins: Vec::new(),
         line_starts: Vec::new(),
+        includes: 0,
     };
     if let Some(real) = set.outside_root(entry) {
         return Err(Box::new(outside_root(set, entry, real, None)));
@@ -611,6 +614,7 @@ pub fn expand(
             defines: defines.to_vec(),
             origins: Vec::new(),
             line_starts: Vec::new(),
+            includes: 0,
         };
         for (name, value) in defines {
             push_line(
@@ -655,7 +659,7 @@ fn expand_into(
                 start..start + len,
             )
         };
-        if out.text.len() > scan::MAX_EXPANDED_BYTES {
+        if out.text.len() > scan::MAX_EXPANDED_BYTES || out.includes > scan::MAX_INCLUDES {
             return Err(Box::new(too_large(set, stack, here(0, line.len()))));
         }
         // Comments blanked, so that an `#include` inside `/* */` is no directive.
@@ -710,9 +714,15 @@ fn expand_into(
                         .at(here(include.column, include.path.len() + 2)),
                     ));
                 }
+                out.includes += 1;
                 let here_include = here(include.column, include.path.len() + 2);
                 if let Some(real) = set.outside_root(&target) {
-                    return Err(Box::new(outside_root(set, &target, real, Some(here_include))));
+                    return Err(Box::new(outside_root(
+                        set,
+                        &target,
+                        real,
+                        Some(here_include),
+                    )));
                 }
                 if set.file(&target).is_none() {
                     return Err(Box::new(
@@ -758,9 +768,10 @@ fn too_large(set: &ShaderSet, stack: &[String], at: Location) -> Diagnostic {
     Diagnostic::error(
         Code::Limit,
         format!(
-            "the expansion of `{}` passes luz's limit of {} MiB here: a file included again and again without a guard (`#ifndef`) repeats its text each time",
+            "the expansion of `{}` passes luz's limit of {} MiB or {} includes here: a file included again and again without a guard (`#ifndef`) repeats its text each time",
             chain[0],
-            scan::MAX_EXPANDED_BYTES >> 20
+            scan::MAX_EXPANDED_BYTES >> 20,
+            scan::MAX_INCLUDES
         ),
     )
     .at(at)
@@ -769,7 +780,12 @@ fn too_large(set: &ShaderSet, stack: &[String], at: Location) -> Diagnostic {
 
 /// The error of a file that is a symbolic link out of the root: its text is not read, so that
 /// it cannot be echoed into the diagnostics.
-fn outside_root(set: &ShaderSet, file: &str, real: &Path, included_at: Option<Location>) -> Diagnostic {
+fn outside_root(
+    set: &ShaderSet,
+    file: &str,
+    real: &Path,
+    included_at: Option<Location>,
+) -> Diagnostic {
     let message = format!(
         "`{}` is a symbolic link to `{}`, outside the shader root `{}`: files must stay inside it",
         set.display_path(file),
@@ -907,7 +923,10 @@ fn forbidden(
     )
     .at(Location::new(set.display_path(file), line, column, offset..offset + c.len_utf8()));
     if let Some(at) = included_at {
-        d = d.with_note(format!("included from {}:{}:{}", at.file, at.line, at.column));
+        d = d.with_note(format!(
+            "included from {}:{}:{}",
+            at.file, at.line, at.column
+        ));
     }
     d
 }

@@ -38,8 +38,22 @@ fn vocabulary(seeds: &[(Stage, String)]) -> Vec<String> {
         })
         .collect();
     for extra in [
-        "#include \"x.glsl\"", "#define", "#if", "#endif", "#line 1 2", "\u{feff}", "\0",
-        "\r", "/*", "*/", "//", "99999999999", "1ul", "1.0lf", "gl_PointSize", "main",
+        "#include \"x.glsl\"",
+        "#define",
+        "#if",
+        "#endif",
+        "#line 1 2",
+        "\u{feff}",
+        "\0",
+        "\r",
+        "/*",
+        "*/",
+        "//",
+        "99999999999",
+        "1ul",
+        "1.0lf",
+        "gl_PointSize",
+        "main",
     ] {
         out.push(extra.to_string());
     }
