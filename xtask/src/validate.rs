@@ -158,7 +158,10 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
         check_snapshots(&set, &root, &mut report);
     }
     // The report (its summary's exit code, the SARIF invocation) tells of a failed write.
-    report.io_error = emit_error.into_inner().unwrap_or_else(|p| p.into_inner());
+    report.io_error = emit_error
+        .into_inner()
+        .unwrap_or_else(|p| p.into_inner())
+        .map(String::into_boxed_str);
     let out = match args.format {
         Format::Human => {
             let mut out = String::new();
@@ -174,7 +177,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     print_out(&out);
     *reported = true;
     if let Some(e) = &report.io_error {
-        return Err(Failure::usage(e.clone()));
+        return Err(Failure::usage(e.to_string()));
     }
     match report.exit_code() {
         0 => Ok(()),

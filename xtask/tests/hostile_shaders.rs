@@ -537,12 +537,11 @@ fn an_error_on_a_line_using_a_light_define_is_shown_on_that_line() {
     assert!(!String::from_utf8_lossy(&sarif.stdout).contains("<defines"));
 }
 
+/// The exit code, (code, line, column) of each diagnostic, and the diagnostics.
+type Diagnosed = (Option<i32>, Vec<(String, u64, u64)>, Vec<Value>);
+
 /// (code, line, column) of each diagnostic of one shader `s.frag`/`s.vert` validated with `args`.
-fn diagnose(
-    name: &str,
-    text: &str,
-    args: &[&str],
-) -> (Option<i32>, Vec<(String, u64, u64)>, Vec<Value>) {
+fn diagnose(name: &str, text: &str, args: &[&str]) -> Diagnosed {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join(name), text).unwrap();
     let mut all = vec![
@@ -568,9 +567,7 @@ fn capabilities_follow_the_targets() {
     let push = format!(
         "{HEAD}layout(push_constant) uniform P {{ vec4 c; }} pc;\nvoid main() {{ fragColor = pc.c; }}\n"
     );
-    let f16 = format!(
-        "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : enable\nlayout(location = 0) out vec4 fragColor;\nvoid main() {{ float16_t h = float16_t(fragColor.x); fragColor = vec4(float(h * h)); }}\n"
-    );
+    let f16 = "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : enable\nlayout(location = 0) out vec4 fragColor;\nvoid main() { float16_t h = float16_t(fragColor.x); fragColor = vec4(float(h * h)); }\n".to_string();
     let f64 = format!(
         "{HEAD}void main() {{ double d = double(fragColor.x); fragColor = vec4(float(d * 2.0)); }}\n"
     );

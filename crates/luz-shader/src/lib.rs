@@ -251,6 +251,8 @@ fn second_opinion(
 
 /// Compiles the one permutation of `shader` that `lights` selects (what a scene needs), for
 /// the render crate: the naga module it hands to wgpu, and the reflection it lays data out by.
+// The report is the error whole (it renders itself); the path is taken once per scene.
+#[allow(clippy::result_large_err)]
 pub fn compile_for(set: &ShaderSet, shader: &str, lights: LightConfig) -> Result<Compiled, Report> {
     let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
     let (used, fixed) = define_use(set, shader);

@@ -22,7 +22,7 @@ pub struct Report {
     /// Snapshots checked and matched, when they were checked.
     pub snapshots: Option<(usize, usize)>,
     /// An I/O error after the checks (a failed `--emit`): the run's exit code is then 2.
-    pub io_error: Option<String>,
+    pub io_error: Option<Box<str>>,
 }
 
 impl Report {

@@ -240,7 +240,7 @@ impl Report {
                 .tool_execution_notifications(vec![
                     sarif::Notification::builder()
                         .level(json!("error"))
-                        .message(message(e.clone()))
+                        .message(message(e.to_string()))
                         .build(),
                 ])
                 .build(),

@@ -355,10 +355,12 @@ pub fn fixed_defines(lines: &[String], names: &[&str]) -> Vec<(String, String)> 
                     *level = false;
                 }
             }
-            "define" if !open.contains(&true) => {
-                if names.contains(&first) && !out.iter().any(|(d, _)| d == first) {
-                    out.push((first.to_string(), value.trim().to_string()));
-                }
+            "define"
+                if !open.contains(&true)
+                    && names.contains(&first)
+                    && !out.iter().any(|(d, _)| d == first) =>
+            {
+                out.push((first.to_string(), value.trim().to_string()));
             }
             "undef" if !open.contains(&true) => out.retain(|(d, _)| d != first),
             _ => {}
