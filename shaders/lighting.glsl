@@ -21,6 +21,19 @@
 #define FOG 0
 #endif
 
+// How many lights of each kind the loops run over: the compile-time counts here. The
+// uber-shader (uber.frag) defines these first, as the counts of its uniform block bounded by
+// the compile-time maxima.
+#ifndef PLIGHTS_COUNT
+#define PLIGHTS_COUNT NUM_PLIGHTS
+#endif
+#ifndef DLIGHTS_COUNT
+#define DLIGHTS_COUNT NUM_DLIGHTS
+#endif
+#ifndef SLIGHTS_COUNT
+#define SLIGHTS_COUNT NUM_SLIGHTS
+#endif
+
 // The largest finite f32, used to keep a huge attenuation finite (a tiny k0 is allowed).
 const float MAX_FINITE = 3.4028234e38;
 
@@ -28,6 +41,8 @@ const float MAX_FINITE = 3.4028234e38;
 
 // Specular factor max(dot(R, V), 0)^n, zero where the light is behind the surface.
 // x^0 is 1 (also for x = 0), reached without calling pow(0, 0), which GLSL leaves undefined.
+// R·V ≤ 1 for unit vectors; it is clamped to 1 as well, so that a normal that is not quite unit
+// length (or R·V rounded above 1) cannot raise the factor above 1 or, with a large n, to +inf.
 float specularFactor(vec3 N, vec3 L, vec3 V, float NdotL, float shininess) {
     if (NdotL <= 0.0) {
         return 0.0;
@@ -35,8 +50,19 @@ float specularFactor(vec3 N, vec3 L, vec3 V, float NdotL, float shininess) {
     if (shininess == 0.0) {
         return 1.0;
     }
+#ifdef SPECULAR_BLINN
+    // Blinn-Phong (the `blinn-phong` approximation): N·H with H the half vector, and the
+    // exponent times 4, which keeps a highlight about the size of Phong's R·V one.
+    vec3 H = L + V;
+    float h = length(H);
+    if (h == 0.0) {
+        return 0.0;
+    }
+    return pow(clamp(dot(N, H / h), 0.0, 1.0), 4.0 * shininess);
+#else
     vec3 R = reflect(-L, N);
-    return pow(max(dot(R, V), 0.0), shininess);
+    return pow(clamp(dot(R, V), 0.0, 1.0), shininess);
+#endif
 }
 
 // One light's diffuse and specular contribution, with the practical's per-term clamps.
@@ -52,6 +78,21 @@ vec3 phongTerm(Material m, vec3 N, vec3 L, vec3 V, vec3 Il, float fatt) {
 float distanceAttenuation(vec3 k, float d) {
     return min(1.0 / (k.x + k.y * d + k.z * d * d), MAX_FINITE);
 }
+
+#ifdef CULL_LIGHTS
+// Light culling with a stated bound (the `cull` approximation): a light whose whole
+// contribution Il·(kd + ks)·fatt is below CULL_EPSILON in every channel is skipped. Its
+// diffuse and specular terms are at most Il·kd·fatt and Il·ks·fatt, so skipping it changes
+// each channel by less than CULL_EPSILON; this is the test d > reach, reach the distance at
+// which fatt falls to CULL_EPSILON / max(Il·(kd + ks)).
+#ifndef CULL_EPSILON
+#define CULL_EPSILON (0.25 / 255.0)
+#endif
+bool culled(vec3 intensity, Material m, float fatt) {
+    vec3 whole = intensity * (m.kd + m.ks) * fatt;
+    return max(whole.x, max(whole.y, whole.z)) < CULL_EPSILON;
+}
+#endif
 
 // The direction to a light at distance d along toLight; a light exactly on the surface shines
 // along the normal (normalize(vec3(0)) would be NaN).
@@ -73,12 +114,17 @@ struct PointLight {
 vec3 shadePLight(PointLight light, Material m, vec3 P, vec3 N, vec3 V) {
     vec3 toLight = light.position - P;
     float d = length(toLight);
+#ifdef CULL_LIGHTS
+    if (culled(light.intensity, m, distanceAttenuation(light.attenuation, d))) {
+        return vec3(0.0);
+    }
+#endif
     vec3 L = directionToLight(toLight, d, N);
     return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
 }
 
 #define PLIGHTS_MEMBER PointLight plights[NUM_PLIGHTS];
-#define PLIGHTS_SHADE for (int i = 0; i < NUM_PLIGHTS; i++) { c += shadePLight(lights.plights[i], m, P, N, V); }
+#define PLIGHTS_SHADE for (int i = 0; i < PLIGHTS_COUNT; i++) { c += shadePLight(lights.plights[i], m, P, N, V); }
 #else
 #define PLIGHTS_MEMBER
 #define PLIGHTS_SHADE
@@ -97,7 +143,7 @@ vec3 shadeDLight(DirLight light, Material m, vec3 P, vec3 N, vec3 V) {
 }
 
 #define DLIGHTS_MEMBER DirLight dlights[NUM_DLIGHTS];
-#define DLIGHTS_SHADE for (int i = 0; i < NUM_DLIGHTS; i++) { c += shadeDLight(lights.dlights[i], m, P, N, V); }
+#define DLIGHTS_SHADE for (int i = 0; i < DLIGHTS_COUNT; i++) { c += shadeDLight(lights.dlights[i], m, P, N, V); }
 #else
 #define DLIGHTS_MEMBER
 #define DLIGHTS_SHADE
@@ -115,18 +161,29 @@ struct SpotLight {
     float _pad2;
 };
 
+// The cone test: the way from the light to the fragment, -L, lies inside the cone of
+// half-angle α around the spot's direction D (cosCutoff = cos α). The edge itself is outside.
+bool insideCone(vec3 L, vec3 D, float cosCutoff) {
+    return dot(-L, D) > cosCutoff;
+}
+
 vec3 shadeSLight(SpotLight light, Material m, vec3 P, vec3 N, vec3 V) {
     vec3 toLight = light.position - P;
     float d = length(toLight);
+#ifdef CULL_LIGHTS
+    if (culled(light.intensity, m, distanceAttenuation(light.attenuation, d))) {
+        return vec3(0.0);
+    }
+#endif
     vec3 L = directionToLight(toLight, d, N);
-    if (dot(-L, light.direction) > light.cosCutoff) {
+    if (insideCone(L, light.direction, light.cosCutoff)) {
         return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
     }
     return vec3(0.0);
 }
 
 #define SLIGHTS_MEMBER SpotLight slights[NUM_SLIGHTS];
-#define SLIGHTS_SHADE for (int i = 0; i < NUM_SLIGHTS; i++) { c += shadeSLight(lights.slights[i], m, P, N, V); }
+#define SLIGHTS_SHADE for (int i = 0; i < SLIGHTS_COUNT; i++) { c += shadeSLight(lights.slights[i], m, P, N, V); }
 #else
 #define SLIGHTS_MEMBER
 #define SLIGHTS_SHADE

@@ -139,14 +139,20 @@ pub const SOURCE_EXTENSIONS: &[&str] = &[
 
 /// The repository's shaders, compiled into the crate so that a built binary needs no checkout.
 const BUILTIN: &[(&str, &[u8])] = builtin_files![
+    "gouraud.frag",
+    "gouraud.vert",
     "lighting.glsl",
     "lights_block.glsl",
     "material.glsl",
     "object.glsl",
     "phong.frag",
     "phong.vert",
+    "phong_blinn.frag",
+    "phong_cull.frag",
+    "phong_main.glsl",
     "probe.comp",
     "shade.glsl",
+    "uber.frag",
 ];
 
 impl ShaderSet {

@@ -1,0 +1,623 @@
+//! The command line and a whole run: scenes read, every tier measured at every size, the
+//! Pareto fronts marked, the table printed, the files written.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use luz_compare::error_stats;
+use luz_render::{
+    Approximation, CULL_EPSILON, FrameTimer, Gpu, RenderError, Shading, Tier, UBER_MAX,
+};
+use luz_scene::LightKind;
+use luz_scene::SceneError;
+
+use crate::chart;
+use crate::errors::{References, errors_of};
+use crate::measure::{self, Frames, Measured, ShaderChoice, Timing};
+use crate::pareto;
+use crate::plan::{Plan, PlannedScene, Size, scene_name, scenes_in};
+use crate::report::{Report, Row, RowKey, Unavailable};
+use crate::scaling::{self, LIGHT_STEPS, LIGHTS_SCENE, PIXEL_STEPS};
+
+/// How long the timed frames of one measurement may take before it stops (after at least
+/// [`measure::MIN_FRAMES`]).
+pub const FRAME_BUDGET: std::time::Duration = std::time::Duration::from_millis(1500);
+
+/// The scene of the pixels study when the run has it (else the run's first scene).
+pub const PIXELS_SCENE: &str = "practica2";
+
+/// Where scenes are found when no `--scene` is given (relative to the workspace root).
+pub const DEFAULT_SCENES: &str = "scenes";
+/// Where the files go when no `--out` is given (relative to the workspace root).
+pub const DEFAULT_OUT: &str = "target/luz/tradeoff";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A table for a person.
+    Human,
+    /// `tradeoff.json`'s object on stdout.
+    Json,
+}
+
+/// `cargo xtask tradeoff`: every quality tier of every scene, timed on the adapter and held
+/// against the f64 reference.
+#[derive(Parser, Debug)]
+#[command(name = "cargo xtask tradeoff")]
+pub struct Args {
+    /// A scene file (repeat for more) [default: every scenes/*.toml].
+    #[arg(long, value_name = "FILE")]
+    pub scene: Vec<PathBuf>,
+    /// The tiers to measure, comma-separated [default: vertex,fragment,msaa4,reference].
+    #[arg(long, value_name = "TIERS", value_delimiter = ',', value_parser = parse_tier)]
+    pub tiers: Vec<Tier>,
+    /// An image size WxH (repeat for more) [default: each scene's own].
+    #[arg(long, value_name = "WxH")]
+    pub size: Vec<Size>,
+    /// Frames timed after the warm-up, at most (a measurement stops after 1.5 s of frames,
+    /// with at least 3); the median is reported.
+    #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub frames: u32,
+    /// The output on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+    /// The folder for tradeoff.json, tradeoff.md, the charts and the images [default:
+    /// target/luz/tradeoff in the workspace].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Leave out the scaling studies (frame time against 1 to 256 point lights and against
+    /// 320x240 to 1920x1080 pixels, specialized and uber).
+    #[arg(long)]
+    pub no_scaling: bool,
+    /// The adapter: a case-insensitive part of its name (else WGPU_ADAPTER_NAME).
+    #[arg(long, value_name = "NAME")]
+    pub adapter: Option<String>,
+}
+
+fn parse_tier(s: &str) -> Result<Tier, String> {
+    s.parse()
+        .map_err(|e: luz_render::UnknownTier| e.to_string())
+}
+
+/// Why a run failed: its exit code (1 a scene or shader is invalid, 2 usage, I/O, no adapter)
+/// and the message.
+#[derive(Debug)]
+pub struct Failure {
+    pub code: u8,
+    pub message: String,
+}
+
+impl From<RenderError> for Failure {
+    fn from(e: RenderError) -> Failure {
+        Failure {
+            code: e.exit_code(),
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<SceneError> for Failure {
+    fn from(e: SceneError) -> Failure {
+        let code = if e.kind == luz_scene::SceneErrorKind::Io {
+            2
+        } else {
+            1
+        };
+        let colour = std::io::stderr().is_terminal();
+        Failure {
+            code,
+            message: e.draw(colour),
+        }
+    }
+}
+
+fn io_failure(what: &Path, e: impl std::fmt::Display) -> Failure {
+    Failure {
+        code: 2,
+        message: format!("{}: {e}", what.display()),
+    }
+}
+
+/// The workspace root: `LUZ_WORKSPACE` (set by `cargo xtask`), else the current folder.
+fn root() -> PathBuf {
+    std::env::var_os("LUZ_WORKSPACE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+/// The plan of `args`: the scenes read and checked, the tiers, the sizes.
+/// The largest image `tradeoff` measures: every size is also rendered by the f64 reference,
+/// supersampled.
+pub const MAX_PIXELS: u64 = 3840 * 2160;
+
+pub fn plan(args: &Args) -> Result<Plan, Failure> {
+    if let Some(big) = args.size.iter().find(|s| s.pixels() > MAX_PIXELS) {
+        return Err(Failure {
+            code: 2,
+            message: format!(
+                "--size {big}: tradeoff renders the f64 reference at every size, and measures \
+                 at most 3840x2160 ({MAX_PIXELS} pixels)"
+            ),
+        });
+    }
+    let paths = if args.scene.is_empty() {
+        let dir = root().join(DEFAULT_SCENES);
+        scenes_in(&dir).map_err(|e| io_failure(&dir, e))?
+    } else {
+        args.scene.clone()
+    };
+    let mut scenes = Vec::with_capacity(paths.len());
+    for path in &paths {
+        scenes.push(PlannedScene {
+            name: scene_name(path),
+            scene: luz_scene::load_scene(path)?,
+        });
+    }
+    let mut tiers = if args.tiers.is_empty() {
+        Tier::ALL.to_vec()
+    } else {
+        args.tiers.clone()
+    };
+    tiers.dedup();
+    Ok(Plan {
+        scenes,
+        tiers,
+        sizes: args.size.clone(),
+        frames: args.frames as usize,
+        warm_up: 3,
+        scaling: !args.no_scaling,
+    })
+}
+
+/// A progress bar on a terminal (never in CI or when piped).
+fn progress(len: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() || std::env::var_os("CI").is_some() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template("{msg:32} [{bar:40}] {pos}/{len} {elapsed}") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// The run's context: the device, the timer, the output folder.
+pub struct Session {
+    pub gpu: Gpu,
+    pub timer: Option<FrameTimer>,
+    pub out: PathBuf,
+    pub frames: Frames,
+}
+
+/// One thing to measure on a scene: a tier, drawn by the specialized shaders or the
+/// uber-shader (`None` for the reference, which runs no shader), with an approximation or not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Variant {
+    pub tier: Tier,
+    pub shader: Option<ShaderChoice>,
+    pub approximation: Option<Approximation>,
+}
+
+impl Variant {
+    /// The variants of `tier`, measured together (frame by frame interleaved): specialized;
+    /// for the per-pixel tiers the uber-shader too; for the fragment tier each approximation
+    /// that has a shader. The reference alone.
+    pub fn of(tier: Tier) -> Vec<Variant> {
+        let plain = |shader| Variant {
+            tier,
+            shader,
+            approximation: None,
+        };
+        let Some(g) = tier.gpu() else {
+            return vec![plain(None)];
+        };
+        let mut out = vec![plain(Some(ShaderChoice::Specialized))];
+        if g.shading == Shading::Fragment {
+            out.push(plain(Some(ShaderChoice::Uber)));
+        }
+        if tier == Tier::Fragment {
+            for a in Approximation::ALL {
+                if a.fragment_shader().is_some() {
+                    out.push(Variant {
+                        approximation: Some(a),
+                        ..plain(Some(ShaderChoice::Specialized))
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// The stem of the variant's image file: `fragment`, `fragment-uber`, `fragment-cull`.
+    fn stem(self) -> String {
+        let mut s = self.tier.name().to_string();
+        if self.shader == Some(ShaderChoice::Uber) {
+            s.push_str("-uber");
+        }
+        if let Some(a) = self.approximation {
+            s = format!("{s}-{a}");
+        }
+        s
+    }
+}
+
+/// Whether the uber-shader (compiled at [`UBER_MAX`]) can draw `scene`.
+pub fn fits_uber(scene: &luz_scene::Scene) -> bool {
+    let config = scene.light_config();
+    LightKind::ALL
+        .iter()
+        .all(|&k| config.count(k) <= UBER_MAX.count(k))
+}
+
+/// The approximations that no shader implements, and why: reported rather than left out.
+pub fn unavailable() -> Vec<Unavailable> {
+    Approximation::ALL
+        .into_iter()
+        .filter_map(|a| {
+            a.unavailable().map(|why| Unavailable {
+                approximation: a.name(),
+                reason: why.to_string(),
+            })
+        })
+        .collect()
+}
+
+impl Session {
+    /// How GPU frames are timed here.
+    pub fn timing(&self) -> Timing {
+        if self.timer.is_some() {
+            Timing::Timestamps
+        } else {
+            Timing::SubmitToDone
+        }
+    }
+
+    /// Measures the variants of one tier on `scene` (already at its size), the GPU ones
+    /// interleaved; the reference tier from `refs`.
+    fn measure(
+        &self,
+        scene: &luz_scene::Scene,
+        variants: &[Variant],
+        refs: &References,
+    ) -> Result<Vec<Measured>, Failure> {
+        let mut prepared = Vec::with_capacity(variants.len());
+        for v in variants {
+            match (v.tier.gpu(), v.shader, &refs.truth) {
+                (Some(t), Some(choice), _) => prepared.push(measure::prepare(
+                    &self.gpu,
+                    scene,
+                    (t.with(v.approximation), choice),
+                )?),
+                (None, _, Some(truth)) if variants.len() == 1 => {
+                    return Ok(vec![measure::reference_tier(&truth.image, truth.time)]);
+                }
+                _ => {
+                    return Err(Failure {
+                        code: 2,
+                        message: format!("internal error: nothing measures {variants:?}"),
+                    });
+                }
+            }
+        }
+        let timer = self.timer.as_ref();
+        Ok(measure::interleaved(
+            &self.gpu,
+            &mut prepared,
+            self.frames,
+            timer,
+        )?)
+    }
+
+    /// Measures `variants` (of one tier) on `scene` and makes their rows.
+    fn rows(
+        &self,
+        study: &'static str,
+        name: &str,
+        scene: &luz_scene::Scene,
+        variants: Vec<Variant>,
+        refs: &References,
+    ) -> Result<Vec<(Variant, Row, Measured)>, Failure> {
+        let Some(tier) = variants.first().map(|v| v.tier) else {
+            return Ok(Vec::new());
+        };
+        let measured = self.measure(scene, &variants, refs)?;
+        let exact = measured
+            .first()
+            .map(|m| m.image.clone())
+            .unwrap_or_default();
+        let mut out = Vec::with_capacity(variants.len());
+        for (variant, m) in variants.into_iter().zip(measured) {
+            let e = errors_of(&m.image, refs);
+            let key = RowKey {
+                study,
+                scene: name.to_string(),
+                tier: tier.name().into(),
+                approximation: variant.approximation.map(|a| a.name().to_string()),
+                shader: variant.shader.map(ShaderChoice::name),
+                width: scene.width,
+                height: scene.height,
+                lights: scene.lights.len(),
+            };
+            let mut row = Row::new(key, &m, &e);
+            if let Some(a) = variant.approximation {
+                let against = error_stats(&m.image, &exact, None, scene.width, scene.height);
+                row.against_exact_max_lsb = Some(against.max_abs_lsb);
+                row.bound_lsb = bound_lsb(a, scene);
+            }
+            out.push((variant, row, m));
+        }
+        Ok(out)
+    }
+}
+
+/// The rows of one scene's tiers at one size; images written at the scene's own size.
+fn scene_rows(
+    session: &Session,
+    planned: &PlannedScene,
+    size: Size,
+    tiers: &[Tier],
+    bar: &ProgressBar,
+) -> Result<Vec<Row>, Failure> {
+    let scene = planned.at(size);
+    // The device's limits first: the f64 references of a size it refuses are not rendered.
+    luz_render::check_scene(&session.gpu, &scene)?;
+    bar.set_message(format!("{} {size}: references", planned.name));
+    let refs = References::of(&scene, Some(scene.render.supersample));
+    let mut rows = Vec::new();
+    for &tier in tiers {
+        bar.set_message(format!("{} {size}: {tier}", planned.name));
+        let variants = Variant::of(tier)
+            .into_iter()
+            .filter(|v| v.shader != Some(ShaderChoice::Uber) || fits_uber(&scene))
+            .collect();
+        for (variant, mut row, m) in
+            session.rows("tiers", &planned.name, &scene, variants, &refs)?
+        {
+            if size == planned.size() {
+                let name = format!("{}-{}.png", planned.name, variant.stem());
+                write_png(&session.out.join(&name), size, &m.image)?;
+                row.image = Some(name);
+            }
+            rows.push(row);
+        }
+        bar.inc(1);
+    }
+    Ok(rows)
+}
+
+/// The scaling studies: the fragment tier, specialized and uber, over [`LIGHT_STEPS`] point
+/// lights (640 × 480) and over [`PIXEL_STEPS`] sizes of `pixels_scene`.
+fn scaling_rows(
+    session: &Session,
+    pixels_scene: &PlannedScene,
+    bar: &ProgressBar,
+) -> Result<Vec<Row>, Failure> {
+    let mut rows = Vec::new();
+    let mut study = |study: &'static str, name: &str, scene: luz_scene::Scene| {
+        bar.set_message(format!("{study}: {name} {}x{}", scene.width, scene.height));
+        let refs = References::of(&scene, None);
+        let variants = Variant::of(Tier::Fragment)
+            .into_iter()
+            .filter(|v| v.approximation.is_none())
+            .collect();
+        let measured = session.rows(study, name, &scene, variants, &refs)?;
+        rows.extend(measured.into_iter().map(|(_, row, _)| row));
+        bar.inc(1);
+        Ok::<(), Failure>(())
+    };
+    for n in LIGHT_STEPS {
+        study("lights", LIGHTS_SCENE, scaling::lights_scene(n))?;
+    }
+    for size in PIXEL_STEPS {
+        study("pixels", &pixels_scene.name, pixels_scene.at(size))?;
+    }
+    Ok(rows)
+}
+
+/// The stated bound of `a` on `scene`, in LSB of the 8-bit image against the exact shader's:
+/// for culling, each culled point or spot light changes a channel by less than ε = 0.25/255
+/// before quantization, and rounding adds at most 1 LSB.
+fn bound_lsb(a: Approximation, scene: &luz_scene::Scene) -> Option<f64> {
+    match a {
+        Approximation::Cull => {
+            let cullable = scene
+                .lights
+                .iter()
+                .filter(|l| matches!(l.kind(), LightKind::Point | LightKind::Spot))
+                .count();
+            Some((cullable as f64 * CULL_EPSILON * 255.0).floor() + 1.0)
+        }
+        Approximation::BlinnPhong | Approximation::Half => None,
+    }
+}
+
+fn write_png(path: &Path, size: Size, rgba: &[u8]) -> Result<(), Failure> {
+    let png =
+        luz_compare::encode_png(size.width, size.height, rgba).map_err(|e| io_failure(path, e))?;
+    luz_io::write_atomic(path, &png).map_err(|e| io_failure(path, e))
+}
+
+/// Marks the Pareto front (frame time, image error) of each scene and size of the tiers study
+/// among `rows`; the scaling studies have no front.
+pub fn mark_fronts(rows: &mut [Row]) {
+    let mut groups: Vec<(String, u32, u32)> = rows
+        .iter()
+        .filter(|r| r.study == "tiers")
+        .map(|r| (r.scene.clone(), r.width, r.height))
+        .collect();
+    groups.dedup();
+    for g in groups {
+        let members: Vec<usize> = (0..rows.len())
+            .filter(|&i| {
+                let r = &rows[i];
+                r.study == "tiers" && (&r.scene, r.width, r.height) == (&g.0, g.1, g.2)
+            })
+            .collect();
+        let points: Vec<(f64, f64)> = members
+            .iter()
+            .map(|&i| {
+                (
+                    rows[i].frame_ms,
+                    rows[i].image_mean_abs_lsb.unwrap_or(f64::INFINITY),
+                )
+            })
+            .collect();
+        for (&i, on) in members.iter().zip(pareto::front(&points)) {
+            rows[i].pareto = on;
+        }
+    }
+}
+
+/// Measures the whole plan, and the scaling studies when `plan.scaling` (on the first scene).
+pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, Failure> {
+    let mut steps: usize = plan
+        .scenes
+        .iter()
+        .map(|s| plan.sizes_of(s).len() * plan.tiers.len())
+        .sum();
+    let pixels_scene = plan
+        .scenes
+        .iter()
+        .find(|s| s.name == PIXELS_SCENE)
+        .or(plan.scenes.first())
+        .filter(|_| plan.scaling);
+    if pixels_scene.is_some() {
+        steps += LIGHT_STEPS.len() + PIXEL_STEPS.len();
+    }
+    let bar = progress(steps as u64);
+    let mut rows = Vec::new();
+    for planned in &plan.scenes {
+        for size in plan.sizes_of(planned) {
+            rows.extend(scene_rows(session, planned, size, &plan.tiers, &bar)?);
+        }
+    }
+    if let Some(p) = pixels_scene {
+        rows.extend(scaling_rows(session, p, &bar)?);
+    }
+    bar.finish_and_clear();
+    mark_fronts(&mut rows);
+    Ok(rows)
+}
+
+/// Writes tradeoff.json, tradeoff.md and each scene's chart (at its first size).
+pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let mut written = Vec::new();
+    let mut put = |name: &str, bytes: &[u8]| -> Result<(), Failure> {
+        let path = out.join(name);
+        luz_io::write_atomic(&path, bytes).map_err(|e| io_failure(&path, e))?;
+        written.push(path);
+        Ok(())
+    };
+    put("tradeoff.json", report.json().as_bytes())?;
+    put("tradeoff.md", report.markdown().as_bytes())?;
+    for planned in &plan.scenes {
+        let size = plan.sizes_of(planned)[0];
+        let rows: Vec<&Row> = report
+            .rows
+            .iter()
+            .filter(|r| r.study == "tiers" && r.scene == planned.name)
+            .filter(|r| (r.width, r.height) == (size.width, size.height))
+            .collect();
+        let c = chart::scene_chart(&planned.name, &rows);
+        let paths =
+            chart::write(out, &format!("{}-chart", planned.name), &c).map_err(|m| Failure {
+                code: 2,
+                message: m,
+            })?;
+        written.extend(paths);
+    }
+    let study =
+        |name: &str| -> Vec<&Row> { report.rows.iter().filter(|r| r.study == name).collect() };
+    let (lights, pixels) = (study("lights"), study("pixels"));
+    let charts = [
+        (
+            "scaling-lights",
+            chart::scaling_chart(
+                "frame time against point lights (640x480, fragment tier)",
+                "point lights (log scale)",
+                &lights,
+                |r| r.lights as f64,
+            ),
+            lights.is_empty(),
+        ),
+        (
+            "scaling-pixels",
+            chart::scaling_chart(
+                "frame time against pixels (fragment tier)",
+                "megapixels (log scale)",
+                &pixels,
+                |r| f64::from(r.width) * f64::from(r.height) / 1e6,
+            ),
+            pixels.is_empty(),
+        ),
+    ];
+    for (stem, c, empty) in charts {
+        if !empty {
+            let paths = chart::write(out, stem, &c).map_err(|m| Failure {
+                code: 2,
+                message: m,
+            })?;
+            written.extend(paths);
+        }
+    }
+    Ok(written)
+}
+
+/// A whole run: the report, with every file written.
+pub fn run(args: &Args) -> Result<Report, Failure> {
+    let plan = plan(args)?;
+    let out = args.out.clone().unwrap_or_else(|| root().join(DEFAULT_OUT));
+    std::fs::create_dir_all(&out).map_err(|e| io_failure(&out, e))?;
+    let gpu = Gpu::new(args.adapter.as_deref())?;
+    let session = Session {
+        timer: FrameTimer::new(&gpu),
+        frames: Frames {
+            warm_up: plan.warm_up,
+            frames: plan.frames,
+            budget: FRAME_BUDGET,
+        },
+        out: out.clone(),
+        gpu,
+    };
+    let rows = measure_all(&session, &plan)?;
+    let adapter = session.gpu.adapter();
+    let report = Report {
+        adapter: adapter.name.clone(),
+        backend: adapter.backend.to_string(),
+        timing: session.timing().name(),
+        shader_f16: session.gpu.has_shader_f16(),
+        rows,
+        unavailable: unavailable(),
+    };
+    write_files(&report, &plan, &out)?;
+    Ok(report)
+}
+
+/// The command: runs, prints, and returns the exit code.
+pub fn main(args: &Args) -> ExitCode {
+    match run(args) {
+        Ok(report) => {
+            match args.format {
+                Format::Human => {
+                    println!("{}", report.heading());
+                    println!("{}", report.table());
+                    print!("{}", report.unavailable_lines());
+                }
+                Format::Json => println!("{}", report.json()),
+            }
+            ExitCode::SUCCESS
+        }
+        Err(f) => {
+            match args.format {
+                Format::Human => eprintln!("{}", f.message),
+                Format::Json => println!(
+                    "{}",
+                    serde_json::json!({"kind": "error", "message": f.message, "exit_code": f.code})
+                ),
+            }
+            ExitCode::from(f.code)
+        }
+    }
+}
