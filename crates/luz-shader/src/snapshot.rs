@@ -81,14 +81,18 @@ pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<Snapsh
             continue;
         }
         let base = base_name(&p.shader, &p.name);
-        out.push(SnapshotCase {
-            name: format!("{base}.wgsl"),
-            contents: c.wgsl.clone(),
-        });
-        out.push(SnapshotCase {
-            name: format!("{base}.spvasm"),
-            contents: disassemble(&c.spirv),
-        });
+        if let Some(wgsl) = &c.wgsl {
+            out.push(SnapshotCase {
+                name: format!("{base}.wgsl"),
+                contents: wgsl.clone(),
+            });
+        }
+        if let Some(spirv) = &c.spirv {
+            out.push(SnapshotCase {
+                name: format!("{base}.spvasm"),
+                contents: disassemble(spirv),
+            });
+        }
     }
     out.sort_by(|a, b| a.name.cmp(&b.name));
     out
@@ -166,7 +170,10 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
                         path.display()
                     ),
                 )
-                .with_note(hint),
+                .with_note(hint)
+                // Where the snapshot is to be: SARIF consumers take no result without a
+                // location (the differing snapshot is shown at its file too).
+                .at(Location::new(path.display().to_string(), 1, 1, 0..0)),
             ),
         }
     }
@@ -201,6 +208,27 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_missing_snapshot_has_a_location_for_sarif() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = SnapshotCase {
+            name: "phong_frag@p0-d0-s0-nofog.wgsl".to_string(),
+            contents: "fn main() {}".to_string(),
+        };
+        let (diagnostics, matched) = check(dir.path(), &[case]);
+        assert_eq!(matched, 0);
+        let missing = diagnostics
+            .iter()
+            .find(|d| d.message.starts_with("no reviewed snapshot"))
+            .expect("the missing snapshot is reported");
+        let location = missing.location.as_ref().expect("a location");
+        assert!(
+            location
+                .file
+                .ends_with("phong_frag@p0-d0-s0-nofog.wgsl.snap")
+        );
+    }
 
     #[test]
     fn snapshot_bodies_are_read_after_the_metadata() {
