@@ -232,7 +232,7 @@ pub fn scaling_chart(title: &str, x_desc: &str, rows: &[&Row], x: fn(&Row) -> f6
             name: shader.to_string(),
             points: rows
                 .iter()
-                .filter(|r| r.shader == Some(shader))
+                .filter(|r| r.key.shader == Some(shader))
                 .map(|r| (x(r), r.frame_ms.max(1e-6), String::new()))
                 .collect(),
             line: true,

@@ -9,21 +9,9 @@ use crate::measure::Measured;
 /// One measurement.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Row {
-    /// What the row belongs to: `tiers` (a scene's tiers), `lights` or `pixels` (scaling).
-    pub study: &'static str,
-    /// The scene's name (its file stem).
-    pub scene: String,
-    /// The tier's name.
-    pub tier: String,
-    /// The approximation on top of the tier, if any.
-    pub approximation: Option<String>,
-    /// `specialized` (the permutation the scene needs) or `uber`; `null` for the CPU
-    /// reference, which runs no shader.
-    pub shader: Option<&'static str>,
-    pub width: u32,
-    pub height: u32,
-    /// The scene's lights, every kind.
-    pub lights: usize,
+    /// What was measured (its fields stand at the row's top level in the JSON).
+    #[serde(flatten)]
+    pub key: RowKey,
     /// Median frame time, ms.
     pub frame_ms: f64,
     /// Frames timed.
@@ -62,15 +50,22 @@ pub struct Row {
 }
 
 /// What identifies a row besides its figures.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RowKey {
+    /// What the row belongs to: `tiers` (a scene's tiers), `lights` or `pixels` (scaling).
     pub study: &'static str,
+    /// The scene's name (its file stem).
     pub scene: String,
+    /// The tier's name.
     pub tier: String,
+    /// The approximation on top of the tier, if any.
     pub approximation: Option<String>,
+    /// `specialized` (the permutation the scene needs) or `uber`; `null` for the CPU
+    /// reference, which runs no shader.
     pub shader: Option<&'static str>,
     pub width: u32,
     pub height: u32,
+    /// The scene's lights, every kind.
     pub lights: usize,
 }
 
@@ -78,14 +73,7 @@ impl Row {
     /// A row from its key, what was measured and its errors (`pareto` false, no image yet).
     pub fn new(key: RowKey, m: &Measured, e: &Errors) -> Row {
         Row {
-            study: key.study,
-            scene: key.scene,
-            tier: key.tier,
-            approximation: key.approximation,
-            shader: key.shader,
-            width: key.width,
-            height: key.height,
-            lights: key.lights,
+            key,
             frame_ms: m.frame_ms,
             frames: m.frames,
             pipeline_ms: m.pipeline_ms,
@@ -107,11 +95,12 @@ impl Row {
 
     /// `tier`, or `tier + approximation`, with `(uber)` for the uber-shader.
     pub fn label(&self) -> String {
-        let mut s = self.tier.clone();
-        if let Some(a) = &self.approximation {
+        let k = &self.key;
+        let mut s = k.tier.clone();
+        if let Some(a) = &k.approximation {
             s = format!("{s} + {a}");
         }
-        if self.shader == Some("uber") {
+        if k.shader == Some("uber") {
             s.push_str(" (uber)");
         }
         s
@@ -160,11 +149,11 @@ const HEADER: [&str; 13] = [
 
 fn cells(r: &Row) -> [String; 13] {
     [
-        r.scene.clone(),
+        r.key.scene.clone(),
         r.label(),
-        r.shader.unwrap_or("-").to_string(),
-        format!("{}x{}", r.width, r.height),
-        r.lights.to_string(),
+        r.key.shader.unwrap_or("-").to_string(),
+        format!("{}x{}", r.key.width, r.key.height),
+        r.key.lights.to_string(),
         format!("{:.3}", r.frame_ms),
         format!("{:.1}", r.pipeline_ms),
         format!("{:.3} / {}", r.mean_abs_lsb, r.max_abs_lsb),

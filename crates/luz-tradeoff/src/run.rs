@@ -444,15 +444,16 @@ fn write_png(path: &Path, size: Size, rgba: &[u8]) -> Result<(), Failure> {
 pub fn mark_fronts(rows: &mut [Row]) {
     let mut groups: Vec<(String, u32, u32)> = rows
         .iter()
-        .filter(|r| r.study == "tiers")
-        .map(|r| (r.scene.clone(), r.width, r.height))
+        .filter(|r| r.key.study == "tiers")
+        .map(|r| (r.key.scene.clone(), r.key.width, r.key.height))
         .collect();
     groups.dedup();
     for g in groups {
         let members: Vec<usize> = (0..rows.len())
             .filter(|&i| {
                 let r = &rows[i];
-                r.study == "tiers" && (&r.scene, r.width, r.height) == (&g.0, g.1, g.2)
+                r.key.study == "tiers"
+                    && (&r.key.scene, r.key.width, r.key.height) == (&g.0, g.1, g.2)
             })
             .collect();
         let points: Vec<(f64, f64)> = members
@@ -517,8 +518,8 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
         let rows: Vec<&Row> = report
             .rows
             .iter()
-            .filter(|r| r.study == "tiers" && r.scene == planned.name)
-            .filter(|r| (r.width, r.height) == (size.width, size.height))
+            .filter(|r| r.key.study == "tiers" && r.key.scene == planned.name)
+            .filter(|r| (r.key.width, r.key.height) == (size.width, size.height))
             .collect();
         let c = chart::scene_chart(&planned.name, &rows);
         let paths =
@@ -529,7 +530,7 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
         written.extend(paths);
     }
     let study =
-        |name: &str| -> Vec<&Row> { report.rows.iter().filter(|r| r.study == name).collect() };
+        |name: &str| -> Vec<&Row> { report.rows.iter().filter(|r| r.key.study == name).collect() };
     let (lights, pixels) = (study("lights"), study("pixels"));
     let charts = [
         (
@@ -538,7 +539,7 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
                 "frame time against point lights (640x480, fragment tier)",
                 "point lights (log scale)",
                 &lights,
-                |r| r.lights as f64,
+                |r| r.key.lights as f64,
             ),
             lights.is_empty(),
         ),
@@ -548,7 +549,7 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
                 "frame time against pixels (fragment tier)",
                 "megapixels (log scale)",
                 &pixels,
-                |r| f64::from(r.width) * f64::from(r.height) / 1e6,
+                |r| f64::from(r.key.width) * f64::from(r.key.height) / 1e6,
             ),
             pixels.is_empty(),
         ),
