@@ -30,6 +30,14 @@ impl LightConfig {
         self.counts
     }
 
+    /// Whether every kind's count is at most `max`'s (the fog is not compared): a shader
+    /// compiled at `max` with run-time counts (the uber-shader) can draw these lights.
+    pub fn within(&self, max: LightConfig) -> bool {
+        LightKind::ALL
+            .iter()
+            .all(|&k| self.count(k) <= max.count(k))
+    }
+
     /// This configuration with `n` lights of `kind`.
     pub const fn with(mut self, kind: LightKind, n: u32) -> LightConfig {
         self.counts[kind.index()] = n;

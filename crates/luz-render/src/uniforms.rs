@@ -166,6 +166,9 @@ pub fn uber_lights_bytes(
     fog: Option<&Fog>,
     max: LightConfig,
 ) -> Option<Vec<u8>> {
+    if !lights.config(fog.is_some()).within(max) {
+        return None;
+    }
     let mut out = Vec::with_capacity(uber_lights_size(max));
     out.extend(uniform_bytes(&LightsHeader {
         ambient: v3(ambient),
@@ -174,9 +177,6 @@ pub fn uber_lights_bytes(
     for (i, k) in KINDS.iter().enumerate() {
         let n = lights.count(k.kind);
         let room = max.count(k.kind) as usize;
-        if n > room {
-            return None;
-        }
         for light in lights.of_kind(k.kind) {
             out.extend(light.gpu_bytes());
         }

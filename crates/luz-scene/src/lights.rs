@@ -191,6 +191,23 @@ pub(crate) fn convert_all<T: RawLight>(
     Ok(())
 }
 
+/// The fields a point and a spot light share, table `f`: `position` (checked against f32's
+/// distances with the light's reach), `intensity` (default [`defaults::INTENSITY`]) and
+/// `attenuation`.
+fn emitter(
+    cx: &Ctx<'_>,
+    f: &str,
+    position: &RawV3,
+    intensity: &Option<RawV3>,
+    attenuation: &Option<RawV3>,
+) -> R<(DVec3, DVec3, DVec3)> {
+    let intensity = cx.vec3_or(intensity, &format!("{f}.intensity"), defaults::INTENSITY)?;
+    let attenuation = cx.attenuation(attenuation, &format!("{f}.attenuation"))?;
+    let field = format!("{f}.position");
+    let position = cx.light_position(position, &field, intensity, attenuation)?;
+    Ok((position, intensity, attenuation))
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawPointLight {
@@ -201,15 +218,10 @@ pub(crate) struct RawPointLight {
 
 impl RawLight for RawPointLight {
     fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light> {
-        let intensity = cx.vec3_or(
-            &self.intensity,
-            &format!("{f}.intensity"),
-            defaults::INTENSITY,
-        )?;
-        let attenuation = cx.attenuation(&self.attenuation, &format!("{f}.attenuation"))?;
-        let field = format!("{f}.position");
+        let (position, intensity, attenuation) =
+            emitter(cx, f, &self.position, &self.intensity, &self.attenuation)?;
         Ok(Light::Point(PointLight {
-            position: cx.light_position(&self.position, &field, intensity, attenuation)?,
+            position,
             intensity,
             attenuation,
         }))
@@ -248,14 +260,8 @@ pub(crate) struct RawSpotLight {
 
 impl RawLight for RawSpotLight {
     fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light> {
-        let intensity = cx.vec3_or(
-            &self.intensity,
-            &format!("{f}.intensity"),
-            defaults::INTENSITY,
-        )?;
-        let attenuation = cx.attenuation(&self.attenuation, &format!("{f}.attenuation"))?;
-        let field = format!("{f}.position");
-        let position = cx.light_position(&self.position, &field, intensity, attenuation)?;
+        let (position, intensity, attenuation) =
+            emitter(cx, f, &self.position, &self.intensity, &self.attenuation)?;
         let direction = cx.direction(&self.direction, &format!("{f}.direction"))?;
         let hf = format!("{f}.half_angle");
         let half_angle = cx.num(&self.half_angle, &hf)?;

@@ -245,10 +245,7 @@ impl Variant {
 
 /// Whether the uber-shader (compiled at [`UBER_MAX`]) can draw `scene`.
 pub fn fits_uber(scene: &luz_scene::Scene) -> bool {
-    let config = scene.light_config();
-    LightKind::ALL
-        .iter()
-        .all(|&k| config.count(k) <= UBER_MAX.count(k))
+    scene.light_config().within(UBER_MAX)
 }
 
 /// The approximations that no shader implements, and why: reported rather than left out.
