@@ -5,6 +5,14 @@
 // read from the uniform block at run time (`counts`: point, directional, spot, fog on). The
 // lighting is the same lighting.glsl and shade.glsl as phong.frag's: only the loop bounds and
 // the fog test differ. cargo xtask tradeoff times it against the specialized phong.frag.
+//
+// The maxima are the file's own choice (luz-render's UBER_MAX says the same, and a test holds
+// the two together): set here unconditionally, they are not spanned by validate's matrix, so
+// the uber-shader is one permutation, as it is one shader for every scene.
+#define NUM_PLIGHTS 256
+#define NUM_DLIGHTS 16
+#define NUM_SLIGHTS 16
+#define FOG 1
 
 #define PLIGHTS_COUNT min(lights.counts.x, NUM_PLIGHTS)
 #define DLIGHTS_COUNT min(lights.counts.y, NUM_DLIGHTS)

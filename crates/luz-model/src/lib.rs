@@ -14,11 +14,13 @@
 //! the reference may all use it.
 
 pub mod config;
+pub mod cull;
 pub mod gpu;
 pub mod kinds;
 pub mod tier;
 
 pub use config::LightConfig;
+pub use cull::Reach;
 pub use tier::{Approximation, CULL_EPSILON, GpuTier, Shading, Tier, UnknownTier};
 // Every name of the table, so that a new kind's view-space struct needs no line here.
 pub use kinds::*;

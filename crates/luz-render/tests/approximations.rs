@@ -89,3 +89,59 @@ fn approximations_without_a_shader_are_refused() {
         assert_eq!(err.exit_code(), 2);
     }
 }
+
+#[test]
+fn culling_per_object_leaves_out_only_lights_below_epsilon_on_every_vertex() {
+    // Each small object of many-lights is out of reach of a good part of the 64 lights (24 to
+    // 34 of them when this was written); the floor, whose bounding sphere holds every light,
+    // keeps them all.
+    let scene = common::scene("many-lights");
+    let per_mesh = luz_render::lights_per_mesh(&scene);
+    assert_eq!(per_mesh.len(), scene.meshes.len());
+    let all = scene.lights_in_view_space();
+    assert_eq!(per_mesh[0].culled, 0, "the floor lost a light");
+    let culled: usize = per_mesh.iter().map(|m| m.culled).sum();
+    assert!(
+        per_mesh[1..].iter().all(|m| m.culled > all.len() / 4),
+        "{:?}",
+        per_mesh.iter().map(|m| m.culled).collect::<Vec<_>>()
+    );
+    // Held independently of the bounding sphere: every light left out of a mesh contributes
+    // less than ε (f64, luz-reference's attenuation) at every vertex of that mesh.
+    for (i, m) in per_mesh.iter().enumerate() {
+        let mesh = &scene.meshes[i];
+        let mv = scene.model_view_matrix(i);
+        let points: Vec<_> = mesh
+            .shape
+            .mesh()
+            .positions
+            .iter()
+            .map(|p| mv.transform_point3(*p))
+            .collect();
+        let strongest = |l: &luz_model::ViewLight| {
+            (l.intensity() * (mesh.material.kd + mesh.material.ks)).max_element()
+        };
+        for light in all.iter().filter(|l| !m.lights.iter().any(|k| k == *l)) {
+            let (position, k) = light.position_and_attenuation().unwrap();
+            for p in &points {
+                let c =
+                    strongest(light) * luz_reference::lights::attenuation(k, p.distance(position));
+                assert!(
+                    c < CULL_EPSILON,
+                    "mesh {i}: a culled light gives {c} at {p}"
+                );
+            }
+        }
+    }
+    eprintln!("culling per object: {culled} light-mesh pairs left out");
+    // And the frame is drawn with more than one permutation.
+    let gpu = common::gpu();
+    let checked = luz_render::check_scene(gpu, &scene).unwrap();
+    let tier = Tier::Fragment
+        .gpu()
+        .unwrap()
+        .with(Some(Approximation::Cull));
+    let shaders = luz_render::Shaders::compile_tier(checked.config(), tier).unwrap();
+    let draw = luz_render::SceneDraw::new(gpu, &checked, shaders, ColorFormat::Rgba8Unorm).unwrap();
+    assert!(draw.renderers().len() > 1, "one pipeline for every mesh");
+}

@@ -70,3 +70,13 @@ fn a_scene_beyond_the_uber_shaders_maxima_is_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn the_uber_shader_fixes_the_maxima_the_renderer_lays_its_block_out_for() {
+    // uber.frag sets its counts itself (one permutation, not spanned by validate's matrix);
+    // UBER_MAX is what the Lights block's bytes are written for. The two must agree.
+    let shaders = Shaders::compile_uber(1).unwrap();
+    assert_eq!(shaders.fragment.permutation.lights, Some(UBER_MAX));
+    assert_eq!(shaders.fragment.permutation.name, "default");
+    assert_eq!(shaders.fragment.permutation.fixed.len(), 4);
+}

@@ -15,7 +15,7 @@ use crate::{DEFAULT_MAX_LIGHTS, Planned, ShaderSet, plan};
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
 /// default scene's permutation, the largest of the default matrix, the vertex shader, the
 /// Gouraud (vertex tier) pair in the default scene's permutation, the lighting probe with one
-/// light of each type, the uber-shader at the matrix's maxima, and the approximations (culling,
+/// light of each type, the uber-shader (at its own maxima), and the approximations (culling,
 /// Blinn-Phong) in the default scene's permutation.
 pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
     ("gouraud.frag", "default"),
@@ -31,7 +31,7 @@ pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
     ("phong_blinn.frag", "p2-d1-s1-fog"),
     ("phong_cull.frag", "p2-d1-s1-fog"),
     ("probe.comp", "p1-d1-s1-fog"),
-    ("uber.frag", "p3-d3-s3-fog"),
+    ("uber.frag", "default"),
 ];
 
 /// Where the snapshot files are, relative to the workspace root.

@@ -8,10 +8,11 @@ fn every_default_permutation_is_valid() {
     let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
     assert_eq!(
         planned.len(),
-        770,
+        643,
         "128 permutations each of phong.frag, its approximations phong_cull.frag and \
-         phong_blinn.frag, gouraud.vert (the vertex tier), uber.frag and the lighting probe; \
-         phong.vert and gouraud.frag, which use no light define"
+         phong_blinn.frag, gouraud.vert (the vertex tier) and the lighting probe; one each of \
+         phong.vert and gouraud.frag, which use no light define, and of uber.frag, which fixes \
+         its own counts"
     );
     let outcomes = check_all(&set, &planned, &ExternalTools::default(), &|| {});
     let report = luz_shader::Report::new(&set, outcomes);

@@ -12,8 +12,8 @@
 
 use luz_shader::source::expand;
 use luz_shader::{
-    Code, ExternalTools, LightConfig, LightKind, Permutation, Planned, ShaderSet, Stage,
-    UsedDefines, check_one, scan,
+    Code, ExternalTools, LightConfig, LightKind, Permutation, Planned, ShaderSet, Stage, check_one,
+    define_use, scan,
 };
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -145,7 +145,10 @@ fn check(stage: Stage, source: Vec<u8>) -> Vec<luz_shader::Diagnostic> {
         .with(LightKind::Directional, 1)
         .with(LightKind::Spot, 1)
         .with_fog(true);
-    let permutation = Permutation::with_lights(&name, UsedDefines::ALL, lights);
+    // As validate plans it: the defines the file leaves open at p1-d1-s1-fog, those it sets
+    // itself (uber.frag's maxima) as it sets them.
+    let (used, fixed) = define_use(&set, &name);
+    let permutation = Permutation::with_lights(&name, used, lights).fixed_by_file(fixed);
     let planned = Planned {
         stage,
         permutation,

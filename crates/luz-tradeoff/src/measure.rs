@@ -6,8 +6,7 @@ use std::time::{Duration, Instant};
 
 use luz_reference::{ReferenceImage, ReferenceOptions, Shading, render};
 use luz_render::{
-    ColorFormat, FrameTimer, Gpu, GpuTier, RenderError, Renderer, SceneBuffers, Shaders, Target,
-    check_scene,
+    ColorFormat, FrameTimer, Gpu, GpuTier, RenderError, SceneDraw, Shaders, Target, check_scene,
 };
 use luz_scene::Scene;
 
@@ -101,8 +100,7 @@ impl ShaderChoice {
 /// A GPU configuration ready to draw: its pipeline, buffers and target, and its first frame
 /// (which also compiles the driver's shaders: it is neither timed nor warm).
 pub struct Prepared {
-    renderer: Renderer,
-    buffers: SceneBuffers,
+    draw: SceneDraw,
     target: Target,
     compile_ms: f64,
     image: Vec<u8>,
@@ -122,11 +120,11 @@ pub fn prepare(
         ShaderChoice::Specialized => Shaders::compile_tier(checked.config(), tier)?,
         ShaderChoice::Uber => Shaders::compile_uber(tier.samples)?,
     };
-    let compile_ms = ms(shaders.compile_time);
-    let renderer = Renderer::from_shaders(gpu, shaders, format)?;
-    let buffers = SceneBuffers::new(gpu, &renderer, &checked)?;
+    // Under culling per object, the other permutations are compiled by SceneDraw::new.
+    let draw = SceneDraw::new(gpu, &checked, shaders, format)?;
+    let compile_ms = ms(draw.compile_time());
     let target = Target::multisampled(gpu, scene.width, scene.height, format, tier.samples)?;
-    let first = renderer.draw(gpu, &buffers, &target)?;
+    let first = draw.draw(gpu, &target)?;
     Ok(Prepared {
         image: first
             .image
@@ -134,8 +132,7 @@ pub fn prepare(
             .map(<[u8]>::to_vec)
             .unwrap_or_default(),
         warm: first.time,
-        renderer,
-        buffers,
+        draw,
         target,
         compile_ms,
     })
@@ -143,9 +140,7 @@ pub fn prepare(
 
 impl Prepared {
     fn frame(&self, gpu: &Gpu, timer: Option<&FrameTimer>) -> Result<(f64, f64), RenderError> {
-        let t = self
-            .renderer
-            .time_frame(gpu, &self.buffers, &self.target, timer)?;
+        let t = self.draw.time_frame(gpu, &self.target, timer)?;
         Ok((ms(t.gpu.unwrap_or(t.wall)), ms(t.wall)))
     }
 }
@@ -186,12 +181,12 @@ pub fn interleaved(
     let mut out = Vec::with_capacity(configs.len());
     for ((c, t), w) in configs.iter().zip(times).zip(walls) {
         let wall = median(w);
-        let read = c.renderer.draw(gpu, &c.buffers, &c.target)?;
+        let read = c.draw.draw(gpu, &c.target)?;
         out.push(Measured {
             image: c.image.clone(),
             frame_ms: median(t),
             frames: rounds,
-            pipeline_ms: ms(c.renderer.pipeline_time()),
+            pipeline_ms: ms(c.draw.pipeline_time()),
             compile_ms: c.compile_ms,
             readback_ms: (ms(read.time) - wall).max(0.0),
         });

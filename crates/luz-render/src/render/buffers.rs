@@ -3,6 +3,7 @@
 
 use std::time::{Duration, Instant};
 
+use luz_model::ViewLights;
 use luz_scene::Scene;
 use luz_shader::LightConfig;
 use wgpu::util::DeviceExt;
@@ -150,9 +151,41 @@ impl SceneBuffers {
         renderer: &Renderer,
         scene: &CheckedScene<'_>,
     ) -> Result<SceneBuffers, RenderError> {
+        let lights_bytes = lights_for(renderer, scene)?;
+        let meshes: Vec<usize> = (0..scene.meshes.len()).collect();
+        SceneBuffers::upload(gpu, renderer, scene, lights_bytes, &meshes)
+    }
+
+    /// Uploads the meshes `meshes` of `scene` with `lights` only (a subset of the scene's, in
+    /// view space) in their `Lights` block, for `renderer` compiled for exactly those lights:
+    /// a part of a frame under culling per object.
+    pub fn for_meshes(
+        gpu: &Gpu,
+        renderer: &Renderer,
+        scene: &CheckedScene<'_>,
+        lights: &ViewLights,
+        meshes: &[usize],
+    ) -> Result<SceneBuffers, RenderError> {
+        let config = lights.config(scene.fog.is_some());
+        if renderer.specialization != Specialization::Specialized || config != renderer.config {
+            return Err(RenderError::PermutationMismatch {
+                scene: config.name(),
+                pipeline: renderer.config.name(),
+            });
+        }
+        let bytes = uniforms::lights_bytes(scene.ambient, lights, scene.fog.as_ref());
+        SceneBuffers::upload(gpu, renderer, scene, bytes, meshes)
+    }
+
+    fn upload(
+        gpu: &Gpu,
+        renderer: &Renderer,
+        scene: &CheckedScene<'_>,
+        lights_bytes: Vec<u8>,
+        mesh_indices: &[usize],
+    ) -> Result<SceneBuffers, RenderError> {
         let start = Instant::now();
         let config = renderer.config;
-        let lights_bytes = lights_for(renderer, scene)?;
         let scene = scene.scene();
         let camera_bytes = uniform_bytes(&CameraUniform::of(scene));
         for (block, bytes, expected) in [
@@ -191,8 +224,9 @@ impl SceneBuffers {
                     },
                 ],
             });
-            let meshes = (0..scene.meshes.len())
-                .map(|i| upload_mesh(device, renderer, scene, i))
+            let meshes = mesh_indices
+                .iter()
+                .map(|&i| upload_mesh(device, renderer, scene, i))
                 .collect();
             (camera, lights, frame_group, meshes)
         })?;

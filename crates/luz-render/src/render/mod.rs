@@ -16,6 +16,8 @@
 //! [`render_scene`] and [`render_to_file`] do all of it for one scene, after [`check_scene`].
 
 pub mod buffers;
+pub mod draw;
+pub mod objects;
 pub mod pipeline;
 pub mod shaders;
 pub mod target;
@@ -34,6 +36,8 @@ use crate::uniforms;
 use luz_model::{GpuTier, KINDS, KindInfo, LightConfig};
 
 pub use buffers::SceneBuffers;
+pub use draw::SceneDraw;
+pub use objects::{MeshLights, bounding_sphere, lights_per_mesh};
 pub use pipeline::{BlockSizes, DEPTH_FORMAT, FrameTime, FrameTimer, Renderer};
 pub use shaders::{
     FRAGMENT_SHADER, FRAGMENT_TIER, PendingShaders, Shaders, Specialization, UBER_MAX, UBER_SHADER,
@@ -266,18 +270,17 @@ pub fn render_scene_with(
     shaders: Shaders,
 ) -> Result<Rendered, RenderError> {
     let samples = shaders.tier.samples;
-    let renderer = Renderer::from_shaders(gpu, shaders, format)?;
-    let buffers = SceneBuffers::new(gpu, &renderer, scene)?;
+    let draw = SceneDraw::new(gpu, scene, shaders, format)?;
     let target = Target::multisampled(gpu, scene.width, scene.height, format, samples)?;
-    let frame = renderer.draw(gpu, &buffers, &target)?;
+    let frame = draw.draw(gpu, &target)?;
     Ok(Rendered {
         image: frame.image,
         timings: Timings {
             adapter: None,
-            compile: renderer.compile_time(),
+            compile: draw.compile_time(),
             compile_overlapped: false,
-            pipeline: renderer.pipeline_time(),
-            upload: buffers.upload_time(),
+            pipeline: draw.pipeline_time(),
+            upload: draw.upload_time(),
             frame: frame.time,
             encode: None,
             write: None,

@@ -190,13 +190,7 @@ impl Renderer {
         scene: &SceneBuffers,
         target: &Target,
     ) -> Result<Frame, RenderError> {
-        let start = Instant::now();
-        let encoder = self.encode(gpu, scene, target, None)?;
-        let pixels = target.read_back(gpu, encoder)?;
-        Ok(Frame {
-            image: pixels,
-            time: start.elapsed(),
-        })
+        draw_parts(gpu, &[(self, scene)], target)
     }
 
     /// Draws one frame of `scene` into `target` without reading it back, and measures it: the
@@ -209,37 +203,11 @@ impl Renderer {
         target: &Target,
         timer: Option<&FrameTimer>,
     ) -> Result<FrameTime, RenderError> {
-        let mut encoder = self.encode(gpu, scene, target, timer)?;
-        if let Some(t) = timer {
-            t.resolve(&mut encoder);
-        }
-        let start = Instant::now();
-        scoped(gpu, "drawing the frame", || {
-            gpu.queue.submit([encoder.finish()]);
-        })?;
-        gpu.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::gpu("waiting for the frame", e))?;
-        let wall = start.elapsed();
-        let gpu_time = match timer {
-            Some(t) => Some(t.read(gpu)?),
-            None => None,
-        };
-        Ok(FrameTime {
-            wall,
-            gpu: gpu_time,
-        })
+        time_parts(gpu, &[(self, scene)], target, timer)
     }
 
-    /// The command encoder with one frame's render pass recorded (timestamps written around
-    /// it when `timer` is given).
-    fn encode(
-        &self,
-        gpu: &Gpu,
-        scene: &SceneBuffers,
-        target: &Target,
-        timer: Option<&FrameTimer>,
-    ) -> Result<wgpu::CommandEncoder, RenderError> {
+    /// Checks that this pipeline draws `scene` into `target`.
+    fn check_part(&self, scene: &SceneBuffers, target: &Target) -> Result<(), RenderError> {
         if target.format != self.format || target.samples != self.tier.samples {
             return Err(RenderError::FormatMismatch {
                 pipeline: (self.format, self.tier.samples),
@@ -252,35 +220,101 @@ impl Renderer {
                 pipeline: self.config.name(),
             });
         }
-        let device = &gpu.device;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("frame"),
-        });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("lighting"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target.attachment(),
-                    depth_slice: None,
-                    resolve_target: target.resolve_target(),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(scene.clear),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
+        Ok(())
+    }
+}
+
+/// One part of a frame: a pipeline and the buffers it draws (a whole scene, or the meshes
+/// that share a permutation under culling per object).
+pub(super) type Part<'a> = (&'a Renderer, &'a SceneBuffers);
+
+/// Draws one frame of `parts` (in one render pass, cleared to the first part's background)
+/// into `target` and reads it back.
+pub(super) fn draw_parts(
+    gpu: &Gpu,
+    parts: &[Part<'_>],
+    target: &Target,
+) -> Result<Frame, RenderError> {
+    let start = Instant::now();
+    let encoder = encode(gpu, parts, target, None)?;
+    let pixels = target.read_back(gpu, encoder)?;
+    Ok(Frame {
+        image: pixels,
+        time: start.elapsed(),
+    })
+}
+
+/// As [`Renderer::time_frame`] for a frame of `parts`.
+pub(super) fn time_parts(
+    gpu: &Gpu,
+    parts: &[Part<'_>],
+    target: &Target,
+    timer: Option<&FrameTimer>,
+) -> Result<FrameTime, RenderError> {
+    let mut encoder = encode(gpu, parts, target, timer)?;
+    if let Some(t) = timer {
+        t.resolve(&mut encoder);
+    }
+    let start = Instant::now();
+    scoped(gpu, "drawing the frame", || {
+        gpu.queue.submit([encoder.finish()]);
+    })?;
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::gpu("waiting for the frame", e))?;
+    let wall = start.elapsed();
+    let gpu_time = match timer {
+        Some(t) => Some(t.read(gpu)?),
+        None => None,
+    };
+    Ok(FrameTime {
+        wall,
+        gpu: gpu_time,
+    })
+}
+
+/// The command encoder with one frame's render pass recorded: each part's meshes with its
+/// pipeline and set 0 (timestamps written around the pass when `timer` is given).
+fn encode(
+    gpu: &Gpu,
+    parts: &[Part<'_>],
+    target: &Target,
+    timer: Option<&FrameTimer>,
+) -> Result<wgpu::CommandEncoder, RenderError> {
+    for (renderer, scene) in parts {
+        renderer.check_part(scene, target)?;
+    }
+    let clear = parts.first().map_or(wgpu::Color::BLACK, |(_, s)| s.clear);
+    let device = &gpu.device;
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("frame"),
+    });
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("lighting"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target.attachment(),
+                depth_slice: None,
+                resolve_target: target.resolve_target(),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &target.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
                 }),
-                timestamp_writes: timer.map(FrameTimer::pass_writes),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipeline);
+                stencil_ops: None,
+            }),
+            timestamp_writes: timer.map(FrameTimer::pass_writes),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        for (renderer, scene) in parts {
+            pass.set_pipeline(&renderer.pipeline);
             pass.set_bind_group(0, &scene.frame_group, &[]);
             for mesh in &scene.meshes {
                 pass.set_bind_group(1, &mesh.group, &[]);
@@ -289,8 +323,8 @@ impl Renderer {
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }
         }
-        Ok(encoder)
     }
+    Ok(encoder)
 }
 
 /// The time of one frame drawn by [`Renderer::time_frame`].
