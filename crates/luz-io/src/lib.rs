@@ -1,12 +1,15 @@
 //! luz-io: writing outputs atomically, for every command (images, `--emit` files, reports).
 //!
 //! A temporary file beside the target, then a rename, so that a failed or interrupted write
-//! never leaves a half-written file (or destroys the old one). It depends on nothing, so that
-//! `validate` writes its files without pulling in wgpu and every crate can use it.
+//! never leaves a half-written file (or destroys the old one). It depends on no crate of ours
+//! and on no GPU crate (only on signal-hook, on Unix), so that `validate` writes its files
+//! without pulling in wgpu and every crate can use it.
 //!
 //! The temporary of `out.png` is `.out.png.tmp-PID`, PID being the writing process. A process
-//! killed between the create and the rename (SIGKILL, or SIGTERM, which runs no destructor)
-//! cannot remove it; the first [`write_atomic`] of a later process into the same folder removes
+//! stopped by SIGTERM, SIGINT or SIGHUP between the create and the rename removes it on the
+//! spot: the first write installs a handler (signal-hook) that removes the temporaries being
+//! written and then lets the signal end the process as it would have. A process killed by
+//! SIGKILL cannot; the first [`write_atomic`] of a later process into the same folder removes
 //! every such temporary whose process is gone (on Linux, where `/proc` says which processes
 //! run; other systems keep them). Each folder is listed once per process, so that writing many
 //! files into one folder (`validate --emit`) stays linear.
@@ -20,21 +23,88 @@ use std::sync::Mutex;
 /// Temporaries left in that folder by processes that died mid-write are removed first (once
 /// per folder and process).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_with(path, |file| file.write_all(bytes))
+}
+
+/// As [`write_atomic`], the contents written by `write` into the temporary file (an encoder
+/// that streams its output).
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     let (dir, name) = dir_and_name(path);
     if first_write_into(dir) {
         remove_stale_temporaries(dir);
     }
     let tmp = temporary(dir, &name, std::process::id());
+    // Registered before it exists, so that a signal at any point of the write removes it.
+    in_flight::add(&tmp);
     let result = (|| {
         let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
+        write(&mut file)?;
         file.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
+    in_flight::remove(&tmp);
     result
+}
+
+/// The temporaries this process is writing, removed by a handler of SIGTERM, SIGINT and SIGHUP
+/// before the signal ends the process.
+mod in_flight {
+    use std::path::{Path, PathBuf};
+    use std::sync::Mutex;
+
+    static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+    fn temporaries() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+        TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    pub(super) fn add(tmp: &Path) {
+        install_handler();
+        temporaries().push(tmp.to_path_buf());
+    }
+
+    pub(super) fn remove(tmp: &Path) {
+        let mut all = temporaries();
+        if let Some(i) = all.iter().position(|t| t == tmp) {
+            all.swap_remove(i);
+        }
+    }
+
+    /// Once per process: a thread that waits for the signals (signal-hook's self-pipe, so
+    /// that the work is not done in the handler itself), removes the temporaries, and then
+    /// ends the process with the signal's default action, as if there were no handler.
+    #[cfg(unix)]
+    fn install_handler() {
+        use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+        static ONCE: std::sync::Once = std::sync::Once::new();
+        ONCE.call_once(|| {
+            let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGTERM, SIGINT, SIGHUP])
+            else {
+                return;
+            };
+            let spawned = std::thread::Builder::new()
+                .name("luz-io signals".into())
+                .spawn(move || {
+                    if let Some(signal) = signals.forever().next() {
+                        for tmp in temporaries().drain(..) {
+                            let _ = std::fs::remove_file(tmp);
+                        }
+                        let _ = signal_hook::low_level::emulate_default_handler(signal);
+                        std::process::exit(128 + signal);
+                    }
+                });
+            drop(spawned);
+        });
+    }
+
+    #[cfg(not(unix))]
+    fn install_handler() {}
 }
 
 /// The folder of `path` (`.` for a bare name) and its file name.
@@ -191,9 +261,9 @@ mod tests {
 
     #[cfg(target_os = "linux")]
     #[test]
-    fn a_writer_killed_by_sigterm_mid_write_leaves_a_temporary_that_the_next_write_removes() {
-        // A real writer: a shell that creates the temporary as write_atomic names it, then is
-        // killed by SIGTERM before its rename.
+    fn a_writer_that_could_not_clean_up_leaves_a_temporary_that_the_next_write_removes() {
+        // A writer that is not luz (no handler): a shell that creates the temporary as
+        // write_atomic names it, then is killed by SIGTERM before its rename.
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("scene.exr");
         let mut child = std::process::Command::new("sh")
@@ -222,5 +292,64 @@ mod tests {
         assert!(!left.exists());
         let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(names.len(), 1);
+    }
+
+    /// The slow writer of the test below, run in a child process (this test binary, again):
+    /// it starts writing `LUZ_IO_SLOW_WRITE` and never finishes.
+    #[test]
+    #[ignore = "run by a_luz_writer_stopped_by_a_signal_removes_its_temporary_on_the_spot"]
+    fn slow_writer() {
+        let Some(path) = std::env::var_os("LUZ_IO_SLOW_WRITE") else {
+            return;
+        };
+        let _ = write_atomic_with(Path::new(&path), |file| {
+            file.write_all(b"half")?;
+            std::thread::sleep(std::time::Duration::from_secs(30));
+            file.write_all(b" and the rest")
+        });
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_luz_writer_stopped_by_a_signal_removes_its_temporary_on_the_spot() {
+        use std::os::unix::process::ExitStatusExt;
+        for (signal, number) in [("TERM", 15), ("INT", 2)] {
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("scene.png");
+            std::fs::write(&path, b"old").unwrap();
+            let mut child = std::process::Command::new(std::env::current_exe().unwrap())
+                .args([
+                    "tests::slow_writer",
+                    "--exact",
+                    "--ignored",
+                    "--test-threads=1",
+                ])
+                .env("LUZ_IO_SLOW_WRITE", &path)
+                .stdout(std::process::Stdio::null())
+                .spawn()
+                .unwrap();
+            let tmp = temporary(dir.path(), "scene.png", child.id());
+            let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+            while std::fs::read(&tmp).map_or(true, |b| b != b"half")
+                && std::time::Instant::now() < deadline
+            {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+            }
+            assert!(
+                tmp.exists(),
+                "SIG{signal}: the writer never started its write"
+            );
+            let sent = std::process::Command::new("kill")
+                .args([&format!("-{signal}"), &child.id().to_string()])
+                .status()
+                .unwrap();
+            assert!(sent.success());
+            let status = child.wait().unwrap();
+            assert_eq!(status.signal(), Some(number), "SIG{signal}: {status:?}");
+            assert!(!tmp.exists(), "SIG{signal}: the temporary was left behind");
+            assert_eq!(std::fs::read(&path).unwrap(), b"old");
+            let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+            assert_eq!(names.len(), 1, "SIG{signal}: {names:?}");
+        }
     }
 }
