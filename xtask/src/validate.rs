@@ -125,6 +125,8 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
         External::Off => ExternalMode::Off,
     };
     let tools = ExternalTools::find(mode).map_err(Failure::usage)?;
+    // OpenGL GLSL needs glslangValidator as its front end, whatever --external says.
+    luz_shader::opengl::require_glslang(&set).map_err(Failure::usage)?;
 
     let bar = progress::bar(planned.len() as u64, "validating");
     // Each permutation's files are written as soon as it is checked (the first failure is

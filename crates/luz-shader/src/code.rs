@@ -29,13 +29,15 @@ pub enum Code {
     ReadBackSkipped,
     Glslang,
     SpirvVal,
+    OpenglGlsl,
+    OpenglPath,
     Internal,
     Snapshot,
 }
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 20] = [
+    pub const ALL: [Code; 22] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -54,6 +56,8 @@ impl Code {
         Code::ReadBackSkipped,
         Code::Glslang,
         Code::SpirvVal,
+        Code::OpenglGlsl,
+        Code::OpenglPath,
         Code::Internal,
         Code::Snapshot,
     ];
@@ -79,6 +83,8 @@ impl Code {
             Code::ReadBackSkipped => "read-back-skipped",
             Code::Glslang => "glslang",
             Code::SpirvVal => "spirv-val",
+            Code::OpenglGlsl => "opengl-glsl",
+            Code::OpenglPath => "opengl-path",
             Code::Internal => "internal",
             Code::Snapshot => "snapshot",
         }
@@ -110,6 +116,10 @@ impl Code {
             Code::ReadBackSkipped => "a warning: the SPIR-V of a large module was not read back",
             Code::Glslang => "glslangValidator -V rejects the expanded source",
             Code::SpirvVal => "spirv-val rejects the emitted SPIR-V",
+            Code::OpenglGlsl => "glslangValidator's OpenGL rules reject an OpenGL GLSL shader",
+            Code::OpenglPath => {
+                "the OpenGL path (glslang to SPIR-V, then naga) cannot carry an OpenGL GLSL shader"
+            }
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
             Code::Snapshot => "the emitted code differs from its reviewed snapshot",
         }
@@ -205,6 +215,22 @@ impl Code {
             Code::SpirvVal => {
                 "Khronos' spirv-val (--target-env vulkan1.1) rejects the SPIR-V that naga \
                  emitted: the module would be refused by a Vulkan driver."
+            }
+            Code::OpenglGlsl => {
+                "The shader is OpenGL GLSL (#version 330 core and the like: a version naga's \
+                 GLSL front end does not read), and glslangValidator, with its OpenGL rules, \
+                 rejects it: an error in the shader. The line is mapped back to the original \
+                 file; the column is that of the token glslang quotes."
+            }
+            Code::OpenglPath => {
+                "glslangValidator's OpenGL rules accept the OpenGL GLSL shader, but luz's path \
+                 for it cannot carry it on: glslang's relaxed Vulkan rules (-V -R) do not \
+                 compile it to SPIR-V (desktop GLSL before 140, the compatibility profile, ES \
+                 before 310), naga's SPIR-V front end cannot read what glslang produced \
+                 (samplers inside structs), or naga's validator rejects that module. A \
+                 limitation of the path, not an error in the shader. Also reported when \
+                 glslangValidator (Debian package glslang-tools), which the path needs, cannot \
+                 be run."
             }
             Code::Internal => {
                 "naga or luz panicked while checking this permutation. This is a bug in naga or \

@@ -276,7 +276,12 @@ fn compile_unguarded(
     expanded
         .check_bounds(set)
         .map_err(|d| with_source(Failure::many(vec![*d])))?;
-    let module = parse_glsl(set, stage, &expanded).map_err(with_source)?;
+    let module = if crate::opengl::is_opengl(&expanded) {
+        crate::opengl::front_end(set, stage, &expanded)
+    } else {
+        parse_glsl(set, stage, &expanded)
+    }
+    .map_err(with_source)?;
     let info =
         validate_module(set, &expanded, &module, targets.capabilities()).map_err(with_source)?;
     let reflection = Reflection::of(&module)

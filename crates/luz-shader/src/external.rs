@@ -76,7 +76,11 @@ impl ExternalTools {
     /// Runs every available tool on one compiled permutation.
     pub fn check(&self, set: &ShaderSet, compiled: &Compiled) -> Vec<Diagnostic> {
         let mut out = Vec::new();
-        if let Some(glslang) = &self.glslang {
+        // An OpenGL shader was compiled by glslang itself (crate::opengl): its strict Vulkan
+        // rules would refuse the loose uniforms that shader is allowed.
+        if let Some(glslang) = &self.glslang
+            && !crate::opengl::is_opengl(&compiled.expanded)
+        {
             out.extend(run_glslang(
                 glslang,
                 set,
@@ -115,7 +119,10 @@ fn find_on_path(name: &str) -> Option<PathBuf> {
 }
 
 /// Runs a command with `input` on its standard input; returns (success, stdout + stderr).
-fn run_with_input(mut command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
+pub(crate) fn run_with_input(
+    mut command: Command,
+    input: &[u8],
+) -> std::io::Result<(bool, String)> {
     let mut child = command
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -189,7 +196,7 @@ fn run_glslang(
 /// The expanded text with each `#line` directive made an empty line: glslang then reports the
 /// lines of the expanded text (which luz maps back to the files) instead of the numbers and
 /// source strings the directive sets. Every other line is as it was.
-fn without_line_directives(text: &str) -> String {
+pub(crate) fn without_line_directives(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut in_block = false;
     for line in text.lines() {
@@ -204,7 +211,7 @@ fn without_line_directives(text: &str) -> String {
 
 /// glslang reports a line of the expanded source and no column: map the line back, and point
 /// at the token it quotes (`'foo' : undeclared identifier`) when that is on the line.
-fn glslang_location(
+pub(crate) fn glslang_location(
     set: &ShaderSet,
     expanded: &Expanded,
     line: u32,

@@ -5,6 +5,8 @@
 //! - [`permutation`]: which define sets each shader is compiled with;
 //! - [`compile`]: naga's GLSL front end, validator, WGSL and SPIR-V back ends, and both outputs
 //!   read back and validated again;
+//! - [`opengl`]: OpenGL GLSL (`#version 330 core`) through glslangValidator to SPIR-V, then
+//!   naga's SPIR-V front end, in place of naga's GLSL front end;
 //! - [`external`]: `glslangValidator` and `spirv-val` as independent checks;
 //! - [`reflect`]: bindings and uniform-block layouts;
 //! - [`snapshot`]: the reviewed snapshots of the emitted code;
@@ -18,6 +20,7 @@ pub mod code;
 pub mod compile;
 pub mod diagnostic;
 pub mod external;
+pub mod opengl;
 pub mod permutation;
 pub mod reflect;
 pub mod report;
@@ -230,6 +233,7 @@ fn second_opinion(
     diagnostics: &mut [Diagnostic],
 ) {
     if diagnostics.is_empty()
+        || opengl::is_opengl(expanded)
         || !diagnostics
             .iter()
             .all(|d| NAGA_REJECTIONS.contains(&d.code))

@@ -1,0 +1,471 @@
+//! OpenGL GLSL in: `#version 330 core` and the like (loose `uniform` variables, no
+//! `layout(location)`, no bindings), which naga's GLSL front end does not read.
+//!
+//! Such a shader is recognized by its `#version` line ([`GlVersion::of`]) and taken through
+//! glslangValidator twice, in parallel: once with its OpenGL rules (an error there is an error
+//! in the shader, [`Code::OpenglGlsl`], at its original file and line), and once with its
+//! relaxed Vulkan rules (`-V -R --auto-map-locations --auto-map-bindings`) to SPIR-V, which
+//! naga's SPIR-V front end reads. The module then goes through the same stages as a Vulkan
+//! GLSL shader's (validation, WGSL and SPIR-V out, both read back). What the path cannot carry
+//! although glslang's OpenGL rules accept it (a version glslang does not compile to SPIR-V,
+//! samplers inside structs that naga's SPIR-V front end cannot read) is [`Code::OpenglPath`]: a
+//! limitation of the path, not an error in the shader.
+//!
+//! glslangValidator is required for this path (Debian package [`GLSLANG_PACKAGE`]), whatever
+//! `--external` says: it is the front end here, not an independent check.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+
+use crate::code::Code;
+use crate::compile::{Failure, MAX_SPIRV_READ_BACK_FUNCTIONS, spirv_in_options};
+use crate::diagnostic::{Diagnostic, Location};
+use crate::external::{glslang_location, run_with_input, without_line_directives};
+use crate::scan;
+use crate::source::{Expanded, ShaderSet, Stage, expand};
+
+/// The Debian package that brings glslangValidator.
+pub const GLSLANG_PACKAGE: &str = "glslang-tools";
+
+/// glslangValidator's arguments for the relaxed Vulkan path: OpenGL-style GLSL to SPIR-V, with
+/// the default uniform block, locations and bindings assigned by glslang.
+pub const RELAXED_VULKAN_ARGS: &[&str] =
+    &["-V", "-R", "--auto-map-locations", "--auto-map-bindings"];
+
+/// The `#version` line of a shader that is OpenGL (or OpenGL ES) GLSL rather than the Vulkan
+/// GLSL naga reads (440, 450 or 460, no profile or `core`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GlVersion {
+    pub number: u32,
+    /// `core`, `compatibility`, `es`, or none.
+    pub profile: Option<String>,
+}
+
+/// The desktop GLSL versions.
+const DESKTOP: &[u32] = &[
+    110, 120, 130, 140, 150, 330, 400, 410, 420, 430, 440, 450, 460,
+];
+/// The OpenGL ES GLSL versions (100 has no profile, the others `es`).
+const ES: &[u32] = &[100, 300, 310, 320];
+
+impl GlVersion {
+    /// The version of `text` (its first `#version` directive outside comments), when it is
+    /// OpenGL GLSL: a desktop version naga does not read (110 … 430, with no profile, `core`
+    /// or `compatibility`), any desktop version with `compatibility`, or an ES version. `None`
+    /// for what naga reads, for a file without `#version`, and for a version or profile that
+    /// is no GLSL's (naga reports those).
+    pub fn of(text: &str) -> Option<GlVersion> {
+        let mut in_block = false;
+        for line in text.lines() {
+            let code = scan::blank_comments(line, &mut in_block);
+            let Some((name, rest)) = scan::directive(&code) else {
+                continue;
+            };
+            if name != "version" {
+                continue;
+            }
+            let mut words = rest.split_whitespace();
+            let number: u32 = words.next()?.parse().ok()?;
+            let profile = words.next().map(str::to_string);
+            if words.next().is_some() {
+                return None;
+            }
+            let version = GlVersion { number, profile };
+            return version.is_opengl().then_some(version);
+        }
+        None
+    }
+
+    fn is_opengl(&self) -> bool {
+        match self.profile.as_deref() {
+            None if self.number == 100 => true,
+            None | Some("core") => {
+                DESKTOP.contains(&self.number) && !matches!(self.number, 440 | 450 | 460)
+            }
+            Some("compatibility") => DESKTOP.contains(&self.number),
+            Some("es") => ES.contains(&self.number) && self.number != 100,
+            Some(_) => false,
+        }
+    }
+}
+
+impl std::fmt::Display for GlVersion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.profile {
+            Some(p) => write!(f, "#version {} {p}", self.number),
+            None => write!(f, "#version {}", self.number),
+        }
+    }
+}
+
+/// Whether an expanded shader takes the OpenGL path.
+pub fn is_opengl(expanded: &Expanded) -> bool {
+    GlVersion::of(&expanded.text).is_some()
+}
+
+/// The entry points of `set` that are OpenGL GLSL (their expansion without defines; one whose
+/// expansion fails is not counted: its failure is reported as any shader's).
+pub fn opengl_entries(set: &ShaderSet) -> Vec<String> {
+    set.entry_points()
+        .into_iter()
+        .filter(|(entry, _)| expand(set, entry, &[]).is_ok_and(|e| is_opengl(&e)))
+        .map(|(entry, _)| entry)
+        .collect()
+}
+
+/// glslangValidator on PATH (looked up once per process).
+pub fn glslang() -> Result<&'static Path, String> {
+    static FOUND: OnceLock<Option<PathBuf>> = OnceLock::new();
+    FOUND
+        .get_or_init(|| {
+            let path = std::env::var_os("PATH")?;
+            std::env::split_paths(&path)
+                .map(|dir| dir.join("glslangValidator"))
+                .find(|candidate| candidate.is_file())
+        })
+        .as_deref()
+        .ok_or_else(missing_glslang)
+}
+
+fn missing_glslang() -> String {
+    format!(
+        "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like) and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
+    )
+}
+
+/// The check a command makes before its run: when `set` holds OpenGL GLSL, glslangValidator
+/// must be on PATH. The error names the shaders and the package.
+pub fn require_glslang(set: &ShaderSet) -> Result<(), String> {
+    let entries = opengl_entries(set);
+    if entries.is_empty() {
+        return Ok(());
+    }
+    glslang().map(drop).map_err(|e| {
+        let shown: Vec<String> = entries.iter().map(|e| set.display_path(e)).collect();
+        format!("{e} (OpenGL GLSL: {})", shown.join(", "))
+    })
+}
+
+/// The front end of the OpenGL path: glslang's OpenGL check and its relaxed Vulkan compile of
+/// the expanded source, then naga's SPIR-V front end on that SPIR-V. Each error at its place in the original files.
+pub fn front_end(
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &Expanded,
+) -> Result<naga::Module, Failure> {
+    let version = GlVersion::of(&expanded.text).expect("an OpenGL shader");
+    let at_version = || version_line(set, expanded);
+    let limitation = |message: String| {
+        Diagnostic::error(Code::OpenglPath, message)
+            .at(at_version())
+            .with_note(
+                "glslangValidator's OpenGL rules accept the shader: this is a limitation of luz's OpenGL path (glslang to SPIR-V, then naga), not an error in the shader"
+            )
+    };
+    let tool = glslang().map_err(|e| {
+        failure(vec![
+            Diagnostic::error(Code::OpenglPath, e).at(at_version()),
+        ])
+    })?;
+    let input = without_line_directives(&expanded.text);
+    let spv_file = tempfile::Builder::new()
+        .prefix("luz-opengl-")
+        .suffix(".spv")
+        .tempfile()
+        .map_err(|e| {
+            failure(vec![Diagnostic::error(
+                Code::OpenglPath,
+                format!("cannot create a temporary file for glslang's SPIR-V: {e}"),
+            )])
+        })?;
+    let (opengl, vulkan) = std::thread::scope(|s| {
+        let opengl = s.spawn(|| {
+            let mut c = Command::new(tool);
+            c.args(["--stdin", "-S", stage.extension()]);
+            run_with_input(c, input.as_bytes())
+        });
+        let mut c = Command::new(tool);
+        c.args(RELAXED_VULKAN_ARGS)
+            .args(["--stdin", "-S", stage.extension(), "-o"])
+            .arg(spv_file.path());
+        let vulkan = run_with_input(c, input.as_bytes());
+        (opengl.join().expect("glslang's thread"), vulkan)
+    });
+    let cannot_run = |e: std::io::Error| {
+        failure(vec![Diagnostic::error(
+            Code::OpenglPath,
+            format!("cannot run {}: {e}", tool.display()),
+        )])
+    };
+    let (ok, text) = opengl.map_err(cannot_run)?;
+    let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
+    if !ok || !errors.is_empty() {
+        return Err(failure(or_whole(errors, Code::OpenglGlsl, &text)));
+    }
+    let (ok, text) = vulkan.map_err(cannot_run)?;
+    let errors = glslang_errors(set, expanded, Code::OpenglPath, &text);
+    if !ok || !errors.is_empty() {
+        let errors = or_whole(errors, Code::OpenglPath, &text);
+        return Err(failure(
+            errors
+                .into_iter()
+                .map(|d| {
+                    let message = format!(
+                        "glslang's relaxed Vulkan rules (-V -R) do not compile this {version} shader to SPIR-V: {}",
+                        d.message.trim_start_matches("glslangValidator: ")
+                    );
+                    let mut l = limitation(message);
+                    l.location = d.location.or(l.location);
+                    l
+                })
+                .collect(),
+        ));
+    }
+    let bytes = std::fs::read(spv_file.path()).map_err(|e| {
+        failure(vec![Diagnostic::error(
+            Code::OpenglPath,
+            format!("cannot read glslang's SPIR-V: {e}"),
+        )])
+    })?;
+    let functions = count_functions(&bytes);
+    if functions > MAX_SPIRV_READ_BACK_FUNCTIONS {
+        return Err(failure(vec![limitation(format!(
+            "glslang's SPIR-V of this shader has {functions} functions: naga's SPIR-V front end takes time and memory that grow with the square of the function count, so luz reads modules of up to {MAX_SPIRV_READ_BACK_FUNCTIONS} functions only"
+        ))]));
+    }
+    let module = naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
+        failure(vec![limitation(format!(
+            "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
+        ))
+        .with_note(
+            "naga's SPIR-V front end does not read every construct glslang emits: a sampler or an image inside a struct, for one (declare it as a uniform of its own)",
+        )])
+    })?;
+    // What naga reads from glslang's SPIR-V and its validator then rejects, whatever the
+    // capabilities, is the path's limitation; what only the targets lack is reported by the
+    // common validation stage, as for any shader.
+    if let Err(e) = Validator::new(ValidationFlags::all(), Capabilities::all()).validate(&module) {
+        return Err(failure(vec![limitation(format!(
+            "naga's validator rejects the module naga read from glslang's SPIR-V: {}",
+            error_with_cause(e.as_inner())
+        ))]));
+    }
+    Ok(module)
+}
+
+fn failure(diagnostics: Vec<Diagnostic>) -> Failure {
+    Failure {
+        diagnostics,
+        ..Failure::default()
+    }
+}
+
+/// The errors, or when glslang failed without a line luz can read, its whole output as one.
+fn or_whole(errors: Vec<Diagnostic>, code: Code, text: &str) -> Vec<Diagnostic> {
+    if !errors.is_empty() {
+        return errors;
+    }
+    vec![Diagnostic::error(
+        code,
+        format!("glslangValidator rejected the shader:\n{}", text.trim()),
+    )]
+}
+
+fn error_with_cause(e: &dyn std::error::Error) -> String {
+    let mut message = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        if c.source().is_none() {
+            message.push_str(&format!(": {c}"));
+        }
+        cur = c.source();
+    }
+    message
+}
+
+/// The `#version` line of the entry point: where a finding about the path (not about a line
+/// of the shader) is shown.
+fn version_line(set: &ShaderSet, expanded: &Expanded) -> Location {
+    expanded
+        .find_token(set, |t| t == "version")
+        .map(|l| {
+            // The whole directive: from `#` to the end of its line.
+            let start = l.range.start.saturating_sub(1);
+            let column = l.column.saturating_sub(1).max(1);
+            let text = set.text_lossy(&expanded.entry).unwrap_or_default();
+            let end = text[start.min(text.len())..]
+                .find('\n')
+                .map_or(text.len(), |i| start + i);
+            Location::new(l.file, l.line, column, start..end)
+        })
+        .unwrap_or_else(|| Location::new(set.display_path(&expanded.entry), 1, 1, 0..0))
+}
+
+/// glslang's `ERROR:` lines as diagnostics of `code`, each at its line of the original file
+/// (`ERROR: 0:12: 'foo' : undeclared identifier`, `ERROR: stdin:12: …`); an error without a
+/// line (`ERROR: #version: …`) at the `#version` line.
+pub fn glslang_errors(
+    set: &ShaderSet,
+    expanded: &Expanded,
+    code: Code,
+    text: &str,
+) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let Some(rest) = line.strip_prefix("ERROR: ") else {
+            continue;
+        };
+        let rest = rest.trim_end();
+        if rest.contains("compilation terminated")
+            || rest.ends_with("compilation errors.  No code generated.")
+            || rest.ends_with("compilation errors. No code generated.")
+        {
+            continue;
+        }
+        let mut parts = rest.splitn(3, ':');
+        let (first, second, third) = (parts.next(), parts.next(), parts.next());
+        let numbered = second.and_then(|n| n.trim().parse::<u32>().ok());
+        match (numbered, third) {
+            (Some(line_no), Some(message)) => {
+                let message = message.trim();
+                let mut d = Diagnostic::error(code, format!("glslangValidator: {message}"));
+                if let Some(loc) = glslang_location(set, expanded, line_no, message) {
+                    d = d.at(loc);
+                }
+                out.push(d);
+            }
+            _ => {
+                let message = match (first, second) {
+                    (Some(what), Some(why)) => format!("{}: {}", what.trim(), why.trim()),
+                    _ => rest.to_string(),
+                };
+                out.push(
+                    Diagnostic::error(code, format!("glslangValidator: {message}"))
+                        .at(version_line(set, expanded)),
+                );
+            }
+        }
+    }
+    out
+}
+
+/// The number of `OpFunction` instructions of a SPIR-V module (0 for what is not SPIR-V).
+fn count_functions(bytes: &[u8]) -> usize {
+    const OP_FUNCTION: u32 = 54;
+    let words: Vec<u32> = bytes
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect();
+    let mut i = 5;
+    let mut count = 0;
+    while i < words.len() {
+        let word_count = (words[i] >> 16) as usize;
+        if words[i] & 0xffff == OP_FUNCTION {
+            count += 1;
+        }
+        i += word_count.max(1);
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn version(text: &str) -> Option<(u32, Option<&'static str>)> {
+        GlVersion::of(text).map(|v| {
+            let p = v.profile.map(|p| &*Box::leak(p.into_boxed_str()));
+            (v.number, p)
+        })
+    }
+
+    #[test]
+    fn opengl_glsl_is_told_from_vulkan_glsl_by_its_version_and_profile() {
+        assert_eq!(version("#version 330 core\n"), Some((330, Some("core"))));
+        assert_eq!(
+            version("// a\n/* #version 450 */\n  #  version 120\n"),
+            Some((120, None))
+        );
+        assert_eq!(
+            version("#version 450 compatibility\n"),
+            Some((450, Some("compatibility")))
+        );
+        assert_eq!(version("#version 310 es\n"), Some((310, Some("es"))));
+        assert_eq!(version("#version 100\n"), Some((100, None)));
+        // naga's own, no version, and what is no GLSL's: not this path.
+        for text in [
+            "#version 450\n",
+            "#version 460 core\n",
+            "#version 440\n",
+            "void main() {}\n",
+            "#version 999\n",
+            "#version 330 smart\n",
+            "#version 450 es\n",
+            "#version 330 core extra\n",
+        ] {
+            assert_eq!(version(text), None, "{text}");
+        }
+    }
+
+    #[test]
+    fn functions_are_counted_in_spirv_words() {
+        let header = [0x0723_0203u32, 0x0001_0000, 0, 10, 0];
+        // OpFunction (5 words), OpFunctionEnd (1), OpFunction again.
+        let body = [
+            5 << 16 | 54,
+            1,
+            2,
+            0,
+            3,
+            1 << 16 | 56,
+            5 << 16 | 54,
+            1,
+            2,
+            0,
+            3,
+        ];
+        let bytes: Vec<u8> = header
+            .iter()
+            .chain(&body)
+            .flat_map(|w| w.to_le_bytes())
+            .collect();
+        assert_eq!(count_functions(&bytes), 2);
+        assert_eq!(count_functions(b"not spir-v"), 0);
+    }
+
+    #[test]
+    fn glslang_errors_are_placed_on_the_original_lines() {
+        let set = ShaderSet::from_files(
+            "s",
+            [
+                (
+                    "a.frag",
+                    "#version 330 core\n#include \"b.glsl\"\nvoid main() {}\n",
+                ),
+                ("b.glsl", "uniform vec3 c;\nfloat x = c;\n"),
+            ],
+        );
+        let e = expand(&set, "a.frag", &[("N".to_string(), "1".to_string())]).unwrap();
+        // Line 4 of the expansion (after the define luz wrote) is line 2 of b.glsl.
+        let text = "stdin\nERROR: 0:4: '=' :  cannot convert\nERROR: 0:4: '' : compilation terminated \nERROR: 2 compilation errors.  No code generated.\n";
+        let d = glslang_errors(&set, &e, Code::OpenglGlsl, text);
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert_eq!(d[0].code, Code::OpenglGlsl);
+        assert_eq!(d[0].position().as_deref(), Some("s/b.glsl:2:9"));
+        // An error without a line: at the `#version` line.
+        let d = glslang_errors(
+            &set,
+            &e,
+            Code::OpenglPath,
+            "ERROR: #version: compilation for SPIR-V does not support the compatibility profile\n",
+        );
+        assert_eq!(
+            d[0].message,
+            "glslangValidator: #version: compilation for SPIR-V does not support the compatibility profile"
+        );
+        assert_eq!(d[0].position().as_deref(), Some("s/a.frag:1:1"));
+    }
+}

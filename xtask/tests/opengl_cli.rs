@@ -1,0 +1,192 @@
+//! `cargo xtask validate` on OpenGL GLSL (`#version 330 core`, loose uniforms): the fixtures
+//! under `tests/fixtures/opengl/`, each checked by glslangValidator (its OpenGL rules, and its
+//! relaxed Vulkan rules to SPIR-V) and naga. glslangValidator runs on this path whatever
+//! `--external` says: it is the front end. Each fixture is a single permutation (two glslang
+//! runs), the valid one a small matrix.
+
+mod common;
+
+use std::path::Path;
+use std::process::Output;
+
+use common::xtask;
+use serde_json::Value;
+
+fn json_lines(out: &Output) -> Vec<Value> {
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
+        .collect()
+}
+
+/// (fixture folder, diagnostic code, file the finding is in, line, column)
+const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
+    // An error in an included file, after the defines luz writes: at its own line.
+    ("type-error", "opengl-glsl", "type-error/fog.glsl", 11, 13),
+    // On the line that uses the light define the file fixes.
+    ("undeclared", "opengl-glsl", "undeclared/point.frag", 16, 71),
+    // Valid OpenGL GLSL that the path cannot carry: shown at the `#version` line.
+    (
+        "sampler-struct",
+        "opengl-path",
+        "sampler-struct/textured.frag",
+        1,
+        1,
+    ),
+    ("version-120", "opengl-path", "version-120/old.frag", 1, 1),
+];
+
+#[test]
+fn each_opengl_fixture_exits_1_at_its_line_and_its_human_report_matches_its_snapshot() {
+    let snapshot_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/opengl");
+    let mut names = Vec::new();
+    for &(dir, code, file, line, column) in FIXTURES {
+        let path = format!("tests/fixtures/opengl/{dir}");
+        let args = ["validate", "--shaders", &path, "--external", "off"];
+        let out = xtask(&[&args[..], &["--format", "json"]].concat());
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{dir}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let lines = json_lines(&out);
+        let diagnostics: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "diagnostic").collect();
+        assert_eq!(diagnostics.len(), 1, "{dir}: {lines:?}");
+        let d = diagnostics[0];
+        assert_eq!(d["code"], code, "{dir}");
+        assert_eq!(d["file"], format!("tests/fixtures/opengl/{file}"), "{dir}");
+        assert_eq!(
+            (d["line"].as_u64(), d["column"].as_u64()),
+            (Some(line.into()), Some(column.into())),
+            "{dir}"
+        );
+        assert_eq!(lines.last().unwrap()["exit_code"], 1, "{dir}");
+
+        let human = xtask(&args);
+        assert_eq!(human.status.code(), Some(1), "{dir}");
+        insta::with_settings!({
+            snapshot_path => snapshot_dir.clone(),
+            prepend_module_to_snapshot => false,
+            omit_expression => true,
+        }, {
+            insta::assert_snapshot!(dir, String::from_utf8_lossy(&human.stdout));
+        });
+        names.push(format!("{dir}.snap"));
+    }
+    for entry in std::fs::read_dir(&snapshot_dir).unwrap() {
+        let file = entry.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(
+            names.contains(&file),
+            "unreferenced snapshot {file}: delete it or add its fixture"
+        );
+    }
+}
+
+#[test]
+fn a_limitation_of_the_path_is_not_reported_as_an_error_in_the_shader() {
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        "tests/fixtures/opengl/sampler-struct",
+        "--format",
+        "sarif",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let log: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let result = &log["runs"][0]["results"][0];
+    assert_eq!(result["ruleId"], "opengl-path");
+    let text = result["message"]["text"].as_str().unwrap();
+    assert!(
+        text.contains("naga's SPIR-V front end cannot read"),
+        "{text}"
+    );
+    let shown = String::from_utf8_lossy(
+        &xtask(&[
+            "validate",
+            "--shaders",
+            "tests/fixtures/opengl/sampler-struct",
+        ])
+        .stdout,
+    )
+    .into_owned();
+    assert!(shown.contains("not an error in the shader"), "{shown}");
+}
+
+#[test]
+fn the_practicals_lights_in_glsl_330_validate_over_the_matrix_and_emit_wgsl() {
+    let path = "tests/fixtures/opengl/lights";
+    // The light defines span the matrix for an OpenGL shader too: 2^3 counts × fog at N = 1.
+    let list = xtask(&["validate", "--shaders", path, "--max-lights", "1", "--list"]);
+    assert_eq!(list.status.code(), Some(0));
+    let listed = String::from_utf8_lossy(&list.stdout);
+    assert_eq!(
+        listed
+            .lines()
+            .filter(|l| l.starts_with("lights.frag"))
+            .count(),
+        16
+    );
+    assert!(listed.contains("p1-d1-s1-fog"), "{listed}");
+
+    // Checked at N = 0 (three permutations, six glslang runs); the lights themselves are
+    // compiled by crates/luz-shader/tests/opengl.rs.
+    let emit = tempfile::tempdir().unwrap();
+    let emit_dir = emit.path().to_str().unwrap();
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--max-lights",
+        "0",
+        "--external",
+        "require",
+        "--format",
+        "json",
+        "--emit",
+        emit_dir,
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let lines = json_lines(&out);
+    let summary = lines.last().unwrap();
+    assert_eq!(summary["permutations"], 3, "{summary}");
+    assert_eq!(summary["invalid"], 0, "{summary}");
+    for file in [
+        "lights.frag/p0-d0-s0-fog.wgsl",
+        "lights.frag/p0-d0-s0-fog.spv",
+        "lights.frag/p0-d0-s0-fog.glsl",
+        "lights.vert/default.wgsl",
+    ] {
+        assert!(emit.path().join(file).is_file(), "{file}");
+    }
+    let wgsl = std::fs::read_to_string(emit.path().join("lights.frag/p0-d0-s0-fog.wgsl")).unwrap();
+    assert!(wgsl.contains("@fragment"), "{wgsl}");
+}
+
+#[test]
+fn without_glslang_an_opengl_shader_is_a_missing_prerequisite_naming_its_package() {
+    let empty = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args([
+            "validate",
+            "--shaders",
+            "tests/fixtures/opengl/version-120",
+            "--external",
+            "off",
+        ])
+        .current_dir(common::root())
+        .env("PATH", empty.path())
+        .env_remove("CI")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("glslangValidator"), "{err}");
+    assert!(err.contains("glslang-tools"), "{err}");
+    assert!(err.contains("old.frag"), "{err}");
+}
