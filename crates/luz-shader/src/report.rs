@@ -23,6 +23,8 @@ pub struct Report {
     pub snapshots: Option<(usize, usize)>,
     /// An I/O error after the checks (a failed `--emit`): the run's exit code is then 2.
     pub io_error: Option<Box<str>>,
+    /// The entry points that are OpenGL GLSL (checked through glslangValidator, `opengl`).
+    pub opengl: Vec<String>,
 }
 
 impl Report {
@@ -37,6 +39,7 @@ impl Report {
             ..Report::default()
         };
         report.add_sources(set);
+        report.opengl = crate::opengl::opengl_entries(set);
         report
     }
 
@@ -133,9 +136,15 @@ impl Report {
         let shaders = self.shader_counts();
         let per_shader: Vec<String> = shaders
             .iter()
-            .map(|(s, n)| match self.fixed_of(s) {
-                Some(fixed) => format!("{s} ×{n}, {fixed} fixed by the file"),
-                None => format!("{s} ×{n}"),
+            .map(|(s, n)| {
+                let mut shown = match self.fixed_of(s) {
+                    Some(fixed) => format!("{s} ×{n}, {fixed} fixed by the file"),
+                    None => format!("{s} ×{n}"),
+                };
+                if self.opengl.iter().any(|o| o == s) {
+                    shown.push_str(", OpenGL GLSL through glslangValidator");
+                }
+                shown
             })
             .collect();
         let accepted = self.outcomes.iter().filter(|o| o.accepted).count();
