@@ -2,7 +2,7 @@
 //! under `tests/fixtures/opengl/`, each checked by glslangValidator (its OpenGL rules, and its
 //! relaxed Vulkan rules to SPIR-V) and naga. glslangValidator runs on this path whatever
 //! `--external` says: it is the front end. Each fixture is a single permutation (two glslang
-//! runs), the valid one a small matrix.
+//! runs; `type-error` two permutations), the valid one a small matrix.
 
 mod common;
 
@@ -21,7 +21,8 @@ fn json_lines(out: &Output) -> Vec<Value> {
 
 /// (fixture folder, diagnostic code, file the finding is in, line, column)
 const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
-    // An error in an included file, after the defines luz writes: at its own line.
+    // An error in an included file, below the `#define FOG 1` luz writes (FOG spans the
+    // matrix; only the `fog` permutation includes the error): at its own line.
     ("type-error", "opengl-glsl", "type-error/fog.glsl", 11, 13),
     // On the line that uses the light define the file fixes.
     ("undeclared", "opengl-glsl", "undeclared/point.frag", 16, 71),

@@ -286,22 +286,28 @@ fn error_with_cause(e: &dyn std::error::Error) -> String {
     message
 }
 
-/// The `#version` line of the entry point: where a finding about the path (not about a line
-/// of the shader) is shown.
+/// The `#version` line of the entry point, from its `#` to the end of the line: where a
+/// finding about the path (not about a line of the shader) is shown. Line 1 when there is none.
 fn version_line(set: &ShaderSet, expanded: &Expanded) -> Location {
-    expanded
-        .find_token(set, |t| t == "version")
-        .map(|l| {
-            // The whole directive: from `#` to the end of its line.
-            let start = l.range.start.saturating_sub(1);
-            let column = l.column.saturating_sub(1).max(1);
-            let text = set.text_lossy(&expanded.entry).unwrap_or_default();
-            let end = text[start.min(text.len())..]
-                .find('\n')
-                .map_or(text.len(), |i| start + i);
-            Location::new(l.file, l.line, column, start..end)
-        })
-        .unwrap_or_else(|| Location::new(set.display_path(&expanded.entry), 1, 1, 0..0))
+    let file = set.display_path(&expanded.entry);
+    let text = set.text_lossy(&expanded.entry).unwrap_or_default();
+    let mut in_block = false;
+    let mut start = 0;
+    for (index, line) in text.split_inclusive('\n').enumerate() {
+        let code = scan::blank_comments(line, &mut in_block);
+        if matches!(scan::directive(&code), Some(("version", _))) {
+            let indent = code.len() - code.trim_start().len();
+            let content = line.trim_end_matches(['\n', '\r']);
+            return Location::new(
+                file,
+                index as u32 + 1,
+                content[..indent].chars().count() as u32 + 1,
+                start + indent..start + content.len(),
+            );
+        }
+        start += line.len();
+    }
+    Location::new(file, 1, 1, 0..0)
 }
 
 /// glslang's `ERROR:` lines as diagnostics of `code`, each at its line of the original file
@@ -314,13 +320,17 @@ pub fn glslang_errors(
     text: &str,
 ) -> Vec<Diagnostic> {
     let mut out = Vec::new();
+    let terminated = text.contains("compilation terminated");
+    let mut last = None;
     for line in text.lines() {
         let Some(rest) = line.strip_prefix("ERROR: ") else {
             continue;
         };
         let rest = rest.trim_end();
-        if rest.contains("compilation terminated")
-            || rest.ends_with("compilation errors.  No code generated.")
+        if rest.contains("compilation terminated") {
+            break;
+        }
+        if rest.ends_with("compilation errors.  No code generated.")
             || rest.ends_with("compilation errors. No code generated.")
         {
             continue;
@@ -331,6 +341,12 @@ pub fn glslang_errors(
         match (numbered, third) {
             (Some(line_no), Some(message)) => {
                 let message = message.trim();
+                // When glslang gives up inside an `#if`, it reports `missing #endif` at the
+                // line it stopped on: an artefact of stopping, not of the shader.
+                if terminated && message.ends_with("missing #endif") && last == Some(line_no) {
+                    continue;
+                }
+                last = Some(line_no);
                 let mut d = Diagnostic::error(code, format!("glslangValidator: {message}"));
                 if let Some(loc) = glslang_location(set, expanded, line_no, message) {
                     d = d.at(loc);
@@ -450,7 +466,7 @@ mod tests {
         );
         let e = expand(&set, "a.frag", &[("N".to_string(), "1".to_string())]).unwrap();
         // Line 4 of the expansion (after the define luz wrote) is line 2 of b.glsl.
-        let text = "stdin\nERROR: 0:4: '=' :  cannot convert\nERROR: 0:4: '' : compilation terminated \nERROR: 2 compilation errors.  No code generated.\n";
+        let text = "stdin\nERROR: 0:4: '=' :  cannot convert\nERROR: 0:4: '' : missing #endif \nERROR: 0:4: '' : compilation terminated \nERROR: 3 compilation errors.  No code generated.\n";
         let d = glslang_errors(&set, &e, Code::OpenglGlsl, text);
         assert_eq!(d.len(), 1, "{d:?}");
         assert_eq!(d[0].code, Code::OpenglGlsl);
@@ -467,5 +483,16 @@ mod tests {
             "glslangValidator: #version: compilation for SPIR-V does not support the compatibility profile"
         );
         assert_eq!(d[0].position().as_deref(), Some("s/a.frag:1:1"));
+        assert_eq!(d[0].location.as_ref().unwrap().range, 0..17);
+    }
+
+    #[test]
+    fn the_version_line_is_found_after_comments_and_indentation() {
+        let text = "/* a\n#version 120 */\n  #version 330 core\nvoid main() {}\n";
+        let set = ShaderSet::from_files("s", [("a.frag", text)]);
+        let e = expand(&set, "a.frag", &[]).unwrap();
+        let l = version_line(&set, &e);
+        assert_eq!((l.line, l.column), (3, 3));
+        assert_eq!(&text[l.range], "#version 330 core");
     }
 }
