@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 a shader or scene is invalid (or a check failed), 2 usage or I/O
 //! errors and missing prerequisites.
 
+mod backends;
 mod ci;
 mod probe;
 mod progress;

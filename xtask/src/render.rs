@@ -9,18 +9,36 @@ use std::time::{Duration, Instant};
 use clap::ValueEnum;
 use luz_reference::{ReferenceOptions, render as reference_render};
 use luz_render::{
-    AdapterSummary, Approximation, Gpu, GpuTier, Image, OutputKind, RenderError, Shaders, Tier,
-    Timings, check_scene, render_to_file_with, save,
+    AdapterSummary, Approximation, Backend, Gpu, GpuOptions, GpuTier, Image, OutputKind,
+    RenderError, Shaders, Tier, Timings, check_scene, render_to_file_with, save,
 };
 use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
 
-use crate::{Failure, error_json, progress, workspace_root};
+use crate::{Failure, backends, error_json, progress, workspace_root};
 
 /// `--tier`'s parser: a tier's name, or the list of names.
 pub fn parse_tier(s: &str) -> Result<Tier, String> {
     s.parse()
         .map_err(|e: luz_render::UnknownTier| e.to_string())
+}
+
+/// `--backend`: one backend, or every one ([`backends`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BackendChoice {
+    One(Backend),
+    All,
+}
+
+/// `--backend`'s parser: `vulkan`, `gl` or `all`.
+pub fn parse_backend(s: &str) -> Result<BackendChoice, String> {
+    match s {
+        "all" => Ok(BackendChoice::All),
+        _ => s
+            .parse()
+            .map(BackendChoice::One)
+            .map_err(|_| format!("unknown backend `{s}`: the backends are vulkan, gl and all")),
+    }
 }
 
 /// `--approximation`'s parser.
@@ -75,6 +93,11 @@ pub struct Args {
     /// the first that works). WGPU_BACKEND restricts the backends.
     #[arg(long, value_name = "NAME", conflicts_with = "reference")]
     pub adapter: Option<String>,
+    /// The backend: vulkan, gl, or all (the scene on each backend the machine has, an image
+    /// each, `<out>.<backend>.png`, compared: largest difference, differing pixels, FLIP).
+    /// Wins over WGPU_BACKEND.
+    #[arg(long, value_name = "BACKEND", value_parser = parse_backend, conflicts_with = "reference")]
+    pub backend: Option<BackendChoice>,
     /// With --reference or --tier reference: N × N samples a pixel, averaged (anti-aliased
     /// ground truth).
     #[arg(long, value_name = "N", requires = "chosen_renderer", value_parser = clap::value_parser!(u32).range(1..=16))]
@@ -85,7 +108,7 @@ pub struct Args {
 }
 
 /// Why a render failed, kept structured until it is printed as text or as JSON.
-enum Problem {
+pub(crate) enum Problem {
     /// A failure without a place in a file (usage, I/O, a size on the command line).
     Plain(Failure),
     /// The scene file was rejected.
@@ -181,8 +204,13 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     match render(args) {
         Ok(done) => {
             match args.format {
-                Format::Human => println!("{}", done.line),
-                Format::Json => println!("{}", done.json),
+                Format::Human if !done.line.is_empty() => println!("{}", done.line),
+                Format::Human => {}
+                Format::Json => {
+                    for v in &done.json {
+                        println!("{v}");
+                    }
+                }
             }
             Ok(())
         }
@@ -201,15 +229,17 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     }
 }
 
-/// A finished render: the human summary line and the `render` JSON object.
-struct Done {
-    line: String,
-    json: Value,
+/// A finished render: the human summary line (lines printed as they came are not in it) and
+/// the JSON objects (a `render` object; under `--backend all`, one per backend, then the
+/// `skipped` and `comparison` objects).
+pub(crate) struct Done {
+    pub line: String,
+    pub json: Vec<Value>,
 }
 
 /// What a renderer reports: the file and its size, the adapter (GPU only), the timings.
-struct Written {
-    path: PathBuf,
+pub(crate) struct Written {
+    pub path: PathBuf,
     bytes: u64,
     adapter: Option<AdapterSummary>,
     timings: Value,
@@ -233,7 +263,7 @@ fn render(args: &Args) -> Result<Done, Problem> {
             (root.join(DEFAULT_OUT_DIR).join(format!("{stem}.png")), true)
         }
     };
-    let kind = OutputKind::from_path(&out)?;
+    OutputKind::from_path(&out)?;
     // A folder that is not there fails now, not after the render.
     if let Some(dir) = out
         .parent()
@@ -258,6 +288,13 @@ fn render(args: &Args) -> Result<Done, Problem> {
         (false, Some(t)) => t,
         (false, None) => scene.render.tier,
     };
+    if args.backend.is_some() && tier == Tier::Reference {
+        return Err(Failure::usage(
+            "--backend is for the GPU tiers (vertex, fragment, msaa4); this render is the \
+             reference tier",
+        )
+        .into());
+    }
     let written = match tier.gpu() {
         None if args.approximation.is_some() => {
             return Err(Failure::usage(
@@ -285,9 +322,41 @@ fn render(args: &Args) -> Result<Done, Problem> {
         Some(gpu_tier) => {
             let approximation = args.approximation.or(scene.render.approximation);
             let gpu_tier = gpu_tier.with(approximation);
-            render_gpu(args, &scene, gpu_tier, &out, default_out, human)?
+            let backend = match args.backend {
+                Some(BackendChoice::All) => {
+                    return backends::render_all(
+                        args,
+                        &scene,
+                        tier,
+                        gpu_tier,
+                        &out,
+                        default_out,
+                        started,
+                    );
+                }
+                Some(BackendChoice::One(b)) => Some(b),
+                None => None,
+            };
+            render_gpu(args, &scene, gpu_tier, &out, default_out, backend)?
         }
     };
+    let (line, json) = summary(args, &scene, tier, &written, started);
+    Ok(Done {
+        line,
+        json: vec![json],
+    })
+}
+
+/// The human line and the `render` object of a file written.
+pub(crate) fn summary(
+    args: &Args,
+    scene: &Scene,
+    tier: Tier,
+    written: &Written,
+    started: Instant,
+) -> (String, Value) {
+    let root = workspace_root();
+    let kind = OutputKind::from_path(&written.path).unwrap_or(OutputKind::Png);
     let path = shown(&written.path, &root);
     let elapsed = ms(started.elapsed());
     let line = format!(
@@ -323,20 +392,24 @@ fn render(args: &Args) -> Result<Done, Problem> {
         "timings_ms": written.timings,
         "total_ms": elapsed,
     });
-    Ok(Done { line, json })
+    (line, json)
 }
 
-fn render_gpu(
+/// The scene on the GPU to `out`, on `backend` when one is given (else as `WGPU_BACKEND` and
+/// luz's default order choose).
+pub(crate) fn render_gpu(
     args: &Args,
     scene: &Scene,
     tier: GpuTier,
     out: &Path,
     default_out: bool,
-    human: bool,
+    backend: Option<Backend>,
 ) -> Result<Written, Problem> {
+    let human = args.format == Format::Human;
     // naga compiles the scene's permutation while the driver starts.
     let shaders = Shaders::spawn(scene.light_config(), tier);
-    let gpu = Gpu::new(args.adapter.as_deref())?;
+    let options = GpuOptions::from_env(args.adapter.as_deref()).with_backend(backend);
+    let gpu = Gpu::with_options(&options)?;
     let adapter = gpu.adapter();
     if human {
         println!(
@@ -532,7 +605,7 @@ fn render_reference(
 }
 
 /// Creates the default output folder (`target/luz`), only once the scene has been accepted.
-fn prepare_out_dir(out: &Path, default_out: bool) -> Result<(), Failure> {
+pub(crate) fn prepare_out_dir(out: &Path, default_out: bool) -> Result<(), Failure> {
     if let (true, Some(dir)) = (default_out, out.parent()) {
         std::fs::create_dir_all(dir)
             .map_err(|e| Failure::usage(format!("cannot create {}: {e}", dir.display())))?;
@@ -545,7 +618,7 @@ fn file_size(path: &Path) -> u64 {
 }
 
 /// `path` relative to the workspace root when it is inside it.
-fn shown(path: &Path, root: &Path) -> String {
+pub(crate) fn shown(path: &Path, root: &Path) -> String {
     let root = root.canonicalize().unwrap_or_else(|_| root.to_path_buf());
     let full = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
     full.strip_prefix(&root)

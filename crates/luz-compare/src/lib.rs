@@ -368,6 +368,73 @@ pub fn flip(reference: &[u8], test: &[u8], width: u32, height: u32) -> (FlipStat
     (stats, map)
 }
 
+/// Two images compared over every pixel, as `cargo xtask render --backend all` reports the
+/// images of two backends: pixel statistics and FLIP of `b` against `a`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Comparison {
+    /// Every pixel compared.
+    pub pixels: PixelStats,
+    /// FLIP of `b` against `a`.
+    pub flip: FlipStats,
+}
+
+impl Comparison {
+    /// Pixels that differ in any channel.
+    pub fn differing(&self) -> usize {
+        self.pixels.compared - self.pixels.identical
+    }
+
+    /// One JSON object: `width`, `height`, `pixels`, `differing_pixels`, `max_difference`
+    /// (LSB), `flip_mean`, `flip_max`.
+    pub fn to_json(&self) -> String {
+        format!(
+            "{{\"width\":{},\"height\":{},\"pixels\":{},\"differing_pixels\":{},\"max_difference\":{},\"flip_mean\":{},\"flip_max\":{}}}",
+            self.pixels.width,
+            self.pixels.height,
+            self.pixels.compared,
+            self.differing(),
+            self.pixels.max_difference,
+            self.flip.mean,
+            self.flip.max
+        )
+    }
+}
+
+/// [`Comparison`] of two RGBA8 images of the same size.
+pub fn compare_images(a: &[u8], b: &[u8], width: u32, height: u32) -> Comparison {
+    Comparison {
+        pixels: compare_rgba8(b, a, None, width, height),
+        flip: flip(a, b, width, height).0,
+    }
+}
+
+/// [`Comparison`] of two image files (PNG), which must have the same size.
+pub fn compare_files(a: &Path, b: &Path) -> Result<Comparison, String> {
+    let read = |p: &Path| {
+        image::open(p)
+            .map(|i| i.to_rgba8())
+            .map_err(|e| format!("cannot read {}: {e}", p.display()))
+    };
+    let (x, y) = (read(a)?, read(b)?);
+    if x.dimensions() != y.dimensions() {
+        return Err(format!(
+            "{} is {}×{} and {} is {}×{}: only images of one size compare",
+            a.display(),
+            x.width(),
+            x.height(),
+            b.display(),
+            y.width(),
+            y.height()
+        ));
+    }
+    Ok(compare_images(
+        x.as_raw(),
+        y.as_raw(),
+        x.width(),
+        x.height(),
+    ))
+}
+
 /// The FLIP error map as an RGBA8 picture with FLIP's magma colour map.
 pub fn flip_picture(map: &[f32], width: u32, height: u32) -> Vec<u8> {
     let lut = nv_flip::magma_lut().to_vec();
@@ -546,6 +613,34 @@ mod tests {
         let d = difference_image(&a, &e, Some(&mask), 4, 2, 10);
         assert_eq!(&d[4..8], &[10, 0, 0, 255]);
         assert_eq!(&d[28..32], &[0, 0, 48, 255]);
+    }
+
+    #[test]
+    fn two_files_compare_over_every_pixel_and_print_as_json() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = image(8, 4, |x, y| [x as u8 * 20, y as u8 * 40, 90, 255]);
+        let mut b = a.clone();
+        b[4 * 5] += 3; // pixel (5, 0), red off by 3
+        b[4 * 9 + 2] += 1; // pixel (1, 1), blue off by 1
+        let (pa, pb) = (dir.path().join("a.png"), dir.path().join("b.png"));
+        for (p, px) in [(&pa, &a), (&pb, &b)] {
+            std::fs::write(p, encode_png(8, 4, px).unwrap()).unwrap();
+        }
+        let c = compare_files(&pa, &pb).unwrap();
+        assert_eq!((c.pixels.compared, c.differing()), (32, 2));
+        assert_eq!(c.pixels.max_difference, 3);
+        assert!(c.flip.max > 0.0 && c.flip.mean > 0.0, "{}", c.flip);
+        assert_eq!(compare_files(&pa, &pa).unwrap().flip.max, 0.0);
+        let json = c.to_json();
+        assert!(
+            json.starts_with(
+                r#"{"width":8,"height":4,"pixels":32,"differing_pixels":2,"max_difference":3,"flip_mean":"#
+            ),
+            "{json}"
+        );
+        std::fs::write(&pb, encode_png(4, 4, &a[..64]).unwrap()).unwrap();
+        let err = compare_files(&pa, &pb).unwrap_err();
+        assert!(err.contains("only images of one size compare"), "{err}");
     }
 
     #[test]

@@ -16,19 +16,26 @@ pub const INSTALL_HINT: &str = "install a Vulkan driver: on Debian/Ubuntu `apt-g
      mesa-vulkan-drivers` gives lavapipe, a software Vulkan device that needs no GPU; or install \
      your GPU's driver";
 
+/// What to install when `--backend gl` (or `WGPU_BACKEND=gl`) finds no adapter.
+pub const GL_INSTALL_HINT: &str = "install an OpenGL ES driver that EGL can open: on Debian/Ubuntu \
+     `apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri` gives llvmpipe, Mesa's software \
+     OpenGL, which needs no GPU; or install your GPU's driver";
+
 /// A failed render.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     /// wgpu found no adapter on any backend it tried.
     #[error(
-        "no graphics adapter found (backends tried: {backends}{env}); {INSTALL_HINT}",
-        env = from_env_note(.from_env)
+        "no graphics adapter found (backends tried: {backends}{chosen}); {hint}",
+        chosen = chosen_by_note(.chosen_by)
     )]
     NoAdapter {
         /// The backends that were enumerated, as wgpu names them.
         backends: String,
-        /// Whether `WGPU_BACKEND` chose them.
-        from_env: bool,
+        /// What chose them: `--backend` or `WGPU_BACKEND` (`None`: luz's default order).
+        chosen_by: Option<&'static str>,
+        /// What to install: [`GL_INSTALL_HINT`] when only GL was tried, else [`INSTALL_HINT`].
+        hint: &'static str,
     },
 
     /// `WGPU_BACKEND` is set but names no backend wgpu knows.
@@ -210,12 +217,8 @@ pub enum RenderError {
     },
 }
 
-fn from_env_note(from_env: &bool) -> &'static str {
-    if *from_env {
-        ", chosen by WGPU_BACKEND"
-    } else {
-        ""
-    }
+fn chosen_by_note(chosen_by: &Option<&'static str>) -> String {
+    chosen_by.map_or(String::new(), |by| format!(", chosen by {by}"))
 }
 
 fn list_or_none(items: &[String]) -> String {

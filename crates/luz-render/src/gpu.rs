@@ -9,23 +9,85 @@
 //! 3. else the first adapter on which a device opens, non-CPU adapters before CPU ones
 //!    (lavapipe is fine) and wgpu's enumeration order (Vulkan first) otherwise.
 //!
-//! The backends are `WGPU_BACKEND` when it is set (`wgpu::Backends::from_env`). When it is not,
-//! the primary backends (Vulkan, Metal, DX12) are tried first and GL only when they have no
-//! adapter that fits: starting GL's EGL costs about 10 ms on every run, which is a sixth of the
-//! whole render of the default scene.
+//! The backends are `--backend vulkan|gl` ([`GpuOptions::backend`]) when it is given, else
+//! `WGPU_BACKEND` when it is set (`wgpu::Backends::from_env`): the command line wins, as
+//! `--adapter` wins over `WGPU_ADAPTER_NAME`. When neither is, the primary backends (Vulkan,
+//! Metal, DX12) are tried first and GL only when they have no adapter that fits: starting GL's
+//! EGL costs about 10 ms on every run, which is a sixth of the whole render of the default scene.
 
 use std::fmt;
+use std::str::FromStr;
 use std::time::{Duration, Instant};
 
 use luz_scene::SceneLimits;
 
-use crate::error::RenderError;
+use crate::error::{GL_INSTALL_HINT, INSTALL_HINT, RenderError};
 use crate::uniforms;
+
+/// A backend that `--backend` names: the two that run on a machine without a GPU (Mesa's
+/// lavapipe on Vulkan, llvmpipe on OpenGL ES through EGL).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Backend {
+    /// Vulkan (lavapipe without a GPU).
+    Vulkan,
+    /// OpenGL ES through EGL (llvmpipe without a GPU); wgpu runs naga's GLSL output there.
+    Gl,
+}
+
+impl Backend {
+    /// Every backend, in the order `--backend all` renders them.
+    pub const ALL: [Backend; 2] = [Backend::Vulkan, Backend::Gl];
+
+    /// `vulkan`, `gl`: as `--backend` and `WGPU_BACKEND` spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Vulkan => "vulkan",
+            Backend::Gl => "gl",
+        }
+    }
+
+    /// wgpu's flag for it.
+    pub fn backends(self) -> wgpu::Backends {
+        match self {
+            Backend::Vulkan => wgpu::Backends::VULKAN,
+            Backend::Gl => wgpu::Backends::GL,
+        }
+    }
+
+    /// The backend of an adapter wgpu reports, when it is one of ours.
+    pub fn of(backend: wgpu::Backend) -> Option<Backend> {
+        match backend {
+            wgpu::Backend::Vulkan => Some(Backend::Vulkan),
+            wgpu::Backend::Gl => Some(Backend::Gl),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for Backend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Backend {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Backend, String> {
+        Backend::ALL
+            .into_iter()
+            .find(|b| b.name() == s)
+            .ok_or_else(|| format!("unknown backend `{s}`: the backends are vulkan and gl"))
+    }
+}
 
 /// How to choose the adapter.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct GpuOptions {
-    /// The backends to enumerate; `None` = primary backends first, then GL.
+    /// `--backend`: the one backend to use; wins over `backends`.
+    pub backend: Option<Backend>,
+    /// `WGPU_BACKEND`: the backends to enumerate; `None` (and no `backend`) = primary backends
+    /// first, then GL.
     pub backends: Option<wgpu::Backends>,
     /// `--adapter NAME`: a case-insensitive part of the adapter's name.
     pub adapter: Option<String>,
@@ -37,11 +99,26 @@ impl GpuOptions {
     /// Options from the environment (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME`) and `--adapter`.
     pub fn from_env(adapter: Option<&str>) -> GpuOptions {
         GpuOptions {
+            backend: None,
             backends: wgpu::Backends::from_env(),
             adapter: adapter.map(str::to_string),
             adapter_from_env: std::env::var("WGPU_ADAPTER_NAME")
                 .ok()
                 .filter(|s| !s.is_empty()),
+        }
+    }
+
+    /// The same options with `--backend` (which wins over `WGPU_BACKEND`).
+    pub fn with_backend(self, backend: Option<Backend>) -> GpuOptions {
+        GpuOptions { backend, ..self }
+    }
+
+    /// The backends to enumerate, and what chose them (`None`: luz's default order).
+    fn chosen_backends(&self) -> Option<(wgpu::Backends, &'static str)> {
+        match (self.backend, self.backends) {
+            (Some(b), _) => Some((b.backends(), "--backend")),
+            (None, Some(b)) => Some((b, "WGPU_BACKEND")),
+            (None, None) => None,
         }
     }
 }
@@ -124,7 +201,8 @@ impl Gpu {
     /// Opens a device as `options` say.
     pub fn with_options(options: &GpuOptions) -> Result<Gpu, RenderError> {
         let start = Instant::now();
-        if options.backends.is_some_and(|b| b.is_empty()) {
+        let chosen = options.chosen_backends();
+        if chosen.is_some_and(|(b, _)| b.is_empty()) {
             let value = std::env::var("WGPU_BACKEND").unwrap_or_default();
             return Err(RenderError::UnknownBackend(value));
         }
@@ -137,8 +215,8 @@ impl Gpu {
                 .as_deref()
                 .map(|n| ("WGPU_ADAPTER_NAME", n)));
         // One instance per group of backends, in the order they are tried.
-        let groups = match options.backends {
-            Some(b) => vec![b],
+        let groups = match chosen {
+            Some((b, _)) => vec![b],
             None => vec![wgpu::Backends::PRIMARY, wgpu::Backends::SECONDARY],
         };
         let mut tried = wgpu::Backends::empty();
@@ -194,9 +272,16 @@ impl Gpu {
             }),
             _ => Err(RenderError::NoAdapter {
                 backends: backend_names(tried),
-                from_env: options.backends.is_some(),
+                chosen_by: chosen.map(|(_, by)| by),
+                hint: install_hint(tried),
             }),
         }
+    }
+
+    /// Opens a device on `backend` only (as `--backend` does), whatever the environment says of
+    /// the backends; `WGPU_ADAPTER_NAME` still applies.
+    pub fn on_backend(backend: Backend) -> Result<Gpu, RenderError> {
+        Gpu::with_options(&GpuOptions::from_env(None).with_backend(Some(backend)))
     }
 
     /// The adapter in use.
@@ -256,6 +341,16 @@ fn open(adapter: &wgpu::Adapter) -> Result<(wgpu::Device, wgpu::Queue), wgpu::Re
     pollster::block_on(adapter.request_device(&desc))
 }
 
+/// What to install when `tried` found no adapter: OpenGL ES through EGL when only GL was tried,
+/// else a Vulkan driver.
+fn install_hint(tried: wgpu::Backends) -> &'static str {
+    if tried == wgpu::Backends::GL {
+        GL_INSTALL_HINT
+    } else {
+        INSTALL_HINT
+    }
+}
+
 /// Non-CPU adapters first.
 fn type_rank(t: wgpu::DeviceType) -> u8 {
     match t {
@@ -307,8 +402,37 @@ mod tests {
     }
 
     #[test]
+    fn the_backend_flag_wins_over_wgpu_backend() {
+        let options = GpuOptions {
+            backend: Some(Backend::Gl),
+            backends: Some(wgpu::Backends::VULKAN),
+            adapter: None,
+            adapter_from_env: None,
+        };
+        assert_eq!(
+            options.chosen_backends(),
+            Some((wgpu::Backends::GL, "--backend"))
+        );
+        let env_only = options.clone().with_backend(None);
+        assert_eq!(
+            env_only.chosen_backends(),
+            Some((wgpu::Backends::VULKAN, "WGPU_BACKEND"))
+        );
+        assert_eq!("gl".parse::<Backend>(), Ok(Backend::Gl));
+        assert!("metal".parse::<Backend>().is_err());
+    }
+
+    #[test]
+    fn a_missing_gl_says_to_install_egl_and_mesa() {
+        assert!(install_hint(wgpu::Backends::GL).contains("libegl1 libegl-mesa0 libgl1-mesa-dri"));
+        assert!(install_hint(wgpu::Backends::VULKAN).contains("mesa-vulkan-drivers"));
+        assert!(install_hint(wgpu::Backends::all()).contains("mesa-vulkan-drivers"));
+    }
+
+    #[test]
     fn backends_without_adapters_say_what_to_install() {
         let options = GpuOptions {
+            backend: None,
             backends: Some(wgpu::Backends::METAL | wgpu::Backends::DX12),
             adapter: None,
             adapter_from_env: None,

@@ -26,7 +26,7 @@ pub mod render;
 pub mod uniforms;
 
 pub use error::RenderError;
-pub use gpu::{AdapterSummary, Gpu, GpuOptions};
+pub use gpu::{AdapterSummary, Backend, Gpu, GpuOptions};
 pub use luz_model::{Approximation, CULL_EPSILON, GpuTier, Shading, Tier, UnknownTier};
 pub use output::{OutputKind, Saved, encode, save};
 pub use pixels::{Image, ImageData};

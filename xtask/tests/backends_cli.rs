@@ -1,0 +1,224 @@
+//! `cargo xtask render --backend vulkan|gl|all` as a user runs it: the flag wins over
+//! `WGPU_BACKEND`, and `all` writes an image per backend and compares them (the comparison runs
+//! luz-compare's binary through cargo). Under CI both backends must be there; elsewhere a
+//! backend the machine lacks is reported as skipped.
+
+#[allow(dead_code)] // Its `xtask` is unused here: these tests set WGPU_BACKEND themselves.
+mod common;
+
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn text(out: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+fn json_lines(out: &Output) -> Vec<Value> {
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
+        .collect()
+}
+
+/// `xtask ARGS` with `WGPU_BACKEND` set to `env` (or unset).
+fn xtask_with_backend_env(env: Option<&str>, args: &[&str]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_xtask"));
+    command
+        .args(args)
+        .current_dir(common::root())
+        .env_remove("CI");
+    match env {
+        Some(v) => command.env("WGPU_BACKEND", v),
+        None => command.env_remove("WGPU_BACKEND"),
+    };
+    command.output().expect("xtask runs")
+}
+
+fn ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true")
+}
+
+#[test]
+fn the_backend_flag_wins_over_wgpu_backend() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("x.png");
+    for (flag, env) in [("vulkan", "gl"), ("gl", "vulkan")] {
+        let out = xtask_with_backend_env(
+            Some(env),
+            &[
+                "render",
+                "--backend",
+                flag,
+                "--width",
+                "64",
+                "--height",
+                "48",
+                "--format",
+                "json",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+        );
+        let lines = json_lines(&out);
+        let missing = lines
+            .iter()
+            .any(|v| v["kind"] == "error" && v["message"].as_str().unwrap().contains("--backend"));
+        if out.status.code() == Some(2) && missing && !ci() {
+            eprintln!(
+                "skipped: this machine has no {flag} adapter: {}",
+                text(&out)
+            );
+            continue;
+        }
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+        assert_eq!(lines.len(), 1, "{}", text(&out));
+        assert_eq!(lines[0]["adapter"]["backend"], flag, "{}", text(&out));
+    }
+    // Without the flag the environment chooses.
+    let out = xtask_with_backend_env(
+        Some("vulkan"),
+        &[
+            "render",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--format",
+            "json",
+            "--out",
+            png.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    assert_eq!(json_lines(&out)[0]["adapter"]["backend"], "vulkan");
+}
+
+#[test]
+fn a_backend_the_flag_names_must_exist_and_an_unknown_one_is_a_usage_error() {
+    let out = xtask_with_backend_env(None, &["render", "--backend", "metal"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("the backends are vulkan, gl and all"),
+        "{}",
+        text(&out)
+    );
+    let out = xtask_with_backend_env(None, &["render", "--backend", "gl", "--reference"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let out = xtask_with_backend_env(None, &["render", "--backend", "all", "--tier", "reference"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("--backend is for the GPU tiers"),
+        "{}",
+        text(&out)
+    );
+}
+
+#[test]
+fn all_writes_an_image_per_backend_and_compares_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("scene.png");
+    let out = xtask_with_backend_env(
+        Some("dx12"),
+        &[
+            "render",
+            "--backend",
+            "all",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--format",
+            "json",
+            "--out",
+            png.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    let lines = json_lines(&out);
+    let renders: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "render").collect();
+    let skipped: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "skipped").collect();
+    assert_eq!(renders.len() + skipped.len(), 2, "{}", text(&out));
+    if ci() {
+        assert!(skipped.is_empty(), "CI has both backends: {}", text(&out));
+    }
+    for (r, backend) in renders.iter().zip(["vulkan", "gl"]) {
+        assert_eq!(r["adapter"]["backend"], backend, "{}", text(&out));
+        let file = dir.path().join(format!("scene.{backend}.png"));
+        assert!(
+            r["out"]
+                .as_str()
+                .unwrap()
+                .ends_with(&format!("scene.{backend}.png"))
+        );
+        assert_eq!(
+            image::open(&file).unwrap().to_rgba8().dimensions(),
+            (160, 120)
+        );
+    }
+    assert!(!png.exists(), "no file without the backend's name");
+    let comparisons: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "comparison").collect();
+    if renders.len() < 2 {
+        assert!(comparisons.is_empty());
+        return;
+    }
+    let [c] = comparisons.as_slice() else {
+        panic!("one comparison: {}", text(&out))
+    };
+    assert_eq!(
+        (&c["reference"], &c["backend"]),
+        (&"vulkan".into(), &"gl".into())
+    );
+    assert_eq!(c["pixels"], 160 * 120);
+    let differing = c["differing_pixels"].as_u64().unwrap();
+    let max = c["max_difference"].as_u64().unwrap();
+    let (mean, flip_max) = (
+        c["flip_mean"].as_f64().unwrap(),
+        c["flip_max"].as_f64().unwrap(),
+    );
+    // Zero differing pixels, zero difference and zero FLIP go together.
+    assert_eq!(differing == 0, max == 0, "{c}");
+    assert_eq!(max == 0, flip_max == 0.0, "{c}");
+    assert!(mean <= flip_max && (0.0..=1.0).contains(&flip_max), "{c}");
+    // The two drivers are one rasterizer (llvmpipe): the images agree within 1 LSB.
+    assert!(max <= 1, "{c}");
+
+    // The human form says the same in words.
+    let out = xtask_with_backend_env(
+        None,
+        &[
+            "render",
+            "--backend",
+            "all",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--out",
+            png.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    let t = text(&out);
+    assert!(
+        t.contains("scene.vulkan.png") && t.contains("scene.gl.png"),
+        "{t}"
+    );
+    assert!(
+        t.contains(&format!(
+            "gl against vulkan: {differing} of 19200 pixels differ, largest difference {max} LSB, FLIP mean"
+        )),
+        "{t}"
+    );
+}
+
+#[test]
+fn all_refuses_an_exr_output() {
+    let out = xtask_with_backend_env(None, &["render", "--backend", "all", "--out", "x.exr"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(text(&out).contains("give a .png"), "{}", text(&out));
+}
