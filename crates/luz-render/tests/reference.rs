@@ -4,14 +4,11 @@
 
 mod common;
 
-use luz_compare::{compare_rgba8, write_comparison};
+use common::{MAX_DIFFERENCE, MIN_IDENTICAL};
+use luz_compare::compare_rgba8;
 use luz_reference::{ReferenceOptions, render};
 use luz_render::{ColorFormat, render_scene};
 
-/// The least fraction of interior pixels that must be identical.
-const MIN_IDENTICAL: f64 = 0.999;
-/// The largest difference of any channel of an interior pixel.
-const MAX_DIFFERENCE: u8 = 1;
 /// The largest difference, in LSB (1/255), of the shader's f32 output from the f64 colour on
 /// the interior: so small that the quantized images can differ only where the f64 value is
 /// within this much of a rounding tie (k + ½)/255.
@@ -25,7 +22,7 @@ fn gpu_matches_reference(name: &str, scene: &luz_scene::Scene) {
     let reference = render(scene, &ReferenceOptions::default(), &|_| {});
     let expected = reference.to_rgba8();
     let mask = reference.interior_mask();
-    let stats = compare_rgba8(actual, &expected, Some(&mask), scene.width, scene.height);
+    let (stats, pictures) = common::against_reference(name, actual, &reference);
     // The same over the surfaces alone: the background matches trivially and must not make
     // up for the shaded pixels.
     let surfaces: Vec<bool> = mask
@@ -59,24 +56,27 @@ fn gpu_matches_reference(name: &str, scene: &luz_scene::Scene) {
         .flat_map(|((r, g), _)| (0..3).map(move |c| (r[c] - f64::from(g[c])).abs() * 255.0))
         .fold(0.0, f64::max);
     eprintln!("{name}: largest f32 − f64 difference on the interior: {f32_error:.2e} LSB");
-    if !stats.meets(MIN_IDENTICAL, MAX_DIFFERENCE)
+    if pictures.is_err()
         || !shaded.meets(MIN_IDENTICAL, MAX_DIFFERENCE)
         || f32_error > MAX_F32_ERROR_LSB
     {
-        let dir = common::output_dir();
-        let written = write_comparison(
-            &dir,
-            name,
-            actual,
-            &expected,
-            Some(&mask),
-            scene.width,
-            scene.height,
-        );
+        let written = match pictures {
+            Err(p) => p,
+            Ok(()) => luz_compare::write_comparison(
+                &common::output_dir(),
+                name,
+                actual,
+                &expected,
+                Some(&mask),
+                scene.width,
+                scene.height,
+            )
+            .map_or_else(|e| e, |w| format!("pictures: {w:?}")),
+        };
         panic!(
             "{name}: the GPU render does not match the reference (need {:.1}% identical and all \
              within {MAX_DIFFERENCE} LSB, f32 output within {MAX_F32_ERROR_LSB} LSB of f64): \
-             interior: {stats}; surfaces: {shaded}; f32 error {f32_error:.2e} LSB; pictures: {written:?}",
+             interior: {stats}; surfaces: {shaded}; f32 error {f32_error:.2e} LSB; {written}",
             100.0 * MIN_IDENTICAL
         );
     }

@@ -38,6 +38,33 @@ pub fn parse(text: &str, name: &str) -> Scene {
     luz_scene::parse_scene(text, Path::new(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The least fraction of interior pixels of a GPU render that must be identical to the f64
+/// reference after quantization.
+pub const MIN_IDENTICAL: f64 = 0.999;
+/// The largest difference of any channel of an interior pixel from the reference.
+pub const MAX_DIFFERENCE: u8 = 1;
+
+/// An 8-bit GPU render against the f64 reference at the pixel centres, over the interior
+/// (`ReferenceImage::interior_mask`: no edge in a pixel's 3×3 neighbourhood): the statistics,
+/// and whether they meet [`MIN_IDENTICAL`] and [`MAX_DIFFERENCE`]; when they do not, the
+/// `-actual`/`-expected`/`-difference` pictures are written (named `name`) and listed.
+pub fn against_reference(
+    name: &str,
+    actual: &[u8],
+    reference: &luz_reference::ReferenceImage,
+) -> (luz_compare::PixelStats, Result<(), String>) {
+    let (w, h) = (reference.width, reference.height);
+    let expected = reference.to_rgba8();
+    let mask = reference.interior_mask();
+    let stats = luz_compare::compare_rgba8(actual, &expected, Some(&mask), w, h);
+    if stats.meets(MIN_IDENTICAL, MAX_DIFFERENCE) {
+        return (stats, Ok(()));
+    }
+    let written =
+        luz_compare::write_comparison(&output_dir(), name, actual, &expected, Some(&mask), w, h);
+    (stats, Err(format!("pictures: {written:?}")))
+}
+
 /// Where pictures of failed comparisons go.
 pub fn output_dir() -> PathBuf {
     luz_compare::test_output_dir()
