@@ -48,7 +48,8 @@ pub struct Args {
     pub max_lights: u32,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
-    /// Write DIR/<shader>/<permutation>.{glsl,wgsl,spv} (the .glsl is the expanded source).
+    /// Write DIR/<shader>/<permutation>.{glsl,wgsl,spv,es.glsl} (the .glsl is the expanded
+    /// source, the .es.glsl naga's GLSL ES output).
     /// DIR must be outside the shader folder.
     #[arg(long, value_name = "DIR", conflicts_with = "list")]
     pub emit: Option<PathBuf>,
@@ -60,9 +61,10 @@ pub struct Args {
     pub reflect: bool,
     #[arg(long, value_enum, default_value_t = External::Auto)]
     pub external: External,
-    /// What the shaders are validated for, comma-separated: `spirv` (Vulkan), `wgsl`. The
-    /// validator allows what the targets can express (push constants, f16; f64 with SPIR-V).
-    #[arg(long, value_name = "LIST", default_value = "spirv,wgsl", value_parser = Targets::parse)]
+    /// What the shaders are validated for, comma-separated: `spirv` (Vulkan), `wgsl`, `glsl`
+    /// (GLSL ES 3.20, wgpu's GL backend). The validator allows what the targets can express
+    /// (push constants, f16; f64 with SPIR-V).
+    #[arg(long, value_name = "LIST", default_value = "spirv,wgsl,glsl", value_parser = Targets::parse)]
     pub targets: Targets,
 }
 
@@ -362,7 +364,8 @@ fn real_path(path: &Path) -> PathBuf {
     absolute
 }
 
-/// `--emit DIR`: the expanded GLSL, WGSL and SPIR-V of a permutation, written atomically.
+/// `--emit DIR`: the expanded GLSL, WGSL, SPIR-V and naga's GLSL ES (`.es.glsl`) of a
+/// permutation, written atomically.
 /// An error names the file or folder it happened on.
 fn emit(dir: &Path, o: &Outcome) -> Result<(), String> {
     let named = |path: &Path| {
@@ -383,6 +386,9 @@ fn emit(dir: &Path, o: &Outcome) -> Result<(), String> {
     if let Some(spirv) = o.compiled.as_ref().and_then(|c| c.spirv.as_ref()) {
         let bytes: Vec<u8> = spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
         write(file("spv"), &bytes)?;
+    }
+    if let Some(glsl) = o.compiled.as_ref().and_then(|c| c.glsl.as_ref()) {
+        write(file("es.glsl"), glsl.as_bytes())?;
     }
     Ok(())
 }

@@ -572,22 +572,40 @@ fn capabilities_follow_the_targets() {
         "{HEAD}void main() {{ double d = double(fragColor.x); fragColor = vec4(float(d * 2.0)); }}\n"
     );
     // CI installs the Khronos tools: `require` makes them part of the verdict.
-    for (what, text) in [("push constants", &push), ("f16", &f16)] {
-        let (code, places, _) = diagnose("s.frag", text, &["--external", "require"]);
-        assert_eq!((code, places), (Some(0), vec![]), "{what}");
-    }
+    let (code, places, _) = diagnose("s.frag", &push, &["--external", "require"]);
+    assert_eq!((code, places), (Some(0), vec![]), "push constants");
+    let (code, places, _) = diagnose(
+        "s.frag",
+        &f16,
+        &["--external", "require", "--targets", "spirv,wgsl"],
+    );
+    assert_eq!((code, places), (Some(0), vec![]), "f16 for SPIR-V and WGSL");
+    // GLSL ES has no f16: the GLSL target says so, and only it.
+    let (code, places, d) = diagnose("s.frag", &f16, &["--external", "require"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("target-unsupported".into(), 0, 0)], "{d:?}");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("GLSL cannot express"),
+        "{d:?}"
+    );
     let (code, places, _) = diagnose(
         "s.frag",
         &f64,
         &["--external", "require", "--targets", "spirv"],
     );
     assert_eq!((code, places), (Some(0), vec![]), "f64 for SPIR-V");
+    // Neither WGSL nor GLSL ES has f64.
     let (code, places, d) = diagnose("s.frag", &f64, &["--external", "off"]);
     assert_eq!(code, Some(1));
-    assert_eq!(places.len(), 1);
-    assert_eq!(places[0].0, "target-unsupported", "{d:?}");
+    assert_eq!(places.len(), 2, "{d:?}");
+    assert!(places.iter().all(|p| p.0 == "target-unsupported"), "{d:?}");
+    let messages: Vec<&str> = d.iter().map(|d| d["message"].as_str().unwrap()).collect();
+    assert!(messages[0].contains("FLOAT64"), "{d:?}");
     assert!(
-        d[0]["message"].as_str().unwrap().contains("FLOAT64"),
+        messages[1].starts_with("GLSL cannot express") && messages[1].contains("DOUBLE_TYPE"),
         "{d:?}"
     );
 }

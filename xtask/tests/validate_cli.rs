@@ -405,6 +405,23 @@ fn emit_writes_expanded_glsl_that_glslang_accepts_and_spirv_that_spirv_val_accep
         "{}",
         String::from_utf8_lossy(&spirv_val.stderr)
     );
+    // naga's GLSL ES beside them, which glslang reads with the ES rules of its #version.
+    let es = base.join("p2-d1-s1-fog.es.glsl");
+    assert!(
+        std::fs::read_to_string(&es)
+            .unwrap()
+            .starts_with("#version 320 es\n")
+    );
+    let glslang = Command::new("glslangValidator")
+        .args(["-S", "frag"])
+        .arg(&es)
+        .output()
+        .expect("glslangValidator is installed (apt-get install glslang-tools)");
+    assert!(
+        glslang.status.success(),
+        "{}",
+        String::from_utf8_lossy(&glslang.stdout)
+    );
 }
 
 /// `xtask ARGS` run in `dir`, with `CI` unset.

@@ -21,6 +21,7 @@ pub enum Code {
     Limit,
     WgslOut,
     SpirvOut,
+    GlslOut,
     WgslReparse,
     WgslRevalidate,
     SpirvReparse,
@@ -29,13 +30,14 @@ pub enum Code {
     ReadBackSkipped,
     Glslang,
     SpirvVal,
+    GlslangGlslOut,
     Internal,
     Snapshot,
 }
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 20] = [
+    pub const ALL: [Code; 22] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -46,6 +48,7 @@ impl Code {
         Code::Limit,
         Code::WgslOut,
         Code::SpirvOut,
+        Code::GlslOut,
         Code::WgslReparse,
         Code::WgslRevalidate,
         Code::SpirvReparse,
@@ -54,6 +57,7 @@ impl Code {
         Code::ReadBackSkipped,
         Code::Glslang,
         Code::SpirvVal,
+        Code::GlslangGlslOut,
         Code::Internal,
         Code::Snapshot,
     ];
@@ -71,6 +75,7 @@ impl Code {
             Code::Limit => "limit",
             Code::WgslOut => "wgsl-out",
             Code::SpirvOut => "spirv-out",
+            Code::GlslOut => "glsl-out",
             Code::WgslReparse => "wgsl-reparse",
             Code::WgslRevalidate => "wgsl-revalidate",
             Code::SpirvReparse => "spirv-reparse",
@@ -79,6 +84,7 @@ impl Code {
             Code::ReadBackSkipped => "read-back-skipped",
             Code::Glslang => "glslang",
             Code::SpirvVal => "spirv-val",
+            Code::GlslangGlslOut => "glslang-glsl-out",
             Code::Internal => "internal",
             Code::Snapshot => "snapshot",
         }
@@ -102,6 +108,7 @@ impl Code {
             Code::Limit => "a shader passes one of luz's stated bounds",
             Code::WgslOut => "naga cannot emit the module as WGSL",
             Code::SpirvOut => "naga cannot emit the module as SPIR-V",
+            Code::GlslOut => "naga cannot emit the module as GLSL ES",
             Code::WgslReparse => "the emitted WGSL does not read back",
             Code::WgslRevalidate => "the emitted WGSL does not validate",
             Code::SpirvReparse => "the emitted SPIR-V does not read back",
@@ -110,6 +117,7 @@ impl Code {
             Code::ReadBackSkipped => "a warning: the SPIR-V of a large module was not read back",
             Code::Glslang => "glslangValidator -V rejects the expanded source",
             Code::SpirvVal => "spirv-val rejects the emitted SPIR-V",
+            Code::GlslangGlslOut => "glslangValidator rejects the GLSL ES naga emitted",
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
             Code::Snapshot => "the emitted code differs from its reviewed snapshot",
         }
@@ -169,6 +177,11 @@ impl Code {
                  limitation of naga's SPIR-V writer. Report it with the expanded source \
                  (--emit DIR)."
             }
+            Code::GlslOut => {
+                "naga validated the module but its GLSL back end could not write it as GLSL ES \
+                 3.20 (what wgpu's GL backend runs): a limitation of naga's GLSL writer. \
+                 Report it with the expanded source (--emit DIR)."
+            }
             Code::WgslReparse => {
                 "The WGSL that naga emitted does not parse with naga's own WGSL front end: the \
                  round trip is broken (a naga bug). The labels point into the emitted WGSL."
@@ -188,7 +201,8 @@ impl Code {
             Code::TargetUnsupported => {
                 "The shader is valid, but one of the targets it is validated for cannot express \
                  it: WGSL has no gl_PointSize and no f64, say. If you do not target it, choose \
-                 the targets with --targets spirv (or wgsl); both are checked by default."
+                 the targets with --targets (spirv, wgsl, glsl, comma-separated); all three \
+                 are checked by default."
             }
             Code::ReadBackSkipped => {
                 "A warning, not an error: the module has more than 500 functions, and naga's \
@@ -205,6 +219,12 @@ impl Code {
             Code::SpirvVal => {
                 "Khronos' spirv-val (--target-env vulkan1.1) rejects the SPIR-V that naga \
                  emitted: the module would be refused by a Vulkan driver."
+            }
+            Code::GlslangGlslOut => {
+                "Khronos' glslangValidator, with the OpenGL ES rules of the #version naga wrote \
+                 (320 es), rejects the GLSL ES that naga emitted for wgpu's GL backend: a GL \
+                 driver would refuse it too (a naga bug). The message quotes glslang's lines \
+                 of the emitted GLSL (--emit DIR writes it)."
             }
             Code::Internal => {
                 "naga or luz panicked while checking this permutation. This is a bug in naga or \

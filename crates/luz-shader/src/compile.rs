@@ -1,5 +1,6 @@
 //! The naga pipeline of one permutation: GLSL in, validate, WGSL and SPIR-V out, and both read
-//! back and validated again.
+//! back and validated again; GLSL ES out (what wgpu's GL backend runs), checked by
+//! glslangValidator (`external`).
 
 use std::ops::Range;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -26,6 +27,8 @@ pub struct Compiled {
     pub wgsl: Option<String>,
     /// The SPIR-V, when SPIR-V is a target.
     pub spirv: Option<Vec<u32>>,
+    /// naga's GLSL ES ([`GLSL_VERSION`]), when GLSL is a target.
+    pub glsl: Option<String>,
     pub reflection: Reflection,
     /// The targets that cannot express the shader ([`Code::TargetUnsupported`]; the shader is
     /// valid, and the other target's output was still produced and checked), and the warning of
@@ -42,6 +45,8 @@ pub struct Compiled {
 pub struct Targets {
     pub spirv: bool,
     pub wgsl: bool,
+    /// GLSL ES [`GLSL_VERSION`] for wgpu's GL backend.
+    pub glsl: bool,
 }
 
 impl Default for Targets {
@@ -49,9 +54,24 @@ impl Default for Targets {
         Targets {
             spirv: true,
             wgsl: true,
+            glsl: true,
         }
     }
 }
+
+/// The GLSL naga writes for the `glsl` target: GLSL ES 3.20, what wgpu's GL backend writes on
+/// this machine's llvmpipe (it takes the version the driver's `GL_SHADING_LANGUAGE_VERSION`
+/// reports; through EGL wgpu opens an OpenGL ES context).
+pub const GLSL_VERSION: naga::back::glsl::Version = naga::back::glsl::Version::Embedded {
+    version: 320,
+    is_webgl: false,
+};
+
+/// What GLSL ES 3.20 can express beyond naga's defaults: sample shading and cube-map arrays
+/// (core in ES 3.20). Not f64, f16, 64- or 16-bit integers, push constants (naga writes them as
+/// a uniform), clip distances or dual-source blending.
+pub const GLSL_CAPABILITIES: Capabilities =
+    Capabilities::MULTISAMPLED_SHADING.union(Capabilities::CUBE_ARRAY_TEXTURES);
 
 /// What SPIR-V for Vulkan can express beyond naga's defaults (each a Vulkan feature or
 /// extension that spirv-val and glslangValidator accept): push constants, f64, f16, 64- and
@@ -88,14 +108,16 @@ impl Targets {
         let mut t = Targets {
             spirv: false,
             wgsl: false,
+            glsl: false,
         };
         for name in list.split(',').map(str::trim) {
             match name {
                 "spirv" => t.spirv = true,
                 "wgsl" => t.wgsl = true,
+                "glsl" => t.glsl = true,
                 other => {
                     return Err(format!(
-                        "unknown target `{other}`: the targets are `spirv` and `wgsl` (comma-separated)"
+                        "unknown target `{other}`: the targets are `spirv`, `wgsl` and `glsl` (comma-separated)"
                     ));
                 }
             }
@@ -112,6 +134,9 @@ impl Targets {
         }
         if self.wgsl {
             c |= WGSL_CAPABILITIES;
+        }
+        if self.glsl {
+            c |= GLSL_CAPABILITIES;
         }
         c
     }
@@ -330,6 +355,23 @@ fn compile_unguarded(
         None
     };
 
+    let glsl = if targets.glsl {
+        match write_glsl(stage, &module, &info) {
+            Ok(glsl) => Some(glsl),
+            Err(f)
+                if f.diagnostics
+                    .iter()
+                    .all(|d| d.code == Code::TargetUnsupported) =>
+            {
+                unsupported.extend(f.diagnostics);
+                None
+            }
+            Err(f) => return Err(with_source(f)),
+        }
+    } else {
+        None
+    };
+
     Ok(Compiled {
         permutation: permutation.clone(),
         stage,
@@ -338,6 +380,7 @@ fn compile_unguarded(
         info,
         wgsl,
         spirv,
+        glsl,
         reflection,
         unsupported,
     })
@@ -491,7 +534,11 @@ fn read_back_skipped(functions: usize) -> Diagnostic {
 
 /// A target that cannot express a shader (not an invalid shader).
 fn cannot_express(target: &str, why: &str) -> Diagnostic {
-    let other = if target == "WGSL" { "spirv" } else { "wgsl" };
+    let other = match target {
+        "WGSL" => "spirv,glsl",
+        "GLSL" => "spirv,wgsl",
+        _ => "wgsl,glsl",
+    };
     Diagnostic::error(
         Code::TargetUnsupported,
         format!("{target} cannot express this shader: {why}"),
@@ -567,6 +614,40 @@ fn write_spirv(
             format!("naga's SPIR-V back end failed: {e}"),
         )])
     })
+}
+
+/// Back end: the module as GLSL ES [`GLSL_VERSION`] for the stage's `main`, with the writer
+/// flags wgpu's GL backend sets (clip space adjusted to GL's, the point size written). naga's
+/// GLSL front end reads only Vulkan GLSL, so there is no read-back: glslangValidator checks
+/// the text (`external`).
+fn write_glsl(stage: Stage, module: &naga::Module, info: &ModuleInfo) -> Result<String, Failure> {
+    use naga::back::glsl::{Error, Options, PipelineOptions, Writer, WriterFlags};
+    let options = Options {
+        version: GLSL_VERSION,
+        writer_flags: WriterFlags::ADJUST_COORDINATE_SPACE | WriterFlags::FORCE_POINT_SIZE,
+        ..Options::default()
+    };
+    let pipeline = PipelineOptions {
+        shader_stage: stage.naga(),
+        entry_point: "main".to_string(),
+        multiview: None,
+    };
+    let mut out = String::new();
+    let policies = naga::proc::BoundsCheckPolicies::default();
+    Writer::new(&mut out, module, info, &options, &pipeline, policies)
+        .and_then(|mut w| w.write().map(drop))
+        .map_err(|e| {
+            Failure::many(vec![match e {
+                Error::MissingFeatures(_)
+                | Error::UnsupportedScalar(_)
+                | Error::MultipleImmediateData
+                | Error::ImageMultipleSamplers
+                | Error::FirstSamplingNotSupported
+                | Error::UnsupportedExternal(_) => cannot_express("GLSL", &e.to_string()),
+                _ => Diagnostic::error(Code::GlslOut, format!("naga's GLSL back end failed: {e}")),
+            }])
+        })?;
+    Ok(out)
 }
 
 /// Read-back: the emitted SPIR-V through naga's SPIR-V front end and the validator again.

@@ -1,5 +1,6 @@
-//! Khronos' own tools as independent checks: `glslangValidator -V` on every expanded GLSL source
-//! and `spirv-val` on every SPIR-V module naga emits.
+//! Khronos' own tools as independent checks: `glslangValidator -V` on every expanded GLSL source,
+//! `spirv-val` on every SPIR-V module naga emits, and `glslangValidator` (OpenGL ES rules) on
+//! every GLSL ES module naga emits.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -86,6 +87,9 @@ impl ExternalTools {
         }
         if let (Some(spirv_val), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
             out.extend(run_spirv_val(spirv_val, spirv));
+        }
+        if let (Some(glslang), Some(glsl)) = (&self.glslang, &compiled.glsl) {
+            out.extend(run_glslang_on_glsl_out(glslang, compiled.stage, glsl));
         }
         let p = &compiled.permutation;
         out.into_iter()
@@ -257,9 +261,51 @@ fn run_spirv_val(tool: &PathBuf, spirv: &[u32]) -> Vec<Diagnostic> {
     }
 }
 
+/// glslangValidator on naga's GLSL ES output, with the rules of its `#version 320 es` (no `-V`:
+/// OpenGL ES semantics, as a GL driver compiles it).
+fn run_glslang_on_glsl_out(tool: &PathBuf, stage: Stage, glsl: &str) -> Vec<Diagnostic> {
+    let mut command = Command::new(tool);
+    command.args(["--stdin", "-S", stage.extension()]);
+    match run_with_input(command, glsl.as_bytes()) {
+        Ok((true, _)) => Vec::new(),
+        Ok((false, text)) => vec![Diagnostic::error(
+            Code::GlslangGlslOut,
+            format!(
+                "glslangValidator rejects the GLSL ES naga emitted (line numbers are the emitted \
+                 text's):\n{}",
+                text.trim()
+            ),
+        )],
+        Err(e) => vec![Diagnostic::error(
+            Code::GlslangGlslOut,
+            format!("cannot run {}: {e}", tool.display()),
+        )],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// glslangValidator is installed wherever the tests run (`.ci/run`): not found is a failure.
+    fn glslang() -> PathBuf {
+        find_on_path("glslangValidator").expect(
+            "glslangValidator on PATH (Debian package glslang-tools; `.ci/run` installs it)",
+        )
+    }
+
+    #[test]
+    fn glslang_holds_naga_s_glsl_es_output_to_the_es_rules() {
+        let good = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+        let d = run_glslang_on_glsl_out(&glslang(), Stage::Fragment, good);
+        assert!(d.is_empty(), "{d:?}");
+        // `double` is desktop GLSL: an ES compiler refuses it.
+        let bad = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { double d = 1.0; c = vec4(float(d)); }\n";
+        let d = run_glslang_on_glsl_out(&glslang(), Stage::Fragment, bad);
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert_eq!(d[0].code, Code::GlslangGlslOut);
+        assert!(d[0].message.contains("0:4:"), "{}", d[0].message);
+    }
 
     #[test]
     fn line_directives_are_blanked_for_glslang_and_nothing_else() {

@@ -1,4 +1,4 @@
-//! The reviewed snapshots of what naga emits: WGSL and a SPIR-V disassembly for a
+//! The reviewed snapshots of what naga emits: WGSL, a SPIR-V disassembly and GLSL ES for a
 //! representative subset of the permutations (all of them are still validated).
 //!
 //! One list of cases serves both the insta test (`tests/snapshots.rs`, which writes and reviews
@@ -66,7 +66,11 @@ pub fn expected_names() -> Vec<String> {
         .iter()
         .flat_map(|(shader, name)| {
             let base = base_name(shader, name);
-            [format!("{base}.wgsl"), format!("{base}.spvasm")]
+            [
+                format!("{base}.wgsl"),
+                format!("{base}.spvasm"),
+                format!("{base}.es.glsl"),
+            ]
         })
         .collect()
 }
@@ -91,6 +95,12 @@ pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<Snapsh
             out.push(SnapshotCase {
                 name: format!("{base}.spvasm"),
                 contents: disassemble(spirv),
+            });
+        }
+        if let Some(glsl) = &c.glsl {
+            out.push(SnapshotCase {
+                name: format!("{base}.es.glsl"),
+                contents: glsl.clone(),
             });
         }
     }
