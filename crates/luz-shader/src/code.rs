@@ -21,6 +21,7 @@ pub enum Code {
     Limit,
     WgslOut,
     SpirvOut,
+    GlslOut,
     WgslReparse,
     WgslRevalidate,
     SpirvReparse,
@@ -31,13 +32,14 @@ pub enum Code {
     SpirvVal,
     OpenglGlsl,
     OpenglPath,
+    GlslangGlslOut,
     Internal,
     Snapshot,
 }
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 22] = [
+    pub const ALL: [Code; 24] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -48,6 +50,7 @@ impl Code {
         Code::Limit,
         Code::WgslOut,
         Code::SpirvOut,
+        Code::GlslOut,
         Code::WgslReparse,
         Code::WgslRevalidate,
         Code::SpirvReparse,
@@ -58,6 +61,7 @@ impl Code {
         Code::SpirvVal,
         Code::OpenglGlsl,
         Code::OpenglPath,
+        Code::GlslangGlslOut,
         Code::Internal,
         Code::Snapshot,
     ];
@@ -75,6 +79,7 @@ impl Code {
             Code::Limit => "limit",
             Code::WgslOut => "wgsl-out",
             Code::SpirvOut => "spirv-out",
+            Code::GlslOut => "glsl-out",
             Code::WgslReparse => "wgsl-reparse",
             Code::WgslRevalidate => "wgsl-revalidate",
             Code::SpirvReparse => "spirv-reparse",
@@ -85,6 +90,7 @@ impl Code {
             Code::SpirvVal => "spirv-val",
             Code::OpenglGlsl => "opengl-glsl",
             Code::OpenglPath => "opengl-path",
+            Code::GlslangGlslOut => "glslang-glsl-out",
             Code::Internal => "internal",
             Code::Snapshot => "snapshot",
         }
@@ -108,6 +114,7 @@ impl Code {
             Code::Limit => "a shader passes one of luz's stated bounds",
             Code::WgslOut => "naga cannot emit the module as WGSL",
             Code::SpirvOut => "naga cannot emit the module as SPIR-V",
+            Code::GlslOut => "naga cannot emit the module as GLSL ES",
             Code::WgslReparse => "the emitted WGSL does not read back",
             Code::WgslRevalidate => "the emitted WGSL does not validate",
             Code::SpirvReparse => "the emitted SPIR-V does not read back",
@@ -120,6 +127,7 @@ impl Code {
             Code::OpenglPath => {
                 "the OpenGL path (glslang to SPIR-V, then naga) cannot carry an OpenGL GLSL shader"
             }
+            Code::GlslangGlslOut => "glslangValidator rejects the GLSL ES naga emitted",
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
             Code::Snapshot => "the emitted code differs from its reviewed snapshot",
         }
@@ -179,6 +187,11 @@ impl Code {
                  limitation of naga's SPIR-V writer. Report it with the expanded source \
                  (--emit DIR)."
             }
+            Code::GlslOut => {
+                "naga validated the module but its GLSL back end could not write it as GLSL ES \
+                 3.20 (what wgpu's GL backend runs): a limitation of naga's GLSL writer. \
+                 Report it with the expanded source (--emit DIR)."
+            }
             Code::WgslReparse => {
                 "The WGSL that naga emitted does not parse with naga's own WGSL front end: the \
                  round trip is broken (a naga bug). The labels point into the emitted WGSL."
@@ -198,7 +211,8 @@ impl Code {
             Code::TargetUnsupported => {
                 "The shader is valid, but one of the targets it is validated for cannot express \
                  it: WGSL has no gl_PointSize and no f64, say. If you do not target it, choose \
-                 the targets with --targets spirv (or wgsl); both are checked by default."
+                 the targets with --targets (spirv, wgsl, glsl, comma-separated); all three \
+                 are checked by default."
             }
             Code::ReadBackSkipped => {
                 "A warning, not an error: the module has more than 500 functions, and naga's \
@@ -231,6 +245,12 @@ impl Code {
                  limitation of the path, not an error in the shader. Also reported when \
                  glslangValidator (Debian package glslang-tools), which the path needs, cannot \
                  be run."
+            }
+            Code::GlslangGlslOut => {
+                "Khronos' glslangValidator, with the OpenGL ES rules of the #version naga wrote \
+                 (320 es), rejects the GLSL ES that naga emitted for wgpu's GL backend: a GL \
+                 driver would refuse it too (a naga bug). The message quotes glslang's lines \
+                 of the emitted GLSL (--emit DIR writes it)."
             }
             Code::Internal => {
                 "naga or luz panicked while checking this permutation. This is a bug in naga or \
