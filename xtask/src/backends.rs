@@ -62,6 +62,7 @@ pub(crate) fn render_all(
     let mut json = Vec::new();
     let mut rendered = Vec::new();
     let mut reasons = Vec::new();
+    let mut unmatched = 0;
     for backend in Backend::ALL {
         let path = backend_path(out, backend);
         match render_gpu(args, scene, gpu_tier, &path, default_out, Some(backend)) {
@@ -78,22 +79,39 @@ pub(crate) fn render_all(
                     "backend": backend.name(),
                     "message": e.to_string(),
                 }));
+                unmatched += usize::from(matches!(e, RenderError::AdapterNotFound { .. }));
                 reasons.push(format!("{backend}: {e}"));
             }
             Err(e) => return Err(e),
         }
     }
     let Some((first, first_path)) = rendered.first().cloned() else {
-        return Err(Failure::usage(format!(
-            "--backend all: no backend has an adapter on this machine ({})",
-            reasons.join("; ")
-        ))
-        .into());
+        // Backends whose adapters the name filter left out have adapters all the same.
+        let lead = match (unmatched, &args.adapter) {
+            (0, _) => "no backend has an adapter on this machine".to_string(),
+            (n, Some(name)) if n == reasons.len() => {
+                format!("no backend has an adapter whose name matches `{name}`")
+            }
+            _ => "no backend has an adapter that luz may use".to_string(),
+        };
+        return Err(
+            Failure::usage(format!("--backend all: {lead} ({})", reasons.join("; "))).into(),
+        );
     };
     let root = workspace_root();
     let mut line = String::new();
     for (backend, path) in &rendered[1..] {
-        let c = compare(&first_path, path)?;
+        // The images are written: their `render` objects are printed before the failure.
+        let c = match compare(&first_path, path) {
+            Ok(c) => c,
+            Err(f) => {
+                return Ok(Done {
+                    line: String::new(),
+                    json,
+                    failure: Some(f),
+                });
+            }
+        };
         line = format!(
             "{backend} against {first}: {} of {} pixels differ, largest difference {} LSB, FLIP mean {:.6}, max {:.4}",
             c["differing_pixels"],
@@ -117,14 +135,26 @@ pub(crate) fn render_all(
     if rendered.len() == 1 {
         line = format!("only {first} rendered: nothing to compare it with");
     }
-    Ok(Done { line, json })
+    Ok(Done {
+        line,
+        json,
+        failure: None,
+    })
 }
 
 /// Runs `luz-compare A B` through cargo (it needs g++ for FLIP, which xtask does not) and
 /// returns its JSON object.
 fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let output = Command::new(cargo)
+    let from_env = std::env::var_os("CARGO");
+    let cargo = from_env.clone().unwrap_or_else(|| "cargo".into());
+    let failed = |why: String| {
+        Failure::usage(format!(
+            "the images are written, but comparing {} with {} failed: {why}",
+            b.display(),
+            a.display()
+        ))
+    };
+    let output = Command::new(&cargo)
         .current_dir(workspace_root())
         .args([
             "run",
@@ -138,19 +168,45 @@ fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
         .arg(a)
         .arg(b)
         .output()
-        .map_err(|e| Failure::usage(format!("cannot run cargo for luz-compare: {e}")))?;
+        .map_err(|e| {
+            let hint = match (&from_env, e.kind()) {
+                (None, std::io::ErrorKind::NotFound) => {
+                    "; cargo is not on PATH: install the Rust toolchain (https://rustup.rs), or \
+                     run luz as `cargo xtask`, which tells it where cargo is"
+                }
+                _ => "",
+            };
+            failed(format!(
+                "cannot run {} (luz-compare runs through it): {e}{hint}",
+                cargo.to_string_lossy()
+            ))
+        })?;
     let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = stderr.trim();
     if !output.status.success() {
-        return Err(Failure::usage(format!(
-            "comparing {} with {} failed: luz-compare (FLIP is C++: it builds with g++, \
-             `apt-get install -y g++`) said: {}",
-            b.display(),
-            a.display(),
-            stderr.trim()
+        let said = if stderr.is_empty() {
+            "printed nothing".to_string()
+        } else {
+            format!("said: {stderr}")
+        };
+        // luz-compare builds FLIP, which is C++, with g++: blame it only when the build did.
+        let cxx = ["g++", "c++", "nv-flip"];
+        let hint = if cxx.iter().any(|w| stderr.contains(w)) {
+            " (luz-compare builds FLIP, which is C++, with g++: `apt-get install -y g++`)"
+        } else {
+            ""
+        };
+        let status = match output.status.code() {
+            Some(code) => format!("exited with code {code}"),
+            None => format!("ended ({})", output.status),
+        };
+        return Err(failed(format!(
+            "`{} run --package luz-compare` {status} and {said}{hint}",
+            cargo.to_string_lossy()
         )));
     }
     serde_json::from_slice(&output.stdout).map_err(|e| {
-        Failure::usage(format!(
+        failed(format!(
             "luz-compare printed no JSON object ({e}): {}",
             String::from_utf8_lossy(&output.stdout)
         ))

@@ -10,7 +10,7 @@ use clap::ValueEnum;
 use luz_reference::{ReferenceOptions, render as reference_render};
 use luz_render::{
     AdapterSummary, Approximation, Backend, Gpu, GpuOptions, GpuTier, Image, OutputKind,
-    RenderError, Shaders, Tier, Timings, check_scene, render_to_file_with, save,
+    RenderError, Shaders, Tier, Timings, check_scene, format_for, render_to_file_with, save,
 };
 use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
@@ -202,7 +202,8 @@ fn colour_on_stderr() -> bool {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     match render(args) {
-        Ok(done) => {
+        Ok(mut done) => {
+            let failure = done.failure.take();
             match args.format {
                 Format::Human if !done.line.is_empty() => println!("{}", done.line),
                 Format::Human => {}
@@ -212,7 +213,16 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     }
                 }
             }
-            Ok(())
+            // A step after the files were written failed (the comparison of `--backend all`).
+            match failure {
+                Some(f) => {
+                    if args.format == Format::Json {
+                        println!("{}", error_json(&f.message, f.code));
+                    }
+                    Err(f)
+                }
+                None => Ok(()),
+            }
         }
         Err(problem) => {
             if args.format == Format::Json {
@@ -231,10 +241,12 @@ pub fn run(args: &Args) -> Result<(), Failure> {
 
 /// A finished render: the human summary line (lines printed as they came are not in it) and
 /// the JSON objects (a `render` object; under `--backend all`, one per backend, then the
-/// `skipped` and `comparison` objects).
+/// `skipped` and `comparison` objects), and a step that failed after the files were written
+/// (the comparison), printed after them.
 pub(crate) struct Done {
     pub line: String,
     pub json: Vec<Value>,
+    pub failure: Option<Failure>,
 }
 
 /// What a renderer reports: the file and its size, the adapter (GPU only), the timings.
@@ -279,6 +291,22 @@ fn render(args: &Args) -> Result<Done, Problem> {
     }
 
     refuse_overwriting_the_scene(&scene_path, &out)?;
+    if args.backend == Some(BackendChoice::All) {
+        // `all` writes one file per backend, not `--out` itself: none of them may be the scene.
+        for backend in Backend::ALL {
+            let written = backends::backend_path(&out, backend);
+            if same_file(&scene_path, &written) {
+                return Err(Failure::usage(format!(
+                    "--out {}: --backend all writes {}, which is the scene file {}; the image \
+                     would replace it. Choose another output file",
+                    out.display(),
+                    written.display(),
+                    scene_path.display()
+                ))
+                .into());
+            }
+        }
+    }
     let mut scene = luz_scene::load_scene(&scene_path).map_err(|e| Problem::Scene(Box::new(e)))?;
     scene.width = args.width.unwrap_or(scene.width);
     scene.height = args.height.unwrap_or(scene.height);
@@ -344,6 +372,7 @@ fn render(args: &Args) -> Result<Done, Problem> {
     Ok(Done {
         line,
         json: vec![json],
+        failure: None,
     })
 }
 
@@ -418,6 +447,17 @@ pub(crate) fn render_gpu(
             adapter.backend,
             adapter.device_type_name()
         );
+    }
+    let format = format_for(out)?;
+    if !gpu.can_render_to(format) {
+        return Err(Failure::usage(format!(
+            "--out {}: the adapter {} ({}) cannot render to {format:?}, the f32 format of an \
+             .exr; give a .png, or another backend (--backend)",
+            out.display(),
+            adapter.name,
+            adapter.backend,
+        ))
+        .into());
     }
     check_size_options(
         args,

@@ -155,7 +155,12 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     bar.finish_and_clear();
 
     let mut report = Report::new(&set, outcomes);
-    report.external = tools.names();
+    // spirv-val reads naga's SPIR-V only: without that target it never runs.
+    report.external = tools
+        .names()
+        .into_iter()
+        .filter(|&tool| tool != "spirv-val" || args.targets.spirv)
+        .collect();
     report.other.extend(set.problems().iter().cloned());
     report.add_sources(&set);
     if repository {

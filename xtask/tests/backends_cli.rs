@@ -222,3 +222,182 @@ fn all_refuses_an_exr_output() {
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(text(&out).contains("give a .png"), "{}", text(&out));
 }
+
+/// `xtask ARGS` with `WGPU_BACKEND` unset and `env` set (`None`: removed).
+fn xtask_with_env(env: &[(&str, Option<&str>)], args: &[&str]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_xtask"));
+    command
+        .args(args)
+        .current_dir(common::root())
+        .env_remove("CI")
+        .env_remove("WGPU_BACKEND");
+    for (name, value) in env {
+        match value {
+            Some(v) => command.env(name, v),
+            None => command.env_remove(name),
+        };
+    }
+    command.output().expect("xtask runs")
+}
+
+/// Hostile test D5: `all` writes NAME.vulkan.png and NAME.gl.png, not `--out`; a scene file
+/// named like one of them (or linked to by one) is refused before anything is written.
+#[test]
+fn all_refuses_to_write_an_image_over_the_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = common::root().join("scenes/practica2.toml");
+    let source = std::fs::read(&scene).unwrap();
+    let copied = dir.path().join("x.gl.png");
+    std::fs::write(&copied, &source).unwrap();
+    let original = dir.path().join("s.toml");
+    std::fs::write(&original, &source).unwrap();
+    std::os::unix::fs::symlink(&original, dir.path().join("y.vulkan.png")).unwrap();
+    for (scene, out) in [(copied.clone(), "x.png"), (original.clone(), "y.png")] {
+        let out = dir.path().join(out);
+        let result = xtask_with_env(
+            &[],
+            &[
+                "render",
+                "--backend",
+                "all",
+                "--scene",
+                scene.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+        );
+        assert_eq!(result.status.code(), Some(2), "{}", text(&result));
+        assert!(
+            text(&result).contains("which is the scene file"),
+            "{}",
+            text(&result)
+        );
+        assert_eq!(
+            std::fs::read(&scene).unwrap(),
+            source,
+            "the scene is intact"
+        );
+    }
+    let mut left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(
+        left,
+        ["s.toml", "x.gl.png", "y.vulkan.png"],
+        "nothing written"
+    );
+}
+
+/// Hostile test D6: wgpu's GL backend on llvmpipe cannot render to Rgba32Float (its format
+/// features say so): an .exr on it is a usage error, before any pipeline is made.
+#[test]
+fn gl_refuses_an_exr_output_its_adapter_cannot_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let exr = dir.path().join("g.exr");
+    let out = xtask_with_env(
+        &[],
+        &[
+            "render",
+            "--backend",
+            "gl",
+            "--width",
+            "16",
+            "--height",
+            "16",
+            "--out",
+            exr.to_str().unwrap(),
+        ],
+    );
+    if out.status.code() == Some(2) && text(&out).contains("no adapter") && !ci() {
+        eprintln!("skipped: this machine has no GL adapter: {}", text(&out));
+        return;
+    }
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("cannot render to Rgba32Float, the f32 format of an .exr"),
+        "{}",
+        text(&out)
+    );
+    assert!(!exr.exists());
+}
+
+/// Hostile test D10: a comparison that fails after both images are written keeps their
+/// `render` objects, says what cargo did (here: nothing), and without cargo says to install it.
+#[test]
+fn a_failed_comparison_keeps_the_renders_and_says_what_failed() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("c.png");
+    let args = [
+        "render",
+        "--backend",
+        "all",
+        "--width",
+        "16",
+        "--height",
+        "16",
+        "--format",
+        "json",
+        "--out",
+        png.to_str().unwrap(),
+    ];
+    // A cargo that fails and prints nothing.
+    let out = xtask_with_env(&[("CARGO", Some("/bin/false"))], &args);
+    let lines = json_lines(&out);
+    if lines.iter().any(|v| v["kind"] == "skipped") && !ci() {
+        eprintln!("skipped: this machine lacks a backend: {}", text(&out));
+        return;
+    }
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let kinds: Vec<&str> = lines.iter().map(|v| v["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["render", "render", "error"], "{}", text(&out));
+    let message = lines[2]["message"].as_str().unwrap();
+    assert!(
+        message.contains("the images are written, but comparing")
+            && message.contains("exited with code 1 and printed nothing")
+            && !message.contains("g++"),
+        "{message}"
+    );
+    assert_eq!(lines[2]["exit_code"], 2);
+    // No cargo at all (PATH without ~/.cargo/bin, CARGO unset).
+    let out = xtask_with_env(&[("CARGO", None), ("PATH", Some("/usr/bin:/bin"))], &args);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let lines = json_lines(&out);
+    let message = lines.last().unwrap()["message"].as_str().unwrap();
+    assert!(
+        message.contains("cargo is not on PATH: install the Rust toolchain"),
+        "{message}"
+    );
+}
+
+/// Hostile test D11: `--adapter` matching no adapter of either backend says so, per backend,
+/// rather than that the machine has no adapter.
+#[test]
+fn all_with_an_adapter_name_that_matches_none_says_so() {
+    let out = xtask_with_env(
+        &[],
+        &[
+            "render",
+            "--backend",
+            "all",
+            "--adapter",
+            "nosuch",
+            "--out",
+            "x.png",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let t = text(&out);
+    if !ci() && t.matches("no adapter matches --adapter `nosuch`").count() < 2 {
+        eprintln!("skipped: this machine lacks a backend: {t}");
+        return;
+    }
+    assert!(
+        t.contains("--backend all: no backend has an adapter whose name matches `nosuch`")
+            && t.contains("vulkan: ")
+            && t.contains("; gl: "),
+        "{t}"
+    );
+    assert!(!t.contains("on this machine"), "{t}");
+}

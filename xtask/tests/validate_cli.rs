@@ -820,3 +820,37 @@ fn sarif_of_the_failing_fixtures_passes_the_sarif_multitool() {
     ));
     assert!(errors.is_empty(), "{errors:#?}");
 }
+
+/// Hostile test D11: spirv-val reads naga's SPIR-V only, so without the `spirv` target it
+/// never runs and the summary must not say that it checked the shaders.
+#[test]
+fn the_summary_names_only_the_external_tools_that_ran() {
+    let path = "tests/fixtures/shaders/bom";
+    let external = |targets: &str| {
+        let out = xtask(&[
+            "validate",
+            "--shaders",
+            path,
+            "--targets",
+            targets,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{out:?}");
+        let lines = json_lines(&out);
+        let summary = lines.iter().find(|v| v["kind"] == "summary").unwrap();
+        summary["external"].clone()
+    };
+    assert_eq!(external("wgsl"), serde_json::json!(["glslangValidator"]));
+    assert_eq!(
+        external("spirv"),
+        serde_json::json!(["glslangValidator", "spirv-val"])
+    );
+    let out = xtask(&["validate", "--shaders", path, "--targets", "wgsl"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert!(
+        text.contains("by glslangValidator") && !text.contains("spirv-val"),
+        "{text}"
+    );
+}

@@ -289,6 +289,15 @@ impl Gpu {
         &self.summary
     }
 
+    /// Whether the adapter can render to `format` (its format features allow a render
+    /// attachment): wgpu's GL backend on llvmpipe cannot render to `Rgba32Float`.
+    pub fn can_render_to(&self, format: crate::ColorFormat) -> bool {
+        self.adapter
+            .get_texture_format_features(format.wgpu())
+            .allowed_usages
+            .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+    }
+
     /// wgpu's full description of the adapter.
     pub fn adapter_info(&self) -> wgpu::AdapterInfo {
         self.adapter.get_info()
