@@ -185,6 +185,8 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     }
     match report.exit_code() {
         0 => Ok(()),
+        // An external tool that crashed, hung or could not run (`tool`, shown above).
+        2 => Err(Failure::usage("")),
         _ => Err(Failure::invalid("")),
     }
 }

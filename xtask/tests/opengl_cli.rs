@@ -35,6 +35,22 @@ const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
         1,
     ),
     ("version-120", "opengl-path", "version-120/old.frag", 1, 1),
+    // GLSL ES 1.00 has no SPIR-V path: one finding at `#version`, no follow-on at `varying`.
+    ("version-100", "opengl-path", "version-100/s.frag", 1, 1),
+    // A plain `uniform sampler2D`: glslang's combined image sampler, said as such.
+    ("sampler2d", "opengl-path", "sampler2d/s.frag", 1, 1),
+    // A location on some inputs only: the clash, with what to do.
+    (
+        "partial-locations",
+        "opengl-path",
+        "partial-locations/m.vert",
+        1,
+        1,
+    ),
+    // No `main`: an error in the shader, not of the path.
+    ("no-main", "opengl-glsl", "no-main/nomain.frag", 1, 1),
+    // `nope` is undeclared; the caret is on it, not inside the `nope2` before it.
+    ("substring", "opengl-glsl", "substring/m.frag", 5, 37),
 ];
 
 #[test]
@@ -167,6 +183,25 @@ fn the_practicals_lights_in_glsl_330_validate_over_the_matrix_and_emit_wgsl() {
     }
     let wgsl = std::fs::read_to_string(emit.path().join("lights.frag/p0-d0-s0-fog.wgsl")).unwrap();
     assert!(wgsl.contains("@fragment"), "{wgsl}");
+
+    // `--reflect` names glslang's unnamed default uniform block by its type alone, and the
+    // summary says that glslangValidator ran although `--external off`.
+    let shown = xtask(&[
+        "validate",
+        "--shaders",
+        path,
+        "--max-lights",
+        "0",
+        "--external",
+        "off",
+        "--reflect",
+    ]);
+    let shown = String::from_utf8_lossy(&shown.stdout);
+    assert!(
+        shown.contains("binding 0: uniform (gl_DefaultUniformBlock)"),
+        "{shown}"
+    );
+    assert!(!shown.contains("naga only"), "{shown}");
 }
 
 #[test]
@@ -190,4 +225,77 @@ fn without_glslang_an_opengl_shader_is_a_missing_prerequisite_naming_its_package
     assert!(err.contains("glslangValidator"), "{err}");
     assert!(err.contains("glslang-tools"), "{err}");
     assert!(err.contains("old.frag"), "{err}");
+}
+
+/// `xtask validate --shaders DIR --external off --format json` with `tool` as the only
+/// glslangValidator on PATH (a shell script).
+fn validate_with_fake_glslang(dir: &str, tool: &str, env: &[(&str, &str)]) -> Output {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = tempfile::tempdir().unwrap();
+    let fake = bin.path().join("glslangValidator");
+    std::fs::write(&fake, format!("#!/bin/sh\n{tool}\n")).unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let path = format!("{}:/usr/bin:/bin", bin.path().display());
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"));
+    command
+        .args(["validate", "--shaders", dir, "--external", "off"])
+        .current_dir(common::root())
+        .env("PATH", path)
+        .env_remove("CI");
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    command.output().unwrap()
+}
+
+#[test]
+fn a_glslang_that_crashes_or_hangs_is_a_tool_failure_not_an_error_in_the_shader() {
+    // Killed by SIGSEGV, in both permutations of `type-error`: exit 2, `tool`, "crashed".
+    let out = validate_with_fake_glslang("tests/fixtures/opengl/type-error", "kill -SEGV $$", &[]);
+    let shown = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(2), "{shown}");
+    assert!(shown.contains("error[tool]"), "{shown}");
+    assert!(shown.contains("crashed (killed by signal 11)"), "{shown}");
+    assert!(!shown.contains("opengl-glsl"), "{shown}");
+    assert!(
+        shown.contains("the same error in 1 more permutation\n"),
+        "{shown}"
+    );
+
+    // One that hangs is stopped at the timeout (1 s here, 60 s by default).
+    let out = validate_with_fake_glslang(
+        "tests/fixtures/opengl/substring",
+        "exec sleep 30",
+        &[("LUZ_TOOL_TIMEOUT_SECS", "1")],
+    );
+    let shown = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(2), "{shown}");
+    assert!(shown.contains("error[tool]"), "{shown}");
+    assert!(
+        shown.contains("ran for more than 1 s and was stopped"),
+        "{shown}"
+    );
+}
+
+#[test]
+fn a_glsl_450_core_shader_with_loose_uniforms_is_told_to_take_an_opengl_version() {
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        "tests/fixtures/opengl/core-450",
+        "--external",
+        "require",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let lines = json_lines(&out);
+    let d = lines.iter().find(|v| v["kind"] == "diagnostic").unwrap();
+    assert_eq!(d["code"], "glsl", "{d}");
+    assert_eq!(
+        (d["line"].as_u64(), d["column"].as_u64()),
+        (Some(3), Some(14))
+    );
+    let notes = d["notes"].to_string();
+    assert!(notes.contains("`#version 430 core` or below"), "{notes}");
 }

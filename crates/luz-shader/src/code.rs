@@ -33,13 +33,14 @@ pub enum Code {
     OpenglGlsl,
     OpenglPath,
     GlslangGlslOut,
+    Tool,
     Internal,
     Snapshot,
 }
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 24] = [
+    pub const ALL: [Code; 25] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -62,6 +63,7 @@ impl Code {
         Code::OpenglGlsl,
         Code::OpenglPath,
         Code::GlslangGlslOut,
+        Code::Tool,
         Code::Internal,
         Code::Snapshot,
     ];
@@ -91,6 +93,7 @@ impl Code {
             Code::OpenglGlsl => "opengl-glsl",
             Code::OpenglPath => "opengl-path",
             Code::GlslangGlslOut => "glslang-glsl-out",
+            Code::Tool => "tool",
             Code::Internal => "internal",
             Code::Snapshot => "snapshot",
         }
@@ -128,6 +131,7 @@ impl Code {
                 "the OpenGL path (glslang to SPIR-V, then naga) cannot carry an OpenGL GLSL shader"
             }
             Code::GlslangGlslOut => "glslangValidator rejects the GLSL ES naga emitted",
+            Code::Tool => "an external tool crashed, hung or could not be run (exit 2)",
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
             Code::Snapshot => "the emitted code differs from its reviewed snapshot",
         }
@@ -251,6 +255,12 @@ impl Code {
                  (320 es), rejects the GLSL ES that naga emitted for wgpu's GL backend: a GL \
                  driver would refuse it too (a naga bug). The message quotes glslang's lines \
                  of the emitted GLSL (--emit DIR writes it)."
+            }
+            Code::Tool => {
+                "An external tool luz runs (glslangValidator, spirv-val) could not be run, \
+                 crashed (was killed by a signal) or ran longer than luz's timeout (60 s) and \
+                 was stopped: a failure of the tool, not a verdict on the shader. The run exits \
+                 with 2."
             }
             Code::Internal => {
                 "naga or luz panicked while checking this permutation. This is a bug in naga or \

@@ -122,11 +122,29 @@ fn find_on_path(name: &str) -> Option<PathBuf> {
         .find(|candidate| candidate.is_file())
 }
 
+/// How long an external tool may run on one input before luz stops it: generous (glslang
+/// takes well under a second on the largest shader here), so that a tool that hangs cannot
+/// hang a run.
+pub const TOOL_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// [`TOOL_TIMEOUT`], or the whole seconds of `LUZ_TOOL_TIMEOUT_SECS` when it is set (the
+/// tests' hanging tool is stopped after 1 s).
+fn tool_timeout() -> std::time::Duration {
+    std::env::var("LUZ_TOOL_TIMEOUT_SECS")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .map_or(TOOL_TIMEOUT, std::time::Duration::from_secs)
+}
+
 /// Runs a command with `input` on its standard input; returns (success, stdout + stderr).
+/// A tool killed by a signal (a crash) or that runs longer than [`tool_timeout`] (it is then
+/// killed) is an error, not a verdict on the input.
 pub(crate) fn run_with_input(
     mut command: Command,
     input: &[u8],
 ) -> std::io::Result<(bool, String)> {
+    use std::io::Read;
+    use wait_timeout::ChildExt;
     let mut child = command
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -135,12 +153,61 @@ pub(crate) fn run_with_input(
     let mut stdin = child.stdin.take().expect("piped stdin");
     let input = input.to_vec();
     let writer = std::thread::spawn(move || stdin.write_all(&input));
-    let output = child.wait_with_output()?;
+    let reader = |pipe: Option<Box<dyn Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            if let Some(mut pipe) = pipe {
+                let _ = pipe.read_to_end(&mut bytes);
+            }
+            bytes
+        })
+    };
+    let stdout = reader(
+        child
+            .stdout
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let stderr = reader(
+        child
+            .stderr
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let timeout = tool_timeout();
+    let status = match child.wait_timeout(timeout)? {
+        Some(status) => status,
+        None => {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::TimedOut,
+                format!(
+                    "it ran for more than {} s and was stopped (the tool hangs)",
+                    timeout.as_secs()
+                ),
+            ));
+        }
+    };
     // The tool may stop reading early (a broken pipe is then not our error to report).
     let _ = writer.join();
-    let mut text = String::from_utf8_lossy(&output.stdout).into_owned();
-    text.push_str(&String::from_utf8_lossy(&output.stderr));
-    Ok((output.status.success(), text))
+    let mut text = String::from_utf8_lossy(&stdout.join().unwrap_or_default()).into_owned();
+    text.push_str(&String::from_utf8_lossy(&stderr.join().unwrap_or_default()));
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(signal) = status.signal() {
+            return Err(std::io::Error::other(format!(
+                "it crashed (killed by signal {signal}){}",
+                if text.trim().is_empty() {
+                    String::new()
+                } else {
+                    format!(": {}", text.trim())
+                }
+            )));
+        }
+    }
+    Ok((status.success(), text))
 }
 
 fn run_glslang(
@@ -156,7 +223,7 @@ fn run_glslang(
         Ok(r) => r,
         Err(e) => {
             return vec![Diagnostic::error(
-                Code::Glslang,
+                Code::Tool,
                 format!("cannot run {}: {e}", tool.display()),
             )];
         }
@@ -237,7 +304,7 @@ pub(crate) fn glslang_location(
                 .map(|(c, t)| (c, t.len()))
         })?
     };
-    let found = token.and_then(|t| line_text.find(t).map(|c| (c, t.len())));
+    let found = token.and_then(|t| find_token(line_text, t).map(|c| (c, t.len())));
     let (col, len) = match found.or_else(literal) {
         Some(found) => found,
         None => {
@@ -246,6 +313,18 @@ pub(crate) fn glslang_location(
         }
     };
     Some(expanded.locate(set, range.start + col..range.start + col + len))
+}
+
+/// The byte offset of `token` in `line`: its first occurrence as a whole identifier (not
+/// inside a longer one: `nope` is not found in `nope2`), else its first occurrence at all.
+fn find_token(line: &str, token: &str) -> Option<usize> {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    let whole = line.match_indices(token).map(|(i, _)| i).find(|&i| {
+        let joined_before = token.starts_with(ident) && line[..i].ends_with(ident);
+        let joined_after = token.ends_with(ident) && line[i + token.len()..].starts_with(ident);
+        !joined_before && !joined_after
+    });
+    whole.or_else(|| line.find(token))
 }
 
 fn run_spirv_val(tool: &PathBuf, spirv: &[u32]) -> Vec<Diagnostic> {
@@ -262,7 +341,7 @@ fn run_spirv_val(tool: &PathBuf, spirv: &[u32]) -> Vec<Diagnostic> {
             ),
         )],
         Err(e) => vec![Diagnostic::error(
-            Code::SpirvVal,
+            Code::Tool,
             format!("cannot run {}: {e}", tool.display()),
         )],
     }
@@ -284,7 +363,7 @@ fn run_glslang_on_glsl_out(tool: &PathBuf, stage: Stage, glsl: &str) -> Vec<Diag
             ),
         )],
         Err(e) => vec![Diagnostic::error(
-            Code::GlslangGlslOut,
+            Code::Tool,
             format!("cannot run {}: {e}", tool.display()),
         )],
     }
@@ -293,6 +372,17 @@ fn run_glslang_on_glsl_out(tool: &PathBuf, stage: Stage, glsl: &str) -> Vec<Diag
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_token_is_found_as_a_whole_identifier_not_inside_a_longer_one() {
+        let line = "    float nope2 = 1.0; color = vec4(nope);";
+        assert_eq!(find_token(line, "nope"), Some(36));
+        assert_eq!(find_token(line, "nope2"), Some(10));
+        // A token that is no identifier is found where it first is; one only inside a longer
+        // identifier, there as before.
+        assert_eq!(find_token(line, "="), Some(16));
+        assert_eq!(find_token("nopex", "nope"), Some(0));
+    }
 
     /// glslangValidator is installed wherever the tests run (`.ci/run`): not found is a failure.
     fn glslang() -> PathBuf {

@@ -248,10 +248,26 @@ fn second_opinion(
     } else {
         "glslangValidator rejects it too"
     };
+    // A desktop-GL 4.4–4.6 shader with loose uniforms: valid OpenGL GLSL, but its #version
+    // makes it Vulkan GLSL here.
+    let vulkan_by_version = !accepts
+        && matches!(
+            opengl::version_number(&expanded.text),
+            Some(440 | 450 | 460)
+        )
+        && diagnostics
+            .iter()
+            .any(|d| d.message.contains("layout(binding"));
     for d in diagnostics {
         d.notes.push(note.to_string());
+        if vulkan_by_version {
+            d.notes.push(VULKAN_BY_VERSION.to_string());
+        }
     }
 }
+
+/// The help note for a `#version 440`–`460` shader that declares loose uniforms.
+const VULKAN_BY_VERSION: &str = "luz reads #version 440, 450 and 460 (no profile or `core`) as Vulkan GLSL, where every uniform needs layout(set, binding): for OpenGL semantics (loose uniforms, no layouts) give the file an OpenGL version, e.g. `#version 430 core` or below, which luz takes through glslangValidator (its OpenGL path)";
 
 /// Compiles the one permutation of `shader` that `lights` selects (what a scene needs), for
 /// the render crate: the naga module it hands to wgpu, and the reflection it lays data out by.

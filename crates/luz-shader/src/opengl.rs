@@ -79,6 +79,18 @@ impl GlVersion {
         None
     }
 
+    /// The number of the first `#version` directive outside comments, OpenGL or not.
+    fn number_of(text: &str) -> Option<u32> {
+        let mut in_block = false;
+        for line in text.lines() {
+            let code = scan::blank_comments(line, &mut in_block);
+            if let Some(("version", rest)) = scan::directive(&code) {
+                return rest.split_whitespace().next()?.parse().ok();
+            }
+        }
+        None
+    }
+
     fn is_opengl(&self) -> bool {
         match self.profile.as_deref() {
             None if self.number == 100 => true,
@@ -99,6 +111,11 @@ impl std::fmt::Display for GlVersion {
             None => write!(f, "#version {}", self.number),
         }
     }
+}
+
+/// The number of a shader's `#version` (OpenGL or not), when it has one.
+pub fn version_number(text: &str) -> Option<u32> {
+    GlVersion::number_of(text)
 }
 
 /// Whether an expanded shader takes the OpenGL path.
@@ -196,7 +213,7 @@ pub fn front_end(
     });
     let cannot_run = |e: std::io::Error| {
         failure(vec![Diagnostic::error(
-            Code::OpenglPath,
+            Code::Tool,
             format!("cannot run {}: {e}", tool.display()),
         )])
     };
@@ -206,7 +223,30 @@ pub fn front_end(
         return Err(failure(or_whole(errors, Code::OpenglGlsl, &text)));
     }
     let (ok, text) = vulkan.map_err(cannot_run)?;
-    let errors = glslang_errors(set, expanded, Code::OpenglPath, &text);
+    let mut errors = glslang_errors(set, expanded, Code::OpenglPath, &text);
+    // glslang's OpenGL check compiles without linking: a shader without `main` passes it,
+    // and the relaxed Vulkan compile's link step is the first to say so. An error in the
+    // shader (glslangValidator -l rejects it), at its `#version` line.
+    if let Some(missing) = errors
+        .iter()
+        .find(|d| d.message.contains("Missing entry point"))
+    {
+        return Err(failure(vec![
+            Diagnostic::error(
+                Code::OpenglGlsl,
+                format!(
+                    "the shader has no `main` function ({})",
+                    missing.message.trim_start_matches("glslangValidator: ")
+                ),
+            )
+            .at(at_version()),
+        ]));
+    }
+    // When the version itself has no SPIR-V path (`#version 100`, 300 es, 120 …), glslang
+    // goes on under another version and its follow-on errors (`varying` in 100) are bogus.
+    if errors.iter().any(|d| d.message.contains("#version:")) {
+        errors.retain(|d| d.message.contains("#version:"));
+    }
     if !ok || !errors.is_empty() {
         let errors = or_whole(errors, Code::OpenglPath, &text);
         return Err(failure(
@@ -237,24 +277,41 @@ pub fn front_end(
         ))]));
     }
     let module = naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
-        failure(vec![limitation(format!(
-            "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
-        ))
-        .with_note(
-            "naga's SPIR-V front end does not read every construct glslang emits: a sampler or an image inside a struct, for one (declare it as a uniform of its own)",
-        )])
+        let d = if count_op(&bytes, OP_TYPE_SAMPLED_IMAGE) > 0 {
+            limitation(format!(
+                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: it samples a texture through a combined image sampler (`sampler2D` and the like), which glslang emits as one `OpTypeSampledImage` uniform and naga's SPIR-V reader cannot load ({e})"
+            ))
+            .with_note(
+                "luz's OpenGL path cannot carry a shader that declares a `sampler*` (alone, in an array or in a struct) until naga reads combined image samplers; the Vulkan GLSL path (#version 450 with a separate `texture2D` and `sampler`) can",
+            )
+        } else {
+            limitation(format!(
+                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
+            ))
+            .with_note(
+                "naga's SPIR-V front end does not read every construct glslang emits",
+            )
+        };
+        failure(vec![d])
     })?;
     // What naga reads from glslang's SPIR-V and its validator then rejects, whatever the
     // capabilities, is the path's limitation; what only the targets lack is reported by the
     // common validation stage, as for any shader.
     if let Err(e) = Validator::new(ValidationFlags::all(), Capabilities::all()).validate(&module) {
-        return Err(failure(vec![limitation(format!(
-            "naga's validator rejects the module naga read from glslang's SPIR-V: {}",
-            error_with_cause(e.as_inner())
-        ))]));
+        let message = error_with_cause(e.as_inner());
+        let mut d = limitation(format!(
+            "naga's validator rejects the module naga read from glslang's SPIR-V: {message}"
+        ));
+        if message.contains("Multiple bindings at location") {
+            d = d.with_note(PARTIAL_LOCATIONS);
+        }
+        return Err(failure(vec![d]));
     }
     Ok(module)
 }
+
+/// Why two inputs or outputs share a location, and what to do.
+const PARTIAL_LOCATIONS: &str = "when only some inputs or outputs of a stage have a layout(location), glslang's --auto-map-locations numbers the others from 0 as well, over the ones given: put a layout(location) on every `in` and `out` of the stage, or on none";
 
 fn failure(diagnostics: Vec<Diagnostic>) -> Failure {
     Failure {
@@ -368,9 +425,16 @@ pub fn glslang_errors(
     out
 }
 
+const OP_FUNCTION: u32 = 54;
+const OP_TYPE_SAMPLED_IMAGE: u32 = 27;
+
 /// The number of `OpFunction` instructions of a SPIR-V module (0 for what is not SPIR-V).
 fn count_functions(bytes: &[u8]) -> usize {
-    const OP_FUNCTION: u32 = 54;
+    count_op(bytes, OP_FUNCTION)
+}
+
+/// The number of instructions with opcode `op` of a SPIR-V module (0 for what is not SPIR-V).
+fn count_op(bytes: &[u8], op: u32) -> usize {
     let words: Vec<u32> = bytes
         .chunks_exact(4)
         .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
@@ -379,7 +443,7 @@ fn count_functions(bytes: &[u8]) -> usize {
     let mut count = 0;
     while i < words.len() {
         let word_count = (words[i] >> 16) as usize;
-        if words[i] & 0xffff == OP_FUNCTION {
+        if words[i] & 0xffff == op {
             count += 1;
         }
         i += word_count.max(1);

@@ -96,9 +96,16 @@ impl Reflection {
     pub fn to_text(&self) -> String {
         let mut out = String::new();
         for b in &self.bindings {
+            // An unnamed variable (glslang's `gl_DefaultUniformBlock` of an OpenGL shader's
+            // loose uniforms) is shown by its type alone.
+            let variable = if b.variable.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", b.variable)
+            };
             out.push_str(&format!(
-                "set {} binding {}: {} {} ({}), size {}, align {}\n",
-                b.group, b.binding, b.space, b.variable, b.type_name, b.size, b.align
+                "set {} binding {}: {}{variable} ({}), size {}, align {}\n",
+                b.group, b.binding, b.space, b.type_name, b.size, b.align
             ));
             for f in &b.fields {
                 out.push_str(&format!(

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 
 use serde_json::{Value, json};
 
+use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity, SourceDb};
 use crate::source::ShaderSet;
 use crate::{Outcome, Stage};
@@ -81,7 +82,7 @@ impl Report {
     /// 0 when everything is valid, 1 otherwise, 2 after an I/O error ([`Report::io_error`];
     /// for usage errors before a report, 2 is the caller's).
     pub fn exit_code(&self) -> i32 {
-        if self.io_error.is_some() {
+        if self.io_error.is_some() || self.diagnostics().any(|d| d.code == Code::Tool) {
             2
         } else if self.error_count() == 0 {
             0
@@ -121,8 +122,8 @@ impl Report {
             out.push('\n');
             if count > 1 {
                 out.push_str(&format!(
-                    "  = the same error in {} more permutations\n",
-                    count - 1
+                    "  = the same error in {}\n",
+                    plural(count - 1, "more permutation")
                 ));
             }
             out.push('\n');
@@ -148,11 +149,21 @@ impl Report {
             })
             .collect();
         let accepted = self.outcomes.iter().filter(|o| o.accepted).count();
+        // OpenGL GLSL reaches naga through glslangValidator, whatever `--external` says.
+        let front = if self.opengl.is_empty() {
+            "naga"
+        } else {
+            "naga (OpenGL GLSL through glslangValidator first)"
+        };
         let external = if self.external.is_empty() {
-            "naga only".to_string()
+            if self.opengl.is_empty() {
+                "naga only".to_string()
+            } else {
+                front.to_string()
+            }
         } else {
             format!(
-                "naga, and by {} on the {accepted} naga accepted",
+                "{front}, and by {} on the {accepted} naga accepted",
                 self.external.join(" and ")
             )
         };
