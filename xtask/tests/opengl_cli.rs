@@ -261,6 +261,7 @@ fn a_glslang_that_crashes_or_hangs_is_a_tool_failure_not_an_error_in_the_shader(
         shown.contains("the same error in 1 more permutation\n"),
         "{shown}"
     );
+    assert!(shown.contains("type-error/fogged.frag:1:1"), "{shown}");
 
     // One that hangs is stopped at the timeout (1 s here, 60 s by default).
     let out = validate_with_fake_glslang(

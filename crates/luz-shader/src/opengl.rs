@@ -211,11 +211,13 @@ pub fn front_end(
         let vulkan = run_with_input(c, input.as_bytes());
         (opengl.join().expect("glslang's thread"), vulkan)
     });
+    // At the `#version` line: the failure is of this shader's run (not merged with another
+    // shader's in the report).
     let cannot_run = |e: std::io::Error| {
-        failure(vec![Diagnostic::error(
-            Code::Tool,
-            format!("cannot run {}: {e}", tool.display()),
-        )])
+        failure(vec![
+            Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
+                .at(at_version()),
+        ])
     };
     let (ok, text) = opengl.map_err(cannot_run)?;
     let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
