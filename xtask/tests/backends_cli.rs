@@ -6,6 +6,8 @@
 #[allow(dead_code)] // Its `xtask` is unused here: these tests set WGPU_BACKEND themselves.
 mod common;
 
+use common::json_lines;
+
 use std::process::{Command, Output};
 
 use serde_json::Value;
@@ -16,13 +18,6 @@ fn text(out: &Output) -> String {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     )
-}
-
-fn json_lines(out: &Output) -> Vec<Value> {
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
-        .collect()
 }
 
 /// `xtask ARGS` with `WGPU_BACKEND` set to `env` (or unset).

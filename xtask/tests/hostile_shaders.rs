@@ -5,17 +5,9 @@
 mod common;
 
 use std::path::Path;
-use std::process::Output;
 
-use common::xtask;
+use common::{json_lines, xtask};
 use serde_json::Value;
-
-fn json_lines(out: &Output) -> Vec<Value> {
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
-        .collect()
-}
 
 fn validate_json(dir: &Path, extra: &[&str]) -> (Option<i32>, Vec<Value>) {
     let mut args = vec![

@@ -3,22 +3,15 @@
 
 mod common;
 
+use common::json_lines;
+
 use std::collections::BTreeSet;
-
-use serde_json::Value;
-
-fn json_lines(stdout: &[u8]) -> Vec<Value> {
-    String::from_utf8_lossy(stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
-        .collect()
-}
 
 #[test]
 fn every_function_in_both_stages_stays_within_its_bound() {
     let out = common::xtask(&["probe", "--format", "json"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    let lines = json_lines(&out.stdout);
+    let lines = json_lines(&out);
     let (summary, cases) = lines.split_last().expect("some output");
     for c in cases {
         assert_eq!(c["kind"], "case", "{c}");

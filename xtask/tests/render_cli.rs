@@ -5,7 +5,7 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 
-use common::xtask;
+use common::{json_lines, xtask};
 use serde_json::Value;
 
 fn stdout(out: &Output) -> String {
@@ -122,12 +122,6 @@ fn usage_errors_exit_2_and_write_nothing() {
 }
 
 /// The JSON objects of stdout, one a line (each line must be one).
-fn json_lines(out: &Output) -> Vec<Value> {
-    stdout(out)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
-        .collect()
-}
 
 #[test]
 fn json_a_bad_scene_is_one_diagnostic_with_field_line_and_column() {

@@ -6,16 +6,9 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::{root, xtask};
+use common::{json_lines, root, xtask};
 
 use serde_json::Value;
-
-fn json_lines(out: &Output) -> Vec<Value> {
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
-        .collect()
-}
 
 /// (fixture folder, diagnostic code, file the error is in, line, column)
 const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[

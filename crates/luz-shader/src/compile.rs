@@ -334,15 +334,7 @@ fn compile_unguarded(
                 ));
                 None
             }
-            Err(f)
-                if f.diagnostics
-                    .iter()
-                    .all(|d| d.code == Code::TargetUnsupported) =>
-            {
-                unsupported.extend(f.diagnostics);
-                None
-            }
-            Err(f) => return Err(with_source(f)),
+            Err(f) => expressible(f, &mut unsupported).map_err(with_source)?,
         }
     } else {
         None
@@ -363,15 +355,7 @@ fn compile_unguarded(
     let glsl = if targets.glsl {
         match write_glsl(stage, &module, &info) {
             Ok(glsl) => Some(glsl),
-            Err(f)
-                if f.diagnostics
-                    .iter()
-                    .all(|d| d.code == Code::TargetUnsupported) =>
-            {
-                unsupported.extend(f.diagnostics);
-                None
-            }
-            Err(f) => return Err(with_source(f)),
+            Err(f) => expressible(f, &mut unsupported).map_err(with_source)?,
         }
     } else {
         None
@@ -504,6 +488,21 @@ fn primary_span(spans: &[Range<usize>]) -> Option<usize> {
 }
 
 /// Back end: the module as WGSL.
+/// A writer's failure that only says its target cannot express the shader: kept in
+/// `unsupported` (reported as `target-unsupported`, the other targets still checked), and no
+/// output for that target. Any other failure is the permutation's.
+fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<Option<T>, Failure> {
+    if f.diagnostics
+        .iter()
+        .all(|d| d.code == Code::TargetUnsupported)
+    {
+        unsupported.extend(f.diagnostics);
+        Ok(None)
+    } else {
+        Err(f)
+    }
+}
+
 fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Failure> {
     use naga::back::wgsl::Error;
     naga::back::wgsl::write_string(module, info, naga::back::wgsl::WriterFlags::empty()).map_err(
