@@ -9,7 +9,7 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 
-use common::{json_lines, xtask};
+use common::{assert_one_diagnostic, json_lines, xtask};
 use serde_json::Value;
 
 /// (fixture folder, diagnostic code, file the finding is in, line, column)
@@ -54,22 +54,10 @@ fn each_opengl_fixture_exits_1_at_its_line_and_its_human_report_matches_its_snap
         let path = format!("tests/fixtures/opengl/{dir}");
         let args = ["validate", "--shaders", &path, "--external", "off"];
         let out = xtask(&[&args[..], &["--format", "json"]].concat());
-        assert_eq!(
-            out.status.code(),
-            Some(1),
-            "{dir}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let lines = json_lines(&out);
-        let diagnostics: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "diagnostic").collect();
-        assert_eq!(diagnostics.len(), 1, "{dir}: {lines:?}");
-        let d = diagnostics[0];
-        assert_eq!(d["code"], code, "{dir}");
-        assert_eq!(d["file"], format!("tests/fixtures/opengl/{file}"), "{dir}");
-        assert_eq!(
-            (d["line"].as_u64(), d["column"].as_u64()),
-            (Some(line.into()), Some(column.into())),
-            "{dir}"
+        let lines = assert_one_diagnostic(
+            &out,
+            "tests/fixtures/opengl",
+            (dir, code, file, line, column),
         );
         assert_eq!(lines.last().unwrap()["exit_code"], 1, "{dir}");
 

@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::{json_lines, root, xtask};
+use common::{assert_one_diagnostic, json_lines, root, xtask};
 
 use serde_json::Value;
 
@@ -64,22 +64,10 @@ fn each_failing_fixture_exits_1_at_its_exact_line_and_column() {
             "--format",
             "json",
         ]);
-        assert_eq!(
-            out.status.code(),
-            Some(1),
-            "{dir}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let lines = json_lines(&out);
-        let diagnostics: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "diagnostic").collect();
-        assert_eq!(diagnostics.len(), 1, "{dir}: {lines:?}");
-        let d = diagnostics[0];
-        assert_eq!(d["code"], code, "{dir}");
-        assert_eq!(d["file"], format!("tests/fixtures/shaders/{file}"), "{dir}");
-        assert_eq!(
-            (d["line"].as_u64(), d["column"].as_u64()),
-            (Some(line.into()), Some(column.into())),
-            "{dir}"
+        let lines = assert_one_diagnostic(
+            &out,
+            "tests/fixtures/shaders",
+            (dir, code, file, line, column),
         );
         let summary = lines.last().unwrap();
         assert_eq!(summary["kind"], "summary");
