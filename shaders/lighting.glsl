@@ -34,8 +34,27 @@
 #define SLIGHTS_COUNT NUM_SLIGHTS
 #endif
 
+// The precision of the lighting arithmetic: f32, or f16 when LIGHTING_HALF is defined (the
+// `half` approximation, phong_half.frag, which enables GL_EXT_shader_explicit_arithmetic_types_float16).
+// `real` and `real3` are the lighting's types; REAL(x) and REAL3(x) convert a literal or an f32
+// value (the blocks and the stage inputs stay f32) into them. In f32 they are no-ops, so the
+// other shaders' output is unchanged by them. Every literal in arithmetic goes through REAL: a
+// bare 1.0 next to an f16 value would turn the operation into f32.
+#ifdef LIGHTING_HALF
+#define real float16_t
+#define real3 f16vec3
+#define REAL(x) float16_t(x)
+#define REAL3(x) f16vec3(x)
+// The largest finite f16, which keeps a huge attenuation finite (a tiny k0 is allowed).
+const real MAX_FINITE = REAL(65504.0);
+#else
+#define real float
+#define real3 vec3
+#define REAL(x) (x)
+#define REAL3(x) (x)
 // The largest finite f32, used to keep a huge attenuation finite (a tiny k0 is allowed).
-const float MAX_FINITE = 3.4028234e38;
+const real MAX_FINITE = 3.4028234e38;
+#endif
 
 #include "material.glsl"
 
@@ -43,40 +62,41 @@ const float MAX_FINITE = 3.4028234e38;
 // x^0 is 1 (also for x = 0), reached without calling pow(0, 0), which GLSL leaves undefined.
 // R·V ≤ 1 for unit vectors; it is clamped to 1 as well, so that a normal that is not quite unit
 // length (or R·V rounded above 1) cannot raise the factor above 1 or, with a large n, to +inf.
-float specularFactor(vec3 N, vec3 L, vec3 V, float NdotL, float shininess) {
-    if (NdotL <= 0.0) {
-        return 0.0;
+real specularFactor(real3 N, real3 L, real3 V, real NdotL, real shininess) {
+    if (NdotL <= REAL(0.0)) {
+        return REAL(0.0);
     }
-    if (shininess == 0.0) {
-        return 1.0;
+    if (shininess == REAL(0.0)) {
+        return REAL(1.0);
     }
 #ifdef SPECULAR_BLINN
     // Blinn-Phong (the `blinn-phong` approximation): N·H with H the half vector, and the
     // exponent times 4, which keeps a highlight about the size of Phong's R·V one.
-    vec3 H = L + V;
-    float h = length(H);
-    if (h == 0.0) {
-        return 0.0;
+    real3 H = L + V;
+    real h = length(H);
+    if (h == REAL(0.0)) {
+        return REAL(0.0);
     }
-    return pow(clamp(dot(N, H / h), 0.0, 1.0), 4.0 * shininess);
+    return pow(clamp(dot(N, H / h), REAL(0.0), REAL(1.0)), REAL(4.0) * shininess);
 #else
-    vec3 R = reflect(-L, N);
-    return pow(clamp(dot(R, V), 0.0, 1.0), shininess);
+    real3 R = reflect(-L, N);
+    return pow(clamp(dot(R, V), REAL(0.0), REAL(1.0)), shininess);
 #endif
 }
 
 // One light's diffuse and specular contribution, with the practical's per-term clamps.
-vec3 phongTerm(Material m, vec3 N, vec3 L, vec3 V, vec3 Il, float fatt) {
-    float NdotL = dot(N, L);
-    float diff = max(NdotL, 0.0);
-    float spec = specularFactor(N, L, V, NdotL, m.shininess);
-    return clamp(Il * m.kd * diff * fatt, 0.0, 1.0) + clamp(Il * m.ks * spec * fatt, 0.0, 1.0);
+real3 phongTerm(Material m, real3 N, real3 L, real3 V, real3 Il, real fatt) {
+    real NdotL = dot(N, L);
+    real diff = max(NdotL, REAL(0.0));
+    real spec = specularFactor(N, L, V, NdotL, REAL(m.shininess));
+    return clamp(Il * REAL3(m.kd) * diff * fatt, REAL(0.0), REAL(1.0))
+        + clamp(Il * REAL3(m.ks) * spec * fatt, REAL(0.0), REAL(1.0));
 }
 
 #if NUM_PLIGHTS > 0 || NUM_SLIGHTS > 0
 // fatt = 1 / (k0 + k1 d + k2 d^2), kept finite when the denominator is tiny.
-float distanceAttenuation(vec3 k, float d) {
-    return min(1.0 / (k.x + k.y * d + k.z * d * d), MAX_FINITE);
+real distanceAttenuation(real3 k, real d) {
+    return min(REAL(1.0) / (k.x + k.y * d + k.z * d * d), MAX_FINITE);
 }
 
 #ifdef CULL_LIGHTS
@@ -88,16 +108,16 @@ float distanceAttenuation(vec3 k, float d) {
 #ifndef CULL_EPSILON
 #define CULL_EPSILON (0.25 / 255.0)
 #endif
-bool culled(vec3 intensity, Material m, float fatt) {
-    vec3 whole = intensity * (m.kd + m.ks) * fatt;
-    return max(whole.x, max(whole.y, whole.z)) < CULL_EPSILON;
+bool culled(real3 intensity, Material m, real fatt) {
+    real3 whole = intensity * REAL3(m.kd + m.ks) * fatt;
+    return max(whole.x, max(whole.y, whole.z)) < REAL(CULL_EPSILON);
 }
 #endif
 
 // The direction to a light at distance d along toLight; a light exactly on the surface shines
 // along the normal (normalize(vec3(0)) would be NaN).
-vec3 directionToLight(vec3 toLight, float d, vec3 N) {
-    return d > 0.0 ? toLight / d : N;
+real3 directionToLight(real3 toLight, real d, real3 N) {
+    return d > REAL(0.0) ? toLight / d : N;
 }
 #endif
 
@@ -111,16 +131,16 @@ struct PointLight {
     float _pad2;
 };
 
-vec3 shadePLight(PointLight light, Material m, vec3 P, vec3 N, vec3 V) {
-    vec3 toLight = light.position - P;
-    float d = length(toLight);
+real3 shadePLight(PointLight light, Material m, real3 P, real3 N, real3 V) {
+    real3 toLight = REAL3(light.position) - P;
+    real d = length(toLight);
 #ifdef CULL_LIGHTS
-    if (culled(light.intensity, m, distanceAttenuation(light.attenuation, d))) {
-        return vec3(0.0);
+    if (culled(REAL3(light.intensity), m, distanceAttenuation(REAL3(light.attenuation), d))) {
+        return real3(0.0);
     }
 #endif
-    vec3 L = directionToLight(toLight, d, N);
-    return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
+    real3 L = directionToLight(toLight, d, N);
+    return phongTerm(m, N, L, V, REAL3(light.intensity), distanceAttenuation(REAL3(light.attenuation), d));
 }
 
 #define PLIGHTS_MEMBER PointLight plights[NUM_PLIGHTS];
@@ -138,8 +158,8 @@ struct DirLight {
     float _pad1;
 };
 
-vec3 shadeDLight(DirLight light, Material m, vec3 P, vec3 N, vec3 V) {
-    return phongTerm(m, N, -light.direction, V, light.intensity, 1.0);
+real3 shadeDLight(DirLight light, Material m, real3 P, real3 N, real3 V) {
+    return phongTerm(m, N, -REAL3(light.direction), V, REAL3(light.intensity), REAL(1.0));
 }
 
 #define DLIGHTS_MEMBER DirLight dlights[NUM_DLIGHTS];
@@ -163,23 +183,23 @@ struct SpotLight {
 
 // The cone test: the way from the light to the fragment, -L, lies inside the cone of
 // half-angle α around the spot's direction D (cosCutoff = cos α). The edge itself is outside.
-bool insideCone(vec3 L, vec3 D, float cosCutoff) {
+bool insideCone(real3 L, real3 D, real cosCutoff) {
     return dot(-L, D) > cosCutoff;
 }
 
-vec3 shadeSLight(SpotLight light, Material m, vec3 P, vec3 N, vec3 V) {
-    vec3 toLight = light.position - P;
-    float d = length(toLight);
+real3 shadeSLight(SpotLight light, Material m, real3 P, real3 N, real3 V) {
+    real3 toLight = REAL3(light.position) - P;
+    real d = length(toLight);
 #ifdef CULL_LIGHTS
-    if (culled(light.intensity, m, distanceAttenuation(light.attenuation, d))) {
-        return vec3(0.0);
+    if (culled(REAL3(light.intensity), m, distanceAttenuation(REAL3(light.attenuation), d))) {
+        return real3(0.0);
     }
 #endif
-    vec3 L = directionToLight(toLight, d, N);
-    if (insideCone(L, light.direction, light.cosCutoff)) {
-        return phongTerm(m, N, L, V, light.intensity, distanceAttenuation(light.attenuation, d));
+    real3 L = directionToLight(toLight, d, N);
+    if (insideCone(L, REAL3(light.direction), REAL(light.cosCutoff))) {
+        return phongTerm(m, N, L, V, REAL3(light.intensity), distanceAttenuation(REAL3(light.attenuation), d));
     }
-    return vec3(0.0);
+    return real3(0.0);
 }
 
 #define SLIGHTS_MEMBER SpotLight slights[NUM_SLIGHTS];
@@ -203,9 +223,9 @@ struct Fog {
 };
 
 // Exponential-squared fog over the depth along the camera axis, z = -P.z.
-vec3 applyFog(Fog fog, vec3 c, vec3 P) {
-    float dz = fog.density * -P.z;
-    float f = clamp(exp(-(dz * dz)), 0.0, 1.0);
-    return f * c + (1.0 - f) * fog.color;
+real3 applyFog(Fog fog, real3 c, real3 P) {
+    real dz = REAL(fog.density) * -P.z;
+    real f = clamp(exp(-(dz * dz)), REAL(0.0), REAL(1.0));
+    return f * c + (REAL(1.0) - f) * REAL3(fog.color);
 }
 #endif

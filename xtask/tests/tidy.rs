@@ -121,7 +121,7 @@ fn crates_depend_only_on_what_the_architecture_allows() {
         ("luz-model", &[], false, false, false),
         ("luz-io", &[], false, false, false),
         ("luz-scene", &["luz-model"], false, false, false),
-        ("luz-shader", &["luz-model"], true, false, false),
+        ("luz-shader", &["luz-model", "luz-io"], true, false, false),
         (
             "luz-reference",
             &["luz-model", "luz-scene"],

@@ -54,9 +54,21 @@ fn approximations_render_on_per_pixel_tiers_and_are_refused_elsewhere() {
     );
     assert_eq!(code, Some(0), "{json}");
     assert_eq!(json["approximation"], "cull", "{json}");
+    // Half precision: lavapipe has f16 arithmetic; on GL (no SHADER_F16) it is refused.
+    let png = dir.path().join("half.png");
+    let (code, json) = render_json(
+        &[
+            &["--approximation", "half", "--out", png.to_str().unwrap()][..],
+            &small,
+        ]
+        .concat(),
+    );
+    assert_eq!(code, Some(0), "{json}");
+    assert_eq!(json["approximation"], "half", "{json}");
+    assert!(png.exists());
     for args in [
         &["--approximation", "cull", "--tier", "vertex"][..],
-        &["--approximation", "half"],
+        &["--approximation", "half", "--backend", "gl"],
         &["--approximation", "blinn-phong", "--reference"],
     ] {
         let out = dir.path().join("refused.png");
@@ -77,4 +89,32 @@ fn unknown_tiers_and_approximations_are_usage_errors_that_list_the_choices() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(listed), "{err}");
     }
+}
+
+#[test]
+fn half_precision_without_glslang_is_a_missing_prerequisite_named_with_its_package() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("half.png");
+    // An empty PATH: no glslangValidator (the Vulkan loader finds lavapipe without PATH).
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args([
+            "render",
+            "--approximation",
+            "half",
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ])
+        .arg("--out")
+        .arg(&png)
+        .current_dir(common::root())
+        .env_remove("CI")
+        .env("PATH", dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("glslang-tools"), "{err}");
+    assert!(!png.exists());
 }

@@ -49,6 +49,9 @@ const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
     ("cr-only", "glsl", "cr-only/cr.frag", 5, 29),
     ("no-main", "glsl", "no-main/nomain.frag", 1, 1),
     ("trailing-cr", "glsl", "trailing-cr/trailing.frag", 4, 29),
+    // A `#pragma luz` luz cannot read; an error in an f16 shader (glslang is its front end).
+    ("bad-pragma", "pragma", "bad-pragma/pragma.frag", 3, 1),
+    ("f16-error", "glslang", "f16-error/half.frag", 7, 33),
 ];
 
 #[test]
@@ -834,4 +837,78 @@ fn the_summary_names_only_the_external_tools_that_ran() {
         text.contains("by glslangValidator") && !text.contains("spirv-val"),
         "{text}"
     );
+}
+
+/// An f16 shader that says `#pragma luz targets(spirv, wgsl)`: valid under the default targets
+/// (naga cannot write f16 as GLSL ES, and the file left it out), written for its own targets
+/// only; under `--targets glsl` still validated and written for none. Without the pragma the
+/// GLSL ES target is what cannot express it.
+#[test]
+fn a_file_narrows_its_targets_with_a_pragma() {
+    let dir = tempfile::tempdir().unwrap();
+    let shaders = dir.path().join("shaders");
+    std::fs::create_dir(&shaders).unwrap();
+    let body = "layout(location = 0) out vec4 fragColor;\nvoid main() { f16vec3 c = f16vec3(0.5); fragColor = vec4(vec3(normalize(c)), 1.0); }\n";
+    let head =
+        "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n";
+    let file = shaders.join("s.frag");
+    std::fs::write(
+        &file,
+        format!("{head}#pragma luz targets(spirv, wgsl)\n{body}"),
+    )
+    .unwrap();
+    let shaders = shaders.to_str().unwrap();
+    let emitted = |targets: &[&str]| {
+        let out_dir = dir.path().join(format!("out-{}", targets.len()));
+        let emit = out_dir.to_str().unwrap();
+        let out = xtask(
+            &[
+                &[
+                    "validate",
+                    "--shaders",
+                    shaders,
+                    "--emit",
+                    emit,
+                    "--external",
+                    "require",
+                ][..],
+                targets,
+            ]
+            .concat(),
+        );
+        let mut files: Vec<String> = std::fs::read_dir(out_dir.join("s.frag"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        files.sort();
+        (
+            out.status.code(),
+            files,
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+        )
+    };
+    let (code, files, text) = emitted(&[]);
+    assert_eq!(code, Some(0), "{text}");
+    assert_eq!(
+        files,
+        ["default.glsl", "default.spv", "default.wgsl"],
+        "{text}"
+    );
+    assert!(
+        text.contains("f16 arithmetic through glslangValidator"),
+        "{text}"
+    );
+    let (code, files, text) = emitted(&["--targets", "glsl"]);
+    assert_eq!(code, Some(0), "{text}");
+    assert_eq!(files, ["default.glsl"], "{text}");
+    std::fs::write(&file, format!("{head}{body}")).unwrap();
+    let out = xtask(&["validate", "--shaders", shaders, "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let lines = json_lines(&out);
+    let codes: Vec<&str> = lines
+        .iter()
+        .filter(|l| l["kind"] == "diagnostic")
+        .filter_map(|l| l["code"].as_str())
+        .collect();
+    assert_eq!(codes, ["target-unsupported"], "{lines:?}");
 }

@@ -52,6 +52,55 @@ pub fn write_atomic_with(
     result
 }
 
+/// A scratch file of this process's own (an intermediate, not an output, such as the SPIR-V
+/// glslangValidator writes for luz to read): created empty in the system's temporary folder,
+/// removed when dropped, and removed by the same signal handler as [`write_atomic`]'s
+/// temporaries when SIGTERM, SIGINT or SIGHUP ends the process.
+#[derive(Debug)]
+pub struct Scratch {
+    path: PathBuf,
+}
+
+impl Scratch {
+    /// A new empty file `PREFIX<pid>-<n>SUFFIX` in [`std::env::temp_dir`].
+    pub fn new(prefix: &str, suffix: &str) -> std::io::Result<Scratch> {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static NEXT: AtomicU64 = AtomicU64::new(0);
+        let dir = std::env::temp_dir();
+        loop {
+            let n = NEXT.fetch_add(1, Ordering::Relaxed);
+            let path = dir.join(format!("{prefix}{}-{n}{suffix}", std::process::id()));
+            // Registered before it exists, so that a signal at any point removes it.
+            in_flight::add(&path);
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&path)
+            {
+                Ok(_) => return Ok(Scratch { path }),
+                Err(e) => {
+                    in_flight::remove(&path);
+                    if e.kind() != std::io::ErrorKind::AlreadyExists {
+                        return Err(e);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Where the file is.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+        in_flight::remove(&self.path);
+    }
+}
+
 /// The temporaries this process is writing, removed by a handler of SIGTERM, SIGINT and SIGHUP
 /// before the signal ends the process.
 mod in_flight {
@@ -351,5 +400,65 @@ mod tests {
             let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
             assert_eq!(names.len(), 1, "SIG{signal}: {names:?}");
         }
+    }
+
+    #[test]
+    fn a_scratch_file_is_new_each_time_and_removed_when_dropped() {
+        let a = Scratch::new("luz-io-test-", ".spv").unwrap();
+        let b = Scratch::new("luz-io-test-", ".spv").unwrap();
+        assert_ne!(a.path(), b.path());
+        assert!(a.path().is_file() && b.path().is_file());
+        let path = a.path().to_path_buf();
+        drop(a);
+        assert!(!path.exists());
+        assert!(b.path().exists());
+    }
+
+    /// The scratch holder of the test below, in a child process: it makes a scratch file in
+    /// `TMPDIR`, says so in `LUZ_IO_SCRATCH_READY`, and waits.
+    #[test]
+    #[ignore = "run by a_process_stopped_by_a_signal_removes_its_scratch_files"]
+    fn scratch_holder() {
+        let Some(ready) = std::env::var_os("LUZ_IO_SCRATCH_READY") else {
+            return;
+        };
+        let scratch = Scratch::new("luz-io-held-", ".spv").unwrap();
+        std::fs::write(ready, scratch.path().as_os_str().as_encoded_bytes()).unwrap();
+        std::thread::sleep(std::time::Duration::from_secs(30));
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_process_stopped_by_a_signal_removes_its_scratch_files() {
+        use std::os::unix::process::ExitStatusExt;
+        let dir = tempfile::tempdir().unwrap();
+        let ready = dir.path().join("ready");
+        let mut child = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([
+                "tests::scratch_holder",
+                "--exact",
+                "--ignored",
+                "--test-threads=1",
+            ])
+            .env("LUZ_IO_SCRATCH_READY", &ready)
+            .env("TMPDIR", dir.path())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+        while !ready.exists() && std::time::Instant::now() < deadline {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let held = std::path::PathBuf::from(std::fs::read_to_string(&ready).unwrap());
+        assert!(held.starts_with(dir.path()) && held.exists(), "{held:?}");
+        let sent = std::process::Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.signal(), Some(15), "{status:?}");
+        assert!(!held.exists(), "the scratch file was left behind");
     }
 }

@@ -50,7 +50,7 @@ pub enum Approximation {
     Cull,
     /// Blinn-Phong: N·H with the exponent times 4 in place of Phong's R·V.
     BlinnPhong,
-    /// f16 arithmetic in the lighting.
+    /// f16 arithmetic in the lighting (`phong_half.frag`), where the device has it.
     Half,
 }
 
@@ -75,24 +75,20 @@ impl Approximation {
         }
     }
 
-    /// The fragment shader that implements it, if one does.
-    pub fn fragment_shader(self) -> Option<&'static str> {
+    /// The fragment shader that implements it.
+    pub fn fragment_shader(self) -> &'static str {
         match self {
-            Approximation::Cull => Some("phong_cull.frag"),
-            Approximation::BlinnPhong => Some("phong_blinn.frag"),
-            Approximation::Half => None,
+            Approximation::Cull => "phong_cull.frag",
+            Approximation::BlinnPhong => "phong_blinn.frag",
+            Approximation::Half => "phong_half.frag",
         }
     }
 
-    /// Why it cannot be drawn, when no shader implements it.
-    pub fn unavailable(self) -> Option<&'static str> {
+    /// What the device must have to draw it, beyond what every tier needs: `Some("SHADER_F16")`
+    /// for half precision (wgpu's name of the feature).
+    pub fn required_feature(self) -> Option<&'static str> {
         match self {
-            Approximation::Half => Some(
-                "not implemented: naga 30's GLSL front end reads f16 types (f16vec3, float16_t) \
-                 but has none of the built-ins' f16 overloads (dot(f16vec3, f16vec3) is \
-                 'Unknown function'), so lighting.glsl cannot be written in f16 for it; \
-                 glslangValidator accepts the same shader",
-            ),
+            Approximation::Half => Some("SHADER_F16"),
             _ => None,
         }
     }
@@ -134,18 +130,12 @@ impl GpuTier {
     }
 
     /// The vertex and fragment entry points of the built-in shaders; `Err` says why a
-    /// combination has none (an approximation on the vertex tier, or one not implemented).
+    /// combination has none (an approximation on the vertex tier).
     pub fn entry_points(self) -> Result<(&'static str, &'static str), String> {
         let (vertex, fragment) = self.shading.entry_points();
         match (self.approximation, self.shading) {
             (None, _) => Ok((vertex, fragment)),
-            (Some(a), Shading::Fragment) => match a.fragment_shader() {
-                Some(f) => Ok((vertex, f)),
-                None => Err(format!(
-                    "the {a} approximation: {}",
-                    a.unavailable().unwrap_or("no shader")
-                )),
-            },
+            (Some(a), Shading::Fragment) => Ok((vertex, a.fragment_shader())),
             (Some(a), Shading::Vertex) => Err(format!(
                 "the {a} approximation applies to the per-pixel tiers (fragment, msaa4), not to \
                  the vertex tier"
@@ -274,11 +264,11 @@ mod tests {
                 .entry_points()
                 .is_err()
         );
-        let half = fragment
-            .with(Some(Approximation::Half))
-            .entry_points()
-            .unwrap_err();
-        assert!(half.contains("f16"), "{half}");
+        assert_eq!(
+            fragment.with(Some(Approximation::Half)).entry_points(),
+            Ok(("phong.vert", "phong_half.frag"))
+        );
+        assert_eq!(Approximation::Half.required_feature(), Some("SHADER_F16"));
         for a in Approximation::ALL {
             assert_eq!(a.name().parse::<Approximation>(), Ok(a));
         }

@@ -3,7 +3,10 @@
 //!   output differs from the exact shader's by less than ε per culled light, in every channel of
 //!   every pixel; and on the many-lights scene it does skip lights;
 //! - `blinn-phong` lights the same scene as Phong except the highlights;
-//! - what has no shader (`half`, an approximation on the vertex tier) is refused clearly.
+//! - `half` lights every shipped scene in f16 with no NaN or infinity, differently from f32
+//!   and within its measured error of the f64 reference, and is refused clearly by a device
+//!   without f16 arithmetic;
+//! - an approximation on the vertex tier is refused clearly.
 
 mod common;
 
@@ -74,20 +77,99 @@ fn blinn_phong_changes_the_highlights_only() {
 }
 
 #[test]
-fn approximations_without_a_shader_are_refused() {
+fn an_approximation_on_the_vertex_tier_is_refused() {
     let scene = common::scene("practica2");
+    let tier = Tier::Vertex.gpu().unwrap().with(Some(Approximation::Cull));
+    let err = render_scene_tier(common::gpu(), &scene, ColorFormat::Rgba8Unorm, tier).unwrap_err();
+    assert!(matches!(err, RenderError::Approximation(_)), "{err}");
+    assert_eq!(err.exit_code(), 2);
+}
+
+/// The largest mean absolute error of `half` over the interior pixels of a shipped scene (at
+/// half size) against the f64 reference, in 8-bit LSB: about twice the worst measured on
+/// lavapipe (0.11 on `spheres`; docs/tradeoff.md). f16's 11-bit significand is finer than
+/// 8-bit output almost everywhere; where it is not (a highlight's pow(R·V, n) with a large n,
+/// R·V near 1 in steps of 2⁻¹¹) single pixels are off by much more (213 LSB on `highlight`),
+/// which is why the bound is on the mean and on the share below.
+const HALF_MEAN_LSB: f64 = 0.25;
+/// The share of interior pixels within 1 LSB of the reference, at least (measured: 0.9927 on
+/// `spheres`, the worst).
+const HALF_WITHIN_1_LSB: f64 = 0.98;
+
+#[test]
+fn half_precision_lights_every_scene_in_f16_within_its_measured_error() {
     let gpu = common::gpu();
-    for tier in [
-        Tier::Fragment
-            .gpu()
-            .unwrap()
-            .with(Some(Approximation::Half)),
-        Tier::Vertex.gpu().unwrap().with(Some(Approximation::Cull)),
-    ] {
-        let err = render_scene_tier(gpu, &scene, ColorFormat::Rgba8Unorm, tier).unwrap_err();
-        assert!(matches!(err, RenderError::Approximation(_)), "{err}");
-        assert_eq!(err.exit_code(), 2);
+    assert!(gpu.has_shader_f16(), "lavapipe has SHADER_F16");
+    let half = Tier::Fragment
+        .gpu()
+        .unwrap()
+        .with(Some(Approximation::Half));
+    for name in ["practica2", "spheres", "many-lights", "highlight"] {
+        let mut scene = common::scene(name);
+        scene.width = scene.width.div_ceil(2);
+        scene.height = scene.height.div_ceil(2);
+        let f32_image = draw_f32(&scene, None);
+        let f16_image = draw_f32(&scene, Some(Approximation::Half));
+        assert!(
+            f16_image.iter().all(|v| v.is_finite()),
+            "{name}: NaN or infinity in f16"
+        );
+        let d = max_difference(&f32_image, &f16_image);
+        assert!(
+            d > 0.0,
+            "{name}: the half shader drew exactly the f32 image"
+        );
+        let rgba8 = render_scene_tier(gpu, &scene, ColorFormat::Rgba8Unorm, half)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let reference =
+            luz_reference::render(&scene, &luz_reference::ReferenceOptions::default(), &|_| {});
+        let mask = reference.interior_mask();
+        let (actual, expected) = (rgba8.image.as_rgba8().unwrap(), reference.to_rgba8());
+        let (w, h) = (reference.width, reference.height);
+        let errors = luz_compare::error_stats(actual, &expected, Some(&mask), w, h);
+        let pixels = luz_compare::compare_rgba8(actual, &expected, Some(&mask), w, h);
+        eprintln!(
+            "half {name}: max against f32 {d}; against f64, interior: mean {:.3} LSB, max {} LSB, {:.4} within 1 LSB",
+            errors.mean_abs_lsb,
+            errors.max_abs_lsb,
+            pixels.within_one_fraction()
+        );
+        assert!(
+            errors.mean_abs_lsb <= HALF_MEAN_LSB,
+            "{name}: mean error {} LSB > {HALF_MEAN_LSB}",
+            errors.mean_abs_lsb
+        );
+        assert!(
+            pixels.within_one_fraction() >= HALF_WITHIN_1_LSB,
+            "{name}: {} of the interior within 1 LSB < {HALF_WITHIN_1_LSB}",
+            pixels.within_one_fraction()
+        );
     }
+}
+
+#[test]
+fn half_precision_is_refused_by_a_device_without_f16() {
+    // wgpu's GL backend has no SHADER_F16 (GLSL ES has no f16): CI has it (backends.rs).
+    let gl = match luz_render::Gpu::on_backend(luz_render::Backend::Gl) {
+        Ok(gl) => gl,
+        Err(e) if std::env::var("CI").is_ok_and(|v| v == "true") => panic!("CI has GL: {e}"),
+        Err(e) => return eprintln!("skipped: no GL backend here: {e}"),
+    };
+    assert!(!gl.has_shader_f16());
+    let half = Tier::Fragment
+        .gpu()
+        .unwrap()
+        .with(Some(Approximation::Half));
+    let err = render_scene_tier(
+        &gl,
+        &common::scene("practica2"),
+        ColorFormat::Rgba8Unorm,
+        half,
+    )
+    .unwrap_err();
+    assert!(matches!(err, RenderError::Approximation(_)), "{err}");
+    assert!(err.to_string().contains("SHADER_F16"), "{err}");
+    assert_eq!(err.exit_code(), 2);
 }
 
 #[test]

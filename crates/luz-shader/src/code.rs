@@ -32,6 +32,8 @@ pub enum Code {
     SpirvVal,
     OpenglGlsl,
     OpenglPath,
+    F16Path,
+    Pragma,
     GlslangGlslOut,
     Tool,
     Internal,
@@ -40,7 +42,7 @@ pub enum Code {
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 25] = [
+    pub const ALL: [Code; 27] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -62,6 +64,8 @@ impl Code {
         Code::SpirvVal,
         Code::OpenglGlsl,
         Code::OpenglPath,
+        Code::F16Path,
+        Code::Pragma,
         Code::GlslangGlslOut,
         Code::Tool,
         Code::Internal,
@@ -92,6 +96,8 @@ impl Code {
             Code::SpirvVal => "spirv-val",
             Code::OpenglGlsl => "opengl-glsl",
             Code::OpenglPath => "opengl-path",
+            Code::F16Path => "f16-path",
+            Code::Pragma => "pragma",
             Code::GlslangGlslOut => "glslang-glsl-out",
             Code::Tool => "tool",
             Code::Internal => "internal",
@@ -130,6 +136,10 @@ impl Code {
             Code::OpenglPath => {
                 "the OpenGL path (glslang to SPIR-V, then naga) cannot carry an OpenGL GLSL shader"
             }
+            Code::F16Path => {
+                "the f16 path (glslang to SPIR-V, then naga) cannot carry a Vulkan GLSL shader with f16 arithmetic"
+            }
+            Code::Pragma => "a `#pragma luz` line luz cannot read",
             Code::GlslangGlslOut => "glslangValidator rejects the GLSL ES naga emitted",
             Code::Tool => "an external tool crashed, hung or could not be run (exit 2)",
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
@@ -249,6 +259,23 @@ impl Code {
                  limitation of the path, not an error in the shader. Also reported when \
                  glslangValidator (Debian package glslang-tools), which the path needs, cannot \
                  be run."
+            }
+            Code::F16Path => {
+                "The shader is Vulkan GLSL with f16 arithmetic (it enables \
+                 GL_EXT_shader_explicit_arithmetic_types_float16): naga's GLSL front end reads \
+                 the f16 types but has no f16 overloads of the built-in functions, so luz \
+                 compiles it with glslangValidator -V to SPIR-V and reads that with naga's \
+                 SPIR-V front end. glslang accepts the shader (an error there is `glslang`), \
+                 but naga cannot read glslang's SPIR-V, or naga's validator rejects what it \
+                 read: a limitation of the path, not an error in the shader. Also reported \
+                 when glslangValidator (Debian package glslang-tools), which the path needs, \
+                 cannot be run."
+            }
+            Code::Pragma => {
+                "A `#pragma luz` line names what luz does not know. The one luz reads is \
+                 `#pragma luz targets(spirv, wgsl)`: the targets the file is meant for, which \
+                 narrow those of the run (--targets) for this shader. Other #pragma lines are \
+                 left to the compilers, which ignore what they do not know."
             }
             Code::GlslangGlslOut => {
                 "Khronos' glslangValidator, with the OpenGL ES rules of the #version naga wrote \

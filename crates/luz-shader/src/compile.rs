@@ -301,14 +301,21 @@ fn compile_unguarded(
     expanded
         .check_bounds(set)
         .map_err(|d| with_source(Failure::many(vec![*d])))?;
-    let module = if crate::opengl::is_opengl(&expanded) {
-        crate::opengl::front_end(set, stage, &expanded)
-    } else {
-        parse_glsl(set, stage, &expanded)
+    // The file's `#pragma luz targets(...)` narrows the run's targets.
+    let (targets, validate_for) = crate::pragma::narrowed_targets(set, &expanded, targets)
+        .map_err(|d| with_source(Failure::many(vec![*d])))?;
+    let module = match crate::glslang_front::FrontEnd::of(&expanded) {
+        Some(crate::glslang_front::FrontEnd::OpenGl) => {
+            crate::opengl::front_end(set, stage, &expanded)
+        }
+        Some(crate::glslang_front::FrontEnd::Half) => {
+            crate::glslang_front::half_front_end(set, stage, &expanded)
+        }
+        None => parse_glsl(set, stage, &expanded),
     }
     .map_err(with_source)?;
-    let info =
-        validate_module(set, &expanded, &module, targets.capabilities()).map_err(with_source)?;
+    let info = validate_module(set, &expanded, &module, validate_for.capabilities())
+        .map_err(with_source)?;
     let reflection = Reflection::of(&module)
         .map_err(|e| with_source(Failure::many(vec![Diagnostic::error(Code::Internal, e)])))?;
 

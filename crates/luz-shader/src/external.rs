@@ -77,10 +77,11 @@ impl ExternalTools {
     /// Runs every available tool on one compiled permutation.
     pub fn check(&self, set: &ShaderSet, compiled: &Compiled) -> Vec<Diagnostic> {
         let mut out = Vec::new();
-        // An OpenGL shader was compiled by glslang itself (crate::opengl): its strict Vulkan
-        // rules would refuse the loose uniforms that shader is allowed.
+        // A shader that glslang compiled itself (crate::glslang_front) is not compiled again:
+        // for an f16 one it would repeat the front end; an OpenGL one's loose uniforms its
+        // strict Vulkan rules would refuse.
         if let Some(glslang) = &self.glslang
-            && !crate::opengl::is_opengl(&compiled.expanded)
+            && !crate::glslang_front::compiled_by_glslang(&compiled.expanded)
         {
             out.extend(run_glslang(
                 glslang,

@@ -5,8 +5,9 @@
 //! - [`permutation`]: which define sets each shader is compiled with;
 //! - [`compile`]: naga's GLSL front end, validator, WGSL and SPIR-V back ends, and both outputs
 //!   read back and validated again;
-//! - [`opengl`]: OpenGL GLSL (`#version 330 core`) through glslangValidator to SPIR-V, then
-//!   naga's SPIR-V front end, in place of naga's GLSL front end;
+//! - [`glslang_front`]: glslangValidator to SPIR-V, then naga's SPIR-V front end, in place of
+//!   naga's GLSL front end, for OpenGL GLSL ([`opengl`], `#version 330 core`) and for Vulkan
+//!   GLSL with f16 arithmetic (whose built-ins naga's GLSL front end lacks);
 //! - [`external`]: `glslangValidator` and `spirv-val` as independent checks;
 //! - [`reflect`]: bindings and uniform-block layouts;
 //! - [`snapshot`]: the reviewed snapshots of the emitted code;
@@ -20,8 +21,10 @@ pub mod code;
 pub mod compile;
 pub mod diagnostic;
 pub mod external;
+pub mod glslang_front;
 pub mod opengl;
 pub mod permutation;
+pub mod pragma;
 pub mod reflect;
 pub mod report;
 pub mod sarif;

@@ -14,21 +14,19 @@
 //! glslangValidator is required for this path (Debian package [`GLSLANG_PACKAGE`]), whatever
 //! `--external` says: it is the front end here, not an independent check.
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
-
-use naga::valid::{Capabilities, ValidationFlags, Validator};
 
 use crate::code::Code;
-use crate::compile::{Failure, MAX_SPIRV_READ_BACK_FUNCTIONS, spirv_in_options};
+use crate::compile::Failure;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::external::{glslang_location, run_with_input, without_line_directives};
+use crate::glslang_front::{
+    FrontEnd, compile_to_spirv, failure, glslang, glslang_entries, read_glslang_spirv,
+};
 use crate::scan;
-use crate::source::{Expanded, ShaderSet, Stage, expand};
+use crate::source::{Expanded, ShaderSet, Stage};
 
-/// The Debian package that brings glslangValidator.
-pub const GLSLANG_PACKAGE: &str = "glslang-tools";
+pub use crate::glslang_front::{GLSLANG_PACKAGE, require_glslang};
 
 /// glslangValidator's arguments for the relaxed Vulkan path: OpenGL-style GLSL to SPIR-V, with
 /// the default uniform block, locations and bindings assigned by glslang.
@@ -126,44 +124,11 @@ pub fn is_opengl(expanded: &Expanded) -> bool {
 /// The entry points of `set` that are OpenGL GLSL (their expansion without defines; one whose
 /// expansion fails is not counted: its failure is reported as any shader's).
 pub fn opengl_entries(set: &ShaderSet) -> Vec<String> {
-    set.entry_points()
+    glslang_entries(set)
         .into_iter()
-        .filter(|(entry, _)| expand(set, entry, &[]).is_ok_and(|e| is_opengl(&e)))
+        .filter(|(_, front)| *front == FrontEnd::OpenGl)
         .map(|(entry, _)| entry)
         .collect()
-}
-
-/// glslangValidator on PATH (looked up once per process).
-pub fn glslang() -> Result<&'static Path, String> {
-    static FOUND: OnceLock<Option<PathBuf>> = OnceLock::new();
-    FOUND
-        .get_or_init(|| {
-            let path = std::env::var_os("PATH")?;
-            std::env::split_paths(&path)
-                .map(|dir| dir.join("glslangValidator"))
-                .find(|candidate| candidate.is_file())
-        })
-        .as_deref()
-        .ok_or_else(missing_glslang)
-}
-
-fn missing_glslang() -> String {
-    format!(
-        "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like) and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
-    )
-}
-
-/// The check a command makes before its run: when `set` holds OpenGL GLSL, glslangValidator
-/// must be on PATH. The error names the shaders and the package.
-pub fn require_glslang(set: &ShaderSet) -> Result<(), String> {
-    let entries = opengl_entries(set);
-    if entries.is_empty() {
-        return Ok(());
-    }
-    glslang().map(drop).map_err(|e| {
-        let shown: Vec<String> = entries.iter().map(|e| set.display_path(e)).collect();
-        format!("{e} (OpenGL GLSL: {})", shown.join(", "))
-    })
 }
 
 /// The front end of the OpenGL path: glslang's OpenGL check and its relaxed Vulkan compile of
@@ -188,27 +153,13 @@ pub fn front_end(
         ])
     })?;
     let input = without_line_directives(&expanded.text);
-    let spv_file = tempfile::Builder::new()
-        .prefix("luz-opengl-")
-        .suffix(".spv")
-        .tempfile()
-        .map_err(|e| {
-            failure(vec![Diagnostic::error(
-                Code::OpenglPath,
-                format!("cannot create a temporary file for glslang's SPIR-V: {e}"),
-            )])
-        })?;
     let (opengl, vulkan) = std::thread::scope(|s| {
         let opengl = s.spawn(|| {
             let mut c = Command::new(tool);
             c.args(["--stdin", "-S", stage.extension()]);
             run_with_input(c, input.as_bytes())
         });
-        let mut c = Command::new(tool);
-        c.args(RELAXED_VULKAN_ARGS)
-            .args(["--stdin", "-S", stage.extension(), "-o"])
-            .arg(spv_file.path());
-        let vulkan = run_with_input(c, input.as_bytes());
+        let vulkan = compile_to_spirv(tool, RELAXED_VULKAN_ARGS, stage, &input);
         (opengl.join().expect("glslang's thread"), vulkan)
     });
     // At the `#version` line: the failure is of this shader's run (not merged with another
@@ -224,8 +175,9 @@ pub fn front_end(
     if !ok || !errors.is_empty() {
         return Err(failure(or_whole(errors, Code::OpenglGlsl, &text)));
     }
-    let (ok, text) = vulkan.map_err(cannot_run)?;
-    let mut errors = glslang_errors(set, expanded, Code::OpenglPath, &text);
+    let vulkan = vulkan.map_err(cannot_run)?;
+    let (ok, text) = (vulkan.ok, vulkan.output.as_str());
+    let mut errors = glslang_errors(set, expanded, Code::OpenglPath, text);
     // glslang's OpenGL check compiles without linking: a shader without `main` passes it,
     // and the relaxed Vulkan compile's link step is the first to say so. An error in the
     // shader (glslangValidator -l rejects it), at its `#version` line.
@@ -250,7 +202,7 @@ pub fn front_end(
         errors.retain(|d| d.message.contains("#version:"));
     }
     if !ok || !errors.is_empty() {
-        let errors = or_whole(errors, Code::OpenglPath, &text);
+        let errors = or_whole(errors, Code::OpenglPath, text);
         return Err(failure(
             errors
                 .into_iter()
@@ -266,60 +218,7 @@ pub fn front_end(
                 .collect(),
         ));
     }
-    let bytes = std::fs::read(spv_file.path()).map_err(|e| {
-        failure(vec![Diagnostic::error(
-            Code::OpenglPath,
-            format!("cannot read glslang's SPIR-V: {e}"),
-        )])
-    })?;
-    let functions = count_functions(&bytes);
-    if functions > MAX_SPIRV_READ_BACK_FUNCTIONS {
-        return Err(failure(vec![limitation(format!(
-            "glslang's SPIR-V of this shader has {functions} functions: naga's SPIR-V front end takes time and memory that grow with the square of the function count, so luz reads modules of up to {MAX_SPIRV_READ_BACK_FUNCTIONS} functions only"
-        ))]));
-    }
-    let module = naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
-        let d = if count_op(&bytes, OP_TYPE_SAMPLED_IMAGE) > 0 {
-            limitation(format!(
-                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: it samples a texture through a combined image sampler (`sampler2D` and the like), which glslang emits as one `OpTypeSampledImage` uniform and naga's SPIR-V reader cannot load ({e})"
-            ))
-            .with_note(
-                "luz's OpenGL path cannot carry a shader that declares a `sampler*` (alone, in an array or in a struct) until naga reads combined image samplers; the Vulkan GLSL path (#version 450 with a separate `texture2D` and `sampler`) can",
-            )
-        } else {
-            limitation(format!(
-                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
-            ))
-            .with_note(
-                "naga's SPIR-V front end does not read every construct glslang emits",
-            )
-        };
-        failure(vec![d])
-    })?;
-    // What naga reads from glslang's SPIR-V and its validator then rejects, whatever the
-    // capabilities, is the path's limitation; what only the targets lack is reported by the
-    // common validation stage, as for any shader.
-    if let Err(e) = Validator::new(ValidationFlags::all(), Capabilities::all()).validate(&module) {
-        let message = error_with_cause(e.as_inner());
-        let mut d = limitation(format!(
-            "naga's validator rejects the module naga read from glslang's SPIR-V: {message}"
-        ));
-        if message.contains("Multiple bindings at location") {
-            d = d.with_note(PARTIAL_LOCATIONS);
-        }
-        return Err(failure(vec![d]));
-    }
-    Ok(module)
-}
-
-/// Why two inputs or outputs share a location, and what to do.
-const PARTIAL_LOCATIONS: &str = "when only some inputs or outputs of a stage have a layout(location), glslang's --auto-map-locations numbers the others from 0 as well, over the ones given: put a layout(location) on every `in` and `out` of the stage, or on none";
-
-fn failure(diagnostics: Vec<Diagnostic>) -> Failure {
-    Failure {
-        diagnostics,
-        ..Failure::default()
-    }
+    read_glslang_spirv(&vulkan.spirv, &limitation)
 }
 
 /// The errors, or when glslang failed without a line luz can read, its whole output as one.
@@ -331,18 +230,6 @@ fn or_whole(errors: Vec<Diagnostic>, code: Code, text: &str) -> Vec<Diagnostic> 
         code,
         format!("glslangValidator rejected the shader:\n{}", text.trim()),
     )]
-}
-
-fn error_with_cause(e: &dyn std::error::Error) -> String {
-    let mut message = e.to_string();
-    let mut cur = e.source();
-    while let Some(c) = cur {
-        if c.source().is_none() {
-            message.push_str(&format!(": {c}"));
-        }
-        cur = c.source();
-    }
-    message
 }
 
 /// The `#version` line of the entry point, from its `#` to the end of the line: where a
@@ -427,35 +314,10 @@ pub fn glslang_errors(
     out
 }
 
-const OP_FUNCTION: u32 = 54;
-const OP_TYPE_SAMPLED_IMAGE: u32 = 27;
-
-/// The number of `OpFunction` instructions of a SPIR-V module (0 for what is not SPIR-V).
-fn count_functions(bytes: &[u8]) -> usize {
-    count_op(bytes, OP_FUNCTION)
-}
-
-/// The number of instructions with opcode `op` of a SPIR-V module (0 for what is not SPIR-V).
-fn count_op(bytes: &[u8], op: u32) -> usize {
-    let words: Vec<u32> = bytes
-        .chunks_exact(4)
-        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-        .collect();
-    let mut i = 5;
-    let mut count = 0;
-    while i < words.len() {
-        let word_count = (words[i] >> 16) as usize;
-        if words[i] & 0xffff == op {
-            count += 1;
-        }
-        i += word_count.max(1);
-    }
-    count
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::source::expand;
 
     fn version(text: &str) -> Option<(u32, Option<&'static str>)> {
         GlVersion::of(text).map(|v| {
@@ -490,32 +352,6 @@ mod tests {
         ] {
             assert_eq!(version(text), None, "{text}");
         }
-    }
-
-    #[test]
-    fn functions_are_counted_in_spirv_words() {
-        let header = [0x0723_0203u32, 0x0001_0000, 0, 10, 0];
-        // OpFunction (5 words), OpFunctionEnd (1), OpFunction again.
-        let body = [
-            5 << 16 | 54,
-            1,
-            2,
-            0,
-            3,
-            1 << 16 | 56,
-            5 << 16 | 54,
-            1,
-            2,
-            0,
-            3,
-        ];
-        let bytes: Vec<u8> = header
-            .iter()
-            .chain(&body)
-            .flat_map(|w| w.to_le_bytes())
-            .collect();
-        assert_eq!(count_functions(&bytes), 2);
-        assert_eq!(count_functions(b"not spir-v"), 0);
     }
 
     #[test]

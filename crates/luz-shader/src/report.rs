@@ -24,8 +24,9 @@ pub struct Report {
     pub snapshots: Option<(usize, usize)>,
     /// An I/O error after the checks (a failed `--emit`): the run's exit code is then 2.
     pub io_error: Option<Box<str>>,
-    /// The entry points that are OpenGL GLSL (checked through glslangValidator, `opengl`).
-    pub opengl: Vec<String>,
+    /// The entry points that glslangValidator compiles for naga (OpenGL GLSL, f16
+    /// arithmetic: [`crate::glslang_front`]), with their path.
+    pub through_glslang: Vec<(String, crate::glslang_front::FrontEnd)>,
 }
 
 impl Report {
@@ -40,7 +41,7 @@ impl Report {
             ..Report::default()
         };
         report.add_sources(set);
-        report.opengl = crate::opengl::opengl_entries(set);
+        report.through_glslang = crate::glslang_front::glslang_entries(set);
         report
     }
 
@@ -142,24 +143,35 @@ impl Report {
                     Some(fixed) => format!("{s} ×{n}, {fixed} fixed by the file"),
                     None => format!("{s} ×{n}"),
                 };
-                if self.opengl.iter().any(|o| o == s) {
-                    shown.push_str(", OpenGL GLSL through glslangValidator");
+                if let Some((_, front)) = self.through_glslang.iter().find(|(e, _)| e == s) {
+                    shown.push_str(&format!(", {}", front.describe()));
                 }
                 shown
             })
             .collect();
         let accepted = self.outcomes.iter().filter(|o| o.accepted).count();
-        // OpenGL GLSL reaches naga through glslangValidator, whatever `--external` says.
-        let front = if self.opengl.is_empty() {
-            "naga"
+        // OpenGL GLSL and f16 shaders reach naga through glslangValidator, whatever
+        // `--external` says.
+        let mut paths: Vec<&str> = Vec::new();
+        for (_, front) in &self.through_glslang {
+            let what = front.what();
+            if !paths.contains(&what) {
+                paths.push(what);
+            }
+        }
+        let front = if paths.is_empty() {
+            "naga".to_string()
         } else {
-            "naga (OpenGL GLSL through glslangValidator first)"
+            format!(
+                "naga ({} through glslangValidator first)",
+                paths.join(" and ")
+            )
         };
         let external = if self.external.is_empty() {
-            if self.opengl.is_empty() {
+            if paths.is_empty() {
                 "naga only".to_string()
             } else {
-                front.to_string()
+                front.clone()
             }
         } else {
             format!(

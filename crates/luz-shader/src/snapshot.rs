@@ -16,7 +16,8 @@ use crate::{DEFAULT_MAX_LIGHTS, Planned, ShaderSet, plan};
 /// default scene's permutation, the largest of the default matrix, the vertex shader, the
 /// Gouraud (vertex tier) pair in the default scene's permutation, the lighting probe with one
 /// light of each type, the uber-shader (at its own maxima), and the approximations (culling,
-/// Blinn-Phong) in the default scene's permutation.
+/// Blinn-Phong, half precision: WGSL and SPIR-V only, as its file says) in the default scene's
+/// permutation.
 pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
     ("gouraud.frag", "default"),
     ("gouraud.vert", "p2-d1-s1-fog"),
@@ -30,6 +31,7 @@ pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
     ("phong.frag", "p3-d3-s3-fog"),
     ("phong_blinn.frag", "p2-d1-s1-fog"),
     ("phong_cull.frag", "p2-d1-s1-fog"),
+    ("phong_half.frag", "p2-d1-s1-fog"),
     ("probe.comp", "p1-d1-s1-fog"),
     ("uber.frag", "default"),
 ];
@@ -60,17 +62,25 @@ fn base_name(shader: &str, permutation: &str) -> String {
     format!("{}@{permutation}", shader.replace(['/', '.'], "_"))
 }
 
-/// The names of every snapshot the list calls for (what a snapshot file must be to be referenced).
+/// The names of every snapshot the list calls for (what a snapshot file must be to be
+/// referenced): each target of the built-in shader, as its `#pragma luz targets` narrows them.
 pub fn expected_names() -> Vec<String> {
+    let set = ShaderSet::builtin();
     SNAPSHOT_PERMUTATIONS
         .iter()
         .flat_map(|(shader, name)| {
             let base = base_name(shader, name);
+            let targets = crate::source::expand(&set, shader, &[])
+                .ok()
+                .and_then(|e| crate::pragma::file_targets(&e.text).ok().flatten())
+                .map_or_else(crate::compile::Targets::default, |(t, _)| t);
             [
-                format!("{base}.wgsl"),
-                format!("{base}.spvasm"),
-                format!("{base}.es.glsl"),
+                (targets.wgsl, format!("{base}.wgsl")),
+                (targets.spirv, format!("{base}.spvasm")),
+                (targets.glsl, format!("{base}.es.glsl")),
             ]
+            .into_iter()
+            .filter_map(|(kept, name)| kept.then_some(name))
         })
         .collect()
 }

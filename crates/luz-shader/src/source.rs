@@ -149,6 +149,7 @@ const BUILTIN: &[(&str, &[u8])] = builtin_files![
     "phong.vert",
     "phong_blinn.frag",
     "phong_cull.frag",
+    "phong_half.frag",
     "phong_main.glsl",
     "probe.comp",
     "shade.glsl",

@@ -1,6 +1,7 @@
-//! The repository's shaders: every permutation of the default matrix compiles and validates.
+//! The repository's shaders: every permutation of the default matrix compiles and validates;
+//! the half-precision one computes its lighting in f16.
 
-use luz_shader::{DEFAULT_MAX_LIGHTS, ExternalTools, ShaderSet, check_all, plan};
+use luz_shader::{DEFAULT_MAX_LIGHTS, ExternalTools, ShaderSet, check_all, compile, plan};
 
 #[test]
 fn every_default_permutation_is_valid() {
@@ -8,13 +9,80 @@ fn every_default_permutation_is_valid() {
     let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
     assert_eq!(
         planned.len(),
-        643,
-        "128 permutations each of phong.frag, its approximations phong_cull.frag and \
-         phong_blinn.frag, gouraud.vert (the vertex tier) and the lighting probe; one each of \
+        771,
+        "128 permutations each of phong.frag, its approximations phong_cull.frag, \
+         phong_blinn.frag and phong_half.frag, gouraud.vert (the vertex tier) and the lighting probe; one each of \
          phong.vert and gouraud.frag, which use no light define, and of uber.frag, which fixes \
          its own counts"
     );
     let outcomes = check_all(&set, &planned, &ExternalTools::default(), &|| {});
     let report = luz_shader::Report::new(&set, outcomes);
     assert_eq!(report.error_count(), 0, "{}", report.to_human());
+}
+
+/// `phong_half.frag` (the `half` approximation) is what it says: every arithmetic operation
+/// and built-in function of its lighting works on f16, none on f32 (a bare f32 literal next to
+/// an f16 value would make one f32), and it reaches naga through glslang (naga's GLSL front
+/// end has no f16 built-ins) for SPIR-V and WGSL, as its `#pragma luz targets` says.
+#[test]
+fn the_half_shader_lights_in_f16() {
+    use naga::{Expression, Scalar, ScalarKind};
+    let set = ShaderSet::builtin();
+    let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[])
+        .into_iter()
+        .find(|p| p.permutation.shader == "phong_half.frag" && p.permutation.name == "p2-d1-s1-fog")
+        .expect("phong_half.frag in the matrix");
+    let c = compile(&set, planned.stage, &planned.permutation)
+        .unwrap_or_else(|f| panic!("{:?}", f.diagnostics));
+    assert!(c.wgsl.as_deref().unwrap().contains("enable f16;"));
+    assert!(c.spirv.is_some());
+    assert!(c.glsl.is_none(), "GLSL ES is not a target of the file");
+    assert!(c.unsupported.is_empty(), "{:?}", c.unsupported);
+    let module = &c.module;
+    let (mut f16_ops, mut f32_ops) = (0, Vec::new());
+    let functions = module.functions.iter().map(|(h, f)| (f, &c.info[h])).chain(
+        module
+            .entry_points
+            .iter()
+            .enumerate()
+            .map(|(i, e)| (&e.function, c.info.get_entry_point(i))),
+    );
+    for (function, info) in functions {
+        for (h, e) in function.expressions.iter() {
+            let arithmetic = match e {
+                Expression::Binary { op, .. } => !matches!(
+                    op,
+                    naga::BinaryOperator::Equal
+                        | naga::BinaryOperator::NotEqual
+                        | naga::BinaryOperator::Less
+                        | naga::BinaryOperator::LessEqual
+                        | naga::BinaryOperator::Greater
+                        | naga::BinaryOperator::GreaterEqual
+                        | naga::BinaryOperator::LogicalAnd
+                        | naga::BinaryOperator::LogicalOr
+                ),
+                Expression::Math { .. } | Expression::Unary { .. } => true,
+                _ => false,
+            };
+            if !arithmetic {
+                continue;
+            }
+            match info[h].ty.inner_with(&module.types).scalar() {
+                Some(Scalar {
+                    kind: ScalarKind::Float,
+                    width: 2,
+                }) => f16_ops += 1,
+                Some(Scalar {
+                    kind: ScalarKind::Float,
+                    width: 4,
+                }) => f32_ops.push(format!("{:?}: {e:?}", function.name)),
+                _ => {}
+            }
+        }
+    }
+    assert!(
+        f32_ops.is_empty(),
+        "f32 arithmetic in the half shader: {f32_ops:#?}"
+    );
+    assert!(f16_ops > 40, "only {f16_ops} f16 operations");
 }

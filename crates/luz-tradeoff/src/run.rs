@@ -203,7 +203,8 @@ pub struct Variant {
 impl Variant {
     /// The variants of `tier`, measured together (frame by frame interleaved): specialized;
     /// for the per-pixel tiers the uber-shader too; for the fragment tier each approximation
-    /// that has a shader. The reference alone.
+    /// (those the device cannot draw are filtered out by the caller, [`unavailable`]). The
+    /// reference alone.
     pub fn of(tier: Tier) -> Vec<Variant> {
         let plain = |shader| Variant {
             tier,
@@ -219,12 +220,10 @@ impl Variant {
         }
         if tier == Tier::Fragment {
             for a in Approximation::ALL {
-                if a.fragment_shader().is_some() {
-                    out.push(Variant {
-                        approximation: Some(a),
-                        ..plain(Some(ShaderChoice::Specialized))
-                    });
-                }
+                out.push(Variant {
+                    approximation: Some(a),
+                    ..plain(Some(ShaderChoice::Specialized))
+                });
             }
         }
         out
@@ -248,17 +247,27 @@ pub fn fits_uber(scene: &luz_scene::Scene) -> bool {
     scene.light_config().within(UBER_MAX)
 }
 
-/// The approximations that no shader implements, and why: reported rather than left out.
-pub fn unavailable() -> Vec<Unavailable> {
+/// The approximations the device cannot draw, and why: reported rather than left out.
+pub fn unavailable(gpu: &Gpu) -> Vec<Unavailable> {
     Approximation::ALL
         .into_iter()
-        .filter_map(|a| {
-            a.unavailable().map(|why| Unavailable {
-                approximation: a.name(),
-                reason: why.to_string(),
-            })
+        .filter(|&a| !drawable(gpu, a))
+        .map(|a| Unavailable {
+            approximation: a.name(),
+            reason: format!(
+                "the adapter has no {} (f16 arithmetic in shaders)",
+                a.required_feature().unwrap_or("feature it needs")
+            ),
         })
         .collect()
+}
+
+/// Whether the device has what `a` needs.
+fn drawable(gpu: &Gpu, a: Approximation) -> bool {
+    match a {
+        Approximation::Half => gpu.has_shader_f16(),
+        Approximation::Cull | Approximation::BlinnPhong => true,
+    }
 }
 
 impl Session {
@@ -368,6 +377,7 @@ fn scene_rows(
         let variants = Variant::of(tier)
             .into_iter()
             .filter(|v| v.shader != Some(ShaderChoice::Uber) || fits_uber(&scene))
+            .filter(|v| v.approximation.is_none_or(|a| drawable(&session.gpu, a)))
             .collect();
         for (variant, mut row, m) in
             session.rows("tiers", &planned.name, &scene, variants, &refs)?
@@ -587,7 +597,7 @@ pub fn run(args: &Args) -> Result<Report, Failure> {
         timing: session.timing().name(),
         shader_f16: session.gpu.has_shader_f16(),
         rows,
-        unavailable: unavailable(),
+        unavailable: unavailable(&session.gpu),
     };
     write_files(&report, &plan, &out)?;
     Ok(report)

@@ -97,6 +97,7 @@ impl Renderer {
         let (config, tier, compile_time) = (shaders.config, shaders.tier, shaders.compile_time);
         let specialization = shaders.specialization;
         check_samples(gpu, tier, format)?;
+        check_features(gpu, tier)?;
         let sizes = block_sizes(&shaders)?;
         let lights_stage = shaders.lights_stage();
         let device = &gpu.device;
@@ -456,6 +457,22 @@ fn check_samples(gpu: &Gpu, tier: GpuTier, format: ColorFormat) -> Result<(), Re
             samples: tier.samples,
             format,
         })
+    }
+}
+
+/// What the tier's approximation needs of the device: f16 arithmetic for `half`. Refused
+/// before the pipeline is built, naming the adapter, rather than left to wgpu's validation.
+fn check_features(gpu: &Gpu, tier: GpuTier) -> Result<(), RenderError> {
+    match tier.approximation {
+        Some(a @ luz_model::Approximation::Half) if !gpu.has_shader_f16() => {
+            Err(RenderError::Approximation(format!(
+                "the {a} approximation needs f16 arithmetic in shaders (wgpu's {}), which the adapter {} ({:?}) does not have",
+                a.required_feature().unwrap_or("SHADER_F16"),
+                gpu.adapter_info().name,
+                gpu.adapter_info().backend,
+            )))
+        }
+        _ => Ok(()),
     }
 }
 

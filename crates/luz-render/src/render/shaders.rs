@@ -96,6 +96,12 @@ impl Shaders {
         let start = Instant::now();
         let set = ShaderSet::builtin();
         let (vertex, fragment) = tier.entry_points().map_err(RenderError::Approximation)?;
+        // The half shader reaches naga through glslangValidator (luz-shader's glslang_front):
+        // without it, a missing prerequisite (exit 2), not a broken shader.
+        if tier.approximation == Some(luz_model::Approximation::Half) {
+            luz_shader::glslang_front::glslang()
+                .map_err(|e| RenderError::Approximation(format!("the half approximation: {e}")))?;
+        }
         let vertex = compile_builtin(&set, vertex, config)?;
         let fragment = compile_builtin(&set, fragment, config)?;
         Ok(Shaders {

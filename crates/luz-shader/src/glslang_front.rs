@@ -1,0 +1,376 @@
+//! glslangValidator as the front end, in place of naga's GLSL front end: glslang compiles the
+//! expanded source to SPIR-V, and naga's SPIR-V front end reads that. From the naga module on,
+//! such a shader goes through the same stages as any other (validation for the targets, WGSL,
+//! SPIR-V and GLSL ES out, read back). Two kinds of shader take this path ([`FrontEnd::of`]):
+//!
+//! - OpenGL GLSL (`#version 330 core` and the like): [`crate::opengl`], glslang's OpenGL check
+//!   and its relaxed Vulkan rules;
+//! - Vulkan GLSL with f16 arithmetic (`#extension GL_EXT_shader_explicit_arithmetic_types_float16`,
+//!   or `GL_EXT_shader_explicit_arithmetic_types`, `require` or `enable`): naga 30's GLSL front
+//!   end reads the f16 types but has no f16 overloads of the built-in functions
+//!   (`dot(f16vec3, f16vec3)` is "Unknown function"), while naga's SPIR-V front end reads the
+//!   f16 SPIR-V glslang emits ([`half_front_end`]). glslang's strict Vulkan rules (`-V`): an
+//!   error there is an error in the shader ([`Code::Glslang`]); what naga cannot read of
+//!   glslang's SPIR-V is the path's limitation ([`Code::F16Path`]).
+//!
+//! glslangValidator (Debian package [`GLSLANG_PACKAGE`]) is required on both paths, whatever
+//! `--external` says: it is the front end here, not an independent check. Its SPIR-V goes
+//! through a [`luz_io::Scratch`] file, removed when done and when a signal stops the process.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+
+use crate::code::Code;
+use crate::compile::{Failure, MAX_SPIRV_READ_BACK_FUNCTIONS, spirv_in_options};
+use crate::diagnostic::Diagnostic;
+use crate::external::{run_with_input, without_line_directives};
+use crate::scan;
+use crate::source::{Expanded, ShaderSet, Stage, expand};
+
+/// The Debian package that brings glslangValidator.
+pub const GLSLANG_PACKAGE: &str = "glslang-tools";
+
+/// The extensions that give Vulkan GLSL f16 arithmetic (`float16_t`, `f16vec3`, their built-in
+/// functions).
+pub const F16_EXTENSIONS: &[&str] = &[
+    "GL_EXT_shader_explicit_arithmetic_types_float16",
+    "GL_EXT_shader_explicit_arithmetic_types",
+];
+
+/// Which front end reads a shader, when it is not naga's GLSL front end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrontEnd {
+    /// OpenGL GLSL, told by its `#version` ([`crate::opengl`]).
+    OpenGl,
+    /// Vulkan GLSL that enables f16 arithmetic ([`half_front_end`]).
+    Half,
+}
+
+impl FrontEnd {
+    /// The glslang front end of an expanded shader, or `None` for naga's GLSL front end.
+    pub fn of(expanded: &Expanded) -> Option<FrontEnd> {
+        if crate::opengl::is_opengl(expanded) {
+            Some(FrontEnd::OpenGl)
+        } else if f16_extension(&expanded.text).is_some() {
+            Some(FrontEnd::Half)
+        } else {
+            None
+        }
+    }
+
+    /// What the shaders on this path are, for the summary.
+    pub fn what(self) -> &'static str {
+        match self {
+            FrontEnd::OpenGl => "OpenGL GLSL",
+            FrontEnd::Half => "f16 arithmetic",
+        }
+    }
+
+    /// What the summary says of a shader on this path.
+    pub fn describe(self) -> String {
+        format!("{} through glslangValidator", self.what())
+    }
+}
+
+/// Whether glslang compiled the shader (its strict Vulkan rules, as an independent check, would
+/// only repeat the front end, or refuse the loose uniforms OpenGL GLSL is allowed).
+pub fn compiled_by_glslang(expanded: &Expanded) -> bool {
+    FrontEnd::of(expanded).is_some()
+}
+
+/// The byte range of the first `#extension` directive outside comments that enables f16
+/// arithmetic ([`F16_EXTENSIONS`], `require` or `enable`).
+pub fn f16_extension(text: &str) -> Option<Range<usize>> {
+    let mut in_block = false;
+    let mut start = 0;
+    for line in text.split_inclusive('\n') {
+        let code = scan::blank_comments(line, &mut in_block);
+        if let Some(("extension", rest)) = scan::directive(&code)
+            && let Some((name, behaviour)) = rest.split_once(':')
+            && F16_EXTENSIONS.contains(&name.trim())
+            && matches!(behaviour.trim(), "require" | "enable")
+        {
+            let indent = code.len() - code.trim_start().len();
+            let end = line.trim_end_matches(['\n', '\r']).len();
+            return Some(start + indent..start + end);
+        }
+        start += line.len();
+    }
+    None
+}
+
+/// The entry points of `set` that take a glslang front end, with it (their expansion without
+/// defines; one whose expansion fails is not counted: its failure is reported as any shader's).
+pub fn glslang_entries(set: &ShaderSet) -> Vec<(String, FrontEnd)> {
+    set.entry_points()
+        .into_iter()
+        .filter_map(|(entry, _)| {
+            let front = FrontEnd::of(&expand(set, &entry, &[]).ok()?)?;
+            Some((entry, front))
+        })
+        .collect()
+}
+
+/// glslangValidator on PATH (looked up once per process).
+pub fn glslang() -> Result<&'static Path, String> {
+    static FOUND: OnceLock<Option<PathBuf>> = OnceLock::new();
+    FOUND
+        .get_or_init(|| {
+            let path = std::env::var_os("PATH")?;
+            std::env::split_paths(&path)
+                .map(|dir| dir.join("glslangValidator"))
+                .find(|candidate| candidate.is_file())
+        })
+        .as_deref()
+        .ok_or_else(|| {
+            format!(
+                "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like) and for Vulkan GLSL with f16 arithmetic, and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
+            )
+        })
+}
+
+/// The check a command makes before its run: when `set` holds shaders that take a glslang
+/// front end, glslangValidator must be on PATH. The error names the shaders and the package.
+pub fn require_glslang(set: &ShaderSet) -> Result<(), String> {
+    let entries = glslang_entries(set);
+    if entries.is_empty() {
+        return Ok(());
+    }
+    glslang().map(drop).map_err(|e| {
+        let shown: Vec<String> = entries
+            .iter()
+            .map(|(entry, front)| format!("{} ({})", set.display_path(entry), front.describe()))
+            .collect();
+        format!("{e}: {}", shown.join(", "))
+    })
+}
+
+/// One glslangValidator compile to SPIR-V: whether it succeeded, its output, and the SPIR-V
+/// (empty when it wrote none).
+pub(crate) struct GlslangSpirv {
+    pub ok: bool,
+    pub output: String,
+    pub spirv: Vec<u8>,
+}
+
+/// Runs glslangValidator with `args` on `input` (the stage given by `-S`), writing its SPIR-V
+/// into a scratch file, and reads it.
+pub(crate) fn compile_to_spirv(
+    tool: &Path,
+    args: &[&str],
+    stage: Stage,
+    input: &str,
+) -> std::io::Result<GlslangSpirv> {
+    let scratch = luz_io::Scratch::new("luz-glslang-", ".spv")?;
+    let mut c = Command::new(tool);
+    c.args(args)
+        .args(["--stdin", "-S", stage.extension(), "-o"])
+        .arg(scratch.path());
+    let (ok, output) = run_with_input(c, input.as_bytes())?;
+    let spirv = if ok {
+        std::fs::read(scratch.path())?
+    } else {
+        Vec::new()
+    };
+    Ok(GlslangSpirv { ok, output, spirv })
+}
+
+/// How a path words its limitations: a diagnostic for a message.
+pub(crate) type Limitation<'a> = &'a dyn Fn(String) -> Diagnostic;
+
+/// naga's SPIR-V front end on glslang's SPIR-V, then naga's validator with every capability
+/// (what only the targets lack is reported by the common validation stage, as for any
+/// shader). A module too large to read, one naga cannot read and one it reads but rejects are
+/// the path's limitations.
+pub(crate) fn read_glslang_spirv(
+    bytes: &[u8],
+    limitation: Limitation,
+) -> Result<naga::Module, Failure> {
+    let functions = count_op(bytes, OP_FUNCTION);
+    if functions > MAX_SPIRV_READ_BACK_FUNCTIONS {
+        return Err(failure(vec![limitation(format!(
+            "glslang's SPIR-V of this shader has {functions} functions: naga's SPIR-V front end takes time and memory that grow with the square of the function count, so luz reads modules of up to {MAX_SPIRV_READ_BACK_FUNCTIONS} functions only"
+        ))]));
+    }
+    let module = naga::front::spv::parse_u8_slice(bytes, &spirv_in_options()).map_err(|e| {
+        let d = if count_op(bytes, OP_TYPE_SAMPLED_IMAGE) > 0 {
+            limitation(format!(
+                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: it samples a texture through a combined image sampler (`sampler2D` and the like), which glslang emits as one `OpTypeSampledImage` uniform and naga's SPIR-V reader cannot load ({e})"
+            ))
+            .with_note(
+                "luz's glslang path cannot carry a shader that declares a `sampler*` (alone, in an array or in a struct) until naga reads combined image samplers; a Vulkan GLSL shader that naga's GLSL front end reads (#version 450 with a separate `texture2D` and `sampler`, and no f16) can",
+            )
+        } else {
+            limitation(format!(
+                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
+            ))
+            .with_note("naga's SPIR-V front end does not read every construct glslang emits")
+        };
+        failure(vec![d])
+    })?;
+    if let Err(e) = Validator::new(ValidationFlags::all(), Capabilities::all()).validate(&module) {
+        let message = error_with_cause(e.as_inner());
+        let mut d = limitation(format!(
+            "naga's validator rejects the module naga read from glslang's SPIR-V: {message}"
+        ));
+        if message.contains("Multiple bindings at location") {
+            d = d.with_note(PARTIAL_LOCATIONS);
+        }
+        return Err(failure(vec![d]));
+    }
+    Ok(module)
+}
+
+/// Why two inputs or outputs share a location, and what to do.
+const PARTIAL_LOCATIONS: &str = "when only some inputs or outputs of a stage have a layout(location), glslang's --auto-map-locations numbers the others from 0 as well, over the ones given: put a layout(location) on every `in` and `out` of the stage, or on none";
+
+/// The front end of the f16 path: glslangValidator -V (its strict Vulkan rules) on the expanded
+/// source, then naga's SPIR-V front end on its SPIR-V. glslang's errors are errors in the
+/// shader (`glslang`, at their original lines); what naga cannot read is `f16-path`, at the
+/// `#extension` line.
+pub fn half_front_end(
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &Expanded,
+) -> Result<naga::Module, Failure> {
+    let at_extension = || {
+        let range = f16_extension(&expanded.text).unwrap_or(0..0);
+        expanded.locate(set, range)
+    };
+    let limitation = |message: String| {
+        Diagnostic::error(Code::F16Path, message)
+            .at(at_extension())
+            .with_note(
+                "glslangValidator -V accepts the shader: this is a limitation of luz's f16 path (glslang to SPIR-V, then naga), not an error in the shader",
+            )
+    };
+    let tool = glslang()
+        .map_err(|e| failure(vec![Diagnostic::error(Code::F16Path, e).at(at_extension())]))?;
+    let input = without_line_directives(&expanded.text);
+    let compiled = compile_to_spirv(tool, &["-V"], stage, &input).map_err(|e| {
+        failure(vec![
+            Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
+                .at(at_extension()),
+        ])
+    })?;
+    let errors = crate::opengl::glslang_errors(set, expanded, Code::Glslang, &compiled.output);
+    if !compiled.ok || !errors.is_empty() {
+        return Err(failure(if errors.is_empty() {
+            vec![Diagnostic::error(
+                Code::Glslang,
+                format!(
+                    "glslangValidator rejected the shader:\n{}",
+                    compiled.output.trim()
+                ),
+            )]
+        } else {
+            errors
+        }));
+    }
+    read_glslang_spirv(&compiled.spirv, &limitation)
+}
+
+pub(crate) fn failure(diagnostics: Vec<Diagnostic>) -> Failure {
+    Failure {
+        diagnostics,
+        ..Failure::default()
+    }
+}
+
+pub(crate) fn error_with_cause(e: &dyn std::error::Error) -> String {
+    let mut message = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        if c.source().is_none() {
+            message.push_str(&format!(": {c}"));
+        }
+        cur = c.source();
+    }
+    message
+}
+
+const OP_FUNCTION: u32 = 54;
+const OP_TYPE_SAMPLED_IMAGE: u32 = 27;
+
+/// The number of `OpFunction` instructions of a SPIR-V module (0 for what is not SPIR-V).
+#[cfg(test)]
+fn count_functions(bytes: &[u8]) -> usize {
+    count_op(bytes, OP_FUNCTION)
+}
+
+/// The number of instructions with opcode `op` of a SPIR-V module (0 for what is not SPIR-V).
+fn count_op(bytes: &[u8], op: u32) -> usize {
+    let words: Vec<u32> = bytes
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect();
+    let mut i = 5;
+    let mut count = 0;
+    while i < words.len() {
+        let word_count = (words[i] >> 16) as usize;
+        if words[i] & 0xffff == op {
+            count += 1;
+        }
+        i += word_count.max(1);
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f16_arithmetic_is_told_by_its_extension_outside_comments() {
+        let text = "#version 450\n// #extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n  #extension GL_EXT_shader_explicit_arithmetic_types_float16 : enable\n";
+        let r = f16_extension(text).unwrap();
+        assert_eq!(
+            &text[r],
+            "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : enable"
+        );
+        assert!(
+            f16_extension(
+                "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types : require\n"
+            )
+            .is_some()
+        );
+        for text in [
+            "#version 450\n",
+            "#version 450\n/* #extension GL_EXT_shader_explicit_arithmetic_types_float16 : require */\n",
+            "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : disable\n",
+            "#version 450\n#extension GL_EXT_shader_16bit_storage : require\n",
+        ] {
+            assert_eq!(f16_extension(text), None, "{text}");
+        }
+    }
+
+    #[test]
+    fn functions_are_counted_in_spirv_words() {
+        let header = [0x0723_0203u32, 0x0001_0000, 0, 10, 0];
+        // OpFunction (5 words), OpFunctionEnd (1), OpFunction again.
+        let body = [
+            5 << 16 | 54,
+            1,
+            2,
+            0,
+            3,
+            1 << 16 | 56,
+            5 << 16 | 54,
+            1,
+            2,
+            0,
+            3,
+        ];
+        let bytes: Vec<u8> = header
+            .iter()
+            .chain(&body)
+            .flat_map(|w| w.to_le_bytes())
+            .collect();
+        assert_eq!(count_functions(&bytes), 2);
+        assert_eq!(count_functions(b"not spir-v"), 0);
+    }
+}

@@ -1,0 +1,144 @@
+//! `#pragma luz` lines: what a file says of itself to luz. The compilers ignore a `#pragma`
+//! they do not know (naga, glslang), so these lines cost the shader nothing elsewhere.
+//!
+//! The one luz reads is `#pragma luz targets(spirv, wgsl)`: the targets the file is meant for.
+//! They narrow the run's targets (`--targets`, all three by default) for this shader, as a
+//! light count the file sets itself narrows the matrix: the file's choice. A shader that uses
+//! what a target cannot express (f16, which naga cannot write as GLSL ES) says so once in the
+//! file, instead of failing every run that checks every target. A target the run asks for and
+//! the file leaves out is not written and not checked for that shader; the pragma is the
+//! record of that.
+
+use std::ops::Range;
+
+use crate::code::Code;
+use crate::compile::Targets;
+use crate::diagnostic::Diagnostic;
+use crate::scan;
+use crate::source::{Expanded, ShaderSet};
+
+/// A message and the byte range of the line it is about.
+pub type PragmaError = (String, Range<usize>);
+
+/// The targets of the file's `#pragma luz targets(...)` and the byte range of that line in
+/// the expansion; `Ok(None)` when it has none. The first such line outside comments counts.
+pub fn file_targets(text: &str) -> Result<Option<(Targets, Range<usize>)>, PragmaError> {
+    let mut in_block = false;
+    let mut start = 0;
+    for line in text.split_inclusive('\n') {
+        let code = scan::blank_comments(line, &mut in_block);
+        let indent = code.len() - code.trim_start().len();
+        let range = start + indent..start + line.trim_end_matches(['\n', '\r']).len();
+        start += line.len();
+        let Some(("pragma", rest)) = scan::directive(&code) else {
+            continue;
+        };
+        let Some(luz) = rest.trim().strip_prefix("luz") else {
+            continue;
+        };
+        if !luz.is_empty() && !luz.starts_with(char::is_whitespace) {
+            continue; // `#pragma luzzy`: not ours
+        }
+        let luz = luz.trim();
+        let Some(list) = luz
+            .strip_prefix("targets")
+            .map(str::trim_start)
+            .and_then(|l| l.strip_prefix('('))
+            .and_then(|l| l.trim_end().strip_suffix(')'))
+        else {
+            return Err((
+                format!(
+                    "unknown `#pragma luz {luz}`: the one luz reads is `#pragma luz targets(spirv, wgsl)` (any of spirv, wgsl, glsl, comma-separated)"
+                ),
+                range,
+            ));
+        };
+        return match Targets::parse(list) {
+            Ok(t) if t.spirv || t.wgsl || t.glsl => Ok(Some((t, range))),
+            Ok(_) => Err((
+                "`#pragma luz targets()` names no target: name at least one of spirv, wgsl, glsl"
+                    .to_string(),
+                range,
+            )),
+            Err(e) => Err((format!("in `#pragma luz targets(...)`: {e}"), range)),
+        };
+    }
+    Ok(None)
+}
+
+/// The targets `requested` narrowed by the file's pragma: those to write and check, and those
+/// whose capabilities the module is validated with. When the file names none of the requested
+/// targets, the shader is still parsed and validated for the file's own (an error in it is
+/// still found) and written for none.
+pub fn narrowed_targets(
+    set: &ShaderSet,
+    expanded: &Expanded,
+    requested: Targets,
+) -> Result<(Targets, Targets), Box<Diagnostic>> {
+    match file_targets(&expanded.text) {
+        Ok(None) => Ok((requested, requested)),
+        Ok(Some((file, _))) => {
+            let both = Targets {
+                spirv: requested.spirv && file.spirv,
+                wgsl: requested.wgsl && file.wgsl,
+                glsl: requested.glsl && file.glsl,
+            };
+            let validate_for = if both.spirv || both.wgsl || both.glsl {
+                both
+            } else {
+                file
+            };
+            Ok((both, validate_for))
+        }
+        Err((message, range)) => Err(Box::new(
+            Diagnostic::error(Code::Pragma, message).at(expanded.locate(set, range)),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn targets(text: &str) -> Result<Option<(bool, bool, bool)>, String> {
+        file_targets(text)
+            .map(|o| o.map(|(t, _)| (t.spirv, t.wgsl, t.glsl)))
+            .map_err(|(m, _)| m)
+    }
+
+    #[test]
+    fn the_targets_pragma_is_read_outside_comments() {
+        assert_eq!(
+            targets("#version 450\n#pragma luz targets(spirv, wgsl)\n"),
+            Ok(Some((true, true, false)))
+        );
+        assert_eq!(
+            targets("  #  pragma   luz targets ( glsl )  \n"),
+            Ok(Some((false, false, true)))
+        );
+        for text in [
+            "#version 450\n",
+            "// #pragma luz targets(spirv)\n",
+            "/*\n#pragma luz targets(spirv)\n*/\n",
+            "#pragma optimize(off)\n",
+            "#pragma luzzy targets(spirv)\n",
+        ] {
+            assert_eq!(targets(text), Ok(None), "{text}");
+        }
+    }
+
+    #[test]
+    fn a_pragma_luz_cannot_read_is_an_error_at_its_line() {
+        let text = "#version 450\n#pragma luz targets(spirv, hlsl)\n";
+        let (message, range) = file_targets(text).unwrap_err();
+        assert!(message.contains("unknown target `hlsl`"), "{message}");
+        assert_eq!(&text[range], "#pragma luz targets(spirv, hlsl)");
+        assert!(
+            targets("#pragma luz fast\n")
+                .unwrap_err()
+                .contains("unknown `#pragma luz fast`")
+        );
+        assert!(targets("#pragma luz targets()\n").is_err());
+        assert!(targets("#pragma luz targets(spirv\n").is_err());
+    }
+}
