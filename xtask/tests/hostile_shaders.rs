@@ -534,6 +534,11 @@ type Diagnosed = (Option<i32>, Vec<(String, u64, u64)>, Vec<Value>);
 
 /// (code, line, column) of each diagnostic of one shader `s.frag`/`s.vert` validated with `args`.
 fn diagnose(name: &str, text: &str, args: &[&str]) -> Diagnosed {
+    diagnose_with_path(name, text, args, None)
+}
+
+/// [`diagnose`] with `PATH` set to `path` (where the external tools are looked up).
+fn diagnose_with_path(name: &str, text: &str, args: &[&str], path: Option<&str>) -> Diagnosed {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join(name), text).unwrap();
     let mut all = vec![
@@ -544,7 +549,16 @@ fn diagnose(name: &str, text: &str, args: &[&str]) -> Diagnosed {
         "json",
     ];
     all.extend_from_slice(args);
-    let out = xtask(&all);
+    let out = match path {
+        None => xtask(&all),
+        Some(path) => std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(&all)
+            .current_dir(common::root())
+            .env("PATH", path)
+            .env_remove("CI")
+            .output()
+            .expect("xtask runs"),
+    };
     let lines = json_lines(&out);
     let d: Vec<Value> = diagnostics(&lines).into_iter().cloned().collect();
     let places = d.iter().map(|d| {
@@ -641,22 +655,108 @@ fn literals_naga_or_glslang_refuse_are_placed_at_the_literal() {
     assert_eq!(places, [("glslang".into(), 4, 13)]);
 }
 
+/// A folder holding the real glslangValidator (a symbolic link) and, when given, a fake
+/// spirv-val: the shell script `spirv_val`.
+fn tools_folder(spirv_val: Option<&str>) -> tempfile::TempDir {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = tempfile::tempdir().unwrap();
+    let path = std::env::var_os("PATH").unwrap();
+    let glslang = std::env::split_paths(&path)
+        .map(|d| d.join("glslangValidator"))
+        .find(|p| p.is_file())
+        .expect("glslangValidator on PATH (`.ci/run` installs glslang-tools)");
+    std::os::unix::fs::symlink(glslang, bin.path().join("glslangValidator")).unwrap();
+    if let Some(script) = spirv_val {
+        let fake = bin.path().join("spirv-val");
+        // The run's PATH is this folder alone: the script finds its own tools.
+        std::fs::write(&fake, format!("#!/bin/sh\nPATH=/usr/bin:/bin\n{script}\n")).unwrap();
+        std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    bin
+}
+
 #[test]
 fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
-    // naga's preprocessor refuses the `lf` suffix; glslang takes it.
+    // naga's preprocessor refuses the `lf` suffix; glslang takes it, and spirv-val takes the
+    // SPIR-V glslang compiles it to.
     let text = format!(
         "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
     );
-    let (_, _, d) = diagnose(
+    let spirv = ["--targets", "spirv"];
+    let (code, places, d) = diagnose(
         "s.frag",
         &text,
-        &["--external", "require", "--targets", "spirv"],
+        &[&["--external", "require"][..], &spirv].concat(),
     );
-    let notes = d[0]["notes"].to_string();
-    assert!(
-        notes.contains("naga rejects; glslangValidator accepts"),
+    assert!(!places.is_empty(), "{d:?}");
+    assert_eq!(code, Some(1), "{d:?}");
+    assert!(places.iter().all(|p| p.0 == "glsl"), "{d:?}");
+    for d in &d {
+        assert_eq!(
+            d["notes"][0],
+            "naga rejects; glslangValidator accepts and spirv-val --target-env vulkan1.1 accepts \
+             its SPIR-V: this may be a limitation of naga rather than an error in the shader",
+            "{d:?}"
+        );
+    }
+    // spirv-val is given glslang's SPIR-V (the fake prints its magic number) and its
+    // rejection is quoted.
+    let bin = tools_folder(Some(
+        "printf 'error: magic %s\\n' \"$(head -c 4 | od -An -tx1 | tr -d ' ')\"; exit 1",
+    ));
+    let path = bin.path().to_str().unwrap();
+    let (code, _, d) = diagnose_with_path(
+        "s.frag",
+        &text,
+        &[&["--external", "require"][..], &spirv].concat(),
+        Some(path),
+    );
+    assert_eq!(code, Some(1), "{d:?}");
+    assert_eq!(
+        d[0]["notes"][0],
+        "naga rejects; glslangValidator accepts, but spirv-val --target-env vulkan1.1 rejects \
+         glslang's SPIR-V: error: magic 03022307",
         "{d:?}"
     );
+    // A spirv-val that crashes gives no verdict: a failure of the tool, exit 2.
+    let bin = tools_folder(Some("kill -SEGV $$"));
+    let (code, places, d) = diagnose_with_path(
+        "s.frag",
+        &text,
+        &[&["--external", "require"][..], &spirv].concat(),
+        Some(bin.path().to_str().unwrap()),
+    );
+    assert_eq!(code, Some(2), "{d:?}");
+    assert!(places.iter().any(|p| p.0 == "tool"), "{d:?}");
+    assert!(
+        !d.iter()
+            .any(|d| d["notes"].to_string().contains("naga rejects")),
+        "{d:?}"
+    );
+    // `auto` without spirv-val on PATH: glslang's verdict alone, saying so.
+    let bin = tools_folder(None);
+    let (code, _, d) = diagnose_with_path(
+        "s.frag",
+        &text,
+        &[&["--external", "auto"][..], &spirv].concat(),
+        Some(bin.path().to_str().unwrap()),
+    );
+    assert_eq!(code, Some(1), "{d:?}");
+    assert!(
+        d[0]["notes"][0]
+            .as_str()
+            .unwrap()
+            .starts_with("naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V)"),
+        "{d:?}"
+    );
+    // `off`: neither is asked.
+    let (code, _, d) = diagnose(
+        "s.frag",
+        &text,
+        &[&["--external", "off"][..], &spirv].concat(),
+    );
+    assert_eq!(code, Some(1), "{d:?}");
+    assert!(d[0]["notes"].as_array().unwrap().is_empty(), "{d:?}");
     let text = format!("{HEAD}void main() {{ fragColor = vec4(nope); }}\n");
     let (_, _, d) = diagnose("s.frag", &text, &["--external", "require"]);
     assert!(

@@ -3,7 +3,7 @@
 //! every GLSL ES module naga emits.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use crate::code::Code;
@@ -87,6 +87,7 @@ impl ExternalTools {
                 set,
                 compiled.stage,
                 &compiled.expanded,
+                Path::new("/dev/null"),
             ));
         }
         if let (Some(spirv_val), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
@@ -101,18 +102,130 @@ impl ExternalTools {
             .collect()
     }
 
-    /// What glslangValidator says of a permutation that naga rejected: `None` when it is not
-    /// available, else whether it accepts the expanded source. So that a user can tell a real
-    /// error from a limitation of naga.
-    pub fn glslang_verdict(
+    /// What the Khronos tools say of a permutation that naga rejected, so that a user can tell
+    /// a real error from a limitation of naga: `None` when glslangValidator is not available;
+    /// else whether it accepts the expanded source, and when it does (and spirv-val is
+    /// available), spirv-val's verdict on the SPIR-V glslang compiled it to (written to a
+    /// temporary file, removed when done). `Some(Err(_))`: a tool could not be run, crashed
+    /// or timed out (a `tool` diagnostic, not a verdict).
+    pub fn second_opinion(
         &self,
         set: &ShaderSet,
         stage: Stage,
         expanded: &Expanded,
-    ) -> Option<bool> {
+    ) -> Option<Result<SecondOpinion, Box<Diagnostic>>> {
         let glslang = self.glslang.as_ref()?;
-        Some(run_glslang(glslang, set, stage, expanded).is_empty())
+        Some(khronos_opinion(
+            glslang,
+            self.spirv_val.as_deref(),
+            set,
+            stage,
+            expanded,
+        ))
     }
+}
+
+/// The Khronos tools' opinion of a permutation naga rejected ([`ExternalTools::second_opinion`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SecondOpinion {
+    /// `glslangValidator -V` rejects the expanded source too.
+    GlslangRejects,
+    /// `glslangValidator -V` accepts it; `spirv_val` is spirv-val's verdict on the SPIR-V
+    /// glslang emitted (`Err` holds its message), or `None` when spirv-val is not available.
+    GlslangAccepts {
+        spirv_val: Option<Result<(), String>>,
+    },
+}
+
+impl SecondOpinion {
+    /// The note each of naga's diagnostics gets.
+    pub fn note(&self) -> String {
+        const LIMITATION: &str =
+            "this may be a limitation of naga rather than an error in the shader";
+        match self {
+            SecondOpinion::GlslangRejects => "glslangValidator rejects it too".to_string(),
+            SecondOpinion::GlslangAccepts { spirv_val: None } => format!(
+                "naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V): {LIMITATION}"
+            ),
+            SecondOpinion::GlslangAccepts {
+                spirv_val: Some(Ok(())),
+            } => format!(
+                "naga rejects; glslangValidator accepts and spirv-val --target-env {SPIRV_TARGET_ENV} accepts its SPIR-V: {LIMITATION}"
+            ),
+            SecondOpinion::GlslangAccepts {
+                spirv_val: Some(Err(message)),
+            } => format!(
+                "naga rejects; glslangValidator accepts, but spirv-val --target-env {SPIRV_TARGET_ENV} rejects glslang's SPIR-V: {message}"
+            ),
+        }
+    }
+}
+
+/// [`ExternalTools::second_opinion`] with the tools found.
+fn khronos_opinion(
+    glslang: &Path,
+    spirv_val: Option<&Path>,
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &Expanded,
+) -> Result<SecondOpinion, Box<Diagnostic>> {
+    let cannot_run = |tool: &Path, e: &dyn std::fmt::Display| {
+        Box::new(Diagnostic::error(
+            Code::Tool,
+            format!("cannot run {}: {e}", tool.display()),
+        ))
+    };
+    let spv_file = match spirv_val {
+        Some(_) => Some(
+            tempfile::Builder::new()
+                .prefix("luz-glslang-")
+                .suffix(".spv")
+                .tempfile()
+                .map_err(|e| {
+                    cannot_run(
+                        glslang,
+                        &format!("cannot create a temporary file for its SPIR-V: {e}"),
+                    )
+                })?,
+        ),
+        None => None,
+    };
+    let out = spv_file
+        .as_ref()
+        .map_or(Path::new("/dev/null"), |f| f.path());
+    let diagnostics = run_glslang(glslang, set, stage, expanded, out);
+    if let Some(tool) = diagnostics.iter().find(|d| d.code == Code::Tool) {
+        return Err(Box::new(tool.clone()));
+    }
+    // No diagnostic is glslang's acceptance.
+    if !diagnostics.is_empty() {
+        return Ok(SecondOpinion::GlslangRejects);
+    }
+    let (Some(spirv_val), Some(spv_file)) = (spirv_val, spv_file) else {
+        return Ok(SecondOpinion::GlslangAccepts { spirv_val: None });
+    };
+    let bytes = std::fs::read(spv_file.path()).map_err(|e| {
+        cannot_run(
+            glslang,
+            &format!(
+                "cannot read the SPIR-V it wrote to {}: {e}",
+                spv_file.path().display()
+            ),
+        )
+    })?;
+    let verdict = spirv_val_verdict(spirv_val, &bytes).map_err(|e| cannot_run(spirv_val, &e))?;
+    Ok(SecondOpinion::GlslangAccepts {
+        spirv_val: Some(verdict.map_err(|text| one_line(&text))),
+    })
+}
+
+/// A tool's multi-line output as one line, for a note.
+fn one_line(text: &str) -> String {
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn find_on_path(name: &str) -> Option<PathBuf> {
@@ -210,14 +323,19 @@ pub(crate) fn run_with_input(
     Ok((status.success(), text))
 }
 
+/// `glslangValidator -V` on the expanded source, its SPIR-V written to `out` (`/dev/null` when
+/// only its verdict matters): no diagnostic when it accepts.
 fn run_glslang(
-    tool: &PathBuf,
+    tool: &Path,
     set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
+    out: &Path,
 ) -> Vec<Diagnostic> {
     let mut command = Command::new(tool);
-    command.args(["-V", "--stdin", "-S", stage.extension(), "-o", "/dev/null"]);
+    command
+        .args(["-V", "--stdin", "-S", stage.extension(), "-o"])
+        .arg(out);
     let input = without_line_directives(&expanded.text);
     let (ok, text) = match run_with_input(command, input.as_bytes()) {
         Ok(r) => r,
@@ -327,17 +445,27 @@ fn find_token(line: &str, token: &str) -> Option<usize> {
     whole.or_else(|| line.find(token))
 }
 
-fn run_spirv_val(tool: &PathBuf, spirv: &[u32]) -> Vec<Diagnostic> {
+/// `spirv-val --target-env` [`SPIRV_TARGET_ENV`] on a module's bytes: `Ok(Err(output))` when
+/// it rejects the module, `Err` when it cannot be run (or crashed, or timed out).
+fn spirv_val_verdict(tool: &Path, bytes: &[u8]) -> std::io::Result<Result<(), String>> {
     let mut command = Command::new(tool);
     command.args(["--target-env", SPIRV_TARGET_ENV, "-"]);
+    let (ok, text) = run_with_input(command, bytes)?;
+    Ok(if ok {
+        Ok(())
+    } else {
+        Err(text.trim().to_string())
+    })
+}
+
+fn run_spirv_val(tool: &Path, spirv: &[u32]) -> Vec<Diagnostic> {
     let bytes: Vec<u8> = spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
-    match run_with_input(command, &bytes) {
-        Ok((true, _)) => Vec::new(),
-        Ok((false, text)) => vec![Diagnostic::error(
+    match spirv_val_verdict(tool, &bytes) {
+        Ok(Ok(())) => Vec::new(),
+        Ok(Err(text)) => vec![Diagnostic::error(
             Code::SpirvVal,
             format!(
-                "spirv-val --target-env {SPIRV_TARGET_ENV} rejects the SPIR-V naga emitted:\n{}",
-                text.trim()
+                "spirv-val --target-env {SPIRV_TARGET_ENV} rejects the SPIR-V naga emitted:\n{text}"
             ),
         )],
         Err(e) => vec![Diagnostic::error(
@@ -349,7 +477,7 @@ fn run_spirv_val(tool: &PathBuf, spirv: &[u32]) -> Vec<Diagnostic> {
 
 /// glslangValidator on naga's GLSL ES output, with the rules of its `#version 320 es` (no `-V`:
 /// OpenGL ES semantics, as a GL driver compiles it).
-fn run_glslang_on_glsl_out(tool: &PathBuf, stage: Stage, glsl: &str) -> Vec<Diagnostic> {
+fn run_glslang_on_glsl_out(tool: &Path, stage: Stage, glsl: &str) -> Vec<Diagnostic> {
     let mut command = Command::new(tool);
     command.args(["--stdin", "-S", stage.extension()]);
     match run_with_input(command, glsl.as_bytes()) {

@@ -34,7 +34,7 @@ use rayon::prelude::*;
 pub use code::Code;
 pub use compile::{Compiled, Failure, Targets, compile, compile_for_targets};
 pub use diagnostic::{Diagnostic, Location, Severity, SourceDb};
-pub use external::{ExternalMode, ExternalTools};
+pub use external::{ExternalMode, ExternalTools, SecondOpinion};
 pub use luz_model::{LightConfig, LightKind};
 pub use permutation::{Permutation, UsedDefines, light_defines, permutations_of};
 pub use reflect::Reflection;
@@ -221,16 +221,18 @@ const NAGA_REJECTIONS: &[Code] = &[
     Code::SpirvRevalidate,
 ];
 
-/// glslangValidator on a permutation naga rejected (when it is available), so that a user
-/// can tell a real error from a limitation of naga: each of naga's diagnostics gets a note
-/// saying whether glslang agrees. Not asked for what luz refused before naga (a bound, an
-/// include), which glslang would not be given.
+/// glslangValidator on a permutation naga rejected (when it is available), and when glslang
+/// accepts it, spirv-val on the SPIR-V glslang compiled it to (when spirv-val is available), so
+/// that a user can tell a real error from a limitation of naga: each of naga's diagnostics gets
+/// a note saying whether the Khronos tools agree ([`SecondOpinion::note`]). Not asked for what
+/// luz refused before naga (a bound, an include), which glslang would not be given. A tool that
+/// cannot be run, crashes or hangs adds a `tool` diagnostic instead.
 fn second_opinion(
     set: &ShaderSet,
     stage: Stage,
     expanded: &source::Expanded,
     tools: &ExternalTools,
-    diagnostics: &mut [Diagnostic],
+    diagnostics: &mut Vec<Diagnostic>,
 ) {
     if diagnostics.is_empty()
         || opengl::is_opengl(expanded)
@@ -240,14 +242,27 @@ fn second_opinion(
     {
         return;
     }
-    let Some(accepts) = tools.glslang_verdict(set, stage, expanded) else {
-        return;
+    let opinion = match tools.second_opinion(set, stage, expanded) {
+        None => return,
+        Some(Ok(opinion)) => opinion,
+        // A tool that crashed or hung: no verdict, and a failure of the tool (exit 2).
+        Some(Err(tool)) => {
+            let tool = *tool;
+            let first = &diagnostics[0];
+            let tool = match &first.shader {
+                Some(shader) => tool.in_permutation(
+                    shader,
+                    first.permutation.as_deref().unwrap_or_default(),
+                    &first.defines,
+                ),
+                None => tool,
+            };
+            diagnostics.push(tool);
+            return;
+        }
     };
-    let note = if accepts {
-        "naga rejects; glslangValidator accepts: this may be a limitation of naga rather than an error in the shader"
-    } else {
-        "glslangValidator rejects it too"
-    };
+    let accepts = opinion != SecondOpinion::GlslangRejects;
+    let note = opinion.note();
     // A desktop-GL 4.4–4.6 shader with loose uniforms: valid OpenGL GLSL, but its #version
     // makes it Vulkan GLSL here.
     let vulkan_by_version = !accepts
@@ -259,7 +274,7 @@ fn second_opinion(
             .iter()
             .any(|d| d.message.contains("layout(binding"));
     for d in diagnostics {
-        d.notes.push(note.to_string());
+        d.notes.push(note.clone());
         if vulkan_by_version {
             d.notes.push(VULKAN_BY_VERSION.to_string());
         }
