@@ -328,6 +328,20 @@ const SCENE_FIXTURES: &[(&str, &str, Option<&str>, u64, u64)] = &[
         10,
         12,
     ),
+    (
+        "sphere-4096.toml",
+        "scene-invalid",
+        Some("mesh[0].segments"),
+        6,
+        12,
+    ),
+    (
+        "mesh-budget.toml",
+        "scene-invalid",
+        Some("mesh[1].subdivisions"),
+        13,
+        16,
+    ),
 ];
 
 #[test]
@@ -365,6 +379,41 @@ fn each_bad_scene_fixture_exits_1_at_its_field_line_and_column_and_writes_nothin
         }
     }
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn a_scene_at_the_mesh_budget_renders() {
+    // mesh-budget.toml without the plane that crosses the budget: a sphere of exactly 2^22
+    // triangles, the most a scene may hold (docs/scenes.md, "Mesh budget"). On the GPU path,
+    // whose buffers the budget is derived from (the reference takes 8 s and 0.6 GB on it).
+    let fixture = common::root().join("tests/fixtures/scenes/mesh-budget.toml");
+    let text = std::fs::read_to_string(fixture).unwrap();
+    let plane = "[[mesh]]\nshape = \"plane\"\nsubdivisions = 1\ntranslate = [0, -2, -6]\n\
+                 [mesh.material]\nkd = [0.5, 0.5, 0.5]\n\n";
+    assert!(text.contains(plane), "{text}");
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("at-budget.toml");
+    std::fs::write(&scene, text.replace(plane, "")).unwrap();
+    let png = dir.path().join("at-budget.png");
+    let out = xtask(&[
+        "render",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--width",
+        "32",
+        "--height",
+        "24",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}{}",
+        stdout(&out),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(png.exists());
 }
 
 #[test]

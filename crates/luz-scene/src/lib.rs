@@ -26,6 +26,7 @@ pub mod f32_limits;
 mod field;
 pub mod lights;
 mod mesh;
+pub mod mesh_budget;
 mod raw;
 
 pub use error::{SceneError, SceneErrorKind, SourceContext, line_column, line_text};

@@ -6,7 +6,9 @@ use crate::mesh::{
     DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, RINGS_RANGE, SEGMENTS_RANGE,
     SUBDIVISIONS_RANGE, Shape,
 };
-use crate::{Camera, Fog, Material, Mesh, RenderSettings, Scene, Spans, defaults, f32_limits};
+use crate::{
+    Camera, Fog, Material, Mesh, RenderSettings, Scene, Spans, defaults, f32_limits, mesh_budget,
+};
 use glam::DVec3;
 use luz_model::LightKind;
 use serde::Deserialize;
@@ -358,10 +360,21 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
 
     check_pixel_size(cx, &raw, camera.fov, height)?;
 
-    // Meshes.
-    let mut meshes = Vec::with_capacity(raw.mesh.len());
+    // Meshes, within the budget of `mesh_budget`.
+    let mut meshes = Vec::with_capacity(raw.mesh.len().min(mesh_budget::MAX_MESHES));
+    let mut triangles = 0;
     for (i, m) in raw.mesh.iter().enumerate() {
-        meshes.push(mesh(cx, m.get_ref(), &format!("mesh[{i}]"))?);
+        let f = format!("mesh[{i}]");
+        if let Some(why) = mesh_budget::too_many(i) {
+            return Err(cx.invalid(m.span(), &f, why));
+        }
+        let mesh = mesh(cx, m.get_ref(), &f)?;
+        if let Some(why) = mesh_budget::over_budget(i, mesh.shape, triangles) {
+            let (span, field) = sizing_field(m, &f);
+            return Err(cx.invalid(span, &field, why));
+        }
+        triangles += mesh.shape.triangle_count();
+        meshes.push(mesh);
     }
 
     // Lights, kind by kind (the order of the table of kinds).
@@ -592,6 +605,25 @@ fn check_orientation(cx: &Ctx<'_>, c: &RawCamera, eye: DVec3, target: DVec3, up:
         ));
     }
     Ok(())
+}
+
+/// The field that sizes a mesh, for an error about its size: `segments` (or `rings`) of a
+/// sphere, `subdivisions` of a plane, as written; else (a cube, or a mesh of the default
+/// size) its `shape`.
+fn sizing_field(m: &Sp<RawMesh>, f: &str) -> (Range<usize>, String) {
+    let r = m.get_ref();
+    let written = [
+        ("segments", &r.segments),
+        ("rings", &r.rings),
+        ("subdivisions", &r.subdivisions),
+    ];
+    match written
+        .into_iter()
+        .find_map(|(k, v)| Some((k, v.as_ref()?)))
+    {
+        Some((key, v)) => (v.span(), format!("{f}.{key}")),
+        None => (r.shape.span(), format!("{f}.shape")),
+    }
 }
 
 fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {

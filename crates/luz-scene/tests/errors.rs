@@ -738,3 +738,67 @@ fn a_height_that_makes_the_pixels_too_small_is_refused_by_the_limits_check() {
     );
     assert!(e.message.contains("4000-pixel-high"), "{e}");
 }
+
+/// A mesh table: `shape` and its size fields, with a material.
+fn mesh_table(fields: &str) -> String {
+    format!("[[mesh]]\n{fields}\n[mesh.material]\nkd = [1, 1, 1]\n")
+}
+
+#[test]
+fn the_mesh_that_crosses_the_triangle_budget_is_refused_at_its_size() {
+    use luz_scene::mesh_budget::MAX_SCENE_TRIANGLES;
+    // Exactly the budget: accepted.
+    let at_budget = mesh_table("shape = \"sphere\"\nsegments = 2048\nrings = 1025");
+    let scene = parse(&at_budget).unwrap();
+    assert_eq!(scene.meshes[0].shape.triangle_count(), MAX_SCENE_TRIANGLES);
+    // One more mesh of the default size, or a cube: refused at its shape (no size is written).
+    for extra in ["shape = \"cube\"", "shape = \"sphere\""] {
+        let text = format!("{at_budget}{}", mesh_table(extra));
+        let e = parse(&text).unwrap_err();
+        assert_eq!(e.kind, SceneErrorKind::Invalid, "{e}");
+        assert_eq!(
+            (e.field.as_str(), e.line, e.column),
+            ("mesh[1].shape", 8, 9),
+            "{e}"
+        );
+        assert!(
+            e.message
+                .contains("over the scene's budget of 4,194,304 triangles"),
+            "{e}"
+        );
+    }
+    // A mesh alone over it: at its segments (whichever line they are on), its subdivisions.
+    let e = parse(&mesh_table(
+        "shape = \"sphere\"\nrings = 4096\nsegments = 4096",
+    ))
+    .unwrap_err();
+    assert_eq!(
+        (e.field.as_str(), e.line, e.column),
+        ("mesh[0].segments", 4, 12),
+        "{e}"
+    );
+    assert!(
+        e.message.contains("4096 rings: 33,546,240 triangles, over"),
+        "{e}"
+    );
+    let e = parse(&mesh_table("shape = \"plane\"\nsubdivisions = 1449")).unwrap_err();
+    assert_eq!(
+        (e.field.as_str(), e.line, e.column),
+        ("mesh[0].subdivisions", 3, 16),
+        "{e}"
+    );
+    parse(&mesh_table("shape = \"plane\"\nsubdivisions = 1448")).unwrap();
+}
+
+#[test]
+fn a_mesh_past_the_most_meshes_is_refused_at_its_table() {
+    use luz_scene::mesh_budget::MAX_MESHES;
+    let cube = mesh_table("shape = \"cube\"");
+    let at_most = cube.repeat(MAX_MESHES);
+    assert_eq!(parse(&at_most).unwrap().meshes.len(), MAX_MESHES);
+    let e = parse(&format!("{at_most}{cube}")).unwrap_err();
+    assert_eq!(e.kind, SceneErrorKind::Invalid, "{e}");
+    assert_eq!(e.field, format!("mesh[{MAX_MESHES}]"), "{e}");
+    assert_eq!(e.line as usize, 4 * MAX_MESHES + 1, "{e}");
+    assert!(e.message.contains("at most 16,384 meshes"), "{e}");
+}
