@@ -176,19 +176,14 @@ fn khronos_opinion(
             format!("cannot run {}: {e}", tool.display()),
         ))
     };
+    // A scratch file of luz_io's: removed when done, and when a signal stops the run.
     let spv_file = match spirv_val {
-        Some(_) => Some(
-            tempfile::Builder::new()
-                .prefix("luz-glslang-")
-                .suffix(".spv")
-                .tempfile()
-                .map_err(|e| {
-                    cannot_run(
-                        glslang,
-                        &format!("cannot create a temporary file for its SPIR-V: {e}"),
-                    )
-                })?,
-        ),
+        Some(_) => Some(luz_io::Scratch::new("luz-glslang-", ".spv").map_err(|e| {
+            cannot_run(
+                glslang,
+                &format!("cannot create a temporary file for its SPIR-V: {e}"),
+            )
+        })?),
         None => None,
     };
     let out = spv_file
