@@ -142,8 +142,13 @@ pub(crate) fn render_all(
     })
 }
 
-/// Runs `luz-compare A B` through cargo (it needs g++ for FLIP, which xtask does not) and
+/// Runs `luz-compare A B` (it needs g++ for FLIP, which xtask does not), built by cargo, and
 /// returns its JSON object.
+///
+/// Built with `cargo build --workspace --bin luz-compare`, not `cargo run --package
+/// luz-compare`: cargo unifies the dependencies' features over the packages it is given, so
+/// luz-compare built alone would resolve image and its dependencies differently from the
+/// workspace and build them (and FLIP) a second time; over the workspace it reuses its build.
 fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
     let from_env = std::env::var_os("CARGO");
     let cargo = from_env.clone().unwrap_or_else(|| "cargo".into());
@@ -154,19 +159,17 @@ fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
             a.display()
         ))
     };
-    let output = Command::new(&cargo)
+    let build = Command::new(&cargo)
         .current_dir(workspace_root())
         .args([
-            "run",
+            "build",
             "--quiet",
-            "--package",
-            "luz-compare",
+            "--workspace",
             "--bin",
             "luz-compare",
-            "--",
+            "--message-format",
+            "json-render-diagnostics",
         ])
-        .arg(a)
-        .arg(b)
         .output()
         .map_err(|e| {
             let hint = match (&from_env, e.kind()) {
@@ -177,32 +180,62 @@ fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
                 _ => "",
             };
             failed(format!(
-                "cannot run {} (luz-compare runs through it): {e}{hint}",
+                "cannot run {} (luz-compare is built by it): {e}{hint}",
                 cargo.to_string_lossy()
             ))
         })?;
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    let stderr = stderr.trim();
-    if !output.status.success() {
-        let said = if stderr.is_empty() {
+    let status_of = |status: std::process::ExitStatus| match status.code() {
+        Some(code) => format!("exited with code {code}"),
+        None => format!("ended ({status})"),
+    };
+    let said_of = |stderr: &str| {
+        if stderr.is_empty() {
             "printed nothing".to_string()
         } else {
             format!("said: {stderr}")
-        };
-        // luz-compare builds FLIP, which is C++, with g++: blame it only when the build did.
-        let cxx = ["g++", "c++", "nv-flip"];
-        let hint = if cxx.iter().any(|w| stderr.contains(w)) {
-            " (luz-compare builds FLIP, which is C++, with g++: `apt-get install -y g++`)"
-        } else {
-            ""
-        };
-        let status = match output.status.code() {
-            Some(code) => format!("exited with code {code}"),
-            None => format!("ended ({})", output.status),
-        };
+        }
+    };
+    let build_stderr = String::from_utf8_lossy(&build.stderr);
+    let build_stderr = build_stderr.trim();
+    let executable = String::from_utf8_lossy(&build.stdout)
+        .lines()
+        .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+        .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "luz-compare")
+        .find_map(|m| m["executable"].as_str().map(std::path::PathBuf::from));
+    let executable = match (build.status.success(), executable) {
+        (true, Some(e)) => e,
+        (ok, _) => {
+            // luz-compare builds FLIP, which is C++, with g++: blame it only when the build did.
+            let cxx = ["g++", "c++", "nv-flip"];
+            let hint = if cxx.iter().any(|w| build_stderr.contains(w)) {
+                " (luz-compare builds FLIP, which is C++, with g++: `apt-get install -y g++`)"
+            } else {
+                ""
+            };
+            let what = if ok {
+                "named no luz-compare executable".to_string()
+            } else {
+                format!("{} and {}", status_of(build.status), said_of(build_stderr))
+            };
+            return Err(failed(format!(
+                "`{} build --workspace --bin luz-compare` {what}{hint}",
+                cargo.to_string_lossy()
+            )));
+        }
+    };
+    let output = Command::new(&executable)
+        .arg(a)
+        .arg(b)
+        .output()
+        .map_err(|e| failed(format!("cannot run {}: {e}", executable.display())))?;
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = stderr.trim();
+    if !output.status.success() {
         return Err(failed(format!(
-            "`{} run --package luz-compare` {status} and {said}{hint}",
-            cargo.to_string_lossy()
+            "{} {} and {}",
+            executable.display(),
+            status_of(output.status),
+            said_of(stderr)
         )));
     }
     serde_json::from_slice(&output.stdout).map_err(|e| {
