@@ -1,10 +1,13 @@
-//! The repository's shaders: every permutation of the default matrix compiles and validates;
-//! the half-precision one computes its lighting in f16.
+//! The repository's shaders: the default matrix is what it should be; the half-precision shader
+//! computes its lighting in f16. That every permutation of the matrix is valid is held by
+//! `the_repository_validates_with_its_snapshots` (xtask/tests/validate_cli.rs, the command a
+//! user runs, with the snapshots) and by `cargo xtask validate --external require` in CI:
+//! checking the 771 permutations a third time here took 36 s of CI.
 
-use luz_shader::{DEFAULT_MAX_LIGHTS, ExternalTools, ShaderSet, check_all, compile, plan};
+use luz_shader::{DEFAULT_MAX_LIGHTS, ShaderSet, compile, plan};
 
 #[test]
-fn every_default_permutation_is_valid() {
+fn the_default_matrix_has_the_permutations_of_its_shaders() {
     let set = ShaderSet::builtin();
     let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
     assert_eq!(
@@ -15,9 +18,6 @@ fn every_default_permutation_is_valid() {
          phong.vert and gouraud.frag, which use no light define, and of uber.frag, which fixes \
          its own counts"
     );
-    let outcomes = check_all(&set, &planned, &ExternalTools::default(), &|| {});
-    let report = luz_shader::Report::new(&set, outcomes);
-    assert_eq!(report.error_count(), 0, "{}", report.to_human());
 }
 
 /// `phong_half.frag` (the `half` approximation) is what it says: every arithmetic operation
