@@ -47,11 +47,27 @@
 #define REAL3(x) f16vec3(x)
 // The largest finite f16, which keeps a huge attenuation finite (a tiny k0 is allowed).
 const real MAX_FINITE = REAL(65504.0);
+// length() and normalize() square their argument: in f16, dot(v, v) overflows to infinity once
+// |v| passes sqrt(65504) ≈ 256, and a light 300 units away would vanish. Scaled by the largest
+// component first, the length is finite over f16's whole range (luz-render refuses a scene
+// whose view space reaches beyond it under `half`).
+real scaledLength(real3 v) {
+    real m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    return m > REAL(0.0) ? m * length(v / m) : REAL(0.0);
+}
+real3 scaledNormalize(real3 v) {
+    real m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    return m > REAL(0.0) ? normalize(v / m) : v;
+}
+#define LENGTH(v) scaledLength(v)
+#define NORMALIZE(v) scaledNormalize(v)
 #else
 #define real float
 #define real3 vec3
 #define REAL(x) (x)
 #define REAL3(x) (x)
+#define LENGTH(v) length(v)
+#define NORMALIZE(v) normalize(v)
 // The largest finite f32, used to keep a huge attenuation finite (a tiny k0 is allowed).
 const real MAX_FINITE = 3.4028234e38;
 #endif
@@ -133,7 +149,7 @@ struct PointLight {
 
 real3 shadePLight(PointLight light, Material m, real3 P, real3 N, real3 V) {
     real3 toLight = REAL3(light.position) - P;
-    real d = length(toLight);
+    real d = LENGTH(toLight);
 #ifdef CULL_LIGHTS
     if (culled(REAL3(light.intensity), m, distanceAttenuation(REAL3(light.attenuation), d))) {
         return real3(0.0);
@@ -189,7 +205,7 @@ bool insideCone(real3 L, real3 D, real cosCutoff) {
 
 real3 shadeSLight(SpotLight light, Material m, real3 P, real3 N, real3 V) {
     real3 toLight = REAL3(light.position) - P;
-    real d = length(toLight);
+    real d = LENGTH(toLight);
 #ifdef CULL_LIGHTS
     if (culled(REAL3(light.intensity), m, distanceAttenuation(REAL3(light.attenuation), d))) {
         return real3(0.0);

@@ -10,7 +10,7 @@
 #endif
 
 real3 shadeFragment(Material m, real3 P, real3 N) {
-    real3 V = normalize(-P);
+    real3 V = NORMALIZE(-P);
     real3 c = REAL3(lights.ambient) * REAL3(m.ka);
     SHADE_LIGHTS // every light of every kind (lighting.glsl)
     c = clamp(c, REAL(0.0), REAL(1.0));

@@ -227,3 +227,34 @@ fn culling_per_object_leaves_out_only_lights_below_epsilon_on_every_vertex() {
     let draw = luz_render::SceneDraw::new(gpu, &checked, shaders, ColorFormat::Rgba8Unorm).unwrap();
     assert!(draw.renderers().len() > 1, "one pipeline for every mesh");
 }
+
+/// Hostile test D1 of the half approximation: f16's `length` of a light 300 units away
+/// overflowed (dot(v, v) > 65504) and the light vanished, and a sphere of radius 100 seen from
+/// 400 units rendered black. The lighting scales a vector by its largest component before its
+/// length: both now light as f32 does. A scene beyond f16's range is refused, naming the light.
+#[test]
+fn half_precision_lights_what_is_far_and_refuses_what_f16_cannot_hold() {
+    let far_light = |z: &str| {
+        format!(
+            "ambient = [0.1, 0.1, 0.1]\n[image]\nwidth = 80\nheight = 60\n[camera]\neye = [0, 0, 0]\ntarget = [0, 0, -1]\nup = [0, 1, 0]\nfov = 45\nnear = 0.1\nfar = 100\n[[mesh]]\nshape = \"sphere\"\ntranslate = [0, 0, -6]\n[mesh.material]\nkd = [0.8, 0.4, 0.2]\nks = [0.5, 0.5, 0.5]\nshininess = 32\n[[point_light]]\nposition = [0, 0, {z}]\nattenuation = [1, 0, 0]\n"
+        )
+    };
+    let big = "[image]\nwidth = 80\nheight = 60\n[camera]\neye = [0, 0, 400]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 45\nnear = 1\nfar = 2000\n[[mesh]]\nshape = \"sphere\"\nscale = [100, 100, 100]\n[mesh.material]\nkd = [0.8, 0.4, 0.2]\nks = [0.5, 0.5, 0.5]\n[[point_light]]\nposition = [0, 0, 400]\n";
+    for (name, text) in [("far-light.toml", far_light("300")), ("big.toml", big.to_string())] {
+        let scene = common::parse(&text, name);
+        let exact = draw_f32(&scene, None);
+        let half = draw_f32(&scene, Some(Approximation::Half));
+        let d = max_difference(&exact, &half);
+        let lit = exact.chunks(4).filter(|p| p[0] > 0.2).count();
+        eprintln!("{name}: half against f32 {d} ({lit} lit pixels)");
+        assert!(lit > 100, "{name}: the f32 image is not lit");
+        assert!(d < 8.0 / 255.0, "{name}: half differs from f32 by {d}");
+    }
+    let scene = common::parse(&far_light("1e5"), "farther.toml");
+    let half = Tier::Fragment.gpu().unwrap().with(Some(Approximation::Half));
+    let err =
+        render_scene_tier(common::gpu(), &scene, ColorFormat::Rgba8Unorm, half).unwrap_err();
+    assert!(matches!(err, RenderError::Approximation(_)), "{err}");
+    assert!(err.to_string().contains("point_light[0] is 100000 from the eye"), "{err}");
+    assert_eq!(err.exit_code(), 2);
+}

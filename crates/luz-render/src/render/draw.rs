@@ -40,6 +40,9 @@ impl SceneDraw {
         shaders: Shaders,
         format: ColorFormat,
     ) -> Result<SceneDraw, RenderError> {
+        if shaders.tier.approximation == Some(Approximation::Half) {
+            check_half_range(scene)?;
+        }
         let per_object = shaders.tier.approximation == Some(Approximation::Cull)
             && shaders.specialization == Specialization::Specialized;
         if !per_object {
@@ -140,4 +143,52 @@ impl SceneDraw {
     pub fn upload_time(&self) -> Duration {
         self.parts.iter().map(|(_, b)| b.upload_time()).sum()
     }
+}
+
+/// The largest finite f16.
+pub const F16_MAX: f64 = 65504.0;
+
+/// Under `half`, every view-space position and every distance from a light to a surface point
+/// is an f16: a scene whose lights and meshes (their bounding spheres) reach so far from the eye
+/// that |light| + |surface point| passes [`F16_MAX`] would compute an infinity there. Refused
+/// before anything is created, naming the farthest light or mesh.
+fn check_half_range(scene: &CheckedScene<'_>) -> Result<(), RenderError> {
+    let scene = scene.scene();
+    let lights = scene.lights_in_view_space();
+    // Each light as the scene names it: `point_light[k]`, k its place among its kind.
+    let all: Vec<_> = lights.iter().collect();
+    let name = |i: usize| {
+        let kind = all[i].kind();
+        let k = all[..i].iter().filter(|l| l.kind() == kind).count();
+        format!("{}[{k}]", kind.info().scene_key)
+    };
+    let farthest_light = all
+        .iter()
+        .enumerate()
+        .filter_map(|(i, l)| l.position_and_attenuation().map(|(p, _)| (i, p.length())))
+        .fold(
+            (None, 0.0),
+            |best, (i, d)| if d > best.1 { (Some(i), d) } else { best },
+        );
+    let farthest_mesh = (0..scene.meshes.len())
+        .map(|i| {
+            let (centre, radius) = super::objects::bounding_sphere(scene, i);
+            (i, centre.length() + radius)
+        })
+        .fold(
+            (None, 0.0),
+            |best, (i, d)| if d > best.1 { (Some(i), d) } else { best },
+        );
+    let reach = farthest_light.1 + farthest_mesh.1;
+    if reach.is_finite() && reach < F16_MAX {
+        return Ok(());
+    }
+    let what = match (farthest_light, farthest_mesh) {
+        ((Some(l), dl), (_, dm)) if dl >= dm => format!("{} is {dl:.0} from the eye", name(l)),
+        (_, (Some(m), dm)) => format!("mesh[{m}] reaches {dm:.0} from the eye"),
+        _ => "the scene".to_string(),
+    };
+    Err(RenderError::Approximation(format!(
+        "the half approximation computes the lighting in f16, whose largest finite value is {F16_MAX}: in this scene a light and a surface point can be up to {reach:.0} apart in view space ({what}), which f16 cannot hold; render it without `half`, or nearer the eye"
+    )))
 }
