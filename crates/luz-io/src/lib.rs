@@ -52,32 +52,39 @@ pub fn write_atomic_with(
     result
 }
 
-/// A scratch file of this process's own (an intermediate, not an output, such as the SPIR-V
+/// A scratch folder of this process's own, for intermediates that are not outputs (the SPIR-V
 /// glslangValidator writes for luz to read): created empty in the system's temporary folder,
-/// removed when dropped, and removed by the same signal handler as [`write_atomic`]'s
-/// temporaries when SIGTERM, SIGINT or SIGHUP ends the process.
+/// removed with what it holds when dropped, and by the same signal handler as
+/// [`write_atomic`]'s temporaries when SIGTERM, SIGINT or SIGHUP ends the process.
+///
+/// A folder rather than a file: a child process that outlives a signalled luz (a glslang still
+/// writing) cannot create its file in a folder that is gone, where it would re-create a removed
+/// file. Write into [`Scratch::file`].
 #[derive(Debug)]
 pub struct Scratch {
     path: PathBuf,
+    file: PathBuf,
 }
 
 impl Scratch {
-    /// A new empty file `PREFIX<pid>-<n>SUFFIX` in [`std::env::temp_dir`].
-    pub fn new(prefix: &str, suffix: &str) -> std::io::Result<Scratch> {
+    /// A new empty folder `PREFIX<pid>-<n>` in [`std::env::temp_dir`]; `name` is the file
+    /// [`Scratch::file`] names in it.
+    pub fn new(prefix: &str, name: &str) -> std::io::Result<Scratch> {
         use std::sync::atomic::{AtomicU64, Ordering};
         static NEXT: AtomicU64 = AtomicU64::new(0);
         let dir = std::env::temp_dir();
         loop {
             let n = NEXT.fetch_add(1, Ordering::Relaxed);
-            let path = dir.join(format!("{prefix}{}-{n}{suffix}", std::process::id()));
+            let path = dir.join(format!("{prefix}{}-{n}", std::process::id()));
             // Registered before it exists, so that a signal at any point removes it.
             in_flight::add(&path);
-            match std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&path)
-            {
-                Ok(_) => return Ok(Scratch { path }),
+            match std::fs::create_dir(&path) {
+                Ok(()) => {
+                    return Ok(Scratch {
+                        file: path.join(name),
+                        path,
+                    });
+                }
                 Err(e) => {
                     in_flight::remove(&path);
                     if e.kind() != std::io::ErrorKind::AlreadyExists {
@@ -88,16 +95,35 @@ impl Scratch {
         }
     }
 
-    /// Where the file is.
+    /// The folder.
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// The file of the folder to write into.
+    pub fn file(&self) -> &Path {
+        &self.file
     }
 }
 
 impl Drop for Scratch {
     fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.path);
+        remove(&self.path);
         in_flight::remove(&self.path);
+    }
+}
+
+/// Removes a temporary file, or a scratch folder with what it holds. A child still writing
+/// into the folder can add a file between the listing and the removal: tried again then.
+fn remove(path: &Path) {
+    if std::fs::remove_file(path).is_ok() {
+        return;
+    }
+    for _ in 0..5 {
+        if std::fs::remove_dir_all(path).is_ok() || !path.exists() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
     }
 }
 
@@ -142,7 +168,7 @@ mod in_flight {
                 .spawn(move || {
                     if let Some(signal) = signals.forever().next() {
                         for tmp in temporaries().drain(..) {
-                            let _ = std::fs::remove_file(tmp);
+                            super::remove(&tmp);
                         }
                         let _ = signal_hook::low_level::emulate_default_handler(signal);
                         std::process::exit(128 + signal);
@@ -404,25 +430,36 @@ mod tests {
 
     #[test]
     fn a_scratch_file_is_new_each_time_and_removed_when_dropped() {
-        let a = Scratch::new("luz-io-test-", ".spv").unwrap();
-        let b = Scratch::new("luz-io-test-", ".spv").unwrap();
+        let a = Scratch::new("luz-io-test-", "out.spv").unwrap();
+        let b = Scratch::new("luz-io-test-", "out.spv").unwrap();
         assert_ne!(a.path(), b.path());
-        assert!(a.path().is_file() && b.path().is_file());
+        assert!(a.path().is_dir() && b.path().is_dir());
+        assert_eq!(a.file(), a.path().join("out.spv"));
+        std::fs::write(a.file(), b"spir-v").unwrap();
         let path = a.path().to_path_buf();
         drop(a);
         assert!(!path.exists());
         assert!(b.path().exists());
     }
 
-    /// The scratch holder of the test below, in a child process: it makes a scratch file in
-    /// `TMPDIR`, says so in `LUZ_IO_SCRATCH_READY`, and waits.
+    /// The scratch holder of the test below, in a child process: it makes a scratch folder in
+    /// `TMPDIR` with a file, starts a child of its own that writes the file again later, says
+    /// where in `LUZ_IO_SCRATCH_READY`, and waits.
     #[test]
     #[ignore = "run by a_process_stopped_by_a_signal_removes_its_scratch_files"]
     fn scratch_holder() {
         let Some(ready) = std::env::var_os("LUZ_IO_SCRATCH_READY") else {
             return;
         };
-        let scratch = Scratch::new("luz-io-held-", ".spv").unwrap();
+        let scratch = Scratch::new("luz-io-held-", "out.spv").unwrap();
+        std::fs::write(scratch.file(), b"spir-v").unwrap();
+        // A child that outlives this process and writes its output late, as a glslang still
+        // compiling when luz is signalled does.
+        let late = format!("sleep 0.5; echo spirv > '{}'", scratch.file().display());
+        std::process::Command::new("sh")
+            .args(["-c", &late])
+            .spawn()
+            .unwrap();
         std::fs::write(ready, scratch.path().as_os_str().as_encoded_bytes()).unwrap();
         std::thread::sleep(std::time::Duration::from_secs(30));
     }
@@ -459,6 +496,12 @@ mod tests {
         assert!(sent.success());
         let status = child.wait().unwrap();
         assert_eq!(status.signal(), Some(15), "{status:?}");
-        assert!(!held.exists(), "the scratch file was left behind");
+        assert!(!held.exists(), "the scratch folder was left behind");
+        // The late writer cannot re-create its file in a folder that is gone.
+        std::thread::sleep(std::time::Duration::from_millis(1000));
+        assert!(
+            !held.exists(),
+            "the late child re-created the scratch folder's file"
+        );
     }
 }

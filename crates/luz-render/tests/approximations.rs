@@ -240,7 +240,10 @@ fn half_precision_lights_what_is_far_and_refuses_what_f16_cannot_hold() {
         )
     };
     let big = "[image]\nwidth = 80\nheight = 60\n[camera]\neye = [0, 0, 400]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 45\nnear = 1\nfar = 2000\n[[mesh]]\nshape = \"sphere\"\nscale = [100, 100, 100]\n[mesh.material]\nkd = [0.8, 0.4, 0.2]\nks = [0.5, 0.5, 0.5]\n[[point_light]]\nposition = [0, 0, 400]\n";
-    for (name, text) in [("far-light.toml", far_light("300")), ("big.toml", big.to_string())] {
+    for (name, text) in [
+        ("far-light.toml", far_light("300")),
+        ("big.toml", big.to_string()),
+    ] {
         let scene = common::parse(&text, name);
         let exact = draw_f32(&scene, None);
         let half = draw_f32(&scene, Some(Approximation::Half));
@@ -251,10 +254,16 @@ fn half_precision_lights_what_is_far_and_refuses_what_f16_cannot_hold() {
         assert!(d < 8.0 / 255.0, "{name}: half differs from f32 by {d}");
     }
     let scene = common::parse(&far_light("1e5"), "farther.toml");
-    let half = Tier::Fragment.gpu().unwrap().with(Some(Approximation::Half));
-    let err =
-        render_scene_tier(common::gpu(), &scene, ColorFormat::Rgba8Unorm, half).unwrap_err();
+    let half = Tier::Fragment
+        .gpu()
+        .unwrap()
+        .with(Some(Approximation::Half));
+    let err = render_scene_tier(common::gpu(), &scene, ColorFormat::Rgba8Unorm, half).unwrap_err();
     assert!(matches!(err, RenderError::Approximation(_)), "{err}");
-    assert!(err.to_string().contains("point_light[0] is 100000 from the eye"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("point_light[0] is 100000 from the eye"),
+        "{err}"
+    );
     assert_eq!(err.exit_code(), 2);
 }

@@ -178,17 +178,19 @@ fn khronos_opinion(
     };
     // A scratch file of luz_io's: removed when done, and when a signal stops the run.
     let spv_file = match spirv_val {
-        Some(_) => Some(luz_io::Scratch::new("luz-glslang-", ".spv").map_err(|e| {
-            cannot_run(
-                glslang,
-                &format!("cannot create a temporary file for its SPIR-V: {e}"),
-            )
-        })?),
+        Some(_) => Some(
+            luz_io::Scratch::new("luz-glslang-", "out.spv").map_err(|e| {
+                cannot_run(
+                    glslang,
+                    &format!("cannot create a temporary file for its SPIR-V: {e}"),
+                )
+            })?,
+        ),
         None => None,
     };
     let out = spv_file
         .as_ref()
-        .map_or(Path::new("/dev/null"), |f| f.path());
+        .map_or(Path::new("/dev/null"), |f| f.file());
     let diagnostics = run_glslang(glslang, set, stage, expanded, out);
     if let Some(tool) = diagnostics.iter().find(|d| d.code == Code::Tool) {
         return Err(Box::new(tool.clone()));
@@ -200,12 +202,12 @@ fn khronos_opinion(
     let (Some(spirv_val), Some(spv_file)) = (spirv_val, spv_file) else {
         return Ok(SecondOpinion::GlslangAccepts { spirv_val: None });
     };
-    let bytes = std::fs::read(spv_file.path()).map_err(|e| {
+    let bytes = std::fs::read(spv_file.file()).map_err(|e| {
         cannot_run(
             glslang,
             &format!(
                 "cannot read the SPIR-V it wrote to {}: {e}",
-                spv_file.path().display()
+                spv_file.file().display()
             ),
         )
     })?;

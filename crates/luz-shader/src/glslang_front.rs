@@ -165,14 +165,14 @@ pub(crate) fn compile_to_spirv(
     stage: Stage,
     input: &str,
 ) -> std::io::Result<GlslangSpirv> {
-    let scratch = luz_io::Scratch::new("luz-glslang-", ".spv")?;
+    let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
     let mut c = Command::new(tool);
     c.args(args)
         .args(["--stdin", "-S", stage.extension(), "-o"])
-        .arg(scratch.path());
+        .arg(scratch.file());
     let (ok, output) = run_with_input(c, input.as_bytes())?;
     let spirv = if ok {
-        std::fs::read(scratch.path())?
+        std::fs::read(scratch.file())?
     } else {
         Vec::new()
     };
