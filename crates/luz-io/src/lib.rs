@@ -456,6 +456,7 @@ mod tests {
         // A child that outlives this process and writes its output late, as a glslang still
         // compiling when luz is signalled does.
         let late = format!("sleep 0.5; echo spirv > '{}'", scratch.file().display());
+        #[allow(clippy::zombie_processes)] // it is meant to outlive this process
         std::process::Command::new("sh")
             .args(["-c", &late])
             .spawn()
