@@ -82,7 +82,7 @@ pub struct Args {
     pub tier: Option<Tier>,
     /// An approximation on top of a per-pixel tier, instead of the scene's
     /// `render.approximation`: cull (skip lights whose contribution is below 0.25/255),
-    /// blinn-phong.
+    /// blinn-phong, half (the lighting in f16; needs SHADER_F16 and glslangValidator).
     #[arg(long, value_name = "NAME", value_parser = parse_approximation)]
     pub approximation: Option<Approximation>,
     /// Render with the f64 CPU reference instead of the GPU, one sample a pixel (the pixel

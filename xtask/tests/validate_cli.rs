@@ -898,6 +898,17 @@ fn a_file_narrows_its_targets_with_a_pragma() {
         text.contains("f16 arithmetic through glslangValidator"),
         "{text}"
     );
+    // The file's choice is said (hostile test D4): in the summary and in the JSON.
+    assert!(
+        text.contains("for spirv and wgsl only (its #pragma luz targets)"),
+        "{text}"
+    );
+    let json = xtask(&["validate", "--shaders", shaders, "--format", "json"]);
+    let summary = json_lines(&json).pop().unwrap();
+    assert_eq!(
+        summary["file_targets"]["s.frag"],
+        serde_json::json!(["spirv", "wgsl"])
+    );
     let (code, files, text) = emitted(&["--targets", "glsl"]);
     assert_eq!(code, Some(0), "{text}");
     assert_eq!(files, ["default.glsl"], "{text}");
@@ -911,4 +922,30 @@ fn a_file_narrows_its_targets_with_a_pragma() {
         .filter_map(|l| l["code"].as_str())
         .collect();
     assert_eq!(codes, ["target-unsupported"], "{lines:?}");
+}
+
+/// Hostile test D2 of the glslang paths: naga's validation of a module read from glslang's
+/// SPIR-V was placed by the SPIR-V's spans, mapped into the GLSL as if they were its offsets
+/// (onto a comment line). It is shown at the line that chose the path, `#version` here.
+#[test]
+fn a_validation_error_on_the_glslang_path_is_shown_at_the_line_that_chose_it() {
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        "tests/fixtures/shaders/glslang-span",
+        "--targets",
+        "wgsl",
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ]);
+    let lines = assert_one_diagnostic(
+        &out,
+        "tests/fixtures/shaders",
+        ("glslang-span", "validate", "glslang-span/d.frag", 1, 1),
+    );
+    let d = lines.iter().find(|v| v["kind"] == "diagnostic").unwrap();
+    let notes = d["notes"].to_string();
+    assert!(notes.contains("shown at the #version line"), "{d}");
 }

@@ -125,6 +125,18 @@ impl Targets {
         Ok(t)
     }
 
+    /// The names of the targets, in `--targets` spelling.
+    pub fn names(self) -> Vec<&'static str> {
+        [
+            (self.spirv, "spirv"),
+            (self.wgsl, "wgsl"),
+            (self.glsl, "glsl"),
+        ]
+        .into_iter()
+        .filter_map(|(on, name)| on.then_some(name))
+        .collect()
+    }
+
     /// The validator's capabilities: those of any target (each output is then held to its own
     /// target's on read-back).
     pub fn capabilities(self) -> Capabilities {
@@ -304,7 +316,8 @@ fn compile_unguarded(
     // The file's `#pragma luz targets(...)` narrows the run's targets.
     let (targets, validate_for) = crate::pragma::narrowed_targets(set, &expanded, targets)
         .map_err(|d| with_source(Failure::many(vec![*d])))?;
-    let module = match crate::glslang_front::FrontEnd::of(&expanded) {
+    let front = crate::glslang_front::FrontEnd::of(&expanded);
+    let module = match front {
         Some(crate::glslang_front::FrontEnd::OpenGl) => {
             crate::opengl::front_end(set, stage, &expanded)
         }
@@ -315,6 +328,17 @@ fn compile_unguarded(
     }
     .map_err(with_source)?;
     let info = validate_module(set, &expanded, &module, validate_for.capabilities())
+        .map_err(|f| match front {
+            // A module read from glslang's SPIR-V has no GLSL positions: its spans would be
+            // mapped into the text as if they were (onto a comment, say).
+            Some(front) => Failure::many(
+                f.diagnostics
+                    .into_iter()
+                    .map(|d| crate::glslang_front::at_path_line(set, &expanded, front, d))
+                    .collect(),
+            ),
+            None => f,
+        })
         .map_err(with_source)?;
     let reflection = Reflection::of(&module)
         .map_err(|e| with_source(Failure::many(vec![Diagnostic::error(Code::Internal, e)])))?;

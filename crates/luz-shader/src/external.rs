@@ -332,7 +332,15 @@ fn run_glslang(
 ) -> Vec<Diagnostic> {
     let mut command = Command::new(tool);
     command
-        .args(["-V", "--stdin", "-S", stage.extension(), "-o"])
+        .args([
+            "-V",
+            "--target-env",
+            SPIRV_TARGET_ENV,
+            "--stdin",
+            "-S",
+            stage.extension(),
+            "-o",
+        ])
         .arg(out);
     let input = without_line_directives(&expanded.text);
     let (ok, text) = match run_with_input(command, input.as_bytes()) {

@@ -27,7 +27,7 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 use crate::code::Code;
 use crate::compile::{Failure, MAX_SPIRV_READ_BACK_FUNCTIONS, spirv_in_options};
 use crate::diagnostic::Diagnostic;
-use crate::external::{run_with_input, without_line_directives};
+use crate::external::{SPIRV_TARGET_ENV, run_with_input, without_line_directives};
 use crate::scan;
 use crate::source::{Expanded, ShaderSet, Stage, expand};
 
@@ -39,6 +39,7 @@ pub const GLSLANG_PACKAGE: &str = "glslang-tools";
 pub const F16_EXTENSIONS: &[&str] = &[
     "GL_EXT_shader_explicit_arithmetic_types_float16",
     "GL_EXT_shader_explicit_arithmetic_types",
+    "GL_AMD_gpu_shader_half_float",
 ];
 
 /// Which front end reads a shader, when it is not naga's GLSL front end.
@@ -76,6 +77,29 @@ impl FrontEnd {
     }
 }
 
+/// `d` shown at the line that chose the path (the `#version` of OpenGL GLSL, the f16
+/// `#extension`), its labels dropped: the module was read from glslang's SPIR-V, whose spans
+/// are not places in the GLSL.
+pub fn at_path_line(
+    set: &ShaderSet,
+    expanded: &Expanded,
+    front: FrontEnd,
+    mut d: Diagnostic,
+) -> Diagnostic {
+    let (location, line) = match front {
+        FrontEnd::OpenGl => (crate::opengl::version_line(set, expanded), "#version"),
+        FrontEnd::Half => (
+            expanded.locate(set, f16_extension(&expanded.text).unwrap_or(0..0)),
+            "f16 #extension",
+        ),
+    };
+    d.labels.clear();
+    d.location = Some(location);
+    d.with_note(format!(
+        "shown at the {line} line: naga read this module from glslang's SPIR-V, which holds no positions in the GLSL"
+    ))
+}
+
 /// Whether glslang compiled the shader (its strict Vulkan rules, as an independent check, would
 /// only repeat the front end, or refuse the loose uniforms OpenGL GLSL is allowed).
 pub fn compiled_by_glslang(expanded: &Expanded) -> bool {
@@ -83,7 +107,7 @@ pub fn compiled_by_glslang(expanded: &Expanded) -> bool {
 }
 
 /// The byte range of the first `#extension` directive outside comments that enables f16
-/// arithmetic ([`F16_EXTENSIONS`], `require` or `enable`).
+/// arithmetic ([`F16_EXTENSIONS`], `require`, `enable` or `warn`, which enables it too).
 pub fn f16_extension(text: &str) -> Option<Range<usize>> {
     let mut in_block = false;
     let mut start = 0;
@@ -92,7 +116,7 @@ pub fn f16_extension(text: &str) -> Option<Range<usize>> {
         if let Some(("extension", rest)) = scan::directive(&code)
             && let Some((name, behaviour)) = rest.split_once(':')
             && F16_EXTENSIONS.contains(&name.trim())
-            && matches!(behaviour.trim(), "require" | "enable")
+            && matches!(behaviour.trim(), "require" | "enable" | "warn")
         {
             let indent = code.len() - code.trim_start().len();
             let end = line.trim_end_matches(['\n', '\r']).len();
@@ -251,7 +275,13 @@ pub fn half_front_end(
     let tool = glslang()
         .map_err(|e| failure(vec![Diagnostic::error(Code::F16Path, e).at(at_extension())]))?;
     let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(tool, &["-V"], stage, &input).map_err(|e| {
+    let compiled = compile_to_spirv(
+        tool,
+        &["-V", "--target-env", SPIRV_TARGET_ENV],
+        stage,
+        &input,
+    )
+    .map_err(|e| {
         failure(vec![
             Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
                 .at(at_extension()),
@@ -332,12 +362,13 @@ mod tests {
             &text[r],
             "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : enable"
         );
-        assert!(
-            f16_extension(
-                "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types : require\n"
-            )
-            .is_some()
-        );
+        for text in [
+            "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types : require\n",
+            "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : warn\n",
+            "#version 450\n#extension GL_AMD_gpu_shader_half_float : enable\n",
+        ] {
+            assert!(f16_extension(text).is_some(), "{text}");
+        }
         for text in [
             "#version 450\n",
             "#version 450\n/* #extension GL_EXT_shader_explicit_arithmetic_types_float16 : require */\n",

@@ -234,7 +234,7 @@ fn or_whole(errors: Vec<Diagnostic>, code: Code, text: &str) -> Vec<Diagnostic> 
 
 /// The `#version` line of the entry point, from its `#` to the end of the line: where a
 /// finding about the path (not about a line of the shader) is shown. Line 1 when there is none.
-fn version_line(set: &ShaderSet, expanded: &Expanded) -> Location {
+pub(crate) fn version_line(set: &ShaderSet, expanded: &Expanded) -> Location {
     let file = set.display_path(&expanded.entry);
     let text = set.text_lossy(&expanded.entry).unwrap_or_default();
     let mut in_block = false;

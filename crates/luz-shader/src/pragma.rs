@@ -21,10 +21,12 @@ use crate::source::{Expanded, ShaderSet};
 pub type PragmaError = (String, Range<usize>);
 
 /// The targets of the file's `#pragma luz targets(...)` and the byte range of that line in
-/// the expansion; `Ok(None)` when it has none. The first such line outside comments counts.
+/// the expansion; `Ok(None)` when it has none. Every `#pragma luz` line outside comments is
+/// read: one luz cannot read, or a second `targets`, is an error at its line.
 pub fn file_targets(text: &str) -> Result<Option<(Targets, Range<usize>)>, PragmaError> {
     let mut in_block = false;
     let mut start = 0;
+    let mut found: Option<(Targets, Range<usize>)> = None;
     for line in text.split_inclusive('\n') {
         let code = scan::blank_comments(line, &mut in_block);
         let indent = code.len() - code.trim_start().len();
@@ -39,31 +41,37 @@ pub fn file_targets(text: &str) -> Result<Option<(Targets, Range<usize>)>, Pragm
         if !luz.is_empty() && !luz.starts_with(char::is_whitespace) {
             continue; // `#pragma luzzy`: not ours
         }
-        let luz = luz.trim();
-        let Some(list) = luz
-            .strip_prefix("targets")
-            .map(str::trim_start)
-            .and_then(|l| l.strip_prefix('('))
-            .and_then(|l| l.trim_end().strip_suffix(')'))
-        else {
+        let targets = one_pragma(luz.trim()).map_err(|m| (m, range.clone()))?;
+        if found.is_some() {
             return Err((
-                format!(
-                    "unknown `#pragma luz {luz}`: the one luz reads is `#pragma luz targets(spirv, wgsl)` (any of spirv, wgsl, glsl, comma-separated)"
-                ),
+                "a second `#pragma luz targets(...)`: a file names its targets once".to_string(),
                 range,
             ));
-        };
-        return match Targets::parse(list) {
-            Ok(t) if t.spirv || t.wgsl || t.glsl => Ok(Some((t, range))),
-            Ok(_) => Err((
-                "`#pragma luz targets()` names no target: name at least one of spirv, wgsl, glsl"
-                    .to_string(),
-                range,
-            )),
-            Err(e) => Err((format!("in `#pragma luz targets(...)`: {e}"), range)),
-        };
+        }
+        found = Some((targets, range));
     }
-    Ok(None)
+    Ok(found)
+}
+
+/// The targets of one `#pragma luz` line's words after `luz`.
+fn one_pragma(luz: &str) -> Result<Targets, String> {
+    let Some(list) = luz
+        .strip_prefix("targets")
+        .map(str::trim_start)
+        .and_then(|l| l.strip_prefix('('))
+        .and_then(|l| l.trim_end().strip_suffix(')'))
+    else {
+        return Err(format!(
+            "unknown `#pragma luz {luz}`: the one luz reads is `#pragma luz targets(spirv, wgsl)` (any of spirv, wgsl, glsl, comma-separated)"
+        ));
+    };
+    if list.trim().is_empty() {
+        return Err(
+            "`#pragma luz targets()` names no target: name at least one of spirv, wgsl, glsl"
+                .to_string(),
+        );
+    }
+    Targets::parse(list).map_err(|e| format!("in `#pragma luz targets(...)`: {e}"))
 }
 
 /// The targets `requested` narrowed by the file's pragma: those to write and check, and those
@@ -138,7 +146,19 @@ mod tests {
                 .unwrap_err()
                 .contains("unknown `#pragma luz fast`")
         );
-        assert!(targets("#pragma luz targets()\n").is_err());
+        assert!(
+            targets("#pragma luz targets()\n")
+                .unwrap_err()
+                .contains("names no target")
+        );
+        // Every line is read: a later one luz cannot read, or a second `targets`, is an error.
+        let text = "#pragma luz targets(spirv)\n#pragma luz fast\n";
+        let (message, range) = file_targets(text).unwrap_err();
+        assert!(message.contains("unknown `#pragma luz fast`"), "{message}");
+        assert_eq!(&text[range], "#pragma luz fast");
+        let (message, _) =
+            file_targets("#pragma luz targets(spirv)\n#pragma luz targets(wgsl)\n").unwrap_err();
+        assert!(message.contains("a second"), "{message}");
         assert!(targets("#pragma luz targets(spirv\n").is_err());
     }
 }

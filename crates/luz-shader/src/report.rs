@@ -27,6 +27,9 @@ pub struct Report {
     /// The entry points that glslangValidator compiles for naga (OpenGL GLSL, f16
     /// arithmetic: [`crate::glslang_front`]), with their path.
     pub through_glslang: Vec<(String, crate::glslang_front::FrontEnd)>,
+    /// The entry points whose `#pragma luz targets(...)` names their targets, with them: the
+    /// targets of the run they leave out were not written or checked for them.
+    pub file_targets: Vec<(String, crate::compile::Targets)>,
 }
 
 impl Report {
@@ -42,6 +45,15 @@ impl Report {
         };
         report.add_sources(set);
         report.through_glslang = crate::glslang_front::glslang_entries(set);
+        report.file_targets = set
+            .entry_points()
+            .into_iter()
+            .filter_map(|(entry, _)| {
+                let e = crate::source::expand(set, &entry, &[]).ok()?;
+                let (t, _) = crate::pragma::file_targets(&e.text).ok()??;
+                Some((entry, t))
+            })
+            .collect();
         report
     }
 
@@ -146,6 +158,12 @@ impl Report {
                 if let Some((_, front)) = self.through_glslang.iter().find(|(e, _)| e == s) {
                     shown.push_str(&format!(", {}", front.describe()));
                 }
+                if let Some((_, t)) = self.file_targets.iter().find(|(e, _)| e == s) {
+                    shown.push_str(&format!(
+                        ", for {} only (its #pragma luz targets)",
+                        t.names().join(" and ")
+                    ));
+                }
                 shown
             })
             .collect();
@@ -249,6 +267,11 @@ impl Report {
             "invalid": self.invalid_count(),
             "errors": self.error_count(),
             "external": self.external,
+            "file_targets": self
+                .file_targets
+                .iter()
+                .map(|(e, t)| (e.clone(), json!(t.names())))
+                .collect::<serde_json::Map<String, Value>>(),
             "snapshots": self.snapshots.map(|(c, m)| json!({"checked": c, "matched": m})),
             "exit_code": self.exit_code(),
             "error": self.io_error,
