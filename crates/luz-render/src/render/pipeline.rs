@@ -466,10 +466,9 @@ fn check_features(gpu: &Gpu, tier: GpuTier) -> Result<(), RenderError> {
     match tier.approximation {
         Some(a @ luz_model::Approximation::Half) if !gpu.has_shader_f16() => {
             Err(RenderError::Approximation(format!(
-                "the {a} approximation needs f16 arithmetic in shaders (wgpu's {}), which the adapter {} ({:?}) does not have",
+                "the {a} approximation needs f16 arithmetic in shaders (wgpu's {}), which the adapter {} does not have",
                 a.required_feature().unwrap_or("SHADER_F16"),
-                gpu.adapter_info().name,
-                gpu.adapter_info().backend,
+                gpu.adapter(),
             )))
         }
         _ => Ok(()),
