@@ -135,6 +135,30 @@ fn five_thousand_functions_validate_with_the_spirv_read_back_skipped() {
 }
 
 #[test]
+fn five_thousand_functions_sharing_their_constants_are_read_back() {
+    // What naga's SPIR-V front end costs grows with functions × module-scope constants; naga's
+    // writer gives each local its own null constant, which luz merges for the read-back, so
+    // 5,000 functions that share their constants are read back (they were skipped at 500
+    // functions).
+    let mut text = String::from(HEAD);
+    for i in 0..5000 {
+        text.push_str(&format!(
+            "float f{i}(float x) {{ return x * 2.0 + 1.0; }}\n"
+        ));
+    }
+    text.push_str("void main() {\n    float x = 0.0;\n");
+    for i in 0..5000 {
+        text.push_str(&format!("    x += f{i}(x);\n"));
+    }
+    text.push_str("    fragColor = vec4(x);\n}\n");
+    let dir = folder(&[("many.frag", text.as_bytes())]);
+    let (code, lines) = validate_json(dir.path(), &["--targets", "spirv"]);
+    assert_eq!(code, Some(0), "{:?}", diagnostics(&lines));
+    assert_eq!(diagnostics(&lines), Vec::<&Value>::new());
+    assert_eq!(summary(&lines)["valid"], 2);
+}
+
+#[test]
 fn a_statement_past_the_operand_limit_is_refused_at_the_operand() {
     let terms = vec!["v"; 200_001].join(" + ");
     let sum = format!(

@@ -342,10 +342,9 @@ fn compile_unguarded(
 
     let spirv = if targets.spirv {
         let spirv = write_spirv(stage, &module, &info).map_err(with_source)?;
-        if module.functions.len() <= MAX_SPIRV_READ_BACK_FUNCTIONS {
-            read_back_spirv(&spirv).map_err(with_source)?;
-        } else {
-            unsupported.push(read_back_skipped(module.functions.len()));
+        match spirv_for_read_back(&spirv) {
+            Ok(words) => read_back_spirv(&words).map_err(with_source)?,
+            Err(cost) => unsupported.push(read_back_skipped(cost)),
         }
         Some(spirv)
     } else {
@@ -517,18 +516,134 @@ fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Failur
     )
 }
 
-/// The most functions a module may have for naga's SPIR-V front end to read its SPIR-V back:
-/// that front end's time and memory grow with the square of the function count (5 GB at
-/// 5,000 functions, docs/robustness.md). Beyond, the read-back is skipped with a warning;
-/// spirv-val still checks the SPIR-V.
+/// What naga's SPIR-V front end costs on a module, in expression slots: before it reads a
+/// function's body it gives the function one expression for every module-scope constant and
+/// global variable (`Frontend::make_expression_storage` in naga 30's `front/spv/mod.rs`), and
+/// the validator then checks them all, so the time and memory of a read-back grow with
+/// functions × (constants + globals), not with the size of the code. naga's SPIR-V writer adds
+/// one `OpConstantNull` per local variable, so 5,000 functions of one distinct constant and one
+/// local each cost 50 million slots (21 s and 5 GB, docs/robustness.md), 25 million with the
+/// nulls merged ([`merge_null_constants`]); 5,000 functions that share their constant, 25
+/// million, and 35,000 with the nulls merged.
+///
+/// Counted from the SPIR-V's words: `OpFunction`, and module-scope `OpConstant*`,
+/// `OpSpecConstant*`, `OpConstantNull`, `OpUndef` and `OpVariable` (what naga's front end
+/// registers as constants and globals).
+pub fn spirv_read_back_cost(spirv: &[u32]) -> u64 {
+    use rspirv::spirv::Op;
+    let (mut functions, mut module_scope, mut in_function) = (0u64, 0u64, false);
+    let mut i = 5; // the header
+    while i < spirv.len() {
+        let word = spirv[i];
+        let count = (word >> 16) as usize;
+        match Op::from_u32(word & 0xffff) {
+            Some(Op::Function) => {
+                functions += 1;
+                in_function = true;
+            }
+            Some(Op::FunctionEnd) => in_function = false,
+            Some(
+                Op::Constant
+                | Op::ConstantTrue
+                | Op::ConstantFalse
+                | Op::ConstantComposite
+                | Op::ConstantNull
+                | Op::Undef
+                | Op::SpecConstant
+                | Op::SpecConstantTrue
+                | Op::SpecConstantFalse
+                | Op::SpecConstantComposite
+                | Op::Variable,
+            ) if !in_function => module_scope += 1,
+            _ => {}
+        }
+        i += count.max(1);
+    }
+    functions.saturating_mul(module_scope)
+}
+
+/// The SPIR-V naga's front end reads back: the emitted words when their
+/// [`spirv_read_back_cost`] is within [`MAX_SPIRV_READ_BACK_COST`]; past it, the same module
+/// with its duplicate `OpConstantNull`s merged ([`merge_null_constants`]) if that brings it
+/// within; else the cost, and the read-back is skipped.
+pub fn spirv_for_read_back(spirv: &[u32]) -> Result<std::borrow::Cow<'_, [u32]>, u64> {
+    let cost = spirv_read_back_cost(spirv);
+    if cost <= MAX_SPIRV_READ_BACK_COST {
+        return Ok(std::borrow::Cow::Borrowed(spirv));
+    }
+    let merged = merge_null_constants(spirv).ok_or(cost)?;
+    let merged_cost = spirv_read_back_cost(&merged);
+    if merged_cost <= MAX_SPIRV_READ_BACK_COST {
+        Ok(std::borrow::Cow::Owned(merged))
+    } else {
+        Err(merged_cost)
+    }
+}
+
+/// `spirv` with each `OpConstantNull` of a type that already has one removed and its uses
+/// pointed at the first: the same values, so the same module to a reader. naga's SPIR-V writer
+/// writes a fresh `OpConstantNull` as the initializer of every local variable (naga 30's
+/// `back/spv/writer.rs`, `write_constant_null`), so a module of many functions has as many
+/// module-scope constants as locals, which its front end then repeats in every function.
+/// `None` when rspirv cannot load the module (the read-back will say why).
+pub fn merge_null_constants(spirv: &[u32]) -> Option<Vec<u32>> {
+    use rspirv::binary::Assemble;
+    use rspirv::dr::Operand;
+    use rspirv::spirv::Op;
+    use std::collections::HashMap;
+    let mut module = rspirv::dr::load_words(spirv).ok()?;
+    let mut first: HashMap<u32, u32> = HashMap::new();
+    let mut alias: HashMap<u32, u32> = HashMap::new();
+    module.types_global_values.retain(|inst| {
+        let (Op::ConstantNull, Some(ty), Some(id)) =
+            (inst.class.opcode, inst.result_type, inst.result_id)
+        else {
+            return true;
+        };
+        match first.get(&ty) {
+            Some(&kept) => {
+                alias.insert(id, kept);
+                false
+            }
+            None => {
+                first.insert(ty, id);
+                true
+            }
+        }
+    });
+    if alias.is_empty() {
+        return Some(spirv.to_vec());
+    }
+    for inst in module.all_inst_iter_mut() {
+        for operand in &mut inst.operands {
+            if let Operand::IdRef(id) = operand
+                && let Some(&kept) = alias.get(id)
+            {
+                *id = kept;
+            }
+        }
+    }
+    Some(module.assemble())
+}
+
+/// The largest [`spirv_read_back_cost`] of a module whose SPIR-V naga reads back: near this
+/// cost (995 functions of a distinct constant each, nulls merged; 700, not merged)
+/// `validate --targets spirv` peaks at 120–123 MB, 3× glslangValidator's 41 MB on the same
+/// files (docs/robustness.md). Beyond, the read-back
+/// is skipped with a warning ([`Code::ReadBackSkipped`]); spirv-val still checks the SPIR-V.
+pub const MAX_SPIRV_READ_BACK_COST: u64 = 1_000_000;
+
+/// The most functions of glslang's SPIR-V that the OpenGL path (`opengl`) hands to naga's
+/// SPIR-V front end (a bound by function count; the naga pipeline's own read-back is bounded
+/// by [`spirv_read_back_cost`], what that front end's time and memory actually grow with).
 pub const MAX_SPIRV_READ_BACK_FUNCTIONS: usize = 500;
 
 /// The warning of a SPIR-V read-back skipped for the size of the module.
-fn read_back_skipped(functions: usize) -> Diagnostic {
+fn read_back_skipped(cost: u64) -> Diagnostic {
     let mut d = Diagnostic::error(
         Code::ReadBackSkipped,
         format!(
-            "the SPIR-V of this shader ({functions} functions) was not read back by naga: its SPIR-V front end takes time and memory that grow with the square of the function count, so luz reads back modules of up to {MAX_SPIRV_READ_BACK_FUNCTIONS} functions only"
+            "the SPIR-V of this shader was not read back by naga: its SPIR-V front end gives every function an expression for each module-scope constant and global, and this shader's functions × (constants + globals) are {cost}, past luz's limit of {MAX_SPIRV_READ_BACK_COST} (time and memory grow with that product: many functions with distinct constants)"
         ),
     )
     .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
@@ -865,6 +980,81 @@ mod tests {
         assert_eq!(d.code, "internal");
         assert!(d.message.contains("s/a.frag (default)"), "{}", d.message);
         assert!(d.message.contains("index out of bounds"), "{}", d.message);
+    }
+
+    /// `n` functions of one local each (naga spills the parameter), all using the constant
+    /// 2.0, called from `main`.
+    fn many_functions(n: usize) -> ShaderSet {
+        let mut text = String::from("#version 450\nlayout(location = 0) out vec4 c;\n");
+        for i in 0..n {
+            text.push_str(&format!("float f{i}(float x) {{ return x * 2.0; }}\n"));
+        }
+        text.push_str("void main() {\n    float x = 1.0;\n");
+        for i in 0..n {
+            text.push_str(&format!("    x += f{i}(x);\n"));
+        }
+        text.push_str("    c = vec4(x);\n}\n");
+        ShaderSet::from_files("s", [("m.frag", text)])
+    }
+
+    #[test]
+    fn the_read_back_cost_is_functions_times_module_scope_constants_and_globals() {
+        let spirv_only = Targets {
+            spirv: true,
+            wgsl: false,
+            glsl: false,
+        };
+        let p = Permutation::default_for("m.frag");
+        let cost_of = |n| {
+            let c =
+                compile_for_targets(&many_functions(n), Stage::Fragment, &p, spirv_only).unwrap();
+            let spirv = c.spirv.unwrap();
+            let merged = merge_null_constants(&spirv).unwrap();
+            (spirv_read_back_cost(&spirv), spirv_read_back_cost(&merged))
+        };
+        let (cost_10, merged_10) = cost_of(10);
+        let (cost_40, merged_40) = cost_of(40);
+        // Each function brings its local's OpConstantNull: 4 times the functions, 10 times
+        // the cost (12 functions, with main and its wrapper, × 16; 42 × 46) ...
+        assert_eq!((cost_10, cost_40), (12 * 16, 42 * 46));
+        // ... which merging the nulls makes linear (the constants and globals are shared).
+        assert_eq!((merged_10, merged_40), (12 * 7, 42 * 7));
+    }
+
+    #[test]
+    fn merged_nulls_are_read_back_and_validate() {
+        let set = many_functions(30);
+        let c = compile(&set, Stage::Fragment, &Permutation::default_for("m.frag")).unwrap();
+        let spirv = c.spirv.unwrap();
+        let merged = merge_null_constants(&spirv).unwrap();
+        assert!(merged.len() < spirv.len());
+        read_back_spirv(&merged).unwrap();
+        // Nothing to merge: the module as it was.
+        assert_eq!(merge_null_constants(&merged).unwrap(), merged);
+    }
+
+    #[test]
+    fn past_the_cost_limit_even_with_nulls_merged_the_read_back_is_skipped() {
+        let set = many_functions(30);
+        let c = compile(&set, Stage::Fragment, &Permutation::default_for("m.frag")).unwrap();
+        let spirv = c.spirv.unwrap();
+        assert!(matches!(
+            spirv_for_read_back(&spirv),
+            Ok(std::borrow::Cow::Borrowed(_))
+        ));
+        // A module whose every function sees a million distinct constants (not a real
+        // module: the cost counts opcodes only).
+        let mut huge = spirv[..5].to_vec();
+        let constant = (4 << 16) | rspirv::spirv::Op::Constant as u32;
+        for k in 0..1_000_001u32 {
+            huge.extend([constant, 1, 100 + k, k]);
+        }
+        huge.extend([(5 << 16) | rspirv::spirv::Op::Function as u32, 1, 2, 0, 3]);
+        huge.push((1 << 16) | rspirv::spirv::Op::FunctionEnd as u32);
+        huge.extend([(5 << 16) | rspirv::spirv::Op::Function as u32, 1, 4, 0, 3]);
+        huge.push((1 << 16) | rspirv::spirv::Op::FunctionEnd as u32);
+        assert_eq!(spirv_read_back_cost(&huge), 2 * 1_000_001);
+        assert!(spirv_for_read_back(&huge).is_err());
     }
 
     #[test]
