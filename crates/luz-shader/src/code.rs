@@ -219,10 +219,11 @@ impl Code {
                  are checked by default."
             }
             Code::ReadBackSkipped => {
-                "A warning, not an error: the module has more than 500 functions, and naga's \
-                 SPIR-V front end takes time and memory that grow with the square of the \
-                 function count, so its SPIR-V was not read back by naga. spirv-val still \
-                 checks it when it runs."
+                "A warning, not an error: naga's SPIR-V front end takes time and memory that \
+                 grow with the module's functions × its module-scope constants and globals, \
+                 and this module is past luz's bound (1,000,000) even with its duplicate null \
+                 constants merged: many functions with distinct constants. Its SPIR-V was not \
+                 read back by naga; spirv-val still checks it when it runs."
             }
             Code::Glslang => {
                 "Khronos' reference compiler, glslangValidator -V, rejects the expanded source \
