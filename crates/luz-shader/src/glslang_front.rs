@@ -25,7 +25,7 @@ use std::sync::OnceLock;
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 
 use crate::code::Code;
-use crate::compile::{Failure, MAX_SPIRV_READ_BACK_FUNCTIONS, spirv_in_options};
+use crate::compile::{Failure, MAX_SPIRV_READ_BACK_COST, spirv_for_read_back, spirv_in_options};
 use crate::diagnostic::Diagnostic;
 use crate::external::{SPIRV_TARGET_ENV, run_with_input, without_line_directives};
 use crate::scan;
@@ -214,13 +214,22 @@ pub(crate) fn read_glslang_spirv(
     bytes: &[u8],
     limitation: Limitation,
 ) -> Result<naga::Module, Failure> {
-    let functions = count_op(bytes, OP_FUNCTION);
-    if functions > MAX_SPIRV_READ_BACK_FUNCTIONS {
-        return Err(failure(vec![limitation(format!(
-            "glslang's SPIR-V of this shader has {functions} functions: naga's SPIR-V front end takes time and memory that grow with the square of the function count, so luz reads modules of up to {MAX_SPIRV_READ_BACK_FUNCTIONS} functions only"
-        ))]));
-    }
-    let module = naga::front::spv::parse_u8_slice(bytes, &spirv_in_options()).map_err(|e| {
+    // naga's SPIR-V front end grows with functions × module-scope constants and globals: the
+    // bound of the read-back (compile::spirv_for_read_back), duplicate null constants merged.
+    let words: Vec<u32> = bytes
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect();
+    let readable = spirv_for_read_back(&words).map_err(|cost| {
+        failure(vec![limitation(format!(
+            "glslang's SPIR-V of this shader is too large for naga's SPIR-V front end, whose time and memory grow with functions × (module-scope constants + globals): {cost} here, past luz's limit of {MAX_SPIRV_READ_BACK_COST}"
+        ))])
+    })?;
+    let module = naga::front::spv::parse_u8_slice(
+        spirv_bytes(&readable).as_slice(),
+        &spirv_in_options(),
+    )
+    .map_err(|e| {
         let d = if count_op(bytes, OP_TYPE_SAMPLED_IMAGE) > 0 {
             limitation(format!(
                 "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: it samples a texture through a combined image sampler (`sampler2D` and the like), which glslang emits as one `OpTypeSampledImage` uniform and naga's SPIR-V reader cannot load ({e})"
@@ -323,8 +332,14 @@ pub(crate) fn error_with_cause(e: &dyn std::error::Error) -> String {
     message
 }
 
+#[cfg(test)]
 const OP_FUNCTION: u32 = 54;
 const OP_TYPE_SAMPLED_IMAGE: u32 = 27;
+
+/// SPIR-V words as the little-endian bytes naga's reader takes.
+fn spirv_bytes(words: &[u32]) -> Vec<u8> {
+    words.iter().flat_map(|w| w.to_le_bytes()).collect()
+}
 
 /// The number of `OpFunction` instructions of a SPIR-V module (0 for what is not SPIR-V).
 #[cfg(test)]
