@@ -101,6 +101,26 @@ fn a_sum_of_a_hundred_thousand_terms_validates_for_spirv_and_wgsl_says_it_cannot
     let (code, lines) = validate_json(dir.path(), &["--targets", "spirv"]);
     assert_eq!(code, Some(0), "{:?}", diagnostics(&lines));
     assert_eq!(summary(&lines)["valid"], 2);
+    // glslangValidator crashed (SIGSEGV) on it at its default 8 MiB stack, which made the run a
+    // `tool` failure (exit 2): luz gives the tools a stack of TOOL_STACK_KIB, and both Khronos
+    // tools check it.
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "require",
+        "--targets",
+        "spirv",
+        "--format",
+        "json",
+    ]);
+    let lines = json_lines(&out);
+    assert_eq!(out.status.code(), Some(0), "{:?}", diagnostics(&lines));
+    assert_eq!(
+        summary(&lines)["external"],
+        serde_json::json!(["glslangValidator", "spirv-val"])
+    );
     // naga's WGSL reader stops at 200 levels: WGSL is reported as the target that cannot take
     // it, not as a crash nor as an invalid shader.
     let (code, lines) = validate_json(dir.path(), &[]);

@@ -247,15 +247,46 @@ fn tool_timeout() -> std::time::Duration {
         .map_or(TOOL_TIMEOUT, std::time::Duration::from_secs)
 }
 
+/// The stack a tool gets, in KiB: glslangValidator recurses once per operator, and at the
+/// default 8 MiB it crashes (SIGSEGV) on a sum of 100,000 terms that it compiles with more.
+pub const TOOL_STACK_KIB: u32 = 1 << 20;
+
+/// `command` run through `/bin/sh` with its stack limit raised to [`TOOL_STACK_KIB`] (as far as
+/// the hard limit allows; `exec`, so that the tool's own exit status and signal are what is
+/// seen). Its arguments, environment and folder are carried over.
+#[cfg(unix)]
+fn with_stack_room(command: Command) -> Command {
+    let mut sh = Command::new("/bin/sh");
+    sh.arg("-c")
+        .arg(format!(
+            "ulimit -s {TOOL_STACK_KIB} 2>/dev/null || ulimit -s unlimited 2>/dev/null; exec \"$0\" \"$@\""
+        ))
+        .arg(command.get_program())
+        .args(command.get_args());
+    for (key, value) in command.get_envs() {
+        match value {
+            Some(v) => sh.env(key, v),
+            None => sh.env_remove(key),
+        };
+    }
+    if let Some(dir) = command.get_current_dir() {
+        sh.current_dir(dir);
+    }
+    sh
+}
+
+#[cfg(not(unix))]
+fn with_stack_room(command: Command) -> Command {
+    command
+}
+
 /// Runs a command with `input` on its standard input; returns (success, stdout + stderr).
 /// A tool killed by a signal (a crash) or that runs longer than [`tool_timeout`] (it is then
 /// killed) is an error, not a verdict on the input.
-pub(crate) fn run_with_input(
-    mut command: Command,
-    input: &[u8],
-) -> std::io::Result<(bool, String)> {
+pub(crate) fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
     use std::io::Read;
     use wait_timeout::ChildExt;
+    let mut command = with_stack_room(command);
     let mut child = command
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
