@@ -54,19 +54,25 @@ const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
     ("f16-error", "glslang", "f16-error/half.frag", 7, 33),
 ];
 
+/// `validate` on the fixture folder `dir` without the Khronos tools, as JSON lines, with `extra`.
+fn validate_fixture(dir: &str, extra: &[&str]) -> Output {
+    let path = format!("tests/fixtures/shaders/{dir}");
+    let args = [
+        "validate",
+        "--shaders",
+        &path,
+        "--external",
+        "off",
+        "--format",
+        "json",
+    ];
+    xtask(&[&args[..], extra].concat())
+}
+
 #[test]
 fn each_failing_fixture_exits_1_at_its_exact_line_and_column() {
     for &(dir, code, file, line, column) in FIXTURES {
-        let path = format!("tests/fixtures/shaders/{dir}");
-        let out = xtask(&[
-            "validate",
-            "--shaders",
-            &path,
-            "--external",
-            "off",
-            "--format",
-            "json",
-        ]);
+        let out = validate_fixture(dir, &[]);
         let lines = assert_one_diagnostic(
             &out,
             "tests/fixtures/shaders",
@@ -929,17 +935,7 @@ fn a_file_narrows_its_targets_with_a_pragma() {
 /// (onto a comment line). It is shown at the line that chose the path, `#version` here.
 #[test]
 fn a_validation_error_on_the_glslang_path_is_shown_at_the_line_that_chose_it() {
-    let out = xtask(&[
-        "validate",
-        "--shaders",
-        "tests/fixtures/shaders/glslang-span",
-        "--targets",
-        "wgsl",
-        "--external",
-        "off",
-        "--format",
-        "json",
-    ]);
+    let out = validate_fixture("glslang-span", &["--targets", "wgsl"]);
     let lines = assert_one_diagnostic(
         &out,
         "tests/fixtures/shaders",
