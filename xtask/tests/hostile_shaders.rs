@@ -810,3 +810,20 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
         "{d:?}"
     );
 }
+
+/// Hostile test D9 of the f16 path: a uniform block with an f16 array, whose SPIR-V stride
+/// (16) WGSL's uniform rules do not give, was reported as "Global variable [2] 'u' is invalid"
+/// and nothing more. The message carries the cause.
+#[test]
+fn a_wgsl_revalidation_failure_says_its_cause() {
+    let text = "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#extension GL_EXT_shader_16bit_storage : require\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform U { f16vec3 a; float16_t b; float16_t arr[3]; } u;\nvoid main() { o = vec4(vec3(u.a * u.b * u.arr[2]), 1.0); }\n";
+    let (code, _, d) = diagnose("s.frag", text, &["--targets", "spirv,wgsl"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["code"], "wgsl-revalidate");
+    let message = d[0]["message"].as_str().unwrap();
+    assert!(
+        message.contains("array stride 2 is not a multiple"),
+        "{message}"
+    );
+}

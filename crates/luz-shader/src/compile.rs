@@ -727,9 +727,17 @@ fn read_back_wgsl(name: &str, wgsl: &str) -> Result<(), Failure> {
                     &format!("it needs a capability WGSL lacks: {cause}"),
                 )]);
             }
+            // The cause, not only naga's outermost "Global variable [2] 'u' is invalid".
+            let mut message = e.as_inner().to_string();
+            if let Some(cause) = error_chain(e.as_inner()).pop() {
+                message = format!("{message}: {cause}");
+            }
             let mut d = Diagnostic::error(
                 Code::WgslRevalidate,
-                format!("the emitted WGSL does not validate: {}", e.as_inner()),
+                format!("the emitted WGSL does not validate: {message}"),
+            )
+            .with_note(
+                "the module validated before it was written as WGSL: a layout WGSL's rules give otherwise (an array's stride, a struct's alignment) or a bug in naga's WGSL round trip",
             );
             if let Some(range) = first_span(e.spans().map(|(s, _)| s.to_range())) {
                 d = d.at(locate_in(name, wgsl, range));
