@@ -389,7 +389,10 @@ fn emit(dir: &Path, o: &Outcome) -> Result<(), String> {
     if let Some(e) = &o.expanded {
         write(file("glsl"), e.text.as_bytes())?;
     }
-    if let Some(wgsl) = o.compiled.as_ref().and_then(|c| c.wgsl.as_ref()) {
+    // The WGSL of the compiled permutation, or the one whose read-back failed: the file its
+    // diagnostic points into.
+    let wgsl = o.compiled.as_ref().and_then(|c| c.wgsl.as_deref());
+    if let Some(wgsl) = wgsl.or_else(|| o.sources.emitted_wgsl()) {
         write(file("wgsl"), wgsl.as_bytes())?;
     }
     if let Some(spirv) = o.compiled.as_ref().and_then(|c| c.spirv.as_ref()) {

@@ -813,11 +813,23 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
 
 /// Hostile test D9 of the f16 path: a uniform block with an f16 array, whose SPIR-V stride
 /// (16) WGSL's uniform rules do not give, was reported as "Global variable [2] 'u' is invalid"
-/// and nothing more. The message carries the cause.
+/// and nothing more, and `--emit` did not write the WGSL it pointed into. The message carries
+/// the cause, and the WGSL is written.
 #[test]
 fn a_wgsl_revalidation_failure_says_its_cause() {
     let text = "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#extension GL_EXT_shader_16bit_storage : require\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform U { f16vec3 a; float16_t b; float16_t arr[3]; } u;\nvoid main() { o = vec4(vec3(u.a * u.b * u.arr[2]), 1.0); }\n";
-    let (code, _, d) = diagnose("s.frag", text, &["--targets", "spirv,wgsl"]);
+    let emit = tempfile::tempdir().unwrap();
+    let emit_dir = emit.path().join("out");
+    let (code, _, d) = diagnose(
+        "s.frag",
+        text,
+        &[
+            "--targets",
+            "spirv,wgsl",
+            "--emit",
+            emit_dir.to_str().unwrap(),
+        ],
+    );
     assert_eq!(code, Some(1));
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(d[0]["code"], "wgsl-revalidate");
@@ -826,4 +838,8 @@ fn a_wgsl_revalidation_failure_says_its_cause() {
         message.contains("array stride 2 is not a multiple"),
         "{message}"
     );
+    // The WGSL the diagnostic points into is written by --emit, with the expanded GLSL.
+    let wgsl = std::fs::read_to_string(emit_dir.join("s.frag/default.wgsl")).unwrap();
+    assert!(wgsl.contains("var<uniform> u: U;"), "{wgsl}");
+    assert!(emit_dir.join("s.frag/default.glsl").exists());
 }

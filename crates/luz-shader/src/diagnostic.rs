@@ -140,6 +140,15 @@ impl SourceDb {
         self.texts.entry(name.into()).or_insert_with(|| text.into());
     }
 
+    /// The emitted WGSL a failed read-back's diagnostic points into (named
+    /// `… [permutation].wgsl (emitted)`), if one is held.
+    pub fn emitted_wgsl(&self) -> Option<&str> {
+        self.texts
+            .iter()
+            .find(|(name, _)| name.ends_with(".wgsl (emitted)"))
+            .map(|(_, text)| text.as_str())
+    }
+
     pub fn get(&self, name: &str) -> Option<&str> {
         self.texts.get(name).map(String::as_str)
     }
