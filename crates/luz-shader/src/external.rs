@@ -226,7 +226,8 @@ fn one_line(text: &str) -> String {
         .join(" ")
 }
 
-fn find_on_path(name: &str) -> Option<PathBuf> {
+/// A program on PATH.
+pub(crate) fn find_on_path(name: &str) -> Option<PathBuf> {
     let path = std::env::var_os("PATH")?;
     std::env::split_paths(&path)
         .map(|dir| dir.join(name))

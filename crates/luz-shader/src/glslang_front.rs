@@ -27,7 +27,7 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 use crate::code::Code;
 use crate::compile::{Failure, MAX_SPIRV_READ_BACK_COST, spirv_for_read_back, spirv_in_options};
 use crate::diagnostic::Diagnostic;
-use crate::external::{SPIRV_TARGET_ENV, run_with_input, without_line_directives};
+use crate::external::{SPIRV_TARGET_ENV, find_on_path, run_with_input, without_line_directives};
 use crate::scan;
 use crate::source::{Expanded, ShaderSet, Stage, expand};
 
@@ -143,12 +143,7 @@ pub fn glslang_entries(set: &ShaderSet) -> Vec<(String, FrontEnd)> {
 pub fn glslang() -> Result<&'static Path, String> {
     static FOUND: OnceLock<Option<PathBuf>> = OnceLock::new();
     FOUND
-        .get_or_init(|| {
-            let path = std::env::var_os("PATH")?;
-            std::env::split_paths(&path)
-                .map(|dir| dir.join("glslangValidator"))
-                .find(|candidate| candidate.is_file())
-        })
+        .get_or_init(|| find_on_path("glslangValidator"))
         .as_deref()
         .ok_or_else(|| {
             format!(
@@ -216,21 +211,24 @@ pub(crate) fn read_glslang_spirv(
 ) -> Result<naga::Module, Failure> {
     // naga's SPIR-V front end grows with functions × module-scope constants and globals: the
     // bound of the read-back (compile::spirv_for_read_back), duplicate null constants merged.
-    let words: Vec<u32> = bytes
-        .chunks_exact(4)
-        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-        .collect();
+    let words = spirv_words(bytes);
     let readable = spirv_for_read_back(&words).map_err(|cost| {
         failure(vec![limitation(format!(
             "glslang's SPIR-V of this shader is too large for naga's SPIR-V front end, whose time and memory grow with functions × (module-scope constants + globals): {cost} here, past luz's limit of {MAX_SPIRV_READ_BACK_COST}"
         ))])
     })?;
-    let module = naga::front::spv::parse_u8_slice(
-        spirv_bytes(&readable).as_slice(),
-        &spirv_in_options(),
-    )
+    // naga reads bytes: glslang's own, or the merged module's.
+    let merged: Vec<u8>;
+    let readable_bytes = match &readable {
+        std::borrow::Cow::Borrowed(_) => bytes,
+        std::borrow::Cow::Owned(w) => {
+            merged = w.iter().flat_map(|w| w.to_le_bytes()).collect();
+            &merged
+        }
+    };
+    let module = naga::front::spv::parse_u8_slice(readable_bytes, &spirv_in_options())
     .map_err(|e| {
-        let d = if count_op(bytes, OP_TYPE_SAMPLED_IMAGE) > 0 {
+        let d = if count_op(&words, OP_TYPE_SAMPLED_IMAGE) > 0 {
             limitation(format!(
                 "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: it samples a texture through a combined image sampler (`sampler2D` and the like), which glslang emits as one `OpTypeSampledImage` uniform and naga's SPIR-V reader cannot load ({e})"
             ))
@@ -298,19 +296,20 @@ pub fn half_front_end(
     })?;
     let errors = crate::opengl::glslang_errors(set, expanded, Code::Glslang, &compiled.output);
     if !compiled.ok || !errors.is_empty() {
-        return Err(failure(if errors.is_empty() {
-            vec![Diagnostic::error(
-                Code::Glslang,
-                format!(
-                    "glslangValidator rejected the shader:\n{}",
-                    compiled.output.trim()
-                ),
-            )]
-        } else {
-            errors
-        }));
+        return Err(failure(or_whole(errors, Code::Glslang, &compiled.output)));
     }
     read_glslang_spirv(&compiled.spirv, &limitation)
+}
+
+/// The errors, or when glslang failed without a line luz can read, its whole output as one.
+pub(crate) fn or_whole(errors: Vec<Diagnostic>, code: Code, text: &str) -> Vec<Diagnostic> {
+    if !errors.is_empty() {
+        return errors;
+    }
+    vec![Diagnostic::error(
+        code,
+        format!("glslangValidator rejected the shader:\n{}", text.trim()),
+    )]
 }
 
 pub(crate) fn failure(diagnostics: Vec<Diagnostic>) -> Failure {
@@ -332,27 +331,18 @@ pub(crate) fn error_with_cause(e: &dyn std::error::Error) -> String {
     message
 }
 
-#[cfg(test)]
-const OP_FUNCTION: u32 = 54;
 const OP_TYPE_SAMPLED_IMAGE: u32 = 27;
 
-/// SPIR-V words as the little-endian bytes naga's reader takes.
-fn spirv_bytes(words: &[u32]) -> Vec<u8> {
-    words.iter().flat_map(|w| w.to_le_bytes()).collect()
-}
-
-/// The number of `OpFunction` instructions of a SPIR-V module (0 for what is not SPIR-V).
-#[cfg(test)]
-fn count_functions(bytes: &[u8]) -> usize {
-    count_op(bytes, OP_FUNCTION)
+/// The words of a SPIR-V module's little-endian bytes (a trailing partial word dropped).
+fn spirv_words(bytes: &[u8]) -> Vec<u32> {
+    bytes
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect()
 }
 
 /// The number of instructions with opcode `op` of a SPIR-V module (0 for what is not SPIR-V).
-fn count_op(bytes: &[u8], op: u32) -> usize {
-    let words: Vec<u32> = bytes
-        .chunks_exact(4)
-        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-        .collect();
+fn count_op(words: &[u32], op: u32) -> usize {
     let mut i = 5;
     let mut count = 0;
     while i < words.len() {
@@ -395,7 +385,7 @@ mod tests {
     }
 
     #[test]
-    fn functions_are_counted_in_spirv_words() {
+    fn instructions_are_counted_in_spirv_words() {
         let header = [0x0723_0203u32, 0x0001_0000, 0, 10, 0];
         // OpFunction (5 words), OpFunctionEnd (1), OpFunction again.
         let body = [
@@ -416,7 +406,8 @@ mod tests {
             .chain(&body)
             .flat_map(|w| w.to_le_bytes())
             .collect();
-        assert_eq!(count_functions(&bytes), 2);
-        assert_eq!(count_functions(b"not spir-v"), 0);
+        const OP_FUNCTION: u32 = 54;
+        assert_eq!(count_op(&spirv_words(&bytes), OP_FUNCTION), 2);
+        assert_eq!(count_op(&spirv_words(b"not spir-v"), OP_FUNCTION), 0);
     }
 }

@@ -21,7 +21,7 @@ use crate::compile::Failure;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::external::{glslang_location, run_with_input, without_line_directives};
 use crate::glslang_front::{
-    FrontEnd, compile_to_spirv, failure, glslang, glslang_entries, read_glslang_spirv,
+    FrontEnd, compile_to_spirv, failure, glslang, glslang_entries, or_whole, read_glslang_spirv,
 };
 use crate::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
@@ -219,17 +219,6 @@ pub fn front_end(
         ));
     }
     read_glslang_spirv(&vulkan.spirv, &limitation)
-}
-
-/// The errors, or when glslang failed without a line luz can read, its whole output as one.
-fn or_whole(errors: Vec<Diagnostic>, code: Code, text: &str) -> Vec<Diagnostic> {
-    if !errors.is_empty() {
-        return errors;
-    }
-    vec![Diagnostic::error(
-        code,
-        format!("glslangValidator rejected the shader:\n{}", text.trim()),
-    )]
 }
 
 /// The `#version` line of the entry point, from its `#` to the end of the line: where a
