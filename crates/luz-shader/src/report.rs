@@ -44,16 +44,19 @@ impl Report {
             ..Report::default()
         };
         report.add_sources(set);
-        report.through_glslang = crate::glslang_front::glslang_entries(set);
-        report.file_targets = set
-            .entry_points()
-            .into_iter()
-            .filter_map(|(entry, _)| {
-                let e = crate::source::expand(set, &entry, &[]).ok()?;
-                let (t, _) = crate::pragma::file_targets(&e.text).ok()??;
-                Some((entry, t))
-            })
-            .collect();
+        // What each entry point says of itself, from one expansion of it without defines (one
+        // whose expansion fails says nothing: its failure is reported as any shader's).
+        for (entry, _) in set.entry_points() {
+            let Ok(e) = crate::source::expand(set, &entry, &[]) else {
+                continue;
+            };
+            if let Some(front) = crate::glslang_front::FrontEnd::of(&e) {
+                report.through_glslang.push((entry.clone(), front));
+            }
+            if let Ok(Some((t, _))) = crate::pragma::file_targets(&e.text) {
+                report.file_targets.push((entry, t));
+            }
+        }
         report
     }
 
