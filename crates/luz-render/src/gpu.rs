@@ -314,6 +314,16 @@ impl Gpu {
         self.device.features().contains(wgpu::Features::SHADER_F16)
     }
 
+    /// Whether the device has what the approximation `a` needs beyond every tier's (f16
+    /// arithmetic for `half`): the one answer for `render`, which refuses, and `tradeoff`, which
+    /// lists what it cannot measure.
+    pub fn can_draw(&self, a: luz_model::Approximation) -> bool {
+        match a {
+            luz_model::Approximation::Half => self.has_shader_f16(),
+            luz_model::Approximation::Cull | luz_model::Approximation::BlinnPhong => true,
+        }
+    }
+
     /// What a scene may ask of this device: the image size is bounded by
     /// `max_texture_dimension_2d`; the lights by `max_uniform_buffer_binding_size`, each type's
     /// count the most that fits with no light of the other types (and with fog, the worst case).

@@ -251,7 +251,7 @@ pub fn fits_uber(scene: &luz_scene::Scene) -> bool {
 pub fn unavailable(gpu: &Gpu) -> Vec<Unavailable> {
     Approximation::ALL
         .into_iter()
-        .filter(|&a| !drawable(gpu, a))
+        .filter(|&a| !gpu.can_draw(a))
         .map(|a| Unavailable {
             approximation: a.name(),
             reason: format!(
@@ -260,14 +260,6 @@ pub fn unavailable(gpu: &Gpu) -> Vec<Unavailable> {
             ),
         })
         .collect()
-}
-
-/// Whether the device has what `a` needs.
-fn drawable(gpu: &Gpu, a: Approximation) -> bool {
-    match a {
-        Approximation::Half => gpu.has_shader_f16(),
-        Approximation::Cull | Approximation::BlinnPhong => true,
-    }
 }
 
 impl Session {
@@ -377,7 +369,7 @@ fn scene_rows(
         let variants = Variant::of(tier)
             .into_iter()
             .filter(|v| v.shader != Some(ShaderChoice::Uber) || fits_uber(&scene))
-            .filter(|v| v.approximation.is_none_or(|a| drawable(&session.gpu, a)))
+            .filter(|v| v.approximation.is_none_or(|a| session.gpu.can_draw(a)))
             .collect();
         for (variant, mut row, m) in
             session.rows("tiers", &planned.name, &scene, variants, &refs)?

@@ -464,13 +464,11 @@ fn check_samples(gpu: &Gpu, tier: GpuTier, format: ColorFormat) -> Result<(), Re
 /// before the pipeline is built, naming the adapter, rather than left to wgpu's validation.
 fn check_features(gpu: &Gpu, tier: GpuTier) -> Result<(), RenderError> {
     match tier.approximation {
-        Some(a @ luz_model::Approximation::Half) if !gpu.has_shader_f16() => {
-            Err(RenderError::Approximation(format!(
-                "the {a} approximation needs f16 arithmetic in shaders (wgpu's {}), which the adapter {} does not have",
-                a.required_feature().unwrap_or("SHADER_F16"),
-                gpu.adapter(),
-            )))
-        }
+        Some(a) if !gpu.can_draw(a) => Err(RenderError::Approximation(format!(
+            "the {a} approximation needs f16 arithmetic in shaders (wgpu's {}), which the adapter {} does not have",
+            a.required_feature().unwrap_or("SHADER_F16"),
+            gpu.adapter(),
+        ))),
         _ => Ok(()),
     }
 }
