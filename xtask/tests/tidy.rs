@@ -4,7 +4,10 @@
 //! - the crate dependency rules, from `cargo metadata` (normal dependencies, transitively);
 //! - no file of the repository refers to a path outside it;
 //! - the light kinds are described once: no crate but the table's (luz-model) names a kind's
-//!   define or GPU size.
+//!   define or GPU size;
+//! - `vendor/naga` is naga as published plus `vendor/naga.patch`, nothing more.
+//!
+//! The checks of the repository's files skip `vendor/`: its code is not ours.
 //!
 //! That every diagnostic code is documented in `docs/validate.md` (and every documented code
 //! exists) is checked by luz-shader's tests, next to the codes.
@@ -207,7 +210,7 @@ fn repository_files() -> Vec<PathBuf> {
         .split(|&b| b == 0)
         .filter(|p| !p.is_empty())
         .map(|p| PathBuf::from(String::from_utf8_lossy(p).into_owned()))
-        .filter(|p| root().join(p).is_file())
+        .filter(|p| root().join(p).is_file() && !p.starts_with("vendor/naga"))
         .collect()
 }
 
@@ -364,4 +367,78 @@ fn light_kinds_are_described_in_the_table_only() {
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target).unwrap();
+        }
+    }
+}
+
+fn files_under(dir: &Path, prefix: &Path, out: &mut BTreeSet<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let entry = entry.unwrap();
+        let rel = prefix.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            files_under(&entry.path(), &rel, out);
+        } else {
+            out.insert(rel);
+        }
+    }
+}
+
+/// `vendor/naga` is the published naga (`vendor/naga.sha256`: the SHA-256 of each of its
+/// files, as crates.io ships them) with `vendor/naga.patch` applied, and nothing else: taking
+/// the patch back out of a copy (`git apply -R`, which fails if the patch is not applied) must
+/// give every published file byte for byte and no other file.
+#[test]
+fn the_vendored_naga_is_the_published_one_and_its_patch() {
+    let vendor = root().join("vendor");
+    let copy = tempfile::tempdir().unwrap();
+    let naga = copy.path().join("naga");
+    copy_tree(&vendor.join("naga"), &naga);
+
+    let out = Command::new("git")
+        .args(["apply", "-R", "--whitespace=nowarn"])
+        .arg(vendor.join("naga.patch"))
+        .current_dir(&naga)
+        .output()
+        .expect("git runs");
+    assert!(
+        out.status.success(),
+        "vendor/naga.patch does not come back out of vendor/naga (is it applied as it is written?): {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let manifest = std::fs::read_to_string(vendor.join("naga.sha256")).unwrap();
+    let listed: BTreeSet<PathBuf> = manifest
+        .lines()
+        .map(|l| PathBuf::from(l.split_once("  ").expect("`sha256  path` lines").1))
+        .collect();
+    let mut present = BTreeSet::new();
+    files_under(&naga, Path::new(""), &mut present);
+    assert_eq!(
+        present.symmetric_difference(&listed).collect::<Vec<_>>(),
+        Vec::<&PathBuf>::new(),
+        "vendor/naga has files the published crate has not, or lacks some of its files"
+    );
+
+    let out = Command::new("sha256sum")
+        .args(["--check", "--strict", "--quiet"])
+        .arg(vendor.join("naga.sha256"))
+        .current_dir(&naga)
+        .output()
+        .expect("sha256sum (coreutils) runs");
+    assert!(
+        out.status.success(),
+        "vendor/naga differs from the published naga by more than vendor/naga.patch:\n{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }

@@ -3,7 +3,8 @@
 //! `glslangValidator -V` on the same file, measured in the same run so that the ratio is
 //! meaningful on a noisy machine. Before the timings, each input's time is printed stage by
 //! stage (expansion and bounds, naga's GLSL front end, validation, each writer and read-back).
-//! Results: docs/robustness.md.
+//! The run fails if luz-shader takes more than 3x glslangValidator's time on an input (each
+//! side's best of three runs, in turn). Results: docs/robustness.md.
 //!
 //!     cargo bench -p luz-shader --bench large
 
@@ -251,22 +252,37 @@ fn bench(c: &mut Criterion) {
         group.bench_function(format!("glslangValidator -V, {}", input.name), |b| {
             b.iter(|| glslang(&file, &spv))
         });
-        let start = Instant::now();
-        assert!(check_one(&set, &planned, &tools).is_valid());
-        let ours = start.elapsed().as_secs_f64();
-        let start = Instant::now();
-        glslang(&file, &spv);
-        let theirs = start.elapsed().as_secs_f64();
+        // The goal, held here rather than in a timed test: within 3x of glslangValidator.
+        // Each side's best of three runs, taken in turn, so that load from elsewhere falls on
+        // both.
+        let (mut ours, mut theirs) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..3 {
+            let start = Instant::now();
+            assert!(check_one(&set, &planned, &tools).is_valid());
+            ours = ours.min(start.elapsed().as_secs_f64());
+            let start = Instant::now();
+            glslang(&file, &spv);
+            theirs = theirs.min(start.elapsed().as_secs_f64());
+        }
         println!(
-            "{}: luz-shader {:.2} s, glslangValidator -V {:.2} s: {:.1}x",
+            "{}: luz-shader {:.2} s, glslangValidator -V {:.2} s (best of 3 each): {:.1}x",
             input.name,
             ours,
             theirs,
             ours / theirs
         );
+        assert!(
+            ours <= GOAL_RATIO * theirs,
+            "{}: luz-shader is {:.1}x glslangValidator's time, past the goal of {GOAL_RATIO}x",
+            input.name,
+            ours / theirs
+        );
     }
     group.finish();
 }
+
+/// Issue 9's goal: validation within 3x of glslangValidator's time on large inputs.
+const GOAL_RATIO: f64 = 3.0;
 
 criterion_group!(benches, bench);
 criterion_main!(benches);
