@@ -812,15 +812,16 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
 }
 
 /// Hostile test D9 of the f16 path: a uniform block with an f16 array, whose SPIR-V stride
-/// (16) WGSL's uniform rules do not give, was reported as "Global variable [2] 'u' is invalid"
-/// and nothing more, and `--emit` did not write the WGSL it pointed into. The message carries
-/// the cause, and the WGSL is written.
+/// (16) naga's WGSL writer cannot keep (it writes `array<f16, 3>`, stride 2), was reported as
+/// "Global variable [2] 'u' is invalid", an invalid shader, at a line of the emitted WGSL. It
+/// is the target that cannot express the shader, with naga's cause, at the block's name in the
+/// user's file; SPIR-V is still checked and written.
 #[test]
-fn a_wgsl_revalidation_failure_says_its_cause() {
+fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
     let text = "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#extension GL_EXT_shader_16bit_storage : require\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform U { f16vec3 a; float16_t b; float16_t arr[3]; } u;\nvoid main() { o = vec4(vec3(u.a * u.b * u.arr[2]), 1.0); }\n";
     let emit = tempfile::tempdir().unwrap();
     let emit_dir = emit.path().join("out");
-    let (code, _, d) = diagnose(
+    let (code, places, d) = diagnose(
         "s.frag",
         text,
         &[
@@ -831,15 +832,21 @@ fn a_wgsl_revalidation_failure_says_its_cause() {
         ],
     );
     assert_eq!(code, Some(1));
-    assert_eq!(d.len(), 1, "{d:?}");
-    assert_eq!(d[0]["code"], "wgsl-revalidate");
+    let column =
+        "layout(set = 0, binding = 0) uniform U { f16vec3 a; float16_t b; float16_t arr[3]; } "
+            .len() as u64
+            + 1;
+    assert_eq!(places, [("target-unsupported".into(), 5, column)], "{d:?}");
     let message = d[0]["message"].as_str().unwrap();
     assert!(
-        message.contains("array stride 2 is not a multiple"),
+        message.starts_with("WGSL cannot express")
+            && message.contains("array stride 2 is not a multiple"),
         "{message}"
     );
-    // The WGSL the diagnostic points into is written by --emit, with the expanded GLSL.
-    let wgsl = std::fs::read_to_string(emit_dir.join("s.frag/default.wgsl")).unwrap();
-    assert!(wgsl.contains("var<uniform> u: U;"), "{wgsl}");
+    // Without WGSL the shader is valid; SPIR-V was written beside the expanded GLSL.
+    assert!(emit_dir.join("s.frag/default.spv").exists());
     assert!(emit_dir.join("s.frag/default.glsl").exists());
+    assert!(!emit_dir.join("s.frag/default.wgsl").exists());
+    let (code, places, d) = diagnose("s.frag", text, &["--targets", "spirv"]);
+    assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
 }

@@ -52,6 +52,15 @@ const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
     // A `#pragma luz` luz cannot read; an error in an f16 shader (glslang is its front end).
     ("bad-pragma", "pragma", "bad-pragma/pragma.frag", 3, 1),
     ("f16-error", "glslang", "f16-error/half.frag", 7, 33),
+    // A layout naga's WGSL writer cannot keep: WGSL is the target that cannot express it (it
+    // was `wgsl-revalidate`, an invalid shader, with no place in the user's file).
+    (
+        "ubo-float-array",
+        "target-unsupported",
+        "ubo-float-array/ubo.frag",
+        6,
+        85,
+    ),
 ];
 
 /// `validate` on the fixture folder `dir` without the Khronos tools, as JSON lines, with `extra`.

@@ -224,7 +224,9 @@ impl Code {
             }
             Code::TargetUnsupported => {
                 "The shader is valid, but one of the targets it is validated for cannot express \
-                 it: WGSL has no gl_PointSize and no f64, say. If you do not target it, choose \
+                 it: WGSL has no gl_PointSize and no f64, say, and naga's WGSL writer cannot \
+                 keep std140's stride of 16 for an array in a uniform block. If you do not \
+                 target it, choose \
                  the targets with --targets (spirv, wgsl, glsl, comma-separated); all three \
                  are checked by default."
             }

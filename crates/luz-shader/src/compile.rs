@@ -350,8 +350,11 @@ fn compile_unguarded(
             set.display_path(&permutation.shader),
             permutation.name
         );
-        let checked = write_wgsl(&module, &info)
-            .and_then(|wgsl| read_back_wgsl(&wgsl_name, &wgsl).map(|()| wgsl));
+        let checked = write_wgsl(&module, &info).and_then(|wgsl| {
+            // A global is shown where the shader first names it (its declaration).
+            let declared = |name: &str| expanded.find_token(set, |t| t == name);
+            read_back_wgsl(&wgsl_name, &wgsl, declared).map(|()| wgsl)
+        });
         match checked {
             Ok(wgsl) => Some(wgsl),
             Err(f)
@@ -694,8 +697,14 @@ fn cannot_express(target: &str, why: &str) -> Diagnostic {
 }
 
 /// Read-back: the emitted WGSL through naga's WGSL front end and the validator again. Its
-/// diagnostics point into the emitted text, which the failure carries as `name`.
-fn read_back_wgsl(name: &str, wgsl: &str) -> Result<(), Failure> {
+/// diagnostics point into the emitted text, which the failure carries as `name`; a buffer whose
+/// layout WGSL cannot state is [`Code::TargetUnsupported`], shown where `declared` finds the
+/// buffer's name in the shader.
+fn read_back_wgsl(
+    name: &str,
+    wgsl: &str,
+    declared: impl Fn(&str) -> Option<Location>,
+) -> Result<(), Failure> {
     let with_text = |d: Diagnostic| {
         let mut f = Failure::many(vec![d]);
         f.sources.insert(name, wgsl);
@@ -727,6 +736,34 @@ fn read_back_wgsl(name: &str, wgsl: &str) -> Result<(), Failure> {
                     &format!("it needs a capability WGSL lacks: {cause}"),
                 )]);
             }
+            // A buffer whose layout WGSL cannot state: naga writes an array as `array<T, N>`
+            // (WGSL has no stride attribute) and a struct by its members, so a layout the
+            // source gives otherwise (std140's array stride of 16 for an f16 array, say) comes
+            // back with WGSL's own, which the uniform or storage rules may refuse. What WGSL
+            // lacks, not an invalid shader.
+            if let naga::valid::ValidationError::GlobalVariable {
+                name,
+                source: naga::valid::GlobalVariableError::Alignment(space, _, why),
+                ..
+            } = e.as_inner()
+            {
+                let how = match why {
+                    naga::valid::Disalignment::ArrayStride { .. } => {
+                        "naga writes an array as `array<T, N>`, whose stride is T's own (WGSL has no stride attribute, and naga writes no padded wrapper struct), and "
+                    }
+                    _ => "",
+                };
+                let mut d = cannot_express(
+                    "WGSL",
+                    &format!(
+                        "naga's WGSL writer does not keep the layout of `{name}`: {how}WGSL's rules for the {space:?} address space refuse what it writes: {why}"
+                    ),
+                );
+                if let Some(at) = declared(name) {
+                    d = d.at(at);
+                }
+                return Failure::many(vec![d]);
+            }
             // The cause, not only naga's outermost "Global variable [2] 'u' is invalid".
             let mut message = e.as_inner().to_string();
             if let Some(cause) = error_chain(e.as_inner()).pop() {
@@ -737,7 +774,7 @@ fn read_back_wgsl(name: &str, wgsl: &str) -> Result<(), Failure> {
                 format!("the emitted WGSL does not validate: {message}"),
             )
             .with_note(
-                "the module validated before it was written as WGSL: a layout WGSL's rules give otherwise (an array's stride, a struct's alignment) or a bug in naga's WGSL round trip",
+                "the module validated before it was written as WGSL: a bug in naga's WGSL round trip, or a rule of WGSL its writer does not meet",
             );
             if let Some(range) = first_span(e.spans().map(|(s, _)| s.to_range())) {
                 d = d.at(locate_in(name, wgsl, range));
