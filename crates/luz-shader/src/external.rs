@@ -111,7 +111,6 @@ impl ExternalTools {
     /// or timed out (a `tool` diagnostic, not a verdict).
     pub fn second_opinion(
         &self,
-        set: &ShaderSet,
         stage: Stage,
         expanded: &Expanded,
     ) -> Option<Result<SecondOpinion, Box<Diagnostic>>> {
@@ -119,7 +118,6 @@ impl ExternalTools {
         Some(khronos_opinion(
             glslang,
             self.spirv_val.as_deref(),
-            set,
             stage,
             expanded,
         ))
@@ -166,7 +164,6 @@ impl SecondOpinion {
 fn khronos_opinion(
     glslang: &Path,
     spirv_val: Option<&Path>,
-    set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
 ) -> Result<SecondOpinion, Box<Diagnostic>> {
@@ -176,42 +173,24 @@ fn khronos_opinion(
             format!("cannot run {}: {e}", tool.display()),
         ))
     };
-    // A scratch file of luz_io's: removed when done, and when a signal stops the run.
-    let spv_file = match spirv_val {
-        Some(_) => Some(
-            luz_io::Scratch::new("luz-glslang-", "out.spv").map_err(|e| {
-                cannot_run(
-                    glslang,
-                    &format!("cannot create a temporary file for its SPIR-V: {e}"),
-                )
-            })?,
-        ),
-        None => None,
-    };
-    let out = spv_file
-        .as_ref()
-        .map_or(Path::new("/dev/null"), |f| f.file());
-    let diagnostics = run_glslang(glslang, set, stage, expanded, out);
-    if let Some(tool) = diagnostics.iter().find(|d| d.code == Code::Tool) {
-        return Err(Box::new(tool.clone()));
-    }
-    // No diagnostic is glslang's acceptance.
-    if !diagnostics.is_empty() {
+    // glslang's SPIR-V goes to a scratch folder of luz_io's (compile_to_spirv): removed when
+    // done, and when a signal stops the run.
+    let input = without_line_directives(&expanded.text);
+    let compiled = compile_to_spirv(
+        glslang,
+        &["-V", "--target-env", SPIRV_TARGET_ENV],
+        stage,
+        &input,
+    )
+    .map_err(|e| cannot_run(glslang, &e))?;
+    if !compiled.ok {
         return Ok(SecondOpinion::GlslangRejects);
     }
-    let (Some(spirv_val), Some(spv_file)) = (spirv_val, spv_file) else {
+    let Some(spirv_val) = spirv_val else {
         return Ok(SecondOpinion::GlslangAccepts { spirv_val: None });
     };
-    let bytes = std::fs::read(spv_file.file()).map_err(|e| {
-        cannot_run(
-            glslang,
-            &format!(
-                "cannot read the SPIR-V it wrote to {}: {e}",
-                spv_file.file().display()
-            ),
-        )
-    })?;
-    let verdict = spirv_val_verdict(spirv_val, &bytes).map_err(|e| cannot_run(spirv_val, &e))?;
+    let verdict =
+        spirv_val_verdict(spirv_val, &compiled.spirv).map_err(|e| cannot_run(spirv_val, &e))?;
     Ok(SecondOpinion::GlslangAccepts {
         spirv_val: Some(verdict.map_err(|text| one_line(&text))),
     })
@@ -351,6 +330,36 @@ pub(crate) fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<
         }
     }
     Ok((status.success(), text))
+}
+
+/// One glslangValidator compile to SPIR-V: whether it succeeded, its output, and the SPIR-V
+/// (empty when it wrote none).
+pub(crate) struct GlslangSpirv {
+    pub ok: bool,
+    pub output: String,
+    pub spirv: Vec<u8>,
+}
+
+/// Runs glslangValidator with `args` on `input` (the stage given by `-S`), writing its SPIR-V
+/// into a scratch file, and reads it.
+pub(crate) fn compile_to_spirv(
+    tool: &Path,
+    args: &[&str],
+    stage: Stage,
+    input: &str,
+) -> std::io::Result<GlslangSpirv> {
+    let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
+    let mut c = Command::new(tool);
+    c.args(args)
+        .args(["--stdin", "-S", stage.extension(), "-o"])
+        .arg(scratch.file());
+    let (ok, output) = run_with_input(c, input.as_bytes())?;
+    let spirv = if ok {
+        std::fs::read(scratch.file())?
+    } else {
+        Vec::new()
+    };
+    Ok(GlslangSpirv { ok, output, spirv })
 }
 
 /// `glslangValidator -V` on the expanded source, its SPIR-V written to `out` (`/dev/null` when

@@ -19,7 +19,6 @@
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::OnceLock;
 
 use naga::valid::{Capabilities, ValidationFlags, Validator};
@@ -27,7 +26,7 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 use crate::code::Code;
 use crate::compile::{Failure, MAX_SPIRV_READ_BACK_COST, spirv_for_read_back, spirv_in_options};
 use crate::diagnostic::Diagnostic;
-use crate::external::{SPIRV_TARGET_ENV, find_on_path, run_with_input, without_line_directives};
+use crate::external::{SPIRV_TARGET_ENV, compile_to_spirv, find_on_path, without_line_directives};
 use crate::scan;
 use crate::source::{Expanded, ShaderSet, Stage, expand};
 
@@ -166,36 +165,6 @@ pub fn require_glslang(set: &ShaderSet) -> Result<(), String> {
             .collect();
         format!("{e}: {}", shown.join(", "))
     })
-}
-
-/// One glslangValidator compile to SPIR-V: whether it succeeded, its output, and the SPIR-V
-/// (empty when it wrote none).
-pub(crate) struct GlslangSpirv {
-    pub ok: bool,
-    pub output: String,
-    pub spirv: Vec<u8>,
-}
-
-/// Runs glslangValidator with `args` on `input` (the stage given by `-S`), writing its SPIR-V
-/// into a scratch file, and reads it.
-pub(crate) fn compile_to_spirv(
-    tool: &Path,
-    args: &[&str],
-    stage: Stage,
-    input: &str,
-) -> std::io::Result<GlslangSpirv> {
-    let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
-    let mut c = Command::new(tool);
-    c.args(args)
-        .args(["--stdin", "-S", stage.extension(), "-o"])
-        .arg(scratch.file());
-    let (ok, output) = run_with_input(c, input.as_bytes())?;
-    let spirv = if ok {
-        std::fs::read(scratch.file())?
-    } else {
-        Vec::new()
-    };
-    Ok(GlslangSpirv { ok, output, spirv })
 }
 
 /// How a path words its limitations: a diagnostic for a message.

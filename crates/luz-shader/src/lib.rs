@@ -191,13 +191,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
         }
         Err(mut failure) => {
             if let Some(expanded) = &failure.expanded {
-                second_opinion(
-                    set,
-                    planned.stage,
-                    expanded,
-                    tools,
-                    &mut failure.diagnostics,
-                );
+                second_opinion(planned.stage, expanded, tools, &mut failure.diagnostics);
             }
             Outcome {
                 stage: planned.stage,
@@ -231,7 +225,6 @@ const NAGA_REJECTIONS: &[Code] = &[
 /// luz refused before naga (a bound, an include), which glslang would not be given. A tool that
 /// cannot be run, crashes or hangs adds a `tool` diagnostic instead.
 fn second_opinion(
-    set: &ShaderSet,
     stage: Stage,
     expanded: &source::Expanded,
     tools: &ExternalTools,
@@ -245,7 +238,7 @@ fn second_opinion(
     {
         return;
     }
-    let opinion = match tools.second_opinion(set, stage, expanded) {
+    let opinion = match tools.second_opinion(stage, expanded) {
         None => return,
         Some(Ok(opinion)) => opinion,
         // A tool that crashed or hung: no verdict, and a failure of the tool (exit 2).

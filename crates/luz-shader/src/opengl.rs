@@ -19,9 +19,11 @@ use std::process::Command;
 use crate::code::Code;
 use crate::compile::Failure;
 use crate::diagnostic::{Diagnostic, Location};
-use crate::external::{glslang_location, run_with_input, without_line_directives};
+use crate::external::{
+    compile_to_spirv, glslang_location, run_with_input, without_line_directives,
+};
 use crate::glslang_front::{
-    FrontEnd, compile_to_spirv, failure, glslang, glslang_entries, or_whole, read_glslang_spirv,
+    FrontEnd, failure, glslang, glslang_entries, or_whole, read_glslang_spirv,
 };
 use crate::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
