@@ -814,8 +814,9 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
 /// Hostile test D9 of the f16 path: a uniform block with an f16 array, whose SPIR-V stride
 /// (16) naga's WGSL writer cannot keep (it writes `array<f16, 3>`, stride 2), was reported as
 /// "Global variable [2] 'u' is invalid", an invalid shader, at a line of the emitted WGSL. It
-/// is the target that cannot express the shader, with naga's cause, at the block's name in the
-/// user's file; SPIR-V is still checked and written.
+/// is the target that cannot express the shader, with the member and both offsets, at the
+/// line that chose the f16 path (the module comes from glslang's SPIR-V, which has no GLSL
+/// positions); SPIR-V is still checked and written.
 #[test]
 fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
     let text = "#version 450\n#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#extension GL_EXT_shader_16bit_storage : require\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform U { f16vec3 a; float16_t b; float16_t arr[3]; } u;\nvoid main() { o = vec4(vec3(u.a * u.b * u.arr[2]), 1.0); }\n";
@@ -832,15 +833,13 @@ fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
         ],
     );
     assert_eq!(code, Some(1));
-    let column =
-        "layout(set = 0, binding = 0) uniform U { f16vec3 a; float16_t b; float16_t arr[3]; } "
-            .len() as u64
-            + 1;
-    assert_eq!(places, [("target-unsupported".into(), 5, column)], "{d:?}");
+    assert_eq!(places, [("target-unsupported".into(), 2, 1)], "{d:?}");
     let message = d[0]["message"].as_str().unwrap();
     assert!(
         message.starts_with("WGSL cannot express")
-            && message.contains("array stride 2 is not a multiple"),
+            && message.contains(
+                "`u.arr` is at offset 16 in the shader, but the WGSL naga writes has it at 8"
+            ),
         "{message}"
     );
     // Without WGSL the shader is valid; SPIR-V was written beside the expanded GLSL.
@@ -849,4 +848,118 @@ fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
     assert!(!emit_dir.join("s.frag/default.wgsl").exists());
     let (code, places, d) = diagnose("s.frag", text, &["--targets", "spirv"]);
     assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
+}
+
+/// Hostile review, session 5: a std140 storage buffer's `float` array (stride 16) came out of
+/// naga's WGSL writer with stride 4, which WGSL's storage rules allow, so `validate` said "all
+/// valid" of WGSL that reads other bytes than the shader. The layouts are compared across the
+/// round trip: every buffer whose layout changed is named, at its declaration, and the other
+/// targets are left.
+#[test]
+fn a_layout_the_wgsl_changes_is_named_for_every_buffer_even_where_wgsl_allows_it() {
+    let storage = "#version 450\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0, std140) readonly buffer B { vec3 tint; float w[3]; } b;\nvoid main() { o = vec4(b.tint * b.w[1], 1.0); }\n";
+    let (code, places, d) = diagnose("s.frag", storage, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("target-unsupported".into(), 3, 54)], "{d:?}");
+    let message = d[0]["message"].as_str().unwrap();
+    assert!(
+        message
+            .contains("`b.w` is at offset 16 in the shader, but the WGSL naga writes has it at 12"),
+        "{message}"
+    );
+    assert!(
+        d[0]["notes"].to_string().contains("`--targets spirv,glsl`"),
+        "{d:?}"
+    );
+    let (code, places, d) = diagnose(
+        "s.frag",
+        storage,
+        &["--external", "require", "--targets", "spirv,glsl"],
+    );
+    assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
+    // Two blocks: both named (naga's validator stops at the first it refuses).
+    let two = "#version 450\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform A { float w[3]; } a;\nlayout(set = 0, binding = 1) uniform B { vec2 v[3]; } b;\nvoid main() { o = vec4(a.w[1] + b.v[1].x); }\n";
+    let (code, places, d) = diagnose("s.frag", two, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    let lines: Vec<u64> = places.iter().map(|p| p.1).collect();
+    assert_eq!(lines, [3, 4], "{d:?}");
+    assert!(
+        d[1]["message"]
+            .as_str()
+            .unwrap()
+            .contains("`b.v` has a stride of 16"),
+        "{d:?}"
+    );
+}
+
+/// Hostile review, session 5: a 127-arm `else if` chain (3 KB) failed the default run as
+/// `wgsl-reparse`, placed in the emitted WGSL; and a chain of 20,000 `?:` (418 KB) took 43 s
+/// and 11 GB, as naga's text writers indent each nested level (n²/2 for n arms) and its SPIR-V
+/// front end walks the enclosing blocks. WGSL's limit of 127 nested braces is what WGSL cannot
+/// express; past 64 MiB of indentation a text target is not written; past the nesting bound
+/// the SPIR-V read-back is skipped with a warning.
+#[test]
+fn long_conditional_chains_are_what_the_text_targets_cannot_take_not_an_exhausted_machine() {
+    let head = "#version 450\nlayout(location = 0) in vec4 v4;\nlayout(location = 0) out vec4 o;\n";
+    let mut chain = format!(
+        "{head}void main() {{\n    int i = int(v4.x);\n    float x = 0.0;\n    if (i == 0) x = 0.0;\n"
+    );
+    for arm in 1..130 {
+        chain.push_str(&format!("    else if (i == {arm}) x = {arm}.0;\n"));
+    }
+    chain.push_str("    o = vec4(x);\n}\n");
+    let (code, places, d) = diagnose("s.frag", &chain, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("target-unsupported".into(), 0, 0)], "{d:?}");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("at most 127 levels"),
+        "{d:?}"
+    );
+    let (code, places, d) = diagnose(
+        "s.frag",
+        &chain,
+        &["--external", "off", "--targets", "spirv,glsl"],
+    );
+    assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
+
+    let arms: String = (0..20_000)
+        .map(|i| format!("v4.x > {i}.0 ? {i}.0 : "))
+        .collect();
+    let ternary = format!("{head}void main() {{\n    float x = {arms}0.0;\n    o = vec4(x);\n}}\n");
+    assert!(ternary.len() > 400_000);
+    let (code, places, d) = diagnose("s.frag", &ternary, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    let codes: Vec<&str> = places.iter().map(|p| p.0.as_str()).collect();
+    assert_eq!(
+        codes,
+        [
+            "target-unsupported",
+            "read-back-skipped",
+            "target-unsupported"
+        ],
+        "{d:?}"
+    );
+    assert!(
+        d[2]["message"]
+            .as_str()
+            .unwrap()
+            .contains("MiB of indentation"),
+        "{d:?}"
+    );
+    // Both text targets are out: the note says which target is left.
+    assert!(
+        d[0]["notes"].to_string().contains("`--targets spirv`"),
+        "{d:?}"
+    );
+    let (code, places, _) = diagnose(
+        "s.frag",
+        &ternary,
+        &["--external", "off", "--targets", "spirv"],
+    );
+    assert_eq!(code, Some(0));
+    assert_eq!(places.len(), 1);
+    assert_eq!(places[0].0, "read-back-skipped");
 }

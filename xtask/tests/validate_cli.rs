@@ -52,14 +52,14 @@ const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
     // A `#pragma luz` luz cannot read; an error in an f16 shader (glslang is its front end).
     ("bad-pragma", "pragma", "bad-pragma/pragma.frag", 3, 1),
     ("f16-error", "glslang", "f16-error/half.frag", 7, 33),
-    // A layout naga's WGSL writer cannot keep: WGSL is the target that cannot express it (it
-    // was `wgsl-revalidate`, an invalid shader, with no place in the user's file).
+    // A layout naga's WGSL writer cannot keep: WGSL is the target that cannot express it, shown
+    // at the block (it was `wgsl-revalidate`, an invalid shader, at a line of the emitted WGSL).
     (
         "ubo-float-array",
         "target-unsupported",
         "ubo-float-array/ubo.frag",
         6,
-        85,
+        38,
     ),
 ];
 

@@ -234,8 +234,10 @@ impl Code {
                 "A warning, not an error: naga's SPIR-V front end takes time and memory that \
                  grow with the module's functions × its module-scope constants and globals, \
                  and this module is past luz's bound (1,000,000) even with its duplicate null \
-                 constants merged: many functions with distinct constants. Its SPIR-V was not \
-                 read back by naga; spirv-val still checks it when it runs."
+                 constants merged: many functions with distinct constants; or it walks the \
+                 enclosing blocks for each value a nested block uses, and this module's \
+                 statements × their depth are past 100,000,000 (a long else-if or ?: chain). \
+                 Its SPIR-V was not read back by naga; spirv-val still checks it when it runs."
             }
             Code::Glslang => {
                 "Khronos' reference compiler, glslangValidator -V, rejects the expanded source \

@@ -344,32 +344,64 @@ fn compile_unguarded(
         .map_err(|e| with_source(Failure::many(vec![Diagnostic::error(Code::Internal, e)])))?;
 
     let mut unsupported = Vec::new();
+    // The targets that cannot express the shader, for the notes that say which are left.
+    let mut unexpressible: Vec<&str> = Vec::new();
+    // How deeply the module nests: naga's text writers indent each level.
+    let nesting = crate::nesting::of(&module);
+    // Where a global is declared in the user's file: its span on naga's GLSL path; the module
+    // of a glslang path holds SPIR-V spans, so there it is the line that chose the path.
+    let place_global = |h: naga::Handle<naga::GlobalVariable>, d: Diagnostic| match front {
+        None => match module.global_variables.get_span(h).to_range() {
+            Some(range) => d.at(expanded.locate(set, range)),
+            None => d.at(expanded.best_place(set)),
+        },
+        Some(front) => crate::glslang_front::at_path_line(set, &expanded, front, d),
+    };
     let wgsl = if targets.wgsl {
+        let before = unsupported.len();
         let wgsl_name = format!(
             "{} [{}].wgsl (emitted)",
             set.display_path(&permutation.shader),
             permutation.name
         );
-        let checked = write_wgsl(&module, &info).and_then(|wgsl| {
-            // A global is shown where the shader first names it (its declaration).
-            let declared = |name: &str| expanded.find_token(set, |t| t == name);
-            read_back_wgsl(&wgsl_name, &wgsl, declared).map(|()| wgsl)
-        });
-        match checked {
-            Ok(wgsl) => Some(wgsl),
-            Err(f)
-                if f.diagnostics
-                    .iter()
-                    .any(|d| d.message.contains("internal WGSL front end error")) =>
-            {
-                unsupported.push(cannot_express(
-                    "WGSL",
-                    "naga's WGSL front end cannot read back what its WGSL back end wrote: it stops at 200 levels of recursion, and the emitted WGSL nests one level of parentheses per operator of a long expression (a sum of more than about 200 terms, say)",
-                ));
-                None
+        let wgsl = if let Some(why) = too_nested_for_wgsl(&nesting) {
+            unsupported.push(cannot_express("WGSL", &why));
+            None
+        } else if let Some(why) = too_much_text(&nesting) {
+            unsupported.push(cannot_express("WGSL", &why));
+            None
+        } else {
+            let checked = write_wgsl(&module, &info).and_then(|wgsl| {
+                read_back_wgsl(&wgsl_name, &wgsl, &module, &place_global).map(|()| wgsl)
+            });
+            match checked {
+                Ok(wgsl) => Some(wgsl),
+                Err(f)
+                    if f.diagnostics
+                        .iter()
+                        .any(|d| d.message.contains("internal WGSL front end error")) =>
+                {
+                    unsupported.push(cannot_express(
+                        "WGSL",
+                        "naga's WGSL front end cannot read back what its WGSL back end wrote: it stops at 200 levels of recursion, and the emitted WGSL nests one level of parentheses per operator of a long expression (a sum of more than about 200 terms, say)",
+                    ));
+                    None
+                }
+                Err(f)
+                    if f.diagnostics
+                        .iter()
+                        .any(|d| d.message.contains("brace nesting limit reached")) =>
+                {
+                    unsupported.push(cannot_express("WGSL", &wgsl_brace_limit(None)));
+                    None
+                }
+                Err(f) => expressible(f, &mut unsupported).map_err(with_source)?,
             }
-            Err(f) => expressible(f, &mut unsupported).map_err(with_source)?,
+        };
+        if unsupported.len() > before {
+            unexpressible.push("wgsl");
         }
+        wgsl
     } else {
         None
     };
@@ -377,6 +409,9 @@ fn compile_unguarded(
     let spirv = if targets.spirv {
         let spirv = write_spirv(stage, &module, &info).map_err(with_source)?;
         match spirv_for_read_back(&spirv) {
+            Ok(_) if nesting.depth_sum > MAX_SPIRV_READ_BACK_NESTING => {
+                unsupported.push(read_back_skipped_for_nesting(&nesting))
+            }
             Ok(words) => read_back_spirv(&words).map_err(with_source)?,
             Err(cost) => unsupported.push(read_back_skipped(cost)),
         }
@@ -386,13 +421,47 @@ fn compile_unguarded(
     };
 
     let glsl = if targets.glsl {
-        match write_glsl(stage, &module, &info) {
-            Ok(glsl) => Some(glsl),
-            Err(f) => expressible(f, &mut unsupported).map_err(with_source)?,
+        let before = unsupported.len();
+        let glsl = if let Some(why) = too_much_text(&nesting) {
+            unsupported.push(cannot_express("GLSL", &why));
+            None
+        } else {
+            match write_glsl(stage, &module, &info) {
+                Ok(glsl) => Some(glsl),
+                Err(f) => expressible(f, &mut unsupported).map_err(with_source)?,
+            }
+        };
+        if unsupported.len() > before {
+            unexpressible.push("glsl");
         }
+        glsl
     } else {
         None
     };
+    // Each target that cannot express the shader says which of the run's targets are left.
+    let left: Vec<&str> = [
+        ("spirv", targets.spirv),
+        ("wgsl", targets.wgsl),
+        ("glsl", targets.glsl),
+    ]
+    .into_iter()
+    .filter(|&(t, asked)| asked && !unexpressible.contains(&t))
+    .map(|(t, _)| t)
+    .collect();
+    for d in unsupported
+        .iter_mut()
+        .filter(|d| d.code == Code::TargetUnsupported)
+    {
+        d.notes.push(if left.is_empty() {
+            "none of the targets of this run can express it".to_string()
+        } else {
+            format!(
+                "the shader may be valid for the other targets: if you do not target {}, validate with `--targets {}`",
+                unexpressible.join(" or "),
+                left.join(",")
+            )
+        });
+    }
 
     Ok(Compiled {
         permutation: permutation.clone(),
@@ -680,30 +749,76 @@ fn read_back_skipped(cost: u64) -> Diagnostic {
     d
 }
 
+/// The largest sum of statement depths ([`crate::nesting::Nesting::depth_sum`]) of a module
+/// whose SPIR-V naga reads back. naga's SPIR-V front end walks up a block's ancestors for each
+/// value used in a nested block (`Frontend::get_expr_handle`, `is_parent`), so its time grows
+/// with statements × depth: a chain of 20,000 `?:` (1.2 × 10^9) spent 77% of its 3.5 s there.
+/// At this bound the read-back takes about 0.2 s (docs/robustness.md).
+pub const MAX_SPIRV_READ_BACK_NESTING: u64 = 100_000_000;
+
+/// The warning of a SPIR-V read-back skipped for the nesting of the module.
+fn read_back_skipped_for_nesting(nesting: &crate::nesting::Nesting) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        Code::ReadBackSkipped,
+        format!(
+            "the SPIR-V of this shader was not read back by naga: its SPIR-V front end walks up the enclosing blocks for each value a nested block uses, and this shader's {} statements nest up to {} levels (a sum of depths of {}, past luz's limit of {MAX_SPIRV_READ_BACK_NESTING}: a long `else if` or `?:` chain)",
+            nesting.statements, nesting.max_depth, nesting.depth_sum
+        ),
+    )
+    .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
+    d.severity = crate::diagnostic::Severity::Warning;
+    d
+}
+
 /// A target that cannot express a shader (not an invalid shader).
 fn cannot_express(target: &str, why: &str) -> Diagnostic {
-    let other = match target {
-        "WGSL" => "spirv,glsl",
-        "GLSL" => "spirv,wgsl",
-        _ => "wgsl,glsl",
-    };
     Diagnostic::error(
         Code::TargetUnsupported,
         format!("{target} cannot express this shader: {why}"),
     )
-    .with_note(format!(
-        "the shader may be valid for the other target: if you do not target {target}, validate with `--targets {other}`"
-    ))
+}
+
+/// WGSL's brace limit, passed by a shader that nests `depth` levels (when measured).
+fn wgsl_brace_limit(depth: Option<usize>) -> String {
+    let nests = depth.map_or(String::new(), |d| {
+        format!(": this shader's statements nest {d} levels, in a function's braces")
+    });
+    format!(
+        "WGSL allows at most {} levels of brace-enclosed statements in a function (a limit of its specification, which naga's WGSL front end enforces as it reads the WGSL back), and naga writes at least one level for each nested block: each `else if` arm, each `?:` (which it writes as an `if`), each loop, `switch` and `{{}}`{nests}",
+        crate::nesting::WGSL_MAX_BRACE_NESTING
+    )
+}
+
+/// Why WGSL cannot take a module nested past its brace limit, if it is.
+fn too_nested_for_wgsl(nesting: &crate::nesting::Nesting) -> Option<String> {
+    (nesting.max_depth + 1 > crate::nesting::WGSL_MAX_BRACE_NESTING)
+        .then(|| wgsl_brace_limit(Some(nesting.max_depth + 1)))
+}
+
+/// Why a text target is not written for a module whose indentation alone is past
+/// [`crate::nesting::MAX_EMITTED_INDENTATION`], if it is.
+fn too_much_text(nesting: &crate::nesting::Nesting) -> Option<String> {
+    let bytes = nesting.indentation_bytes();
+    (bytes > crate::nesting::MAX_EMITTED_INDENTATION).then(|| {
+        format!(
+            "naga's writer indents every nested block, and this shader's {} statements, nested up to {} levels, would be written with {} MiB of indentation alone, past luz's limit of {} MiB for an emitted text (a long `else if` or `?:` chain costs about n²/2 levels for n arms)",
+            nesting.statements,
+            nesting.max_depth,
+            bytes >> 20,
+            crate::nesting::MAX_EMITTED_INDENTATION >> 20
+        )
+    })
 }
 
 /// Read-back: the emitted WGSL through naga's WGSL front end and the validator again. Its
-/// diagnostics point into the emitted text, which the failure carries as `name`; a buffer whose
-/// layout WGSL cannot state is [`Code::TargetUnsupported`], shown where `declared` finds the
-/// buffer's name in the shader.
+/// diagnostics point into the emitted text, which the failure carries as `name`. A buffer whose
+/// layout the WGSL does not keep ([`lost_layouts`]) is [`Code::TargetUnsupported`], placed by
+/// `place` at the buffer's declaration in `original`, the module that was written.
 fn read_back_wgsl(
     name: &str,
     wgsl: &str,
-    declared: impl Fn(&str) -> Option<Location>,
+    original: &naga::Module,
+    place: &dyn Fn(naga::Handle<naga::GlobalVariable>, Diagnostic) -> Diagnostic,
 ) -> Result<(), Failure> {
     let with_text = |d: Diagnostic| {
         let mut f = Failure::many(vec![d]);
@@ -722,6 +837,16 @@ fn read_back_wgsl(
         }
         with_text(d)
     })?;
+    // Every buffer whose layout the WGSL changed, before the validator stops at the first one
+    // WGSL's rules refuse (and one they allow is a silent change of the layout).
+    let lost = lost_layouts(original, &reparsed);
+    if !lost.is_empty() {
+        return Err(Failure::many(
+            lost.into_iter()
+                .map(|(h, why)| place(h, cannot_express("WGSL", &why)))
+                .collect(),
+        ));
+    }
     validator(WGSL_CAPABILITIES)
         .validate(&reparsed)
         .map(drop)
@@ -736,34 +861,6 @@ fn read_back_wgsl(
                     &format!("it needs a capability WGSL lacks: {cause}"),
                 )]);
             }
-            // A buffer whose layout WGSL cannot state: naga writes an array as `array<T, N>`
-            // (WGSL has no stride attribute) and a struct by its members, so a layout the
-            // source gives otherwise (std140's array stride of 16 for an f16 array, say) comes
-            // back with WGSL's own, which the uniform or storage rules may refuse. What WGSL
-            // lacks, not an invalid shader.
-            if let naga::valid::ValidationError::GlobalVariable {
-                name,
-                source: naga::valid::GlobalVariableError::Alignment(space, _, why),
-                ..
-            } = e.as_inner()
-            {
-                let how = match why {
-                    naga::valid::Disalignment::ArrayStride { .. } => {
-                        "naga writes an array as `array<T, N>`, whose stride is T's own (WGSL has no stride attribute, and naga writes no padded wrapper struct), and "
-                    }
-                    _ => "",
-                };
-                let mut d = cannot_express(
-                    "WGSL",
-                    &format!(
-                        "naga's WGSL writer does not keep the layout of `{name}`: {how}WGSL's rules for the {space:?} address space refuse what it writes: {why}"
-                    ),
-                );
-                if let Some(at) = declared(name) {
-                    d = d.at(at);
-                }
-                return Failure::many(vec![d]);
-            }
             // The cause, not only naga's outermost "Global variable [2] 'u' is invalid".
             let mut message = e.as_inner().to_string();
             if let Some(cause) = error_chain(e.as_inner()).pop() {
@@ -774,13 +871,137 @@ fn read_back_wgsl(
                 format!("the emitted WGSL does not validate: {message}"),
             )
             .with_note(
-                "the module validated before it was written as WGSL: a bug in naga's WGSL round trip, or a rule of WGSL its writer does not meet",
+                "the module validated before it was written as WGSL, with the same layouts: a bug in naga's WGSL round trip, or a rule of WGSL its writer does not meet",
             );
             if let Some(range) = first_span(e.spans().map(|(s, _)| s.to_range())) {
                 d = d.at(locate_in(name, wgsl, range));
             }
             with_text(d)
         })
+}
+
+/// The buffers (uniform, storage, push-constant globals) of `original` whose layout `written`,
+/// the module read back from its WGSL, does not keep, each with the first difference. naga's
+/// WGSL writer writes an array as `array<T, N>` (WGSL has no stride attribute) and a struct by
+/// its members, so a stride or offset the GLSL gave otherwise (std140's 16 for a `float` array)
+/// comes back as WGSL's own: in a uniform block WGSL's rules then refuse it, in a storage
+/// buffer they allow it, and the WGSL reads other bytes than the shader does.
+pub fn lost_layouts(
+    original: &naga::Module,
+    written: &naga::Module,
+) -> Vec<(naga::Handle<naga::GlobalVariable>, String)> {
+    use naga::AddressSpace as Space;
+    let (mut lo, mut lw) = (
+        naga::proc::Layouter::default(),
+        naga::proc::Layouter::default(),
+    );
+    if lo.update(original.to_ctx()).is_err() || lw.update(written.to_ctx()).is_err() {
+        return Vec::new();
+    }
+    let is_buffer =
+        |s: Space| matches!(s, Space::Uniform | Space::Storage { .. } | Space::Immediate);
+    let same_space = |a: Space, b: Space| std::mem::discriminant(&a) == std::mem::discriminant(&b);
+    let mut out = Vec::new();
+    for (h, g) in original.global_variables.iter() {
+        if !is_buffer(g.space) {
+            continue;
+        }
+        let Some((_, w)) = written
+            .global_variables
+            .iter()
+            .find(|(_, w)| same_space(w.space, g.space) && w.binding == g.binding)
+        else {
+            continue;
+        };
+        // naga names a global after its instance, else its block; glslang's SPIR-V may name
+        // neither (OpenGL's loose uniforms: an empty name).
+        let named = |n: &Option<String>| n.clone().filter(|n| !n.is_empty());
+        let (instance, block) = (named(&g.name), named(&original.types[g.ty].name));
+        let shown = match (&instance, &block) {
+            (Some(n), _) => format!("`{n}`"),
+            (None, Some(block)) => format!("the block `{block}`"),
+            (None, None) => "the buffer".to_string(),
+        };
+        let root = instance.or(block).unwrap_or_else(|| "buffer".to_string());
+        let sides = Sides {
+            original,
+            written,
+            lo: &lo,
+            lw: &lw,
+        };
+        if let Some(diff) = sides.first_difference(g.ty, w.ty, &root) {
+            out.push((
+                h,
+                format!("naga's WGSL writer does not keep the layout of {shown}: {diff}"),
+            ));
+        }
+    }
+    out
+}
+
+/// The two modules of [`lost_layouts`] and their layouts.
+struct Sides<'a> {
+    original: &'a naga::Module,
+    written: &'a naga::Module,
+    lo: &'a naga::proc::Layouter,
+    lw: &'a naga::proc::Layouter,
+}
+
+impl Sides<'_> {
+    /// The first place where type `a` of the original and `b` of the written module are laid
+    /// out differently, named by `path` (`weights.w`). Iterative over arrays, recursive over
+    /// struct members (a block's nesting is bounded by the source's bracket bound).
+    fn first_difference(
+        &self,
+        a: naga::Handle<naga::Type>,
+        b: naga::Handle<naga::Type>,
+        path: &str,
+    ) -> Option<String> {
+        use naga::TypeInner as T;
+        const IN_WGSL: &str = "in the shader, but the WGSL naga writes has";
+        match (&self.original.types[a].inner, &self.written.types[b].inner) {
+            (T::Struct { members: ma, .. }, T::Struct { members: mb, .. })
+                if ma.len() == mb.len() =>
+            {
+                for (x, y) in ma.iter().zip(mb) {
+                    let member = format!("{path}.{}", x.name.as_deref().unwrap_or("?"));
+                    if x.offset != y.offset {
+                        return Some(format!(
+                            "`{member}` is at offset {} {IN_WGSL} it at {} (WGSL lays out a struct by its members' own sizes and alignments)",
+                            x.offset, y.offset
+                        ));
+                    }
+                    if let Some(d) = self.first_difference(x.ty, y.ty, &member) {
+                        return Some(d);
+                    }
+                }
+            }
+            (
+                T::Array {
+                    base: ba,
+                    stride: sa,
+                    ..
+                },
+                T::Array {
+                    base: bb,
+                    stride: sb,
+                    ..
+                },
+            ) => {
+                if sa != sb {
+                    return Some(format!(
+                        "`{path}` has a stride of {sa} {IN_WGSL} {sb} (WGSL has no stride attribute: an array's stride is its element's size rounded up to its alignment, and naga writes no padded element struct)"
+                    ));
+                }
+                if let Some(d) = self.first_difference(*ba, *bb, &format!("{path}[]")) {
+                    return Some(d);
+                }
+            }
+            _ => {}
+        }
+        let (x, y) = (self.lo[a].size, self.lw[b].size);
+        (x != y).then(|| format!("`{path}` is {x} bytes {IN_WGSL} {y}"))
+    }
 }
 
 /// The first span that has a range (where a re-validation error is shown).

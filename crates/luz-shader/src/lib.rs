@@ -22,6 +22,7 @@ pub mod compile;
 pub mod diagnostic;
 pub mod external;
 pub mod glslang_front;
+pub mod nesting;
 pub mod opengl;
 pub mod permutation;
 pub mod pragma;
