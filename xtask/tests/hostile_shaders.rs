@@ -963,3 +963,51 @@ fn long_conditional_chains_are_what_the_text_targets_cannot_take_not_an_exhauste
     assert_eq!(places.len(), 1);
     assert_eq!(places[0].0, "read-back-skipped");
 }
+
+/// Hostile review, session 5: naga's std140 layouter does not round a struct member up to 16
+/// (`struct S { float a; }` then `float b` in a std140 buffer: naga's SPIR-V put `b` at 4,
+/// glslangValidator's at 16), and it lays a push-constant block out by std140 where Vulkan
+/// GLSL's default is std430. Each module alone is valid, so spirv-val said nothing and
+/// `validate --external require` said "all valid". The two compilers' layouts are compared.
+#[test]
+fn a_buffer_naga_lays_out_otherwise_than_glslang_is_a_layout_mismatch_at_its_block() {
+    let after_struct = "#version 450\nlayout(location = 0) out vec4 o;\nstruct S { float a; };\nlayout(set = 0, binding = 0, std140) readonly buffer B { S s; float b; } bb;\nvoid main() { o = vec4(bb.s.a, bb.b, 0.0, 1.0); }\n";
+    let (code, places, d) = diagnose(
+        "s.frag",
+        after_struct,
+        &["--external", "require", "--targets", "spirv"],
+    );
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("layout-mismatch".into(), 4, 54)], "{d:?}");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("`bb.b` has an offset of 4 in naga's SPIR-V, 16 in glslangValidator's"),
+        "{d:?}"
+    );
+    let push = "#version 450\nlayout(location = 0) out vec4 o;\nlayout(push_constant) uniform P { vec3 tint; float w[3]; } pc;\nvoid main() { o = vec4(pc.tint * pc.w[1], 1.0); }\n";
+    let (code, places, d) = diagnose(
+        "s.frag",
+        push,
+        &["--external", "require", "--targets", "spirv"],
+    );
+    assert_eq!(code, Some(1));
+    assert_eq!(places.len(), 1, "{d:?}");
+    assert_eq!(places[0].0, "layout-mismatch");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("`pc.w` has an offset of 16 in naga's SPIR-V, 12 in glslangValidator's"),
+        "{d:?}"
+    );
+    // Where both agree (std430, explicit), nothing is said.
+    let agreed = "#version 450\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0, std430) readonly buffer B { vec3 tint; float w[3]; } b;\nvoid main() { o = vec4(b.tint * b.w[1], 1.0); }\n";
+    let (code, places, d) = diagnose(
+        "s.frag",
+        agreed,
+        &["--external", "require", "--targets", "spirv"],
+    );
+    assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
+}

@@ -30,6 +30,7 @@ pub enum Code {
     ReadBackSkipped,
     Glslang,
     SpirvVal,
+    LayoutMismatch,
     OpenglGlsl,
     OpenglPath,
     F16Path,
@@ -42,7 +43,7 @@ pub enum Code {
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 27] = [
+    pub const ALL: [Code; 28] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -62,6 +63,7 @@ impl Code {
         Code::ReadBackSkipped,
         Code::Glslang,
         Code::SpirvVal,
+        Code::LayoutMismatch,
         Code::OpenglGlsl,
         Code::OpenglPath,
         Code::F16Path,
@@ -94,6 +96,7 @@ impl Code {
             Code::ReadBackSkipped => "read-back-skipped",
             Code::Glslang => "glslang",
             Code::SpirvVal => "spirv-val",
+            Code::LayoutMismatch => "layout-mismatch",
             Code::OpenglGlsl => "opengl-glsl",
             Code::OpenglPath => "opengl-path",
             Code::F16Path => "f16-path",
@@ -132,6 +135,9 @@ impl Code {
             Code::ReadBackSkipped => "a warning: the SPIR-V of a large module was not read back",
             Code::Glslang => "glslangValidator -V rejects the expanded source",
             Code::SpirvVal => "spirv-val rejects the emitted SPIR-V",
+            Code::LayoutMismatch => {
+                "naga's SPIR-V lays out a buffer otherwise than glslangValidator's for the same GLSL"
+            }
             Code::OpenglGlsl => "glslangValidator's OpenGL rules reject an OpenGL GLSL shader",
             Code::OpenglPath => {
                 "the OpenGL path (glslang to SPIR-V, then naga) cannot carry an OpenGL GLSL shader"
@@ -248,6 +254,16 @@ impl Code {
             Code::SpirvVal => {
                 "Khronos' spirv-val (--target-env vulkan1.1) rejects the SPIR-V that naga \
                  emitted: the module would be refused by a Vulkan driver."
+            }
+            Code::LayoutMismatch => {
+                "naga's GLSL front end computes std140 and std430 layouts itself, and for this \
+                 buffer its SPIR-V has another member offset or stride than the SPIR-V \
+                 glslangValidator (the Khronos reference front end) compiles from the same \
+                 source: data laid out as the one expects is misread by the other. spirv-val \
+                 checks each module on its own and cannot see it. naga's layout is the one \
+                 luz emits (and wgpu runs); until naga agrees, reorder or pad the block's \
+                 members until both compilers give the same offsets, which this check then \
+                 confirms."
             }
             Code::OpenglGlsl => {
                 "The shader is OpenGL GLSL (#version 330 core and the like: a version naga's \

@@ -83,13 +83,24 @@ impl ExternalTools {
         if let Some(glslang) = &self.glslang
             && !crate::glslang_front::compiled_by_glslang(&compiled.expanded)
         {
-            out.extend(run_glslang(
-                glslang,
-                set,
-                compiled.stage,
-                &compiled.expanded,
-                Path::new("/dev/null"),
-            ));
+            // glslang's SPIR-V is kept (in a scratch folder, removed when done and on a
+            // signal) when naga's is there to hold it against.
+            let scratch = compiled
+                .spirv
+                .as_ref()
+                .and_then(|_| luz_io::Scratch::new("luz-glslang-", "out.spv").ok());
+            let spv = scratch
+                .as_ref()
+                .map_or(Path::new("/dev/null"), |s| s.file());
+            let verdict = run_glslang(glslang, set, compiled.stage, &compiled.expanded, spv);
+            if verdict.is_empty()
+                && let (Some(scratch), Some(ours)) = (&scratch, &compiled.spirv)
+                && let Ok(bytes) = std::fs::read(scratch.file())
+            {
+                let theirs = crate::glslang_front::spirv_words(&bytes);
+                out.extend(layout_mismatches(set, compiled, ours, &theirs));
+            }
+            out.extend(verdict);
         }
         if let (Some(spirv_val), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
             out.extend(run_spirv_val(spirv_val, spirv));
@@ -194,6 +205,60 @@ fn khronos_opinion(
     Ok(SecondOpinion::GlslangAccepts {
         spirv_val: Some(verdict.map_err(|text| one_line(&text))),
     })
+}
+
+/// Each buffer whose layout naga's SPIR-V (`ours`) and glslangValidator's (`theirs`) give
+/// differently ([`crate::spirv_layout`]), as a `layout-mismatch` at the buffer's declaration.
+fn layout_mismatches(
+    set: &ShaderSet,
+    compiled: &Compiled,
+    ours: &[u32],
+    theirs: &[u32],
+) -> Vec<Diagnostic> {
+    use crate::spirv_layout::{BufferKey, buffers, first_difference};
+    let theirs = buffers(theirs);
+    let mut out = Vec::new();
+    for buffer in buffers(ours) {
+        let Some(diff) = theirs
+            .iter()
+            .find(|b| b.key == buffer.key)
+            .and_then(|b| first_difference(&buffer, b))
+        else {
+            continue;
+        };
+        let shown = if buffer.name.is_empty() {
+            "a buffer".to_string()
+        } else {
+            format!("`{}`", buffer.name)
+        };
+        let mut d = Diagnostic::error(
+            Code::LayoutMismatch,
+            format!("naga and glslangValidator lay out {shown} differently: {diff}"),
+        )
+        .with_note(
+            "naga's GLSL front end computes the block's layout itself: data laid out as glslangValidator, the Khronos reference front end, lays it out is misread through naga's SPIR-V (spirv-val checks each module alone and cannot see this)",
+        );
+        // The block's declaration: the global naga bound the same way.
+        let declared = compiled
+            .module
+            .global_variables
+            .iter()
+            .find(|(_, g)| match buffer.key {
+                BufferKey::PushConstant => g.space == naga::AddressSpace::Immediate,
+                BufferKey::Binding {
+                    set: group,
+                    binding,
+                } => g.binding == Some(naga::ResourceBinding { group, binding }),
+            });
+        let range =
+            declared.and_then(|(h, _)| compiled.module.global_variables.get_span(h).to_range());
+        d = d.at(match range {
+            Some(range) => compiled.expanded.locate(set, range),
+            None => compiled.expanded.best_place(set),
+        });
+        out.push(d);
+    }
+    out
 }
 
 /// A tool's multi-line output as one line, for a note.

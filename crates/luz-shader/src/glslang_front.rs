@@ -303,7 +303,7 @@ pub(crate) fn error_with_cause(e: &dyn std::error::Error) -> String {
 const OP_TYPE_SAMPLED_IMAGE: u32 = 27;
 
 /// The words of a SPIR-V module's little-endian bytes (a trailing partial word dropped).
-fn spirv_words(bytes: &[u8]) -> Vec<u32> {
+pub(crate) fn spirv_words(bytes: &[u8]) -> Vec<u32> {
     bytes
         .chunks_exact(4)
         .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))

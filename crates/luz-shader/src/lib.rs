@@ -32,6 +32,7 @@ pub mod sarif;
 pub mod scan;
 pub mod snapshot;
 pub mod source;
+pub mod spirv_layout;
 
 use rayon::prelude::*;
 
