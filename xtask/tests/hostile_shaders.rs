@@ -193,6 +193,27 @@ fn a_statement_past_the_operand_limit_is_refused_at_the_operand() {
     let column = 5 + "float x = ".len() as u64 + 4 * (200_000 - 2);
     assert_eq!(place(d[0]), ("limit".into(), "sum.frag".into(), 5, column));
     assert_good_kept(&lines);
+    // The human report shows a window of the 800 KB line around the place, with the column of
+    // the whole line (it echoed the line whole).
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "off",
+    ]);
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains(&format!("sum.frag:5:{column}")),
+        "{}",
+        &text[..text.len().min(2000)]
+    );
+    let longest = text.lines().map(str::len).max().unwrap();
+    assert!(longest < 400, "a line of {longest} bytes");
 }
 
 #[test]
@@ -633,7 +654,8 @@ fn capabilities_follow_the_targets() {
     // GLSL ES has no f16: the GLSL target says so, and only it.
     let (code, places, d) = diagnose("s.frag", &f16, &["--external", "require"]);
     assert_eq!(code, Some(1));
-    assert_eq!(places, [("target-unsupported".into(), 0, 0)], "{d:?}");
+    // No span of naga's: shown at `main` (issue 9, item 7: at least a place in the file).
+    assert_eq!(places, [("target-unsupported".into(), 4, 6)], "{d:?}");
     assert!(
         d[0]["message"]
             .as_str()
@@ -667,7 +689,9 @@ fn a_point_size_is_what_wgsl_cannot_express_and_spirv_still_checks_it() {
     let (code, places, d) = diagnose("s.vert", text, &["--external", "require"]);
     assert_eq!(code, Some(1));
     assert_eq!(places.len(), 1, "{d:?}");
-    assert_eq!(places[0].0, "target-unsupported");
+    // At the built-in WGSL lacks, where the shader writes it (session 5's hostile review: it
+    // had no place).
+    assert_eq!(places[0], ("target-unsupported".into(), 3, 5), "{d:?}");
     assert!(
         d[0]["message"]
             .as_str()
@@ -687,9 +711,16 @@ fn a_point_size_is_what_wgsl_cannot_express_and_spirv_still_checks_it() {
 fn literals_naga_or_glslang_refuse_are_placed_at_the_literal() {
     let text =
         format!("{HEAD}void main() {{\n    uint i = 1ul;\n    fragColor = vec4(float(i));\n}}\n");
-    let (code, places, _) = diagnose("s.frag", &text, &["--external", "off"]);
+    let (code, places, d) = diagnose("s.frag", &text, &["--external", "off"]);
     assert_eq!(code, Some(1));
-    assert_eq!(places[0], ("glsl".into(), 4, 14));
+    // One error: naga's follow-on "Unknown variable: ul" (its parser reading the suffix as a
+    // name) is dropped (session 5's hostile review).
+    assert_eq!(places, [("glsl".into(), 4, 14)], "{d:?}");
+    let text = format!(
+        "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
+    );
+    let (_, places, d) = diagnose("s.frag", &text, &["--external", "off"]);
+    assert_eq!(places, [("glsl".into(), 4, 16)], "{d:?}");
     // naga takes an overflowing literal; glslang refuses it without naming it.
     let text = format!(
         "{HEAD}void main() {{\n    int i = 99999999999;\n    fragColor = vec4(float(i));\n}}\n"
@@ -910,7 +941,8 @@ fn long_conditional_chains_are_what_the_text_targets_cannot_take_not_an_exhauste
     chain.push_str("    o = vec4(x);\n}\n");
     let (code, places, d) = diagnose("s.frag", &chain, &["--external", "off"]);
     assert_eq!(code, Some(1));
-    assert_eq!(places, [("target-unsupported".into(), 0, 0)], "{d:?}");
+    // Shown at `main`: the function whose blocks nest too deep.
+    assert_eq!(places, [("target-unsupported".into(), 4, 6)], "{d:?}");
     assert!(
         d[0]["message"]
             .as_str()

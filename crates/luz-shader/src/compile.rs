@@ -452,6 +452,17 @@ fn compile_unguarded(
         .iter_mut()
         .filter(|d| d.code == Code::TargetUnsupported)
     {
+        // A place in the user's file, at least its `main` (issue 9, item 7): a built-in the
+        // target lacks where the shader first names it.
+        if d.location.is_none() {
+            let builtin = d
+                .message
+                .split("Unsupported builtin value: ")
+                .nth(1)
+                .map(|b| format!("gl_{}", b.trim()));
+            let named = builtin.and_then(|b| expanded.find_token(set, |t| t == b));
+            d.location = Some(named.unwrap_or_else(|| expanded.best_place(set)));
+        }
         d.notes.push(if left.is_empty() {
             "none of the targets of this run can express it".to_string()
         } else {
@@ -487,22 +498,37 @@ fn parse_glsl(set: &ShaderSet, stage: Stage, expanded: &Expanded) -> Result<naga
             &expanded.naga_text(),
         )
         .map_err(|errors| {
-            Failure::many(
-                errors
-                    .errors
-                    .iter()
-                    .map(|e| {
-                        let d = Diagnostic::error(
-                            Code::Glsl,
-                            readable_glsl_message(&e.kind.to_string()),
-                        );
-                        match e.meta.to_range() {
-                            Some(range) => d.at(expanded.locate(set, range)),
-                            None => place_without_span(set, expanded, d),
-                        }
-                    })
-                    .collect(),
-            )
+            let mut out: Vec<Diagnostic> = errors
+                .errors
+                .iter()
+                .map(|e| {
+                    let d =
+                        Diagnostic::error(Code::Glsl, readable_glsl_message(&e.kind.to_string()));
+                    match e.meta.to_range() {
+                        Some(range) => d.at(expanded.locate(set, range)),
+                        None => place_without_span(set, expanded, d),
+                    }
+                })
+                .collect();
+            // naga's preprocessor refuses a 64-bit literal and its parser then reads the
+            // suffix as a name ("Unknown variable: lf"): one error, not two.
+            if out
+                .iter()
+                .any(|d| d.message.starts_with("a 64-bit literal"))
+            {
+                out.retain(|d| !is_literal_suffix_error(&d.message));
+            }
+            Failure::many(out)
+        })
+}
+
+/// naga's follow-on error after a 64-bit literal: its suffix (`l`, `lf`, `ul`, …) read as an
+/// unknown name.
+fn is_literal_suffix_error(message: &str) -> bool {
+    message
+        .strip_prefix("Unknown variable: ")
+        .is_some_and(|name| {
+            ["l", "L", "lf", "LF", "ul", "UL", "uL", "Ul", "u", "U"].contains(&name.trim())
         })
 }
 

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::ops::Range;
 
 use codespan_reporting::diagnostic::{Diagnostic as CsDiagnostic, Label};
-use codespan_reporting::files::SimpleFiles;
+use codespan_reporting::files::{Files, SimpleFile};
 use codespan_reporting::term;
 use serde::Serialize;
 
@@ -168,16 +168,29 @@ impl SourceDb {
     /// Renders a diagnostic as codespan-reporting does: the message, `file:line:column`, the
     /// source line with a caret under the span, labels and notes (plain text, no colour).
     pub fn render(&self, diagnostic: &Diagnostic) -> String {
-        let mut files = SimpleFiles::new();
-        let mut ids = BTreeMap::new();
-        let mut id_of = |loc: &Location, files: &mut SimpleFiles<String, String>| {
+        let mut files = ShownFiles::default();
+        let mut ids: BTreeMap<String, usize> = BTreeMap::new();
+        // Where each file is pointed at, so that a long line is shown around those places.
+        let anchors = |file: &str| -> Vec<usize> {
+            diagnostic
+                .location
+                .iter()
+                .chain(diagnostic.labels.iter().map(|(l, _)| l))
+                .filter(|l| l.file == file)
+                .map(|l| l.range.start)
+                .collect()
+        };
+        let mut id_of = |loc: &Location| {
             let text = self.get(&loc.file)?;
-            let id = *ids
-                .entry(loc.file.clone())
-                .or_insert_with(|| files.add(loc.file.clone(), text.to_string()));
+            let id = *ids.entry(loc.file.clone()).or_insert_with(|| {
+                files.add(loc.file.clone(), text, Shown::of(text, &anchors(&loc.file)))
+            });
             let len = text.len();
             let start = loc.range.start.min(len);
-            Some((id, start..loc.range.end.clamp(start, len)))
+            let end = loc.range.end.clamp(start, len);
+            let shown = &files.entries[id].2;
+            let (start, end) = (shown.map(start), shown.map(end));
+            Some((id, start..end.max(start)))
         };
         let mut cs = match diagnostic.severity {
             Severity::Error => CsDiagnostic::error(),
@@ -188,13 +201,13 @@ impl SourceDb {
         let mut labels = Vec::new();
         let mut notes = Vec::new();
         if let Some(loc) = &diagnostic.location {
-            match id_of(loc, &mut files) {
+            match id_of(loc) {
                 Some((id, range)) => labels.push(Label::primary(id, range)),
                 None => notes.push(format!("at {}:{}:{}", loc.file, loc.line, loc.column)),
             }
         }
         for (loc, message) in &diagnostic.labels {
-            match id_of(loc, &mut files) {
+            match id_of(loc) {
                 Some((id, range)) => labels.push(Label::secondary(id, range).with_message(message)),
                 None => notes.push(format!(
                     "{message} at {}:{}:{}",
@@ -208,5 +221,194 @@ impl SourceDb {
         term::emit_into_string(&term::Config::default(), &files, &cs).unwrap_or_else(|e| {
             format!("error[{}]: {} ({e})\n", diagnostic.code, diagnostic.message)
         })
+    }
+}
+
+/// Lines longer than this many bytes are shown as a window of about this size around the
+/// place a diagnostic points at (a 400 KB statement is not echoed whole into a terminal).
+pub const SHOWN_LINE_BYTES: usize = 240;
+
+/// A file's text as a diagnostic shows it: each line longer than [`SHOWN_LINE_BYTES`] cut to a
+/// window around the first place pointed into it, marked `…` where it was cut; with the map
+/// of the file's offsets into the shown text.
+struct Shown {
+    text: String,
+    /// (line start, line end, kept start, kept end, kept text's start in `text`, the shift
+    /// of every offset after the line), in order.
+    cuts: Vec<(usize, usize, usize, usize, usize, isize)>,
+}
+
+impl Shown {
+    fn of(text: &str, anchors: &[usize]) -> Shown {
+        if !text.lines().any(|l| l.len() > SHOWN_LINE_BYTES) {
+            return Shown {
+                text: text.to_string(),
+                cuts: Vec::new(),
+            };
+        }
+        let floor = |mut i: usize| {
+            while !text.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let mut out = String::with_capacity(text.len().min(1 << 20));
+        let mut cuts = Vec::new();
+        let mut start = 0;
+        while start < text.len() {
+            let end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+            if end - start > SHOWN_LINE_BYTES {
+                let anchor = anchors
+                    .iter()
+                    .copied()
+                    .filter(|&a| a >= start && a <= end)
+                    .min()
+                    .unwrap_or(start);
+                let keep_start = floor(anchor.saturating_sub(SHOWN_LINE_BYTES / 2).max(start));
+                let keep_end = floor((keep_start + SHOWN_LINE_BYTES).min(end));
+                if keep_start > start {
+                    out.push('…');
+                }
+                let kept_at = out.len();
+                out.push_str(&text[keep_start..keep_end]);
+                if keep_end < end {
+                    out.push('…');
+                }
+                let shift = out.len() as isize - end as isize;
+                cuts.push((start, end, keep_start, keep_end, kept_at, shift));
+            } else {
+                out.push_str(&text[start..end]);
+            }
+            if end < text.len() {
+                out.push('\n');
+            }
+            start = end + 1;
+        }
+        Shown { text: out, cuts }
+    }
+
+    /// Where offset `o` of the shown text is in the file.
+    fn unmap(&self, o: usize) -> usize {
+        let mut shift = 0isize;
+        for &(line_start, line_end, keep_start, keep_end, kept_at, after) in &self.cuts {
+            let shown_start = (line_start as isize + shift) as usize;
+            if o < shown_start {
+                break;
+            }
+            let shown_end = (line_end as isize + after) as usize;
+            if o <= shown_end {
+                return (keep_start + o.saturating_sub(kept_at)).clamp(keep_start, keep_end);
+            }
+            shift = after;
+        }
+        (o as isize - shift) as usize
+    }
+
+    /// Where offset `o` of the file is in the shown text (clamped into a cut line's window).
+    fn map(&self, o: usize) -> usize {
+        let mut shift = 0isize;
+        for &(line_start, line_end, keep_start, keep_end, kept_at, after) in &self.cuts {
+            if o < line_start {
+                break;
+            }
+            if o <= line_end {
+                return kept_at + o.clamp(keep_start, keep_end) - keep_start;
+            }
+            shift = after;
+        }
+        (o as isize + shift) as usize
+    }
+}
+
+/// The files of one rendered diagnostic, as [`Shown`]: codespan reads the shown text, and the
+/// column it prints is the original line's.
+#[derive(Default)]
+struct ShownFiles<'t> {
+    /// (the file as codespan reads it, its original text, what was cut).
+    entries: Vec<(SimpleFile<String, String>, &'t str, Shown)>,
+}
+
+impl<'t> ShownFiles<'t> {
+    fn add(&mut self, name: String, original: &'t str, shown: Shown) -> usize {
+        let file = SimpleFile::new(name, shown.text.clone());
+        self.entries.push((file, original, shown));
+        self.entries.len() - 1
+    }
+
+    fn entry(
+        &self,
+        id: usize,
+    ) -> Result<&(SimpleFile<String, String>, &'t str, Shown), codespan_reporting::files::Error>
+    {
+        self.entries
+            .get(id)
+            .ok_or(codespan_reporting::files::Error::FileMissing)
+    }
+}
+
+impl<'a> Files<'a> for ShownFiles<'_> {
+    type FileId = usize;
+    type Name = String;
+    type Source = &'a str;
+
+    fn name(&'a self, id: usize) -> Result<String, codespan_reporting::files::Error> {
+        Ok(self.entry(id)?.0.name().clone())
+    }
+
+    fn source(&'a self, id: usize) -> Result<&'a str, codespan_reporting::files::Error> {
+        Ok(self.entry(id)?.0.source())
+    }
+
+    fn line_index(
+        &'a self,
+        id: usize,
+        byte: usize,
+    ) -> Result<usize, codespan_reporting::files::Error> {
+        self.entry(id)?.0.line_index((), byte)
+    }
+
+    fn line_range(
+        &'a self,
+        id: usize,
+        line: usize,
+    ) -> Result<Range<usize>, codespan_reporting::files::Error> {
+        self.entry(id)?.0.line_range((), line)
+    }
+
+    /// The column in the original line, not in the window shown of it.
+    fn column_number(
+        &'a self,
+        id: usize,
+        _line: usize,
+        byte: usize,
+    ) -> Result<usize, codespan_reporting::files::Error> {
+        let (_, original, shown) = self.entry(id)?;
+        let at = shown.unmap(byte).min(original.len());
+        let line_start = original[..at].rfind('\n').map_or(0, |i| i + 1);
+        Ok(original[line_start..at].chars().count() + 1)
+    }
+}
+
+#[cfg(test)]
+mod shown_tests {
+    use super::*;
+
+    #[test]
+    fn a_long_line_is_shown_around_the_place_and_other_offsets_follow() {
+        let long = format!("{}X{}", "a".repeat(10_000), "b".repeat(10_000));
+        let text = format!("first\n{long}\nlast\n");
+        let x = text.find('X').unwrap();
+        let shown = Shown::of(&text, &[x]);
+        let line = shown.text.lines().nth(1).unwrap();
+        assert!(line.len() < SHOWN_LINE_BYTES + 8, "{}", line.len());
+        assert!(line.starts_with('…') && line.ends_with('…'));
+        assert_eq!(&shown.text[shown.map(x)..shown.map(x) + 1], "X");
+        assert_eq!(shown.unmap(shown.map(x)), x);
+        let last = text.find("last").unwrap();
+        assert_eq!(&shown.text[shown.map(last)..shown.map(last) + 4], "last");
+        assert_eq!(shown.unmap(shown.map(last)), last);
+        assert_eq!(shown.map(0), 0);
+        // Short lines are shown whole.
+        assert_eq!(Shown::of("a\nb\n", &[0]).text, "a\nb\n");
     }
 }

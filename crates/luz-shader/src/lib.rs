@@ -209,7 +209,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
 }
 
 /// The codes of naga's own rejections, on which glslangValidator's opinion is asked.
-const NAGA_REJECTIONS: &[Code] = &[
+pub(crate) const NAGA_REJECTIONS: &[Code] = &[
     Code::Glsl,
     Code::Validate,
     Code::WgslOut,

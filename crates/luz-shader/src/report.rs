@@ -195,8 +195,26 @@ impl Report {
                 front.clone()
             }
         } else {
+            // The tools also give their opinion on what naga rejected (a note on each of its
+            // diagnostics), which the count of the accepted ones alone would hide.
+            let rejected = self
+                .outcomes
+                .iter()
+                .filter(|o| {
+                    !o.accepted
+                        && !o.diagnostics.is_empty()
+                        && o.diagnostics
+                            .iter()
+                            .all(|d| crate::NAGA_REJECTIONS.contains(&d.code))
+                })
+                .count();
+            let asked = if rejected == 0 || !self.external.contains(&"glslangValidator") {
+                String::new()
+            } else {
+                format!(", and asked about the {rejected} it rejected")
+            };
             format!(
-                "{front}, and by {} on the {accepted} naga accepted",
+                "{front}, and by {} on the {accepted} naga accepted{asked}",
                 self.external.join(" and ")
             )
         };
