@@ -1043,3 +1043,29 @@ fn a_buffer_naga_lays_out_otherwise_than_glslang_is_a_layout_mismatch_at_its_blo
     );
     assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
 }
+
+/// Session 5's hostile review: the summary of a run whose permutation naga rejected said the
+/// Khronos tools ran "on the 0 naga accepted", while the diagnostic's note gave their opinion
+/// of it. The summary says they were asked.
+#[test]
+fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
+    let text = format!(
+        "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
+    );
+    let dir = folder(&[("s.frag", text.as_bytes())]);
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "require",
+        "--targets",
+        "spirv",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("on the 1 naga accepted, and asked about the 1 it rejected"),
+        "{text}"
+    );
+}
