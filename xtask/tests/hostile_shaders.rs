@@ -256,6 +256,40 @@ fn a_macro_bomb_is_refused_at_the_line_that_expands_it() {
 }
 
 #[test]
+fn a_large_file_without_macros_is_read_and_an_error_far_down_is_placed() {
+    // 1,100,000 `;` are more tokens than the macro bound, and no macro adds any: the bound was
+    // counting every token, and refused this as a macro bomb (hostile review 5, section 4).
+    let semis = format!(
+        "{HEAD}void main() {{ fragColor = vec4(1.0); {} }}\n",
+        ";".repeat(1_100_000)
+    );
+    // An error after a million blank lines is placed on its line (the compact line map).
+    let far = format!(
+        "{HEAD}{}void main() {{ fragColor = vec4(nope); }}\n",
+        "\n".repeat(1_000_000)
+    );
+    let dir = folder(&[
+        ("semis.frag", semis.as_bytes()),
+        ("far.frag", far.as_bytes()),
+    ]);
+    let (code, lines) = validate_json(dir.path(), &[]);
+    assert_eq!(code, Some(1));
+    let d = diagnostics(&lines);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(
+        place(d[0]),
+        ("glsl".into(), "far.frag".into(), 1_000_003, 32)
+    );
+    assert!(
+        lines.iter().any(|v| v["kind"] == "permutation"
+            && v["shader"] == "semis.frag"
+            && v["valid"] == true),
+        "{d:?}"
+    );
+    assert_good_kept(&lines);
+}
+
+#[test]
 fn a_symbolic_link_out_of_the_root_is_refused_unread() {
     let outside = tempfile::tempdir().unwrap();
     let secret = outside.path().join("secret.glsl");

@@ -108,6 +108,10 @@ pub fn compiled_by_glslang(expanded: &Expanded) -> bool {
 /// The byte range of the first `#extension` directive outside comments that enables f16
 /// arithmetic ([`F16_EXTENSIONS`], `require`, `enable` or `warn`, which enables it too).
 pub fn f16_extension(text: &str) -> Option<Range<usize>> {
+    // A text that never says `extension` has none: answered without going through its lines.
+    if !text.contains("extension") {
+        return None;
+    }
     let mut in_block = false;
     let mut start = 0;
     for line in text.split_inclusive('\n') {

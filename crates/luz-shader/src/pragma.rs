@@ -24,6 +24,10 @@ pub type PragmaError = (String, Range<usize>);
 /// the expansion; `Ok(None)` when it has none. Every `#pragma luz` line outside comments is
 /// read: one luz cannot read, or a second `targets`, is an error at its line.
 pub fn file_targets(text: &str) -> Result<Option<(Targets, Range<usize>)>, PragmaError> {
+    // A text that never says `pragma` has none: answered without going through its lines.
+    if !text.contains("pragma") {
+        return Ok(None);
+    }
     let mut in_block = false;
     let mut start = 0;
     let mut found: Option<(Targets, Range<usize>)> = None;

@@ -5,6 +5,7 @@
 //!
 //! The bounds are stated here and in docs/robustness.md.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 
 /// The largest expanded source luz hands to naga, in bytes (includes resolved).
@@ -21,58 +22,211 @@ pub const MAX_NESTING: usize = 256;
 /// of 100,000 terms is within it; naga's parser and writers recurse once per operand).
 pub const MAX_OPERANDS: usize = 200_000;
 
-/// The most tokens macros may expand to in one shader, all uses together.
+/// The most tokens macro expansion may add to one shader: what its macro uses expand to
+/// beyond the tokens written, all uses together (a shader without macros adds none).
 pub const MAX_MACRO_TOKENS: u64 = 1 << 20;
 
 /// `line` with its comments replaced by spaces (byte for byte, so columns do not move).
-/// `in_block` carries a `/* */` comment from one line to the next.
-pub fn blank_comments(line: &str, in_block: &mut bool) -> String {
-    let b = line.as_bytes();
-    let mut out = b.to_vec();
-    let mut i = 0;
-    while i < b.len() {
-        if *in_block {
-            if b[i..].starts_with(b"*/") {
-                out[i..i + 2].fill(b' ');
-                i += 2;
-                *in_block = false;
-            } else {
-                out[i] = b' ';
-                i += 1;
-            }
-        } else if b[i..].starts_with(b"//") {
-            out[i..].fill(b' ');
-            break;
-        } else if b[i..].starts_with(b"/*") {
-            out[i..i + 2].fill(b' ');
-            i += 2;
-            *in_block = true;
-        } else {
-            i += 1;
-        }
+/// `in_block` carries a `/* */` comment from one line to the next. A line with no comment is
+/// returned as it is, without a copy.
+pub fn blank_comments<'a>(line: &'a str, in_block: &mut bool) -> Cow<'a, str> {
+    if !*in_block && !line.as_bytes().contains(&b'/') {
+        return Cow::Borrowed(line);
     }
-    // Whole characters were replaced by ASCII spaces, so the text is still UTF-8.
-    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+    let mut out = line.as_bytes().to_vec();
+    *in_block = blank(&mut out, *in_block);
+    Cow::Owned(utf8(out))
 }
 
-/// The lines of `text` with comments blanked (byte lengths kept).
-pub fn code_lines(text: &str) -> Vec<String> {
-    let mut in_block = false;
-    text.lines()
-        .map(|l| blank_comments(l, &mut in_block))
-        .collect()
+/// `text` with its comments replaced by spaces, byte for byte: its line ends are kept (those
+/// inside a `/* */` comment too), so every line, column and offset is where it was. Its
+/// [`str::lines`] are the lines of `text` with comments blanked.
+pub fn code_text(text: &str) -> String {
+    let mut out = text.as_bytes().to_vec();
+    blank(&mut out, false);
+    utf8(out)
+}
+
+/// Whole characters were replaced by ASCII spaces, so the text is still UTF-8.
+fn utf8(bytes: Vec<u8>) -> String {
+    String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// Blanks the comments of `b` in place, keeping line ends; `in_block` says whether it starts
+/// inside a `/* */` comment. Whether it ends inside one.
+fn blank(b: &mut [u8], mut in_block: bool) -> bool {
+    let blank_keeping_line_ends = |s: &mut [u8]| {
+        for c in s.iter_mut().filter(|c| !matches!(c, b'\n' | b'\r')) {
+            *c = b' ';
+        }
+    };
+    let mut i = 0;
+    while i < b.len() {
+        if in_block {
+            match find_close(&b[i..]) {
+                Some(k) => {
+                    blank_keeping_line_ends(&mut b[i..i + k + 2]);
+                    i += k + 2;
+                    in_block = false;
+                }
+                None => {
+                    blank_keeping_line_ends(&mut b[i..]);
+                    break;
+                }
+            }
+            continue;
+        }
+        let Some(k) = b[i..].iter().position(|&c| c == b'/') else {
+            break;
+        };
+        i += k;
+        match b.get(i + 1) {
+            Some(b'/') => {
+                let end = b[i..]
+                    .iter()
+                    .position(|&c| c == b'\n')
+                    .map_or(b.len(), |k| i + k);
+                // A `\r` before the `\n` is the line's end, not the comment's.
+                let end = if end > i && b[end - 1] == b'\r' {
+                    end - 1
+                } else {
+                    end
+                };
+                b[i..end].fill(b' ');
+                i = end;
+            }
+            Some(b'*') => {
+                b[i..i + 2].fill(b' ');
+                i += 2;
+                in_block = true;
+            }
+            _ => i += 1,
+        }
+    }
+    in_block
+}
+
+/// The offset of the first `*/` in `b`.
+fn find_close(b: &[u8]) -> Option<usize> {
+    let mut i = 0;
+    while let Some(k) = b[i..].iter().position(|&c| c == b'*') {
+        i += k;
+        if b.get(i + 1) == Some(&b'/') {
+            return Some(i);
+        }
+        i += 1;
+    }
+    None
+}
+
+/// The lines of `text`, as [`str::lines`] gives them (a line ends at `\n` or `\r\n`), with
+/// less work a line: the scans here go through every line of a shader of millions.
+pub fn lines(text: &str) -> impl Iterator<Item = &str> + Clone {
+    lines_at(text).map(|(_, line)| line)
+}
+
+/// [`lines`] with the byte offset where each starts.
+pub fn lines_at(text: &str) -> LinesAt<'_> {
+    LinesAt { text, at: 0 }
+}
+
+/// The lines of `text` ([`lines`]) that hold more than ASCII whitespace, with their 0-based
+/// index: a scan that has nothing to do on a blank line steps over them byte by byte.
+pub fn nonblank_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let b = text.as_bytes();
+    let mut i = 0;
+    let mut index = 0;
+    std::iter::from_fn(move || {
+        loop {
+            let start = i;
+            while i < b.len() && b[i] != b'\n' && b[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            if i == b.len() {
+                return None;
+            }
+            if b[i] == b'\n' {
+                i += 1;
+                index += 1;
+                continue;
+            }
+            let end = b[i..]
+                .iter()
+                .position(|&c| c == b'\n')
+                .map_or(b.len(), |k| i + k);
+            let text_end = if end < b.len() && b[end - 1] == b'\r' {
+                end - 1
+            } else {
+                end
+            };
+            i = (end + 1).min(b.len());
+            index += 1;
+            return Some((index - 1, &text[start..text_end]));
+        }
+    })
+}
+
+/// The iterator of [`lines_at`].
+#[derive(Clone, Debug)]
+pub struct LinesAt<'a> {
+    text: &'a str,
+    /// Where the next line starts.
+    at: usize,
+}
+
+impl LinesAt<'_> {
+    /// Where the next line starts.
+    pub fn offset(&self) -> usize {
+        self.at
+    }
+
+    /// Goes on from byte `at`, the start of a line.
+    pub fn skip_to(&mut self, at: usize) {
+        self.at = at;
+    }
+}
+
+impl<'a> Iterator for LinesAt<'a> {
+    type Item = (usize, &'a str);
+
+    fn next(&mut self) -> Option<(usize, &'a str)> {
+        let start = self.at;
+        let rest = self.text.get(start..).filter(|r| !r.is_empty())?;
+        let b = rest.as_bytes();
+        let (line, next) = match b.iter().position(|&c| c == b'\n') {
+            Some(end) if end > 0 && b[end - 1] == b'\r' => (&rest[..end - 1], end + 1),
+            Some(end) => (&rest[..end], end + 1),
+            None => (rest, rest.len()),
+        };
+        self.at += next;
+        Some((start, line))
+    }
 }
 
 /// The first character GLSL cannot contain: a control character other than tab, newline,
 /// carriage return, vertical tab and form feed (a NUL byte, say). Its byte offset and itself.
 pub fn forbidden_character(text: &str) -> Option<(usize, char)> {
-    text.char_indices()
-        .find(|&(_, c)| c.is_control() && !matches!(c, '\t' | '\n' | '\r' | '\x0B' | '\x0C'))
+    // The control characters are U+0000–U+001F, U+007F (one byte each) and U+0080–U+009F
+    // (0xC2 then 0x80–0x9F): a scan of the bytes finds them without decoding the text.
+    let b = text.as_bytes();
+    let at = b.iter().enumerate().position(|(i, &c)| match c {
+        b'\t' | b'\n' | b'\r' | 0x0B | 0x0C => false,
+        0..0x20 | 0x7F => true,
+        0xC2 => b.get(i + 1).is_some_and(|n| (0x80..0xA0).contains(n)),
+        _ => false,
+    })?;
+    text[at..].chars().next().map(|c| (at, c))
 }
 
 /// A preprocessor directive: its name and the rest of the line (`#define A 1` → `define`,
 /// ` A 1`).
 pub fn directive(code_line: &str) -> Option<(&str, &str)> {
+    // Most lines are no directive: their first byte that is no ASCII space says so, without
+    // the Unicode whitespace `trim_start` looks for.
+    let first = code_line.bytes().find(|b| !b.is_ascii_whitespace())?;
+    if first != b'#' && first.is_ascii() {
+        return None;
+    }
     let rest = code_line.trim_start().strip_prefix('#')?.trim_start();
     let end = rest
         .find(|c: char| !c.is_ascii_alphanumeric() && c != '_')
@@ -91,15 +245,21 @@ fn is_ident(b: u8) -> bool {
 /// The tokens of a line of code, roughly as a preprocessor sees them: identifiers, numbers
 /// and single punctuation characters, with their byte offsets.
 pub fn tokens(code: &str) -> Vec<(usize, &str)> {
+    token_iter(code).collect()
+}
+
+/// [`tokens`], one at a time.
+pub fn token_iter(code: &str) -> impl Iterator<Item = (usize, &str)> + '_ {
     let b = code.as_bytes();
-    let mut out = Vec::new();
     let mut i = 0;
-    while i < b.len() {
-        let start = i;
-        if b[i].is_ascii_whitespace() {
+    std::iter::from_fn(move || {
+        while i < b.len() && b[i].is_ascii_whitespace() {
             i += 1;
-            continue;
         }
+        if i == b.len() {
+            return None;
+        }
+        let start = i;
         if is_ident_start(b[i]) || b[i].is_ascii_digit() {
             while i < b.len() && (is_ident(b[i]) || b[i] == b'.') {
                 i += 1;
@@ -107,9 +267,8 @@ pub fn tokens(code: &str) -> Vec<(usize, &str)> {
         } else {
             i += code[i..].chars().next().map_or(1, char::len_utf8);
         }
-        out.push((start, &code[start..i]));
-    }
-    out
+        Some((start, &code[start..i]))
+    })
 }
 
 /// Which bound of the code's shape a shader passes.
@@ -121,21 +280,21 @@ pub enum Excess {
     Operands,
 }
 
-/// The first place (0-based line, byte column) where the code lines (comments blanked,
-/// directives skipped) pass `max_nesting` levels of `(`, `[`, `{`, or `max_operands`
+/// The first place (0-based line, byte column) where the lines of `code` (a [`code_text`]:
+/// comments blanked; directives are skipped) pass `max_nesting` levels of `(`, `[`, `{`, or `max_operands`
 /// operands (identifiers and numbers) between two `;`, `{` or `}`.
 pub fn excess(
-    lines: &[String],
+    code: &str,
     max_nesting: usize,
     max_operands: usize,
 ) -> Option<(Excess, (usize, usize))> {
     let mut depth = 0usize;
     let mut operands = 0usize;
-    for (n, line) in lines.iter().enumerate() {
+    for (n, line) in nonblank_lines(code) {
         if directive(line).is_some() {
             continue;
         }
-        for (col, t) in tokens(line) {
+        for (col, t) in token_iter(line) {
             match t {
                 "(" | "[" | "{" => {
                     depth += 1;
@@ -173,13 +332,14 @@ struct Macro {
     body: Vec<String>,
 }
 
-/// How many tokens the macros of `lines` expand to, all their uses together, counted as a
-/// preprocessor would expand them (saturating, and stopping once past `limit`). Returns the
+/// How many tokens the macros of `code` (a [`code_text`]) add when they are expanded, all
+/// their uses together, as a preprocessor would expand them: what each line of code expands
+/// to beyond the tokens written on it (a line without a macro adds none). Returns the
 /// (0-based) line where the count passed `limit`, if it did.
-pub fn macro_bomb(lines: &[String], limit: u64) -> Option<usize> {
+pub fn macro_bomb(code: &str, limit: u64) -> Option<usize> {
     let mut macros: HashMap<String, Macro> = HashMap::new();
-    let mut total = 0u64;
-    for (n, line) in lines.iter().enumerate() {
+    let mut added = 0u64;
+    for (n, line) in nonblank_lines(code) {
         if let Some((name, rest)) = directive(line) {
             if name == "define"
                 && let Some((macro_name, m)) = parse_define(rest)
@@ -190,14 +350,23 @@ pub fn macro_bomb(lines: &[String], limit: u64) -> Option<usize> {
             }
             continue;
         }
-        let toks: Vec<&str> = tokens(line).into_iter().map(|(_, t)| t).collect();
+        if macros.is_empty() {
+            continue;
+        }
+        let toks: Vec<&str> = token_iter(line).map(|(_, t)| t).collect();
+        if !toks.iter().any(|t| macros.contains_key(*t)) {
+            continue;
+        }
+        let written = toks.len() as u64;
+        // Sizes are exact up to the cap and past it once they pass it, so whether the line
+        // adds more than `limit` is decided exactly.
         let mut sizer = Sizer {
             macros: &macros,
-            limit,
+            limit: limit.saturating_add(written),
             active: Vec::new(),
         };
-        total = total.saturating_add(sizer.size(&toks));
-        if total > limit {
+        added = added.saturating_add(sizer.size(&toks).saturating_sub(written));
+        if added > limit {
             return Some(n);
         }
     }
@@ -325,16 +494,16 @@ fn split_args<'t>(toks: &[&'t str], open: usize) -> (Vec<Vec<&'t str>>, usize) {
     (args, i)
 }
 
-/// The defines among `names` that the file sets unconditionally: a `#define NAME value`
+/// The defines among `names` that `code` (a [`code_text`]) sets unconditionally: a `#define NAME value`
 /// outside every `#if`, `#ifdef` and `#ifndef` (an include guard, `#ifndef X` then a bare
 /// `#define X`, does not count as a condition). A define guarded by `#ifndef NAME` (a default)
 /// is left open. In the order they appear, with their values.
-pub fn fixed_defines(lines: &[String], names: &[&str]) -> Vec<(String, String)> {
+pub fn fixed_defines(code: &str, names: &[&str]) -> Vec<(String, String)> {
     // One entry per open conditional: whether it is a real condition (not an include guard).
     let mut open: Vec<bool> = Vec::new();
     let mut last_ifndef: Option<String> = None;
     let mut out: Vec<(String, String)> = Vec::new();
-    for line in lines {
+    for (_, line) in nonblank_lines(code) {
         let Some((name, rest)) = directive(line) else {
             continue;
         };
@@ -374,17 +543,27 @@ pub fn fixed_defines(lines: &[String], names: &[&str]) -> Vec<(String, String)> 
 /// user's line, not on the `#define` line luz wrote. Names in `#ifdef`, `#ifndef`, `#define`,
 /// `#undef` lines and after `defined` are left alone (they ask whether a name is defined). A
 /// value longer than its name is left to the preprocessor.
-pub fn substitute_defines(line: &str, code: &str, defines: &[(String, String)]) -> String {
+pub fn substitute_defines<'a>(
+    line: &'a str,
+    code: &str,
+    defines: &[(String, String)],
+) -> Cow<'a, str> {
     if defines.is_empty()
         || matches!(
             directive(code),
             Some(("ifdef" | "ifndef" | "define" | "undef", _))
         )
     {
-        return line.to_string();
+        return Cow::Borrowed(line);
+    }
+    let toks = tokens(code);
+    if !toks
+        .iter()
+        .any(|(_, t)| defines.iter().any(|(n, _)| n == t))
+    {
+        return Cow::Borrowed(line);
     }
     let mut out = line.as_bytes().to_vec();
-    let toks = tokens(code);
     for (k, &(at, t)) in toks.iter().enumerate() {
         let Some((name, value)) = defines.iter().find(|(n, _)| n == t) else {
             continue;
@@ -400,7 +579,7 @@ pub fn substitute_defines(line: &str, code: &str, defines: &[(String, String)]) 
         out[at..at + name.len()].fill(b' ');
         out[at..at + value.len()].copy_from_slice(value.as_bytes());
     }
-    String::from_utf8(out).unwrap_or_else(|_| line.to_string())
+    String::from_utf8(out).map_or(Cow::Borrowed(line), Cow::Owned)
 }
 
 #[cfg(test)]
@@ -418,7 +597,7 @@ mod tests {
 
     #[test]
     fn nesting_and_operands_are_measured_outside_directives() {
-        let lines = code_lines("#if ((1))\nfloat x = ((a + b));\n{ c; }\n");
+        let lines = code_text("#if ((1))\nfloat x = ((a + b));\n{ c; }\n");
         assert_eq!(excess(&lines, 2, 4), None);
         assert_eq!(excess(&lines, 1, 4), Some((Excess::Nesting, (1, 11))));
         assert_eq!(excess(&lines, 2, 3), Some((Excess::Operands, (1, 16))));
@@ -431,27 +610,99 @@ mod tests {
             text.push_str(&format!("#define A{i} A{} A{}\n", i - 1, i - 1));
         }
         text.push_str("float x = A30;\n");
-        let lines = code_lines(&text);
+        let lines = code_text(&text);
         assert_eq!(macro_bomb(&lines, 1 << 20), Some(31));
-        let lines = code_lines("#define N 3\n#define F(x) (x + N)\nfloat y = F(F(2));\n");
+        let lines = code_text("#define N 3\n#define F(x) (x + N)\nfloat y = F(F(2));\n");
         assert_eq!(macro_bomb(&lines, 1 << 20), None);
-        let lines = code_lines(
+        let lines = code_text(
             "#define D(x) x x\nfloat y = D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(D(1)))))))))))))))))))));\n",
         );
         assert_eq!(macro_bomb(&lines, 1 << 20), Some(1));
     }
 
     #[test]
+    fn only_what_macros_add_counts_so_a_large_file_without_macros_is_no_bomb() {
+        // 300,000 statements (3 MB, 1.8 million tokens) and 2,000,000 `;`: no macro, so
+        // nothing is added however many tokens there are (hostile review 5, section 4).
+        let statements = "x += 1.0;\n".repeat(300_000);
+        assert_eq!(macro_bomb(&code_text(&statements), 1 << 20), None);
+        let semicolons = format!("void main() {{{}}}\n", ";".repeat(2_000_000));
+        assert_eq!(macro_bomb(&code_text(&semicolons), 1 << 20), None);
+        // A macro used 300,000 times that expands to one token adds none either; one that
+        // expands to five adds four a use, past the limit at the 262,145th use.
+        let uses = format!("#define ONE 1.0\n{}", "x += ONE;\n".repeat(300_000));
+        assert_eq!(macro_bomb(&code_text(&uses), 1 << 20), None);
+        let uses = format!("#define TWO (1.0 + 1.0)\n{}", "x += TWO;\n".repeat(300_000));
+        assert_eq!(macro_bomb(&code_text(&uses), 1 << 20), Some(262_145));
+        // A bomb after 1.5 million plain tokens on its line is still found.
+        let mut text = String::from("#define A0 1.0\n");
+        for i in 1..=30 {
+            text.push_str(&format!("#define A{i} A{} A{}\n", i - 1, i - 1));
+        }
+        text.push_str(&format!("float x = {}A30;\n", "a + ".repeat(750_000)));
+        assert_eq!(macro_bomb(&code_text(&text), 1 << 20), Some(31));
+    }
+
+    #[test]
+    fn lines_are_those_of_str_lines() {
+        for text in [
+            "",
+            "\n",
+            "a",
+            "a\n",
+            "a\r\nb\r\n",
+            "a\r",
+            "\r\n\r\n",
+            "a\rb\n\nc",
+        ] {
+            assert_eq!(
+                lines(text).collect::<Vec<_>>(),
+                text.lines().collect::<Vec<_>>(),
+                "{text:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn nonblank_lines_are_the_lines_with_more_than_spaces() {
+        let text = "a\n\n  \t\n \r\n b \r\n\u{a0}\n  \nc\r";
+        let expected: Vec<(usize, &str)> = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.bytes().all(|b| b.is_ascii_whitespace()))
+            .collect();
+        assert_eq!(nonblank_lines(text).collect::<Vec<_>>(), expected);
+        assert_eq!(expected.len(), 4);
+    }
+
+    #[test]
+    fn the_code_text_is_the_lines_with_comments_blanked() {
+        let text = "a /* b\r\n c */ d // e\r\n/* f\n\ng */ h\n// i\nj/k / * /**/\n";
+        let mut in_block = false;
+        let per_line: Vec<String> = text
+            .lines()
+            .map(|l| blank_comments(l, &mut in_block).into_owned())
+            .collect();
+        let code = code_text(text);
+        assert_eq!(code.len(), text.len());
+        assert_eq!(code.lines().collect::<Vec<_>>(), per_line);
+        assert_eq!(
+            code,
+            "a     \r\n      d     \r\n    \n\n     h\n    \nj/k / *     \n"
+        );
+    }
+
+    #[test]
     fn unconditional_defines_are_fixed_and_guarded_ones_are_open() {
         let text = "#ifndef LIB_H\n#define LIB_H\n#define NUM_PLIGHTS 2\n#ifndef FOG\n#define FOG 1\n#endif\n#if X\n#define NUM_SLIGHTS 1\n#endif\n#endif\n";
-        let fixed = fixed_defines(&code_lines(text), &["NUM_PLIGHTS", "FOG", "NUM_SLIGHTS"]);
+        let fixed = fixed_defines(&code_text(text), &["NUM_PLIGHTS", "FOG", "NUM_SLIGHTS"]);
         assert_eq!(fixed, [("NUM_PLIGHTS".to_string(), "2".to_string())]);
     }
 
     #[test]
     fn defines_are_substituted_in_place_except_where_definedness_is_asked() {
         let d = [("NUM_PLIGHTS".to_string(), "2".to_string())];
-        let s = |l: &str| substitute_defines(l, l, &d);
+        let s = |l: &str| substitute_defines(l, l, &d).into_owned();
         assert_eq!(s("a[NUM_PLIGHTS];"), "a[2          ];");
         assert_eq!(s("#ifdef NUM_PLIGHTS"), "#ifdef NUM_PLIGHTS");
         assert_eq!(s("#if defined(NUM_PLIGHTS)"), "#if defined(NUM_PLIGHTS)");
@@ -462,5 +713,7 @@ mod tests {
     fn a_nul_byte_is_forbidden_and_a_tab_is_not() {
         assert_eq!(forbidden_character("a\tb\0c"), Some((3, '\0')));
         assert_eq!(forbidden_character("a\r\n\x0c"), None);
+        assert_eq!(forbidden_character("é\u{85}\x7f"), Some((2, '\u{85}')));
+        assert_eq!(forbidden_character("\u{a0}\u{100}\x7f"), Some((4, '\x7f')));
     }
 }

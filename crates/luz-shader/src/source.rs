@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::ops::Range;
 use std::path::{Component, Path, PathBuf};
+use std::sync::OnceLock;
 
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
@@ -331,6 +332,17 @@ pub enum LineOrigin {
     Define,
 }
 
+/// Lines of the expanded text that come one after the other from one file (or that the
+/// expansion wrote): the line map holds one run per included stretch, not one entry per line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Run {
+    /// The run's first line, a 0-based index into the expanded text's lines.
+    first: usize,
+    /// Where that line came from: a file (its index in [`Expanded::files`]) and its 1-based
+    /// line, the run's later lines following it; `None` for lines the expansion wrote.
+    origin: Option<(u32, u32)>,
+}
+
 /// The expanded text of one shader, with the origin of each of its lines.
 #[derive(Clone, Debug)]
 pub struct Expanded {
@@ -339,10 +351,19 @@ pub struct Expanded {
     pub text: String,
     /// The defines the expansion wrote after `#version`.
     pub defines: Vec<(String, String)>,
-    origins: Vec<LineOrigin>,
-    line_starts: Vec<usize>,
+    /// The files the lines came from, each once.
+    files: Vec<String>,
+    /// The line map, in the order of the text: each line belongs to the last run that starts
+    /// at or before it.
+    runs: Vec<Run>,
+    /// The byte offset of each line's start (the text is within a few times
+    /// [`scan::MAX_EXPANDED_BYTES`], so an offset fits in 32 bits).
+    line_starts: Vec<u32>,
     /// How many `#include` directives the expansion resolved.
     includes: usize,
+    /// [`Expanded::text`] with comments blanked ([`scan::code_text`]), made once when a scan
+    /// first asks for it.
+    code: OnceLock<String>,
 }
 
 impl Expanded {
@@ -350,42 +371,75 @@ impl Expanded {
     /// column and range counted in that file. `set` supplies the file's display path.
     pub fn locate(&self, set: &ShaderSet, range: Range<usize>) -> Location {
         let start = range.start.min(self.text.len());
-        let line_index = match self.line_starts.binary_search(&start) {
+        let line_index = match self.line_starts.binary_search(&(start as u32)) {
             Ok(i) => i,
             Err(0) => return Location::new(set.display_path(&self.entry), 1, 1, 0..0),
             Err(i) => i - 1,
         };
-        let line_start = self.line_starts[line_index];
+        let line_start = self.line_start(line_index);
         let line_text = self.line_text(line_index);
         let col_bytes = start - line_start;
         let len = range.end.saturating_sub(range.start).max(1);
         let len = len.min(line_text.len().saturating_sub(col_bytes).max(1));
-        match &self.origins[line_index] {
-            LineOrigin::File { file, line } => {
-                let original = set.text_lossy(file).unwrap_or_default();
-                let original_line_start = line_offset(&original, *line);
+        match self.origin(line_index) {
+            Some((file, line)) => {
+                let original = set.file(file).unwrap_or_default();
+                let original_line_start = byte_line_offset(original, line);
                 Location::new(
                     set.display_path(file),
-                    *line,
+                    line,
                     column_of(line_text, col_bytes),
                     original_line_start + col_bytes..original_line_start + col_bytes + len,
                 )
             }
             // A line luz wrote: the place it was written at, the entry point's `#version`
             // line (or its first line), never a file that does not exist.
-            LineOrigin::Define => {
-                let version = self.origins[..line_index]
+            None => {
+                let run = self.run_of(line_index);
+                let version = self.runs[..run]
                     .iter()
-                    .rposition(|o| matches!(o, LineOrigin::File { .. }));
+                    .rposition(|r| r.origin.is_some())
+                    .map(|r| self.runs[r + 1].first - 1);
                 match version {
                     Some(i) => {
-                        let at = self.line_starts[i];
+                        let at = self.line_start(i);
                         self.locate(set, at..at + self.line_text(i).len())
                     }
                     None => Location::new(set.display_path(&self.entry), 1, 1, 0..0),
                 }
             }
         }
+    }
+
+    /// The number of lines of the expanded text.
+    fn line_count(&self) -> usize {
+        self.line_starts.len()
+    }
+
+    /// The byte offset where line `index` (0-based) starts.
+    fn line_start(&self, index: usize) -> usize {
+        self.line_starts[index] as usize
+    }
+
+    /// The index of the run line `index` (0-based) belongs to.
+    fn run_of(&self, index: usize) -> usize {
+        self.runs.partition_point(|r| r.first <= index) - 1
+    }
+
+    /// Where line `index` (0-based) came from: its file and 1-based line, `None` for a line
+    /// the expansion wrote.
+    fn origin(&self, index: usize) -> Option<(&str, u32)> {
+        let run = self.runs[self.run_of(index)];
+        let (file, line) = run.origin?;
+        Some((
+            &self.files[file as usize],
+            line + (index - run.first) as u32,
+        ))
+    }
+
+    /// The text with comments blanked, byte for byte ([`scan::code_text`]).
+    fn code(&self) -> &str {
+        self.code.get_or_init(|| scan::code_text(&self.text))
     }
 
     /// The text naga parses: [`Expanded::text`] with each use of a define luz wrote replaced
@@ -396,15 +450,17 @@ impl Expanded {
             return self.text.clone();
         }
         let mut out = String::with_capacity(self.text.len());
-        let mut in_block = false;
-        for i in 0..self.origins.len() {
-            let line = self.line_text(i);
-            let code = scan::blank_comments(line, &mut in_block);
-            match self.origins[i] {
-                LineOrigin::Define => out.push_str(line),
-                LineOrigin::File { .. } => {
-                    out.push_str(&scan::substitute_defines(line, &code, &self.defines))
-                }
+        let mut run = 0;
+        for (i, (line, code)) in scan::lines(&self.text)
+            .zip(scan::lines(self.code()))
+            .enumerate()
+        {
+            while self.runs.get(run + 1).is_some_and(|r| r.first <= i) {
+                run += 1;
+            }
+            match self.runs[run].origin {
+                None => out.push_str(line),
+                Some(_) => out.push_str(&scan::substitute_defines(line, code, &self.defines)),
             }
             out.push('\n');
         }
@@ -413,28 +469,25 @@ impl Expanded {
 
     /// The first token of the code (comments left out) for which `is` holds.
     pub fn find_token(&self, set: &ShaderSet, is: impl Fn(&str) -> bool) -> Option<Location> {
-        for (i, line) in scan::code_lines(&self.text).iter().enumerate() {
-            if let Some((col, t)) = scan::tokens(line).into_iter().find(|(_, t)| is(t)) {
-                let start = self.line_starts[i] + col;
-                return Some(self.locate(set, start..start + t.len()));
-            }
-        }
-        None
+        // No token spans a line end, so the text's tokens are its lines' tokens.
+        let (start, t) = scan::token_iter(self.code()).find(|(_, t)| is(t))?;
+        Some(self.locate(set, start..start + t.len()))
     }
 
     /// Where an error that names no place of its own is shown: the entry point's `main`
     /// (`void main(`), or else the entry point's first line.
     pub fn best_place(&self, set: &ShaderSet) -> Location {
-        let lines = scan::code_lines(&self.text);
-        for (i, line) in lines.iter().enumerate() {
+        let mut line_start = 0;
+        for line in self.code().split_inclusive('\n') {
             let toks = scan::tokens(line);
             let at_main = toks
                 .windows(3)
                 .find(|w| w[0].1 == "void" && w[1].1 == "main" && w[2].1 == "(");
             if let Some(w) = at_main {
-                let start = self.line_starts[i] + w[1].0;
+                let start = line_start + w[1].0;
                 return self.locate(set, start..start + 4);
             }
+            line_start += line.len();
         }
         Location::new(set.display_path(&self.entry), 1, 1, 0..0)
     }
@@ -442,15 +495,15 @@ impl Expanded {
     /// The light defines (of `names`) that the shader's own files set unconditionally, with
     /// their values ([`scan::fixed_defines`]).
     pub fn fixed_defines(&self, names: &[&str]) -> Vec<(String, String)> {
-        scan::fixed_defines(&scan::code_lines(&self.text), names)
+        scan::fixed_defines(self.code(), names)
     }
 
     /// The stated bounds of [`scan`]: nesting depth, operands of one expression, macro
     /// expansion. The first one exceeded, as an error at the place it was exceeded.
     pub fn check_bounds(&self, set: &ShaderSet) -> Result<(), Box<Diagnostic>> {
-        let lines = scan::code_lines(&self.text);
+        let code = self.code();
         let at = |(line, col): (usize, usize)| {
-            let start = self.line_starts[line] + col;
+            let start = self.line_start(line) + col;
             self.locate(set, start..start + 1)
         };
         let refuse = |message: String, place| {
@@ -458,7 +511,7 @@ impl Expanded {
                 Diagnostic::error(Code::Limit, message).at(at(place)),
             ))
         };
-        match scan::excess(&lines, scan::MAX_NESTING, scan::MAX_OPERANDS) {
+        match scan::excess(code, scan::MAX_NESTING, scan::MAX_OPERANDS) {
             Some((scan::Excess::Nesting, place)) => {
                 return refuse(
                     format!(
@@ -479,10 +532,10 @@ impl Expanded {
             }
             None => {}
         }
-        if let Some(line) = scan::macro_bomb(&lines, scan::MAX_MACRO_TOKENS) {
+        if let Some(line) = scan::macro_bomb(code, scan::MAX_MACRO_TOKENS) {
             return refuse(
                 format!(
-                    "macros expand to more than luz's limit of {} tokens by this line (a macro that uses another twice doubles with each level)",
+                    "macro expansion adds more than luz's limit of {} tokens (beyond those written) by this line: a macro that uses another twice doubles with each level",
                     scan::MAX_MACRO_TOKENS
                 ),
                 (line, 0),
@@ -492,31 +545,40 @@ impl Expanded {
     }
 
     /// The origin of a 1-based line of the expanded text (glslangValidator reports those).
-    pub fn origin_of_line(&self, line: u32) -> Option<&LineOrigin> {
-        self.origins.get((line as usize).checked_sub(1)?)
+    pub fn origin_of_line(&self, line: u32) -> Option<LineOrigin> {
+        let index = (line as usize).checked_sub(1)?;
+        if index >= self.line_count() {
+            return None;
+        }
+        Some(match self.origin(index) {
+            Some((file, line)) => LineOrigin::File {
+                file: file.to_string(),
+                line,
+            },
+            None => LineOrigin::Define,
+        })
     }
 
     /// The byte range of a 1-based line of the expanded text, without its newline.
     pub fn line_range(&self, line: u32) -> Option<Range<usize>> {
         let i = (line as usize).checked_sub(1)?;
-        let start = *self.line_starts.get(i)?;
+        let start = *self.line_starts.get(i)? as usize;
         Some(start..start + self.line_text(i).len())
     }
 
     fn line_text(&self, index: usize) -> &str {
-        let start = self.line_starts[index];
+        let start = self.line_start(index);
         let end = self
             .line_starts
             .get(index + 1)
-            .copied()
-            .unwrap_or(self.text.len());
+            .map_or(self.text.len(), |&s| s as usize);
         self.text[start..end].trim_end_matches(['\n', '\r'])
     }
 
     /// Whether the expanded text (with any defines) names `identifier` as a whole word outside
     /// comments.
     pub fn mentions(&self, identifier: &str) -> bool {
-        let code = without_comments(&self.text);
+        let code = self.code();
         let bytes = code.as_bytes();
         let is_ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
         code.match_indices(identifier).any(|(i, m)| {
@@ -525,28 +587,6 @@ impl Expanded {
             !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
         })
     }
-}
-
-/// `text` with its `//` and `/* */` comments replaced by spaces.
-fn without_comments(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while !rest.is_empty() {
-        if let Some(after) = rest.strip_prefix("//") {
-            let end = after.find('\n').unwrap_or(after.len());
-            out.push(' ');
-            rest = &after[end..];
-        } else if let Some(after) = rest.strip_prefix("/*") {
-            let end = after.find("*/").map_or(after.len(), |i| i + 2);
-            out.push(' ');
-            rest = &after[end..];
-        } else {
-            let c = rest.chars().next().expect("not empty");
-            out.push(c);
-            rest = &rest[c.len_utf8()..];
-        }
-    }
-    out
 }
 
 /// The 1-based character column of byte offset `col_bytes` in `line`.
@@ -559,15 +599,17 @@ fn column_of(line: &str, col_bytes: usize) -> u32 {
     line[..end].chars().count() as u32 + 1
 }
 
-/// The byte offset where 1-based `line` starts in `text`.
-fn line_offset(text: &str, line: u32) -> usize {
+/// The byte offset where 1-based `line` starts in `bytes`.
+fn byte_line_offset(bytes: &[u8], line: u32) -> usize {
     if line <= 1 {
         return 0;
     }
-    text.match_indices('\n')
+    bytes
+        .iter()
+        .enumerate()
+        .filter(|&(_, &b)| b == b'\n')
         .nth(line as usize - 2)
-        .map(|(i, _)| i + 1)
-        .unwrap_or(text.len())
+        .map_or(bytes.len(), |(i, _)| i + 1)
 }
 
 /// Expands `entry`: resolves its includes and writes `defines` as `#define` lines right after
@@ -579,18 +621,14 @@ pub fn expand(
     entry: &str,
     defines: &[(String, String)],
 ) -> Result<Expanded, Box<Diagnostic>> {
-    let mut out = Expanded {
-        entry: entry.to_string(),
-        text: String::new(),
-        defines: defines.to_vec(),
-        origins: Vec::new(),
-        line_starts: Vec::new(),
-        includes: 0,
-    };
+    let mut out = Expanded::empty(entry, defines);
     if let Some(real) = set.outside_root(entry) {
         return Err(Box::new(outside_root(set, entry, real, None)));
     }
     let text = read_utf8(set, entry, None)?;
+    // One line start per line of the entry point at least (its includes add theirs).
+    out.line_starts
+        .reserve(text.bytes().filter(|&b| b == b'\n').count() + 1);
     if text.trim().is_empty() {
         return Err(Box::new(
             Diagnostic::error(
@@ -605,45 +643,83 @@ pub fn expand(
     }
     let mut stack = vec![entry.to_string()];
     let mut pending_defines = Some(defines);
-    expand_into(
-        set,
-        entry,
-        &text,
-        &mut stack,
-        &mut pending_defines,
-        &mut out,
-    )?;
+    expand_into(set, entry, text, &mut stack, &mut pending_defines, &mut out)?;
     if let Some(defines) = pending_defines {
         // No `#version` line: put the defines first, naga reports the missing version.
-        let mut with_defines = Expanded {
-            entry: out.entry.clone(),
-            text: String::new(),
-            defines: defines.to_vec(),
-            origins: Vec::new(),
-            line_starts: Vec::new(),
-            includes: 0,
-        };
+        let mut with_defines = Expanded::empty(entry, defines);
         for (name, value) in defines {
-            push_line(
-                &mut with_defines,
-                &format!("#define {name} {value}"),
-                LineOrigin::Define,
-            );
+            push_line(&mut with_defines, &format!("#define {name} {value}"), None);
         }
-        for i in 0..out.origins.len() {
-            let line = out.line_text(i).to_string();
-            push_line(&mut with_defines, &line, out.origins[i].clone());
-        }
+        let (bytes, lines) = (with_defines.text.len(), with_defines.line_count());
+        with_defines.text.push_str(&out.text);
+        with_defines
+            .line_starts
+            .extend(out.line_starts.iter().map(|&s| s + bytes as u32));
+        with_defines.runs.extend(out.runs.iter().map(|r| Run {
+            first: r.first + lines,
+            ..*r
+        }));
+        with_defines.files = out.files;
         return Ok(with_defines);
     }
     Ok(out)
 }
 
-fn push_line(out: &mut Expanded, line: &str, origin: LineOrigin) {
-    out.line_starts.push(out.text.len());
+impl Expanded {
+    fn empty(entry: &str, defines: &[(String, String)]) -> Expanded {
+        Expanded {
+            entry: entry.to_string(),
+            text: String::new(),
+            defines: defines.to_vec(),
+            files: Vec::new(),
+            runs: Vec::new(),
+            line_starts: Vec::new(),
+            includes: 0,
+            code: OnceLock::new(),
+        }
+    }
+
+    /// The index of `file` in [`Expanded::files`], added if it is not there yet.
+    fn file_id(&mut self, file: &str) -> u32 {
+        let id = match self.files.iter().position(|f| f == file) {
+            Some(id) => id,
+            None => {
+                self.files.push(file.to_string());
+                self.files.len() - 1
+            }
+        };
+        id as u32
+    }
+}
+
+/// Appends `line` (and a line end) to the text, from `origin` (a file's index and 1-based
+/// line, or `None` for a line the expansion writes): the last run goes on when the line
+/// follows it, else a new one starts.
+fn push_line(out: &mut Expanded, line: &str, origin: Option<(u32, u32)>) {
+    mark_line(out, out.text.len(), origin);
     out.text.push_str(line);
     out.text.push('\n');
-    out.origins.push(origin);
+}
+
+/// Marks the next line of the expanded text, which starts at byte `start` (its text is pushed
+/// by the caller), in the line map.
+fn mark_line(out: &mut Expanded, start: usize, origin: Option<(u32, u32)>) {
+    let index = out.line_count();
+    // Within u32: a line longer than the expansion bound is refused before it is pushed.
+    out.line_starts.push(start as u32);
+    let goes_on = out.runs.last().is_some_and(|r| match (r.origin, origin) {
+        (Some((file, first)), Some((f, l))) => {
+            f == file && u64::from(l) == u64::from(first) + (index - r.first) as u64
+        }
+        (None, None) => true,
+        _ => false,
+    });
+    if !goes_on {
+        out.runs.push(Run {
+            first: index,
+            origin,
+        });
+    }
 }
 
 fn expand_into(
@@ -655,10 +731,51 @@ fn expand_into(
     out: &mut Expanded,
 ) -> Result<(), Box<Diagnostic>> {
     let mut in_block = false;
-    for (index, line) in text.lines().enumerate() {
-        let line_no = index as u32 + 1;
+    let file_id = out.file_id(file);
+    out.text.reserve(text.len());
+    // The lines of `text` from `copied_from` to the current one: marked in the line map, to
+    // be copied into the expanded text at once (each ends in `\n`, as the expansion's lines do).
+    let mut copied_from: Option<usize> = None;
+    let flush = |out: &mut Expanded, copied_from: &mut Option<usize>, to: usize| {
+        if let Some(from) = copied_from.take() {
+            out.text.push_str(&text[from..to]);
+        }
+    };
+    let mut lines = scan::lines_at(text);
+    let mut line_no = 0u32;
+    let mut follows = false;
+    loop {
+        // Lines that can hold no directive and no comment, ending in `\n`: only marked (a
+        // shader of millions of lines is mostly those). The others, and any line past a bound,
+        // take the way below.
+        while !in_block && let Some(end) = plain_line_end(text.as_bytes(), lines.offset()) {
+            let at = lines.offset();
+            let from = copied_from.unwrap_or(at);
+            if out.text.len() + at - from > scan::MAX_EXPANDED_BYTES
+                || end - at > scan::MAX_EXPANDED_BYTES
+                || out.includes > scan::MAX_INCLUDES
+            {
+                break;
+            }
+            copied_from = Some(from);
+            line_no += 1;
+            let start = out.text.len() + at - from;
+            if follows {
+                // The line after the last one marked, of the same file: its run goes on.
+                out.line_starts.push(start as u32);
+            } else {
+                mark_line(out, start, Some((file_id, line_no)));
+                follows = true;
+            }
+            lines.skip_to(end + 1);
+        }
+        follows = false;
+        let Some((line_start, line)) = lines.next() else {
+            break;
+        };
+        line_no += 1;
         let here = |col_bytes: usize, len: usize| {
-            let start = line_offset(text, line_no) + col_bytes;
+            let start = line_start + col_bytes;
             Location::new(
                 set.display_path(file),
                 line_no,
@@ -666,24 +783,37 @@ fn expand_into(
                 start..start + len,
             )
         };
-        if out.text.len() > scan::MAX_EXPANDED_BYTES || out.includes > scan::MAX_INCLUDES {
+        let expanded_len = out.text.len() + copied_from.map_or(0, |from| line_start - from);
+        if expanded_len > scan::MAX_EXPANDED_BYTES
+            || line.len() > scan::MAX_EXPANDED_BYTES
+            || out.includes > scan::MAX_INCLUDES
+        {
             return Err(Box::new(too_large(set, stack, here(0, line.len()))));
         }
         // Comments blanked, so that an `#include` inside `/* */` is no directive.
         let code = scan::blank_comments(line, &mut in_block);
-        match parse_include(&code) {
+        let include = parse_include(&code);
+        let line_end = line_start + line.len();
+        if include.is_none() && text.as_bytes().get(line_end) == Some(&b'\n') {
+            // A line as it is in the file: marked now, copied with its neighbours.
+            let from = *copied_from.get_or_insert(line_start);
+            mark_line(
+                out,
+                out.text.len() + line_start - from,
+                Some((file_id, line_no)),
+            );
+        } else {
+            flush(out, &mut copied_from, line_start);
+        }
+        match include {
             None => {
-                push_line(
-                    out,
-                    line,
-                    LineOrigin::File {
-                        file: file.to_string(),
-                        line: line_no,
-                    },
-                );
+                if copied_from.is_none() {
+                    push_line(out, line, Some((file_id, line_no)));
+                }
                 if pending_defines.is_some() && code.trim_start().starts_with("#version") {
+                    flush(out, &mut copied_from, line_end + 1);
                     for (name, value) in pending_defines.take().unwrap_or_default() {
-                        push_line(out, &format!("#define {name} {value}"), LineOrigin::Define);
+                        push_line(out, &format!("#define {name} {value}"), None);
                     }
                 }
             }
@@ -750,23 +880,31 @@ fn expand_into(
                     Some(here(include.column, include.path.len() + 2)),
                 )?;
                 stack.push(target.clone());
-                expand_into(set, &target, &included, stack, pending_defines, out)?;
+                expand_into(set, &target, included, stack, pending_defines, out)?;
                 stack.pop();
                 if in_block {
                     // The include's line opens a comment that goes on: so does the expansion.
-                    push_line(
-                        out,
-                        "/*",
-                        LineOrigin::File {
-                            file: file.to_string(),
-                            line: line_no,
-                        },
-                    );
+                    push_line(out, "/*", Some((file_id, line_no)));
                 }
             }
         }
     }
+    flush(out, &mut copied_from, text.len());
     Ok(())
+}
+
+/// The offset of the `\n` that ends the line starting at `at`, if the line has no `#`, `/` or
+/// `\r` (so no directive, comment or `\r\n`).
+fn plain_line_end(bytes: &[u8], at: usize) -> Option<usize> {
+    let mut i = at;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\n' => return Some(i),
+            b'#' | b'/' | b'\r' => return None,
+            _ => i += 1,
+        }
+    }
+    None
 }
 
 /// The error of an expansion past [`scan::MAX_EXPANDED_BYTES`], at the line it passed it on.
@@ -814,6 +952,7 @@ struct Include<'a> {
 
 /// `None` if the line is no include directive; `Some(Err(byte column))` if it is a malformed one.
 fn parse_include(line: &str) -> Option<Result<Include<'_>, usize>> {
+    scan::directive(line)?;
     let trimmed = line.trim_start();
     let indent = line.len() - trimmed.len();
     let rest = trimmed.strip_prefix('#')?;
@@ -865,15 +1004,15 @@ fn resolve(from: &str, include: &str) -> Option<String> {
 }
 
 /// A file of the set as UTF-8, or an error at its first invalid byte.
-fn read_utf8(
-    set: &ShaderSet,
+fn read_utf8<'s>(
+    set: &'s ShaderSet,
     file: &str,
     included_at: Option<Location>,
-) -> Result<String, Box<Diagnostic>> {
+) -> Result<&'s str, Box<Diagnostic>> {
     let bytes = set.file(file).unwrap_or_default();
     match std::str::from_utf8(bytes) {
         Ok(text) => match scan::forbidden_character(text) {
-            None => Ok(text.to_string()),
+            None => Ok(text),
             Some((offset, c)) => Err(Box::new(forbidden(set, file, text, offset, c, included_at))),
         },
         Err(e) => {
@@ -977,7 +1116,93 @@ mod tests {
             (loc.file.as_str(), loc.line, loc.column),
             ("s/main.frag", 3, 1)
         );
-        assert_eq!(e.origin_of_line(2), Some(&LineOrigin::Define));
+        assert_eq!(e.origin_of_line(2), Some(LineOrigin::Define));
+    }
+
+    #[test]
+    fn the_line_map_holds_runs_and_gives_each_line_its_origin() {
+        let s = set(&[
+            (
+                "main.frag",
+                "#version 450\r\nint a;\r\n#include \"lib.glsl\" /* open\n*/ int b;\n\n\nint c;",
+            ),
+            ("lib.glsl", "int l1;\n\n// l3\n"),
+        ]);
+        let defines = vec![("N".to_string(), "2".to_string())];
+        let e = expand(&s, "main.frag", &defines).unwrap();
+        assert_eq!(
+            e.text,
+            "#version 450\n#define N 2\nint a;\nint l1;\n\n// l3\n/*\n*/ int b;\n\n\nint c;\n"
+        );
+        let file = |f: &str, line| {
+            Some(LineOrigin::File {
+                file: f.to_string(),
+                line,
+            })
+        };
+        let origins: Vec<_> = (1..=12).map(|l| e.origin_of_line(l)).collect();
+        assert_eq!(
+            origins,
+            [
+                file("main.frag", 1),
+                Some(LineOrigin::Define),
+                file("main.frag", 2),
+                file("lib.glsl", 1),
+                file("lib.glsl", 2),
+                file("lib.glsl", 3),
+                file("main.frag", 3),
+                file("main.frag", 4),
+                file("main.frag", 5),
+                file("main.frag", 6),
+                file("main.frag", 7),
+                None,
+            ]
+        );
+        // One run per stretch: main 1, the define, main 2, lib 1-3, main 3-7.
+        assert_eq!(e.runs.len(), 5);
+        // The define line is shown at `#version`; `int c` where it is in its file.
+        let at = e.text.find("#define").unwrap();
+        let loc = e.locate(&s, at..at + 7);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/main.frag", 1, 1)
+        );
+        let at = e.text.find("c;").unwrap();
+        let loc = e.locate(&s, at..at + 1);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/main.frag", 7, 5)
+        );
+        assert_eq!(&s.text_lossy("main.frag").unwrap()[loc.range.clone()], "c");
+        // Without `#version`, the defines go first and the map moves down with the text.
+        let s = set(&[
+            ("v.frag", "int a;\n#include \"lib.glsl\"\nint z;\n"),
+            ("lib.glsl", "int l;\n"),
+        ]);
+        let e = expand(&s, "v.frag", &defines).unwrap();
+        assert_eq!(e.text, "#define N 2\nint a;\nint l;\nint z;\n");
+        let origins: Vec<_> = (1..=4).map(|l| e.origin_of_line(l)).collect();
+        assert_eq!(
+            origins,
+            [
+                Some(LineOrigin::Define),
+                file("v.frag", 1),
+                file("lib.glsl", 1),
+                file("v.frag", 3),
+            ]
+        );
+    }
+
+    #[test]
+    fn a_line_longer_than_the_expansion_bound_is_refused_at_it() {
+        let long = format!(
+            "#version 450\nint a;\n{}\n",
+            " ".repeat(scan::MAX_EXPANDED_BYTES + 1)
+        );
+        let s = set(&[("l.frag", long.as_str())]);
+        let d = expand(&s, "l.frag", &[]).unwrap_err();
+        assert_eq!(d.code, "limit");
+        assert_eq!(d.location.unwrap().line, 3);
     }
 
     #[test]
