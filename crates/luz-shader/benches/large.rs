@@ -1,4 +1,5 @@
-//! Large inputs (issue 9): a sum of 100,000 terms and 5,000 small functions, through luz-shader
+//! Large inputs (issue 9): a sum of 100,000 terms, 5,000 small functions and 4,000,000 newlines
+//! inside one expression (hostile review 5, section 7: luz's own scans), through luz-shader
 //! (`check_one`, what `validate` runs per permutation; no external tools), against
 //! `glslangValidator -V` on the same file, measured in the same run so that the ratio is
 //! meaningful on a noisy machine. Before the timings, each input's time is printed stage by
@@ -47,6 +48,15 @@ fn functions(n: usize, distinct: bool) -> String {
     text
 }
 
+/// `vec4(1.0` and `)` with `lines` newlines between them (4 MB for 4,000,000): nothing for naga
+/// to do but count lines, so the time is that of the scans of each line.
+fn newlines(lines: usize) -> String {
+    format!(
+        "{HEAD}void main() {{\n    fragColor = vec4(1.0{});\n}}\n",
+        "\n".repeat(lines)
+    )
+}
+
 struct Input {
     name: &'static str,
     text: String,
@@ -74,6 +84,11 @@ fn inputs() -> Vec<Input> {
             name: "5,000 functions, shared constants",
             text: functions(5_000, false),
             targets: Targets::default(),
+        },
+        Input {
+            name: "4,000,000 newlines in one expression, --targets spirv",
+            text: newlines(4_000_000),
+            targets: spirv_only,
         },
     ]
 }

@@ -743,33 +743,12 @@ fn expand_into(
     };
     let mut lines = scan::lines_at(text);
     let mut line_no = 0u32;
-    let mut follows = false;
     loop {
-        // Lines that can hold no directive and no comment, ending in `\n`: only marked (a
-        // shader of millions of lines is mostly those). The others, and any line past a bound,
-        // take the way below.
-        while !in_block && let Some(end) = plain_line_end(text.as_bytes(), lines.offset()) {
+        if !in_block {
             let at = lines.offset();
-            let from = copied_from.unwrap_or(at);
-            if out.text.len() + at - from > scan::MAX_EXPANDED_BYTES
-                || end - at > scan::MAX_EXPANDED_BYTES
-                || out.includes > scan::MAX_INCLUDES
-            {
-                break;
-            }
-            copied_from = Some(from);
-            line_no += 1;
-            let start = out.text.len() + at - from;
-            if follows {
-                // The line after the last one marked, of the same file: its run goes on.
-                out.line_starts.push(start as u32);
-            } else {
-                mark_line(out, start, Some((file_id, line_no)));
-                follows = true;
-            }
-            lines.skip_to(end + 1);
+            let next = mark_plain_lines(out, text, at, &mut copied_from, (file_id, &mut line_no));
+            lines.skip_to(next);
         }
-        follows = false;
         let Some((line_start, line)) = lines.next() else {
             break;
         };
@@ -893,18 +872,50 @@ fn expand_into(
     Ok(())
 }
 
-/// The offset of the `\n` that ends the line starting at `at`, if the line has no `#`, `/` or
-/// `\r` (so no directive, comment or `\r\n`).
-fn plain_line_end(bytes: &[u8], at: usize) -> Option<usize> {
-    let mut i = at;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'\n' => return Some(i),
-            b'#' | b'/' | b'\r' => return None,
+/// Marks the lines of `text` from `at` on that can hold no directive and no comment (no `#`,
+/// `/` or `\r`) and end in `\n`, while they are within the expansion's bounds: a shader of
+/// millions of lines is mostly those, and they are copied later with their neighbours (from
+/// `copied_from`). `line` is the file's index and its last line marked. Returns where the
+/// first other line starts; that one takes the way of every line.
+fn mark_plain_lines(
+    out: &mut Expanded,
+    text: &str,
+    at: usize,
+    copied_from: &mut Option<usize>,
+    (file_id, line_no): (u32, &mut u32),
+) -> usize {
+    if out.includes > scan::MAX_INCLUDES {
+        return at;
+    }
+    let b = text.as_bytes();
+    let from = copied_from.unwrap_or(at);
+    // A line starting at `p` is at `out.text.len() + p - from` in the expansion, within the
+    // bound while `p <= last_start`.
+    let last_start = (scan::MAX_EXPANDED_BYTES + from).saturating_sub(out.text.len());
+    let (mut p, mut i) = (at, at);
+    while p <= last_start && i < b.len() {
+        match b[i] {
+            b'\n' if i - p > scan::MAX_EXPANDED_BYTES => break,
+            b'\n' => {
+                let start = out.text.len() + p - from;
+                *line_no += 1;
+                if p == at {
+                    mark_line(out, start, Some((file_id, *line_no)));
+                } else {
+                    // The line after the one marked before it, of the same file: its run goes on.
+                    out.line_starts.push(start as u32);
+                }
+                i += 1;
+                p = i;
+            }
+            b'#' | b'/' | b'\r' => break,
             _ => i += 1,
         }
     }
-    None
+    if p > at {
+        *copied_from = Some(from);
+    }
+    p
 }
 
 /// The error of an expansion past [`scan::MAX_EXPANDED_BYTES`], at the line it passed it on.
