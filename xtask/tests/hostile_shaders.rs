@@ -1103,3 +1103,30 @@ fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
         "{text}"
     );
 }
+
+/// Session 5's hostile review: a million empty `{}` (2 MB, which glslangValidator takes in
+/// 0.4 s and 43 MB) took 4.2 s and 1.07 GB, naga's SPIR-V writer and reader holding several
+/// hundred bytes a block. Past 100,000 blocks a shader is refused with `limit`, at `main`,
+/// before any writer runs; at the bound it validates.
+#[test]
+fn a_shader_past_the_block_bound_is_refused_before_naga_writes_it() {
+    let head = "#version 450\nlayout(location = 0) out vec4 o;\n";
+    let blocks = |n: usize| {
+        format!(
+            "{head}void main() {{\n    {}\n    o = vec4(1.0);\n}}\n",
+            "{}".repeat(n)
+        )
+    };
+    let (code, places, d) = diagnose("s.frag", &blocks(100_001), &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("limit".into(), 3, 6)], "{d:?}");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("past luz's limit of 100000"),
+        "{d:?}"
+    );
+    let (code, places, d) = diagnose("s.frag", &blocks(100_000), &["--external", "off"]);
+    assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
+}

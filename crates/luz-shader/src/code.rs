@@ -189,7 +189,8 @@ impl Code {
             Code::Limit => {
                 "The shader passes one of the bounds luz states (docs/robustness.md): its \
                  expansion is larger than 4 MiB or resolves more than 10,000 includes, brackets nest deeper than 256, one statement \
-                 has more than 200,000 operands, or expanding its macros adds more than 2^20 tokens. \
+                 has more than 200,000 operands, expanding its macros adds more than 2^20 tokens, \
+                 or it has more than 100,000 blocks ({}, if, loops, switch). \
                  They keep a hostile input from exhausting the stack, the memory or the time of \
                  a run; split the shader or guard its includes."
             }

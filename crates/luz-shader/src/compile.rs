@@ -348,6 +348,18 @@ fn compile_unguarded(
     let mut unexpressible: Vec<&str> = Vec::new();
     // How deeply the module nests: naga's text writers indent each level.
     let nesting = crate::nesting::of(&module);
+    if nesting.blocks > crate::nesting::MAX_BLOCKS {
+        let d = Diagnostic::error(
+            Code::Limit,
+            format!(
+                "this shader has {} blocks (each `{{}}`, `if`, loop and `switch`), past luz's limit of {}: naga's writers hold several hundred bytes for each block",
+                nesting.blocks,
+                crate::nesting::MAX_BLOCKS
+            ),
+        )
+        .at(expanded.best_place(set));
+        return Err(with_source(Failure::many(vec![d])));
+    }
     // Where a global is declared in the user's file: its span on naga's GLSL path; the module
     // of a glslang path holds SPIR-V spans, so there it is the line that chose the path.
     let place_global = |h: naga::Handle<naga::GlobalVariable>, d: Diagnostic| match front {
