@@ -1106,7 +1106,8 @@ fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
 
 /// Session 5's hostile review: a million empty `{}` (2 MB, which glslangValidator takes in
 /// 0.4 s and 43 MB) took 4.2 s and 1.07 GB, naga's SPIR-V writer and reader holding several
-/// hundred bytes a block. Past 100,000 blocks a shader is refused with `limit`, at `main`,
+/// hundred bytes a block. Past 100,000 braces a shader is refused with `limit` at the brace,
+/// before naga reads it, and past 100,000 blocks (`if`s without braces counted) at `main`,
 /// before any writer runs; at the bound it validates.
 #[test]
 fn a_shader_past_the_block_bound_is_refused_before_naga_writes_it() {
@@ -1117,9 +1118,26 @@ fn a_shader_past_the_block_bound_is_refused_before_naga_writes_it() {
             "{}".repeat(n)
         )
     };
-    let (code, places, d) = diagnose("s.frag", &blocks(100_001), &["--external", "off"]);
+    // `main`'s own brace and 100,000 more: refused at the last, before naga reads it.
+    let (code, places, d) = diagnose("s.frag", &blocks(100_000), &["--external", "off"]);
     assert_eq!(code, Some(1));
-    assert_eq!(places, [("limit".into(), 3, 6)], "{d:?}");
+    let column = 5 + 2 * (100_000 - 1);
+    assert_eq!(places, [("limit".into(), 4, column)], "{d:?}");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("limit of 100000 braces"),
+        "{d:?}"
+    );
+    // `if`s without braces are blocks too: counted on naga's IR, refused at `main`.
+    let ifs = format!(
+        "{head}layout(location = 0) in float v;\nvoid main() {{\n    float x = 0.0;\n{}    o = vec4(x);\n}}\n",
+        "    if (v > 0.0) x += 1.0;\n".repeat(100_001)
+    );
+    let (code, places, d) = diagnose("s.frag", &ifs, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("limit".into(), 4, 6)], "{d:?}");
     assert!(
         d[0]["message"]
             .as_str()
@@ -1127,6 +1145,6 @@ fn a_shader_past_the_block_bound_is_refused_before_naga_writes_it() {
             .contains("past luz's limit of 100000"),
         "{d:?}"
     );
-    let (code, places, d) = diagnose("s.frag", &blocks(100_000), &["--external", "off"]);
+    let (code, places, d) = diagnose("s.frag", &blocks(99_999), &["--external", "off"]);
     assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
 }

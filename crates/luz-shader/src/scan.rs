@@ -278,7 +278,15 @@ pub enum Excess {
     Nesting,
     /// One statement has more than [`MAX_OPERANDS`] operands.
     Operands,
+    /// The code opens more than [`MAX_BRACES`] braces.
+    Braces,
 }
+
+/// The most `{` a shader may open: each block of a function is one, and naga holds several
+/// hundred bytes a block (a million empty `{}` took 1.07 GB to write as SPIR-V and read back;
+/// refused here, before naga's front end, it costs a scan). The same bound as
+/// [`crate::nesting::MAX_BLOCKS`], which also counts the `if`s and loops written without braces.
+pub const MAX_BRACES: usize = 100_000;
 
 /// The first place (0-based line, byte column) where the lines of `code` (a [`code_text`]:
 /// comments blanked; directives are skipped) pass `max_nesting` levels of `(`, `[`, `{`, or `max_operands`
@@ -290,6 +298,7 @@ pub fn excess(
 ) -> Option<(Excess, (usize, usize))> {
     let mut depth = 0usize;
     let mut operands = 0usize;
+    let mut braces = 0usize;
     for (n, line) in nonblank_lines(code) {
         if directive(line).is_some() {
             continue;
@@ -303,6 +312,10 @@ pub fn excess(
                     }
                     if t == "{" {
                         operands = 0;
+                        braces += 1;
+                        if braces > MAX_BRACES {
+                            return Some((Excess::Braces, (n, col)));
+                        }
                     }
                 }
                 ")" | "]" | "}" => {

@@ -530,6 +530,15 @@ impl Expanded {
                     place,
                 );
             }
+            Some((scan::Excess::Braces, place)) => {
+                return refuse(
+                    format!(
+                        "this shader opens more than luz's limit of {} braces here (naga holds several hundred bytes for each block): split it",
+                        scan::MAX_BRACES
+                    ),
+                    place,
+                );
+            }
             None => {}
         }
         if let Some(line) = scan::macro_bomb(code, scan::MAX_MACRO_TOKENS) {
