@@ -903,7 +903,7 @@ fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
     assert!(
         message.starts_with("WGSL cannot express")
             && message.contains(
-                "`u.arr` is at offset 16 in the shader, but the WGSL naga writes has it at 8"
+                "`u.arr` is at offset 16 in naga's module of the shader, but the WGSL naga writes has it at 8"
             ),
         "{message}"
     );
@@ -929,7 +929,7 @@ fn a_layout_the_wgsl_changes_is_named_for_every_buffer_even_where_wgsl_allows_it
     let message = d[0]["message"].as_str().unwrap();
     assert!(
         message
-            .contains("`b.w` is at offset 16 in the shader, but the WGSL naga writes has it at 12"),
+            .contains("`b.w` is at offset 16 in naga's module of the shader, but the WGSL naga writes has it at 12"),
         "{message}"
     );
     assert!(
@@ -1147,4 +1147,20 @@ fn a_shader_past_the_block_bound_is_refused_before_naga_writes_it() {
     );
     let (code, places, d) = diagnose("s.frag", &blocks(99_999), &["--external", "off"]);
     assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
+}
+
+/// Session 6's hostile review: a diagnostic without a span of naga's was shown at `#version`
+/// (1:1) when `main` was on the line after `void`; it is shown at `main`.
+#[test]
+fn a_place_less_diagnostic_finds_main_on_a_line_of_its_own() {
+    let text = format!(
+        "{HEAD}void\nmain() {{\n    double d = double(fragColor.x);\n    fragColor = vec4(float(d * 2.0));\n}}\n"
+    );
+    let (code, places, d) = diagnose(
+        "s.frag",
+        &text,
+        &["--external", "off", "--targets", "spirv,glsl"],
+    );
+    assert_eq!(code, Some(1));
+    assert_eq!(places, [("target-unsupported".into(), 4, 1)], "{d:?}");
 }

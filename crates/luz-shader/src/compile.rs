@@ -968,9 +968,16 @@ pub fn lost_layouts(
             lw: &lw,
         };
         if let Some(diff) = sides.first_difference(g.ty, w.ty, &root) {
+            // naga lays a push-constant block out by std140, where Vulkan GLSL's default is
+            // std430: then it is naga's module that differs from the shader, not the WGSL.
+            let push = if matches!(g.space, Space::Immediate) {
+                " (a push-constant block is std430 unless it says otherwise, and naga lays it out by std140: with the Khronos tools, `layout-mismatch` says which layout glslangValidator gives it)"
+            } else {
+                ""
+            };
             out.push((
                 h,
-                format!("naga's WGSL writer does not keep the layout of {shown}: {diff}"),
+                format!("naga's WGSL writer does not keep the layout of {shown}: {diff}{push}"),
             ));
         }
     }
@@ -996,7 +1003,7 @@ impl Sides<'_> {
         path: &str,
     ) -> Option<String> {
         use naga::TypeInner as T;
-        const IN_WGSL: &str = "in the shader, but the WGSL naga writes has";
+        const IN_WGSL: &str = "in naga's module of the shader, but the WGSL naga writes has";
         match (&self.original.types[a].inner, &self.written.types[b].inner) {
             (T::Struct { members: ma, .. }, T::Struct { members: mb, .. })
                 if ma.len() == mb.len() =>

@@ -258,11 +258,11 @@ impl Shown {
         while start < text.len() {
             let end = text[start..].find('\n').map_or(text.len(), |i| start + i);
             if end - start > SHOWN_LINE_BYTES {
+                // The first anchor on the line: the primary location comes first.
                 let anchor = anchors
                     .iter()
                     .copied()
-                    .filter(|&a| a >= start && a <= end)
-                    .min()
+                    .find(|&a| a >= start && a <= end)
                     .unwrap_or(start);
                 let keep_start = floor(anchor.saturating_sub(SHOWN_LINE_BYTES / 2).max(start));
                 let keep_end = floor((keep_start + SHOWN_LINE_BYTES).min(end));
@@ -408,6 +408,11 @@ mod shown_tests {
         assert_eq!(&shown.text[shown.map(last)..shown.map(last) + 4], "last");
         assert_eq!(shown.unmap(shown.map(last)), last);
         assert_eq!(shown.map(0), 0);
+        // The window is around the first anchor given (the primary location), not the
+        // leftmost (session 6's hostile review: a label before it moved the window away).
+        let y = text.rfind('b').unwrap();
+        let shown = Shown::of(&text, &[y, x]);
+        assert_eq!(shown.unmap(shown.map(y)), y);
         // Short lines are shown whole.
         assert_eq!(Shown::of("a\nb\n", &[0]).text, "a\nb\n");
     }

@@ -299,8 +299,32 @@ pub fn excess(
     let mut depth = 0usize;
     let mut operands = 0usize;
     let mut braces = 0usize;
+    // Inside `#if 0` (to its `#else`, `#elif` or `#endif`) the code is dropped by the
+    // preprocessor: it is not counted. `skipping` is the `#if` depth of the region, nested
+    // `#if`s inside it counted so that their `#endif` does not end it.
+    let mut skipping: Option<usize> = None;
+    let mut if_depth = 0usize;
     for (n, line) in nonblank_lines(code) {
-        if directive(line).is_some() {
+        if let Some((name, rest)) = directive(line) {
+            match name {
+                "if" | "ifdef" | "ifndef" => {
+                    if_depth += 1;
+                    if skipping.is_none() && name == "if" && rest.trim() == "0" {
+                        skipping = Some(if_depth);
+                    }
+                }
+                "else" | "elif" if skipping == Some(if_depth) => skipping = None,
+                "endif" => {
+                    if skipping == Some(if_depth) {
+                        skipping = None;
+                    }
+                    if_depth = if_depth.saturating_sub(1);
+                }
+                _ => {}
+            }
+            continue;
+        }
+        if skipping.is_some() {
             continue;
         }
         for (col, t) in token_iter(line) {
@@ -614,6 +638,12 @@ mod tests {
         assert_eq!(excess(&lines, 2, 4), None);
         assert_eq!(excess(&lines, 1, 4), Some((Excess::Nesting, (1, 11))));
         assert_eq!(excess(&lines, 2, 3), Some((Excess::Operands, (1, 16))));
+        // What `#if 0` drops is not counted (session 6's hostile review: braces and brackets
+        // in it were); a nested `#if` inside does not end the region, its `#else` does.
+        let dropped =
+            code_text("#if 0\n((((\n#ifdef X\n#endif\n((((\n#else\n(a);\n#endif\n((b));\n");
+        assert_eq!(excess(&dropped, 2, 4), None);
+        assert_eq!(excess(&dropped, 1, 4), Some((Excess::Nesting, (8, 1))));
     }
 
     #[test]

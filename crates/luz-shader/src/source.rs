@@ -489,7 +489,9 @@ impl Expanded {
             }
             line_start += line.len();
         }
-        Location::new(set.display_path(&self.entry), 1, 1, 0..0)
+        // `void` and `main` on lines of their own.
+        self.find_token(set, |t| t == "main")
+            .unwrap_or_else(|| Location::new(set.display_path(&self.entry), 1, 1, 0..0))
     }
 
     /// The light defines (of `names`) that the shader's own files set unconditionally, with
