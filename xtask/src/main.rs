@@ -34,6 +34,9 @@ enum Command {
     Validate(validate::Args),
     /// Render a scene headless on wgpu (or with the f64 reference) to a PNG or EXR.
     Render(render::Args),
+    /// Render a scene on every backend the machine has (Vulkan, GL), an image each
+    /// (`<out>.<backend>.png`), and compare them: `render --backend all`.
+    Backends(render::Args),
     /// Time every quality tier of every scene and measure its error against the f64 reference:
     /// a table, tradeoff.json, tradeoff.md and charts (docs/tradeoff.md).
     Tradeoff(tradeoff::Args),
@@ -146,6 +149,15 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Validate(args) => validate::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Backends(mut args) => match args.backend {
+            None | Some(render::BackendChoice::All) => {
+                args.backend = Some(render::BackendChoice::All);
+                render::run(&args)
+            }
+            Some(_) => Err(Failure::usage(
+                "`backends` renders on every backend; for one, use `cargo xtask render --backend vulkan|gl`",
+            )),
+        },
         Command::Tradeoff(args) => tradeoff::run(&args),
         Command::Probe(args) => probe::run(&args),
         Command::Ci => ci::run(),

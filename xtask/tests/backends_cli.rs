@@ -182,13 +182,11 @@ fn all_writes_an_image_per_backend_and_compares_them() {
     // The two drivers are one rasterizer (llvmpipe): the images agree within 1 LSB.
     assert!(max <= 1, "{c}");
 
-    // The human form says the same in words.
+    // The human form says the same in words; `cargo xtask backends` is `render --backend all`.
     let out = xtask_with_backend_env(
         None,
         &[
-            "render",
-            "--backend",
-            "all",
+            "backends",
             "--width",
             "160",
             "--height",
