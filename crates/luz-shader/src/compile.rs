@@ -776,11 +776,16 @@ pub const MAX_SPIRV_READ_BACK_COST: u64 = 1_000_000;
 
 /// The warning of a SPIR-V read-back skipped for the size of the module.
 fn read_back_skipped(cost: u64) -> Diagnostic {
+    skipped_read_back(format!(
+        "its SPIR-V front end gives every function an expression for each module-scope constant and global, and this shader's functions × (constants + globals) are {cost}, past luz's limit of {MAX_SPIRV_READ_BACK_COST} (time and memory grow with that product: many functions with distinct constants)"
+    ))
+}
+
+/// The `read-back-skipped` warning, saying `why`.
+fn skipped_read_back(why: String) -> Diagnostic {
     let mut d = Diagnostic::error(
         Code::ReadBackSkipped,
-        format!(
-            "the SPIR-V of this shader was not read back by naga: its SPIR-V front end gives every function an expression for each module-scope constant and global, and this shader's functions × (constants + globals) are {cost}, past luz's limit of {MAX_SPIRV_READ_BACK_COST} (time and memory grow with that product: many functions with distinct constants)"
-        ),
+        format!("the SPIR-V of this shader was not read back by naga: {why}"),
     )
     .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
     d.severity = crate::diagnostic::Severity::Warning;
@@ -796,16 +801,10 @@ pub const MAX_SPIRV_READ_BACK_NESTING: u64 = 100_000_000;
 
 /// The warning of a SPIR-V read-back skipped for the nesting of the module.
 fn read_back_skipped_for_nesting(nesting: &crate::nesting::Nesting) -> Diagnostic {
-    let mut d = Diagnostic::error(
-        Code::ReadBackSkipped,
-        format!(
-            "the SPIR-V of this shader was not read back by naga: its SPIR-V front end walks up the enclosing blocks for each value a nested block uses, and this shader's {} statements nest up to {} levels (a sum of depths of {}, past luz's limit of {MAX_SPIRV_READ_BACK_NESTING}: a long `else if` or `?:` chain)",
-            nesting.statements, nesting.max_depth, nesting.depth_sum
-        ),
-    )
-    .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
-    d.severity = crate::diagnostic::Severity::Warning;
-    d
+    skipped_read_back(format!(
+        "its SPIR-V front end walks up the enclosing blocks for each value a nested block uses, and this shader's {} statements nest up to {} levels (a sum of depths of {}, past luz's limit of {MAX_SPIRV_READ_BACK_NESTING}: a long `else if` or `?:` chain)",
+        nesting.statements, nesting.max_depth, nesting.depth_sum
+    ))
 }
 
 /// A target that cannot express a shader (not an invalid shader).

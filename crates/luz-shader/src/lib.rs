@@ -114,6 +114,9 @@ pub struct Outcome {
     pub sources: SourceDb,
     /// Whether naga accepted it (kept when [`Outcome::slimmed`] drops the compiled code).
     pub accepted: bool,
+    /// Whether the Khronos tools gave their opinion on naga's rejection of it (a note on each
+    /// of naga's diagnostics).
+    pub second_opinion: bool,
 }
 
 impl Outcome {
@@ -189,12 +192,13 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
                 diagnostics,
                 sources: SourceDb::default(),
                 accepted: true,
+                second_opinion: false,
             }
         }
         Err(mut failure) => {
-            if let Some(expanded) = &failure.expanded {
-                second_opinion(planned.stage, expanded, tools, &mut failure.diagnostics);
-            }
+            let asked = failure.expanded.as_ref().is_some_and(|expanded| {
+                second_opinion(planned.stage, expanded, tools, &mut failure.diagnostics)
+            });
             Outcome {
                 stage: planned.stage,
                 permutation: planned.permutation.clone(),
@@ -203,13 +207,14 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
                 diagnostics: failure.diagnostics,
                 sources: failure.sources,
                 accepted: false,
+                second_opinion: asked,
             }
         }
     }
 }
 
 /// The codes of naga's own rejections, on which glslangValidator's opinion is asked.
-pub(crate) const NAGA_REJECTIONS: &[Code] = &[
+const NAGA_REJECTIONS: &[Code] = &[
     Code::Glsl,
     Code::Validate,
     Code::WgslOut,
@@ -225,23 +230,24 @@ pub(crate) const NAGA_REJECTIONS: &[Code] = &[
 /// that a user can tell a real error from a limitation of naga: each of naga's diagnostics gets
 /// a note saying whether the Khronos tools agree ([`SecondOpinion::note`]). Not asked for what
 /// luz refused before naga (a bound, an include), which glslang would not be given. A tool that
-/// cannot be run, crashes or hangs adds a `tool` diagnostic instead.
+/// cannot be run, crashes or hangs adds a `tool` diagnostic instead. Whether the tools gave
+/// their opinion.
 fn second_opinion(
     stage: Stage,
     expanded: &source::Expanded,
     tools: &ExternalTools,
     diagnostics: &mut Vec<Diagnostic>,
-) {
+) -> bool {
     if diagnostics.is_empty()
         || opengl::is_opengl(expanded)
         || !diagnostics
             .iter()
             .all(|d| NAGA_REJECTIONS.contains(&d.code))
     {
-        return;
+        return false;
     }
     let opinion = match tools.second_opinion(stage, expanded) {
-        None => return,
+        None => return false,
         Some(Ok(opinion)) => opinion,
         // A tool that crashed or hung: no verdict, and a failure of the tool (exit 2).
         Some(Err(tool)) => {
@@ -256,7 +262,7 @@ fn second_opinion(
                 None => tool,
             };
             diagnostics.push(tool);
-            return;
+            return false;
         }
     };
     let accepts = opinion != SecondOpinion::GlslangRejects;
@@ -277,6 +283,7 @@ fn second_opinion(
             d.notes.push(VULKAN_BY_VERSION.to_string());
         }
     }
+    true
 }
 
 /// The help note for a `#version 440`–`460` shader that declares loose uniforms.

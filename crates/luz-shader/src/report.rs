@@ -197,18 +197,8 @@ impl Report {
         } else {
             // The tools also give their opinion on what naga rejected (a note on each of its
             // diagnostics), which the count of the accepted ones alone would hide.
-            let rejected = self
-                .outcomes
-                .iter()
-                .filter(|o| {
-                    !o.accepted
-                        && !o.diagnostics.is_empty()
-                        && o.diagnostics
-                            .iter()
-                            .all(|d| crate::NAGA_REJECTIONS.contains(&d.code))
-                })
-                .count();
-            let asked = if rejected == 0 || !self.external.contains(&"glslangValidator") {
+            let rejected = self.outcomes.iter().filter(|o| o.second_opinion).count();
+            let asked = if rejected == 0 {
                 String::new()
             } else {
                 format!(", and asked about the {rejected} it rejected")
