@@ -363,10 +363,7 @@ fn compile_unguarded(
     // Where a global is declared in the user's file: its span on naga's GLSL path; the module
     // of a glslang path holds SPIR-V spans, so there it is the line that chose the path.
     let place_global = |h: naga::Handle<naga::GlobalVariable>, d: Diagnostic| match front {
-        None => match module.global_variables.get_span(h).to_range() {
-            Some(range) => d.at(expanded.locate(set, range)),
-            None => d.at(expanded.best_place(set)),
-        },
+        None => d.at(declaration(set, &expanded, &module, Some(h))),
         Some(front) => crate::glslang_front::at_path_line(set, &expanded, front, d),
     };
     let wgsl = if targets.wgsl {
@@ -845,6 +842,20 @@ fn too_much_text(nesting: &crate::nesting::Nesting) -> Option<String> {
             crate::nesting::MAX_EMITTED_INDENTATION >> 20
         )
     })
+}
+
+/// Where global `h` of a module naga's GLSL front end read from `expanded` is declared (its
+/// span), or `main` when it has none (or there is no global).
+pub(crate) fn declaration(
+    set: &ShaderSet,
+    expanded: &Expanded,
+    module: &naga::Module,
+    h: Option<naga::Handle<naga::GlobalVariable>>,
+) -> Location {
+    match h.and_then(|h| module.global_variables.get_span(h).to_range()) {
+        Some(range) => expanded.locate(set, range),
+        None => expanded.best_place(set),
+    }
 }
 
 /// Read-back: the emitted WGSL through naga's WGSL front end and the validator again. Its

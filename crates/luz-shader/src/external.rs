@@ -250,12 +250,12 @@ fn layout_mismatches(
                     binding,
                 } => g.binding == Some(naga::ResourceBinding { group, binding }),
             });
-        let range =
-            declared.and_then(|(h, _)| compiled.module.global_variables.get_span(h).to_range());
-        d = d.at(match range {
-            Some(range) => compiled.expanded.locate(set, range),
-            None => compiled.expanded.best_place(set),
-        });
+        d = d.at(crate::compile::declaration(
+            set,
+            &compiled.expanded,
+            &compiled.module,
+            declared.map(|(h, _)| h),
+        ));
         out.push(d);
     }
     out
