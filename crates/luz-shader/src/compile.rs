@@ -531,14 +531,16 @@ fn parse_glsl(set: &ShaderSet, stage: Stage, expanded: &Expanded) -> Result<naga
         })
 }
 
-/// naga's follow-on error after a 64-bit literal: its suffix (`l`, `lf`, `ul`, …) read as an
-/// unknown name.
+/// The suffixes of 64-bit literals (`1ul`, `1.0lf`), which naga's preprocessor refuses.
+const LITERAL_64_SUFFIXES: [&str; 8] = ["l", "L", "lf", "LF", "ul", "UL", "uL", "Ul"];
+
+/// naga's follow-on error after a 64-bit literal: its suffix (`l`, `lf`, `ul`, …, or the `u`
+/// of one) read as an unknown name.
 fn is_literal_suffix_error(message: &str) -> bool {
     message
         .strip_prefix("Unknown variable: ")
-        .is_some_and(|name| {
-            ["l", "L", "lf", "LF", "ul", "UL", "uL", "Ul", "u", "U"].contains(&name.trim())
-        })
+        .map(str::trim)
+        .is_some_and(|name| LITERAL_64_SUFFIXES.contains(&name) || name.eq_ignore_ascii_case("u"))
 }
 
 /// A front-end error naga gives no span: a 64-bit literal (which naga's preprocessor refuses)
@@ -549,9 +551,7 @@ fn place_without_span(set: &ShaderSet, expanded: &Expanded, mut d: Diagnostic) -
             .to_string();
         let is_64_bit = |t: &str| {
             t.starts_with(|c: char| c.is_ascii_digit())
-                && ["l", "L", "lf", "LF", "ul", "UL", "uL", "Ul"]
-                    .iter()
-                    .any(|s| t.ends_with(s))
+                && LITERAL_64_SUFFIXES.iter().any(|s| t.ends_with(s))
         };
         if let Some(location) = expanded.find_token(set, is_64_bit) {
             return d.at(location);
