@@ -286,7 +286,7 @@ pub enum Excess {
 /// hundred bytes a block (a million empty `{}` took 1.07 GB to write as SPIR-V and read back;
 /// refused here, before naga's front end, it costs a scan). The same bound as
 /// [`crate::nesting::MAX_BLOCKS`], which also counts the `if`s and loops written without braces.
-pub const MAX_BRACES: usize = 100_000;
+pub const MAX_BRACES: usize = crate::nesting::MAX_BLOCKS as usize;
 
 /// The first place (0-based line, byte column) where the lines of `code` (a [`code_text`]:
 /// comments blanked; directives are skipped) pass `max_nesting` levels of `(`, `[`, `{`, or `max_operands`
