@@ -101,7 +101,7 @@ fn refused(e: &clap::Error, args: &[OsString]) -> ExitCode {
             let paths = luz_shader::SarifPaths::new(&cwd, &cwd);
             println!(
                 "{}",
-                luz_shader::sarif::failure_log(&message, i32::from(code), &paths)
+                luz_shader::report::sarif::failure_log(&message, i32::from(code), &paths)
             );
         }
         _ => {}

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use clap::ValueEnum;
-use luz_shader::report::permutation_json;
-use luz_shader::sarif;
+use luz_shader::report::json::permutation_json;
+use luz_shader::report::sarif;
 use luz_shader::snapshot::{self, SNAPSHOT_DIR, SNAPSHOT_PERMUTATIONS};
 use luz_shader::{
     DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Outcome, Planned, Report,
@@ -128,7 +128,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     };
     let tools = ExternalTools::find(mode).map_err(Failure::usage)?;
     // OpenGL GLSL needs glslangValidator as its front end, whatever --external says.
-    luz_shader::opengl::require_glslang(&set).map_err(Failure::usage)?;
+    luz_shader::front::require_glslang(&set).map_err(Failure::usage)?;
 
     let bar = progress::bar(planned.len() as u64, "validating");
     // Each permutation's files are written as soon as it is checked (the first failure is

@@ -442,3 +442,368 @@ fn the_vendored_naga_is_the_published_one_and_its_patch() {
         String::from_utf8_lossy(&out.stdout)
     );
 }
+
+/// A crate's modules (one a file: `a/b.rs` and `a/b/mod.rs` are `a::b`, `lib.rs` or `main.rs`
+/// the root) and the code of each outside its tests (from the first `#[cfg(test)]` on).
+fn modules_of(src: &Path) -> BTreeMap<Vec<String>, String> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![src.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
+                continue;
+            }
+            let rel = path.strip_prefix(src).unwrap();
+            let mut parts: Vec<String> = rel
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect();
+            let file = parts.pop().unwrap();
+            let stem = file.trim_end_matches(".rs");
+            if parts.is_empty() && matches!(stem, "lib" | "main") {
+                // the root
+            } else if stem != "mod" {
+                parts.push(stem.to_string());
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let code = text
+                .split("\n#[cfg(test)]")
+                .next()
+                .unwrap_or_default()
+                .lines()
+                .map(|l| l.split("//").next().unwrap_or_default())
+                .collect::<Vec<_>>()
+                .join("\n");
+            out.insert(parts, code);
+        }
+    }
+    out
+}
+
+/// The paths a module's code names: each `crate::…`, `super::…` and `self::…` path, and each
+/// `use` of a child module by its name, as module paths from the root (the items at their
+/// ends included: the caller keeps the longest prefix that is a module).
+fn named_paths(module: &[String], code: &str, children: &BTreeSet<String>) -> Vec<Vec<String>> {
+    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    // `use a::{b, c::d}` becomes `a::b` and `a::c::d`.
+    fn flatten(prefix: &str, tree: &str, out: &mut Vec<String>) {
+        let tree = tree.trim();
+        match tree.find('{') {
+            Some(open) if tree.ends_with('}') => {
+                let head = format!("{prefix}{}", &tree[..open]);
+                let inner = &tree[open + 1..tree.len() - 1];
+                let (mut depth, mut start) = (0, 0);
+                for (i, c) in inner.char_indices() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' => depth -= 1,
+                        ',' if depth == 0 => {
+                            flatten(&head, &inner[start..i], out);
+                            start = i + 1;
+                        }
+                        _ => {}
+                    }
+                }
+                flatten(&head, &inner[start..], out);
+            }
+            _ if !tree.is_empty() => out.push(format!("{prefix}{tree}")),
+            _ => {}
+        }
+    }
+    let mut paths = Vec::new();
+    for statement in code.split(';') {
+        let s = statement.trim();
+        let s = s
+            .strip_prefix("pub(crate) ")
+            .or(s.strip_prefix("pub "))
+            .unwrap_or(s);
+        if let Some(tree) = s.strip_prefix("use ") {
+            let tree: String = tree.split_whitespace().collect();
+            flatten("", &tree, &mut paths);
+        }
+    }
+    // Paths in code, outside `use`.
+    for (i, _) in code.match_indices("crate::") {
+        if i > 0 && code[..i].ends_with(is_ident) {
+            continue;
+        }
+        let rest = &code[i..];
+        let end = rest
+            .find(|c: char| !(is_ident(c) || c == ':'))
+            .unwrap_or(rest.len());
+        paths.push(rest[..end].to_string());
+    }
+    paths
+        .into_iter()
+        .filter_map(|p| {
+            let mut parts: Vec<&str> = p.split("::").filter(|s| !s.is_empty()).collect();
+            let mut from: Vec<String> = match parts.first().copied() {
+                Some("crate") => Vec::new(),
+                Some("super") => module[..module.len().saturating_sub(1)].to_vec(),
+                Some("self") => module.to_vec(),
+                Some(first) if children.contains(first) => {
+                    let mut m = module.to_vec();
+                    m.push(first.to_string());
+                    parts.remove(0);
+                    m
+                }
+                _ => return None,
+            };
+            if matches!(parts.first().copied(), Some("crate" | "super" | "self")) {
+                parts.remove(0);
+            }
+            from.extend(parts.iter().map(|s| s.to_string()));
+            Some(from)
+        })
+        .collect()
+}
+
+/// The import graph of a crate's modules: an edge from each module to each other module whose
+/// items it names (the longest prefix of a named path that is a module).
+fn module_graph(src: &Path) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+    let modules = modules_of(src);
+    let mut graph = BTreeMap::new();
+    for (module, code) in &modules {
+        let children: BTreeSet<String> = modules
+            .keys()
+            .filter(|m| m.len() == module.len() + 1 && m.starts_with(module))
+            .map(|m| m.last().unwrap().clone())
+            .collect();
+        let mut edges = BTreeSet::new();
+        for path in named_paths(module, code, &children) {
+            let target = (0..=path.len())
+                .rev()
+                .map(|n| path[..n].to_vec())
+                .find(|prefix| modules.contains_key(prefix))
+                .unwrap_or_default();
+            if &target != module {
+                edges.insert(target);
+            }
+        }
+        graph.insert(module.clone(), edges);
+    }
+    graph
+}
+
+/// A cycle of the graph, as the modules along it, if there is one.
+fn a_cycle(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<String>> {
+    fn visit(
+        node: &Vec<String>,
+        graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
+        done: &mut BTreeSet<Vec<String>>,
+        path: &mut Vec<Vec<String>>,
+    ) -> Option<Vec<String>> {
+        if let Some(at) = path.iter().position(|n| n == node) {
+            let name = |m: &Vec<String>| {
+                if m.is_empty() {
+                    "crate".to_string()
+                } else {
+                    m.join("::")
+                }
+            };
+            let mut cycle: Vec<String> = path[at..].iter().map(name).collect();
+            cycle.push(name(node));
+            return Some(cycle);
+        }
+        if done.contains(node) {
+            return None;
+        }
+        path.push(node.clone());
+        for next in graph.get(node).into_iter().flatten() {
+            if let Some(cycle) = visit(next, graph, done, path) {
+                return Some(cycle);
+            }
+        }
+        path.pop();
+        done.insert(node.clone());
+        None
+    }
+    let mut done = BTreeSet::new();
+    graph
+        .keys()
+        .find_map(|node| visit(node, graph, &mut done, &mut Vec::new()))
+}
+
+/// The crates whose modules are held to one direction of imports.
+const LAYERED: &[&str] = &["crates/luz-shader"];
+
+#[test]
+fn no_module_imports_a_module_that_imports_it_back() {
+    for krate in LAYERED {
+        let graph = module_graph(&root().join(krate).join("src"));
+        assert!(graph.len() > 10, "{krate}: the modules were not found");
+        if let Some(cycle) = a_cycle(&graph) {
+            panic!(
+                "{krate}: its modules import each other in a cycle: {}. Move what both need into a module below them (the layers are in the crate's lib.rs), and import it by its own path, not through a re-export",
+                cycle.join(" -> ")
+            );
+        }
+    }
+}
+
+#[test]
+fn the_cycle_check_finds_a_cycle_through_a_group_a_parent_and_a_re_export() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = dir.path();
+    let write = |rel: &str, text: &str| {
+        let path = src.join(rel);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    };
+    write("lib.rs", "pub mod a;\npub mod b;\n");
+    write(
+        "a/mod.rs",
+        "pub mod inner;\npub use inner::I;\npub struct A;\n",
+    );
+    write(
+        "a/inner.rs",
+        "use crate::{b::B, x};\n// use crate::lib;\npub struct I;\n#[cfg(test)]\nmod tests { use super::super::*; }\n",
+    );
+    write("b.rs", "pub struct B;\nfn f() { let _ = crate::a::A; }\n");
+    let graph = module_graph(src);
+    let m = |s: &str| -> Vec<String> {
+        s.split("::")
+            .filter(|p| !p.is_empty())
+            .map(String::from)
+            .collect()
+    };
+    // The root declares its modules and names none of their items.
+    assert_eq!(graph[&m("")], BTreeSet::new());
+    // A re-export of a child's item is an edge to the child.
+    assert_eq!(graph[&m("a")], BTreeSet::from([m("a::inner")]));
+    // `crate::x` is no module: an item of the root. Comments and tests do not count.
+    assert_eq!(graph[&m("a::inner")], BTreeSet::from([m("b"), m("")]));
+    assert_eq!(graph[&m("b")], BTreeSet::from([m("a")]));
+    assert_eq!(
+        a_cycle(&graph).unwrap(),
+        ["a", "a::inner", "b", "a"].map(String::from)
+    );
+    // Without the edge back, no cycle.
+    write("b.rs", "pub struct B;\n");
+    assert_eq!(a_cycle(&module_graph(src)), None);
+}
+
+/// The most lines a source file may have outside its tests, and a function outside tests.
+const MAX_FILE_LINES: usize = 800;
+const MAX_FUNCTION_LINES: usize = 80;
+
+/// Each file and function of `src` over the bounds, outside tests, as `path:line: what`. A
+/// function whose lines just above it (its doc, attributes and comments) hold a comment
+/// starting `// Long:` says why it is long, and is not listed.
+fn oversized(src: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![src.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let lines: Vec<&str> = text.lines().collect();
+            let end = lines
+                .iter()
+                .position(|l| l.starts_with("#[cfg(test)]"))
+                .unwrap_or(lines.len());
+            let shown = path.strip_prefix(root()).unwrap_or(&path).display();
+            if end > MAX_FILE_LINES {
+                out.push(format!("{shown}: {end} lines (at most {MAX_FILE_LINES})"));
+            }
+            out.extend(long_functions(&lines[..end]).into_iter().map(|(at, n)| {
+                format!(
+                    "{shown}:{}: a function of {n} lines (at most {MAX_FUNCTION_LINES})",
+                    at + 1
+                )
+            }));
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The functions of `lines` longer than [`MAX_FUNCTION_LINES`] without a `// Long:` comment
+/// above them: (index of the `fn` line, lines from it to its closing brace).
+fn long_functions(lines: &[&str]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < lines.len() {
+        let line = lines[i];
+        let code = line.trim_start();
+        let indent = &line[..line.len() - code.len()];
+        let is_fn = [
+            "fn ",
+            "pub fn ",
+            "pub(crate) fn ",
+            "pub(super) fn ",
+            "const fn ",
+            "pub const fn ",
+        ]
+        .iter()
+        .any(|p| code.starts_with(p));
+        if !is_fn || code.ends_with(';') {
+            i += 1;
+            continue;
+        }
+        let close = format!("{indent}}}");
+        let end = (i..lines.len())
+            .find(|&j| lines[j] == close)
+            .unwrap_or(lines.len() - 1);
+        let explained = lines[..i]
+            .iter()
+            .rev()
+            .take_while(|l| {
+                let l = l.trim_start();
+                l.starts_with("//") || l.starts_with("#[")
+            })
+            .any(|l| l.trim_start().starts_with("// Long:"));
+        if end + 1 - i > MAX_FUNCTION_LINES && !explained {
+            out.push((i, end + 1 - i));
+        }
+        i = end + 1;
+    }
+    out
+}
+
+/// The crates held to the size bounds.
+const SIZED: &[&str] = &["crates/luz-shader/src"];
+
+#[test]
+fn no_file_or_function_is_longer_than_the_bounds_without_saying_why() {
+    let found: Vec<String> = SIZED
+        .iter()
+        .flat_map(|s| oversized(&root().join(s)))
+        .collect();
+    assert!(
+        found.is_empty(),
+        "over the bounds (split them, or say why above a function with `// Long: …`):\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_size_check_counts_a_function_to_its_brace_and_reads_the_reason() {
+    let body = |n: usize| vec!["    x();"; n];
+    let mut lines = vec!["fn short() {", "}", "/// Doc.", "pub fn long() {"];
+    lines.extend(body(MAX_FUNCTION_LINES));
+    lines.push("}");
+    let long_at = 3;
+    assert_eq!(long_functions(&lines), [(long_at, MAX_FUNCTION_LINES + 2)]);
+    let mut explained = vec!["// Long: a table.", "#[inline]", "fn table() {"];
+    explained.extend(body(MAX_FUNCTION_LINES));
+    explained.push("}");
+    assert!(long_functions(&explained).is_empty());
+    // A nested function is counted to its own brace, at its own indentation.
+    let mut nested = vec!["impl A {", "    fn f() {"];
+    nested.extend(body(MAX_FUNCTION_LINES - 2));
+    nested.extend(["    }", "}"]);
+    assert!(long_functions(&nested).is_empty());
+}

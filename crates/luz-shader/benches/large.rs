@@ -14,7 +14,9 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use luz_shader::compile::{SPIRV_CAPABILITIES, WGSL_CAPABILITIES, spirv_in_options, spirv_options};
+use luz_shader::back::spirv::spirv_options;
+use luz_shader::front::spirv::spirv_in_options;
+use luz_shader::target::{SPIRV_CAPABILITIES, WGSL_CAPABILITIES};
 use luz_shader::{
     ExternalTools, Permutation, Planned, ShaderSet, Stage, Targets, check_one, source,
 };
@@ -109,7 +111,7 @@ fn stages(input: &Input) {
     let text = input.text.clone();
     let targets = input.targets;
     std::thread::Builder::new()
-        .stack_size(luz_shader::compile::COMPILE_STACK_BYTES)
+        .stack_size(luz_shader::limits::COMPILE_STACK_BYTES)
         .spawn(move || {
             let set = ShaderSet::from_files("large", [("large.frag", text)]);
             let expanded = timed("expand", || {
@@ -157,15 +159,15 @@ fn stages(input: &Input) {
                     naga::back::spv::write_vec(&module, &info, &spirv_options(), Some(&pipeline))
                         .unwrap()
                 });
-                let cost = luz_shader::compile::spirv_read_back_cost(&spirv);
+                let cost = luz_shader::front::spirv::spirv_read_back_cost(&spirv);
                 println!(
                     "  SPIR-V read-back cost       {cost:>9} (limit {})",
-                    luz_shader::compile::MAX_SPIRV_READ_BACK_COST
+                    luz_shader::limits::MAX_SPIRV_READ_BACK_COST
                 );
                 // What `compile` reads back (the nulls merged when that brings the cost
                 // within the bound); with LUZ_BENCH_FORCE_READ_BACK, what it skips too.
                 let words = timed("SPIR-V nulls merged", || {
-                    luz_shader::compile::spirv_for_read_back(&spirv).map(|w| w.to_vec())
+                    luz_shader::front::spirv::spirv_for_read_back(&spirv).map(|w| w.to_vec())
                 });
                 let forced = std::env::var_os("LUZ_BENCH_FORCE_READ_BACK").is_some();
                 let words = match words {
@@ -193,7 +195,7 @@ fn stages(input: &Input) {
                 timed("GLSL out", || {
                     use naga::back::glsl::{Options, PipelineOptions, Writer};
                     let options = Options {
-                        version: luz_shader::compile::GLSL_VERSION,
+                        version: luz_shader::target::GLSL_VERSION,
                         ..Options::default()
                     };
                     let pipeline = PipelineOptions {

@@ -5,11 +5,9 @@
 
 use std::time::Instant;
 
-use luz_shader::{
-    DEFAULT_MAX_LIGHTS, Reflection, ShaderSet,
-    compile::{spirv_in_options, spirv_options},
-    plan, source,
-};
+use luz_shader::back::spirv::spirv_options;
+use luz_shader::front::spirv::spirv_in_options;
+use luz_shader::{DEFAULT_MAX_LIGHTS, Reflection, ShaderSet, plan, source};
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 
 const PASSES: usize = 3;

@@ -154,6 +154,7 @@ impl Code {
     }
 
     /// A paragraph: what the check is, and what to do about a finding.
+    // Long: one arm per code, the help texts side by side, as docs/validate.md lists them.
     pub const fn help(self) -> &'static str {
         match self {
             Code::Glsl => {

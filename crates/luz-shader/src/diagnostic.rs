@@ -9,6 +9,7 @@ use codespan_reporting::term;
 use serde::Serialize;
 
 use crate::code::Code;
+use crate::limits::SHOWN_LINE_BYTES;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -224,9 +225,39 @@ impl SourceDb {
     }
 }
 
-/// Lines longer than this many bytes are shown as a window of about this size around the
-/// place a diagnostic points at (a 400 KB statement is not echoed whole into a terminal).
-pub const SHOWN_LINE_BYTES: usize = 240;
+/// A location in a generated text (1-based line and column from a byte range).
+pub fn locate_in(name: &str, text: &str, range: Range<usize>) -> Location {
+    let start = range.start.min(text.len());
+    let before = &text[..start];
+    let line = before.matches('\n').count() as u32 + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = text[line_start..start].chars().count() as u32 + 1;
+    Location::new(name, line, column, start..range.end.max(start))
+}
+
+/// The causes of an error, outermost first (its own message not included).
+pub fn error_chain(e: &dyn std::error::Error) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        out.push(c.to_string());
+        cur = c.source();
+    }
+    out
+}
+
+/// An error's message followed by its innermost cause.
+pub fn error_with_cause(e: &dyn std::error::Error) -> String {
+    let mut message = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        if c.source().is_none() {
+            message.push_str(&format!(": {c}"));
+        }
+        cur = c.source();
+    }
+    message
+}
 
 /// A file's text as a diagnostic shows it: each line longer than [`SHOWN_LINE_BYTES`] cut to a
 /// window around the first place pointed into it, marked `…` where it was cut; with the map
@@ -392,6 +423,21 @@ impl<'a> Files<'a> for ShownFiles<'_> {
 #[cfg(test)]
 mod shown_tests {
     use super::*;
+
+    #[test]
+    fn locations_in_generated_text_count_lines_and_characters() {
+        let text = "fn a() {}\n// é é\nlet x = 1;\n";
+        let at = |s: &str| text.find(s).unwrap();
+        let l = locate_in("out.wgsl", text, at("x")..at("x") + 1);
+        assert_eq!((l.file.as_str(), l.line, l.column), ("out.wgsl", 3, 5));
+        // Columns are characters, not bytes.
+        let second = text.rfind('é').unwrap();
+        let l = locate_in("out.wgsl", text, second..second + 2);
+        assert_eq!((l.line, l.column, l.range), (2, 6, second..second + 2));
+        // Past the end: clamped to the end of the text.
+        let l = locate_in("out.wgsl", text, 1000..1001);
+        assert_eq!((l.line, l.column, l.range), (4, 1, text.len()..1001));
+    }
 
     #[test]
     fn a_long_line_is_shown_around_the_place_and_other_offsets_follow() {

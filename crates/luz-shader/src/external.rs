@@ -2,14 +2,21 @@
 //! `spirv-val` on every SPIR-V module naga emits, and `glslangValidator` (OpenGL ES rules) on
 //! every GLSL ES module naga emits.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 use crate::code::Code;
-use crate::compile::Compiled;
-use crate::diagnostic::{Diagnostic, Location};
+use crate::diagnostic::Diagnostic;
+use crate::front::naga_glsl::declaration;
+use crate::front::spirv::{spirv_bytes, spirv_words};
+use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
+use crate::target::SPIRV_TARGET_ENV;
+use crate::tool::glslang::{
+    compile_to_spirv, errors as glslang_errors, or_whole, without_line_directives,
+};
+use crate::tool::process::{find_on_path, run_with_input};
+use crate::tool::spirv_val;
 
 /// When the external validators run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -22,9 +29,6 @@ pub enum ExternalMode {
     /// Never: naga alone.
     Off,
 }
-
-/// The SPIR-V environment that `spirv-val` checks against.
-pub const SPIRV_TARGET_ENV: &str = "vulkan1.1";
 
 /// The external tools found for this run.
 #[derive(Clone, Debug, Default)]
@@ -77,11 +81,11 @@ impl ExternalTools {
     /// Runs every available tool on one compiled permutation.
     pub fn check(&self, set: &ShaderSet, compiled: &Compiled) -> Vec<Diagnostic> {
         let mut out = Vec::new();
-        // A shader that glslang compiled itself (crate::glslang_front) is not compiled again:
+        // A shader that glslang compiled itself (a glslang front end) is not compiled again:
         // for an f16 one it would repeat the front end; an OpenGL one's loose uniforms its
         // strict Vulkan rules would refuse.
         if let Some(glslang) = &self.glslang
-            && !crate::glslang_front::compiled_by_glslang(&compiled.expanded)
+            && !crate::front::of(&compiled.expanded).through_glslang()
         {
             // glslang's SPIR-V is kept (in a scratch folder, removed when done and on a
             // signal) when naga's is there to hold it against.
@@ -97,7 +101,7 @@ impl ExternalTools {
                 && let (Some(scratch), Some(ours)) = (&scratch, &compiled.spirv)
                 && let Ok(bytes) = std::fs::read(scratch.file())
             {
-                let theirs = crate::glslang_front::spirv_words(&bytes);
+                let theirs = spirv_words(&bytes);
                 out.extend(layout_mismatches(set, compiled, ours, &theirs));
             }
             out.extend(verdict);
@@ -201,7 +205,7 @@ fn khronos_opinion(
         return Ok(SecondOpinion::GlslangAccepts { spirv_val: None });
     };
     let verdict =
-        spirv_val_verdict(spirv_val, &compiled.spirv).map_err(|e| cannot_run(spirv_val, &e))?;
+        spirv_val::verdict(spirv_val, &compiled.spirv).map_err(|e| cannot_run(spirv_val, &e))?;
     Ok(SecondOpinion::GlslangAccepts {
         spirv_val: Some(verdict.map_err(|text| one_line(&text))),
     })
@@ -250,7 +254,7 @@ fn layout_mismatches(
                     binding,
                 } => g.binding == Some(naga::ResourceBinding { group, binding }),
             });
-        d = d.at(crate::compile::declaration(
+        d = d.at(declaration(
             set,
             &compiled.expanded,
             &compiled.module,
@@ -268,163 +272,6 @@ fn one_line(text: &str) -> String {
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-/// A program on PATH.
-pub(crate) fn find_on_path(name: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|dir| dir.join(name))
-        .find(|candidate| candidate.is_file())
-}
-
-/// How long an external tool may run on one input before luz stops it: generous (glslang
-/// takes well under a second on the largest shader here), so that a tool that hangs cannot
-/// hang a run.
-pub const TOOL_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(60);
-
-/// [`TOOL_TIMEOUT`], or the whole seconds of `LUZ_TOOL_TIMEOUT_SECS` when it is set (the
-/// tests' hanging tool is stopped after 1 s).
-fn tool_timeout() -> std::time::Duration {
-    std::env::var("LUZ_TOOL_TIMEOUT_SECS")
-        .ok()
-        .and_then(|s| s.trim().parse().ok())
-        .map_or(TOOL_TIMEOUT, std::time::Duration::from_secs)
-}
-
-/// The stack a tool gets, in KiB: glslangValidator recurses once per operator, and at the
-/// default 8 MiB it crashes (SIGSEGV) on a sum of 100,000 terms that it compiles with more.
-pub const TOOL_STACK_KIB: u32 = 1 << 20;
-
-/// `command` run through `/bin/sh` with its stack limit raised to [`TOOL_STACK_KIB`] (as far as
-/// the hard limit allows; `exec`, so that the tool's own exit status and signal are what is
-/// seen). Its arguments, environment and folder are carried over.
-#[cfg(unix)]
-fn with_stack_room(command: Command) -> Command {
-    let mut sh = Command::new("/bin/sh");
-    sh.arg("-c")
-        .arg(format!(
-            "ulimit -s {TOOL_STACK_KIB} 2>/dev/null || ulimit -s unlimited 2>/dev/null; exec \"$0\" \"$@\""
-        ))
-        .arg(command.get_program())
-        .args(command.get_args());
-    for (key, value) in command.get_envs() {
-        match value {
-            Some(v) => sh.env(key, v),
-            None => sh.env_remove(key),
-        };
-    }
-    if let Some(dir) = command.get_current_dir() {
-        sh.current_dir(dir);
-    }
-    sh
-}
-
-#[cfg(not(unix))]
-fn with_stack_room(command: Command) -> Command {
-    command
-}
-
-/// Runs a command with `input` on its standard input; returns (success, stdout + stderr).
-/// A tool killed by a signal (a crash) or that runs longer than [`tool_timeout`] (it is then
-/// killed) is an error, not a verdict on the input.
-pub(crate) fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
-    use std::io::Read;
-    use wait_timeout::ChildExt;
-    let mut command = with_stack_room(command);
-    let mut child = command
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()?;
-    let mut stdin = child.stdin.take().expect("piped stdin");
-    let input = input.to_vec();
-    let writer = std::thread::spawn(move || stdin.write_all(&input));
-    let reader = |pipe: Option<Box<dyn Read + Send>>| {
-        std::thread::spawn(move || {
-            let mut bytes = Vec::new();
-            if let Some(mut pipe) = pipe {
-                let _ = pipe.read_to_end(&mut bytes);
-            }
-            bytes
-        })
-    };
-    let stdout = reader(
-        child
-            .stdout
-            .take()
-            .map(|p| Box::new(p) as Box<dyn Read + Send>),
-    );
-    let stderr = reader(
-        child
-            .stderr
-            .take()
-            .map(|p| Box::new(p) as Box<dyn Read + Send>),
-    );
-    let timeout = tool_timeout();
-    let status = match child.wait_timeout(timeout)? {
-        Some(status) => status,
-        None => {
-            let _ = child.kill();
-            let _ = child.wait();
-            return Err(std::io::Error::new(
-                std::io::ErrorKind::TimedOut,
-                format!(
-                    "it ran for more than {} s and was stopped (the tool hangs)",
-                    timeout.as_secs()
-                ),
-            ));
-        }
-    };
-    // The tool may stop reading early (a broken pipe is then not our error to report).
-    let _ = writer.join();
-    let mut text = String::from_utf8_lossy(&stdout.join().unwrap_or_default()).into_owned();
-    text.push_str(&String::from_utf8_lossy(&stderr.join().unwrap_or_default()));
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::ExitStatusExt;
-        if let Some(signal) = status.signal() {
-            return Err(std::io::Error::other(format!(
-                "it crashed (killed by signal {signal}){}",
-                if text.trim().is_empty() {
-                    String::new()
-                } else {
-                    format!(": {}", text.trim())
-                }
-            )));
-        }
-    }
-    Ok((status.success(), text))
-}
-
-/// One glslangValidator compile to SPIR-V: whether it succeeded, its output, and the SPIR-V
-/// (empty when it wrote none).
-pub(crate) struct GlslangSpirv {
-    pub ok: bool,
-    pub output: String,
-    pub spirv: Vec<u8>,
-}
-
-/// Runs glslangValidator with `args` on `input` (the stage given by `-S`), writing its SPIR-V
-/// into a scratch file, and reads it.
-pub(crate) fn compile_to_spirv(
-    tool: &Path,
-    args: &[&str],
-    stage: Stage,
-    input: &str,
-) -> std::io::Result<GlslangSpirv> {
-    let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
-    let mut c = Command::new(tool);
-    c.args(args)
-        .args(["--stdin", "-S", stage.extension(), "-o"])
-        .arg(scratch.file());
-    let (ok, output) = run_with_input(c, input.as_bytes())?;
-    let spirv = if ok {
-        std::fs::read(scratch.file())?
-    } else {
-        Vec::new()
-    };
-    Ok(GlslangSpirv { ok, output, spirv })
 }
 
 /// `glslangValidator -V` on the expanded source, its SPIR-V written to `out` (`/dev/null` when
@@ -461,118 +308,16 @@ fn run_glslang(
     if ok {
         return Vec::new();
     }
-    let mut out = Vec::new();
-    for line in text.lines() {
-        let Some(rest) = line.strip_prefix("ERROR: ") else {
-            continue;
-        };
-        // `stdin:12: message`, or after a `#line N S` directive `S:12: message`.
-        let Some((_, rest)) = rest.split_once(':') else {
-            continue;
-        };
-        let Some((line_no, message)) = rest.split_once(':') else {
-            continue;
-        };
-        let message = message.trim();
-        if message.contains("compilation terminated") {
-            continue;
-        }
-        let mut d = Diagnostic::error(Code::Glslang, format!("glslangValidator: {message}"));
-        if let Ok(line_no) = line_no.trim().parse::<u32>()
-            && let Some(loc) = glslang_location(set, expanded, line_no, message)
-        {
-            d = d.at(loc);
-        }
-        out.push(d);
-    }
-    if out.is_empty() {
-        out.push(Diagnostic::error(
-            Code::Glslang,
-            format!("glslangValidator rejected the shader:\n{}", text.trim()),
-        ));
-    }
-    out
-}
-
-/// The expanded text with each `#line` directive made an empty line: glslang then reports the
-/// lines of the expanded text (which luz maps back to the files) instead of the numbers and
-/// source strings the directive sets. Every other line is as it was.
-pub(crate) fn without_line_directives(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut in_block = false;
-    for line in text.lines() {
-        let code = crate::scan::blank_comments(line, &mut in_block);
-        if !matches!(crate::scan::directive(&code), Some(("line", _))) {
-            out.push_str(line);
-        }
-        out.push('\n');
-    }
-    out
-}
-
-/// glslang reports a line of the expanded source and no column: map the line back, and point
-/// at the token it quotes (`'foo' : undeclared identifier`) when that is on the line.
-pub(crate) fn glslang_location(
-    set: &ShaderSet,
-    expanded: &Expanded,
-    line: u32,
-    message: &str,
-) -> Option<Location> {
-    let range = expanded.line_range(line)?;
-    let line_text = &expanded.text[range.clone()];
-    let token = message
-        .strip_prefix('\'')
-        .and_then(|m| m.split_once('\''))
-        .map(|(t, _)| t)
-        .filter(|t| !t.is_empty());
-    // `'' : numeric literal too big` names no token: the line's first number is the literal.
-    let literal = || {
-        message.contains("literal").then(|| {
-            crate::scan::tokens(line_text)
-                .into_iter()
-                .find(|(_, t)| t.starts_with(|c: char| c.is_ascii_digit()))
-                .map(|(c, t)| (c, t.len()))
-        })?
-    };
-    let found = token.and_then(|t| find_token(line_text, t).map(|c| (c, t.len())));
-    let (col, len) = match found.or_else(literal) {
-        Some(found) => found,
-        None => {
-            let indent = line_text.len() - line_text.trim_start().len();
-            (indent, line_text.trim().len())
-        }
-    };
-    Some(expanded.locate(set, range.start + col..range.start + col + len))
-}
-
-/// The byte offset of `token` in `line`: its first occurrence as a whole identifier (not
-/// inside a longer one: `nope` is not found in `nope2`), else its first occurrence at all.
-fn find_token(line: &str, token: &str) -> Option<usize> {
-    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
-    let whole = line.match_indices(token).map(|(i, _)| i).find(|&i| {
-        let joined_before = token.starts_with(ident) && line[..i].ends_with(ident);
-        let joined_after = token.ends_with(ident) && line[i + token.len()..].starts_with(ident);
-        !joined_before && !joined_after
-    });
-    whole.or_else(|| line.find(token))
-}
-
-/// `spirv-val --target-env` [`SPIRV_TARGET_ENV`] on a module's bytes: `Ok(Err(output))` when
-/// it rejects the module, `Err` when it cannot be run (or crashed, or timed out).
-fn spirv_val_verdict(tool: &Path, bytes: &[u8]) -> std::io::Result<Result<(), String>> {
-    let mut command = Command::new(tool);
-    command.args(["--target-env", SPIRV_TARGET_ENV, "-"]);
-    let (ok, text) = run_with_input(command, bytes)?;
-    Ok(if ok {
-        Ok(())
-    } else {
-        Err(text.trim().to_string())
-    })
+    or_whole(
+        glslang_errors(set, expanded, Code::Glslang, &text),
+        Code::Glslang,
+        &text,
+    )
 }
 
 fn run_spirv_val(tool: &Path, spirv: &[u32]) -> Vec<Diagnostic> {
-    let bytes: Vec<u8> = spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
-    match spirv_val_verdict(tool, &bytes) {
+    let bytes = spirv_bytes(spirv);
+    match spirv_val::verdict(tool, &bytes) {
         Ok(Ok(())) => Vec::new(),
         Ok(Err(text)) => vec![Diagnostic::error(
             Code::SpirvVal,
@@ -613,17 +358,6 @@ fn run_glslang_on_glsl_out(tool: &Path, stage: Stage, glsl: &str) -> Vec<Diagnos
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_token_is_found_as_a_whole_identifier_not_inside_a_longer_one() {
-        let line = "    float nope2 = 1.0; color = vec4(nope);";
-        assert_eq!(find_token(line, "nope"), Some(36));
-        assert_eq!(find_token(line, "nope2"), Some(10));
-        // A token that is no identifier is found where it first is; one only inside a longer
-        // identifier, there as before.
-        assert_eq!(find_token(line, "="), Some(16));
-        assert_eq!(find_token("nopex", "nope"), Some(0));
-    }
-
     /// glslangValidator is installed wherever the tests run (`.ci/run`): not found is a failure.
     fn glslang() -> PathBuf {
         find_on_path("glslangValidator").expect(
@@ -642,14 +376,5 @@ mod tests {
         assert_eq!(d.len(), 1, "{d:?}");
         assert_eq!(d[0].code, Code::GlslangGlslOut);
         assert!(d[0].message.contains("0:4:"), "{}", d[0].message);
-    }
-
-    #[test]
-    fn line_directives_are_blanked_for_glslang_and_nothing_else() {
-        let text = "#version 450\n  #line 100 5\n/* #line 3 */ int a;\nint b;\n";
-        assert_eq!(
-            without_line_directives(text),
-            "#version 450\n\n/* #line 3 */ int a;\nint b;\n"
-        );
     }
 }

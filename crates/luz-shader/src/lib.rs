@@ -1,313 +1,62 @@
 //! luz-shader: the GLSL light shaders, checked end to end.
 //!
-//! The pipeline, in the order the modules run:
-//! - [`source`]: a folder of shaders, `#include` resolution and the line map back to the files;
-//! - [`permutation`]: which define sets each shader is compiled with;
-//! - [`compile`]: naga's GLSL front end, validator, WGSL and SPIR-V back ends, and both outputs
-//!   read back and validated again;
-//! - [`glslang_front`]: glslangValidator to SPIR-V, then naga's SPIR-V front end, in place of
-//!   naga's GLSL front end, for OpenGL GLSL ([`opengl`], `#version 330 core`) and for Vulkan
-//!   GLSL with f16 arithmetic (whose built-ins naga's GLSL front end lacks);
-//! - [`external`]: `glslangValidator` and `spirv-val` as independent checks;
-//! - [`reflect`]: bindings and uniform-block layouts;
-//! - [`snapshot`]: the reviewed snapshots of the emitted code;
-//! - [`code`] and [`diagnostic`]: what a finding is and which check made it;
-//! - [`report`]: diagnostics as text or JSON lines; [`sarif`]: as SARIF 2.1.0.
+//! The modules, in layers; each depends only on those above it in this list:
+//! - foundation: [`code`] and [`diagnostic`] (what a finding is), [`target`] (the targets and
+//!   what each can express), [`limits`] (every bound luz holds a shader to);
+//! - [`source`]: a folder of shaders, `#include` expansion and the line map back to the
+//!   files, the lexical scans made before naga, `#pragma luz`; [`failure`], what a stage
+//!   returns when it fails; [`permutation`]: which define sets each shader is compiled with;
+//! - [`tool`]: the Khronos tools as processes (one runner, one glslangValidator driver with
+//!   one error parser, spirv-val);
+//! - [`front`]: one [`front::FrontEnd`] per way from GLSL to a naga module (naga's GLSL front
+//!   end; glslang's SPIR-V for OpenGL GLSL and for f16 arithmetic);
+//! - [`valid`]: naga's validator; [`nesting`], [`reflect`], [`spirv_layout`]: what is read off
+//!   a module;
+//! - [`back`]: one writer and read-back per target (WGSL, SPIR-V, GLSL ES);
+//! - [`pipeline`]: one permutation through the layers; [`external`]: glslangValidator and
+//!   spirv-val as independent checks; [`check`]: a run's permutations, checked in parallel;
+//! - [`report`]: the run as text, JSON lines or SARIF; [`snapshot`]: the reviewed snapshots;
+//!   [`select`]: the permutation a scene selects.
 //!
-//! This crate knows nothing of scenes or GPUs: it must never depend on wgpu, the scene crate or
-//! the render crate. The light kinds and their defines come from luz-model's table.
+//! No module imports from one below it (a tidy test reads the `use crate::` paths). This crate
+//! knows nothing of scenes or GPUs: it must never depend on wgpu, the scene crate or the render
+//! crate. The light kinds and their defines come from luz-model's table.
 
+pub mod back;
+pub mod check;
 pub mod code;
-pub mod compile;
 pub mod diagnostic;
 pub mod external;
-pub mod glslang_front;
+pub mod failure;
+pub mod front;
+pub mod limits;
 pub mod nesting;
-pub mod opengl;
 pub mod permutation;
-pub mod pragma;
+pub mod pipeline;
 pub mod reflect;
 pub mod report;
-pub mod sarif;
-pub mod scan;
+pub mod select;
 pub mod snapshot;
 pub mod source;
 pub mod spirv_layout;
+pub mod target;
+pub mod tool;
+pub mod valid;
 
-use rayon::prelude::*;
-
+pub use check::{
+    DEFAULT_MAX_LIGHTS, Outcome, Planned, check_all, check_one, check_streaming, define_use, plan,
+    used_defines,
+};
 pub use code::Code;
-pub use compile::{Compiled, Failure, Targets, compile, compile_for_targets};
 pub use diagnostic::{Diagnostic, Location, Severity, SourceDb};
 pub use external::{ExternalMode, ExternalTools, SecondOpinion};
+pub use failure::Failure;
 pub use luz_model::{LightConfig, LightKind};
 pub use permutation::{Permutation, UsedDefines, light_defines, permutations_of};
+pub use pipeline::{Compiled, compile, compile_for_targets};
 pub use reflect::Reflection;
 pub use report::Report;
-pub use sarif::SarifPaths;
+pub use report::sarif::SarifPaths;
+pub use select::compile_for;
 pub use source::{ShaderSet, Stage};
-
-/// The default matrix: every count 0..=3 of each light type.
-pub const DEFAULT_MAX_LIGHTS: u32 = 3;
-
-/// One permutation to check.
-#[derive(Clone, Debug)]
-pub struct Planned {
-    pub stage: Stage,
-    pub permutation: Permutation,
-    /// What it is validated for (both targets unless the user chose).
-    pub targets: Targets,
-}
-
-/// The permutations of every entry point of `set`: the light matrix up to `max_lights` (plus
-/// `extra`, the configurations scenes need) for shaders that use the light defines, one
-/// `default` permutation for the others.
-pub fn plan(set: &ShaderSet, max_lights: u32, extra: &[LightConfig]) -> Vec<Planned> {
-    let mut out = Vec::new();
-    for (entry, stage) in set.entry_points() {
-        let (used, fixed) = define_use(set, &entry);
-        for permutation in permutations_of(&entry, used, max_lights, extra) {
-            let permutation = permutation.fixed_by_file(fixed.clone());
-            out.push(Planned {
-                stage,
-                permutation,
-                targets: Targets::default(),
-            });
-        }
-    }
-    out
-}
-
-/// Which light defines `entry` (with its includes) mentions outside comments and leaves open:
-/// those the matrix spans. A shader whose expansion fails uses none: it gets one permutation,
-/// which reports the failure.
-pub fn used_defines(set: &ShaderSet, entry: &str) -> UsedDefines {
-    define_use(set, entry).0
-}
-
-/// The light defines `entry` leaves open ([`used_defines`]), and those its files set
-/// unconditionally (`#define NUM_PLIGHTS 2` outside any `#if`): the file's choice, validated
-/// as written and not spanned by the matrix.
-pub fn define_use(set: &ShaderSet, entry: &str) -> (UsedDefines, Vec<(String, String)>) {
-    match source::expand(set, entry, &[]) {
-        Ok(e) => {
-            let names: Vec<&str> = light_defines().collect();
-            let fixed = e.fixed_defines(&names);
-            let used =
-                UsedDefines::from_fn(|d| e.mentions(d) && !fixed.iter().any(|(f, _)| f == d));
-            (used, fixed)
-        }
-        Err(_) => (UsedDefines::default(), Vec::new()),
-    }
-}
-
-/// What checking one permutation found.
-#[derive(Debug)]
-pub struct Outcome {
-    pub stage: Stage,
-    pub permutation: Permutation,
-    /// The compiled permutation, when naga accepted it (external tools may still have refused it).
-    pub compiled: Option<Compiled>,
-    /// The expanded source, when expansion succeeded (for `--emit`).
-    pub expanded: Option<source::Expanded>,
-    pub diagnostics: Vec<Diagnostic>,
-    pub sources: SourceDb,
-    /// Whether naga accepted it (kept when [`Outcome::slimmed`] drops the compiled code).
-    pub accepted: bool,
-    /// Whether the Khronos tools gave their opinion on naga's rejection of it (a note on each
-    /// of naga's diagnostics).
-    pub second_opinion: bool,
-}
-
-impl Outcome {
-    /// Accepted by naga, and no error (warnings allowed).
-    pub fn is_valid(&self) -> bool {
-        self.accepted
-            && !self
-                .diagnostics
-                .iter()
-                .any(|d| d.severity == Severity::Error)
-    }
-
-    /// The outcome without its compiled code and expanded source: what a report needs (the
-    /// diagnostics, and whether naga accepted it), a few hundred bytes instead of hundreds of
-    /// kilobytes.
-    pub fn slimmed(mut self) -> Outcome {
-        self.compiled = None;
-        self.expanded = None;
-        self
-    }
-}
-
-/// Compiles and checks every planned permutation, in parallel; `progress` is called once per
-/// permutation done. Every outcome keeps its compiled code.
-pub fn check_all(
-    set: &ShaderSet,
-    planned: &[Planned],
-    tools: &ExternalTools,
-    progress: &(dyn Fn() + Sync),
-) -> Vec<Outcome> {
-    check_streaming(set, planned, tools, &|_| progress(), &|_| true)
-}
-
-/// [`check_all`], streamed: `done` is given each outcome as soon as it is checked (to write
-/// its files, say), and only the outcomes `keep` chooses keep their compiled code and source;
-/// the others are [`Outcome::slimmed`] at once, so that memory stays flat whatever the matrix.
-pub fn check_streaming(
-    set: &ShaderSet,
-    planned: &[Planned],
-    tools: &ExternalTools,
-    done: &(dyn Fn(&Outcome) + Sync),
-    keep: &(dyn Fn(&Outcome) -> bool + Sync),
-) -> Vec<Outcome> {
-    planned
-        .par_iter()
-        .map(|p| {
-            let outcome = check_one(set, p, tools);
-            done(&outcome);
-            if keep(&outcome) {
-                outcome
-            } else {
-                outcome.slimmed()
-            }
-        })
-        .collect()
-}
-
-/// Compiles and checks one permutation.
-pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> Outcome {
-    match compile_for_targets(set, planned.stage, &planned.permutation, planned.targets) {
-        Ok(mut compiled) => {
-            let mut diagnostics = std::mem::take(&mut compiled.unsupported);
-            let p = &planned.permutation;
-            for d in &mut diagnostics {
-                *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
-            }
-            diagnostics.extend(tools.check(set, &compiled));
-            Outcome {
-                stage: planned.stage,
-                permutation: planned.permutation.clone(),
-                expanded: Some(compiled.expanded.clone()),
-                compiled: Some(compiled),
-                diagnostics,
-                sources: SourceDb::default(),
-                accepted: true,
-                second_opinion: false,
-            }
-        }
-        Err(mut failure) => {
-            let asked = failure.expanded.as_ref().is_some_and(|expanded| {
-                second_opinion(planned.stage, expanded, tools, &mut failure.diagnostics)
-            });
-            Outcome {
-                stage: planned.stage,
-                permutation: planned.permutation.clone(),
-                compiled: None,
-                expanded: failure.expanded.map(|e| *e),
-                diagnostics: failure.diagnostics,
-                sources: failure.sources,
-                accepted: false,
-                second_opinion: asked,
-            }
-        }
-    }
-}
-
-/// The codes of naga's own rejections, on which glslangValidator's opinion is asked.
-const NAGA_REJECTIONS: &[Code] = &[
-    Code::Glsl,
-    Code::Validate,
-    Code::WgslOut,
-    Code::SpirvOut,
-    Code::WgslReparse,
-    Code::WgslRevalidate,
-    Code::SpirvReparse,
-    Code::SpirvRevalidate,
-];
-
-/// glslangValidator on a permutation naga rejected (when it is available), and when glslang
-/// accepts it, spirv-val on the SPIR-V glslang compiled it to (when spirv-val is available), so
-/// that a user can tell a real error from a limitation of naga: each of naga's diagnostics gets
-/// a note saying whether the Khronos tools agree ([`SecondOpinion::note`]). Not asked for what
-/// luz refused before naga (a bound, an include), which glslang would not be given. A tool that
-/// cannot be run, crashes or hangs adds a `tool` diagnostic instead. Whether the tools gave
-/// their opinion.
-fn second_opinion(
-    stage: Stage,
-    expanded: &source::Expanded,
-    tools: &ExternalTools,
-    diagnostics: &mut Vec<Diagnostic>,
-) -> bool {
-    if diagnostics.is_empty()
-        || opengl::is_opengl(expanded)
-        || !diagnostics
-            .iter()
-            .all(|d| NAGA_REJECTIONS.contains(&d.code))
-    {
-        return false;
-    }
-    let opinion = match tools.second_opinion(stage, expanded) {
-        None => return false,
-        Some(Ok(opinion)) => opinion,
-        // A tool that crashed or hung: no verdict, and a failure of the tool (exit 2).
-        Some(Err(tool)) => {
-            let tool = *tool;
-            let first = &diagnostics[0];
-            let tool = match &first.shader {
-                Some(shader) => tool.in_permutation(
-                    shader,
-                    first.permutation.as_deref().unwrap_or_default(),
-                    &first.defines,
-                ),
-                None => tool,
-            };
-            diagnostics.push(tool);
-            return false;
-        }
-    };
-    let accepts = opinion != SecondOpinion::GlslangRejects;
-    let note = opinion.note();
-    // A desktop-GL 4.4–4.6 shader with loose uniforms: valid OpenGL GLSL, but its #version
-    // makes it Vulkan GLSL here.
-    let vulkan_by_version = !accepts
-        && matches!(
-            opengl::version_number(&expanded.text),
-            Some(440 | 450 | 460)
-        )
-        && diagnostics
-            .iter()
-            .any(|d| d.message.contains("layout(binding"));
-    for d in diagnostics {
-        d.notes.push(note.clone());
-        if vulkan_by_version {
-            d.notes.push(VULKAN_BY_VERSION.to_string());
-        }
-    }
-    true
-}
-
-/// The help note for a `#version 440`–`460` shader that declares loose uniforms.
-const VULKAN_BY_VERSION: &str = "luz reads #version 440, 450 and 460 (no profile or `core`) as Vulkan GLSL, where every uniform needs layout(set, binding): for OpenGL semantics (loose uniforms, no layouts) give the file an OpenGL version, e.g. `#version 430 core` or below, which luz takes through glslangValidator (its OpenGL path)";
-
-/// Compiles the one permutation of `shader` that `lights` selects (what a scene needs), for
-/// the render crate: the naga module it hands to wgpu, and the reflection it lays data out by.
-// The report is the error whole (it renders itself); the path is taken once per scene.
-#[allow(clippy::result_large_err)]
-pub fn compile_for(set: &ShaderSet, shader: &str, lights: LightConfig) -> Result<Compiled, Report> {
-    let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
-    let (used, fixed) = define_use(set, shader);
-    let permutation = Permutation::with_lights(shader, used, lights).fixed_by_file(fixed);
-    let planned = Planned {
-        stage,
-        permutation,
-        targets: Targets::default(),
-    };
-    let mut outcome = check_one(set, &planned, &ExternalTools::default());
-    match outcome.compiled.take() {
-        Some(c) if outcome.is_valid() => Ok(c),
-        compiled => {
-            outcome.compiled = compiled;
-            Err(Report::new(set, vec![outcome]))
-        }
-    }
-}
+pub use target::Targets;

@@ -3,8 +3,7 @@
 //! naga's WGSL and GLSL writers open a brace level for each nested block (an `if` and each of
 //! its `else if` arms, a loop, a `switch`, and each `?:`, which naga's GLSL front end lowers to
 //! an `if`) and indent every line by it, so a chain of n arms is written as about n²/2 levels
-//! of indentation: a 98 KB chain of 5,000 `?:` became 351 MB of WGSL, and 20,000 arms took
-//! 11 GB to write and read back (docs/robustness.md). Measuring the IR first lets `compile`
+//! of indentation (docs/robustness.md). Measuring the IR first lets `compile`
 //! report such a shader as what the text target cannot take, without writing it.
 
 use naga::{Block, Module, Statement};
@@ -30,24 +29,6 @@ impl Nesting {
         self.depth_sum.saturating_mul(4)
     }
 }
-
-/// WGSL's limit on brace-enclosed statements nested in a function, which naga's WGSL front end
-/// enforces when it reads the WGSL back ("Maximum nesting depth of brace-enclosed statements
-/// in a function: 127", WGSL's implementation limits). naga writes a function's body in
-/// braces and at least one more level for each nested block, so a module whose IR nests
-/// deeper than this, the body's level counted, cannot come back from WGSL.
-pub const WGSL_MAX_BRACE_NESTING: usize = 127;
-
-/// The most indentation luz lets a text writer produce for one permutation (64 MiB): far past
-/// any hand-written shader (the shipped ones write under 100 KB in all), well short of what
-/// exhausts a CI runner.
-pub const MAX_EMITTED_INDENTATION: u64 = 64 << 20;
-
-/// The most blocks luz lets one permutation have (100,000): naga's writers hold several hundred
-/// bytes for each (a million empty `{}`, a 2 MB file that glslangValidator takes in 0.4 s and
-/// 43 MB, took 4.2 s and 1.07 GB for SPIR-V alone), so past this a shader is refused with
-/// `limit` before any writer runs.
-pub const MAX_BLOCKS: u64 = 100_000;
 
 /// The nesting of every function and entry point of `module`. Iterative: the IR may nest tens
 /// of thousands of levels.

@@ -7,10 +7,11 @@
 
 use std::path::Path;
 
+use crate::check::{DEFAULT_MAX_LIGHTS, Planned, plan};
 use crate::code::Code;
-use crate::compile::Compiled;
 use crate::diagnostic::{Diagnostic, Location};
-use crate::{DEFAULT_MAX_LIGHTS, Planned, ShaderSet, plan};
+use crate::pipeline::Compiled;
+use crate::source::ShaderSet;
 
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
 /// default scene's permutation, the largest of the default matrix, the vertex shader, the
@@ -72,8 +73,8 @@ pub fn expected_names() -> Vec<String> {
             let base = base_name(shader, name);
             let targets = crate::source::expand(&set, shader, &[])
                 .ok()
-                .and_then(|e| crate::pragma::file_targets(&e.text).ok().flatten())
-                .map_or_else(crate::compile::Targets::default, |(t, _)| t);
+                .and_then(|e| crate::source::pragma::file_targets(&e.text).ok().flatten())
+                .map_or_else(crate::target::Targets::default, |(t, _)| t);
             [
                 (targets.wgsl, format!("{base}.wgsl")),
                 (targets.spirv, format!("{base}.spvasm")),

@@ -32,47 +32,8 @@ pub fn buffers(words: &[u32]) -> Vec<Buffer> {
     let Ok(module) = rspirv::dr::load_words(words) else {
         return Vec::new();
     };
-    let mut names: HashMap<u32, String> = HashMap::new();
-    let mut member_names: HashMap<(u32, u32), String> = HashMap::new();
-    for inst in &module.debug_names {
-        match (inst.class.opcode, inst.operands.as_slice()) {
-            (Op::Name, [Operand::IdRef(id), Operand::LiteralString(s)]) => {
-                names.insert(*id, s.clone());
-            }
-            (
-                Op::MemberName,
-                [
-                    Operand::IdRef(id),
-                    Operand::LiteralBit32(m),
-                    Operand::LiteralString(s),
-                ],
-            ) => {
-                member_names.insert((*id, *m), s.clone());
-            }
-            _ => {}
-        }
-    }
-    let mut decorations: HashMap<(u32, Decoration), u32> = HashMap::new();
-    let mut member_decorations: HashMap<(u32, u32, Decoration), u32> = HashMap::new();
-    for inst in &module.annotations {
-        match (inst.class.opcode, inst.operands.as_slice()) {
-            (Op::Decorate, [Operand::IdRef(id), Operand::Decoration(d), rest @ ..]) => {
-                decorations.insert((*id, *d), literal(rest));
-            }
-            (
-                Op::MemberDecorate,
-                [
-                    Operand::IdRef(id),
-                    Operand::LiteralBit32(m),
-                    Operand::Decoration(d),
-                    rest @ ..,
-                ],
-            ) => {
-                member_decorations.insert((*id, *m, *d), literal(rest));
-            }
-            _ => {}
-        }
-    }
+    let (names, member_names) = debug_names(&module);
+    let (decorations, member_decorations) = decorations_of(&module);
     let types: HashMap<u32, &Instruction> = module
         .types_global_values
         .iter()
@@ -116,28 +77,7 @@ pub fn buffers(words: &[u32]) -> Vec<Buffer> {
         else {
             continue;
         };
-        // naga wraps a block that is not a struct of its own in an unnamed struct of one
-        // member (glslang does not): the wrapper is not part of the layout.
-        let mut pointee = pointee;
-        while let Some(inner) = types
-            .get(&pointee)
-            .and_then(|t| match t.operands.as_slice() {
-                [Operand::IdRef(member)]
-                    if t.class.opcode == Op::TypeStruct
-                        && !names.contains_key(&pointee)
-                        && member_decorations.get(&(pointee, 0, Decoration::Offset))
-                            == Some(&0) =>
-                {
-                    Some(*member)
-                }
-                _ => None,
-            })
-        {
-            if types.get(&inner).map(|t| t.class.opcode) != Some(Op::TypeStruct) {
-                break;
-            }
-            pointee = inner;
-        }
+        let pointee = without_naga_wrapper(pointee, &types, &names, &member_decorations);
         let name = names.get(&id).cloned().unwrap_or_default();
         let mut layout = Vec::new();
         walker.walk(
@@ -149,6 +89,94 @@ pub fn buffers(words: &[u32]) -> Vec<Buffer> {
         out.push(Buffer { key, name, layout });
     }
     out
+}
+
+/// The names (`OpName`) and member names (`OpMemberName`) of a module's ids.
+fn debug_names(module: &rspirv::dr::Module) -> (HashMap<u32, String>, HashMap<(u32, u32), String>) {
+    let mut names: HashMap<u32, String> = HashMap::new();
+    let mut member_names: HashMap<(u32, u32), String> = HashMap::new();
+    for inst in &module.debug_names {
+        match (inst.class.opcode, inst.operands.as_slice()) {
+            (Op::Name, [Operand::IdRef(id), Operand::LiteralString(s)]) => {
+                names.insert(*id, s.clone());
+            }
+            (
+                Op::MemberName,
+                [
+                    Operand::IdRef(id),
+                    Operand::LiteralBit32(m),
+                    Operand::LiteralString(s),
+                ],
+            ) => {
+                member_names.insert((*id, *m), s.clone());
+            }
+            _ => {}
+        }
+    }
+    (names, member_names)
+}
+
+/// The decorations (`OpDecorate`) and member decorations (`OpMemberDecorate`) of a module's
+/// ids, with their literal.
+#[allow(clippy::type_complexity)]
+fn decorations_of(
+    module: &rspirv::dr::Module,
+) -> (
+    HashMap<(u32, Decoration), u32>,
+    HashMap<(u32, u32, Decoration), u32>,
+) {
+    let mut decorations: HashMap<(u32, Decoration), u32> = HashMap::new();
+    let mut member_decorations: HashMap<(u32, u32, Decoration), u32> = HashMap::new();
+    for inst in &module.annotations {
+        match (inst.class.opcode, inst.operands.as_slice()) {
+            (Op::Decorate, [Operand::IdRef(id), Operand::Decoration(d), rest @ ..]) => {
+                decorations.insert((*id, *d), literal(rest));
+            }
+            (
+                Op::MemberDecorate,
+                [
+                    Operand::IdRef(id),
+                    Operand::LiteralBit32(m),
+                    Operand::Decoration(d),
+                    rest @ ..,
+                ],
+            ) => {
+                member_decorations.insert((*id, *m, *d), literal(rest));
+            }
+            _ => {}
+        }
+    }
+    (decorations, member_decorations)
+}
+
+/// The struct a buffer's type `pointee` lays out: naga wraps a block that is not a struct of
+/// its own in an unnamed struct of one member (glslang does not), and the wrapper is not part
+/// of the layout.
+fn without_naga_wrapper(
+    mut pointee: u32,
+    types: &HashMap<u32, &Instruction>,
+    names: &HashMap<u32, String>,
+    member_decorations: &HashMap<(u32, u32, Decoration), u32>,
+) -> u32 {
+    while let Some(inner) = types
+        .get(&pointee)
+        .and_then(|t| match t.operands.as_slice() {
+            [Operand::IdRef(member)]
+                if t.class.opcode == Op::TypeStruct
+                    && !names.contains_key(&pointee)
+                    && member_decorations.get(&(pointee, 0, Decoration::Offset)) == Some(&0) =>
+            {
+                Some(*member)
+            }
+            _ => None,
+        })
+    {
+        if types.get(&inner).map(|t| t.class.opcode) != Some(Op::TypeStruct) {
+            break;
+        }
+        pointee = inner;
+    }
+    pointee
 }
 
 /// The first difference between naga's and glslang's layout of the same buffer, if their

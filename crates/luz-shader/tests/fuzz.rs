@@ -10,10 +10,10 @@
 //!
 //!     PROPTEST_CASES=5000 cargo test --release --workspace --test fuzz
 
-use luz_shader::source::expand;
+use luz_shader::source::{expand, scan};
 use luz_shader::{
     Code, ExternalTools, LightConfig, LightKind, Permutation, Planned, ShaderSet, Stage, check_one,
-    define_use, scan,
+    define_use,
 };
 use proptest::prelude::*;
 use proptest::sample::Index;

@@ -11,24 +11,21 @@
 //! samplers inside structs that naga's SPIR-V front end cannot read) is [`Code::OpenglPath`]: a
 //! limitation of the path, not an error in the shader.
 //!
-//! glslangValidator is required for this path (Debian package [`GLSLANG_PACKAGE`]), whatever
+//! glslangValidator is required for this path (Debian package [`crate::tool::glslang::GLSLANG_PACKAGE`]), whatever
 //! `--external` says: it is the front end here, not an independent check.
 
 use std::process::Command;
 
 use crate::code::Code;
-use crate::compile::Failure;
-use crate::diagnostic::{Diagnostic, Location};
-use crate::external::{
-    compile_to_spirv, glslang_location, run_with_input, without_line_directives,
-};
-use crate::glslang_front::{
-    FrontEnd, failure, glslang, glslang_entries, or_whole, read_glslang_spirv,
-};
-use crate::scan;
+use crate::diagnostic::Diagnostic;
+use crate::failure::Failure;
+use crate::front::glslang::read_glslang_spirv;
+use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
-
-pub use crate::glslang_front::{GLSLANG_PACKAGE, require_glslang};
+use crate::tool::glslang::{
+    compile_to_spirv, errors as glslang_errors, glslang, or_whole, without_line_directives,
+};
+use crate::tool::process::run_with_input;
 
 /// glslangValidator's arguments for the relaxed Vulkan path: OpenGL-style GLSL to SPIR-V, with
 /// the default uniform block, locations and bindings assigned by glslang.
@@ -123,25 +120,16 @@ pub fn is_opengl(expanded: &Expanded) -> bool {
     GlVersion::of(&expanded.text).is_some()
 }
 
-/// The entry points of `set` that are OpenGL GLSL (their expansion without defines; one whose
-/// expansion fails is not counted: its failure is reported as any shader's).
-pub fn opengl_entries(set: &ShaderSet) -> Vec<String> {
-    glslang_entries(set)
-        .into_iter()
-        .filter(|(_, front)| *front == FrontEnd::OpenGl)
-        .map(|(entry, _)| entry)
-        .collect()
-}
-
 /// The front end of the OpenGL path: glslang's OpenGL check and its relaxed Vulkan compile of
-/// the expanded source, then naga's SPIR-V front end on that SPIR-V. Each error at its place in the original files.
+/// the expanded source, then naga's SPIR-V front end on that SPIR-V. Each error at its place in
+/// the original files.
 pub fn front_end(
     set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
 ) -> Result<naga::Module, Failure> {
     let version = GlVersion::of(&expanded.text).expect("an OpenGL shader");
-    let at_version = || version_line(set, expanded);
+    let at_version = || expanded.version_line(set);
     let limitation = |message: String| {
         Diagnostic::error(Code::OpenglPath, message)
             .at(at_version())
@@ -150,7 +138,7 @@ pub fn front_end(
             )
     };
     let tool = glslang().map_err(|e| {
-        failure(vec![
+        Failure::many(vec![
             Diagnostic::error(Code::OpenglPath, e).at(at_version()),
         ])
     })?;
@@ -167,7 +155,7 @@ pub fn front_end(
     // At the `#version` line: the failure is of this shader's run (not merged with another
     // shader's in the report).
     let cannot_run = |e: std::io::Error| {
-        failure(vec![
+        Failure::many(vec![
             Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
                 .at(at_version()),
         ])
@@ -175,10 +163,30 @@ pub fn front_end(
     let (ok, text) = opengl.map_err(cannot_run)?;
     let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
     if !ok || !errors.is_empty() {
-        return Err(failure(or_whole(errors, Code::OpenglGlsl, &text)));
+        return Err(Failure::many(or_whole(errors, Code::OpenglGlsl, &text)));
     }
     let vulkan = vulkan.map_err(cannot_run)?;
-    let (ok, text) = (vulkan.ok, vulkan.output.as_str());
+    relaxed_vulkan_verdict(
+        set,
+        expanded,
+        &version,
+        (vulkan.ok, &vulkan.output),
+        &limitation,
+    )?;
+    read_glslang_spirv(&vulkan.spirv, &limitation)
+}
+
+/// What glslang's relaxed Vulkan compile (`compiled`: whether it succeeded, its output) says of
+/// an OpenGL shader its OpenGL rules accepted: a missing `main` is an error in the shader; any
+/// other refusal is the path's `limitation`.
+fn relaxed_vulkan_verdict(
+    set: &ShaderSet,
+    expanded: &Expanded,
+    version: &GlVersion,
+    compiled: (bool, &str),
+    limitation: &dyn Fn(String) -> Diagnostic,
+) -> Result<(), Failure> {
+    let (ok, text) = compiled;
     let mut errors = glslang_errors(set, expanded, Code::OpenglPath, text);
     // glslang's OpenGL check compiles without linking: a shader without `main` passes it,
     // and the relaxed Vulkan compile's link step is the first to say so. An error in the
@@ -187,7 +195,7 @@ pub fn front_end(
         .iter()
         .find(|d| d.message.contains("Missing entry point"))
     {
-        return Err(failure(vec![
+        return Err(Failure::many(vec![
             Diagnostic::error(
                 Code::OpenglGlsl,
                 format!(
@@ -195,7 +203,7 @@ pub fn front_end(
                     missing.message.trim_start_matches("glslangValidator: ")
                 ),
             )
-            .at(at_version()),
+            .at(expanded.version_line(set)),
         ]));
     }
     // When the version itself has no SPIR-V path (`#version 100`, 300 es, 120 …), glslang
@@ -205,7 +213,7 @@ pub fn front_end(
     }
     if !ok || !errors.is_empty() {
         let errors = or_whole(errors, Code::OpenglPath, text);
-        return Err(failure(
+        return Err(Failure::many(
             errors
                 .into_iter()
                 .map(|d| {
@@ -220,95 +228,12 @@ pub fn front_end(
                 .collect(),
         ));
     }
-    read_glslang_spirv(&vulkan.spirv, &limitation)
-}
-
-/// The `#version` line of the entry point, from its `#` to the end of the line: where a
-/// finding about the path (not about a line of the shader) is shown. Line 1 when there is none.
-pub(crate) fn version_line(set: &ShaderSet, expanded: &Expanded) -> Location {
-    let file = set.display_path(&expanded.entry);
-    let text = set.text_lossy(&expanded.entry).unwrap_or_default();
-    let mut in_block = false;
-    let mut start = 0;
-    for (index, line) in text.split_inclusive('\n').enumerate() {
-        let code = scan::blank_comments(line, &mut in_block);
-        if matches!(scan::directive(&code), Some(("version", _))) {
-            let indent = code.len() - code.trim_start().len();
-            let content = line.trim_end_matches(['\n', '\r']);
-            return Location::new(
-                file,
-                index as u32 + 1,
-                content[..indent].chars().count() as u32 + 1,
-                start + indent..start + content.len(),
-            );
-        }
-        start += line.len();
-    }
-    Location::new(file, 1, 1, 0..0)
-}
-
-/// glslang's `ERROR:` lines as diagnostics of `code`, each at its line of the original file
-/// (`ERROR: 0:12: 'foo' : undeclared identifier`, `ERROR: stdin:12: …`); an error without a
-/// line (`ERROR: #version: …`) at the `#version` line.
-pub fn glslang_errors(
-    set: &ShaderSet,
-    expanded: &Expanded,
-    code: Code,
-    text: &str,
-) -> Vec<Diagnostic> {
-    let mut out = Vec::new();
-    let terminated = text.contains("compilation terminated");
-    let mut last = None;
-    for line in text.lines() {
-        let Some(rest) = line.strip_prefix("ERROR: ") else {
-            continue;
-        };
-        let rest = rest.trim_end();
-        if rest.contains("compilation terminated") {
-            break;
-        }
-        if rest.ends_with("compilation errors.  No code generated.")
-            || rest.ends_with("compilation errors. No code generated.")
-        {
-            continue;
-        }
-        let mut parts = rest.splitn(3, ':');
-        let (first, second, third) = (parts.next(), parts.next(), parts.next());
-        let numbered = second.and_then(|n| n.trim().parse::<u32>().ok());
-        match (numbered, third) {
-            (Some(line_no), Some(message)) => {
-                let message = message.trim();
-                // When glslang gives up inside an `#if`, it reports `missing #endif` at the
-                // line it stopped on: an artefact of stopping, not of the shader.
-                if terminated && message.ends_with("missing #endif") && last == Some(line_no) {
-                    continue;
-                }
-                last = Some(line_no);
-                let mut d = Diagnostic::error(code, format!("glslangValidator: {message}"));
-                if let Some(loc) = glslang_location(set, expanded, line_no, message) {
-                    d = d.at(loc);
-                }
-                out.push(d);
-            }
-            _ => {
-                let message = match (first, second) {
-                    (Some(what), Some(why)) => format!("{}: {}", what.trim(), why.trim()),
-                    _ => rest.to_string(),
-                };
-                out.push(
-                    Diagnostic::error(code, format!("glslangValidator: {message}"))
-                        .at(version_line(set, expanded)),
-                );
-            }
-        }
-    }
-    out
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::source::expand;
 
     fn version(text: &str) -> Option<(u32, Option<&'static str>)> {
         GlVersion::of(text).map(|v| {
@@ -343,49 +268,5 @@ mod tests {
         ] {
             assert_eq!(version(text), None, "{text}");
         }
-    }
-
-    #[test]
-    fn glslang_errors_are_placed_on_the_original_lines() {
-        let set = ShaderSet::from_files(
-            "s",
-            [
-                (
-                    "a.frag",
-                    "#version 330 core\n#include \"b.glsl\"\nvoid main() {}\n",
-                ),
-                ("b.glsl", "uniform vec3 c;\nfloat x = c;\n"),
-            ],
-        );
-        let e = expand(&set, "a.frag", &[("N".to_string(), "1".to_string())]).unwrap();
-        // Line 4 of the expansion (after the define luz wrote) is line 2 of b.glsl.
-        let text = "stdin\nERROR: 0:4: '=' :  cannot convert\nERROR: 0:4: '' : missing #endif \nERROR: 0:4: '' : compilation terminated \nERROR: 3 compilation errors.  No code generated.\n";
-        let d = glslang_errors(&set, &e, Code::OpenglGlsl, text);
-        assert_eq!(d.len(), 1, "{d:?}");
-        assert_eq!(d[0].code, Code::OpenglGlsl);
-        assert_eq!(d[0].position().as_deref(), Some("s/b.glsl:2:9"));
-        // An error without a line: at the `#version` line.
-        let d = glslang_errors(
-            &set,
-            &e,
-            Code::OpenglPath,
-            "ERROR: #version: compilation for SPIR-V does not support the compatibility profile\n",
-        );
-        assert_eq!(
-            d[0].message,
-            "glslangValidator: #version: compilation for SPIR-V does not support the compatibility profile"
-        );
-        assert_eq!(d[0].position().as_deref(), Some("s/a.frag:1:1"));
-        assert_eq!(d[0].location.as_ref().unwrap().range, 0..17);
-    }
-
-    #[test]
-    fn the_version_line_is_found_after_comments_and_indentation() {
-        let text = "/* a\n#version 120 */\n  #version 330 core\nvoid main() {}\n";
-        let set = ShaderSet::from_files("s", [("a.frag", text)]);
-        let e = expand(&set, "a.frag", &[]).unwrap();
-        let l = version_line(&set, &e);
-        assert_eq!((l.line, l.column), (3, 3));
-        assert_eq!(&text[l.range], "#version 330 core");
     }
 }

@@ -1,15 +1,18 @@
 //! The result of a validation run and its renderings: human text (codespan style) and JSON
-//! lines here, SARIF 2.1.0 in [`crate::sarif`]. The JSON and SARIF fields are documented in
+//! lines in [`json`], SARIF 2.1.0 in [`sarif`]. The JSON and SARIF fields are documented in
 //! docs/validate.md.
 
 use std::collections::BTreeMap;
 
-use serde_json::{Value, json};
-
+use crate::check::Outcome;
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity, SourceDb};
+use crate::front::FrontEnd;
 use crate::source::ShaderSet;
-use crate::{Outcome, Stage};
+use crate::target::Targets;
+
+pub mod json;
+pub mod sarif;
 
 /// Every outcome of a run, the diagnostics not tied to one permutation (snapshots), and the
 /// texts the diagnostics point into.
@@ -25,11 +28,11 @@ pub struct Report {
     /// An I/O error after the checks (a failed `--emit`): the run's exit code is then 2.
     pub io_error: Option<Box<str>>,
     /// The entry points that glslangValidator compiles for naga (OpenGL GLSL, f16
-    /// arithmetic: [`crate::glslang_front`]), with their path.
-    pub through_glslang: Vec<(String, crate::glslang_front::FrontEnd)>,
+    /// arithmetic: [`crate::front`]), with their front end.
+    pub through_glslang: Vec<(String, &'static dyn FrontEnd)>,
     /// The entry points whose `#pragma luz targets(...)` names their targets, with them: the
     /// targets of the run they leave out were not written or checked for them.
-    pub file_targets: Vec<(String, crate::compile::Targets)>,
+    pub file_targets: Vec<(String, Targets)>,
 }
 
 impl Report {
@@ -50,10 +53,11 @@ impl Report {
             let Ok(e) = crate::source::expand(set, &entry, &[]) else {
                 continue;
             };
-            if let Some(front) = crate::glslang_front::FrontEnd::of(&e) {
+            let front = crate::front::of(&e);
+            if front.through_glslang() {
                 report.through_glslang.push((entry.clone(), front));
             }
-            if let Ok(Some((t, _))) = crate::pragma::file_targets(&e.text) {
+            if let Ok(Some((t, _))) = crate::source::pragma::file_targets(&e.text) {
                 report.file_targets.push((entry, t));
             }
         }
@@ -159,7 +163,7 @@ impl Report {
                     None => format!("{s} ×{n}"),
                 };
                 if let Some((_, front)) = self.through_glslang.iter().find(|(e, _)| e == s) {
-                    shown.push_str(&format!(", {}", front.describe()));
+                    shown.push_str(&format!(", {}", crate::front::describe(*front)));
                 }
                 if let Some((_, t)) = self.file_targets.iter().find(|(e, _)| e == s) {
                     shown.push_str(&format!(
@@ -250,91 +254,6 @@ impl Report {
         }
         counts
     }
-
-    /// JSON lines: one `permutation` object per permutation, one `diagnostic` object per
-    /// diagnostic, and a final `summary` object.
-    pub fn to_json_lines(&self, with_reflection: bool) -> String {
-        let mut out = String::new();
-        for o in &self.outcomes {
-            let mut v = permutation_json(o.stage, &o.permutation);
-            v["valid"] = json!(o.is_valid());
-            v["errors"] = json!(o.diagnostics.len());
-            if with_reflection && let Some(c) = &o.compiled {
-                v["reflection"] = serde_json::to_value(&c.reflection).unwrap_or(Value::Null);
-            }
-            out.push_str(&v.to_string());
-            out.push('\n');
-        }
-        for d in self.diagnostics_json() {
-            out.push_str(&d.to_string());
-            out.push('\n');
-        }
-        let shaders = self.shader_counts();
-        let summary = json!({
-            "kind": "summary",
-            "shaders": shaders.len(),
-            "permutations": self.outcomes.len(),
-            "valid": self.outcomes.len() - self.invalid_count(),
-            "invalid": self.invalid_count(),
-            "errors": self.error_count(),
-            "external": self.external,
-            "file_targets": self
-                .file_targets
-                .iter()
-                .map(|(e, t)| (e.clone(), json!(t.names())))
-                .collect::<serde_json::Map<String, Value>>(),
-            "snapshots": self.snapshots.map(|(c, m)| json!({"checked": c, "matched": m})),
-            "exit_code": self.exit_code(),
-            "error": self.io_error,
-        });
-        out.push_str(&summary.to_string());
-        out.push('\n');
-        out
-    }
-
-    /// The `diagnostic` objects of the JSON lines, one per diagnostic (what other commands
-    /// print for a shader failure, in the same schema).
-    pub fn diagnostics_json(&self) -> Vec<Value> {
-        self.diagnostics()
-            .map(|d| self.diagnostic_json(d))
-            .collect()
-    }
-
-    fn diagnostic_json(&self, d: &Diagnostic) -> Value {
-        let loc = |l: &crate::Location| {
-            json!({
-                "file": l.file,
-                "line": l.line,
-                "column": l.column,
-                "source_line": self.sources.source_line(l),
-            })
-        };
-        let mut v = json!({
-            "kind": "diagnostic",
-            "severity": d.severity,
-            "code": d.code,
-            "message": d.message,
-            "file": Value::Null,
-            "line": Value::Null,
-            "column": Value::Null,
-            "source_line": Value::Null,
-            "shader": d.shader,
-            "permutation": d.permutation,
-            "defines": defines_json(&d.defines),
-            "notes": d.notes,
-            "labels": d.labels.iter().map(|(l, m)| {
-                let mut v = loc(l);
-                v["message"] = json!(m);
-                v
-            }).collect::<Vec<_>>(),
-        });
-        if let Some(l) = &d.location {
-            for (k, x) in loc(l).as_object().into_iter().flatten() {
-                v[k] = x.clone();
-            }
-        }
-        v
-    }
 }
 
 fn plural(n: usize, what: &str) -> String {
@@ -343,20 +262,4 @@ fn plural(n: usize, what: &str) -> String {
     } else {
         format!("{n} {what}s")
     }
-}
-
-/// The `permutation` object of the JSON lines (also what `--list` prints).
-pub fn permutation_json(stage: Stage, p: &crate::Permutation) -> Value {
-    json!({
-        "kind": "permutation",
-        "shader": p.shader,
-        "stage": stage,
-        "permutation": p.name,
-        "defines": defines_json(&p.defines),
-        "fixed_by_file": defines_json(&p.fixed),
-    })
-}
-
-fn defines_json(defines: &[(String, String)]) -> Value {
-    Value::Object(defines.iter().map(|(k, v)| (k.clone(), json!(v))).collect())
 }

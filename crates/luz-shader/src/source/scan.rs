@@ -3,28 +3,12 @@
 //! what keep hostile input (a NUL byte, 20,000 parentheses, a macro that doubles 30 times) from
 //! reaching naga, whose parser recurses and whose preprocessor has no bound.
 //!
-//! The bounds are stated here and in docs/robustness.md.
+//! The bounds are [`crate::limits`]'s, explained in docs/robustness.md.
 
 use std::borrow::Cow;
 use std::collections::HashMap;
 
-/// The largest expanded source luz hands to naga, in bytes (includes resolved).
-pub const MAX_EXPANDED_BYTES: usize = 4 << 20;
-
-/// The most `#include` directives one expansion resolves (a file included twice by each of 30
-/// levels of files would be 2^30).
-pub const MAX_INCLUDES: usize = 10_000;
-
-/// The deepest nesting of `(`, `[` and `{` luz hands to naga.
-pub const MAX_NESTING: usize = 256;
-
-/// The most operands of one expression luz hands to naga: between two `;`, `{` or `}` (a sum
-/// of 100,000 terms is within it; naga's parser and writers recurse once per operand).
-pub const MAX_OPERANDS: usize = 200_000;
-
-/// The most tokens macro expansion may add to one shader: what its macro uses expand to
-/// beyond the tokens written, all uses together (a shader without macros adds none).
-pub const MAX_MACRO_TOKENS: u64 = 1 << 20;
+use crate::limits::MAX_BRACES;
 
 /// `line` with its comments replaced by spaces (byte for byte, so columns do not move).
 /// `in_block` carries a `/* */` comment from one line to the next. A line with no comment is
@@ -281,12 +265,6 @@ pub enum Excess {
     /// The code opens more than [`MAX_BRACES`] braces.
     Braces,
 }
-
-/// The most `{` a shader may open: each block of a function is one, and naga holds several
-/// hundred bytes a block (a million empty `{}` took 1.07 GB to write as SPIR-V and read back;
-/// refused here, before naga's front end, it costs a scan). The same bound as
-/// [`crate::nesting::MAX_BLOCKS`], which also counts the `if`s and loops written without braces.
-pub const MAX_BRACES: usize = crate::nesting::MAX_BLOCKS as usize;
 
 /// The first place (0-based line, byte column) where the lines of `code` (a [`code_text`]:
 /// comments blanked; directives are skipped) pass `max_nesting` levels of `(`, `[`, `{`, or `max_operands`

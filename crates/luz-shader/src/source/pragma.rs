@@ -12,10 +12,11 @@
 use std::ops::Range;
 
 use crate::code::Code;
-use crate::compile::Targets;
 use crate::diagnostic::Diagnostic;
-use crate::scan;
-use crate::source::{Expanded, ShaderSet};
+use crate::source::expanded::Expanded;
+use crate::source::scan;
+use crate::source::set::ShaderSet;
+use crate::target::Targets;
 
 /// A message and the byte range of the line it is about.
 pub type PragmaError = (String, Range<usize>);

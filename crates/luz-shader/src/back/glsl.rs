@@ -1,0 +1,49 @@
+//! GLSL ES out: naga's GLSL writer, for wgpu's GL backend. naga's GLSL front end reads only
+//! Vulkan GLSL, so there is no read-back: glslangValidator checks the text (`external`).
+
+use naga::valid::ModuleInfo;
+
+use crate::back::cannot_express;
+use crate::code::Code;
+use crate::diagnostic::Diagnostic;
+use crate::failure::Failure;
+use crate::source::Stage;
+use crate::target::GLSL_VERSION;
+
+/// Back end: the module as GLSL ES [`GLSL_VERSION`] for the stage's `main`, with the writer
+/// flags wgpu's GL backend sets (clip space adjusted to GL's, the point size written). naga's
+/// GLSL front end reads only Vulkan GLSL, so there is no read-back: glslangValidator checks
+/// the text (`external`).
+pub fn write_glsl(
+    stage: Stage,
+    module: &naga::Module,
+    info: &ModuleInfo,
+) -> Result<String, Failure> {
+    use naga::back::glsl::{Error, Options, PipelineOptions, Writer, WriterFlags};
+    let options = Options {
+        version: GLSL_VERSION,
+        writer_flags: WriterFlags::ADJUST_COORDINATE_SPACE | WriterFlags::FORCE_POINT_SIZE,
+        ..Options::default()
+    };
+    let pipeline = PipelineOptions {
+        shader_stage: stage.naga(),
+        entry_point: "main".to_string(),
+        multiview: None,
+    };
+    let mut out = String::new();
+    let policies = naga::proc::BoundsCheckPolicies::default();
+    Writer::new(&mut out, module, info, &options, &pipeline, policies)
+        .and_then(|mut w| w.write().map(drop))
+        .map_err(|e| {
+            Failure::many(vec![match e {
+                Error::MissingFeatures(_)
+                | Error::UnsupportedScalar(_)
+                | Error::MultipleImmediateData
+                | Error::ImageMultipleSamplers
+                | Error::FirstSamplingNotSupported
+                | Error::UnsupportedExternal(_) => cannot_express("GLSL", &e.to_string()),
+                _ => Diagnostic::error(Code::GlslOut, format!("naga's GLSL back end failed: {e}")),
+            }])
+        })?;
+    Ok(out)
+}

@@ -1,0 +1,97 @@
+//! SPIR-V out: naga's SPIR-V writer, and the read-back of what it wrote (naga's SPIR-V front end
+//! and validator), skipped with a warning past the bounds that keep the front end's cost down.
+
+use naga::valid::ModuleInfo;
+
+use crate::code::Code;
+use crate::diagnostic::{Diagnostic, Severity};
+use crate::failure::Failure;
+use crate::front::spirv::{spirv_bytes, spirv_in_options};
+use crate::limits::{MAX_SPIRV_READ_BACK_COST, MAX_SPIRV_READ_BACK_NESTING};
+use crate::nesting::Nesting;
+use crate::source::Stage;
+use crate::target::SPIRV_CAPABILITIES;
+use crate::valid::validator;
+
+/// The SPIR-V writer's options: fixed (not dependent on the build profile) so that the output,
+/// and its snapshots, are the same in debug and release builds.
+pub fn spirv_options() -> naga::back::spv::Options<'static> {
+    use naga::back::spv::WriterFlags;
+    naga::back::spv::Options {
+        lang_version: (1, 0),
+        flags: WriterFlags::ADJUST_COORDINATE_SPACE
+            | WriterFlags::LABEL_VARYINGS
+            | WriterFlags::CLAMP_FRAG_DEPTH
+            | WriterFlags::DEBUG,
+        // Descriptor set and binding are the GLSL `layout(set, binding)` as written.
+        fake_missing_bindings: true,
+        ..Default::default()
+    }
+}
+
+/// Back end: the module as SPIR-V, with [`spirv_options`], for the stage's `main`.
+pub fn write_spirv(
+    stage: Stage,
+    module: &naga::Module,
+    info: &ModuleInfo,
+) -> Result<Vec<u32>, Failure> {
+    let pipeline = naga::back::spv::PipelineOptions {
+        shader_stage: stage.naga(),
+        entry_point: "main".to_string(),
+    };
+    naga::back::spv::write_vec(module, info, &spirv_options(), Some(&pipeline)).map_err(|e| {
+        Failure::many(vec![Diagnostic::error(
+            Code::SpirvOut,
+            format!("naga's SPIR-V back end failed: {e}"),
+        )])
+    })
+}
+
+/// Read-back: the emitted SPIR-V through naga's SPIR-V front end and the validator again.
+pub fn read_back_spirv(spirv: &[u32]) -> Result<(), Failure> {
+    let bytes = spirv_bytes(spirv);
+    let reparsed = naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
+        Failure::many(vec![Diagnostic::error(
+            Code::SpirvReparse,
+            format!("naga cannot read back the SPIR-V it emitted: {e}"),
+        )])
+    })?;
+    validator(SPIRV_CAPABILITIES)
+        .validate(&reparsed)
+        .map(drop)
+        .map_err(|e| {
+            Failure::many(vec![Diagnostic::error(
+                Code::SpirvRevalidate,
+                format!(
+                    "the emitted SPIR-V does not validate in naga: {}",
+                    e.as_inner()
+                ),
+            )])
+        })
+}
+
+/// The warning of a SPIR-V read-back skipped for the size of the module.
+pub fn read_back_skipped(cost: u64) -> Diagnostic {
+    skipped_read_back(format!(
+        "its SPIR-V front end gives every function an expression for each module-scope constant and global, and this shader's functions × (constants + globals) are {cost}, past luz's limit of {MAX_SPIRV_READ_BACK_COST} (time and memory grow with that product: many functions with distinct constants)"
+    ))
+}
+
+/// The `read-back-skipped` warning, saying `why`.
+fn skipped_read_back(why: String) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        Code::ReadBackSkipped,
+        format!("the SPIR-V of this shader was not read back by naga: {why}"),
+    )
+    .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
+    d.severity = Severity::Warning;
+    d
+}
+
+/// The warning of a SPIR-V read-back skipped for the nesting of the module.
+pub fn read_back_skipped_for_nesting(nesting: &Nesting) -> Diagnostic {
+    skipped_read_back(format!(
+        "its SPIR-V front end walks up the enclosing blocks for each value a nested block uses, and this shader's {} statements nest up to {} levels (a sum of depths of {}, past luz's limit of {MAX_SPIRV_READ_BACK_NESTING}: a long `else if` or `?:` chain)",
+        nesting.statements, nesting.max_depth, nesting.depth_sum
+    ))
+}

@@ -1,0 +1,274 @@
+//! WGSL out: naga's WGSL writer, and the read-back of what it wrote (naga's WGSL front end and
+//! validator), with every buffer's layout held across the round trip.
+
+use std::ops::Range;
+
+use naga::valid::{Capabilities, ModuleInfo};
+
+use crate::back::cannot_express;
+use crate::code::Code;
+use crate::diagnostic::{Diagnostic, error_chain, locate_in};
+use crate::failure::Failure;
+use crate::limits::WGSL_MAX_BRACE_NESTING;
+use crate::nesting::Nesting;
+use crate::target::WGSL_CAPABILITIES;
+use crate::valid::validator;
+
+pub fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Failure> {
+    use naga::back::wgsl::Error;
+    naga::back::wgsl::write_string(module, info, naga::back::wgsl::WriterFlags::empty()).map_err(
+        |e| {
+            Failure::many(vec![match e {
+                Error::Unsupported { .. } | Error::UnsupportedRelationalFunction(_) => {
+                    cannot_express("WGSL", &e.to_string())
+                }
+                _ => Diagnostic::error(Code::WgslOut, format!("naga's WGSL back end failed: {e}")),
+            }])
+        },
+    )
+}
+
+/// WGSL's brace limit, passed by a shader that nests `depth` levels (when measured).
+pub fn wgsl_brace_limit(depth: Option<usize>) -> String {
+    let nests = depth.map_or(String::new(), |d| {
+        format!(": this shader's statements nest {d} levels, in a function's braces")
+    });
+    format!(
+        "WGSL allows at most {} levels of brace-enclosed statements in a function (a limit of its specification, which naga's WGSL front end enforces as it reads the WGSL back), and naga writes at least one level for each nested block: each `else if` arm, each `?:` (which it writes as an `if`), each loop, `switch` and `{{}}`{nests}",
+        WGSL_MAX_BRACE_NESTING
+    )
+}
+
+/// Why WGSL cannot take a module nested past its brace limit, if it is.
+pub fn too_nested_for_wgsl(nesting: &Nesting) -> Option<String> {
+    (nesting.max_depth + 1 > WGSL_MAX_BRACE_NESTING)
+        .then(|| wgsl_brace_limit(Some(nesting.max_depth + 1)))
+}
+
+/// Why naga's WGSL front end cannot read back a long expression.
+const RECURSION_LIMIT: &str = "naga's WGSL front end cannot read back what its WGSL back end wrote: it stops at 200 levels of recursion, and the emitted WGSL nests one level of parentheses per operator of a long expression (a sum of more than about 200 terms, say)";
+
+/// Read-back: the emitted WGSL through naga's WGSL front end and the validator again. Its
+/// diagnostics point into the emitted text, which the failure carries as `name`. A buffer whose
+/// layout the WGSL does not keep ([`lost_layouts`]) is [`Code::TargetUnsupported`], placed by
+/// `place` at the buffer's declaration in `original`, the module that was written.
+pub fn read_back_wgsl(
+    name: &str,
+    wgsl: &str,
+    original: &naga::Module,
+    place: &dyn Fn(naga::Handle<naga::GlobalVariable>, Diagnostic) -> Diagnostic,
+) -> Result<(), Failure> {
+    let with_text = |d: Diagnostic| {
+        let mut f = Failure::many(vec![d]);
+        f.sources.insert(name, wgsl);
+        f
+    };
+    let reparsed = naga::front::wgsl::parse_str(wgsl).map_err(|e| {
+        // naga's WGSL front end stops at its own limits: what WGSL (as naga reads it) cannot
+        // take, not a broken round trip. Its parse errors carry no kind, only their message.
+        if e.message().contains("internal WGSL front end error") {
+            return Failure::one(cannot_express("WGSL", RECURSION_LIMIT));
+        }
+        if e.message().contains("brace nesting limit reached") {
+            return Failure::one(cannot_express("WGSL", &wgsl_brace_limit(None)));
+        }
+        let mut d = Diagnostic::error(
+            Code::WgslReparse,
+            format!("naga cannot read back the WGSL it emitted: {}", e.message()),
+        );
+        for (span, label) in e.labels() {
+            if let Some(range) = span.to_range() {
+                d = d.with_label(locate_in(name, wgsl, range), label.to_string());
+            }
+        }
+        with_text(d)
+    })?;
+    // Every buffer whose layout the WGSL changed, before the validator stops at the first one
+    // WGSL's rules refuse (and one they allow is a silent change of the layout).
+    let lost = lost_layouts(original, &reparsed);
+    if !lost.is_empty() {
+        return Err(Failure::many(
+            lost.into_iter()
+                .map(|(h, why)| place(h, cannot_express("WGSL", &why)))
+                .collect(),
+        ));
+    }
+    validator(WGSL_CAPABILITIES)
+        .validate(&reparsed)
+        .map(drop)
+        .map_err(|e| {
+            // Valid with every capability: it is what WGSL lacks, not a broken round trip.
+            if validator(Capabilities::all()).validate(&reparsed).is_ok() {
+                let cause = error_chain(e.as_inner())
+                    .pop()
+                    .unwrap_or_else(|| e.as_inner().to_string());
+                return Failure::many(vec![cannot_express(
+                    "WGSL",
+                    &format!("it needs a capability WGSL lacks: {cause}"),
+                )]);
+            }
+            // The cause, not only naga's outermost "Global variable [2] 'u' is invalid".
+            let mut message = e.as_inner().to_string();
+            if let Some(cause) = error_chain(e.as_inner()).pop() {
+                message = format!("{message}: {cause}");
+            }
+            let mut d = Diagnostic::error(
+                Code::WgslRevalidate,
+                format!("the emitted WGSL does not validate: {message}"),
+            )
+            .with_note(
+                "the module validated before it was written as WGSL, with the same layouts: a bug in naga's WGSL round trip, or a rule of WGSL its writer does not meet",
+            );
+            if let Some(range) = first_span(e.spans().map(|(s, _)| s.to_range())) {
+                d = d.at(locate_in(name, wgsl, range));
+            }
+            with_text(d)
+        })
+}
+
+/// The buffers (uniform, storage, push-constant globals) of `original` whose layout `written`,
+/// the module read back from its WGSL, does not keep, each with the first difference. naga's
+/// WGSL writer writes an array as `array<T, N>` (WGSL has no stride attribute) and a struct by
+/// its members, so a stride or offset the GLSL gave otherwise (std140's 16 for a `float` array)
+/// comes back as WGSL's own: in a uniform block WGSL's rules then refuse it, in a storage
+/// buffer they allow it, and the WGSL reads other bytes than the shader does.
+pub fn lost_layouts(
+    original: &naga::Module,
+    written: &naga::Module,
+) -> Vec<(naga::Handle<naga::GlobalVariable>, String)> {
+    use naga::AddressSpace as Space;
+    let (mut lo, mut lw) = (
+        naga::proc::Layouter::default(),
+        naga::proc::Layouter::default(),
+    );
+    if lo.update(original.to_ctx()).is_err() || lw.update(written.to_ctx()).is_err() {
+        return Vec::new();
+    }
+    let is_buffer =
+        |s: Space| matches!(s, Space::Uniform | Space::Storage { .. } | Space::Immediate);
+    let same_space = |a: Space, b: Space| std::mem::discriminant(&a) == std::mem::discriminant(&b);
+    let mut out = Vec::new();
+    for (h, g) in original.global_variables.iter() {
+        if !is_buffer(g.space) {
+            continue;
+        }
+        let Some((_, w)) = written
+            .global_variables
+            .iter()
+            .find(|(_, w)| same_space(w.space, g.space) && w.binding == g.binding)
+        else {
+            continue;
+        };
+        // naga names a global after its instance, else its block; glslang's SPIR-V may name
+        // neither (OpenGL's loose uniforms: an empty name).
+        let named = |n: &Option<String>| n.clone().filter(|n| !n.is_empty());
+        let (instance, block) = (named(&g.name), named(&original.types[g.ty].name));
+        let shown = match (&instance, &block) {
+            (Some(n), _) => format!("`{n}`"),
+            (None, Some(block)) => format!("the block `{block}`"),
+            (None, None) => "the buffer".to_string(),
+        };
+        let root = instance.or(block).unwrap_or_else(|| "buffer".to_string());
+        let sides = Sides {
+            original,
+            written,
+            lo: &lo,
+            lw: &lw,
+        };
+        if let Some(diff) = sides.first_difference(g.ty, w.ty, &root) {
+            // naga lays a push-constant block out by std140, where Vulkan GLSL's default is
+            // std430: then it is naga's module that differs from the shader, not the WGSL.
+            let push = if matches!(g.space, Space::Immediate) {
+                " (a push-constant block is std430 unless it says otherwise, and naga lays it out by std140: with the Khronos tools, `layout-mismatch` says which layout glslangValidator gives it)"
+            } else {
+                ""
+            };
+            out.push((
+                h,
+                format!("naga's WGSL writer does not keep the layout of {shown}: {diff}{push}"),
+            ));
+        }
+    }
+    out
+}
+
+/// The two modules of [`lost_layouts`] and their layouts.
+struct Sides<'a> {
+    original: &'a naga::Module,
+    written: &'a naga::Module,
+    lo: &'a naga::proc::Layouter,
+    lw: &'a naga::proc::Layouter,
+}
+
+impl Sides<'_> {
+    /// The first place where type `a` of the original and `b` of the written module are laid
+    /// out differently, named by `path` (`weights.w`). Iterative over arrays, recursive over
+    /// struct members (a block's nesting is bounded by the source's bracket bound).
+    fn first_difference(
+        &self,
+        a: naga::Handle<naga::Type>,
+        b: naga::Handle<naga::Type>,
+        path: &str,
+    ) -> Option<String> {
+        use naga::TypeInner as T;
+        const IN_WGSL: &str = "in naga's module of the shader, but the WGSL naga writes has";
+        match (&self.original.types[a].inner, &self.written.types[b].inner) {
+            (T::Struct { members: ma, .. }, T::Struct { members: mb, .. })
+                if ma.len() == mb.len() =>
+            {
+                for (x, y) in ma.iter().zip(mb) {
+                    let member = format!("{path}.{}", x.name.as_deref().unwrap_or("?"));
+                    if x.offset != y.offset {
+                        return Some(format!(
+                            "`{member}` is at offset {} {IN_WGSL} it at {} (WGSL lays out a struct by its members' own sizes and alignments)",
+                            x.offset, y.offset
+                        ));
+                    }
+                    if let Some(d) = self.first_difference(x.ty, y.ty, &member) {
+                        return Some(d);
+                    }
+                }
+            }
+            (
+                T::Array {
+                    base: ba,
+                    stride: sa,
+                    ..
+                },
+                T::Array {
+                    base: bb,
+                    stride: sb,
+                    ..
+                },
+            ) => {
+                if sa != sb {
+                    return Some(format!(
+                        "`{path}` has a stride of {sa} {IN_WGSL} {sb} (WGSL has no stride attribute: an array's stride is its element's size rounded up to its alignment, and naga writes no padded element struct)"
+                    ));
+                }
+                if let Some(d) = self.first_difference(*ba, *bb, &format!("{path}[]")) {
+                    return Some(d);
+                }
+            }
+            _ => {}
+        }
+        let (x, y) = (self.lo[a].size, self.lw[b].size);
+        (x != y).then(|| format!("`{path}` is {x} bytes {IN_WGSL} {y}"))
+    }
+}
+
+/// The first span that has a range (where a re-validation error is shown).
+fn first_span(spans: impl IntoIterator<Item = Option<Range<usize>>>) -> Option<Range<usize>> {
+    spans.into_iter().flatten().next()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_span_with_a_range_is_taken() {
+        assert_eq!(first_span([None, Some(3..4), Some(1..2)]), Some(3..4));
+        assert_eq!(first_span([None, None]), None);
+    }
+}

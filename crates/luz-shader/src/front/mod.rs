@@ -1,0 +1,176 @@
+//! The front ends: each way a shader's text becomes a naga module, with its errors placed in
+//! the user's files. One [`FrontEnd`] per way in, registered in [`FRONT_ENDS`]; the first that
+//! claims an expanded shader reads it ([`of`]):
+//!
+//! - [`opengl`]: OpenGL GLSL (`#version 330 core` and the like), through glslangValidator;
+//! - [`half`]: Vulkan GLSL with f16 arithmetic, through glslangValidator;
+//! - [`naga_glsl`]: Vulkan GLSL, naga's own GLSL front end (it claims what is left).
+//!
+//! [`glslang`] is what the glslang ways share (glslang's SPIR-V read by naga's SPIR-V front end,
+//! [`spirv`]). A new way in is a new module and one entry in [`FRONT_ENDS`].
+
+pub mod glslang;
+pub mod half;
+pub mod naga_glsl;
+pub mod opengl;
+pub mod spirv;
+
+use crate::diagnostic::{Diagnostic, Location};
+use crate::failure::Failure;
+use crate::source::{Expanded, ShaderSet, Stage, expand};
+use crate::tool::glslang::glslang;
+
+/// One way from an expanded shader to a naga module.
+pub trait FrontEnd: Sync + std::fmt::Debug {
+    /// What the shaders on this path are, for the summary.
+    fn what(&self) -> &'static str;
+
+    /// Whether it reads `expanded` (asked in [`FRONT_ENDS`]' order).
+    fn claims(&self, expanded: &Expanded) -> bool;
+
+    /// The module, or the shader's errors at their places in the original files.
+    fn parse(
+        &self,
+        set: &ShaderSet,
+        stage: Stage,
+        expanded: &Expanded,
+    ) -> Result<naga::Module, Failure>;
+
+    /// The line that chose this path and what it is (`#version`), when the path goes through
+    /// glslangValidator: naga then read the module from glslang's SPIR-V, whose spans are no
+    /// places in the GLSL, so a finding on the module is shown there. `None` for a front end
+    /// whose module spans are places in the expanded text.
+    fn path_line(&self, set: &ShaderSet, expanded: &Expanded) -> Option<(Location, &'static str)>;
+
+    /// Whether glslangValidator compiled the shader: its strict Vulkan rules, as an independent
+    /// check, would only repeat the front end (or refuse what the path allows).
+    fn through_glslang(&self) -> bool {
+        false
+    }
+}
+
+/// Every front end, in the order they are asked; the last claims every shader.
+pub static FRONT_ENDS: &[&dyn FrontEnd] = &[&OpenGl, &Half, &NagaGlsl];
+
+/// The front end that reads `expanded`.
+pub fn of(expanded: &Expanded) -> &'static dyn FrontEnd {
+    FRONT_ENDS
+        .iter()
+        .copied()
+        .find(|f| f.claims(expanded))
+        .unwrap_or(&NagaGlsl)
+}
+
+/// A finding on the module `front` read (a validation error, a global's layout): as it is
+/// when the module's spans are places in the expanded text, else at the path's line.
+pub fn place_on_module(
+    front: &dyn FrontEnd,
+    set: &ShaderSet,
+    expanded: &Expanded,
+    d: Diagnostic,
+) -> Diagnostic {
+    match front.path_line(set, expanded) {
+        Some((place, what)) => glslang::at_path_line(place, what, d),
+        None => d,
+    }
+}
+
+/// The entry points of `set` that take a glslang front end, with it (their expansion without
+/// defines; one whose expansion fails is not counted: its failure is reported as any shader's).
+pub fn glslang_entries(set: &ShaderSet) -> Vec<(String, &'static dyn FrontEnd)> {
+    set.entry_points()
+        .into_iter()
+        .filter_map(|(entry, _)| {
+            let front = of(&expand(set, &entry, &[]).ok()?);
+            front.through_glslang().then_some((entry, front))
+        })
+        .collect()
+}
+
+/// The check a command makes before its run: when `set` holds shaders that take a glslang
+/// front end, glslangValidator must be on PATH. The error names the shaders and the package.
+pub fn require_glslang(set: &ShaderSet) -> Result<(), String> {
+    let entries = glslang_entries(set);
+    if entries.is_empty() {
+        return Ok(());
+    }
+    glslang().map(drop).map_err(|e| {
+        let shown: Vec<String> = entries
+            .iter()
+            .map(|(entry, front)| format!("{} ({})", set.display_path(entry), describe(*front)))
+            .collect();
+        format!("{e}: {}", shown.join(", "))
+    })
+}
+
+/// What the summary says of a shader on a glslang path.
+pub fn describe(front: &dyn FrontEnd) -> String {
+    format!("{} through glslangValidator", front.what())
+}
+
+/// OpenGL GLSL ([`opengl`]).
+#[derive(Debug)]
+pub struct OpenGl;
+
+impl FrontEnd for OpenGl {
+    fn what(&self) -> &'static str {
+        "OpenGL GLSL"
+    }
+    fn claims(&self, expanded: &Expanded) -> bool {
+        opengl::is_opengl(expanded)
+    }
+
+    fn parse(&self, set: &ShaderSet, stage: Stage, e: &Expanded) -> Result<naga::Module, Failure> {
+        opengl::front_end(set, stage, e)
+    }
+    fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
+        Some((e.version_line(set), "#version"))
+    }
+    fn through_glslang(&self) -> bool {
+        true
+    }
+}
+
+/// Vulkan GLSL with f16 arithmetic ([`half`]).
+#[derive(Debug)]
+pub struct Half;
+
+impl FrontEnd for Half {
+    fn what(&self) -> &'static str {
+        "f16 arithmetic"
+    }
+    fn claims(&self, expanded: &Expanded) -> bool {
+        half::f16_extension(&expanded.text).is_some()
+    }
+
+    fn parse(&self, set: &ShaderSet, stage: Stage, e: &Expanded) -> Result<naga::Module, Failure> {
+        half::half_front_end(set, stage, e)
+    }
+    fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
+        let range = half::f16_extension(&e.text).unwrap_or(0..0);
+        Some((e.locate(set, range), "f16 #extension"))
+    }
+    fn through_glslang(&self) -> bool {
+        true
+    }
+}
+
+/// Vulkan GLSL, naga's GLSL front end ([`naga_glsl`]).
+#[derive(Debug)]
+pub struct NagaGlsl;
+
+impl FrontEnd for NagaGlsl {
+    fn what(&self) -> &'static str {
+        "Vulkan GLSL"
+    }
+    fn claims(&self, _: &Expanded) -> bool {
+        true
+    }
+
+    fn parse(&self, set: &ShaderSet, stage: Stage, e: &Expanded) -> Result<naga::Module, Failure> {
+        naga_glsl::parse_glsl(set, stage, e)
+    }
+    fn path_line(&self, _: &ShaderSet, _: &Expanded) -> Option<(Location, &'static str)> {
+        None
+    }
+}

@@ -1,0 +1,502 @@
+//! The pipeline of one permutation over the layers: expand ([`crate::source`]), a front end
+//! ([`crate::front`]), validate ([`crate::valid`]), reflect, and each target's writer and
+//! read-back ([`crate::back`]).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use naga::valid::ModuleInfo;
+
+use crate::back::glsl::write_glsl;
+use crate::back::spirv::{
+    read_back_skipped, read_back_skipped_for_nesting, read_back_spirv, write_spirv,
+};
+use crate::back::wgsl::{read_back_wgsl, too_nested_for_wgsl, write_wgsl};
+use crate::back::{cannot_express, expressible, too_much_text};
+use crate::code::Code;
+use crate::diagnostic::Diagnostic;
+use crate::failure::Failure;
+use crate::front::naga_glsl::declaration;
+use crate::front::spirv::spirv_for_read_back;
+use crate::front::{self, FrontEnd};
+use crate::limits::{COMPILE_STACK_BYTES, MAX_BLOCKS, MAX_SPIRV_READ_BACK_NESTING};
+use crate::nesting::{self, Nesting};
+use crate::permutation::Permutation;
+use crate::reflect::Reflection;
+use crate::source::pragma::narrowed_targets;
+use crate::source::{Expanded, ShaderSet, Stage, expand};
+use crate::target::Targets;
+use crate::valid::validate_module;
+
+/// One permutation, compiled and checked by naga end to end.
+#[derive(Debug)]
+pub struct Compiled {
+    pub permutation: Permutation,
+    pub stage: Stage,
+    /// The expanded GLSL (includes resolved, defines written after `#version`).
+    pub expanded: Expanded,
+    /// The module naga built from the GLSL: what the render crate hands to wgpu.
+    pub module: naga::Module,
+    pub info: ModuleInfo,
+    /// The WGSL, when WGSL is a target.
+    pub wgsl: Option<String>,
+    /// The SPIR-V, when SPIR-V is a target.
+    pub spirv: Option<Vec<u32>>,
+    /// naga's GLSL ES ([`crate::target::GLSL_VERSION`]), when GLSL is a target.
+    pub glsl: Option<String>,
+    pub reflection: Reflection,
+    /// The targets that cannot express the shader ([`Code::TargetUnsupported`]; the shader is
+    /// valid, and the other target's output was still produced and checked), and the warning of
+    /// a read-back skipped for the module's size ([`Code::ReadBackSkipped`]).
+    pub unsupported: Vec<Diagnostic>,
+}
+
+/// Compiles one permutation, on a thread with a stack of [`COMPILE_STACK_BYTES`]. A panic
+/// inside naga is caught and reported as an internal error that names the shader and
+/// permutation.
+pub fn compile(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+) -> Result<Compiled, Failure> {
+    compile_for_targets(set, stage, permutation, Targets::default())
+}
+
+/// [`compile`] for chosen targets.
+pub fn compile_for_targets(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+    targets: Targets,
+) -> Result<Compiled, Failure> {
+    std::thread::scope(|scope| {
+        let spawned = std::thread::Builder::new()
+            .name("luz-compile".to_string())
+            .stack_size(COMPILE_STACK_BYTES)
+            .spawn_scoped(scope, || compile_here(set, stage, permutation, targets));
+        match spawned {
+            Ok(handle) => handle.join().unwrap_or_else(|_| {
+                Err(Failure::many(vec![Diagnostic::error(
+                    Code::Internal,
+                    "internal error: the compiling thread stopped without an answer",
+                )]))
+            }),
+            // No thread to be had (the system's limit): on this one.
+            Err(_) => compile_here(set, stage, permutation, targets),
+        }
+    })
+}
+
+/// [`compile`] on the current thread.
+fn compile_here(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+    targets: Targets,
+) -> Result<Compiled, Failure> {
+    let tag = |mut f: Failure| {
+        f.diagnostics = f
+            .diagnostics
+            .into_iter()
+            .map(|d| d.in_permutation(&permutation.shader, &permutation.name, &permutation.defines))
+            .collect();
+        f
+    };
+    guarded(set, permutation, || {
+        compile_unguarded(set, stage, permutation, targets)
+    })
+    .map_err(tag)
+}
+
+/// Runs `work`, turning a panic into an internal-error failure for `permutation`.
+pub fn guarded<T>(
+    set: &ShaderSet,
+    permutation: &Permutation,
+    work: impl FnOnce() -> Result<T, Failure>,
+) -> Result<T, Failure> {
+    match catch_unwind(AssertUnwindSafe(work)) {
+        Ok(result) => result,
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "(no message)".to_string());
+            Err(Failure::many(vec![
+                Diagnostic::error(
+                    Code::Internal,
+                    format!(
+                        "internal error: naga panicked on {} ({}): {what}",
+                        set.display_path(&permutation.shader),
+                        permutation.name
+                    ),
+                )
+                .with_note("this is a bug in naga or in luz, not in the shader: please report it with the expanded source (`--emit DIR`)"),
+            ]))
+        }
+    }
+}
+
+/// The pipeline, stage by stage: expand, GLSL in, validate, reflect, WGSL out and read back,
+/// SPIR-V out and read back. Each stage's failure carries the expanded source (for `--emit`).
+fn compile_unguarded(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+    targets: Targets,
+) -> Result<Compiled, Failure> {
+    let expanded =
+        expand(set, &permutation.shader, &permutation.defines).map_err(|d| Failure::one(*d))?;
+    let with_source = |mut f: Failure| {
+        f.expanded = Some(Box::new(expanded.clone()));
+        f
+    };
+    let front = front::of(&expanded);
+    let (module, info, targets) =
+        read_and_validate(set, stage, &expanded, front, targets).map_err(with_source)?;
+    let reflection = Reflection::of(&module)
+        .map_err(|e| with_source(Failure::one(Diagnostic::error(Code::Internal, e))))?;
+    let writing = Writing {
+        set,
+        stage,
+        permutation,
+        expanded: &expanded,
+        front,
+        module: &module,
+        info: &info,
+        nesting: nesting::of(&module),
+    };
+    let outputs = writing.write(targets).map_err(with_source)?;
+    Ok(Compiled {
+        permutation: permutation.clone(),
+        stage,
+        expanded,
+        module,
+        info,
+        wgsl: outputs.wgsl,
+        spirv: outputs.spirv,
+        glsl: outputs.glsl,
+        reflection,
+        unsupported: outputs.unsupported,
+    })
+}
+
+/// The source's bounds, the targets its pragma leaves, the front end's module and naga's
+/// validation of it for those targets: the module, its info and the targets to write.
+fn read_and_validate(
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &Expanded,
+    front: &dyn FrontEnd,
+    targets: Targets,
+) -> Result<(naga::Module, ModuleInfo, Targets), Failure> {
+    expanded.check_bounds(set).map_err(|d| Failure::one(*d))?;
+    // The file's `#pragma luz targets(...)` narrows the run's targets.
+    let (targets, validate_for) =
+        narrowed_targets(set, expanded, targets).map_err(|d| Failure::one(*d))?;
+    let module = front.parse(set, stage, expanded)?;
+    let info =
+        validate_module(set, expanded, &module, validate_for.capabilities()).map_err(|f| {
+            // A module read from glslang's SPIR-V has no GLSL positions: its spans would be
+            // mapped into the text as if they were (onto a comment, say).
+            Failure::many(
+                f.diagnostics
+                    .into_iter()
+                    .map(|d| front::place_on_module(front, set, expanded, d))
+                    .collect(),
+            )
+        })?;
+    Ok((module, info, targets))
+}
+
+/// What the writers produced, and the targets that could not take the shader.
+#[derive(Default)]
+struct Outputs {
+    wgsl: Option<String>,
+    spirv: Option<Vec<u32>>,
+    glsl: Option<String>,
+    unsupported: Vec<Diagnostic>,
+}
+
+/// A validated module on its way to the targets.
+struct Writing<'a> {
+    set: &'a ShaderSet,
+    stage: Stage,
+    permutation: &'a Permutation,
+    expanded: &'a Expanded,
+    front: &'a dyn FrontEnd,
+    module: &'a naga::Module,
+    info: &'a ModuleInfo,
+    /// How deeply the module nests: naga's text writers indent each level.
+    nesting: Nesting,
+}
+
+impl Writing<'_> {
+    /// Every target of `targets`, each written and read back; a target that cannot express
+    /// the shader is kept in `unsupported` with a note naming the targets left.
+    fn write(&self, targets: Targets) -> Result<Outputs, Failure> {
+        if self.nesting.blocks > MAX_BLOCKS {
+            let d = Diagnostic::error(
+                Code::Limit,
+                format!(
+                    "this shader has {} blocks (each `{{}}`, `if`, loop and `switch`), past luz's limit of {MAX_BLOCKS}: naga's writers hold several hundred bytes for each block",
+                    self.nesting.blocks,
+                ),
+            )
+            .at(self.expanded.best_place(self.set));
+            return Err(Failure::one(d));
+        }
+        let mut out = Outputs::default();
+        // The targets that cannot express the shader, for the notes that say which are left.
+        let mut unexpressible: Vec<&str> = Vec::new();
+        if targets.wgsl {
+            let before = out.unsupported.len();
+            out.wgsl = self.wgsl(&mut out.unsupported)?;
+            if out.unsupported.len() > before {
+                unexpressible.push("wgsl");
+            }
+        }
+        if targets.spirv {
+            out.spirv = Some(self.spirv(&mut out.unsupported)?);
+        }
+        if targets.glsl {
+            let before = out.unsupported.len();
+            out.glsl = self.glsl(&mut out.unsupported)?;
+            if out.unsupported.len() > before {
+                unexpressible.push("glsl");
+            }
+        }
+        self.say_targets_left(targets, &unexpressible, &mut out.unsupported);
+        Ok(out)
+    }
+
+    /// The WGSL, read back; `None` when WGSL cannot express the shader.
+    fn wgsl(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Option<String>, Failure> {
+        if let Some(why) =
+            too_nested_for_wgsl(&self.nesting).or_else(|| too_much_text(&self.nesting))
+        {
+            unsupported.push(cannot_express("WGSL", &why));
+            return Ok(None);
+        }
+        let name = format!(
+            "{} [{}].wgsl (emitted)",
+            self.set.display_path(&self.permutation.shader),
+            self.permutation.name
+        );
+        // Where a global is declared in the user's file: its span on naga's GLSL path; the
+        // module of a glslang path holds SPIR-V spans, so there it is the line that chose the
+        // path.
+        let place_global = |h: naga::Handle<naga::GlobalVariable>, d: Diagnostic| match self
+            .front
+            .path_line(self.set, self.expanded)
+        {
+            None => d.at(declaration(self.set, self.expanded, self.module, Some(h))),
+            Some(_) => front::place_on_module(self.front, self.set, self.expanded, d),
+        };
+        let checked = write_wgsl(self.module, self.info).and_then(|wgsl| {
+            read_back_wgsl(&name, &wgsl, self.module, &place_global).map(|()| wgsl)
+        });
+        match checked {
+            Ok(wgsl) => Ok(Some(wgsl)),
+            Err(f) => expressible(f, unsupported),
+        }
+    }
+
+    /// The SPIR-V, read back unless the module is past the read-back's bounds.
+    fn spirv(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Vec<u32>, Failure> {
+        let spirv = write_spirv(self.stage, self.module, self.info)?;
+        match spirv_for_read_back(&spirv) {
+            Ok(_) if self.nesting.depth_sum > MAX_SPIRV_READ_BACK_NESTING => {
+                unsupported.push(read_back_skipped_for_nesting(&self.nesting))
+            }
+            Ok(words) => read_back_spirv(&words)?,
+            Err(cost) => unsupported.push(read_back_skipped(cost)),
+        }
+        Ok(spirv)
+    }
+
+    /// The GLSL ES; `None` when it cannot express the shader.
+    fn glsl(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Option<String>, Failure> {
+        if let Some(why) = too_much_text(&self.nesting) {
+            unsupported.push(cannot_express("GLSL", &why));
+            return Ok(None);
+        }
+        match write_glsl(self.stage, self.module, self.info) {
+            Ok(glsl) => Ok(Some(glsl)),
+            Err(f) => expressible(f, unsupported),
+        }
+    }
+
+    /// Each target that cannot express the shader is placed in the user's file (at least at
+    /// `main`; a built-in the target lacks where the shader first names it) and says which of
+    /// the run's targets are left.
+    fn say_targets_left(
+        &self,
+        targets: Targets,
+        unexpressible: &[&str],
+        unsupported: &mut [Diagnostic],
+    ) {
+        let left: Vec<&str> = targets
+            .names()
+            .into_iter()
+            .filter(|t| !unexpressible.contains(t))
+            .collect();
+        for d in unsupported
+            .iter_mut()
+            .filter(|d| d.code == Code::TargetUnsupported)
+        {
+            if d.location.is_none() {
+                let builtin = d
+                    .message
+                    .split("Unsupported builtin value: ")
+                    .nth(1)
+                    .map(|b| format!("gl_{}", b.trim()));
+                let named = builtin.and_then(|b| self.expanded.find_token(self.set, |t| t == b));
+                d.location = Some(named.unwrap_or_else(|| self.expanded.best_place(self.set)));
+            }
+            d.notes.push(if left.is_empty() {
+                "none of the targets of this run can express it".to_string()
+            } else {
+                format!(
+                    "the shader may be valid for the other targets: if you do not target {}, validate with `--targets {}`",
+                    unexpressible.join(" or "),
+                    left.join(",")
+                )
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::back::spirv::read_back_spirv;
+    use crate::front::spirv::{merge_null_constants, spirv_for_read_back, spirv_read_back_cost};
+
+    #[test]
+    fn a_panic_becomes_an_internal_error_naming_the_shader_and_permutation() {
+        let set = ShaderSet::from_files("s", [("a.frag", "#version 450\n")]);
+        let permutation = Permutation::default_for("a.frag");
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let result: Result<(), Failure> =
+            guarded(&set, &permutation, || panic!("index out of bounds"));
+        std::panic::set_hook(previous);
+        let failure = result.unwrap_err();
+        assert_eq!(failure.diagnostics.len(), 1);
+        let d = &failure.diagnostics[0];
+        assert_eq!(d.code, "internal");
+        assert!(d.message.contains("s/a.frag (default)"), "{}", d.message);
+        assert!(d.message.contains("index out of bounds"), "{}", d.message);
+    }
+
+    /// `n` functions of one local each (naga spills the parameter), all using the constant
+    /// 2.0, called from `main`.
+    fn many_functions(n: usize) -> ShaderSet {
+        let mut text = String::from("#version 450\nlayout(location = 0) out vec4 c;\n");
+        for i in 0..n {
+            text.push_str(&format!("float f{i}(float x) {{ return x * 2.0; }}\n"));
+        }
+        text.push_str("void main() {\n    float x = 1.0;\n");
+        for i in 0..n {
+            text.push_str(&format!("    x += f{i}(x);\n"));
+        }
+        text.push_str("    c = vec4(x);\n}\n");
+        ShaderSet::from_files("s", [("m.frag", text)])
+    }
+
+    #[test]
+    fn the_read_back_cost_is_functions_times_module_scope_constants_and_globals() {
+        let spirv_only = Targets {
+            spirv: true,
+            wgsl: false,
+            glsl: false,
+        };
+        let p = Permutation::default_for("m.frag");
+        let cost_of = |n| {
+            let c =
+                compile_for_targets(&many_functions(n), Stage::Fragment, &p, spirv_only).unwrap();
+            let spirv = c.spirv.unwrap();
+            let merged = merge_null_constants(&spirv).unwrap();
+            (spirv_read_back_cost(&spirv), spirv_read_back_cost(&merged))
+        };
+        let (cost_10, merged_10) = cost_of(10);
+        let (cost_40, merged_40) = cost_of(40);
+        // Each function brings its local's OpConstantNull: 4 times the functions, 10 times
+        // the cost (12 functions, with main and its wrapper, × 16; 42 × 46) ...
+        assert_eq!((cost_10, cost_40), (12 * 16, 42 * 46));
+        // ... which merging the nulls makes linear (the constants and globals are shared).
+        assert_eq!((merged_10, merged_40), (12 * 7, 42 * 7));
+    }
+
+    #[test]
+    fn merged_nulls_are_read_back_and_validate() {
+        let set = many_functions(30);
+        let c = compile(&set, Stage::Fragment, &Permutation::default_for("m.frag")).unwrap();
+        let spirv = c.spirv.unwrap();
+        let merged = merge_null_constants(&spirv).unwrap();
+        assert!(merged.len() < spirv.len());
+        read_back_spirv(&merged).unwrap();
+        // Nothing to merge: the module as it was.
+        assert_eq!(merge_null_constants(&merged).unwrap(), merged);
+    }
+
+    #[test]
+    fn past_the_cost_limit_even_with_nulls_merged_the_read_back_is_skipped() {
+        let set = many_functions(30);
+        let c = compile(&set, Stage::Fragment, &Permutation::default_for("m.frag")).unwrap();
+        let spirv = c.spirv.unwrap();
+        assert!(matches!(
+            spirv_for_read_back(&spirv),
+            Ok(std::borrow::Cow::Borrowed(_))
+        ));
+        // A module whose every function sees a million distinct constants (not a real
+        // module: the cost counts opcodes only).
+        let mut huge = spirv[..5].to_vec();
+        let constant = (4 << 16) | rspirv::spirv::Op::Constant as u32;
+        for k in 0..1_000_001u32 {
+            huge.extend([constant, 1, 100 + k, k]);
+        }
+        huge.extend([(5 << 16) | rspirv::spirv::Op::Function as u32, 1, 2, 0, 3]);
+        huge.push((1 << 16) | rspirv::spirv::Op::FunctionEnd as u32);
+        huge.extend([(5 << 16) | rspirv::spirv::Op::Function as u32, 1, 4, 0, 3]);
+        huge.push((1 << 16) | rspirv::spirv::Op::FunctionEnd as u32);
+        assert_eq!(spirv_read_back_cost(&huge), 2 * 1_000_001);
+        assert!(spirv_for_read_back(&huge).is_err());
+    }
+
+    #[test]
+    fn the_builtin_fragment_shader_reflects_its_blocks() {
+        let set = ShaderSet::builtin();
+        let lights = luz_model::LightConfig::none()
+            .with(luz_model::LightKind::Point, 2)
+            .with(luz_model::LightKind::Directional, 1)
+            .with(luz_model::LightKind::Spot, 1)
+            .with_fog(true);
+        let c = compile(
+            &set,
+            Stage::Fragment,
+            &Permutation::with_lights("phong.frag", crate::permutation::UsedDefines::ALL, lights),
+        )
+        .unwrap();
+        let block = c
+            .reflection
+            .binding(0, 1)
+            .expect("Lights at set 0 binding 1");
+        assert_eq!(block.type_name, "Lights");
+        // ambient + pad, 2 point lights of 48 bytes, 1 directional of 32, 1 spot of 64, fog 16.
+        assert_eq!(block.size, 16 + 2 * 48 + 32 + 64 + 16);
+        assert_eq!(
+            block.field("plights[1].attenuation").unwrap().offset,
+            16 + 48 + 32
+        );
+        assert_eq!(
+            block.field("fog.density").unwrap().offset,
+            16 + 96 + 32 + 64 + 12
+        );
+        let object = c
+            .reflection
+            .binding(1, 0)
+            .expect("Object at set 1 binding 0");
+        assert_eq!(object.field("material.shininess").unwrap().offset, 128 + 12);
+    }
+}

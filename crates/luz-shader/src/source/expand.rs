@@ -1,0 +1,643 @@
+//! Expansion: an entry point with its includes resolved and the permutation's defines written
+//! after `#version`, one translation unit, with the line map back to the original files.
+
+use std::path::{Component, Path};
+
+use crate::code::Code;
+use crate::diagnostic::{Diagnostic, Location};
+use crate::limits::{MAX_EXPANDED_BYTES, MAX_INCLUDES};
+use crate::source::expanded::{Expanded, Run, column_of, mark_line, push_line};
+use crate::source::scan;
+use crate::source::set::ShaderSet;
+
+/// Expands `entry`: resolves its includes and writes `defines` as `#define` lines right after
+/// its `#version` line. Include paths are relative to the including file; a path that leaves
+/// the shader root, a missing file, an include cycle, a file that is not UTF-8 and an empty
+/// entry point are errors located at the offending line.
+pub fn expand(
+    set: &ShaderSet,
+    entry: &str,
+    defines: &[(String, String)],
+) -> Result<Expanded, Box<Diagnostic>> {
+    let mut out = Expanded::empty(entry, defines);
+    if let Some(real) = set.outside_root(entry) {
+        return Err(Box::new(outside_root(set, entry, real, None)));
+    }
+    let text = read_utf8(set, entry, None)?;
+    // One line start per line of the entry point at least (its includes add theirs).
+    out.line_starts
+        .reserve(text.bytes().filter(|&b| b == b'\n').count() + 1);
+    if text.trim().is_empty() {
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::EmptyFile,
+                format!(
+                    "`{}` is empty: a shader needs at least `#version 450` and a `main` function",
+                    set.display_path(entry)
+                ),
+            )
+            .at(Location::new(set.display_path(entry), 1, 1, 0..0)),
+        ));
+    }
+    let mut stack = vec![entry.to_string()];
+    let mut pending_defines = Some(defines);
+    expand_into(set, entry, text, &mut stack, &mut pending_defines, &mut out)?;
+    if let Some(defines) = pending_defines {
+        // No `#version` line: put the defines first, naga reports the missing version.
+        let mut with_defines = Expanded::empty(entry, defines);
+        for (name, value) in defines {
+            push_line(&mut with_defines, &format!("#define {name} {value}"), None);
+        }
+        let (bytes, lines) = (with_defines.text.len(), with_defines.line_count());
+        with_defines.text.push_str(&out.text);
+        with_defines
+            .line_starts
+            .extend(out.line_starts.iter().map(|&s| s + bytes as u32));
+        with_defines.runs.extend(out.runs.iter().map(|r| Run {
+            first: r.first + lines,
+            ..*r
+        }));
+        with_defines.files = out.files;
+        return Ok(with_defines);
+    }
+    Ok(out)
+}
+
+// Long: one pass over a file's lines that marks, copies and splices them in place; split, its
+// state (the stretch being copied, the line map, the pending defines) would be handed around.
+fn expand_into(
+    set: &ShaderSet,
+    file: &str,
+    text: &str,
+    stack: &mut Vec<String>,
+    pending_defines: &mut Option<&[(String, String)]>,
+    out: &mut Expanded,
+) -> Result<(), Box<Diagnostic>> {
+    let mut in_block = false;
+    let file_id = out.file_id(file);
+    out.text.reserve(text.len());
+    // The lines of `text` from `copied_from` to the current one: marked in the line map, to
+    // be copied into the expanded text at once (each ends in `\n`, as the expansion's lines do).
+    let mut copied_from: Option<usize> = None;
+    let flush = |out: &mut Expanded, copied_from: &mut Option<usize>, to: usize| {
+        if let Some(from) = copied_from.take() {
+            out.text.push_str(&text[from..to]);
+        }
+    };
+    let mut lines = scan::lines_at(text);
+    let mut line_no = 0u32;
+    loop {
+        if !in_block {
+            let at = lines.offset();
+            let next = mark_plain_lines(out, text, at, &mut copied_from, (file_id, &mut line_no));
+            lines.skip_to(next);
+        }
+        let Some((line_start, line)) = lines.next() else {
+            break;
+        };
+        line_no += 1;
+        let here = |col_bytes: usize, len: usize| {
+            let start = line_start + col_bytes;
+            Location::new(
+                set.display_path(file),
+                line_no,
+                column_of(line, col_bytes),
+                start..start + len,
+            )
+        };
+        let expanded_len = out.text.len() + copied_from.map_or(0, |from| line_start - from);
+        if expanded_len > MAX_EXPANDED_BYTES
+            || line.len() > MAX_EXPANDED_BYTES
+            || out.includes > MAX_INCLUDES
+        {
+            return Err(Box::new(too_large(set, stack, here(0, line.len()))));
+        }
+        // Comments blanked, so that an `#include` inside `/* */` is no directive.
+        let code = scan::blank_comments(line, &mut in_block);
+        let include = parse_include(&code);
+        let line_end = line_start + line.len();
+        if include.is_none() && text.as_bytes().get(line_end) == Some(&b'\n') {
+            // A line as it is in the file: marked now, copied with its neighbours.
+            let from = *copied_from.get_or_insert(line_start);
+            mark_line(
+                out,
+                out.text.len() + line_start - from,
+                Some((file_id, line_no)),
+            );
+        } else {
+            flush(out, &mut copied_from, line_start);
+        }
+        match include {
+            None => {
+                if copied_from.is_none() {
+                    push_line(out, line, Some((file_id, line_no)));
+                }
+                if pending_defines.is_some() && code.trim_start().starts_with("#version") {
+                    flush(out, &mut copied_from, line_end + 1);
+                    for (name, value) in pending_defines.take().unwrap_or_default() {
+                        push_line(out, &format!("#define {name} {value}"), None);
+                    }
+                }
+            }
+            Some(Err(col)) => {
+                return Err(Box::new(Diagnostic::error(
+                    Code::Include,
+                    "malformed `#include`: expected `#include \"file\"` (a path in double quotes, relative to the including file)",
+                )
+                .at(here(col, line.len() - col))));
+            }
+            Some(Ok(include)) => {
+                let at = here(include.column, include.path.len() + 2);
+                let (target, included) = open_include(set, file, &include, stack, at)?;
+                out.includes += 1;
+                stack.push(target.clone());
+                expand_into(set, &target, included, stack, pending_defines, out)?;
+                stack.pop();
+                if in_block {
+                    // The include's line opens a comment that goes on: so does the expansion.
+                    push_line(out, "/*", Some((file_id, line_no)));
+                }
+            }
+        }
+    }
+    flush(out, &mut copied_from, text.len());
+    Ok(())
+}
+
+/// The file an `#include` names (found at `at`) and its text: refused when its path leaves the
+/// root, it is already being expanded (a cycle, shown as its chain), it links outside the root,
+/// it does not exist or it is not UTF-8.
+fn open_include<'s>(
+    set: &'s ShaderSet,
+    file: &str,
+    include: &Include<'_>,
+    stack: &[String],
+    at: Location,
+) -> Result<(String, &'s str), Box<Diagnostic>> {
+    let Some(target) = resolve(file, include.path) else {
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::Include,
+                format!(
+                    "`#include \"{}\"` leaves the shader root `{}`: includes must stay inside it",
+                    include.path,
+                    set.root().display()
+                ),
+            )
+            .at(at),
+        ));
+    };
+    if let Some(pos) = stack.iter().position(|f| *f == target) {
+        let mut chain: Vec<String> = stack[pos..].iter().map(|f| set.display_path(f)).collect();
+        chain.push(set.display_path(&target));
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::IncludeCycle,
+                format!("include cycle: {}", chain.join(" → ")),
+            )
+            .at(at),
+        ));
+    }
+    if let Some(real) = set.outside_root(&target) {
+        return Err(Box::new(outside_root(set, &target, real, Some(at))));
+    }
+    if set.file(&target).is_none() {
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::Include,
+                format!(
+                    "cannot find `{}` (included as \"{}\")",
+                    set.display_path(&target),
+                    include.path
+                ),
+            )
+            .at(at),
+        ));
+    }
+    let included = read_utf8(set, &target, Some(at))?;
+    Ok((target, included))
+}
+
+/// Marks the lines of `text` from `at` on that can hold no directive and no comment (no `#`,
+/// `/` or `\r`) and end in `\n`, while they are within the expansion's bounds: a shader of
+/// millions of lines is mostly those, and they are copied later with their neighbours (from
+/// `copied_from`). `line` is the file's index and its last line marked. Returns where the
+/// first other line starts; that one takes the way of every line.
+fn mark_plain_lines(
+    out: &mut Expanded,
+    text: &str,
+    at: usize,
+    copied_from: &mut Option<usize>,
+    (file_id, line_no): (u32, &mut u32),
+) -> usize {
+    if out.includes > MAX_INCLUDES {
+        return at;
+    }
+    let b = text.as_bytes();
+    let from = copied_from.unwrap_or(at);
+    // A line starting at `p` is at `out.text.len() + p - from` in the expansion, within the
+    // bound while `p <= last_start`.
+    let last_start = (MAX_EXPANDED_BYTES + from).saturating_sub(out.text.len());
+    let (mut p, mut i) = (at, at);
+    while p <= last_start && i < b.len() {
+        match b[i] {
+            b'\n' if i - p > MAX_EXPANDED_BYTES => break,
+            b'\n' => {
+                let start = out.text.len() + p - from;
+                *line_no += 1;
+                if p == at {
+                    mark_line(out, start, Some((file_id, *line_no)));
+                } else {
+                    // The line after the one marked before it, of the same file: its run goes on.
+                    out.line_starts.push(start as u32);
+                }
+                i += 1;
+                p = i;
+            }
+            b'#' | b'/' | b'\r' => break,
+            _ => i += 1,
+        }
+    }
+    if p > at {
+        *copied_from = Some(from);
+    }
+    p
+}
+
+/// The error of an expansion past [`MAX_EXPANDED_BYTES`], at the line it passed it on.
+fn too_large(set: &ShaderSet, stack: &[String], at: Location) -> Diagnostic {
+    let chain: Vec<String> = stack.iter().map(|f| set.display_path(f)).collect();
+    Diagnostic::error(
+        Code::Limit,
+        format!(
+            "the expansion of `{}` passes luz's limit of {} MiB or {} includes here: a file included again and again without a guard (`#ifndef`) repeats its text each time",
+            chain[0],
+            MAX_EXPANDED_BYTES >> 20,
+            MAX_INCLUDES
+        ),
+    )
+    .at(at)
+    .with_note(format!("included as {}", chain.join(" → ")))
+}
+
+/// The error of a file that is a symbolic link out of the root: its text is not read, so that
+/// it cannot be echoed into the diagnostics.
+fn outside_root(
+    set: &ShaderSet,
+    file: &str,
+    real: &Path,
+    included_at: Option<Location>,
+) -> Diagnostic {
+    let message = format!(
+        "`{}` is a symbolic link to `{}`, outside the shader root `{}`: files must stay inside it",
+        set.display_path(file),
+        real.display(),
+        set.root().display()
+    );
+    let d = Diagnostic::error(Code::Include, message);
+    match included_at {
+        Some(at) => d.at(at),
+        None => d.at(Location::new(set.display_path(file), 1, 1, 0..0)),
+    }
+}
+
+struct Include<'a> {
+    path: &'a str,
+    /// Byte column of the opening quote.
+    column: usize,
+}
+
+/// `None` if the line is no include directive; `Some(Err(byte column))` if it is a malformed one.
+fn parse_include(line: &str) -> Option<Result<Include<'_>, usize>> {
+    scan::directive(line)?;
+    let trimmed = line.trim_start();
+    let indent = line.len() - trimmed.len();
+    let rest = trimmed.strip_prefix('#')?;
+    let after_hash = rest.trim_start();
+    let directive = after_hash.strip_prefix("include")?;
+    if directive
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphanumeric() || c == '_')
+    {
+        return None;
+    }
+    let arg = directive.trim_start();
+    let column = line.len() - arg.len();
+    let Some(inner) = arg.strip_prefix('"') else {
+        return Some(Err(if arg.is_empty() { indent } else { column }));
+    };
+    let Some(end) = inner.find('"') else {
+        return Some(Err(column));
+    };
+    let tail = inner[end + 1..].trim();
+    if inner[..end].is_empty() || !(tail.is_empty() || tail.starts_with("//")) {
+        return Some(Err(column));
+    }
+    Some(Ok(Include {
+        path: &inner[..end],
+        column,
+    }))
+}
+
+/// Resolves `include` relative to the folder of `from`; `None` if it leaves the root.
+fn resolve(from: &str, include: &str) -> Option<String> {
+    if include.starts_with('/') || Path::new(include).is_absolute() {
+        return None;
+    }
+    let mut parts: Vec<&str> = from.split('/').collect();
+    parts.pop();
+    for component in Path::new(include).components() {
+        match component {
+            Component::Normal(c) => parts.push(c.to_str()?),
+            Component::CurDir => {}
+            Component::ParentDir => {
+                parts.pop()?;
+            }
+            Component::RootDir | Component::Prefix(_) => return None,
+        }
+    }
+    Some(parts.join("/"))
+}
+
+/// A file of the set as UTF-8, or an error at its first invalid byte.
+fn read_utf8<'s>(
+    set: &'s ShaderSet,
+    file: &str,
+    included_at: Option<Location>,
+) -> Result<&'s str, Box<Diagnostic>> {
+    let bytes = set.file(file).unwrap_or_default();
+    match std::str::from_utf8(bytes) {
+        Ok(text) => match scan::forbidden_character(text) {
+            None => Ok(text),
+            Some((offset, c)) => Err(Box::new(forbidden(set, file, text, offset, c, included_at))),
+        },
+        Err(e) => {
+            let valid = &bytes[..e.valid_up_to()];
+            let line = valid.iter().filter(|&&b| b == b'\n').count() as u32 + 1;
+            let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let prefix = std::str::from_utf8(&valid[line_start..]).unwrap_or_default();
+            let column = prefix.chars().count() as u32 + 1;
+            let mut d = Diagnostic::error(
+                Code::NotUtf8,
+                format!(
+                    "`{}` is not valid UTF-8: byte 0x{:02x} at line {line}, column {column}; GLSL sources must be UTF-8 (or ASCII)",
+                    set.display_path(file),
+                    bytes[e.valid_up_to()],
+                ),
+            )
+            .at(Location::new(
+                set.display_path(file),
+                line,
+                column,
+                e.valid_up_to()..e.valid_up_to() + 1,
+            ));
+            if let Some(at) = included_at {
+                d = d.with_note(format!(
+                    "included from {}:{}:{}",
+                    at.file, at.line, at.column
+                ));
+            }
+            Err(Box::new(d))
+        }
+    }
+}
+
+/// The error of a control character GLSL cannot contain (a NUL byte), at its place.
+fn forbidden(
+    set: &ShaderSet,
+    file: &str,
+    text: &str,
+    offset: usize,
+    c: char,
+    included_at: Option<Location>,
+) -> Diagnostic {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() as u32 + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() as u32 + 1;
+    let mut d = Diagnostic::error(
+        Code::BadCharacter,
+        format!(
+            "`{}` contains the control character U+{:04X} at line {line}, column {column}: GLSL sources may hold no control characters but tab and line ends",
+            set.display_path(file),
+            u32::from(c)
+        ),
+    )
+    .at(Location::new(set.display_path(file), line, column, offset..offset + c.len_utf8()));
+    if let Some(at) = included_at {
+        d = d.with_note(format!(
+            "included from {}:{}:{}",
+            at.file, at.line, at.column
+        ));
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::expanded::LineOrigin;
+
+    fn set(files: &[(&str, &str)]) -> ShaderSet {
+        ShaderSet::from_files("s", files.iter().map(|(a, b)| (*a, b.as_bytes())))
+    }
+
+    #[test]
+    fn includes_are_spliced_and_lines_map_back() {
+        let s = set(&[
+            (
+                "main.frag",
+                "#version 450\n#include \"lib/a.glsl\"\nvoid main() {}\n",
+            ),
+            ("lib/a.glsl", "// a\nfloat a() { return 1.0; }\n"),
+        ]);
+        let defines = vec![("N".to_string(), "2".to_string())];
+        let e = expand(&s, "main.frag", &defines).unwrap();
+        assert_eq!(
+            e.text,
+            "#version 450\n#define N 2\n// a\nfloat a() { return 1.0; }\nvoid main() {}\n"
+        );
+        let at = e.text.find("return").unwrap();
+        let loc = e.locate(&s, at..at + 6);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/lib/a.glsl", 2, 13)
+        );
+        assert_eq!(
+            &s.text_lossy("lib/a.glsl").unwrap()[loc.range.clone()],
+            "return"
+        );
+        let at = e.text.find("void").unwrap();
+        let loc = e.locate(&s, at..at + 4);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/main.frag", 3, 1)
+        );
+        assert_eq!(e.origin_of_line(2), Some(LineOrigin::Define));
+    }
+
+    #[test]
+    fn the_line_map_holds_runs_and_gives_each_line_its_origin() {
+        let s = set(&[
+            (
+                "main.frag",
+                "#version 450\r\nint a;\r\n#include \"lib.glsl\" /* open\n*/ int b;\n\n\nint c;",
+            ),
+            ("lib.glsl", "int l1;\n\n// l3\n"),
+        ]);
+        let defines = vec![("N".to_string(), "2".to_string())];
+        let e = expand(&s, "main.frag", &defines).unwrap();
+        assert_eq!(
+            e.text,
+            "#version 450\n#define N 2\nint a;\nint l1;\n\n// l3\n/*\n*/ int b;\n\n\nint c;\n"
+        );
+        let file = |f: &str, line| {
+            Some(LineOrigin::File {
+                file: f.to_string(),
+                line,
+            })
+        };
+        let origins: Vec<_> = (1..=12).map(|l| e.origin_of_line(l)).collect();
+        assert_eq!(
+            origins,
+            [
+                file("main.frag", 1),
+                Some(LineOrigin::Define),
+                file("main.frag", 2),
+                file("lib.glsl", 1),
+                file("lib.glsl", 2),
+                file("lib.glsl", 3),
+                file("main.frag", 3),
+                file("main.frag", 4),
+                file("main.frag", 5),
+                file("main.frag", 6),
+                file("main.frag", 7),
+                None,
+            ]
+        );
+        // One run per stretch: main 1, the define, main 2, lib 1-3, main 3-7.
+        assert_eq!(e.runs.len(), 5);
+        // The define line is shown at `#version`; `int c` where it is in its file.
+        let at = e.text.find("#define").unwrap();
+        let loc = e.locate(&s, at..at + 7);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/main.frag", 1, 1)
+        );
+        let at = e.text.find("c;").unwrap();
+        let loc = e.locate(&s, at..at + 1);
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/main.frag", 7, 5)
+        );
+        assert_eq!(&s.text_lossy("main.frag").unwrap()[loc.range.clone()], "c");
+        // Without `#version`, the defines go first and the map moves down with the text.
+        let s = set(&[
+            ("v.frag", "int a;\n#include \"lib.glsl\"\nint z;\n"),
+            ("lib.glsl", "int l;\n"),
+        ]);
+        let e = expand(&s, "v.frag", &defines).unwrap();
+        assert_eq!(e.text, "#define N 2\nint a;\nint l;\nint z;\n");
+        let origins: Vec<_> = (1..=4).map(|l| e.origin_of_line(l)).collect();
+        assert_eq!(
+            origins,
+            [
+                Some(LineOrigin::Define),
+                file("v.frag", 1),
+                file("lib.glsl", 1),
+                file("v.frag", 3),
+            ]
+        );
+    }
+
+    #[test]
+    fn a_line_longer_than_the_expansion_bound_is_refused_at_it() {
+        let long = format!(
+            "#version 450\nint a;\n{}\n",
+            " ".repeat(MAX_EXPANDED_BYTES + 1)
+        );
+        let s = set(&[("l.frag", long.as_str())]);
+        let d = expand(&s, "l.frag", &[]).unwrap_err();
+        assert_eq!(d.code, "limit");
+        assert_eq!(d.location.unwrap().line, 3);
+    }
+
+    #[test]
+    fn cycles_escapes_and_missing_files_are_refused() {
+        let s = set(&[
+            ("main.frag", "#version 450\n#include \"a.glsl\"\n"),
+            ("a.glsl", "#include \"b.glsl\"\n"),
+            ("b.glsl", "\n  #include \"a.glsl\"\n"),
+            ("up.frag", "#version 450\n#include \"../x.glsl\"\n"),
+            ("missing.frag", "#version 450\n#include \"nope.glsl\"\n"),
+            ("bad.frag", "#version 450\n#include <x.glsl>\n"),
+        ]);
+        let d = expand(&s, "main.frag", &[]).unwrap_err();
+        assert_eq!(d.code, "include-cycle");
+        let loc = d.location.unwrap();
+        assert_eq!(
+            (loc.file.as_str(), loc.line, loc.column),
+            ("s/b.glsl", 2, 12)
+        );
+        assert!(
+            d.message.contains("s/a.glsl → s/b.glsl → s/a.glsl"),
+            "{}",
+            d.message
+        );
+        let d = expand(&s, "up.frag", &[]).unwrap_err();
+        assert!(
+            d.message.contains("leaves the shader root"),
+            "{}",
+            d.message
+        );
+        let d = expand(&s, "missing.frag", &[]).unwrap_err();
+        assert!(
+            d.message.contains("cannot find `s/nope.glsl`"),
+            "{}",
+            d.message
+        );
+        let d = expand(&s, "bad.frag", &[]).unwrap_err();
+        assert_eq!(d.location.unwrap().column, 10);
+    }
+
+    #[test]
+    fn non_utf8_and_empty_files_are_located() {
+        let s = ShaderSet::from_files(
+            "s",
+            [
+                ("x.frag", b"#version 450\n// caf\xe9\n".to_vec()),
+                ("e.frag", b"  \n".to_vec()),
+            ],
+        );
+        let d = expand(&s, "x.frag", &[]).unwrap_err();
+        let loc = d.location.unwrap();
+        assert_eq!((loc.line, loc.column), (2, 7));
+        let d = expand(&s, "e.frag", &[]).unwrap_err();
+        assert_eq!(d.code, "empty-file");
+    }
+
+    #[test]
+    fn mentions_whole_words_only() {
+        let s = set(&[(
+            "m.frag",
+            "#version 450\n#if NUM_PLIGHTS_X > 0\n#endif\n// FOG\n/* NUM_SLIGHTS */ int a;\n",
+        )]);
+        let e = expand(&s, "m.frag", &[]).unwrap();
+        assert!(!e.mentions("NUM_PLIGHTS"));
+        assert!(e.mentions("NUM_PLIGHTS_X"));
+        assert!(!e.mentions("FOG"), "comments do not count");
+        assert!(!e.mentions("NUM_SLIGHTS"), "comments do not count");
+        assert!(e.mentions("int"));
+    }
+
+    #[test]
+    fn the_version_line_is_found_after_comments_and_indentation() {
+        let text = "/* a\n#version 120 */\n  #version 330 core\nvoid main() {}\n";
+        let set = ShaderSet::from_files("s", [("a.frag", text)]);
+        let e = expand(&set, "a.frag", &[]).unwrap();
+        let l = e.version_line(&set);
+        assert_eq!((l.line, l.column), (3, 3));
+        assert_eq!(&text[l.range], "#version 330 core");
+    }
+}

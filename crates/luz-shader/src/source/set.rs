@@ -1,0 +1,317 @@
+//! A folder of shader files read into memory, and the stage of an entry point.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::code::Code;
+use crate::diagnostic::{Diagnostic, Location};
+
+/// The stage of an entry-point shader, from its extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage {
+    Vertex,
+    Fragment,
+    Compute,
+}
+
+impl Stage {
+    /// The stage of a file named `*.vert`, `*.frag` or `*.comp`; `None` for anything else
+    /// (`*.glsl` files are only included).
+    pub fn from_path(path: &str) -> Option<Stage> {
+        match path.rsplit_once('.')?.1 {
+            "vert" => Some(Stage::Vertex),
+            "frag" => Some(Stage::Fragment),
+            "comp" => Some(Stage::Compute),
+            _ => None,
+        }
+    }
+
+    pub fn naga(self) -> naga::ShaderStage {
+        match self {
+            Stage::Vertex => naga::ShaderStage::Vertex,
+            Stage::Fragment => naga::ShaderStage::Fragment,
+            Stage::Compute => naga::ShaderStage::Compute,
+        }
+    }
+
+    /// The extension glslangValidator infers the stage from.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Stage::Vertex => "vert",
+            Stage::Fragment => "frag",
+            Stage::Compute => "comp",
+        }
+    }
+}
+
+impl fmt::Display for Stage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Stage::Vertex => "vertex",
+            Stage::Fragment => "fragment",
+            Stage::Compute => "compute",
+        })
+    }
+}
+
+/// A folder of shader files, read into memory: entry points (`.vert`, `.frag`, `.comp`) and the
+/// files they include (`.glsl`, or any other file an include names).
+#[derive(Clone, Debug)]
+pub struct ShaderSet {
+    /// How the folder is shown in diagnostics (`shaders`, or the path a user gave).
+    root: PathBuf,
+    /// Files by path relative to the root, `/`-separated; their bytes as [`normalized`].
+    files: BTreeMap<String, Vec<u8>>,
+    /// Files that are symbolic links to a place outside the root, with their real path: not
+    /// read, and refused where they are included.
+    outside: BTreeMap<String, PathBuf>,
+    /// What the set could not take, as diagnostics (a file name that is not UTF-8).
+    problems: Vec<Diagnostic>,
+}
+
+/// Why [`ShaderSet::load`] failed: the file or folder, and the error.
+#[derive(Debug)]
+pub struct LoadError {
+    pub path: PathBuf,
+    pub error: std::io::Error,
+}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "cannot read {}: {}", self.path.display(), self.error)
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+fn at(path: &Path) -> impl FnOnce(std::io::Error) -> LoadError + '_ {
+    move |error| LoadError {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+/// A file's bytes as luz reads them: a leading UTF-8 byte-order mark dropped (as glslang does),
+/// and a lone carriage return (old Mac line ends) made a line feed, which keeps every byte
+/// offset and makes each such line a line for naga, glslang and the diagnostics alike.
+pub fn normalized(mut bytes: Vec<u8>) -> Vec<u8> {
+    if bytes.starts_with(b"\xEF\xBB\xBF") {
+        bytes.drain(..3);
+    }
+    for i in 0..bytes.len() {
+        if bytes[i] == b'\r' && bytes.get(i + 1) != Some(&b'\n') {
+            bytes[i] = b'\n';
+        }
+    }
+    bytes
+}
+
+/// `bytes` as text, each byte that is not UTF-8 written `\xNN` (a file name as shown).
+fn escaped(bytes: &[u8]) -> String {
+    let mut out = String::new();
+    for chunk in bytes.utf8_chunks() {
+        out.push_str(chunk.valid());
+        for b in chunk.invalid() {
+            out.push_str(&format!("\\x{b:02x}"));
+        }
+    }
+    out
+}
+
+macro_rules! builtin_files {
+    ($($name:literal),* $(,)?) => {
+        &[$(($name, include_bytes!(concat!("../../../../shaders/", $name)))),*]
+    };
+}
+
+/// The extensions of the files [`ShaderSet::load`] reads: entry points, and what they include.
+pub const SOURCE_EXTENSIONS: &[&str] = &[
+    "vert", "frag", "comp", "glsl", "geom", "tesc", "tese", "inc", "h",
+];
+
+/// The repository's shaders, compiled into the crate so that a built binary needs no checkout.
+const BUILTIN: &[(&str, &[u8])] = builtin_files![
+    "gouraud.frag",
+    "gouraud.vert",
+    "lighting.glsl",
+    "lights_block.glsl",
+    "material.glsl",
+    "object.glsl",
+    "phong.frag",
+    "phong.vert",
+    "phong_blinn.frag",
+    "phong_cull.frag",
+    "phong_half.frag",
+    "phong_main.glsl",
+    "probe.comp",
+    "shade.glsl",
+    "uber.frag",
+];
+
+impl ShaderSet {
+    /// Reads the GLSL files under `dir` (recursively): entry points and the files they can
+    /// include, by extension ([`SOURCE_EXTENSIONS`]). Hidden folders and `target/` are skipped,
+    /// so that pointing at a project root does not read its build output. Symbolic links are
+    /// resolved: one whose real path is outside `dir` is not read, and one to a folder is not
+    /// followed. An error names the file or folder it happened on.
+    pub fn load(dir: &Path) -> Result<ShaderSet, LoadError> {
+        let real_root = std::fs::canonicalize(dir).map_err(at(dir))?;
+        let mut set = ShaderSet::from_files(dir, Vec::<(String, Vec<u8>)>::new());
+        let mut stack = vec![dir.to_path_buf()];
+        while let Some(d) = stack.pop() {
+            for entry in std::fs::read_dir(&d).map_err(at(&d))? {
+                let entry = entry.map_err(at(&d))?;
+                let path = entry.path();
+                let kind = entry.file_type().map_err(at(&path))?;
+                let name = entry.file_name().to_string_lossy().into_owned();
+                if kind.is_dir() {
+                    if !name.starts_with('.') && name != "target" {
+                        stack.push(path);
+                    }
+                } else if name
+                    .rsplit_once('.')
+                    .is_some_and(|(_, ext)| SOURCE_EXTENSIONS.contains(&ext))
+                {
+                    set.add_file(dir, &real_root, &path, kind.is_symlink())?;
+                }
+            }
+        }
+        Ok(set)
+    }
+
+    /// Adds the file at `path` (under `dir`, whose real path is `real_root`).
+    fn add_file(
+        &mut self,
+        dir: &Path,
+        real_root: &Path,
+        path: &Path,
+        is_link: bool,
+    ) -> Result<(), LoadError> {
+        let rel_path = path.strip_prefix(dir).expect("entry under its folder");
+        let Some(rel) = rel_path
+            .components()
+            .map(|c| c.as_os_str().to_str())
+            .collect::<Option<Vec<_>>>()
+            .map(|parts| parts.join("/"))
+        else {
+            self.problems.push(self.bad_name(dir, rel_path));
+            return Ok(());
+        };
+        if is_link {
+            let real = std::fs::canonicalize(path).map_err(at(path))?;
+            if !real.starts_with(real_root) {
+                self.outside.insert(rel, real);
+                return Ok(());
+            }
+            if real.is_dir() {
+                return Ok(());
+            }
+        }
+        let bytes = std::fs::read(path).map_err(at(path))?;
+        self.files.insert(rel, normalized(bytes));
+        Ok(())
+    }
+
+    /// A file whose name is not UTF-8, as a diagnostic: shown with its bytes escaped, and with
+    /// its real path for SARIF's URI.
+    fn bad_name(&self, dir: &Path, rel: &Path) -> Diagnostic {
+        let shown = self.display_path(&escaped(rel.as_os_str().as_encoded_bytes()));
+        let mut location = Location::new(shown.clone(), 1, 1, 0..0);
+        location.os_path = Some(dir.join(rel));
+        Diagnostic::error(
+            Code::NotUtf8,
+            format!(
+                "the file name `{shown}` is not valid UTF-8: luz names every file in its reports, so it does not read this one; rename it"
+            ),
+        )
+        .at(location)
+    }
+
+    /// What the set could not take, as diagnostics for the report (a file name that is not
+    /// UTF-8: it is not read, and reported rather than skipped).
+    pub fn problems(&self) -> &[Diagnostic] {
+        &self.problems
+    }
+
+    /// The repository's own shaders (`shaders/`), as compiled into this crate.
+    pub fn builtin() -> ShaderSet {
+        ShaderSet {
+            root: PathBuf::from("shaders"),
+            files: BUILTIN
+                .iter()
+                .map(|(name, bytes)| (name.to_string(), normalized(bytes.to_vec())))
+                .collect(),
+            outside: BTreeMap::new(),
+            problems: Vec::new(),
+        }
+    }
+
+    /// A set made from in-memory files (for tests and tools).
+    pub fn from_files<I, S, B>(root: impl Into<PathBuf>, files: I) -> ShaderSet
+    where
+        I: IntoIterator<Item = (S, B)>,
+        S: Into<String>,
+        B: Into<Vec<u8>>,
+    {
+        ShaderSet {
+            root: root.into(),
+            files: files
+                .into_iter()
+                .map(|(s, b)| (s.into(), normalized(b.into())))
+                .collect(),
+            outside: BTreeMap::new(),
+            problems: Vec::new(),
+        }
+    }
+
+    /// The same files, named under `label` in diagnostics (`shaders` rather than an absolute path).
+    pub fn shown_as(mut self, label: impl Into<PathBuf>) -> ShaderSet {
+        self.root = label.into();
+        self
+    }
+
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// The entry points, sorted by path: every `.vert`, `.frag` and `.comp` file (those that
+    /// link outside the root too: they are reported, not skipped).
+    pub fn entry_points(&self) -> Vec<(String, Stage)> {
+        let mut out: Vec<(String, Stage)> = self
+            .files
+            .keys()
+            .chain(self.outside.keys())
+            .filter_map(|p| Stage::from_path(p).map(|s| (p.clone(), s)))
+            .collect();
+        out.sort();
+        out
+    }
+
+    /// The real path of a file that is a symbolic link to a place outside the root.
+    pub fn outside_root(&self, rel: &str) -> Option<&Path> {
+        self.outside.get(rel).map(PathBuf::as_path)
+    }
+
+    /// A file's bytes by its path relative to the root.
+    pub fn file(&self, rel: &str) -> Option<&[u8]> {
+        self.files.get(rel).map(Vec::as_slice)
+    }
+
+    /// How a file of the set is named in diagnostics: the root joined with its relative path.
+    pub fn display_path(&self, rel: &str) -> String {
+        let root = self.root.to_string_lossy();
+        if root.is_empty() || root == "." {
+            rel.to_string()
+        } else {
+            format!("{}/{}", root.trim_end_matches('/'), rel)
+        }
+    }
+
+    /// A file's text, as it is shown in diagnostics (invalid UTF-8 replaced).
+    pub fn text_lossy(&self, rel: &str) -> Option<String> {
+        self.file(rel)
+            .map(|b| String::from_utf8_lossy(b).into_owned())
+    }
+}

@@ -1,0 +1,245 @@
+//! glslangValidator, Khronos' reference front end: found once, run on an expanded source, its
+//! SPIR-V read back from a scratch folder, and its `ERROR:` lines parsed once for every path.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use crate::code::Code;
+use crate::diagnostic::{Diagnostic, Location};
+use crate::source::scan;
+use crate::source::{Expanded, ShaderSet, Stage};
+use crate::tool::process::{find_on_path, run_with_input};
+
+/// The Debian package that brings glslangValidator.
+pub const GLSLANG_PACKAGE: &str = "glslang-tools";
+
+/// glslangValidator on PATH (looked up once per process).
+pub fn glslang() -> Result<&'static Path, String> {
+    static FOUND: OnceLock<Option<PathBuf>> = OnceLock::new();
+    FOUND
+        .get_or_init(|| find_on_path("glslangValidator"))
+        .as_deref()
+        .ok_or_else(|| {
+            format!(
+                "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like) and for Vulkan GLSL with f16 arithmetic, and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
+            )
+        })
+}
+
+/// One glslangValidator compile to SPIR-V: whether it succeeded, its output, and the SPIR-V
+/// (empty when it wrote none).
+pub struct GlslangSpirv {
+    pub ok: bool,
+    pub output: String,
+    pub spirv: Vec<u8>,
+}
+
+/// Runs glslangValidator with `args` on `input` (the stage given by `-S`), writing its SPIR-V
+/// into a scratch file, and reads it.
+pub fn compile_to_spirv(
+    tool: &Path,
+    args: &[&str],
+    stage: Stage,
+    input: &str,
+) -> std::io::Result<GlslangSpirv> {
+    let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
+    let mut c = Command::new(tool);
+    c.args(args)
+        .args(["--stdin", "-S", stage.extension(), "-o"])
+        .arg(scratch.file());
+    let (ok, output) = run_with_input(c, input.as_bytes())?;
+    let spirv = if ok {
+        std::fs::read(scratch.file())?
+    } else {
+        Vec::new()
+    };
+    Ok(GlslangSpirv { ok, output, spirv })
+}
+
+/// The expanded text with each `#line` directive made an empty line: glslang then reports the
+/// lines of the expanded text (which luz maps back to the files) instead of the numbers and
+/// source strings the directive sets. Every other line is as it was.
+pub fn without_line_directives(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_block = false;
+    for line in text.lines() {
+        let code = scan::blank_comments(line, &mut in_block);
+        if !matches!(scan::directive(&code), Some(("line", _))) {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// glslang reports a line of the expanded source and no column: map the line back, and point
+/// at the token it quotes (`'foo' : undeclared identifier`) when that is on the line.
+pub fn glslang_location(
+    set: &ShaderSet,
+    expanded: &Expanded,
+    line: u32,
+    message: &str,
+) -> Option<Location> {
+    let range = expanded.line_range(line)?;
+    let line_text = &expanded.text[range.clone()];
+    let token = message
+        .strip_prefix('\'')
+        .and_then(|m| m.split_once('\''))
+        .map(|(t, _)| t)
+        .filter(|t| !t.is_empty());
+    // `'' : numeric literal too big` names no token: the line's first number is the literal.
+    let literal = || {
+        message.contains("literal").then(|| {
+            scan::tokens(line_text)
+                .into_iter()
+                .find(|(_, t)| t.starts_with(|c: char| c.is_ascii_digit()))
+                .map(|(c, t)| (c, t.len()))
+        })?
+    };
+    let found = token.and_then(|t| find_token(line_text, t).map(|c| (c, t.len())));
+    let (col, len) = match found.or_else(literal) {
+        Some(found) => found,
+        None => {
+            let indent = line_text.len() - line_text.trim_start().len();
+            (indent, line_text.trim().len())
+        }
+    };
+    Some(expanded.locate(set, range.start + col..range.start + col + len))
+}
+
+/// The byte offset of `token` in `line`: its first occurrence as a whole identifier (not
+/// inside a longer one: `nope` is not found in `nope2`), else its first occurrence at all.
+fn find_token(line: &str, token: &str) -> Option<usize> {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    let whole = line.match_indices(token).map(|(i, _)| i).find(|&i| {
+        let joined_before = token.starts_with(ident) && line[..i].ends_with(ident);
+        let joined_after = token.ends_with(ident) && line[i + token.len()..].starts_with(ident);
+        !joined_before && !joined_after
+    });
+    whole.or_else(|| line.find(token))
+}
+
+/// glslang's `ERROR:` lines as diagnostics of `code`, each at its line of the original file
+/// (`ERROR: 0:12: 'foo' : undeclared identifier`, `ERROR: stdin:12: …`); an error without a
+/// line (`ERROR: #version: …`) at the `#version` line.
+pub fn errors(set: &ShaderSet, expanded: &Expanded, code: Code, text: &str) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let terminated = text.contains("compilation terminated");
+    let mut last = None;
+    for line in text.lines() {
+        let Some(rest) = line.strip_prefix("ERROR: ") else {
+            continue;
+        };
+        let rest = rest.trim_end();
+        if rest.contains("compilation terminated") {
+            break;
+        }
+        if rest.ends_with("compilation errors.  No code generated.")
+            || rest.ends_with("compilation errors. No code generated.")
+        {
+            continue;
+        }
+        let mut parts = rest.splitn(3, ':');
+        let (first, second, third) = (parts.next(), parts.next(), parts.next());
+        let numbered = second.and_then(|n| n.trim().parse::<u32>().ok());
+        match (numbered, third) {
+            (Some(line_no), Some(message)) => {
+                let message = message.trim();
+                // When glslang gives up inside an `#if`, it reports `missing #endif` at the
+                // line it stopped on: an artefact of stopping, not of the shader.
+                if terminated && message.ends_with("missing #endif") && last == Some(line_no) {
+                    continue;
+                }
+                last = Some(line_no);
+                let mut d = Diagnostic::error(code, format!("glslangValidator: {message}"));
+                if let Some(loc) = glslang_location(set, expanded, line_no, message) {
+                    d = d.at(loc);
+                }
+                out.push(d);
+            }
+            _ => {
+                let message = match (first, second) {
+                    (Some(what), Some(why)) => format!("{}: {}", what.trim(), why.trim()),
+                    _ => rest.to_string(),
+                };
+                out.push(
+                    Diagnostic::error(code, format!("glslangValidator: {message}"))
+                        .at(expanded.version_line(set)),
+                );
+            }
+        }
+    }
+    out
+}
+
+/// The errors, or when glslang failed without a line luz can read, its whole output as one.
+pub fn or_whole(errors: Vec<Diagnostic>, code: Code, text: &str) -> Vec<Diagnostic> {
+    if !errors.is_empty() {
+        return errors;
+    }
+    vec![Diagnostic::error(
+        code,
+        format!("glslangValidator rejected the shader:\n{}", text.trim()),
+    )]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::expand;
+
+    #[test]
+    fn glslang_errors_are_placed_on_the_original_lines() {
+        let set = ShaderSet::from_files(
+            "s",
+            [
+                (
+                    "a.frag",
+                    "#version 330 core\n#include \"b.glsl\"\nvoid main() {}\n",
+                ),
+                ("b.glsl", "uniform vec3 c;\nfloat x = c;\n"),
+            ],
+        );
+        let e = expand(&set, "a.frag", &[("N".to_string(), "1".to_string())]).unwrap();
+        // Line 4 of the expansion (after the define luz wrote) is line 2 of b.glsl.
+        let text = "stdin\nERROR: 0:4: '=' :  cannot convert\nERROR: 0:4: '' : missing #endif \nERROR: 0:4: '' : compilation terminated \nERROR: 3 compilation errors.  No code generated.\n";
+        let d = errors(&set, &e, Code::OpenglGlsl, text);
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert_eq!(d[0].code, Code::OpenglGlsl);
+        assert_eq!(d[0].position().as_deref(), Some("s/b.glsl:2:9"));
+        // An error without a line: at the `#version` line.
+        let d = errors(
+            &set,
+            &e,
+            Code::OpenglPath,
+            "ERROR: #version: compilation for SPIR-V does not support the compatibility profile\n",
+        );
+        assert_eq!(
+            d[0].message,
+            "glslangValidator: #version: compilation for SPIR-V does not support the compatibility profile"
+        );
+        assert_eq!(d[0].position().as_deref(), Some("s/a.frag:1:1"));
+        assert_eq!(d[0].location.as_ref().unwrap().range, 0..17);
+    }
+
+    #[test]
+    fn a_token_is_found_as_a_whole_identifier_not_inside_a_longer_one() {
+        let line = "    float nope2 = 1.0; color = vec4(nope);";
+        assert_eq!(find_token(line, "nope"), Some(36));
+        assert_eq!(find_token(line, "nope2"), Some(10));
+        // A token that is no identifier is found where it first is; one only inside a longer
+        // identifier, there as before.
+        assert_eq!(find_token(line, "="), Some(16));
+        assert_eq!(find_token("nopex", "nope"), Some(0));
+    }
+
+    #[test]
+    fn line_directives_are_blanked_for_glslang_and_nothing_else() {
+        let text = "#version 450\n  #line 100 5\n/* #line 3 */ int a;\nint b;\n";
+        assert_eq!(
+            without_line_directives(text),
+            "#version 450\n\n/* #line 3 */ int a;\nint b;\n"
+        );
+    }
+}

@@ -1,0 +1,7 @@
+//! The Khronos tools as processes: one runner (a timeout, stack room, a crash told from a
+//! verdict) and one driver per tool. What their verdicts mean for a shader is
+//! [`crate::external`]'s and the glslang front ends' ([`crate::front`]).
+
+pub mod glslang;
+pub mod process;
+pub mod spirv_val;

@@ -1,0 +1,126 @@
+//! Running a tool: found on PATH, fed its input on stdin, given room on its stack, stopped
+//! after [`TOOL_TIMEOUT`]; a crash or a time-out is an error, not a verdict.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+use crate::limits::{TOOL_STACK_KIB, TOOL_TIMEOUT};
+
+/// A program on PATH.
+pub fn find_on_path(name: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|dir| dir.join(name))
+        .find(|candidate| candidate.is_file())
+}
+
+/// [`TOOL_TIMEOUT`], or the whole seconds of `LUZ_TOOL_TIMEOUT_SECS` when it is set (the
+/// tests' hanging tool is stopped after 1 s).
+fn tool_timeout() -> std::time::Duration {
+    std::env::var("LUZ_TOOL_TIMEOUT_SECS")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .map_or(TOOL_TIMEOUT, std::time::Duration::from_secs)
+}
+
+/// `command` run through `/bin/sh` with its stack limit raised to [`TOOL_STACK_KIB`] (as far as
+/// the hard limit allows; `exec`, so that the tool's own exit status and signal are what is
+/// seen). Its arguments, environment and folder are carried over.
+#[cfg(unix)]
+fn with_stack_room(command: Command) -> Command {
+    let mut sh = Command::new("/bin/sh");
+    sh.arg("-c")
+        .arg(format!(
+            "ulimit -s {TOOL_STACK_KIB} 2>/dev/null || ulimit -s unlimited 2>/dev/null; exec \"$0\" \"$@\""
+        ))
+        .arg(command.get_program())
+        .args(command.get_args());
+    for (key, value) in command.get_envs() {
+        match value {
+            Some(v) => sh.env(key, v),
+            None => sh.env_remove(key),
+        };
+    }
+    if let Some(dir) = command.get_current_dir() {
+        sh.current_dir(dir);
+    }
+    sh
+}
+
+#[cfg(not(unix))]
+fn with_stack_room(command: Command) -> Command {
+    command
+}
+
+/// Runs a command with `input` on its standard input; returns (success, stdout + stderr).
+/// A tool killed by a signal (a crash) or that runs longer than [`tool_timeout`] (it is then
+/// killed) is an error, not a verdict on the input.
+pub fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
+    use std::io::Read;
+    use wait_timeout::ChildExt;
+    let mut command = with_stack_room(command);
+    let mut child = command
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()?;
+    let mut stdin = child.stdin.take().expect("piped stdin");
+    let input = input.to_vec();
+    let writer = std::thread::spawn(move || stdin.write_all(&input));
+    let reader = |pipe: Option<Box<dyn Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            if let Some(mut pipe) = pipe {
+                let _ = pipe.read_to_end(&mut bytes);
+            }
+            bytes
+        })
+    };
+    let stdout = reader(
+        child
+            .stdout
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let stderr = reader(
+        child
+            .stderr
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let timeout = tool_timeout();
+    let status = match child.wait_timeout(timeout)? {
+        Some(status) => status,
+        None => {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::TimedOut,
+                format!(
+                    "it ran for more than {} s and was stopped (the tool hangs)",
+                    timeout.as_secs()
+                ),
+            ));
+        }
+    };
+    // The tool may stop reading early (a broken pipe is then not our error to report).
+    let _ = writer.join();
+    let mut text = String::from_utf8_lossy(&stdout.join().unwrap_or_default()).into_owned();
+    text.push_str(&String::from_utf8_lossy(&stderr.join().unwrap_or_default()));
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(signal) = status.signal() {
+            return Err(std::io::Error::other(format!(
+                "it crashed (killed by signal {signal}){}",
+                if text.trim().is_empty() {
+                    String::new()
+                } else {
+                    format!(": {}", text.trim())
+                }
+            )));
+        }
+    }
+    Ok((status.success(), text))
+}
