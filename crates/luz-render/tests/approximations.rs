@@ -87,7 +87,7 @@ fn an_approximation_on_the_vertex_tier_is_refused() {
 
 /// The largest mean absolute error of `half` over the interior pixels of a shipped scene (at
 /// half size) against the f64 reference, in 8-bit LSB: about twice the worst measured on
-/// lavapipe (0.11 on `spheres`; docs/tradeoff.md). f16's 11-bit significand is finer than
+/// lavapipe (0.11 on `spheres`; docs/performance.md). f16's 11-bit significand is finer than
 /// 8-bit output almost everywhere; where it is not (a highlight's pow(R·V, n) with a large n,
 /// R·V near 1 in steps of 2⁻¹¹) single pixels are off by much more (213 LSB on `highlight`),
 /// which is why the bound is on the mean and on the share below.

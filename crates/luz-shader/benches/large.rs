@@ -5,7 +5,7 @@
 //! meaningful on a noisy machine. Before the timings, each input's time is printed stage by
 //! stage (expansion and bounds, naga's GLSL front end, validation, each writer and read-back).
 //! The run fails if luz-shader takes more than 3x glslangValidator's time on an input (each
-//! side's best of three runs, in turn). Results: docs/robustness.md.
+//! side's best of three runs, in turn). Results: docs/performance.md.
 //!
 //!     cargo bench -p luz-shader --bench large
 
