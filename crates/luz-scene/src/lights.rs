@@ -13,7 +13,9 @@ use luz_model::{LightKind, ViewDirectionalLight, ViewLight, ViewPointLight, View
 use serde::Deserialize;
 
 use crate::defaults;
-use crate::raw::{Ctx, R, RawV3, Sp};
+use toml::Spanned;
+
+use crate::raw::{Checker, RawVector, SceneResult};
 
 /// A point light (world space).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -170,56 +172,65 @@ pub(crate) use light_tables;
 
 /// A light's table as the scene file writes it, with spans.
 pub(crate) trait RawLight {
-    /// Checks the values; `f` is the field path of the table (`point_light[1]`).
-    fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light>;
+    /// Checks the values; `table` is the field path of the table (`point_light[1]`).
+    fn convert(&self, check: &Checker<'_>, table: &str) -> SceneResult<Light>;
 }
 
 /// Converts the `[[key]]` tables of one kind, appending each light and its table's span.
 pub(crate) fn convert_all<T: RawLight>(
-    cx: &Ctx<'_>,
+    check: &Checker<'_>,
     kind: LightKind,
-    raw: &[Sp<T>],
+    raw: &[Spanned<T>],
     out: &mut Vec<(Light, Range<usize>)>,
-) -> R<()> {
+) -> SceneResult<()> {
     for (i, l) in raw.iter().enumerate() {
         let light = l
             .get_ref()
-            .convert(cx, &format!("{}[{i}]", kind.info().scene_key))?;
+            .convert(check, &format!("{}[{i}]", kind.info().scene_key))?;
         debug_assert_eq!(light.kind(), kind);
         out.push((light, l.span()));
     }
     Ok(())
 }
 
-/// The fields a point and a spot light share, table `f`: `position` (checked against f32's
+/// The fields a point and a spot light share, table `table`: `position` (checked against f32's
 /// distances with the light's reach), `intensity` (default [`defaults::INTENSITY`]) and
 /// `attenuation`.
 fn emitter(
-    cx: &Ctx<'_>,
-    f: &str,
-    position: &RawV3,
-    intensity: &Option<RawV3>,
-    attenuation: &Option<RawV3>,
-) -> R<(DVec3, DVec3, DVec3)> {
-    let intensity = cx.vec3_or(intensity, &format!("{f}.intensity"), defaults::INTENSITY)?;
-    let attenuation = cx.attenuation(attenuation, &format!("{f}.attenuation"))?;
-    let field = format!("{f}.position");
-    let position = cx.light_position(position, &field, intensity, attenuation)?;
+    check: &Checker<'_>,
+    table: &str,
+    position: &RawVector,
+    intensity: &Option<RawVector>,
+    attenuation: &Option<RawVector>,
+) -> SceneResult<(DVec3, DVec3, DVec3)> {
+    let intensity = check.vec3_or(
+        intensity,
+        &format!("{table}.intensity"),
+        defaults::INTENSITY,
+    )?;
+    let attenuation = check.attenuation(attenuation, &format!("{table}.attenuation"))?;
+    let field = format!("{table}.position");
+    let position = check.light_position(position, &field, intensity, attenuation)?;
     Ok((position, intensity, attenuation))
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawPointLight {
-    position: RawV3,
-    intensity: Option<RawV3>,
-    attenuation: Option<RawV3>,
+    position: RawVector,
+    intensity: Option<RawVector>,
+    attenuation: Option<RawVector>,
 }
 
 impl RawLight for RawPointLight {
-    fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light> {
-        let (position, intensity, attenuation) =
-            emitter(cx, f, &self.position, &self.intensity, &self.attenuation)?;
+    fn convert(&self, check: &Checker<'_>, table: &str) -> SceneResult<Light> {
+        let (position, intensity, attenuation) = emitter(
+            check,
+            table,
+            &self.position,
+            &self.intensity,
+            &self.attenuation,
+        )?;
         Ok(Light::Point(PointLight {
             position,
             intensity,
@@ -231,17 +242,17 @@ impl RawLight for RawPointLight {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawDirectionalLight {
-    direction: RawV3,
-    intensity: Option<RawV3>,
+    direction: RawVector,
+    intensity: Option<RawVector>,
 }
 
 impl RawLight for RawDirectionalLight {
-    fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light> {
+    fn convert(&self, check: &Checker<'_>, table: &str) -> SceneResult<Light> {
         Ok(Light::Directional(DirectionalLight {
-            direction: cx.direction(&self.direction, &format!("{f}.direction"))?,
-            intensity: cx.vec3_or(
+            direction: check.direction(&self.direction, &format!("{table}.direction"))?,
+            intensity: check.vec3_or(
                 &self.intensity,
-                &format!("{f}.intensity"),
+                &format!("{table}.intensity"),
                 defaults::INTENSITY,
             )?,
         }))
@@ -251,24 +262,29 @@ impl RawLight for RawDirectionalLight {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawSpotLight {
-    position: RawV3,
-    direction: RawV3,
-    half_angle: Sp<f64>,
-    intensity: Option<RawV3>,
-    attenuation: Option<RawV3>,
+    position: RawVector,
+    direction: RawVector,
+    half_angle: Spanned<f64>,
+    intensity: Option<RawVector>,
+    attenuation: Option<RawVector>,
 }
 
 impl RawLight for RawSpotLight {
-    fn convert(&self, cx: &Ctx<'_>, f: &str) -> R<Light> {
-        let (position, intensity, attenuation) =
-            emitter(cx, f, &self.position, &self.intensity, &self.attenuation)?;
-        let direction = cx.direction(&self.direction, &format!("{f}.direction"))?;
-        let hf = format!("{f}.half_angle");
-        let half_angle = cx.num(&self.half_angle, &hf)?;
+    fn convert(&self, check: &Checker<'_>, table: &str) -> SceneResult<Light> {
+        let (position, intensity, attenuation) = emitter(
+            check,
+            table,
+            &self.position,
+            &self.intensity,
+            &self.attenuation,
+        )?;
+        let direction = check.direction(&self.direction, &format!("{table}.direction"))?;
+        let half_angle_field = format!("{table}.half_angle");
+        let half_angle = check.number(&self.half_angle, &half_angle_field)?;
         if !(0.0..=180.0).contains(&half_angle) {
-            return Err(cx.invalid(
+            return Err(check.invalid(
                 self.half_angle.span(),
-                &hf,
+                &half_angle_field,
                 "the cone half-angle α must be within [0, 180] degrees",
             ));
         }

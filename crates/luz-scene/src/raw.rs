@@ -17,12 +17,11 @@ use std::ops::Range;
 use std::path::Path;
 use toml::Spanned;
 
-pub(crate) type Sp<T> = Spanned<T>;
-pub(crate) type RawV3 = Sp<Triple>;
+pub(crate) type RawVector = Spanned<Triple>;
 
 /// Three numbers, as every vector of the format is: a shorter or a longer array is refused (a
 /// `[f64; 3]` alone would drop the elements after the third unread).
-pub(crate) struct Triple(pub [Sp<f64>; 3]);
+pub(crate) struct Triple(pub [Spanned<f64>; 3]);
 
 impl<'de> Deserialize<'de> for Triple {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Triple, D::Error> {
@@ -37,7 +36,7 @@ impl<'de> Deserialize<'de> for Triple {
                 mut seq: A,
             ) -> Result<Triple, A::Error> {
                 use serde::de::{Error, IgnoredAny};
-                let mut next = |i: usize| -> Result<Sp<f64>, A::Error> {
+                let mut next = |i: usize| -> Result<Spanned<f64>, A::Error> {
                     seq.next_element()?
                         .ok_or_else(|| Error::invalid_length(i, &self))
                 };
@@ -63,24 +62,24 @@ macro_rules! raw_scene {
         #[derive(Deserialize)]
         #[serde(deny_unknown_fields)]
         struct RawScene {
-            ambient: Option<RawV3>,
-            image: Option<Sp<RawImage>>,
-            camera: Option<Sp<RawCamera>>,
+            ambient: Option<RawVector>,
+            image: Option<Spanned<RawImage>>,
+            camera: Option<Spanned<RawCamera>>,
             #[serde(default)]
-            mesh: Vec<Sp<RawMesh>>,
+            mesh: Vec<Spanned<RawMesh>>,
             $(
                 #[serde(default)]
-                $key: Vec<Sp<$raw>>,
+                $key: Vec<Spanned<$raw>>,
             )*
-            fog: Option<Sp<RawFog>>,
-            render: Option<Sp<RawRender>>,
+            fog: Option<Spanned<RawFog>>,
+            render: Option<Spanned<RawRender>>,
         }
 
         impl RawScene {
             /// Every light, kind by kind, with the span of its table.
-            fn lights(&self, cx: &Ctx<'_>) -> R<Vec<(Light, Range<usize>)>> {
+            fn lights(&self, check: &Checker<'_>) -> SceneResult<Vec<(Light, Range<usize>)>> {
                 let mut out = Vec::new();
-                $(lights::convert_all(cx, $kind, &self.$key, &mut out)?;)*
+                $(lights::convert_all(check, $kind, &self.$key, &mut out)?;)*
                 Ok(out)
             }
         }
@@ -95,69 +94,70 @@ lights::light_tables!(raw_scene);
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawImage {
-    width: Option<Sp<u32>>,
-    height: Option<Sp<u32>>,
+    width: Option<Spanned<u32>>,
+    height: Option<Spanned<u32>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCamera {
-    eye: Option<RawV3>,
-    target: Option<RawV3>,
-    up: Option<RawV3>,
-    fov: Option<Sp<f64>>,
-    near: Option<Sp<f64>>,
-    far: Option<Sp<f64>>,
+    eye: Option<RawVector>,
+    target: Option<RawVector>,
+    up: Option<RawVector>,
+    fov: Option<Spanned<f64>>,
+    near: Option<Spanned<f64>>,
+    far: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawMesh {
-    shape: Sp<String>,
-    segments: Option<Sp<u32>>,
-    rings: Option<Sp<u32>>,
-    subdivisions: Option<Sp<u32>>,
-    translate: Option<RawV3>,
-    rotate: Option<RawV3>,
-    scale: Option<RawV3>,
-    material: Sp<RawMaterial>,
+    shape: Spanned<String>,
+    segments: Option<Spanned<u32>>,
+    rings: Option<Spanned<u32>>,
+    subdivisions: Option<Spanned<u32>>,
+    translate: Option<RawVector>,
+    rotate: Option<RawVector>,
+    scale: Option<RawVector>,
+    material: Spanned<RawMaterial>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawMaterial {
-    ka: Option<RawV3>,
-    kd: RawV3,
-    ks: Option<RawV3>,
-    shininess: Option<Sp<f64>>,
+    ka: Option<RawVector>,
+    kd: RawVector,
+    ks: Option<RawVector>,
+    shininess: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawFog {
-    density: Sp<f64>,
-    color: Option<RawV3>,
+    density: Spanned<f64>,
+    color: Option<RawVector>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawRender {
-    tier: Option<Sp<String>>,
-    approximation: Option<Sp<String>>,
-    supersample: Option<Sp<u32>>,
+    tier: Option<Spanned<String>>,
+    approximation: Option<Spanned<String>>,
+    supersample: Option<Spanned<u32>>,
 }
 
 /// The explanation shared by every attenuation rule.
-const ATT_WHY: &str = "(the denominator k0 + k1·d + k2·d² must stay positive for every d ≥ 0)";
+const ATTENUATION_WHY: &str =
+    "(the denominator k0 + k1·d + k2·d² must stay positive for every d ≥ 0)";
 
-pub(crate) struct Ctx<'a> {
+pub(crate) struct Checker<'a> {
     path: &'a Path,
     src: &'a str,
 }
 
-pub(crate) type R<T> = Result<T, SceneError>;
+pub(crate) type SceneResult<T> = Result<T, SceneError>;
 
-impl Ctx<'_> {
+impl Checker<'_> {
     fn text(&self, span: &Range<usize>) -> String {
         self.src.get(span.clone()).unwrap_or("").to_string()
     }
@@ -181,7 +181,7 @@ impl Ctx<'_> {
     }
 
     /// A number: finite, and within f32's range (the GPU gets it as an f32).
-    pub(crate) fn num(&self, v: &Sp<f64>, field: &str) -> R<f64> {
+    pub(crate) fn number(&self, v: &Spanned<f64>, field: &str) -> SceneResult<f64> {
         let x = *v.get_ref();
         if !x.is_finite() {
             return Err(self.invalid(
@@ -200,17 +200,17 @@ impl Ctx<'_> {
         Ok(x)
     }
 
-    pub(crate) fn vec3(&self, v: &RawV3, field: &str) -> R<DVec3> {
+    pub(crate) fn vec3(&self, v: &RawVector, field: &str) -> SceneResult<DVec3> {
         let c = &v.get_ref().0;
         Ok(DVec3::new(
-            self.num(&c[0], &format!("{field}[0]"))?,
-            self.num(&c[1], &format!("{field}[1]"))?,
-            self.num(&c[2], &format!("{field}[2]"))?,
+            self.number(&c[0], &format!("{field}[0]"))?,
+            self.number(&c[1], &format!("{field}[1]"))?,
+            self.number(&c[2], &format!("{field}[2]"))?,
         ))
     }
 
     /// A point (or a scale): within [`f32_limits::MAX_COORDINATE`] in every component.
-    pub(crate) fn point(&self, v: &RawV3, field: &str) -> R<DVec3> {
+    pub(crate) fn point(&self, v: &RawVector, field: &str) -> SceneResult<DVec3> {
         let p = self.vec3(v, field)?;
         match f32_limits::coordinate(p.to_array()) {
             Some(why) => Err(self.invalid(v.span(), field, why)),
@@ -218,16 +218,16 @@ impl Ctx<'_> {
         }
     }
 
-    /// A light's position: as [`Ctx::point`], except that a light beyond
+    /// A light's position: as [`Checker::point`], except that a light beyond
     /// [`f32_limits::MAX_COORDINATE`] is taken when its attenuation leaves nothing of it there
     /// (the GPU's d = inf gives fatt = 0, and the f64 contribution is below 0.25/255 too).
     pub(crate) fn light_position(
         &self,
-        v: &RawV3,
+        v: &RawVector,
         field: &str,
         intensity: DVec3,
         attenuation: DVec3,
-    ) -> R<DVec3> {
+    ) -> SceneResult<DVec3> {
         let p = self.vec3(v, field)?;
         let far = f32_limits::MAX_COORDINATE;
         let k = attenuation;
@@ -242,29 +242,39 @@ impl Ctx<'_> {
         }
     }
 
-    pub(crate) fn point_or(&self, v: &Option<RawV3>, field: &str, default: DVec3) -> R<DVec3> {
+    pub(crate) fn point_or(
+        &self,
+        v: &Option<RawVector>,
+        field: &str,
+        default: DVec3,
+    ) -> SceneResult<DVec3> {
         match v {
             Some(v) => self.point(v, field),
             None => Ok(default),
         }
     }
 
-    pub(crate) fn vec3_or(&self, v: &Option<RawV3>, field: &str, default: DVec3) -> R<DVec3> {
+    pub(crate) fn vec3_or(
+        &self,
+        v: &Option<RawVector>,
+        field: &str,
+        default: DVec3,
+    ) -> SceneResult<DVec3> {
         match v {
             Some(v) => self.vec3(v, field),
             None => Ok(default),
         }
     }
 
-    fn num_or(&self, v: &Option<Sp<f64>>, field: &str, default: f64) -> R<f64> {
+    fn number_or(&self, v: &Option<Spanned<f64>>, field: &str, default: f64) -> SceneResult<f64> {
         match v {
-            Some(v) => self.num(v, field),
+            Some(v) => self.number(v, field),
             None => Ok(default),
         }
     }
 
     /// A direction: non-zero length (after normalization it must be a unit vector).
-    pub(crate) fn direction(&self, v: &RawV3, field: &str) -> R<DVec3> {
+    pub(crate) fn direction(&self, v: &RawVector, field: &str) -> SceneResult<DVec3> {
         let d = self.vec3(v, field)?;
         let n = d.normalize_or_zero();
         if n == DVec3::ZERO {
@@ -273,24 +283,36 @@ impl Ctx<'_> {
         Ok(n)
     }
 
-    pub(crate) fn attenuation(&self, v: &Option<RawV3>, field: &str) -> R<DVec3> {
+    pub(crate) fn attenuation(&self, v: &Option<RawVector>, field: &str) -> SceneResult<DVec3> {
         let Some(raw) = v else {
             return Ok(defaults::ATTENUATION);
         };
         let k = self.vec3(raw, field)?;
         if k.x <= 0.0 {
-            return Err(self.invalid(raw.span(), field, format!("k0 must be > 0 {ATT_WHY}")));
+            return Err(self.invalid(
+                raw.span(),
+                field,
+                format!("k0 must be > 0 {ATTENUATION_WHY}"),
+            ));
         }
         if k.y < 0.0 {
-            return Err(self.invalid(raw.span(), field, format!("k1 must be ≥ 0 {ATT_WHY}")));
+            return Err(self.invalid(
+                raw.span(),
+                field,
+                format!("k1 must be ≥ 0 {ATTENUATION_WHY}"),
+            ));
         }
         if k.z < 0.0 {
-            return Err(self.invalid(raw.span(), field, format!("k2 must be ≥ 0 {ATT_WHY}")));
+            return Err(self.invalid(
+                raw.span(),
+                field,
+                format!("k2 must be ≥ 0 {ATTENUATION_WHY}"),
+            ));
         }
         Ok(k)
     }
 
-    fn dimension(&self, v: &Option<Sp<u32>>, field: &str, default: u32) -> R<u32> {
+    fn dimension(&self, v: &Option<Spanned<u32>>, field: &str, default: u32) -> SceneResult<u32> {
         match v {
             None => Ok(default),
             Some(v) if *v.get_ref() == 0 => Err(self.invalid(
@@ -302,7 +324,13 @@ impl Ctx<'_> {
         }
     }
 
-    fn count(&self, v: &Option<Sp<u32>>, field: &str, default: u32, range: (u32, u32)) -> R<u32> {
+    fn count(
+        &self,
+        v: &Option<Spanned<u32>>,
+        field: &str,
+        default: u32,
+        range: (u32, u32),
+    ) -> SceneResult<u32> {
         match v {
             None => Ok(default),
             Some(v) => {
@@ -330,12 +358,12 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     }
     let raw: RawScene =
         toml::from_str(text).map_err(|e| toml_error(&e, text, path, SceneErrorKind::Format))?;
-    let cx = Ctx { path, src: text };
-    convert(&cx, raw)
+    let check = Checker { path, src: text };
+    convert(&check, raw)
 }
 
-fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
-    let ambient = cx.vec3_or(&raw.ambient, "ambient", DVec3::ZERO)?;
+fn convert(check: &Checker<'_>, raw: RawScene) -> SceneResult<Scene> {
+    let ambient = check.vec3_or(&raw.ambient, "ambient", DVec3::ZERO)?;
 
     // Image.
     let mut spans = Spans::default();
@@ -346,8 +374,8 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
             spans.width = i.width.as_ref().map_or(img.span(), |w| w.span());
             spans.height = i.height.as_ref().map_or(img.span(), |h| h.span());
             (
-                cx.dimension(&i.width, "image.width", defaults::WIDTH)?,
-                cx.dimension(&i.height, "image.height", defaults::HEIGHT)?,
+                check.dimension(&i.width, "image.width", defaults::WIDTH)?,
+                check.dimension(&i.height, "image.height", defaults::HEIGHT)?,
             )
         }
     };
@@ -355,10 +383,10 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
     // Camera.
     let camera = match &raw.camera {
         None => Camera::default(),
-        Some(c) => camera(cx, c.get_ref())?,
+        Some(c) => camera(check, c.get_ref())?,
     };
 
-    check_pixel_size(cx, &raw, camera.fov, height)?;
+    check_pixel_size(check, &raw, camera.fov, height)?;
 
     // Meshes, within the budget of `mesh_budget`.
     let mut meshes = Vec::with_capacity(raw.mesh.len().min(mesh_budget::MAX_MESHES));
@@ -366,19 +394,19 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
     for (i, m) in raw.mesh.iter().enumerate() {
         let f = format!("mesh[{i}]");
         if let Some(why) = mesh_budget::too_many(i) {
-            return Err(cx.invalid(m.span(), &f, why));
+            return Err(check.invalid(m.span(), &f, why));
         }
-        let mesh = mesh(cx, m.get_ref(), &f)?;
+        let mesh = mesh(check, m.get_ref(), &f)?;
         if let Some(why) = mesh_budget::over_budget(i, mesh.shape, triangles) {
             let (span, field) = sizing_field(m, &f);
-            return Err(cx.invalid(span, &field, why));
+            return Err(check.invalid(span, &field, why));
         }
         triangles += mesh.shape.triangle_count();
         meshes.push(mesh);
     }
 
     // Lights, kind by kind (the order of the table of kinds).
-    let lights = raw.lights(cx)?;
+    let lights = raw.lights(check)?;
     let (lights, light_spans): (Vec<_>, Vec<_>) = lights.into_iter().unzip();
     spans.lights = light_spans;
 
@@ -387,25 +415,25 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
         None => None,
         Some(f) => {
             let r = f.get_ref();
-            let density = cx.num(&r.density, "fog.density")?;
+            let density = check.number(&r.density, "fog.density")?;
             if density < 0.0 {
-                return Err(cx.invalid(r.density.span(), "fog.density", "must be ≥ 0"));
+                return Err(check.invalid(r.density.span(), "fog.density", "must be ≥ 0"));
             }
             Some(Fog {
                 density,
-                color: cx.vec3_or(&r.color, "fog.color", DVec3::ZERO)?,
+                color: check.vec3_or(&r.color, "fog.color", DVec3::ZERO)?,
             })
         }
     };
 
     let render = match &raw.render {
         None => RenderSettings::default(),
-        Some(r) => render_settings(cx, r.get_ref())?,
+        Some(r) => render_settings(check, r.get_ref())?,
     };
 
     Ok(Scene {
-        path: cx.path.to_path_buf(),
-        source: cx.src.to_string(),
+        path: check.path.to_path_buf(),
+        source: check.src.to_string(),
         width,
         height,
         camera,
@@ -419,12 +447,12 @@ fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
 }
 
 /// The `[render]` table: the quality tier and the reference's supersampling.
-fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
+fn render_settings(check: &Checker<'_>, r: &RawRender) -> SceneResult<RenderSettings> {
     let d = RenderSettings::default();
     let tier = match &r.tier {
         None => d.tier,
         Some(t) => t.get_ref().parse().map_err(|e: luz_model::UnknownTier| {
-            cx.invalid(t.span(), "render.tier", e.to_string())
+            check.invalid(t.span(), "render.tier", e.to_string())
         })?,
     };
     let supersample = match &r.supersample {
@@ -432,7 +460,7 @@ fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
         Some(n) => {
             let v = *n.get_ref();
             if !defaults::SUPERSAMPLE_RANGE.contains(&v) {
-                return Err(cx.invalid(
+                return Err(check.invalid(
                     n.span(),
                     "render.supersample",
                     format!(
@@ -450,7 +478,7 @@ fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
         Some(a) => Some(
             a.get_ref()
                 .parse()
-                .map_err(|e: String| cx.invalid(a.span(), "render.approximation", e))?,
+                .map_err(|e: String| check.invalid(a.span(), "render.approximation", e))?,
         ),
     };
     Ok(RenderSettings {
@@ -460,17 +488,17 @@ fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
     })
 }
 
-fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
+fn camera(check: &Checker<'_>, c: &RawCamera) -> SceneResult<Camera> {
     let d = Camera::default();
-    let eye = cx.point_or(&c.eye, "camera.eye", d.eye)?;
-    let target = cx.point_or(&c.target, "camera.target", d.target)?;
-    let up = cx.vec3_or(&c.up, "camera.up", d.up)?;
-    let fov = cx.num_or(&c.fov, "camera.fov", d.fov)?;
-    let near = cx.num_or(&c.near, "camera.near", d.near)?;
-    let far = cx.num_or(&c.far, "camera.far", d.far)?;
-    check_frustum(cx, c, fov, near, far)?;
-    check_orientation(cx, c, eye, target, up)?;
-    check_depth_precision(cx, c, near, far)?;
+    let eye = check.point_or(&c.eye, "camera.eye", d.eye)?;
+    let target = check.point_or(&c.target, "camera.target", d.target)?;
+    let up = check.vec3_or(&c.up, "camera.up", d.up)?;
+    let fov = check.number_or(&c.fov, "camera.fov", d.fov)?;
+    let near = check.number_or(&c.near, "camera.near", d.near)?;
+    let far = check.number_or(&c.far, "camera.far", d.far)?;
+    check_frustum(check, c, fov, near, far)?;
+    check_orientation(check, c, eye, target, up)?;
+    check_depth_precision(check, c, near, far)?;
     Ok(Camera {
         eye,
         target,
@@ -482,11 +510,17 @@ fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
 }
 
 /// The field of view within (0, 180) degrees, near > 0, far > near.
-fn check_frustum(cx: &Ctx<'_>, c: &RawCamera, fov: f64, near: f64, far: f64) -> R<()> {
+fn check_frustum(
+    check: &Checker<'_>,
+    c: &RawCamera,
+    fov: f64,
+    near: f64,
+    far: f64,
+) -> SceneResult<()> {
     if let Some(f) = &c.fov
         && !(fov > 0.0 && fov < 180.0)
     {
-        return Err(cx.invalid(
+        return Err(check.invalid(
             f.span(),
             "camera.fov",
             "the vertical field of view must be within (0, 180) degrees",
@@ -495,22 +529,22 @@ fn check_frustum(cx: &Ctx<'_>, c: &RawCamera, fov: f64, near: f64, far: f64) -> 
     if let Some(n) = &c.near
         && near <= 0.0
     {
-        return Err(cx.invalid(n.span(), "camera.near", "must be > 0"));
+        return Err(check.invalid(n.span(), "camera.near", "must be > 0"));
     }
     if far <= near {
         // Name the field that is written in the file (the other may be its default).
         return Err(match (&c.far, &c.near) {
-            (Some(f), _) => cx.invalid(
+            (Some(f), _) => check.invalid(
                 f.span(),
                 "camera.far",
                 format!("far must be greater than near ({near})"),
             ),
-            (None, Some(n)) => cx.invalid(
+            (None, Some(n)) => check.invalid(
                 n.span(),
                 "camera.near",
                 format!("near must be less than far (the default far, {far})"),
             ),
-            (None, None) => cx.invalid(0..0, "camera.far", "far must be greater than near"),
+            (None, None) => check.invalid(0..0, "camera.far", "far must be greater than near"),
         });
     }
     Ok(())
@@ -518,7 +552,12 @@ fn check_frustum(cx: &Ctx<'_>, c: &RawCamera, fov: f64, near: f64, far: f64) -> 
 
 /// far/near within what the f32 depth buffer resolves ([`f32_limits::depth_range`]), named
 /// at the field written in the file (near first: it is the one that is usually too small).
-fn check_depth_precision(cx: &Ctx<'_>, c: &RawCamera, near: f64, far: f64) -> R<()> {
+fn check_depth_precision(
+    check: &Checker<'_>,
+    c: &RawCamera,
+    near: f64,
+    far: f64,
+) -> SceneResult<()> {
     let Some(why) = f32_limits::depth_range(near, far) else {
         return Ok(());
     };
@@ -532,12 +571,12 @@ fn check_depth_precision(cx: &Ctx<'_>, c: &RawCamera, near: f64, far: f64) -> R<
         (None, Some(f)) => (f.span(), "camera.far"),
         (None, None) => (0..0, "camera.near"),
     };
-    Err(cx.invalid(span, field, why))
+    Err(check.invalid(span, field, why))
 }
 
 /// The field of view against the image's height ([`f32_limits::pixel_size`]), at `camera.fov`
 /// (or `image.height` when the field of view is the default).
-fn check_pixel_size(cx: &Ctx<'_>, raw: &RawScene, fov: f64, height: u32) -> R<()> {
+fn check_pixel_size(check: &Checker<'_>, raw: &RawScene, fov: f64, height: u32) -> SceneResult<()> {
     let Some(why) = f32_limits::pixel_size(fov, height) else {
         return Ok(());
     };
@@ -550,17 +589,23 @@ fn check_pixel_size(cx: &Ctx<'_>, raw: &RawScene, fov: f64, height: u32) -> R<()
         .as_ref()
         .and_then(|i| i.get_ref().height.as_ref().map(|h| h.span()));
     Err(match (fov_span, height_span) {
-        (Some(span), _) => cx.invalid(span, "camera.fov", why),
-        (None, span) => cx.invalid(span.unwrap_or(0..0), "image.height", why),
+        (Some(span), _) => check.invalid(span, "camera.fov", why),
+        (None, span) => check.invalid(span.unwrap_or(0..0), "image.height", why),
     })
 }
 
 /// A non-zero up vector and view direction, not parallel to each other.
-fn check_orientation(cx: &Ctx<'_>, c: &RawCamera, eye: DVec3, target: DVec3, up: DVec3) -> R<()> {
+fn check_orientation(
+    check: &Checker<'_>,
+    c: &RawCamera,
+    eye: DVec3,
+    target: DVec3,
+    up: DVec3,
+) -> SceneResult<()> {
     // A field's span, or none when it was left at its default.
-    let span_of = |v: &Option<RawV3>| v.as_ref().map(|v| v.span());
+    let span_of = |v: &Option<RawVector>| v.as_ref().map(|v| v.span());
     if up.normalize_or_zero() == DVec3::ZERO {
-        return Err(cx.invalid(
+        return Err(check.invalid(
             span_of(&c.up).unwrap_or(0..0),
             "camera.up",
             "the up vector must have a non-zero length",
@@ -570,7 +615,7 @@ fn check_orientation(cx: &Ctx<'_>, c: &RawCamera, eye: DVec3, target: DVec3, up:
     if forward.normalize_or_zero() == DVec3::ZERO {
         let why = "(the view direction target − eye has zero length)";
         return Err(match (span_of(&c.target), span_of(&c.eye)) {
-            (Some(span), _) => cx.invalid(
+            (Some(span), _) => check.invalid(
                 span,
                 "camera.target",
                 format!(
@@ -578,7 +623,7 @@ fn check_orientation(cx: &Ctx<'_>, c: &RawCamera, eye: DVec3, target: DVec3, up:
                     eye.x, eye.y, eye.z
                 ),
             ),
-            (None, span) => cx.invalid(
+            (None, span) => check.invalid(
                 span.unwrap_or(0..0),
                 "camera.eye",
                 format!(
@@ -594,7 +639,7 @@ fn check_orientation(cx: &Ctx<'_>, c: &RawCamera, eye: DVec3, target: DVec3, up:
             .or(span_of(&c.target))
             .or(span_of(&c.eye))
             .unwrap_or(0..0);
-        return Err(cx.invalid(
+        return Err(check.invalid(
             span,
             "camera.up",
             format!(
@@ -610,7 +655,7 @@ fn check_orientation(cx: &Ctx<'_>, c: &RawCamera, eye: DVec3, target: DVec3, up:
 /// The field that sizes a mesh, for an error about its size: `segments` (or `rings`) of a
 /// sphere, `subdivisions` of a plane, as written; else (a cube, or a mesh of the default
 /// size) its `shape`.
-fn sizing_field(m: &Sp<RawMesh>, f: &str) -> (Range<usize>, String) {
+fn sizing_field(m: &Spanned<RawMesh>, f: &str) -> (Range<usize>, String) {
     let r = m.get_ref();
     let written = [
         ("segments", &r.segments),
@@ -626,11 +671,11 @@ fn sizing_field(m: &Sp<RawMesh>, f: &str) -> (Range<usize>, String) {
     }
 }
 
-fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
+fn mesh(check: &Checker<'_>, m: &RawMesh, f: &str) -> SceneResult<Mesh> {
     let name = m.shape.get_ref().as_str();
-    let only_for = |v: &Option<Sp<u32>>, key: &str, shape: &str| -> R<()> {
+    let only_for = |v: &Option<Spanned<u32>>, key: &str, shape: &str| -> SceneResult<()> {
         match v {
-            Some(v) if name != shape => Err(cx.invalid(
+            Some(v) if name != shape => Err(check.invalid(
                 v.span(),
                 &format!("{f}.{key}"),
                 format!("`{key}` only applies to shape = \"{shape}\" (this mesh is a \"{name}\")"),
@@ -641,16 +686,16 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
     let shape = match name {
         "cube" => Shape::Cube,
         "sphere" => Shape::Sphere {
-            segments: cx.count(
+            segments: check.count(
                 &m.segments,
                 &format!("{f}.segments"),
                 DEFAULT_SEGMENTS,
                 SEGMENTS_RANGE,
             )?,
-            rings: cx.count(&m.rings, &format!("{f}.rings"), DEFAULT_RINGS, RINGS_RANGE)?,
+            rings: check.count(&m.rings, &format!("{f}.rings"), DEFAULT_RINGS, RINGS_RANGE)?,
         },
         "plane" => Shape::Plane {
-            subdivisions: cx.count(
+            subdivisions: check.count(
                 &m.subdivisions,
                 &format!("{f}.subdivisions"),
                 DEFAULT_SUBDIVISIONS,
@@ -658,7 +703,7 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
             )?,
         },
         other => {
-            return Err(cx.invalid(
+            return Err(check.invalid(
                 m.shape.span(),
                 &format!("{f}.shape"),
                 format!("unknown shape \"{other}\": expected \"cube\", \"sphere\" or \"plane\""),
@@ -669,16 +714,16 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
     only_for(&m.rings, "rings", "sphere")?;
     only_for(&m.subdivisions, "subdivisions", "plane")?;
 
-    let translate = cx.point_or(&m.translate, &format!("{f}.translate"), DVec3::ZERO)?;
-    let rotate = cx.vec3_or(&m.rotate, &format!("{f}.rotate"), DVec3::ZERO)?;
-    let sf = format!("{f}.scale");
-    let scale = cx.point_or(&m.scale, &sf, DVec3::ONE)?;
+    let translate = check.point_or(&m.translate, &format!("{f}.translate"), DVec3::ZERO)?;
+    let rotate = check.vec3_or(&m.rotate, &format!("{f}.rotate"), DVec3::ZERO)?;
+    let scale_field = format!("{f}.scale");
+    let scale = check.point_or(&m.scale, &scale_field, DVec3::ONE)?;
     if let Some(s) = &m.scale
         && scale.min_element() <= 0.0
     {
-        return Err(cx.invalid(
+        return Err(check.invalid(
             s.span(),
-            &sf,
+            &scale_field,
             "every scale factor must be > 0 (a zero scale has no normal matrix, a negative \
                  one turns the mesh inside out)",
         ));
@@ -686,23 +731,23 @@ fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
     if let Some(s) = &m.scale
         && let Some(why) = f32_limits::scale(scale.to_array())
     {
-        return Err(cx.invalid(s.span(), &sf, why));
+        return Err(check.invalid(s.span(), &scale_field, why));
     }
 
     let mat = m.material.get_ref();
-    let mf = format!("{f}.material");
-    let shf = format!("{mf}.shininess");
-    let shininess = cx.num_or(&mat.shininess, &shf, defaults::SHININESS)?;
+    let material_field = format!("{f}.material");
+    let shininess_field = format!("{material_field}.shininess");
+    let shininess = check.number_or(&mat.shininess, &shininess_field, defaults::SHININESS)?;
     let material = Material {
-        ka: cx.vec3_or(&mat.ka, &format!("{mf}.ka"), DVec3::ZERO)?,
-        kd: cx.vec3(&mat.kd, &format!("{mf}.kd"))?,
-        ks: cx.vec3_or(&mat.ks, &format!("{mf}.ks"), DVec3::ZERO)?,
+        ka: check.vec3_or(&mat.ka, &format!("{material_field}.ka"), DVec3::ZERO)?,
+        kd: check.vec3(&mat.kd, &format!("{material_field}.kd"))?,
+        ks: check.vec3_or(&mat.ks, &format!("{material_field}.ks"), DVec3::ZERO)?,
         shininess,
     };
     if let Some(s) = &mat.shininess
         && shininess < 0.0
     {
-        return Err(cx.invalid(s.span(), &shf, "the shininess n must be ≥ 0"));
+        return Err(check.invalid(s.span(), &shininess_field, "the shininess n must be ≥ 0"));
     }
     Ok(Mesh {
         shape,
