@@ -28,6 +28,7 @@ pub mod lights;
 mod mesh;
 pub mod mesh_budget;
 mod raw;
+mod value;
 
 pub use error::{SceneError, SceneErrorKind, SourceContext, line_column, line_text};
 // Each kind's world-space and view-space light, so that a new kind needs no line here.

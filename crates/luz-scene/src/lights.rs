@@ -15,7 +15,7 @@ use serde::Deserialize;
 use crate::defaults;
 use toml::Spanned;
 
-use crate::raw::{Checker, RawVector, SceneResult};
+use crate::value::{Checker, RawVector, SceneResult};
 
 /// A point light (world space).
 #[derive(Debug, Clone, Copy, PartialEq)]
