@@ -6,10 +6,9 @@ use crate::mesh::{
     DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, RINGS_RANGE, SEGMENTS_RANGE,
     SUBDIVISIONS_RANGE, Shape,
 };
+use crate::scene::{Camera, Fog, Material, Mesh, RenderSettings, Scene, Spans};
 use crate::value::{Checker, RawVector, SceneResult};
-use crate::{
-    Camera, Fog, Material, Mesh, RenderSettings, Scene, Spans, defaults, f32_limits, mesh_budget,
-};
+use crate::{defaults, f32_limits, mesh_budget};
 use glam::DVec3;
 use luz_model::LightKind;
 use serde::Deserialize;
