@@ -30,6 +30,7 @@ mod mesh;
 pub mod mesh_budget;
 mod raw;
 mod scene;
+mod toml_error;
 mod value;
 
 pub use error::{SceneError, SceneErrorKind, SourceContext, line_column, line_text};

@@ -1,18 +1,18 @@
 //! The scene file as TOML gives it (with byte spans), and its validation into a [`Scene`].
 
-use crate::error::{SceneError, SceneErrorKind, line_column, line_text};
+use crate::error::{SceneError, SceneErrorKind};
 use crate::lights::{self, Light};
 use crate::mesh::{
     DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, RINGS_RANGE, SEGMENTS_RANGE,
     SUBDIVISIONS_RANGE, Shape,
 };
 use crate::scene::{Camera, Fog, Material, Mesh, RenderSettings, Scene, Spans};
+use crate::toml_error::toml_error;
 use crate::value::{Checker, RawVector, SceneResult};
 use crate::{defaults, f32_limits, mesh_budget};
 use glam::DVec3;
 use luz_model::LightKind;
 use serde::Deserialize;
-use std::collections::HashMap;
 use std::ops::Range;
 use std::path::Path;
 use toml::Spanned;
@@ -517,183 +517,6 @@ fn mesh(check: &Checker<'_>, m: &RawMesh, f: &str) -> SceneResult<Mesh> {
     })
 }
 
-/// Maps a TOML error (syntax, unknown field, missing field, wrong type) to a [`SceneError`].
-fn toml_error(e: &toml::de::Error, src: &str, path: &Path, kind: SceneErrorKind) -> SceneError {
-    let mut span = e.span().unwrap_or(0..0);
-    if kind == SceneErrorKind::Syntax
-        && let Some(open) = unclosed_before(src, span.start)
-    {
-        span = open..open + 1;
-    }
-    let message = e.message().trim().to_string();
-    let field = match kind {
-        SceneErrorKind::Syntax => field_at(src, span.start, &message),
-        _ => format_field(src, &span, &message),
-    };
-    let named = message.starts_with("unknown field") || message.starts_with("missing field");
-    let value = if named || kind == SceneErrorKind::Syntax {
-        String::new()
-    } else {
-        src.get(span.clone()).unwrap_or("").to_string()
-    };
-    SceneError::at(kind, path, src, span, field, value, message)
-}
-
-/// A syntax error that TOML reports at a table header, because the value on the line before
-/// it was left open (`kd = [1, 1, 1` then `[[point_light]]`), belongs to that value: the offset
-/// of its unclosed `[` or `{`. `None` when the error is not on a header line or the line before
-/// closes what it opens.
-fn unclosed_before(src: &str, offset: usize) -> Option<usize> {
-    let (line, _) = line_column(src, offset);
-    header(line_text(src, line))?;
-    let previous = (1..line).rev().find(|&l| {
-        let t = line_text(src, l).trim();
-        !t.is_empty() && !t.starts_with('#')
-    })?;
-    let text = line_text(src, previous);
-    let start = src
-        .split('\n')
-        .take(previous - 1)
-        .map(|l| l.len() + 1)
-        .sum::<usize>();
-    let mut open = Vec::new();
-    let mut quote = None;
-    for (i, c) in text.char_indices() {
-        match (quote, c) {
-            (Some(q), c) if c == q => quote = None,
-            (Some(_), _) => {}
-            (None, '"' | '\'') => quote = Some(c),
-            (None, '#') => break,
-            (None, '[' | '{') => open.push(i),
-            (None, ']' | '}') => {
-                open.pop();
-            }
-            _ => {}
-        }
-    }
-    // Only a value's bracket (after the `=`), not a header's.
-    let eq = text.find('=')?;
-    open.into_iter().find(|&i| i > eq).map(|i| start + i)
-}
-
-/// The field of a format error (valid TOML), from the document's spans (`field::field_path`):
-/// the key or value at the error, and for a missing field the table it is missing from with
-/// the field's name. The header heuristic of [`field_at`] only where the spans name nothing.
-fn format_field(src: &str, span: &Range<usize>, message: &str) -> String {
-    let quoted = |prefix: &str| {
-        let rest = message.strip_prefix(prefix)?;
-        Some(rest[..rest.find('`')?].to_string())
-    };
-    let Some(path) = crate::field::field_path(src, span.start) else {
-        return field_at(src, span.start, message);
-    };
-    if let Some(missing) = quoted("missing field `") {
-        return if path.is_empty() {
-            missing
-        } else {
-            format!("{path}.{missing}")
-        };
-    }
-    if let Some(unknown) = quoted("unknown field `")
-        && !(path == unknown || path.ends_with(&format!(".{unknown}")))
-    {
-        return format!("{path}.{unknown}");
-    }
-    path
-}
-
-/// The field path (`point_light[1].position`) of the place `offset` in `src`, worked out from
-/// the table headers above it and the key on its line. Best effort: it is used for messages.
-fn field_at(src: &str, offset: usize, message: &str) -> String {
-    let (line, column) = line_column(src, offset);
-    let mut counts: HashMap<String, usize> = HashMap::new();
-    let mut table = String::new();
-    for text in src.split('\n').take(line) {
-        let Some((name, array)) = header(text) else {
-            continue;
-        };
-        if array {
-            *counts.entry(name.join(".")).or_insert(0) += 1;
-        }
-        let mut p = String::new();
-        for i in 0..name.len() {
-            if i > 0 {
-                p.push('.');
-            }
-            p += &name[i];
-            if let Some(n) = counts.get(&name[..=i].join(".")) {
-                p += &format!("[{}]", n.saturating_sub(1));
-            }
-        }
-        table = p;
-    }
-    let join = |key: &str| {
-        if table.is_empty() {
-            key.to_string()
-        } else {
-            format!("{table}.{key}")
-        }
-    };
-    let on_header = header(line_text(src, line)).is_some();
-    if on_header && message.starts_with("unknown field `") {
-        // `[fogg]`: the unknown key is the header itself.
-        return table;
-    }
-    for prefix in ["unknown field `", "missing field `"] {
-        if let Some(rest) = message.strip_prefix(prefix)
-            && let Some(end) = rest.find('`')
-        {
-            return join(&rest[..end]);
-        }
-    }
-    let text = line_text(src, line);
-    if !on_header {
-        // The key before the `=` that precedes the place, or, for an error on the key itself
-        // (a duplicate key), the key of the line.
-        let before: String = text.chars().take(column.saturating_sub(1)).collect();
-        let key = match before.find('=') {
-            Some(eq) => &before[..eq],
-            None => text
-                .split('=')
-                .next()
-                .filter(|_| text.contains('='))
-                .unwrap_or(""),
-        };
-        let key = key.trim().trim_matches('"').trim_matches('\'');
-        if !key.is_empty() {
-            return join(key);
-        }
-    }
-    table
-}
-
-/// A table header line `[a.b]` or `[[a.b]]`: its dotted name and whether it is an array.
-fn header(line: &str) -> Option<(Vec<String>, bool)> {
-    let t = line.trim();
-    let t = match t.find('#') {
-        Some(i) => t[..i].trim_end(),
-        None => t,
-    };
-    let (inner, array) = if let Some(r) = t.strip_prefix("[[") {
-        (r.strip_suffix("]]")?, true)
-    } else {
-        (t.strip_prefix('[')?.strip_suffix(']')?, false)
-    };
-    let parts: Vec<String> = inner
-        .split('.')
-        .map(|s| s.trim().trim_matches('"').trim_matches('\'').to_string())
-        .collect();
-    if parts.iter().any(|p| {
-        p.is_empty()
-            || !p
-                .chars()
-                .all(|c| c.is_alphanumeric() || c == '_' || c == '-' || c == ' ')
-    }) {
-        return None;
-    }
-    Some((parts, array))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -709,19 +532,5 @@ mod tests {
             keys, table,
             "lights::light_tables! and luz-model's KINDS disagree"
         );
-    }
-
-    #[test]
-    fn field_paths_from_headers() {
-        let src = "a = 1\n[[mesh]]\nshape = \"cube\"\n[mesh.material]\nkd = 1\n[[mesh]]\n\
-                   [mesh.material]\nkx = 2\n";
-        let at = |s: &str| src.rfind(s).unwrap();
-        assert_eq!(field_at(src, 4, ""), "a");
-        assert_eq!(field_at(src, at("kd = 1") + 5, ""), "mesh[0].material.kd");
-        assert_eq!(
-            field_at(src, at("kx"), "unknown field `kx`, expected ..."),
-            "mesh[1].material.kx"
-        );
-        assert_eq!(field_at(src, at("[[mesh]]"), ""), "mesh[1]");
     }
 }
