@@ -21,6 +21,7 @@
 //! assert_eq!((scene.width, scene.height), (640, 480));
 //! ```
 
+mod convert;
 pub mod defaults;
 mod error;
 pub mod f32_limits;
@@ -48,7 +49,7 @@ use std::path::Path;
 
 /// Parses and validates the scene `text`; `path` is used in error messages.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
-    raw::parse(text, path)
+    convert::parse(text, path)
 }
 
 /// Reads, parses and validates the scene file at `path`. A file that is not UTF-8 is a
