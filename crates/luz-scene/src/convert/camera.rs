@@ -8,17 +8,18 @@ use crate::scene::Camera;
 use crate::value::{Checker, RawVector, SceneResult};
 use crate::{defaults, f32_limits};
 
-pub(super) fn camera(check: &Checker<'_>, c: &RawCamera) -> SceneResult<Camera> {
-    let d = Camera::default();
-    let eye = check.point_or(&c.eye, "camera.eye", d.eye)?;
-    let target = check.point_or(&c.target, "camera.target", d.target)?;
-    let up = check.vec3_or(&c.up, "camera.up", d.up)?;
-    let fov = check.number_or(&c.fov, "camera.fov", d.fov)?;
-    let near = check.number_or(&c.near, "camera.near", d.near)?;
-    let far = check.number_or(&c.far, "camera.far", d.far)?;
-    check_frustum(check, c, fov, near, far)?;
-    check_orientation(check, c, eye, target, up)?;
-    check_depth_precision(check, c, near, far)?;
+/// The `[camera]` table: each value, then the camera as a whole.
+pub(super) fn camera(check: &Checker<'_>, raw: &RawCamera) -> SceneResult<Camera> {
+    let default = Camera::default();
+    let eye = check.point_or(&raw.eye, "camera.eye", default.eye)?;
+    let target = check.point_or(&raw.target, "camera.target", default.target)?;
+    let up = check.vec3_or(&raw.up, "camera.up", default.up)?;
+    let fov = check.number_or(&raw.fov, "camera.fov", default.fov)?;
+    let near = check.number_or(&raw.near, "camera.near", default.near)?;
+    let far = check.number_or(&raw.far, "camera.far", default.far)?;
+    check_frustum(check, raw, fov, near, far)?;
+    check_orientation(check, raw, eye, target, up)?;
+    check_depth_precision(check, raw, near, far)?;
     Ok(Camera {
         eye,
         target,
@@ -32,35 +33,35 @@ pub(super) fn camera(check: &Checker<'_>, c: &RawCamera) -> SceneResult<Camera> 
 /// The field of view within (0, 180) degrees, near > 0, far > near.
 fn check_frustum(
     check: &Checker<'_>,
-    c: &RawCamera,
+    raw: &RawCamera,
     fov: f64,
     near: f64,
     far: f64,
 ) -> SceneResult<()> {
-    if let Some(f) = &c.fov
+    if let Some(written) = &raw.fov
         && !(fov > 0.0 && fov < 180.0)
     {
         return Err(check.invalid(
-            f.span(),
+            written.span(),
             "camera.fov",
             "the vertical field of view must be within (0, 180) degrees",
         ));
     }
-    if let Some(n) = &c.near
+    if let Some(written) = &raw.near
         && near <= 0.0
     {
-        return Err(check.invalid(n.span(), "camera.near", "must be > 0"));
+        return Err(check.invalid(written.span(), "camera.near", "must be > 0"));
     }
     if far <= near {
         // Name the field that is written in the file (the other may be its default).
-        return Err(match (&c.far, &c.near) {
-            (Some(f), _) => check.invalid(
-                f.span(),
+        return Err(match (&raw.far, &raw.near) {
+            (Some(far_written), _) => check.invalid(
+                far_written.span(),
                 "camera.far",
                 format!("far must be greater than near ({near})"),
             ),
-            (None, Some(n)) => check.invalid(
-                n.span(),
+            (None, Some(near_written)) => check.invalid(
+                near_written.span(),
                 "camera.near",
                 format!("near must be less than far (the default far, {far})"),
             ),
@@ -74,7 +75,7 @@ fn check_frustum(
 /// at the field written in the file (near first: it is the one that is usually too small).
 fn check_depth_precision(
     check: &Checker<'_>,
-    c: &RawCamera,
+    raw: &RawCamera,
     near: f64,
     far: f64,
 ) -> SceneResult<()> {
@@ -82,13 +83,15 @@ fn check_depth_precision(
         return Ok(());
     };
     // When both are written, the one farther from its default (in orders of magnitude).
-    let off = |x: f64, default: f64| (x / default).log10().abs();
-    let (span, field) = match (&c.near, &c.far) {
-        (Some(_), Some(f)) if off(far, defaults::FAR) > off(near, defaults::NEAR) => {
-            (f.span(), "camera.far")
+    let orders_off = |x: f64, default: f64| (x / default).log10().abs();
+    let (span, field) = match (&raw.near, &raw.far) {
+        (Some(_), Some(far_written))
+            if orders_off(far, defaults::FAR) > orders_off(near, defaults::NEAR) =>
+        {
+            (far_written.span(), "camera.far")
         }
-        (Some(n), _) => (n.span(), "camera.near"),
-        (None, Some(f)) => (f.span(), "camera.far"),
+        (Some(near_written), _) => (near_written.span(), "camera.near"),
+        (None, Some(far_written)) => (far_written.span(), "camera.far"),
         (None, None) => (0..0, "camera.near"),
     };
     Err(check.invalid(span, field, why))
@@ -108,11 +111,11 @@ pub(super) fn check_pixel_size(
     let fov_span = raw
         .camera
         .as_ref()
-        .and_then(|c| c.get_ref().fov.as_ref().map(|f| f.span()));
+        .and_then(|camera| camera.get_ref().fov.as_ref().map(|fov| fov.span()));
     let height_span = raw
         .image
         .as_ref()
-        .and_then(|i| i.get_ref().height.as_ref().map(|h| h.span()));
+        .and_then(|image| image.get_ref().height.as_ref().map(|h| h.span()));
     Err(match (fov_span, height_span) {
         (Some(span), _) => check.invalid(span, "camera.fov", why),
         (None, span) => check.invalid(span.unwrap_or(0..0), "image.height", why),
@@ -122,16 +125,16 @@ pub(super) fn check_pixel_size(
 /// A non-zero up vector and view direction, not parallel to each other.
 fn check_orientation(
     check: &Checker<'_>,
-    c: &RawCamera,
+    raw: &RawCamera,
     eye: DVec3,
     target: DVec3,
     up: DVec3,
 ) -> SceneResult<()> {
     // A field's span, or none when it was left at its default.
-    let span_of = |v: &Option<RawVector>| v.as_ref().map(|v| v.span());
+    let span_of = |field: &Option<RawVector>| field.as_ref().map(|written| written.span());
     if up.normalize_or_zero() == DVec3::ZERO {
         return Err(check.invalid(
-            span_of(&c.up).unwrap_or(0..0),
+            span_of(&raw.up).unwrap_or(0..0),
             "camera.up",
             "the up vector must have a non-zero length",
         ));
@@ -139,7 +142,7 @@ fn check_orientation(
     let forward = target - eye;
     if forward.normalize_or_zero() == DVec3::ZERO {
         let why = "(the view direction target − eye has zero length)";
-        return Err(match (span_of(&c.target), span_of(&c.eye)) {
+        return Err(match (span_of(&raw.target), span_of(&raw.eye)) {
             (Some(span), _) => check.invalid(
                 span,
                 "camera.target",
@@ -160,9 +163,9 @@ fn check_orientation(
     }
     let sin = forward.normalize().cross(up.normalize()).length();
     if sin < 1e-6 {
-        let span = span_of(&c.up)
-            .or(span_of(&c.target))
-            .or(span_of(&c.eye))
+        let span = span_of(&raw.up)
+            .or(span_of(&raw.target))
+            .or(span_of(&raw.eye))
             .unwrap_or(0..0);
         return Err(check.invalid(
             span,

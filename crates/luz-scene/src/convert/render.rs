@@ -6,21 +6,24 @@ use crate::scene::RenderSettings;
 use crate::value::{Checker, SceneResult};
 
 /// The `[render]` table: the quality tier and the reference's supersampling.
-pub(super) fn render_settings(check: &Checker<'_>, r: &RawRender) -> SceneResult<RenderSettings> {
-    let d = RenderSettings::default();
-    let tier = match &r.tier {
-        None => d.tier,
-        Some(t) => t.get_ref().parse().map_err(|e: luz_model::UnknownTier| {
-            check.invalid(t.span(), "render.tier", e.to_string())
-        })?,
+pub(super) fn render_settings(check: &Checker<'_>, raw: &RawRender) -> SceneResult<RenderSettings> {
+    let default = RenderSettings::default();
+    let tier = match &raw.tier {
+        None => default.tier,
+        Some(tier) => tier
+            .get_ref()
+            .parse()
+            .map_err(|e: luz_model::UnknownTier| {
+                check.invalid(tier.span(), "render.tier", e.to_string())
+            })?,
     };
-    let supersample = match &r.supersample {
-        None => d.supersample,
-        Some(n) => {
-            let v = *n.get_ref();
-            if !defaults::SUPERSAMPLE_RANGE.contains(&v) {
+    let supersample = match &raw.supersample {
+        None => default.supersample,
+        Some(written) => {
+            let n = *written.get_ref();
+            if !defaults::SUPERSAMPLE_RANGE.contains(&n) {
                 return Err(check.invalid(
-                    n.span(),
+                    written.span(),
                     "render.supersample",
                     format!(
                         "must be between {} and {} (samples a side of each pixel of the reference tier)",
@@ -29,15 +32,16 @@ pub(super) fn render_settings(check: &Checker<'_>, r: &RawRender) -> SceneResult
                     ),
                 ));
             }
-            v
+            n
         }
     };
-    let approximation = match &r.approximation {
+    let approximation = match &raw.approximation {
         None => None,
-        Some(a) => Some(
-            a.get_ref()
+        Some(written) => Some(
+            written
+                .get_ref()
                 .parse()
-                .map_err(|e: String| check.invalid(a.span(), "render.approximation", e))?,
+                .map_err(|e: String| check.invalid(written.span(), "render.approximation", e))?,
         ),
     };
     Ok(RenderSettings {
