@@ -122,17 +122,17 @@ fn from_headers(src: &str, offset: usize, message: &str) -> String {
         if array {
             *counts.entry(name.join(".")).or_insert(0) += 1;
         }
-        let mut p = String::new();
+        let mut path = String::new();
         for i in 0..name.len() {
             if i > 0 {
-                p.push('.');
+                path.push('.');
             }
-            p += &name[i];
-            if let Some(n) = counts.get(&name[..=i].join(".")) {
-                p += &format!("[{}]", n.saturating_sub(1));
+            path += &name[i];
+            if let Some(seen) = counts.get(&name[..=i].join(".")) {
+                path += &format!("[{}]", seen.saturating_sub(1));
             }
         }
-        table = p;
+        table = path;
     }
     let on_header = table_header(line_text(src, line)).is_some();
     if on_header && message.starts_with(UNKNOWN) {
@@ -165,23 +165,23 @@ fn from_headers(src: &str, offset: usize, message: &str) -> String {
 
 /// A table header line `[a.b]` or `[[a.b]]`: its dotted name and whether it is an array.
 pub(crate) fn table_header(line: &str) -> Option<(Vec<String>, bool)> {
-    let t = line.trim();
-    let t = match t.find('#') {
-        Some(i) => t[..i].trim_end(),
-        None => t,
+    let text = line.trim();
+    let text = match text.find('#') {
+        Some(comment) => text[..comment].trim_end(),
+        None => text,
     };
-    let (inner, array) = if let Some(r) = t.strip_prefix("[[") {
-        (r.strip_suffix("]]")?, true)
+    let (inner, array) = if let Some(rest) = text.strip_prefix("[[") {
+        (rest.strip_suffix("]]")?, true)
     } else {
-        (t.strip_prefix('[')?.strip_suffix(']')?, false)
+        (text.strip_prefix('[')?.strip_suffix(']')?, false)
     };
     let parts: Vec<String> = inner
         .split('.')
-        .map(|s| s.trim().trim_matches('"').trim_matches('\'').to_string())
+        .map(|part| part.trim().trim_matches('"').trim_matches('\'').to_string())
         .collect();
-    if parts.iter().any(|p| {
-        p.is_empty()
-            || !p
+    if parts.iter().any(|part| {
+        part.is_empty()
+            || !part
                 .chars()
                 .all(|c| c.is_alphanumeric() || c == '_' || c == '-' || c == ' ')
     }) {

@@ -14,6 +14,7 @@ use crate::defaults;
 use crate::error::{SceneError, SceneErrorKind};
 use crate::f32_limits;
 
+/// A vector as the file writes it, with its span.
 pub(crate) type RawVector = Spanned<Triple>;
 
 /// Three numbers, as every vector of the format is: a shorter or a longer array is refused (a
@@ -22,8 +23,8 @@ pub(crate) struct Triple(pub [Spanned<f64>; 3]);
 
 impl<'de> Deserialize<'de> for Triple {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Triple, D::Error> {
-        struct Visit;
-        impl<'de> serde::de::Visitor<'de> for Visit {
+        struct ThreeNumbers;
+        impl<'de> serde::de::Visitor<'de> for ThreeNumbers {
             type Value = Triple;
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
                 f.write_str("an array of 3 numbers")
@@ -37,18 +38,18 @@ impl<'de> Deserialize<'de> for Triple {
                     seq.next_element()?
                         .ok_or_else(|| Error::invalid_length(i, &self))
                 };
-                let v = [next(0)?, next(1)?, next(2)?];
-                let mut n = 3;
+                let numbers = [next(0)?, next(1)?, next(2)?];
+                let mut length = 3;
                 while seq.next_element::<IgnoredAny>()?.is_some() {
-                    n += 1;
+                    length += 1;
                 }
-                if n > 3 {
-                    return Err(Error::invalid_length(n, &self));
+                if length > 3 {
+                    return Err(Error::invalid_length(length, &self));
                 }
-                Ok(Triple(v))
+                Ok(Triple(numbers))
             }
         }
-        d.deserialize_seq(Visit)
+        d.deserialize_seq(ThreeNumbers)
     }
 }
 
@@ -111,11 +112,11 @@ impl Checker<'_> {
     }
 
     pub(crate) fn vec3(&self, v: &RawVector, field: &str) -> SceneResult<DVec3> {
-        let c = &v.get_ref().0;
+        let components = &v.get_ref().0;
         Ok(DVec3::new(
-            self.number(&c[0], &format!("{field}[0]"))?,
-            self.number(&c[1], &format!("{field}[1]"))?,
-            self.number(&c[2], &format!("{field}[2]"))?,
+            self.number(&components[0], &format!("{field}[0]"))?,
+            self.number(&components[1], &format!("{field}[1]"))?,
+            self.number(&components[2], &format!("{field}[2]"))?,
         ))
     }
 
@@ -190,12 +191,11 @@ impl Checker<'_> {
 
     /// A direction: non-zero length (after normalization it must be a unit vector).
     pub(crate) fn direction(&self, v: &RawVector, field: &str) -> SceneResult<DVec3> {
-        let d = self.vec3(v, field)?;
-        let n = d.normalize_or_zero();
-        if n == DVec3::ZERO {
+        let unit = self.vec3(v, field)?.normalize_or_zero();
+        if unit == DVec3::ZERO {
             return Err(self.invalid(v.span(), field, "a direction must have a non-zero length"));
         }
-        Ok(n)
+        Ok(unit)
     }
 
     pub(crate) fn attenuation(&self, v: &Option<RawVector>, field: &str) -> SceneResult<DVec3> {
