@@ -2,7 +2,7 @@
 //! its values must follow, the world-space light, and its view-space form (luz-model's table
 //! has the kind's define, key, view-space struct and GPU layout).
 //!
-//! A new kind adds here, and nowhere else in this crate: its raw struct and [`RawLight`] impl,
+//! A new kind adds here, and nowhere else in this crate: its raw struct and `RawLight` impl,
 //! its line in `light_tables!` (which `RawScene` is built from), its world-space struct and
 //! [`SceneLight`] impl, and its arm in [`Light`].
 
