@@ -11,10 +11,9 @@ use std::ops::Range;
 use glam::{DMat4, DVec3, DVec4};
 use luz_model::{LightKind, ViewDirectionalLight, ViewLight, ViewPointLight, ViewSpotLight};
 use serde::Deserialize;
-
-use crate::defaults;
 use toml::Spanned;
 
+use crate::defaults;
 use crate::value::{Checker, RawVector, SceneResult};
 
 /// A point light (world space).
@@ -183,19 +182,19 @@ pub(crate) fn convert_all<T: RawLight>(
     raw: &[Spanned<T>],
     out: &mut Vec<(Light, Range<usize>)>,
 ) -> SceneResult<()> {
-    for (i, l) in raw.iter().enumerate() {
-        let light = l
+    for (i, written) in raw.iter().enumerate() {
+        let light = written
             .get_ref()
             .convert(check, &format!("{}[{i}]", kind.info().scene_key))?;
         debug_assert_eq!(light.kind(), kind);
-        out.push((light, l.span()));
+        out.push((light, written.span()));
     }
     Ok(())
 }
 
-/// The fields a point and a spot light share, table `table`: `position` (checked against f32's
-/// distances with the light's reach), `intensity` (default [`defaults::INTENSITY`]) and
-/// `attenuation`.
+/// The fields a point and a spot light share, in the table at field path `table`: `position`
+/// (checked against f32's distances with the light's reach), `intensity` (default
+/// [`defaults::INTENSITY`]) and `attenuation`.
 fn emitter(
     check: &Checker<'_>,
     table: &str,

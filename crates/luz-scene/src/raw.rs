@@ -33,7 +33,10 @@ macro_rules! raw_scene {
 
         impl RawScene {
             /// Every light, kind by kind, with the span of its table.
-            pub(crate) fn lights(&self, check: &Checker<'_>) -> SceneResult<Vec<(Light, Range<usize>)>> {
+            pub(crate) fn lights(
+                &self,
+                check: &Checker<'_>,
+            ) -> SceneResult<Vec<(Light, Range<usize>)>> {
                 let mut out = Vec::new();
                 $(lights::convert_all(check, $kind, &self.$key, &mut out)?;)*
                 Ok(out)
