@@ -1,60 +1,15 @@
-//! The scene file as TOML gives it (with byte spans), and its validation into a [`Scene`].
+//! The scene file as TOML gives it, every value with its byte span: `RawScene` and its
+//! tables, as serde reads them (unknown fields refused). The light kinds' tables are those of
+//! [`lights::light_tables`]; the rest of the conversion to a [`crate::Scene`] is `convert`'s.
 
-use crate::error::{SceneError, SceneErrorKind, line_column, line_text};
-use crate::lights::{self, Light};
-use crate::mesh::{
-    DEFAULT_RINGS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS, RINGS_RANGE, SEGMENTS_RANGE,
-    SUBDIVISIONS_RANGE, Shape,
-};
-use crate::{
-    Camera, Fog, Material, Mesh, RenderSettings, Scene, Spans, defaults, f32_limits, mesh_budget,
-};
-use glam::DVec3;
+use std::ops::Range;
+
 use luz_model::LightKind;
 use serde::Deserialize;
-use std::collections::HashMap;
-use std::ops::Range;
-use std::path::Path;
 use toml::Spanned;
 
-pub(crate) type Sp<T> = Spanned<T>;
-pub(crate) type RawV3 = Sp<Triple>;
-
-/// Three numbers, as every vector of the format is: a shorter or a longer array is refused (a
-/// `[f64; 3]` alone would drop the elements after the third unread).
-pub(crate) struct Triple(pub [Sp<f64>; 3]);
-
-impl<'de> Deserialize<'de> for Triple {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Triple, D::Error> {
-        struct Visit;
-        impl<'de> serde::de::Visitor<'de> for Visit {
-            type Value = Triple;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("an array of 3 numbers")
-            }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(
-                self,
-                mut seq: A,
-            ) -> Result<Triple, A::Error> {
-                use serde::de::{Error, IgnoredAny};
-                let mut next = |i: usize| -> Result<Sp<f64>, A::Error> {
-                    seq.next_element()?
-                        .ok_or_else(|| Error::invalid_length(i, &self))
-                };
-                let v = [next(0)?, next(1)?, next(2)?];
-                let mut n = 3;
-                while seq.next_element::<IgnoredAny>()?.is_some() {
-                    n += 1;
-                }
-                if n > 3 {
-                    return Err(Error::invalid_length(n, &self));
-                }
-                Ok(Triple(v))
-            }
-        }
-        d.deserialize_seq(Visit)
-    }
-}
+use crate::lights::{self, Light};
+use crate::value::{Checker, RawVector, SceneResult};
 
 /// `RawScene`, with one `[[key]]` field per light kind of [`lights::light_tables`] (the scene
 /// definition of the kinds), and the conversion of all the lights.
@@ -62,25 +17,28 @@ macro_rules! raw_scene {
     ($($key:ident: $raw:ty => $kind:expr,)*) => {
         #[derive(Deserialize)]
         #[serde(deny_unknown_fields)]
-        struct RawScene {
-            ambient: Option<RawV3>,
-            image: Option<Sp<RawImage>>,
-            camera: Option<Sp<RawCamera>>,
+        pub(crate) struct RawScene {
+            pub(crate) ambient: Option<RawVector>,
+            pub(crate) image: Option<Spanned<RawImage>>,
+            pub(crate) camera: Option<Spanned<RawCamera>>,
             #[serde(default)]
-            mesh: Vec<Sp<RawMesh>>,
+            pub(crate) mesh: Vec<Spanned<RawMesh>>,
             $(
                 #[serde(default)]
-                $key: Vec<Sp<$raw>>,
+                pub(crate) $key: Vec<Spanned<$raw>>,
             )*
-            fog: Option<Sp<RawFog>>,
-            render: Option<Sp<RawRender>>,
+            pub(crate) fog: Option<Spanned<RawFog>>,
+            pub(crate) render: Option<Spanned<RawRender>>,
         }
 
         impl RawScene {
             /// Every light, kind by kind, with the span of its table.
-            fn lights(&self, cx: &Ctx<'_>) -> R<Vec<(Light, Range<usize>)>> {
+            pub(crate) fn lights(
+                &self,
+                check: &Checker<'_>,
+            ) -> SceneResult<Vec<(Light, Range<usize>)>> {
                 let mut out = Vec::new();
-                $(lights::convert_all(cx, $kind, &self.$key, &mut out)?;)*
+                $(lights::convert_all(check, $kind, &self.$key, &mut out)?;)*
                 Ok(out)
             }
         }
@@ -94,800 +52,57 @@ lights::light_tables!(raw_scene);
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawImage {
-    width: Option<Sp<u32>>,
-    height: Option<Sp<u32>>,
+pub(crate) struct RawImage {
+    pub(crate) width: Option<Spanned<u32>>,
+    pub(crate) height: Option<Spanned<u32>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawCamera {
-    eye: Option<RawV3>,
-    target: Option<RawV3>,
-    up: Option<RawV3>,
-    fov: Option<Sp<f64>>,
-    near: Option<Sp<f64>>,
-    far: Option<Sp<f64>>,
+pub(crate) struct RawCamera {
+    pub(crate) eye: Option<RawVector>,
+    pub(crate) target: Option<RawVector>,
+    pub(crate) up: Option<RawVector>,
+    pub(crate) fov: Option<Spanned<f64>>,
+    pub(crate) near: Option<Spanned<f64>>,
+    pub(crate) far: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawMesh {
-    shape: Sp<String>,
-    segments: Option<Sp<u32>>,
-    rings: Option<Sp<u32>>,
-    subdivisions: Option<Sp<u32>>,
-    translate: Option<RawV3>,
-    rotate: Option<RawV3>,
-    scale: Option<RawV3>,
-    material: Sp<RawMaterial>,
+pub(crate) struct RawMesh {
+    pub(crate) shape: Spanned<String>,
+    pub(crate) segments: Option<Spanned<u32>>,
+    pub(crate) rings: Option<Spanned<u32>>,
+    pub(crate) subdivisions: Option<Spanned<u32>>,
+    pub(crate) translate: Option<RawVector>,
+    pub(crate) rotate: Option<RawVector>,
+    pub(crate) scale: Option<RawVector>,
+    pub(crate) material: Spanned<RawMaterial>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawMaterial {
-    ka: Option<RawV3>,
-    kd: RawV3,
-    ks: Option<RawV3>,
-    shininess: Option<Sp<f64>>,
+pub(crate) struct RawMaterial {
+    pub(crate) ka: Option<RawVector>,
+    pub(crate) kd: RawVector,
+    pub(crate) ks: Option<RawVector>,
+    pub(crate) shininess: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawFog {
-    density: Sp<f64>,
-    color: Option<RawV3>,
+pub(crate) struct RawFog {
+    pub(crate) density: Spanned<f64>,
+    pub(crate) color: Option<RawVector>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawRender {
-    tier: Option<Sp<String>>,
-    approximation: Option<Sp<String>>,
-    supersample: Option<Sp<u32>>,
-}
-
-/// The explanation shared by every attenuation rule.
-const ATT_WHY: &str = "(the denominator k0 + k1·d + k2·d² must stay positive for every d ≥ 0)";
-
-pub(crate) struct Ctx<'a> {
-    path: &'a Path,
-    src: &'a str,
-}
-
-pub(crate) type R<T> = Result<T, SceneError>;
-
-impl Ctx<'_> {
-    fn text(&self, span: &Range<usize>) -> String {
-        self.src.get(span.clone()).unwrap_or("").to_string()
-    }
-
-    pub(crate) fn invalid(
-        &self,
-        span: Range<usize>,
-        field: &str,
-        message: impl Into<String>,
-    ) -> SceneError {
-        let value = self.text(&span);
-        SceneError::at(
-            SceneErrorKind::Invalid,
-            self.path,
-            self.src,
-            span,
-            field,
-            value,
-            message,
-        )
-    }
-
-    /// A number: finite, and within f32's range (the GPU gets it as an f32).
-    pub(crate) fn num(&self, v: &Sp<f64>, field: &str) -> R<f64> {
-        let x = *v.get_ref();
-        if !x.is_finite() {
-            return Err(self.invalid(
-                v.span(),
-                field,
-                "not a finite number (TOML's inf and nan are not allowed in a scene)",
-            ));
-        }
-        if x.abs() > f64::from(f32::MAX) {
-            return Err(self.invalid(
-                v.span(),
-                field,
-                "beyond the range of f32 (±3.4028235e38): the GPU would see an infinity",
-            ));
-        }
-        Ok(x)
-    }
-
-    pub(crate) fn vec3(&self, v: &RawV3, field: &str) -> R<DVec3> {
-        let c = &v.get_ref().0;
-        Ok(DVec3::new(
-            self.num(&c[0], &format!("{field}[0]"))?,
-            self.num(&c[1], &format!("{field}[1]"))?,
-            self.num(&c[2], &format!("{field}[2]"))?,
-        ))
-    }
-
-    /// A point (or a scale): within [`f32_limits::MAX_COORDINATE`] in every component.
-    pub(crate) fn point(&self, v: &RawV3, field: &str) -> R<DVec3> {
-        let p = self.vec3(v, field)?;
-        match f32_limits::coordinate(p.to_array()) {
-            Some(why) => Err(self.invalid(v.span(), field, why)),
-            None => Ok(p),
-        }
-    }
-
-    /// A light's position: as [`Ctx::point`], except that a light beyond
-    /// [`f32_limits::MAX_COORDINATE`] is taken when its attenuation leaves nothing of it there
-    /// (the GPU's d = inf gives fatt = 0, and the f64 contribution is below 0.25/255 too).
-    pub(crate) fn light_position(
-        &self,
-        v: &RawV3,
-        field: &str,
-        intensity: DVec3,
-        attenuation: DVec3,
-    ) -> R<DVec3> {
-        let p = self.vec3(v, field)?;
-        let far = f32_limits::MAX_COORDINATE;
-        let k = attenuation;
-        let left = intensity.max_element() / (k.x + k.y * far + k.z * far * far);
-        match f32_limits::coordinate(p.to_array()) {
-            Some(why) if left >= f32_limits::NEGLIGIBLE => Err(self.invalid(
-                v.span(),
-                field,
-                format!("{why}; this light's attenuation still leaves {left:e} of it there"),
-            )),
-            _ => Ok(p),
-        }
-    }
-
-    pub(crate) fn point_or(&self, v: &Option<RawV3>, field: &str, default: DVec3) -> R<DVec3> {
-        match v {
-            Some(v) => self.point(v, field),
-            None => Ok(default),
-        }
-    }
-
-    pub(crate) fn vec3_or(&self, v: &Option<RawV3>, field: &str, default: DVec3) -> R<DVec3> {
-        match v {
-            Some(v) => self.vec3(v, field),
-            None => Ok(default),
-        }
-    }
-
-    fn num_or(&self, v: &Option<Sp<f64>>, field: &str, default: f64) -> R<f64> {
-        match v {
-            Some(v) => self.num(v, field),
-            None => Ok(default),
-        }
-    }
-
-    /// A direction: non-zero length (after normalization it must be a unit vector).
-    pub(crate) fn direction(&self, v: &RawV3, field: &str) -> R<DVec3> {
-        let d = self.vec3(v, field)?;
-        let n = d.normalize_or_zero();
-        if n == DVec3::ZERO {
-            return Err(self.invalid(v.span(), field, "a direction must have a non-zero length"));
-        }
-        Ok(n)
-    }
-
-    pub(crate) fn attenuation(&self, v: &Option<RawV3>, field: &str) -> R<DVec3> {
-        let Some(raw) = v else {
-            return Ok(defaults::ATTENUATION);
-        };
-        let k = self.vec3(raw, field)?;
-        if k.x <= 0.0 {
-            return Err(self.invalid(raw.span(), field, format!("k0 must be > 0 {ATT_WHY}")));
-        }
-        if k.y < 0.0 {
-            return Err(self.invalid(raw.span(), field, format!("k1 must be ≥ 0 {ATT_WHY}")));
-        }
-        if k.z < 0.0 {
-            return Err(self.invalid(raw.span(), field, format!("k2 must be ≥ 0 {ATT_WHY}")));
-        }
-        Ok(k)
-    }
-
-    fn dimension(&self, v: &Option<Sp<u32>>, field: &str, default: u32) -> R<u32> {
-        match v {
-            None => Ok(default),
-            Some(v) if *v.get_ref() == 0 => Err(self.invalid(
-                v.span(),
-                field,
-                "the image must be at least 1 pixel wide and high",
-            )),
-            Some(v) => Ok(*v.get_ref()),
-        }
-    }
-
-    fn count(&self, v: &Option<Sp<u32>>, field: &str, default: u32, range: (u32, u32)) -> R<u32> {
-        match v {
-            None => Ok(default),
-            Some(v) => {
-                let n = *v.get_ref();
-                if n < range.0 || n > range.1 {
-                    Err(self.invalid(
-                        v.span(),
-                        field,
-                        format!("must be within [{}, {}]", range.0, range.1),
-                    ))
-                } else {
-                    Ok(n)
-                }
-            }
-        }
-    }
-}
-
-/// Parses and validates a scene (see [`crate::parse_scene`]).
-pub(crate) fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
-    // A first pass for the syntax alone, so that syntax errors and format errors can be told
-    // apart.
-    if let Err(e) = text.parse::<toml::Table>() {
-        return Err(toml_error(&e, text, path, SceneErrorKind::Syntax));
-    }
-    let raw: RawScene =
-        toml::from_str(text).map_err(|e| toml_error(&e, text, path, SceneErrorKind::Format))?;
-    let cx = Ctx { path, src: text };
-    convert(&cx, raw)
-}
-
-fn convert(cx: &Ctx<'_>, raw: RawScene) -> R<Scene> {
-    let ambient = cx.vec3_or(&raw.ambient, "ambient", DVec3::ZERO)?;
-
-    // Image.
-    let mut spans = Spans::default();
-    let (width, height) = match &raw.image {
-        None => (defaults::WIDTH, defaults::HEIGHT),
-        Some(img) => {
-            let i = img.get_ref();
-            spans.width = i.width.as_ref().map_or(img.span(), |w| w.span());
-            spans.height = i.height.as_ref().map_or(img.span(), |h| h.span());
-            (
-                cx.dimension(&i.width, "image.width", defaults::WIDTH)?,
-                cx.dimension(&i.height, "image.height", defaults::HEIGHT)?,
-            )
-        }
-    };
-
-    // Camera.
-    let camera = match &raw.camera {
-        None => Camera::default(),
-        Some(c) => camera(cx, c.get_ref())?,
-    };
-
-    check_pixel_size(cx, &raw, camera.fov, height)?;
-
-    // Meshes, within the budget of `mesh_budget`.
-    let mut meshes = Vec::with_capacity(raw.mesh.len().min(mesh_budget::MAX_MESHES));
-    let mut triangles = 0;
-    for (i, m) in raw.mesh.iter().enumerate() {
-        let f = format!("mesh[{i}]");
-        if let Some(why) = mesh_budget::too_many(i) {
-            return Err(cx.invalid(m.span(), &f, why));
-        }
-        let mesh = mesh(cx, m.get_ref(), &f)?;
-        if let Some(why) = mesh_budget::over_budget(i, mesh.shape, triangles) {
-            let (span, field) = sizing_field(m, &f);
-            return Err(cx.invalid(span, &field, why));
-        }
-        triangles += mesh.shape.triangle_count();
-        meshes.push(mesh);
-    }
-
-    // Lights, kind by kind (the order of the table of kinds).
-    let lights = raw.lights(cx)?;
-    let (lights, light_spans): (Vec<_>, Vec<_>) = lights.into_iter().unzip();
-    spans.lights = light_spans;
-
-    // Fog.
-    let fog = match &raw.fog {
-        None => None,
-        Some(f) => {
-            let r = f.get_ref();
-            let density = cx.num(&r.density, "fog.density")?;
-            if density < 0.0 {
-                return Err(cx.invalid(r.density.span(), "fog.density", "must be ≥ 0"));
-            }
-            Some(Fog {
-                density,
-                color: cx.vec3_or(&r.color, "fog.color", DVec3::ZERO)?,
-            })
-        }
-    };
-
-    let render = match &raw.render {
-        None => RenderSettings::default(),
-        Some(r) => render_settings(cx, r.get_ref())?,
-    };
-
-    Ok(Scene {
-        path: cx.path.to_path_buf(),
-        source: cx.src.to_string(),
-        width,
-        height,
-        camera,
-        ambient,
-        meshes,
-        lights,
-        fog,
-        render,
-        spans,
-    })
-}
-
-/// The `[render]` table: the quality tier and the reference's supersampling.
-fn render_settings(cx: &Ctx<'_>, r: &RawRender) -> R<RenderSettings> {
-    let d = RenderSettings::default();
-    let tier = match &r.tier {
-        None => d.tier,
-        Some(t) => t.get_ref().parse().map_err(|e: luz_model::UnknownTier| {
-            cx.invalid(t.span(), "render.tier", e.to_string())
-        })?,
-    };
-    let supersample = match &r.supersample {
-        None => d.supersample,
-        Some(n) => {
-            let v = *n.get_ref();
-            if !defaults::SUPERSAMPLE_RANGE.contains(&v) {
-                return Err(cx.invalid(
-                    n.span(),
-                    "render.supersample",
-                    format!(
-                        "must be between {} and {} (samples a side of each pixel of the reference tier)",
-                        defaults::SUPERSAMPLE_RANGE.start(),
-                        defaults::SUPERSAMPLE_RANGE.end()
-                    ),
-                ));
-            }
-            v
-        }
-    };
-    let approximation = match &r.approximation {
-        None => None,
-        Some(a) => Some(
-            a.get_ref()
-                .parse()
-                .map_err(|e: String| cx.invalid(a.span(), "render.approximation", e))?,
-        ),
-    };
-    Ok(RenderSettings {
-        tier,
-        approximation,
-        supersample,
-    })
-}
-
-fn camera(cx: &Ctx<'_>, c: &RawCamera) -> R<Camera> {
-    let d = Camera::default();
-    let eye = cx.point_or(&c.eye, "camera.eye", d.eye)?;
-    let target = cx.point_or(&c.target, "camera.target", d.target)?;
-    let up = cx.vec3_or(&c.up, "camera.up", d.up)?;
-    let fov = cx.num_or(&c.fov, "camera.fov", d.fov)?;
-    let near = cx.num_or(&c.near, "camera.near", d.near)?;
-    let far = cx.num_or(&c.far, "camera.far", d.far)?;
-    check_frustum(cx, c, fov, near, far)?;
-    check_orientation(cx, c, eye, target, up)?;
-    check_depth_precision(cx, c, near, far)?;
-    Ok(Camera {
-        eye,
-        target,
-        up,
-        fov,
-        near,
-        far,
-    })
-}
-
-/// The field of view within (0, 180) degrees, near > 0, far > near.
-fn check_frustum(cx: &Ctx<'_>, c: &RawCamera, fov: f64, near: f64, far: f64) -> R<()> {
-    if let Some(f) = &c.fov
-        && !(fov > 0.0 && fov < 180.0)
-    {
-        return Err(cx.invalid(
-            f.span(),
-            "camera.fov",
-            "the vertical field of view must be within (0, 180) degrees",
-        ));
-    }
-    if let Some(n) = &c.near
-        && near <= 0.0
-    {
-        return Err(cx.invalid(n.span(), "camera.near", "must be > 0"));
-    }
-    if far <= near {
-        // Name the field that is written in the file (the other may be its default).
-        return Err(match (&c.far, &c.near) {
-            (Some(f), _) => cx.invalid(
-                f.span(),
-                "camera.far",
-                format!("far must be greater than near ({near})"),
-            ),
-            (None, Some(n)) => cx.invalid(
-                n.span(),
-                "camera.near",
-                format!("near must be less than far (the default far, {far})"),
-            ),
-            (None, None) => cx.invalid(0..0, "camera.far", "far must be greater than near"),
-        });
-    }
-    Ok(())
-}
-
-/// far/near within what the f32 depth buffer resolves ([`f32_limits::depth_range`]), named
-/// at the field written in the file (near first: it is the one that is usually too small).
-fn check_depth_precision(cx: &Ctx<'_>, c: &RawCamera, near: f64, far: f64) -> R<()> {
-    let Some(why) = f32_limits::depth_range(near, far) else {
-        return Ok(());
-    };
-    // When both are written, the one farther from its default (in orders of magnitude).
-    let off = |x: f64, default: f64| (x / default).log10().abs();
-    let (span, field) = match (&c.near, &c.far) {
-        (Some(_), Some(f)) if off(far, defaults::FAR) > off(near, defaults::NEAR) => {
-            (f.span(), "camera.far")
-        }
-        (Some(n), _) => (n.span(), "camera.near"),
-        (None, Some(f)) => (f.span(), "camera.far"),
-        (None, None) => (0..0, "camera.near"),
-    };
-    Err(cx.invalid(span, field, why))
-}
-
-/// The field of view against the image's height ([`f32_limits::pixel_size`]), at `camera.fov`
-/// (or `image.height` when the field of view is the default).
-fn check_pixel_size(cx: &Ctx<'_>, raw: &RawScene, fov: f64, height: u32) -> R<()> {
-    let Some(why) = f32_limits::pixel_size(fov, height) else {
-        return Ok(());
-    };
-    let fov_span = raw
-        .camera
-        .as_ref()
-        .and_then(|c| c.get_ref().fov.as_ref().map(|f| f.span()));
-    let height_span = raw
-        .image
-        .as_ref()
-        .and_then(|i| i.get_ref().height.as_ref().map(|h| h.span()));
-    Err(match (fov_span, height_span) {
-        (Some(span), _) => cx.invalid(span, "camera.fov", why),
-        (None, span) => cx.invalid(span.unwrap_or(0..0), "image.height", why),
-    })
-}
-
-/// A non-zero up vector and view direction, not parallel to each other.
-fn check_orientation(cx: &Ctx<'_>, c: &RawCamera, eye: DVec3, target: DVec3, up: DVec3) -> R<()> {
-    // A field's span, or none when it was left at its default.
-    let span_of = |v: &Option<RawV3>| v.as_ref().map(|v| v.span());
-    if up.normalize_or_zero() == DVec3::ZERO {
-        return Err(cx.invalid(
-            span_of(&c.up).unwrap_or(0..0),
-            "camera.up",
-            "the up vector must have a non-zero length",
-        ));
-    }
-    let forward = target - eye;
-    if forward.normalize_or_zero() == DVec3::ZERO {
-        let why = "(the view direction target − eye has zero length)";
-        return Err(match (span_of(&c.target), span_of(&c.eye)) {
-            (Some(span), _) => cx.invalid(
-                span,
-                "camera.target",
-                format!(
-                    "the target must differ from the eye [{}, {}, {}] {why}",
-                    eye.x, eye.y, eye.z
-                ),
-            ),
-            (None, span) => cx.invalid(
-                span.unwrap_or(0..0),
-                "camera.eye",
-                format!(
-                    "the eye must differ from the target (the default target [{}, {}, {}]) {why}",
-                    target.x, target.y, target.z
-                ),
-            ),
-        });
-    }
-    let sin = forward.normalize().cross(up.normalize()).length();
-    if sin < 1e-6 {
-        let span = span_of(&c.up)
-            .or(span_of(&c.target))
-            .or(span_of(&c.eye))
-            .unwrap_or(0..0);
-        return Err(cx.invalid(
-            span,
-            "camera.up",
-            format!(
-                "the up vector is parallel to the view direction target − eye = [{}, {}, {}]: \
-                 the camera's roll is undefined",
-                forward.x, forward.y, forward.z
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// The field that sizes a mesh, for an error about its size: `segments` (or `rings`) of a
-/// sphere, `subdivisions` of a plane, as written; else (a cube, or a mesh of the default
-/// size) its `shape`.
-fn sizing_field(m: &Sp<RawMesh>, f: &str) -> (Range<usize>, String) {
-    let r = m.get_ref();
-    let written = [
-        ("segments", &r.segments),
-        ("rings", &r.rings),
-        ("subdivisions", &r.subdivisions),
-    ];
-    match written
-        .into_iter()
-        .find_map(|(k, v)| Some((k, v.as_ref()?)))
-    {
-        Some((key, v)) => (v.span(), format!("{f}.{key}")),
-        None => (r.shape.span(), format!("{f}.shape")),
-    }
-}
-
-fn mesh(cx: &Ctx<'_>, m: &RawMesh, f: &str) -> R<Mesh> {
-    let name = m.shape.get_ref().as_str();
-    let only_for = |v: &Option<Sp<u32>>, key: &str, shape: &str| -> R<()> {
-        match v {
-            Some(v) if name != shape => Err(cx.invalid(
-                v.span(),
-                &format!("{f}.{key}"),
-                format!("`{key}` only applies to shape = \"{shape}\" (this mesh is a \"{name}\")"),
-            )),
-            _ => Ok(()),
-        }
-    };
-    let shape = match name {
-        "cube" => Shape::Cube,
-        "sphere" => Shape::Sphere {
-            segments: cx.count(
-                &m.segments,
-                &format!("{f}.segments"),
-                DEFAULT_SEGMENTS,
-                SEGMENTS_RANGE,
-            )?,
-            rings: cx.count(&m.rings, &format!("{f}.rings"), DEFAULT_RINGS, RINGS_RANGE)?,
-        },
-        "plane" => Shape::Plane {
-            subdivisions: cx.count(
-                &m.subdivisions,
-                &format!("{f}.subdivisions"),
-                DEFAULT_SUBDIVISIONS,
-                SUBDIVISIONS_RANGE,
-            )?,
-        },
-        other => {
-            return Err(cx.invalid(
-                m.shape.span(),
-                &format!("{f}.shape"),
-                format!("unknown shape \"{other}\": expected \"cube\", \"sphere\" or \"plane\""),
-            ));
-        }
-    };
-    only_for(&m.segments, "segments", "sphere")?;
-    only_for(&m.rings, "rings", "sphere")?;
-    only_for(&m.subdivisions, "subdivisions", "plane")?;
-
-    let translate = cx.point_or(&m.translate, &format!("{f}.translate"), DVec3::ZERO)?;
-    let rotate = cx.vec3_or(&m.rotate, &format!("{f}.rotate"), DVec3::ZERO)?;
-    let sf = format!("{f}.scale");
-    let scale = cx.point_or(&m.scale, &sf, DVec3::ONE)?;
-    if let Some(s) = &m.scale
-        && scale.min_element() <= 0.0
-    {
-        return Err(cx.invalid(
-            s.span(),
-            &sf,
-            "every scale factor must be > 0 (a zero scale has no normal matrix, a negative \
-                 one turns the mesh inside out)",
-        ));
-    }
-    if let Some(s) = &m.scale
-        && let Some(why) = f32_limits::scale(scale.to_array())
-    {
-        return Err(cx.invalid(s.span(), &sf, why));
-    }
-
-    let mat = m.material.get_ref();
-    let mf = format!("{f}.material");
-    let shf = format!("{mf}.shininess");
-    let shininess = cx.num_or(&mat.shininess, &shf, defaults::SHININESS)?;
-    let material = Material {
-        ka: cx.vec3_or(&mat.ka, &format!("{mf}.ka"), DVec3::ZERO)?,
-        kd: cx.vec3(&mat.kd, &format!("{mf}.kd"))?,
-        ks: cx.vec3_or(&mat.ks, &format!("{mf}.ks"), DVec3::ZERO)?,
-        shininess,
-    };
-    if let Some(s) = &mat.shininess
-        && shininess < 0.0
-    {
-        return Err(cx.invalid(s.span(), &shf, "the shininess n must be ≥ 0"));
-    }
-    Ok(Mesh {
-        shape,
-        translate,
-        rotate,
-        scale,
-        material,
-    })
-}
-
-/// Maps a TOML error (syntax, unknown field, missing field, wrong type) to a [`SceneError`].
-fn toml_error(e: &toml::de::Error, src: &str, path: &Path, kind: SceneErrorKind) -> SceneError {
-    let mut span = e.span().unwrap_or(0..0);
-    if kind == SceneErrorKind::Syntax
-        && let Some(open) = unclosed_before(src, span.start)
-    {
-        span = open..open + 1;
-    }
-    let message = e.message().trim().to_string();
-    let field = match kind {
-        SceneErrorKind::Syntax => field_at(src, span.start, &message),
-        _ => format_field(src, &span, &message),
-    };
-    let named = message.starts_with("unknown field") || message.starts_with("missing field");
-    let value = if named || kind == SceneErrorKind::Syntax {
-        String::new()
-    } else {
-        src.get(span.clone()).unwrap_or("").to_string()
-    };
-    SceneError::at(kind, path, src, span, field, value, message)
-}
-
-/// A syntax error that TOML reports at a table header, because the value on the line before
-/// it was left open (`kd = [1, 1, 1` then `[[point_light]]`), belongs to that value: the offset
-/// of its unclosed `[` or `{`. `None` when the error is not on a header line or the line before
-/// closes what it opens.
-fn unclosed_before(src: &str, offset: usize) -> Option<usize> {
-    let (line, _) = line_column(src, offset);
-    header(line_text(src, line))?;
-    let previous = (1..line).rev().find(|&l| {
-        let t = line_text(src, l).trim();
-        !t.is_empty() && !t.starts_with('#')
-    })?;
-    let text = line_text(src, previous);
-    let start = src
-        .split('\n')
-        .take(previous - 1)
-        .map(|l| l.len() + 1)
-        .sum::<usize>();
-    let mut open = Vec::new();
-    let mut quote = None;
-    for (i, c) in text.char_indices() {
-        match (quote, c) {
-            (Some(q), c) if c == q => quote = None,
-            (Some(_), _) => {}
-            (None, '"' | '\'') => quote = Some(c),
-            (None, '#') => break,
-            (None, '[' | '{') => open.push(i),
-            (None, ']' | '}') => {
-                open.pop();
-            }
-            _ => {}
-        }
-    }
-    // Only a value's bracket (after the `=`), not a header's.
-    let eq = text.find('=')?;
-    open.into_iter().find(|&i| i > eq).map(|i| start + i)
-}
-
-/// The field of a format error (valid TOML), from the document's spans (`field::field_path`):
-/// the key or value at the error, and for a missing field the table it is missing from with
-/// the field's name. The header heuristic of [`field_at`] only where the spans name nothing.
-fn format_field(src: &str, span: &Range<usize>, message: &str) -> String {
-    let quoted = |prefix: &str| {
-        let rest = message.strip_prefix(prefix)?;
-        Some(rest[..rest.find('`')?].to_string())
-    };
-    let Some(path) = crate::field::field_path(src, span.start) else {
-        return field_at(src, span.start, message);
-    };
-    if let Some(missing) = quoted("missing field `") {
-        return if path.is_empty() {
-            missing
-        } else {
-            format!("{path}.{missing}")
-        };
-    }
-    if let Some(unknown) = quoted("unknown field `")
-        && !(path == unknown || path.ends_with(&format!(".{unknown}")))
-    {
-        return format!("{path}.{unknown}");
-    }
-    path
-}
-
-/// The field path (`point_light[1].position`) of the place `offset` in `src`, worked out from
-/// the table headers above it and the key on its line. Best effort: it is used for messages.
-fn field_at(src: &str, offset: usize, message: &str) -> String {
-    let (line, column) = line_column(src, offset);
-    let mut counts: HashMap<String, usize> = HashMap::new();
-    let mut table = String::new();
-    for text in src.split('\n').take(line) {
-        let Some((name, array)) = header(text) else {
-            continue;
-        };
-        if array {
-            *counts.entry(name.join(".")).or_insert(0) += 1;
-        }
-        let mut p = String::new();
-        for i in 0..name.len() {
-            if i > 0 {
-                p.push('.');
-            }
-            p += &name[i];
-            if let Some(n) = counts.get(&name[..=i].join(".")) {
-                p += &format!("[{}]", n.saturating_sub(1));
-            }
-        }
-        table = p;
-    }
-    let join = |key: &str| {
-        if table.is_empty() {
-            key.to_string()
-        } else {
-            format!("{table}.{key}")
-        }
-    };
-    let on_header = header(line_text(src, line)).is_some();
-    if on_header && message.starts_with("unknown field `") {
-        // `[fogg]`: the unknown key is the header itself.
-        return table;
-    }
-    for prefix in ["unknown field `", "missing field `"] {
-        if let Some(rest) = message.strip_prefix(prefix)
-            && let Some(end) = rest.find('`')
-        {
-            return join(&rest[..end]);
-        }
-    }
-    let text = line_text(src, line);
-    if !on_header {
-        // The key before the `=` that precedes the place, or, for an error on the key itself
-        // (a duplicate key), the key of the line.
-        let before: String = text.chars().take(column.saturating_sub(1)).collect();
-        let key = match before.find('=') {
-            Some(eq) => &before[..eq],
-            None => text
-                .split('=')
-                .next()
-                .filter(|_| text.contains('='))
-                .unwrap_or(""),
-        };
-        let key = key.trim().trim_matches('"').trim_matches('\'');
-        if !key.is_empty() {
-            return join(key);
-        }
-    }
-    table
-}
-
-/// A table header line `[a.b]` or `[[a.b]]`: its dotted name and whether it is an array.
-fn header(line: &str) -> Option<(Vec<String>, bool)> {
-    let t = line.trim();
-    let t = match t.find('#') {
-        Some(i) => t[..i].trim_end(),
-        None => t,
-    };
-    let (inner, array) = if let Some(r) = t.strip_prefix("[[") {
-        (r.strip_suffix("]]")?, true)
-    } else {
-        (t.strip_prefix('[')?.strip_suffix(']')?, false)
-    };
-    let parts: Vec<String> = inner
-        .split('.')
-        .map(|s| s.trim().trim_matches('"').trim_matches('\'').to_string())
-        .collect();
-    if parts.iter().any(|p| {
-        p.is_empty()
-            || !p
-                .chars()
-                .all(|c| c.is_alphanumeric() || c == '_' || c == '-' || c == ' ')
-    }) {
-        return None;
-    }
-    Some((parts, array))
+pub(crate) struct RawRender {
+    pub(crate) tier: Option<Spanned<String>>,
+    pub(crate) approximation: Option<Spanned<String>>,
+    pub(crate) supersample: Option<Spanned<u32>>,
 }
 
 #[cfg(test)]
@@ -905,19 +120,5 @@ mod tests {
             keys, table,
             "lights::light_tables! and luz-model's KINDS disagree"
         );
-    }
-
-    #[test]
-    fn field_paths_from_headers() {
-        let src = "a = 1\n[[mesh]]\nshape = \"cube\"\n[mesh.material]\nkd = 1\n[[mesh]]\n\
-                   [mesh.material]\nkx = 2\n";
-        let at = |s: &str| src.rfind(s).unwrap();
-        assert_eq!(field_at(src, 4, ""), "a");
-        assert_eq!(field_at(src, at("kd = 1") + 5, ""), "mesh[0].material.kd");
-        assert_eq!(
-            field_at(src, at("kx"), "unknown field `kx`, expected ..."),
-            "mesh[1].material.kx"
-        );
-        assert_eq!(field_at(src, at("[[mesh]]"), ""), "mesh[1]");
     }
 }
