@@ -630,7 +630,7 @@ fn a_cycle(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<S
 }
 
 /// The crates whose modules are held to one direction of imports.
-const LAYERED: &[&str] = &["crates/luz-shader"];
+const LAYERED: &[&str] = &["crates/luz-shader", "crates/luz-scene"];
 
 #[test]
 fn no_module_imports_a_module_that_imports_it_back() {
@@ -774,7 +774,7 @@ fn long_functions(lines: &[&str]) -> Vec<(usize, usize)> {
 }
 
 /// The crates held to the size bounds.
-const SIZED: &[&str] = &["crates/luz-shader/src"];
+const SIZED: &[&str] = &["crates/luz-shader/src", "crates/luz-scene/src"];
 
 #[test]
 fn no_file_or_function_is_longer_than_the_bounds_without_saying_why() {

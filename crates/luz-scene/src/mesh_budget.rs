@@ -14,7 +14,7 @@ use crate::mesh::Shape;
 /// triangles' indices: a 4096 × 4096 sphere (33,546,240 triangles), which the ranges of
 /// `segments` and `rings` allow, does not fit. The budget is 5 times below that, because the
 /// reference holds every front-facing triangle in view space in f64 with its normals: at the
-/// budget, measured (docs/scenes.md, "Mesh budget"), the reference's peak memory is 1.4 GB
+/// budget, measured (docs/performance.md, "At the mesh budget"), the reference's peak memory is 1.4 GB
 /// (a plane seen from above, every triangle in view) and the GPU path's 0.4 GB, which a CI
 /// runner with 7 GB holds.
 pub const MAX_SCENE_TRIANGLES: u64 = 1 << 22;
@@ -23,7 +23,7 @@ pub const MAX_SCENE_TRIANGLES: u64 = 1 << 22;
 /// buffers (vertices, indices, object uniforms), a bind group and a draw call (about 16 KB
 /// and 0.3 ms each, measured), and the triangle budget alone would let 2,097,152
 /// two-triangle planes through. At this bound the GPU path's memory is that of the triangle
-/// budget (0.4 GB, measured: docs/scenes.md, "Mesh budget").
+/// budget (0.4 GB, measured: docs/performance.md, "At the mesh budget").
 pub const MAX_MESHES: usize = 1 << 14;
 
 impl Shape {
