@@ -807,3 +807,220 @@ fn the_size_check_counts_a_function_to_its_brace_and_reads_the_reason() {
     nested.extend(["    }", "}"]);
     assert!(long_functions(&nested).is_empty());
 }
+
+/// `code` with its comments, strings and character literals blanked (same length).
+fn code_only(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = b.to_vec();
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'/' if b.get(i + 1) == Some(&b'/') => {
+                while i < b.len() && b[i] != b'\n' {
+                    out[i] = b' ';
+                    i += 1;
+                }
+            }
+            b'r' if (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_'))
+                && matches!(b.get(i + 1), Some(b'#' | b'"')) =>
+            {
+                // A raw string: to its `"` and as many `#` as it opened with.
+                let hashes = b[i + 1..].iter().take_while(|&&c| c == b'#').count();
+                if b.get(i + 1 + hashes) != Some(&b'"') {
+                    i += 1;
+                    continue;
+                }
+                let close = format!("\"{}", "#".repeat(hashes));
+                let body = i + 2 + hashes;
+                let end = text[body..].find(&close).map_or(b.len(), |k| body + k);
+                for c in &mut out[body..end] {
+                    if *c != b'\n' {
+                        *c = b' ';
+                    }
+                }
+                i = end + close.len();
+            }
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    if b[i] == b'\\' {
+                        out[i] = b' ';
+                        i += 1;
+                    }
+                    if i < b.len() && b[i] != b'\n' {
+                        out[i] = b' ';
+                    }
+                    i += 1;
+                }
+                i += 1;
+            }
+            b'\'' if b.get(i + 2) == Some(&b'\'') => {
+                out[i + 1] = b' ';
+                i += 3;
+            }
+            _ => i += 1,
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// The patterns of each `match` in `code` (a [`code_only`] text): the text of each arm before
+/// its `=>`, per match.
+fn match_patterns(code: &str) -> Vec<Vec<String>> {
+    let b = code.as_bytes();
+    let is_ident = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
+    let mut out = Vec::new();
+    for (at, _) in code.match_indices("match") {
+        let bounded =
+            (at == 0 || !is_ident(b[at - 1])) && b.get(at + 5).is_some_and(|&c| !is_ident(c));
+        if !bounded {
+            continue;
+        }
+        // The block after the scrutinee: the first `{` outside brackets.
+        let mut depth = 0i32;
+        let Some(open) = (at + 5..b.len()).find(|&i| {
+            match b[i] {
+                b'(' | b'[' => depth += 1,
+                b')' | b']' => depth -= 1,
+                b'{' if depth == 0 => return true,
+                _ => {}
+            }
+            false
+        }) else {
+            continue;
+        };
+        let (mut arms, mut pattern, mut in_pattern) = (Vec::new(), String::new(), true);
+        let (mut depth, mut i) = (0i32, open + 1);
+        while i < b.len() {
+            let c = b[i];
+            match c {
+                b'(' | b'[' | b'{' => depth += 1,
+                b')' | b']' | b'}' if depth == 0 => break,
+                b')' | b']' | b'}' => {
+                    depth -= 1;
+                    if depth == 0 && c == b'}' && !in_pattern {
+                        // A block body ends its arm (a comma may follow), unless the body
+                        // goes on (`.method()`, `?`, `else`).
+                        let rest = code[i + 1..].trim_start();
+                        let goes_on = rest.starts_with('.')
+                            || rest.starts_with('?')
+                            || rest.starts_with("else");
+                        if !goes_on {
+                            in_pattern = true;
+                            i = code.len() - rest.len() + usize::from(rest.starts_with(','));
+                            continue;
+                        }
+                    }
+                }
+                b',' if depth == 0 && !in_pattern => in_pattern = true,
+                b'=' if depth == 0 && in_pattern && b.get(i + 1) == Some(&b'>') => {
+                    arms.push(std::mem::take(&mut pattern).trim().to_string());
+                    in_pattern = false;
+                    i += 2;
+                    continue;
+                }
+                _ => {}
+            }
+            if in_pattern {
+                pattern.push(c as char);
+            }
+            i += 1;
+        }
+        out.push(arms);
+    }
+    out
+}
+
+/// Why each wildcard over a light kind in `code` is one: a `match` whose patterns name a
+/// `LightKind::` and has an arm `_` (or `_ if …`), or a `matches!` of a kind, which is a match
+/// with a wildcard. (Picking the lights of one kind out of a list, `ViewLight::Point(p) =>
+/// Some(p), _ => None`, is no dispatch over kinds and is not looked for.)
+fn kind_wildcards(code: &str) -> Vec<String> {
+    let names_kind = |p: &str| p.contains("LightKind::");
+    let mut out = Vec::new();
+    for arms in match_patterns(code) {
+        let wildcard = arms.iter().any(|p| {
+            p.trim_start_matches(|c: char| c == ',' || c.is_whitespace()) == "_"
+                || p.trim_start_matches(|c: char| c == ',' || c.is_whitespace())
+                    .starts_with("_ if")
+        });
+        if wildcard && arms.iter().any(|p| names_kind(p)) {
+            out.push(format!("a match over a light kind has a `_` arm: {arms:?}"));
+        }
+    }
+    for (at, _) in code.match_indices("matches!(") {
+        let call = &code[at..code.len().min(at + 200)];
+        if names_kind(call.split(')').next().unwrap_or_default())
+            || names_kind(call.lines().next().unwrap_or_default())
+        {
+            out.push(format!(
+                "`matches!` over a light kind: {}",
+                call.lines().next().unwrap_or_default().trim()
+            ));
+        }
+    }
+    out
+}
+
+/// A new light kind is pointed out by the compiler at every `match` over kinds: none may have
+/// a wildcard arm, which would treat the new kind as another without a word.
+#[test]
+fn no_match_over_light_kinds_has_a_wildcard_arm() {
+    let mut problems = Vec::new();
+    for path in repository_files() {
+        let p = path.to_string_lossy();
+        if !p.ends_with(".rs") || path == Path::new("xtask/tests/tidy.rs") {
+            continue;
+        }
+        let Some(text) = text_of(&path) else { continue };
+        problems.extend(
+            kind_wildcards(&code_only(&text))
+                .into_iter()
+                .map(|why| format!("{p}: {why}")),
+        );
+    }
+    assert!(
+        problems.is_empty(),
+        "name every kind (the compiler then points at each match when a kind is added):\n{}",
+        problems.join("\n")
+    );
+}
+
+#[test]
+fn the_wildcard_check_tells_a_match_over_kinds_from_others() {
+    let flagged = |code: &str| kind_wildcards(&code_only(code)).len();
+    assert_eq!(
+        flagged("match k { LightKind::Point => 1, _ => 2 }"),
+        1,
+        "a wildcard over kinds"
+    );
+    assert_eq!(
+        flagged(
+            "match k { LightKind::Point => { a() } LightKind::Spot | LightKind::Directional => 2 }"
+        ),
+        0
+    );
+    // A match over strings whose arms give kinds may have its wildcard.
+    assert_eq!(
+        flagged("match s { \"point\" => LightKind::Point, _ => { LightKind::Spot } }"),
+        0
+    );
+    assert_eq!(flagged("if matches!(l.kind(), LightKind::Point) {}"), 1);
+    assert_eq!(
+        flagged("match k { LightKind::Point => p, _ if x => q, }"),
+        1
+    );
+    assert_eq!(
+        flagged("match v { ViewLight::Point(p) => Some(p), _ => None }"),
+        0
+    );
+    // Comments and strings (raw ones too) do not count.
+    assert_eq!(
+        flagged("// match k { LightKind::Point => 1, _ => 2 }\nlet s = \"_ =>\";"),
+        0
+    );
+    assert_eq!(
+        flagged("let s = r#\"\" match k { LightKind::Point => 1, _ => 2 }\"#;"),
+        0
+    );
+}

@@ -11,7 +11,7 @@
 mod common;
 
 use luz_render::{Approximation, CULL_EPSILON, ColorFormat, RenderError, Tier, render_scene_tier};
-use luz_scene::{LightKind, Scene};
+use luz_scene::Scene;
 
 fn draw_f32(scene: &Scene, approximation: Option<Approximation>) -> Vec<f32> {
     let tier = Tier::Fragment.gpu().unwrap().with(approximation);
@@ -30,10 +30,11 @@ fn max_difference(a: &[f32], b: &[f32]) -> f32 {
 #[test]
 fn culling_stays_within_its_stated_bound_and_culls() {
     let scene = common::scene("many-lights");
+    // The lights with a distance attenuation: those culling can leave out.
     let cullable = scene
-        .lights
+        .lights_in_view_space()
         .iter()
-        .filter(|l| matches!(l.kind(), LightKind::Point | LightKind::Spot))
+        .filter(|l| l.position_and_attenuation().is_some())
         .count();
     let exact = draw_f32(&scene, None);
     let culled = draw_f32(&scene, Some(Approximation::Cull));

@@ -11,7 +11,6 @@ use luz_compare::error_stats;
 use luz_render::{
     Approximation, CULL_EPSILON, FrameTimer, Gpu, RenderError, Shading, Tier, UBER_MAX,
 };
-use luz_scene::LightKind;
 use luz_scene::SceneError;
 
 use crate::chart;
@@ -421,10 +420,11 @@ fn scaling_rows(
 fn bound_lsb(a: Approximation, scene: &luz_scene::Scene) -> Option<f64> {
     match a {
         Approximation::Cull => {
+            // The lights with a distance attenuation: those culling can leave out.
             let cullable = scene
-                .lights
+                .lights_in_view_space()
                 .iter()
-                .filter(|l| matches!(l.kind(), LightKind::Point | LightKind::Spot))
+                .filter(|l| l.position_and_attenuation().is_some())
                 .count();
             Some((cullable as f64 * CULL_EPSILON * 255.0).floor() + 1.0)
         }
