@@ -629,14 +629,23 @@ fn a_cycle(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<S
         .find_map(|node| visit(node, graph, &mut done, &mut Vec::new()))
 }
 
-/// The crates whose modules are held to one direction of imports.
-const LAYERED: &[&str] = &["crates/luz-shader", "crates/luz-scene"];
+/// The crates whose modules are held to one direction of imports. Not yet luz-render (its
+/// `render` module and its children import each other through `super::`) nor xtask.
+const LAYERED: &[&str] = &[
+    "crates/luz-compare",
+    "crates/luz-io",
+    "crates/luz-model",
+    "crates/luz-reference",
+    "crates/luz-scene",
+    "crates/luz-shader",
+    "crates/luz-tradeoff",
+];
 
 #[test]
 fn no_module_imports_a_module_that_imports_it_back() {
     for krate in LAYERED {
         let graph = module_graph(&root().join(krate).join("src"));
-        assert!(graph.len() > 10, "{krate}: the modules were not found");
+        assert!(!graph.is_empty(), "{krate}: the modules were not found");
         if let Some(cycle) = a_cycle(&graph) {
             panic!(
                 "{krate}: its modules import each other in a cycle: {}. Move what both need into a module below them (the layers are in the crate's lib.rs), and import it by its own path, not through a re-export",
@@ -773,8 +782,17 @@ fn long_functions(lines: &[&str]) -> Vec<(usize, usize)> {
     out
 }
 
-/// The crates held to the size bounds.
-const SIZED: &[&str] = &["crates/luz-shader/src", "crates/luz-scene/src"];
+/// The code held to the size bounds: every crate of ours (not yet xtask).
+const SIZED: &[&str] = &[
+    "crates/luz-compare/src",
+    "crates/luz-io/src",
+    "crates/luz-model/src",
+    "crates/luz-reference/src",
+    "crates/luz-render/src",
+    "crates/luz-scene/src",
+    "crates/luz-shader/src",
+    "crates/luz-tradeoff/src",
+];
 
 #[test]
 fn no_file_or_function_is_longer_than_the_bounds_without_saying_why() {

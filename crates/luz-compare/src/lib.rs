@@ -524,9 +524,34 @@ pub fn check_golden(
     if bless {
         return write_golden();
     }
+    let written = write_failure_images(name, out_dir, (width, height), actual, &expected, &map)?;
+    Err(format!(
+        "{name}: {stats} against {}, beyond the bounds (mean {}, 99.9th percentile {}, max {}); \
+         wrote {}",
+        golden.display(),
+        tolerance.mean,
+        tolerance.p999,
+        tolerance.max,
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
+/// The `-actual`, `-expected` and `-difference` PNGs of a failed comparison, in `out_dir`.
+fn write_failure_images(
+    name: &str,
+    out_dir: &Path,
+    (width, height): (u32, u32),
+    actual: &[u8],
+    expected: &image::RgbaImage,
+    map: &[f32],
+) -> Result<[PathBuf; 3], String> {
     std::fs::create_dir_all(out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
-    let written = [
+    Ok([
         write_png(
             &out_dir.join(format!("{name}-actual.png")),
             width,
@@ -543,22 +568,9 @@ pub fn check_golden(
             &out_dir.join(format!("{name}-difference.png")),
             width,
             height,
-            flip_picture(&map, width, height),
+            flip_picture(map, width, height),
         )?,
-    ];
-    Err(format!(
-        "{name}: {stats} against {}, beyond the bounds (mean {}, 99.9th percentile {}, max {}); \
-         wrote {}",
-        golden.display(),
-        tolerance.mean,
-        tolerance.p999,
-        tolerance.max,
-        written
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    ))
+    ])
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! [`LightConfig`]: the light counts and fog switch of a shader permutation, or of a scene
 //! (what it needs compiled).
 
-use crate::kinds::{FOG_DEFINE, KINDS, LightKind};
+use crate::kinds::{FOG_DEFINE, KINDS, LightKind, ViewLight, ViewLights};
 
 /// How many lights of each kind, and whether there is fog.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
@@ -123,12 +123,12 @@ pub fn name_parts(config: &LightConfig, used: impl Fn(LightKind) -> bool) -> Vec
 
 /// [`name_parts`] over a given table.
 fn parts_over(
-    kinds: &[crate::KindInfo],
+    kinds: &[crate::kinds::KindInfo],
     config: &LightConfig,
     used: impl Fn(LightKind) -> bool,
 ) -> Vec<String> {
-    let part = |k: &crate::KindInfo| format!("{}{}", k.prefix, config.count(k.kind));
-    let used: Vec<&crate::KindInfo> = kinds.iter().filter(|k| used(k.kind)).collect();
+    let part = |k: &crate::kinds::KindInfo| format!("{}{}", k.prefix, config.count(k.kind));
+    let used: Vec<&crate::kinds::KindInfo> = kinds.iter().filter(|k| used(k.kind)).collect();
     let named: Vec<String> = used
         .iter()
         .filter(|k| k.always_named || config.count(k.kind) > 0)
@@ -144,6 +144,13 @@ fn parts_over(
 /// The fog part of a permutation name.
 pub fn fog_name(fog: bool) -> &'static str {
     if fog { "fog" } else { "nofog" }
+}
+
+impl ViewLights {
+    /// The configuration these lights need, with fog or not.
+    pub fn config(&self, fog: bool) -> LightConfig {
+        LightConfig::counting(self.iter().map(ViewLight::kind), fog)
+    }
 }
 
 #[cfg(test)]
@@ -174,7 +181,7 @@ mod tests {
     #[test]
     fn a_kind_added_later_is_named_only_when_it_has_lights() {
         // The table as if spot lights had been added after the practical.
-        let later = |k: &crate::KindInfo| crate::KindInfo {
+        let later = |k: &crate::kinds::KindInfo| crate::kinds::KindInfo {
             always_named: k.always_named && k.kind != LightKind::Spot,
             ..*k
         };

@@ -12,7 +12,6 @@
 use encase::ShaderType;
 use glam::DVec3;
 
-use crate::config::LightConfig;
 use crate::gpu::{Vec3f, uniform_bytes, uniform_size, v3};
 
 /// The define that switches exponential-squared fog on (1) or off (0).
@@ -275,11 +274,6 @@ impl ViewLights {
     /// Whether there is no light.
     pub fn is_empty(&self) -> bool {
         self.lights.is_empty()
-    }
-
-    /// The configuration these lights need, with fog or not.
-    pub fn config(&self, fog: bool) -> LightConfig {
-        LightConfig::counting(self.lights.iter().map(ViewLight::kind), fog)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Ray casting of a scene's triangles in view space, with the triangles binned to screen
 //! tiles by their projected bounding boxes.
 
-use crate::shade;
+use crate::fragment::shade;
 use glam::{DMat3, DVec3, DVec4};
 use luz_model::Shading;
 use luz_scene::{Fog, Material, Scene, ViewLights};
@@ -134,35 +134,9 @@ impl Tracer {
                 if zs.iter().all(|&z| -z < near) || zs.iter().all(|&z| -z > far) {
                     continue;
                 }
-                let bbox = if zs.iter().all(|&z| -z >= near) {
-                    let mut bb = [
-                        f64::INFINITY,
-                        f64::INFINITY,
-                        f64::NEG_INFINITY,
-                        f64::NEG_INFINITY,
-                    ];
-                    for v in [a, b, c] {
-                        let (sx, sy) = tracer.to_screen(v);
-                        bb = [bb[0].min(sx), bb[1].min(sy), bb[2].max(sx), bb[3].max(sy)];
-                    }
-                    [bb[0] - 1.0, bb[1] - 1.0, bb[2] + 1.0, bb[3] + 1.0]
-                } else {
-                    // Crosses the near plane: the projection of its visible part is not
-                    // bounded by its vertices'. Test it everywhere.
-                    [
-                        f64::NEG_INFINITY,
-                        f64::NEG_INFINITY,
-                        f64::INFINITY,
-                        f64::INFINITY,
-                    ]
-                };
-                if bbox[2] < 0.0
-                    || bbox[3] < 0.0
-                    || bbox[0] > f64::from(w)
-                    || bbox[1] > f64::from(h)
-                {
+                let Some(bbox) = tracer.screen_bbox([a, b, c]) else {
                     continue;
-                }
+                };
                 let id = tracer.tris.len() as u32;
                 let n = [nrm[ia], nrm[ib], nrm[ic]];
                 let vertex_colors = match shading {
@@ -184,16 +158,53 @@ impl Tracer {
                     index: t as u32,
                     id,
                 });
-                let (tx0, ty0) = tracer.tile_of(bbox[0], bbox[1]);
-                let (tx1, ty1) = tracer.tile_of(bbox[2], bbox[3]);
-                for ty in ty0..=ty1 {
-                    for tx in tx0..=tx1 {
-                        tracer.tiles[(ty * tiles_x + tx) as usize].push(id);
-                    }
-                }
+                tracer.add_to_tiles(id, bbox);
             }
         }
         tracer
+    }
+
+    /// Triangle `id` listed in every tile its screen box `bbox` meets.
+    fn add_to_tiles(&mut self, id: u32, bbox: [f64; 4]) {
+        let (tx0, ty0) = self.tile_of(bbox[0], bbox[1]);
+        let (tx1, ty1) = self.tile_of(bbox[2], bbox[3]);
+        for ty in ty0..=ty1 {
+            for tx in tx0..=tx1 {
+                self.tiles[(ty * self.tiles_x + tx) as usize].push(id);
+            }
+        }
+    }
+
+    /// The screen box (x0, y0, x1, y1, in pixels, a pixel of margin) a front-facing view-space
+    /// triangle `v` can cover, or `None` when it is off the screen. A triangle that crosses the
+    /// near plane is tested everywhere: the projection of its visible part is not bounded by
+    /// its vertices'.
+    fn screen_bbox(&self, v: [DVec3; 3]) -> Option<[f64; 4]> {
+        let bbox = if v.iter().all(|p| -p.z >= self.near) {
+            let mut bb = [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ];
+            for p in v {
+                let (sx, sy) = self.to_screen(p);
+                bb = [bb[0].min(sx), bb[1].min(sy), bb[2].max(sx), bb[3].max(sy)];
+            }
+            [bb[0] - 1.0, bb[1] - 1.0, bb[2] + 1.0, bb[3] + 1.0]
+        } else {
+            [
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+            ]
+        };
+        let off = bbox[2] < 0.0
+            || bbox[3] < 0.0
+            || bbox[0] > f64::from(self.width)
+            || bbox[1] > f64::from(self.height);
+        (!off).then_some(bbox)
     }
 
     /// Screen position (pixels, x right, y down, 0..width and 0..height) of a view-space
