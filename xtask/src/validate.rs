@@ -11,7 +11,7 @@ use luz_shader::report::sarif;
 use luz_shader::snapshot::{self, SNAPSHOT_DIR, SNAPSHOT_PERMUTATIONS};
 use luz_shader::{
     DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Outcome, Planned, Report,
-    SarifPaths, ShaderSet, Targets, check_streaming, plan,
+    SarifPaths, ShaderSet, Targets, check_streaming, plan_entries,
 };
 
 use crate::{Failure, error_json, progress, workspace_root};
@@ -113,7 +113,8 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
         let shader_dir = args.shaders.clone().unwrap_or_else(|| root.join("shaders"));
         prepare_emit(dir, &shader_dir)?;
     }
-    let mut planned = plan(&set, args.max_lights, &extra);
+    let entries = luz_shader::entries(&set);
+    let mut planned = plan_entries(&entries, args.max_lights, &extra);
     for p in &mut planned {
         p.targets = args.targets;
     }
@@ -128,7 +129,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     };
     let tools = ExternalTools::find(mode).map_err(Failure::usage)?;
     // OpenGL GLSL needs glslangValidator as its front end, whatever --external says.
-    luz_shader::front::require_glslang(&set).map_err(Failure::usage)?;
+    luz_shader::require_glslang(&set, &entries).map_err(Failure::usage)?;
 
     let bar = progress::bar(planned.len() as u64, "validating");
     // Each permutation's files are written as soon as it is checked (the first failure is
@@ -154,7 +155,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     let outcomes = with_quiet_panics(|| check_streaming(&set, &planned, &tools, &done, &keep));
     bar.finish_and_clear();
 
-    let mut report = Report::new(&set, outcomes);
+    let mut report = Report::for_entries(&set, &entries, outcomes);
     // spirv-val reads naga's SPIR-V only: without that target it never runs.
     report.external = tools
         .names()

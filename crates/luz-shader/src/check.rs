@@ -5,9 +5,10 @@ use rayon::prelude::*;
 
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity, SourceDb};
+use crate::entry::{Entry, entries};
 use crate::external::{ExternalTools, SecondOpinion};
 use crate::front::opengl;
-use crate::permutation::{Permutation, UsedDefines, light_defines, permutations_of};
+use crate::permutation::{Permutation, UsedDefines, permutations_of};
 use crate::pipeline::{Compiled, compile_for_targets};
 use crate::source::{self, ShaderSet, Stage};
 use crate::target::Targets;
@@ -29,14 +30,18 @@ pub struct Planned {
 /// `extra`, the configurations scenes need) for shaders that use the light defines, one
 /// `default` permutation for the others.
 pub fn plan(set: &ShaderSet, max_lights: u32, extra: &[LightConfig]) -> Vec<Planned> {
+    plan_entries(&entries(set), max_lights, extra)
+}
+
+/// [`plan`] for entry points already read.
+pub fn plan_entries(entries: &[Entry], max_lights: u32, extra: &[LightConfig]) -> Vec<Planned> {
     let mut out = Vec::new();
-    for (entry, stage) in set.entry_points() {
-        let (used, fixed) = define_use(set, &entry);
-        for permutation in permutations_of(&entry, used, max_lights, extra) {
-            let permutation = permutation.fixed_by_file(fixed.clone());
+    for entry in entries {
+        let (used, fixed) = entry.defines();
+        for permutation in permutations_of(&entry.path, used, max_lights, extra) {
             out.push(Planned {
-                stage,
-                permutation,
+                stage: entry.stage,
+                permutation: permutation.fixed_by_file(fixed.clone()),
                 targets: Targets::default(),
             });
         }
@@ -52,19 +57,10 @@ pub fn used_defines(set: &ShaderSet, entry: &str) -> UsedDefines {
 }
 
 /// The light defines `entry` leaves open ([`used_defines`]), and those its files set
-/// unconditionally (`#define NUM_PLIGHTS 2` outside any `#if`): the file's choice, validated
-/// as written and not spanned by the matrix.
+/// unconditionally ([`EntryFacts::fixed`](crate::entry::EntryFacts::fixed)).
 pub fn define_use(set: &ShaderSet, entry: &str) -> (UsedDefines, Vec<(String, String)>) {
-    match source::expand(set, entry, &[]) {
-        Ok(e) => {
-            let names: Vec<&str> = light_defines().collect();
-            let fixed = e.fixed_defines(&names);
-            let used =
-                UsedDefines::from_fn(|d| e.mentions(d) && !fixed.iter().any(|(f, _)| f == d));
-            (used, fixed)
-        }
-        Err(_) => (UsedDefines::default(), Vec::new()),
-    }
+    let stage = Stage::from_path(entry).unwrap_or(Stage::Fragment);
+    Entry::read(set, entry, stage).defines()
 }
 
 /// What checking one permutation found.

@@ -85,7 +85,7 @@ impl ExternalTools {
         // for an f16 one it would repeat the front end; an OpenGL one's loose uniforms its
         // strict Vulkan rules would refuse.
         if let Some(glslang) = &self.glslang
-            && !crate::front::of(&compiled.expanded).through_glslang()
+            && !compiled.front.through_glslang()
         {
             // glslang's SPIR-V is kept (in a scratch folder, removed when done and on a
             // signal) when naga's is there to hold it against.

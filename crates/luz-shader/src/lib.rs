@@ -10,6 +10,7 @@
 //!   one error parser, spirv-val);
 //! - [`front`]: one [`front::FrontEnd`] per way from GLSL to a naga module (naga's GLSL front
 //!   end; glslang's SPIR-V for OpenGL GLSL and for f16 arithmetic);
+//! - [`entry`]: what each entry point says of itself, read once;
 //! - [`valid`]: naga's validator; [`nesting`], [`reflect`], [`spirv_layout`]: what is read off
 //!   a module;
 //! - [`back`]: one writer and read-back per target (WGSL, SPIR-V, GLSL ES);
@@ -26,6 +27,7 @@ pub mod back;
 pub mod check;
 pub mod code;
 pub mod diagnostic;
+pub mod entry;
 pub mod external;
 pub mod failure;
 pub mod front;
@@ -45,10 +47,11 @@ pub mod valid;
 
 pub use check::{
     DEFAULT_MAX_LIGHTS, Outcome, Planned, check_all, check_one, check_streaming, define_use, plan,
-    used_defines,
+    plan_entries, used_defines,
 };
 pub use code::Code;
 pub use diagnostic::{Diagnostic, Location, Severity, SourceDb};
+pub use entry::{Entry, entries, require_glslang};
 pub use external::{ExternalMode, ExternalTools, SecondOpinion};
 pub use failure::Failure;
 pub use luz_model::{LightConfig, LightKind};

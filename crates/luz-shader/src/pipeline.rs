@@ -34,6 +34,8 @@ pub struct Compiled {
     pub stage: Stage,
     /// The expanded GLSL (includes resolved, defines written after `#version`).
     pub expanded: Expanded,
+    /// The front end that read it.
+    pub front: &'static dyn FrontEnd,
     /// The module naga built from the GLSL: what the render crate hands to wgpu.
     pub module: naga::Module,
     pub info: ModuleInfo,
@@ -170,6 +172,7 @@ fn compile_unguarded(
         permutation: permutation.clone(),
         stage,
         expanded,
+        front,
         module,
         info,
         wgsl: outputs.wgsl,

@@ -10,8 +10,9 @@ use std::path::Path;
 use crate::check::{DEFAULT_MAX_LIGHTS, Planned, plan};
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
+use crate::entry::Entry;
 use crate::pipeline::Compiled;
-use crate::source::ShaderSet;
+use crate::source::{ShaderSet, Stage};
 
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
 /// default scene's permutation, the largest of the default matrix, the vertex shader, the
@@ -71,10 +72,11 @@ pub fn expected_names() -> Vec<String> {
         .iter()
         .flat_map(|(shader, name)| {
             let base = base_name(shader, name);
-            let targets = crate::source::expand(&set, shader, &[])
-                .ok()
-                .and_then(|e| crate::source::pragma::file_targets(&e.text).ok().flatten())
-                .map_or_else(crate::target::Targets::default, |(t, _)| t);
+            let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
+            let targets = Entry::read(&set, shader, stage)
+                .read
+                .and_then(|r| r.file_targets)
+                .unwrap_or_default();
             [
                 (targets.wgsl, format!("{base}.wgsl")),
                 (targets.spirv, format!("{base}.spvasm")),

@@ -17,8 +17,7 @@ pub mod spirv;
 
 use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
-use crate::source::{Expanded, ShaderSet, Stage, expand};
-use crate::tool::glslang::glslang;
+use crate::source::{Expanded, ShaderSet, Stage};
 
 /// One way from an expanded shader to a naga module.
 pub trait FrontEnd: Sync + std::fmt::Debug {
@@ -73,34 +72,6 @@ pub fn place_on_module(
         Some((place, what)) => glslang::at_path_line(place, what, d),
         None => d,
     }
-}
-
-/// The entry points of `set` that take a glslang front end, with it (their expansion without
-/// defines; one whose expansion fails is not counted: its failure is reported as any shader's).
-pub fn glslang_entries(set: &ShaderSet) -> Vec<(String, &'static dyn FrontEnd)> {
-    set.entry_points()
-        .into_iter()
-        .filter_map(|(entry, _)| {
-            let front = of(&expand(set, &entry, &[]).ok()?);
-            front.through_glslang().then_some((entry, front))
-        })
-        .collect()
-}
-
-/// The check a command makes before its run: when `set` holds shaders that take a glslang
-/// front end, glslangValidator must be on PATH. The error names the shaders and the package.
-pub fn require_glslang(set: &ShaderSet) -> Result<(), String> {
-    let entries = glslang_entries(set);
-    if entries.is_empty() {
-        return Ok(());
-    }
-    glslang().map(drop).map_err(|e| {
-        let shown: Vec<String> = entries
-            .iter()
-            .map(|(entry, front)| format!("{} ({})", set.display_path(entry), describe(*front)))
-            .collect();
-        format!("{e}: {}", shown.join(", "))
-    })
 }
 
 /// What the summary says of a shader on a glslang path.

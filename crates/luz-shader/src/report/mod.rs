@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use crate::check::Outcome;
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity, SourceDb};
+use crate::entry::{Entry, entries};
 use crate::front::FrontEnd;
 use crate::source::ShaderSet;
 use crate::target::Targets;
@@ -36,7 +37,14 @@ pub struct Report {
 }
 
 impl Report {
+    /// The report of `outcomes`, checked from `set`.
     pub fn new(set: &ShaderSet, outcomes: Vec<Outcome>) -> Report {
+        Report::for_entries(set, &entries(set), outcomes)
+    }
+
+    /// [`Report::new`] for entry points already read: what each says of itself (its glslang
+    /// path, its pragma's targets) goes into the summary.
+    pub fn for_entries(set: &ShaderSet, entries: &[Entry], outcomes: Vec<Outcome>) -> Report {
         let mut sources = SourceDb::default();
         for outcome in &outcomes {
             sources.extend(outcome.sources.clone());
@@ -47,18 +55,12 @@ impl Report {
             ..Report::default()
         };
         report.add_sources(set);
-        // What each entry point says of itself, from one expansion of it without defines (one
-        // whose expansion fails says nothing: its failure is reported as any shader's).
-        for (entry, _) in set.entry_points() {
-            let Ok(e) = crate::source::expand(set, &entry, &[]) else {
-                continue;
-            };
-            let front = crate::front::of(&e);
-            if front.through_glslang() {
-                report.through_glslang.push((entry.clone(), front));
+        for entry in entries {
+            if let Some(front) = entry.glslang_front() {
+                report.through_glslang.push((entry.path.clone(), front));
             }
-            if let Ok(Some((t, _))) = crate::source::pragma::file_targets(&e.text) {
-                report.file_targets.push((entry, t));
+            if let Some(t) = entry.read.as_ref().and_then(|r| r.file_targets) {
+                report.file_targets.push((entry.path.clone(), t));
             }
         }
         report
