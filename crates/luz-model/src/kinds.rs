@@ -48,6 +48,8 @@ pub struct KindInfo {
     pub glsl_struct: &'static str,
     /// The array of the `Lights` uniform block.
     pub block_array: &'static str,
+    /// The GLSL function that shades one light of the kind (`lighting.glsl`).
+    pub shade_function: &'static str,
     /// Bytes of one light in the `Lights` block (its array stride), from the GPU struct.
     pub gpu_size: usize,
 }
@@ -63,6 +65,7 @@ pub const KINDS: [KindInfo; LightKind::COUNT] = [
         plural: "point lights",
         glsl_struct: "PointLight",
         block_array: "plights",
+        shade_function: "shadePLight",
         gpu_size: uniform_size::<PointLightGpu>(),
     },
     KindInfo {
@@ -74,6 +77,7 @@ pub const KINDS: [KindInfo; LightKind::COUNT] = [
         plural: "directional lights",
         glsl_struct: "DirLight",
         block_array: "dlights",
+        shade_function: "shadeDLight",
         gpu_size: uniform_size::<DirLightGpu>(),
     },
     KindInfo {
@@ -85,6 +89,7 @@ pub const KINDS: [KindInfo; LightKind::COUNT] = [
         plural: "spot lights",
         glsl_struct: "SpotLight",
         block_array: "slights",
+        shade_function: "shadeSLight",
         gpu_size: uniform_size::<SpotLightGpu>(),
     },
 ];
@@ -307,6 +312,7 @@ mod tests {
             |k: &KindInfo| k.scene_key,
             |k: &KindInfo| k.prefix,
             |k: &KindInfo| k.block_array,
+            |k: &KindInfo| k.shade_function,
         ] {
             let mut names: Vec<&str> = KINDS.iter().map(field).collect();
             names.sort();

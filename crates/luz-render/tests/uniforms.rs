@@ -372,8 +372,8 @@ fn probe_cases_match_the_reflection_of_the_storage_buffer() {
 }
 
 /// The table's GLSL names are the shader's: with one light of a kind, the `Lights` block has
-/// the array `block_array` of `glsl_struct`, one element `gpu_size` bytes long, and a shader
-/// specialized over the kind's `define`.
+/// the array `block_array` of `glsl_struct`, one element `gpu_size` bytes long, a shader
+/// specialized over the kind's `define` and its function `shade_function`.
 #[test]
 fn the_table_of_kinds_names_what_the_shader_declares() {
     for kind in LightKind::ALL {
@@ -398,5 +398,14 @@ fn the_table_of_kinds_names_what_the_shader_declares() {
             "{kind:?}"
         );
         assert_eq!(array.size as usize, info.gpu_size, "{kind:?}");
+        assert!(
+            compiled
+                .module
+                .functions
+                .iter()
+                .any(|(_, f)| f.name.as_deref() == Some(info.shade_function)),
+            "{kind:?}: no function `{}` in the shader",
+            info.shade_function
+        );
     }
 }
