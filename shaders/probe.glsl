@@ -4,8 +4,10 @@
 //
 // Included by three small entry points that luz-render writes (`#define PROBE_VERTEX`,
 // `PROBE_COMPUTE` or `PROBE_FRAGMENT`, then this file); they are not part of the shader matrix.
-// A sample is 32 floats and the function's number (`op`); the layout of the floats per function is
-// `luz_render::probe::ProbeFunction`'s (the comments below say the same).
+// A sample is 32 floats and the function's number (`op`, `ProbeFunction::op`). Where each input
+// is among the floats is said once, by the function's input struct in
+// `luz_render::probe::functions::inputs` (its fields in order, laid out by encase); the reads
+// below follow it, and its test holds a field of each struct at the offset read here.
 
 #ifdef PROBE_VERTEX
 // A triangle that covers the viewport.
@@ -49,12 +51,12 @@ float arg(uint i, uint at) {
     return samples[i].x[at];
 }
 
-// x[0..10]: ka, shininess, kd, ks (Material's order).
+// The material: SurfaceInput's first fields (ka, shininess, kd, ks: Material's order).
 Material materialArg(uint i) {
     return Material(arg3(i, 0u), arg(i, 3u), arg3(i, 4u), 0.0, arg3(i, 7u), 0.0);
 }
 
-// The light terms: material x[0..10], P x[10..13], N x[13..16], the light from x[16];
+// The light terms (PointInput, DirectionalInput, SpotInput): a SurfaceInput, then the light;
 // V = normalize(-P) as shadeFragment computes it.
 vec3 lightTerm(uint i, uint op) {
     Material m = materialArg(i);
@@ -63,22 +65,21 @@ vec3 lightTerm(uint i, uint op) {
     vec3 V = normalize(-P);
 #if NUM_PLIGHTS > 0
     if (op == F_POINT) {
-        // position x[16..19], intensity x[19..22], attenuation x[22..25]
+        // PointInput
         PointLight l = PointLight(arg3(i, 16u), 0.0, arg3(i, 19u), 0.0, arg3(i, 22u), 0.0);
         return shadePLight(l, m, P, N, V);
     }
 #endif
 #if NUM_DLIGHTS > 0
     if (op == F_DIRECTIONAL) {
-        // direction x[16..19], intensity x[19..22]
+        // DirectionalInput
         DirLight l = DirLight(arg3(i, 16u), 0.0, arg3(i, 19u), 0.0);
         return shadeDLight(l, m, P, N, V);
     }
 #endif
 #if NUM_SLIGHTS > 0
     if (op == F_SPOT) {
-        // position x[16..19], intensity x[19..22], attenuation x[22..25],
-        // direction x[25..28], cosCutoff x[28]
+        // SpotInput
         SpotLight l = SpotLight(arg3(i, 16u), arg(i, 28u), arg3(i, 25u), 0.0, arg3(i, 19u),
                                 0.0, arg3(i, 22u), 0.0);
         return shadeSLight(l, m, P, N, V);
@@ -92,20 +93,19 @@ vec4 evaluate(uint i) {
     uint op = samples[i].op;
 #if NUM_PLIGHTS > 0 || NUM_SLIGHTS > 0
     if (op == F_ATTENUATION) {
-        // k x[0..3], d x[3]
+        // AttenuationInput
         return vec4(distanceAttenuation(arg3(i, 0u), arg(i, 3u)), 0.0, 0.0, 0.0);
     }
 #endif
     if (op == F_SPECULAR) {
-        // N x[0..3], L x[3..6], V x[6..9], shininess x[9]; NdotL = dot(N, L) as phongTerm has it
+        // SpecularInput; NdotL = dot(N, L) as phongTerm has it
         vec3 N = arg3(i, 0u);
         vec3 L = arg3(i, 3u);
         return vec4(specularFactor(N, L, arg3(i, 6u), dot(N, L), arg(i, 9u)), 0.0, 0.0, 0.0);
     }
 #if NUM_SLIGHTS > 0
     if (op == F_CONE) {
-        // light position x[0..3], P x[3..6], D x[6..9], cosCutoff x[9], N x[10..13]; L as
-        // shadeSLight computes it. Out: the test, and dot(-L, D).
+        // ConeInput; L as shadeSLight computes it. Out: the test, and dot(-L, D).
         vec3 toLight = arg3(i, 0u) - arg3(i, 3u);
         vec3 L = directionToLight(toLight, length(toLight), arg3(i, 10u));
         vec3 D = arg3(i, 6u);
@@ -114,13 +114,13 @@ vec4 evaluate(uint i) {
 #endif
 #if FOG
     if (op == F_FOG) {
-        // colour x[0..3], density x[3], c x[4..7], P x[7..10]
+        // FogInput
         Fog fog = Fog(arg3(i, 0u), arg(i, 3u));
         return vec4(applyFog(fog, arg3(i, 4u), arg3(i, 7u)), 0.0);
     }
 #endif
     if (op == F_SHADE) {
-        // material x[0..10], P x[10..13], N x[13..16]; the lights are the block's
+        // SurfaceInput; the lights are the block's
         return vec4(shadeFragment(materialArg(i), arg3(i, 10u), arg3(i, 13u)), 0.0);
     }
     return vec4(lightTerm(i, op), 0.0);

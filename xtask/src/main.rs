@@ -5,6 +5,7 @@
 
 mod backends;
 mod ci;
+mod format;
 mod probe;
 mod progress;
 mod render;

@@ -103,6 +103,7 @@ const OURS: &[&str] = &[
     "luz-render",
     "luz-compare",
     "luz-tradeoff",
+    "luz-probe",
     "xtask",
 ];
 
@@ -150,10 +151,25 @@ fn crates_depend_only_on_what_the_architecture_allows() {
                 "luz-reference",
                 "luz-render",
                 "luz-compare",
+                "luz-probe",
             ],
             true,
             true,
             true,
+        ),
+        (
+            "luz-probe",
+            &[
+                "luz-model",
+                "luz-io",
+                "luz-scene",
+                "luz-shader",
+                "luz-reference",
+                "luz-render",
+            ],
+            true,
+            true,
+            false,
         ),
         (
             "xtask",
@@ -164,6 +180,7 @@ fn crates_depend_only_on_what_the_architecture_allows() {
                 "luz-shader",
                 "luz-reference",
                 "luz-render",
+                "luz-probe",
             ],
             true,
             true,

@@ -4,7 +4,8 @@
 //! rarely hits exactly (a light on the surface, R·V = 0 with shininess 0, a cone's edge).
 //!
 //! [`functions`] evaluates each function of `lighting.glsl` on its own, in the compute and
-//! the fragment stage: what `cargo xtask probe` measures.
+//! the fragment stage, on the inputs of each function's input struct: what luz-probe (`cargo
+//! xtask probe`) measures.
 
 pub mod functions;
 

@@ -178,7 +178,8 @@ mod functions {
 
     use super::*;
     use luz_render::probe::functions::{
-        FunctionSample, PROBE_ARGS, ProbeFunction, ProbeLights, ProbeStage, run_functions,
+        AttenuationInput, ConeInput, FogInput, FunctionInput, ProbeLights, ProbeStage,
+        SpecularInput, SurfaceInput, run_functions,
     };
 
     fn all_kinds() -> ProbeLights {
@@ -209,48 +210,51 @@ mod functions {
         }
     }
 
-    fn sample(function: ProbeFunction, args: &[f32]) -> FunctionSample {
-        let mut x = [0.0; PROBE_ARGS];
-        x[..args.len()].copy_from_slice(args);
-        FunctionSample { function, x }
+    fn attenuation(k: [f32; 3], d: f32) -> FunctionInput {
+        FunctionInput::Attenuation(AttenuationInput { k, d })
     }
 
-    fn run(stage: ProbeStage, samples: &[FunctionSample]) -> Vec<[f32; 4]> {
+    fn specular(n: [f32; 3], l: [f32; 3], v: [f32; 3], shininess: f32) -> FunctionInput {
+        FunctionInput::Specular(SpecularInput { n, l, v, shininess })
+    }
+
+    fn f3(v: DVec3) -> [f32; 3] {
+        v.as_vec3().to_array()
+    }
+
+    fn run(stage: ProbeStage, samples: &[FunctionInput]) -> Vec<[f32; 4]> {
         run_functions(common::gpu(), stage, &all_kinds(), samples).unwrap_or_else(|e| panic!("{e}"))
     }
 
     #[test]
     fn known_values_in_both_stages() {
-        use ProbeFunction::*;
+        let cone = |p: [f32; 3]| {
+            FunctionInput::Cone(ConeInput {
+                light_position: [0.0, 0.0, 0.0],
+                p,
+                direction: [0.0, 0.0, -1.0],
+                cos_cutoff: 0.9,
+                n: [0.0, 0.0, 1.0],
+            })
+        };
         let samples = [
-            sample(Attenuation, &[1.0, 0.0, 0.2, 0.0]),
-            sample(Attenuation, &[0.0, 0.0, 0.5, 2.0]),
+            attenuation([1.0, 0.0, 0.2], 0.0),
+            attenuation([0.0, 0.0, 0.5], 2.0),
             // n = 0 with N·L > 0: 1, without calling pow(0, 0)
-            sample(
-                Specular,
-                &[0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0],
-            ),
+            specular([0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], 0.0),
             // N·L < 0: 0
-            sample(
-                Specular,
-                &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 8.0],
-            ),
+            specular([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [0.0, 0.0, 1.0], 8.0),
             // a light at the origin pointing down −Z, the point straight below: inside
-            sample(
-                Cone,
-                &[
-                    0.0, 0.0, 0.0, 0.0, 0.0, -5.0, 0.0, 0.0, -1.0, 0.9, 0.0, 0.0, 1.0,
-                ],
-            ),
+            cone([0.0, 0.0, -5.0]),
             // the point beside it: outside
-            sample(
-                Cone,
-                &[
-                    0.0, 0.0, 0.0, 5.0, 0.0, -5.0, 0.0, 0.0, -1.0, 0.9, 0.0, 0.0, 1.0,
-                ],
-            ),
+            cone([5.0, 0.0, -5.0]),
             // fog of density 0 leaves the colour as it is
-            sample(Fog, &[0.2, 0.25, 0.4, 0.0, 0.3, 0.6, 0.9, 0.0, 0.0, -7.0]),
+            FunctionInput::Fog(FogInput {
+                colour: [0.2, 0.25, 0.4],
+                density: 0.0,
+                c: [0.3, 0.6, 0.9],
+                p: [0.0, 0.0, -7.0],
+            }),
         ];
         for stage in ProbeStage::ALL {
             let got = run(stage, &samples);
@@ -270,14 +274,8 @@ mod functions {
     #[test]
     fn a_normal_that_is_not_unit_length_keeps_the_specular_factor_in_0_1() {
         let samples = [
-            sample(
-                ProbeFunction::Specular,
-                &[0.0, 0.0, 2.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 100.0],
-            ),
-            sample(
-                ProbeFunction::Specular,
-                &[0.0, 0.0, 1.0001, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1e6],
-            ),
+            specular([0.0, 0.0, 2.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0], 100.0),
+            specular([0.0, 0.0, 1.0001], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0], 1e6),
         ];
         for stage in ProbeStage::ALL {
             for got in run(stage, &samples) {
@@ -306,21 +304,18 @@ mod functions {
             &cases,
         )
         .unwrap_or_else(|e| panic!("{e}"));
-        let samples: Vec<FunctionSample> = cases
+        let samples: Vec<FunctionInput> = cases
             .iter()
             .map(|c| {
                 let m = &c.material;
-                let mut args = vec![
-                    m.ka.x as f32,
-                    m.ka.y as f32,
-                    m.ka.z as f32,
-                    m.shininess as f32,
-                ];
-                args.extend(m.kd.to_array().map(|f| f as f32));
-                args.extend(m.ks.to_array().map(|f| f as f32));
-                args.extend(c.position.to_array().map(|f| f as f32));
-                args.extend(c.normal.to_array().map(|f| f as f32));
-                sample(ProbeFunction::Shade, &args)
+                FunctionInput::Shade(SurfaceInput {
+                    ka: f3(m.ka),
+                    shininess: m.shininess as f32,
+                    kd: f3(m.kd),
+                    ks: f3(m.ks),
+                    p: f3(c.position),
+                    n: f3(c.normal),
+                })
             })
             .collect();
         let new = run(ProbeStage::Compute, &samples);

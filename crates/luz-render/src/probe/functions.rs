@@ -1,7 +1,7 @@
 //! The function probe: each function of `lighting.glsl` (and `shadeFragment`) evaluated on the
 //! adapter at given f32 inputs, in a compute shader or in a fragment shader (one pixel per
-//! sample into an `Rgba32Float` target), from `shaders/probe.glsl`. What a function's 32
-//! floats mean is [`ProbeFunction`]'s documentation (and the shader's comments).
+//! sample into an `Rgba32Float` target), from `shaders/probe.glsl`. What a sample's floats are
+//! is its function's input struct ([`inputs`]).
 //!
 //! The two stages run the same GLSL: they differ in what the driver does with it (lavapipe
 //! flushes denormals in fragment shaders and keeps them in compute shaders).
@@ -10,6 +10,7 @@ use std::borrow::Cow;
 
 use encase::ShaderType;
 use glam::DVec3;
+use luz_model::LightKind;
 use luz_model::gpu::storage_bytes;
 use luz_scene::{Fog, ViewLights};
 use luz_shader::{Compiled, LightConfig, ShaderSet};
@@ -20,6 +21,13 @@ use crate::gpu::Gpu;
 use crate::render::shaders::compile_builtin;
 use crate::render::{map_for_reading, scoped};
 use crate::uniforms::lights_bytes;
+
+pub mod inputs;
+
+pub use inputs::{
+    AttenuationInput, ConeInput, DirectionalInput, FogInput, FunctionInput, LightInput, PointInput,
+    SpecularInput, SpotInput, SurfaceInput,
+};
 
 /// The floats of one sample (`PROBE_ARGS` of `probe.glsl`).
 pub const PROBE_ARGS: usize = 32;
@@ -52,41 +60,38 @@ const INCLUDED: [&str; 4] = [
     "shade.glsl",
 ];
 
-/// The function a sample evaluates, and what its floats are (`x[a..b]` is a vec3 for b = a + 3).
+/// The function a sample evaluates. Its inputs are [`FunctionInput`]'s.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ProbeFunction {
-    /// `distanceAttenuation(k, d)`: k x[0..3], d x[3]. Out: x.
-    Attenuation = 0,
-    /// `specularFactor(N, L, V, dot(N, L), n)`: N x[0..3], L x[3..6], V x[6..9], n x[9]. Out: x.
-    Specular = 1,
-    /// `insideCone(L, D, cos α)` with L as `shadeSLight` computes it from the light's position
-    /// x[0..3], P x[3..6] and N x[10..13]; D x[6..9], cos α x[9]. Out: x = 1 inside, 0 outside;
-    /// y = dot(−L, D).
-    Cone = 2,
-    /// `applyFog(fog, c, P)`: colour x[0..3], density x[3], c x[4..7], P x[7..10]. Out: xyz.
-    Fog = 3,
-    /// `shadePLight`: material x[0..10] (ka, shininess, kd, ks), P x[10..13], N x[13..16];
-    /// position x[16..19], intensity x[19..22], attenuation x[22..25]; V = normalize(−P).
-    Point = 4,
-    /// `shadeDLight`: material, P, N as for `Point`; direction x[16..19], intensity x[19..22].
-    Directional = 5,
-    /// `shadeSLight`: as `Point`, and direction x[25..28], cos α x[28].
-    Spot = 6,
-    /// `shadeFragment(m, P, N)`: material, P, N as for `Point`; the lights of the run.
-    Shade = 7,
+    /// `distanceAttenuation`.
+    Attenuation,
+    /// `specularFactor`.
+    Specular,
+    /// `insideCone`.
+    Cone,
+    /// `applyFog`.
+    Fog,
+    /// A kind's light term: the table's `shade_function` (`shadePLight` ...).
+    Light(LightKind),
+    /// `shadeFragment`, over the lights of the run.
+    Shade,
 }
 
 impl ProbeFunction {
-    pub const ALL: [ProbeFunction; 8] = [
-        ProbeFunction::Attenuation,
-        ProbeFunction::Specular,
-        ProbeFunction::Cone,
-        ProbeFunction::Fog,
-        ProbeFunction::Point,
-        ProbeFunction::Directional,
-        ProbeFunction::Spot,
-        ProbeFunction::Shade,
-    ];
+    /// Every function: those the light terms call, each kind's term, `shadeFragment`.
+    pub const ALL: [ProbeFunction; 5 + LightKind::COUNT] = {
+        let mut all = [ProbeFunction::Shade; 5 + LightKind::COUNT];
+        all[0] = ProbeFunction::Attenuation;
+        all[1] = ProbeFunction::Specular;
+        all[2] = ProbeFunction::Cone;
+        all[3] = ProbeFunction::Fog;
+        let mut i = 0;
+        while i < LightKind::COUNT {
+            all[4 + i] = ProbeFunction::Light(LightKind::ALL[i]);
+            i += 1;
+        }
+        all
+    };
 
     /// The GLSL function's name.
     pub fn glsl_name(self) -> &'static str {
@@ -95,10 +100,22 @@ impl ProbeFunction {
             ProbeFunction::Specular => "specularFactor",
             ProbeFunction::Cone => "insideCone",
             ProbeFunction::Fog => "applyFog",
-            ProbeFunction::Point => "shadePLight",
-            ProbeFunction::Directional => "shadeDLight",
-            ProbeFunction::Spot => "shadeSLight",
+            ProbeFunction::Light(kind) => kind.info().shade_function,
             ProbeFunction::Shade => "shadeFragment",
+        }
+    }
+
+    /// Its number in the sample, `op` (`F_ATTENUATION` ... of `probe.glsl`).
+    pub fn op(self) -> u32 {
+        match self {
+            ProbeFunction::Attenuation => 0,
+            ProbeFunction::Specular => 1,
+            ProbeFunction::Cone => 2,
+            ProbeFunction::Fog => 3,
+            ProbeFunction::Light(LightKind::Point) => 4,
+            ProbeFunction::Light(LightKind::Directional) => 5,
+            ProbeFunction::Light(LightKind::Spot) => 6,
+            ProbeFunction::Shade => 7,
         }
     }
 }
@@ -121,18 +138,21 @@ impl ProbeStage {
     }
 }
 
-/// One sample: a function and its inputs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FunctionSample {
-    pub function: ProbeFunction,
-    pub x: [f32; PROBE_ARGS],
-}
-
-/// `struct Sample` of `probe.glsl` (std430 in the storage buffer, derived by encase).
+/// `struct Sample` of `probe.glsl` (std430 in the storage buffer, derived by encase): the
+/// input's floats in `x`, the function's number in `op`.
 #[derive(Clone, Copy, Debug, PartialEq, ShaderType)]
 struct SampleUniform {
     x: [f32; PROBE_ARGS],
     op: u32,
+}
+
+impl SampleUniform {
+    fn of(input: &FunctionInput) -> SampleUniform {
+        SampleUniform {
+            x: input.args(),
+            op: input.function().op(),
+        }
+    }
 }
 
 /// The lights a run's `shadeFragment` sees (the other functions take theirs from the sample).
@@ -179,7 +199,7 @@ pub fn run_functions(
     gpu: &Gpu,
     stage: ProbeStage,
     lights: &ProbeLights,
-    samples: &[FunctionSample],
+    samples: &[FunctionInput],
 ) -> Result<Vec<[f32; 4]>, RenderError> {
     if samples.is_empty() {
         return Ok(Vec::new());
@@ -187,13 +207,7 @@ pub fn run_functions(
     let set = probe_set();
     let config = lights.config();
     let block = lights_bytes(lights.ambient, &lights.lights, lights.fog.as_ref());
-    let gpu_samples: Vec<SampleUniform> = samples
-        .iter()
-        .map(|s| SampleUniform {
-            x: s.x,
-            op: s.function as u32,
-        })
-        .collect();
+    let gpu_samples: Vec<SampleUniform> = samples.iter().map(SampleUniform::of).collect();
     let inputs = storage_bytes(&gpu_samples);
     match stage {
         ProbeStage::Compute => {
