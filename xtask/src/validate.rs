@@ -14,17 +14,11 @@ use luz_shader::{
     SarifPaths, ShaderSet, Targets, check_streaming, plan,
 };
 
+use crate::format::Format;
 use crate::{Failure, error_json, progress, workspace_root};
 
 /// The widest matrix `--max-lights` allows: (N + 1)³ × 2 permutations, 9826 at 16.
 const MAX_MAX_LIGHTS: u32 = 16;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    Human,
-    Json,
-    Sarif,
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum External {
