@@ -4,7 +4,7 @@
 //! FLIP is C++ (luz-compare, nv-flip), which xtask must build without: the comparison runs
 //! luz-compare's binary through cargo, as `cargo xtask tradeoff` runs luz-tradeoff's.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
@@ -12,20 +12,23 @@ use luz_render::{Backend, GpuTier, OutputKind, RenderError, Tier};
 use luz_scene::Scene;
 use serde_json::{Value, json};
 
-use crate::render::{Args, Done, Format, Problem, render_gpu, shown, summary};
+use crate::format::Format;
+use crate::render::{
+    self, Args, BackendChoice, Done, Problem, backend_path, render_gpu, shown, summary,
+};
 use crate::{Failure, workspace_root};
 
-/// `out` with the backend's name before its extension: `a/b.png` → `a/b.gl.png`.
-pub fn backend_path(out: &Path, backend: Backend) -> PathBuf {
-    let stem = out
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = out
-        .extension()
-        .map(|e| e.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    out.with_file_name(format!("{stem}.{}.{ext}", backend.name()))
+/// `cargo xtask backends`: `render --backend all`.
+pub fn run(mut args: Args) -> Result<(), Failure> {
+    match args.backend {
+        None | Some(BackendChoice::All) => {
+            args.backend = Some(BackendChoice::All);
+            render::run(&args, render_all)
+        }
+        Some(_) => Err(Failure::usage(
+            "`backends` renders on every backend; for one, use `cargo xtask render --backend vulkan|gl`",
+        )),
+    }
 }
 
 /// Whether a backend's failure means that the machine lacks it (skipped under `all`), rather
@@ -244,21 +247,4 @@ fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
             String::from_utf8_lossy(&output.stdout)
         ))
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn each_backend_writes_beside_the_output_with_its_name() {
-        assert_eq!(
-            backend_path(Path::new("out/x.png"), Backend::Gl),
-            Path::new("out/x.gl.png")
-        );
-        assert_eq!(
-            backend_path(Path::new("x.y.png"), Backend::Vulkan),
-            Path::new("x.y.vulkan.png")
-        );
-    }
 }

@@ -149,16 +149,8 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Validate(args) => validate::run(&args),
-        Command::Render(args) => render::run(&args),
-        Command::Backends(mut args) => match args.backend {
-            None | Some(render::BackendChoice::All) => {
-                args.backend = Some(render::BackendChoice::All);
-                render::run(&args)
-            }
-            Some(_) => Err(Failure::usage(
-                "`backends` renders on every backend; for one, use `cargo xtask render --backend vulkan|gl`",
-            )),
-        },
+        Command::Render(args) => render::run(&args, backends::render_all),
+        Command::Backends(args) => backends::run(args),
         Command::Tradeoff(args) => tradeoff::run(&args),
         Command::Probe(args) => probe::run(&args),
         Command::Ci => ci::run(),

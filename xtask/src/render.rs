@@ -6,7 +6,6 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use clap::ValueEnum;
 use luz_reference::{ReferenceOptions, render as reference_render};
 use luz_render::{
     AdapterSummary, Approximation, Backend, Gpu, GpuOptions, GpuTier, Image, OutputKind,
@@ -15,7 +14,8 @@ use luz_render::{
 use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
 
-use crate::{Failure, backends, error_json, progress, workspace_root};
+use crate::format::{self, Format};
+use crate::{Failure, error_json, progress, workspace_root};
 
 /// `--tier`'s parser: a tier's name, or the list of names.
 pub fn parse_tier(s: &str) -> Result<Tier, String> {
@@ -23,7 +23,7 @@ pub fn parse_tier(s: &str) -> Result<Tier, String> {
         .map_err(|e: luz_render::UnknownTier| e.to_string())
 }
 
-/// `--backend`: one backend, or every one ([`backends`]).
+/// `--backend`: one backend, or every one (`all`, which the `backends` module renders).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BackendChoice {
     One(Backend),
@@ -44,14 +44,6 @@ pub fn parse_backend(s: &str) -> Result<BackendChoice, String> {
 /// `--approximation`'s parser.
 pub fn parse_approximation(s: &str) -> Result<Approximation, String> {
     s.parse()
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// Lines for a person; errors drawn with their source line on stderr.
-    Human,
-    /// One JSON object a line on stdout: a `render` object, or the errors (docs/render.md).
-    Json,
 }
 
 /// The scene rendered when `--scene` is not given (relative to the workspace root).
@@ -102,8 +94,9 @@ pub struct Args {
     /// ground truth).
     #[arg(long, value_name = "N", requires = "chosen_renderer", value_parser = clap::value_parser!(u32).range(1..=16))]
     pub supersample: Option<u32>,
-    /// The output: human text, or JSON objects on stdout (see docs/render.md).
-    #[arg(long, value_enum, default_value_t = Format::Human)]
+    /// The output: human text (errors drawn with their source line on stderr), or JSON objects
+    /// on stdout, one a line: a `render` object, or the errors (see docs/render.md).
+    #[arg(long, default_value_t = Format::Human, value_parser = format::human_or_json())]
     pub format: Format,
 }
 
@@ -200,18 +193,36 @@ fn colour_on_stderr() -> bool {
     std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
 }
 
-pub fn run(args: &Args) -> Result<(), Failure> {
-    match render(args) {
+/// `out` with the backend's name before its extension: `a/b.png` → `a/b.gl.png`, what
+/// `--backend all` writes.
+pub fn backend_path(out: &Path, backend: Backend) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = out
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    out.with_file_name(format!("{stem}.{}.{ext}", backend.name()))
+}
+
+/// What `--backend all` runs once the scene is read and checked and its tier chosen: the
+/// scene on every backend, compared (`backends::render_all`). The caller passes it in, so that
+/// this module does not depend on the one that builds on it.
+pub(crate) type RenderAll =
+    fn(&Args, &Scene, Tier, GpuTier, &Path, bool, Instant) -> Result<Done, Problem>;
+
+pub fn run(args: &Args, render_all: RenderAll) -> Result<(), Failure> {
+    match render(args, render_all) {
         Ok(mut done) => {
             let failure = done.failure.take();
-            match args.format {
-                Format::Human if !done.line.is_empty() => println!("{}", done.line),
-                Format::Human => {}
-                Format::Json => {
-                    for v in &done.json {
-                        println!("{v}");
-                    }
+            if args.format == Format::Json {
+                for v in &done.json {
+                    println!("{v}");
                 }
+            } else if !done.line.is_empty() {
+                println!("{}", done.line);
             }
             // A step after the files were written failed (the comparison of `--backend all`).
             match failure {
@@ -257,7 +268,7 @@ pub(crate) struct Written {
     timings: Value,
 }
 
-fn render(args: &Args) -> Result<Done, Problem> {
+fn render(args: &Args, render_all: RenderAll) -> Result<Done, Problem> {
     let started = Instant::now();
     let human = args.format == Format::Human;
     let root = workspace_root();
@@ -294,7 +305,7 @@ fn render(args: &Args) -> Result<Done, Problem> {
     if args.backend == Some(BackendChoice::All) {
         // `all` writes one file per backend, not `--out` itself: none of them may be the scene.
         for backend in Backend::ALL {
-            let written = backends::backend_path(&out, backend);
+            let written = backend_path(&out, backend);
             if same_file(&scene_path, &written) {
                 return Err(Failure::usage(format!(
                     "--out {}: --backend all writes {}, which is the scene file {}; the image \
@@ -352,15 +363,7 @@ fn render(args: &Args) -> Result<Done, Problem> {
             let gpu_tier = gpu_tier.with(approximation);
             let backend = match args.backend {
                 Some(BackendChoice::All) => {
-                    return backends::render_all(
-                        args,
-                        &scene,
-                        tier,
-                        gpu_tier,
-                        &out,
-                        default_out,
-                        started,
-                    );
+                    return render_all(args, &scene, tier, gpu_tier, &out, default_out, started);
                 }
                 Some(BackendChoice::One(b)) => Some(b),
                 None => None,
@@ -675,6 +678,18 @@ mod tests {
     use luz_shader::{LightConfig, LightKind, ShaderSet};
 
     use super::*;
+
+    #[test]
+    fn each_backend_writes_beside_the_output_with_its_name() {
+        assert_eq!(
+            backend_path(Path::new("out/x.png"), Backend::Gl),
+            Path::new("out/x.gl.png")
+        );
+        assert_eq!(
+            backend_path(Path::new("x.y.png"), Backend::Vulkan),
+            Path::new("x.y.vulkan.png")
+        );
+    }
 
     #[test]
     fn a_shader_failure_prints_the_shader_crates_diagnostic_objects() {
