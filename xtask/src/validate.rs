@@ -125,9 +125,46 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     // OpenGL GLSL needs glslangValidator as its front end, whatever --external says.
     luz_shader::require_glslang(&set, &entries).map_err(Failure::usage)?;
 
+    let (outcomes, emit_error) = check_permutations(args, &set, &planned, &tools, repository);
+    let mut report = Report::for_entries(&set, &entries, outcomes);
+    // spirv-val reads naga's SPIR-V only: without that target it never runs.
+    report.external = tools
+        .names()
+        .into_iter()
+        .filter(|&tool| tool != "spirv-val" || args.targets.spirv)
+        .collect();
+    report.other.extend(set.problems().iter().cloned());
+    report.add_sources(&set);
+    if repository {
+        check_snapshots(&set, &root, &mut report);
+    }
+    // The report (its summary's exit code, the SARIF invocation) tells of a failed write.
+    report.io_error = emit_error.map(String::into_boxed_str);
+    print_out(&rendered(args, &set, &report));
+    *reported = true;
+    if let Some(e) = &report.io_error {
+        return Err(Failure::usage(e.to_string()));
+    }
+    match report.exit_code() {
+        0 => Ok(()),
+        // An external tool that crashed, hung or could not run (`tool`, shown above).
+        2 => Err(Failure::usage("")),
+        _ => Err(Failure::invalid("")),
+    }
+}
+
+/// Every planned permutation checked, in parallel, with a progress bar; each one's files
+/// written as soon as it is checked under `--emit` (the first failure to write is kept for
+/// the report). Only the outcomes the report needs whole (reflection, snapshots) keep their
+/// code. The outcomes, and the first failed write.
+fn check_permutations(
+    args: &Args,
+    set: &ShaderSet,
+    planned: &[Planned],
+    tools: &ExternalTools,
+    repository: bool,
+) -> (Vec<Outcome>, Option<String>) {
     let bar = progress::bar(planned.len() as u64, "validating");
-    // Each permutation's files are written as soon as it is checked (the first failure is
-    // kept for the report); only the outcomes the report needs whole keep their code.
     let emit_error = Mutex::new(None);
     let done = |o: &Outcome| {
         bar.inc(1);
@@ -146,48 +183,26 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
                 && SNAPSHOT_PERMUTATIONS
                     .contains(&(o.permutation.shader.as_str(), o.permutation.name.as_str())))
     };
-    let outcomes = with_quiet_panics(|| check_streaming(&set, &planned, &tools, &done, &keep));
+    let outcomes = with_quiet_panics(|| check_streaming(set, planned, tools, &done, &keep));
     bar.finish_and_clear();
 
-    let mut report = Report::for_entries(&set, &entries, outcomes);
-    // spirv-val reads naga's SPIR-V only: without that target it never runs.
-    report.external = tools
-        .names()
-        .into_iter()
-        .filter(|&tool| tool != "spirv-val" || args.targets.spirv)
-        .collect();
-    report.other.extend(set.problems().iter().cloned());
-    report.add_sources(&set);
-    if repository {
-        check_snapshots(&set, &root, &mut report);
-    }
-    // The report (its summary's exit code, the SARIF invocation) tells of a failed write.
-    report.io_error = emit_error
-        .into_inner()
-        .unwrap_or_else(|p| p.into_inner())
-        .map(String::into_boxed_str);
-    let out = match args.format {
+    let emit_error = emit_error.into_inner().unwrap_or_else(|p| p.into_inner());
+    (outcomes, emit_error)
+}
+
+/// The report as `--format` asks (with the reflection first under `--reflect`, in text).
+fn rendered(args: &Args, set: &ShaderSet, report: &Report) -> String {
+    match args.format {
         Format::Human => {
             let mut out = String::new();
             if args.reflect {
-                out.push_str(&reflection_text(&report));
+                out.push_str(&reflection_text(report));
             }
             out.push_str(&report.to_human());
             out
         }
         Format::Json => report.to_json_lines(args.reflect),
-        Format::Sarif => report.to_sarif(&sarif_paths(args).for_set(&set)) + "\n",
-    };
-    print_out(&out);
-    *reported = true;
-    if let Some(e) = &report.io_error {
-        return Err(Failure::usage(e.to_string()));
-    }
-    match report.exit_code() {
-        0 => Ok(()),
-        // An external tool that crashed, hung or could not run (`tool`, shown above).
-        2 => Err(Failure::usage("")),
-        _ => Err(Failure::invalid("")),
+        Format::Sarif => report.to_sarif(&sarif_paths(args).for_set(set)) + "\n",
     }
 }
 
