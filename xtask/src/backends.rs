@@ -4,8 +4,8 @@
 //! FLIP is C++ (luz-compare, nv-flip), which xtask must build without: the comparison runs
 //! luz-compare's binary through cargo, as `cargo xtask tradeoff` runs luz-tradeoff's.
 
-use std::path::Path;
-use std::process::Command;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitStatus};
 use std::time::Instant;
 
 use luz_render::{Backend, GpuTier, OutputKind, RenderError, Tier};
@@ -40,6 +40,8 @@ fn lacking(e: &RenderError) -> bool {
     )
 }
 
+/// `--backend all`: the scene on each backend the machine has, then each later image compared
+/// with the first.
 pub(crate) fn render_all(
     args: &Args,
     scene: &Scene,
@@ -56,57 +58,23 @@ pub(crate) fn render_all(
         ))
         .into());
     }
-    let human = args.format == Format::Human;
-    let say = |line: &str| {
-        if human {
-            println!("{line}");
-        }
-    };
-    let mut json = Vec::new();
-    let mut rendered = Vec::new();
-    let mut reasons = Vec::new();
-    let mut unmatched = 0;
-    for backend in Backend::ALL {
-        let path = backend_path(out, backend);
-        match render_gpu(args, scene, gpu_tier, &path, default_out, Some(backend)) {
-            Ok(written) => {
-                let (line, object) = summary(args, scene, tier, &written, started);
-                say(&line);
-                json.push(object);
-                rendered.push((backend, written.path));
-            }
-            Err(Problem::Render(e)) if lacking(&e) => {
-                say(&format!("skipped {backend}: {e}"));
-                json.push(json!({
-                    "kind": "skipped",
-                    "backend": backend.name(),
-                    "message": e.to_string(),
-                }));
-                unmatched += usize::from(matches!(e, RenderError::AdapterNotFound { .. }));
-                reasons.push(format!("{backend}: {e}"));
-            }
-            Err(e) => return Err(e),
-        }
-    }
+    let Each {
+        mut json,
+        rendered,
+        reasons,
+        unmatched,
+    } = render_each(args, scene, tier, gpu_tier, out, default_out, started)?;
     let Some((first, first_path)) = rendered.first().cloned() else {
-        // Backends whose adapters the name filter left out have adapters all the same.
-        let lead = match (unmatched, &args.adapter) {
-            (0, _) => "no backend has an adapter on this machine".to_string(),
-            (n, Some(name)) if n == reasons.len() => {
-                format!("no backend has an adapter whose name matches `{name}`")
-            }
-            _ => "no backend has an adapter that luz may use".to_string(),
-        };
-        return Err(
-            Failure::usage(format!("--backend all: {lead} ({})", reasons.join("; "))).into(),
-        );
+        return Err(none_rendered(unmatched, &reasons, args.adapter.as_deref()).into());
     };
-    let root = workspace_root();
     let mut line = String::new();
     for (backend, path) in &rendered[1..] {
         // The images are written: their `render` objects are printed before the failure.
-        let c = match compare(&first_path, path) {
-            Ok(c) => c,
+        match compared_with_first((first, &first_path), (*backend, path)) {
+            Ok((l, object)) => {
+                line = l;
+                json.push(object);
+            }
             Err(f) => {
                 return Ok(Done {
                     line: String::new(),
@@ -114,26 +82,7 @@ pub(crate) fn render_all(
                     failure: Some(f),
                 });
             }
-        };
-        line = format!(
-            "{backend} against {first}: {} of {} pixels differ, largest difference {} LSB, FLIP mean {:.6}, max {:.4}",
-            c["differing_pixels"],
-            c["pixels"],
-            c["max_difference"],
-            c["flip_mean"].as_f64().unwrap_or(f64::NAN),
-            c["flip_max"].as_f64().unwrap_or(f64::NAN),
-        );
-        let mut object = json!({
-            "kind": "comparison",
-            "reference": first.name(),
-            "backend": backend.name(),
-            "reference_out": shown(&first_path, &root),
-            "out": shown(path, &root),
-        });
-        if let (Some(o), Some(c)) = (object.as_object_mut(), c.as_object()) {
-            o.extend(c.clone());
         }
-        json.push(object);
     }
     if rendered.len() == 1 {
         line = format!("only {first} rendered: nothing to compare it with");
@@ -145,6 +94,106 @@ pub(crate) fn render_all(
     })
 }
 
+/// What rendering on every backend came to: the JSON objects (`render` and `skipped`), the
+/// backends that rendered with their images, why the others were skipped, and how many of
+/// those had adapters that the name filter left out.
+struct Each {
+    json: Vec<Value>,
+    rendered: Vec<(Backend, PathBuf)>,
+    reasons: Vec<String>,
+    unmatched: usize,
+}
+
+/// The scene on each backend in turn, to `backend_path(out, backend)`: a backend the machine
+/// lacks is skipped (a line and a `skipped` object), any other failure ends the run.
+fn render_each(
+    args: &Args,
+    scene: &Scene,
+    tier: Tier,
+    gpu_tier: GpuTier,
+    out: &Path,
+    default_out: bool,
+    started: Instant,
+) -> Result<Each, Problem> {
+    let human = args.format == Format::Human;
+    let say = |line: &str| {
+        if human {
+            println!("{line}");
+        }
+    };
+    let mut each = Each {
+        json: Vec::new(),
+        rendered: Vec::new(),
+        reasons: Vec::new(),
+        unmatched: 0,
+    };
+    for backend in Backend::ALL {
+        let path = backend_path(out, backend);
+        match render_gpu(args, scene, gpu_tier, &path, default_out, Some(backend)) {
+            Ok(written) => {
+                let (line, object) = summary(args, scene, tier, &written, started);
+                say(&line);
+                each.json.push(object);
+                each.rendered.push((backend, written.path));
+            }
+            Err(Problem::Render(e)) if lacking(&e) => {
+                say(&format!("skipped {backend}: {e}"));
+                each.json.push(json!({
+                    "kind": "skipped",
+                    "backend": backend.name(),
+                    "message": e.to_string(),
+                }));
+                each.unmatched += usize::from(matches!(e, RenderError::AdapterNotFound { .. }));
+                each.reasons.push(format!("{backend}: {e}"));
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(each)
+}
+
+/// The failure when no backend rendered: why each was skipped, led by what they had in common.
+fn none_rendered(unmatched: usize, reasons: &[String], adapter: Option<&str>) -> Failure {
+    // Backends whose adapters the name filter left out have adapters all the same.
+    let lead = match (unmatched, adapter) {
+        (0, _) => "no backend has an adapter on this machine".to_string(),
+        (n, Some(name)) if n == reasons.len() => {
+            format!("no backend has an adapter whose name matches `{name}`")
+        }
+        _ => "no backend has an adapter that luz may use".to_string(),
+    };
+    Failure::usage(format!("--backend all: {lead} ({})", reasons.join("; ")))
+}
+
+/// One backend's image compared with the first backend's: the human line and the
+/// `comparison` object.
+fn compared_with_first(
+    (first, first_path): (Backend, &Path),
+    (backend, path): (Backend, &Path),
+) -> Result<(String, Value), Failure> {
+    let root = workspace_root();
+    let c = compare(first_path, path)?;
+    let line = format!(
+        "{backend} against {first}: {} of {} pixels differ, largest difference {} LSB, FLIP mean {:.6}, max {:.4}",
+        c["differing_pixels"],
+        c["pixels"],
+        c["max_difference"],
+        c["flip_mean"].as_f64().unwrap_or(f64::NAN),
+        c["flip_max"].as_f64().unwrap_or(f64::NAN),
+    );
+    let mut object = json!({
+        "kind": "comparison",
+        "reference": first.name(),
+        "backend": backend.name(),
+        "reference_out": shown(first_path, &root),
+        "out": shown(path, &root),
+    });
+    if let (Some(o), Some(c)) = (object.as_object_mut(), c.as_object()) {
+        o.extend(c.clone());
+    }
+    Ok((line, object))
+}
+
 /// Runs `luz-compare A B` (it needs g++ for FLIP, which xtask does not), built by cargo, and
 /// returns its JSON object.
 ///
@@ -153,8 +202,6 @@ pub(crate) fn render_all(
 /// luz-compare built alone would resolve image and its dependencies differently from the
 /// workspace and build them (and FLIP) a second time; over the workspace it reuses its build.
 fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
-    let from_env = std::env::var_os("CARGO");
-    let cargo = from_env.clone().unwrap_or_else(|| "cargo".into());
     let failed = |why: String| {
         Failure::usage(format!(
             "the images are written, but comparing {} with {} failed: {why}",
@@ -162,6 +209,15 @@ fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
             a.display()
         ))
     };
+    let executable = build_luz_compare().map_err(failed)?;
+    run_luz_compare(&executable, a, b).map_err(failed)
+}
+
+/// Builds luz-compare with cargo (`$CARGO`, else `cargo` on PATH) and returns its executable,
+/// or why there is none.
+fn build_luz_compare() -> Result<PathBuf, String> {
+    let from_env = std::env::var_os("CARGO");
+    let cargo = from_env.clone().unwrap_or_else(|| "cargo".into());
     let build = Command::new(&cargo)
         .current_dir(workspace_root())
         .args([
@@ -182,31 +238,18 @@ fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
                 }
                 _ => "",
             };
-            failed(format!(
+            format!(
                 "cannot run {} (luz-compare is built by it): {e}{hint}",
                 cargo.to_string_lossy()
-            ))
+            )
         })?;
-    let status_of = |status: std::process::ExitStatus| match status.code() {
-        Some(code) => format!("exited with code {code}"),
-        None => format!("ended ({status})"),
-    };
-    let said_of = |stderr: &str| {
-        if stderr.is_empty() {
-            "printed nothing".to_string()
-        } else {
-            format!("said: {stderr}")
-        }
-    };
     let build_stderr = String::from_utf8_lossy(&build.stderr);
     let build_stderr = build_stderr.trim();
-    let executable = String::from_utf8_lossy(&build.stdout)
-        .lines()
-        .filter_map(|l| serde_json::from_str::<Value>(l).ok())
-        .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "luz-compare")
-        .find_map(|m| m["executable"].as_str().map(std::path::PathBuf::from));
-    let executable = match (build.status.success(), executable) {
-        (true, Some(e)) => e,
+    match (
+        build.status.success(),
+        luz_compare_executable(&build.stdout),
+    ) {
+        (true, Some(e)) => Ok(e),
         (ok, _) => {
             // luz-compare builds FLIP, which is C++, with g++: blame it only when the build did.
             let cxx = ["g++", "c++", "nv-flip"];
@@ -220,31 +263,62 @@ fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
             } else {
                 format!("{} and {}", status_of(build.status), said_of(build_stderr))
             };
-            return Err(failed(format!(
+            Err(format!(
                 "`{} build --workspace --bin luz-compare` {what}{hint}",
                 cargo.to_string_lossy()
-            )));
+            ))
         }
-    };
-    let output = Command::new(&executable)
+    }
+}
+
+/// The luz-compare executable that cargo's JSON messages (`--message-format json`) name.
+fn luz_compare_executable(messages: &[u8]) -> Option<PathBuf> {
+    String::from_utf8_lossy(messages)
+        .lines()
+        .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+        .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "luz-compare")
+        .find_map(|m| m["executable"].as_str().map(PathBuf::from))
+}
+
+/// Runs the luz-compare `executable` on A and B and returns the JSON object it prints, or why
+/// it printed none.
+fn run_luz_compare(executable: &Path, a: &Path, b: &Path) -> Result<Value, String> {
+    let output = Command::new(executable)
         .arg(a)
         .arg(b)
         .output()
-        .map_err(|e| failed(format!("cannot run {}: {e}", executable.display())))?;
+        .map_err(|e| format!("cannot run {}: {e}", executable.display()))?;
     let stderr = String::from_utf8_lossy(&output.stderr);
     let stderr = stderr.trim();
     if !output.status.success() {
-        return Err(failed(format!(
+        return Err(format!(
             "{} {} and {}",
             executable.display(),
             status_of(output.status),
             said_of(stderr)
-        )));
+        ));
     }
     serde_json::from_slice(&output.stdout).map_err(|e| {
-        failed(format!(
+        format!(
             "luz-compare printed no JSON object ({e}): {}",
             String::from_utf8_lossy(&output.stdout)
-        ))
+        )
     })
+}
+
+/// How a process ended, for a message: its exit code, or the signal that ended it.
+fn status_of(status: ExitStatus) -> String {
+    match status.code() {
+        Some(code) => format!("exited with code {code}"),
+        None => format!("ended ({status})"),
+    }
+}
+
+/// What a process printed on stderr, for a message.
+fn said_of(stderr: &str) -> String {
+    if stderr.is_empty() {
+        "printed nothing".to_string()
+    } else {
+        format!("said: {stderr}")
+    }
 }

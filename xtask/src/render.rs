@@ -268,6 +268,8 @@ pub(crate) struct Written {
     timings: Value,
 }
 
+/// Reads and checks the scene, chooses its tier, and renders it with the renderer that tier
+/// and the options name.
 fn render(args: &Args, render_all: RenderAll) -> Result<Done, Problem> {
     let started = Instant::now();
     let human = args.format == Format::Human;
@@ -276,82 +278,19 @@ fn render(args: &Args, render_all: RenderAll) -> Result<Done, Problem> {
         .scene
         .clone()
         .unwrap_or_else(|| root.join(DEFAULT_SCENE));
-    let (out, default_out) = match &args.out {
-        Some(out) => (out.clone(), false),
-        None => {
-            let stem = scene_path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "scene".into());
-            (root.join(DEFAULT_OUT_DIR).join(format!("{stem}.png")), true)
-        }
-    };
-    OutputKind::from_path(&out)?;
-    // A folder that is not there fails now, not after the render.
-    if let Some(dir) = out
-        .parent()
-        .filter(|d| !default_out && !d.as_os_str().is_empty())
-        && !dir.is_dir()
-    {
-        return Err(Failure::usage(format!(
-            "--out {}: the folder {} does not exist",
-            out.display(),
-            dir.display()
-        ))
-        .into());
-    }
-
+    let (out, default_out) = out_path(args, &root, &scene_path);
+    check_out(&out, default_out)?;
     refuse_overwriting_the_scene(&scene_path, &out)?;
     if args.backend == Some(BackendChoice::All) {
-        // `all` writes one file per backend, not `--out` itself: none of them may be the scene.
-        for backend in Backend::ALL {
-            let written = backend_path(&out, backend);
-            if same_file(&scene_path, &written) {
-                return Err(Failure::usage(format!(
-                    "--out {}: --backend all writes {}, which is the scene file {}; the image \
-                     would replace it. Choose another output file",
-                    out.display(),
-                    written.display(),
-                    scene_path.display()
-                ))
-                .into());
-            }
-        }
+        refuse_writing_all_over_the_scene(&scene_path, &out)?;
     }
     let mut scene = luz_scene::load_scene(&scene_path).map_err(|e| Problem::Scene(Box::new(e)))?;
     scene.width = args.width.unwrap_or(scene.width);
     scene.height = args.height.unwrap_or(scene.height);
 
-    let tier = match (args.reference, args.tier) {
-        (true, _) => Tier::Reference,
-        (false, Some(t)) => t,
-        (false, None) => scene.render.tier,
-    };
-    if args.backend.is_some() && tier == Tier::Reference {
-        return Err(Failure::usage(
-            "--backend is for the GPU tiers (vertex, fragment, msaa4); this render is the \
-             reference tier",
-        )
-        .into());
-    }
+    let tier = chosen_tier(args, &scene)?;
     let written = match tier.gpu() {
-        None if args.approximation.is_some() => {
-            return Err(Failure::usage(
-                "--approximation is for the per-pixel tiers (fragment, msaa4); this render is the \
-                 reference tier",
-            )
-            .into());
-        }
-        None => {
-            let default = if args.reference {
-                1
-            } else {
-                scene.render.supersample
-            };
-            let supersample = args.supersample.unwrap_or(default);
-            check_reference_limits(args, &scene)?;
-            render_reference(&scene, supersample, &out, default_out, human)?
-        }
+        None => render_reference_tier(args, &scene, &out, default_out, human)?,
         Some(_) if args.supersample.is_some() => {
             return Err(Failure::usage(format!(
                 "--supersample is for the reference tier; this render is the {tier} tier"
@@ -377,6 +316,102 @@ fn render(args: &Args, render_all: RenderAll) -> Result<Done, Problem> {
         json: vec![json],
         failure: None,
     })
+}
+
+/// The output file (`--out`, else `target/luz/<scene>.png` in the workspace) and whether it is
+/// that default.
+fn out_path(args: &Args, root: &Path, scene_path: &Path) -> (PathBuf, bool) {
+    match &args.out {
+        Some(out) => (out.clone(), false),
+        None => {
+            let stem = scene_path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scene".into());
+            (root.join(DEFAULT_OUT_DIR).join(format!("{stem}.png")), true)
+        }
+    }
+}
+
+/// The output's extension names a format, and a folder given for it exists.
+fn check_out(out: &Path, default_out: bool) -> Result<(), Problem> {
+    OutputKind::from_path(out)?;
+    // A folder that is not there fails now, not after the render.
+    if let Some(dir) = out
+        .parent()
+        .filter(|d| !default_out && !d.as_os_str().is_empty())
+        && !dir.is_dir()
+    {
+        return Err(Failure::usage(format!(
+            "--out {}: the folder {} does not exist",
+            out.display(),
+            dir.display()
+        ))
+        .into());
+    }
+    Ok(())
+}
+
+/// `--backend all` writes one file per backend, not `--out` itself: none of them may be the
+/// scene.
+fn refuse_writing_all_over_the_scene(scene_path: &Path, out: &Path) -> Result<(), Failure> {
+    for backend in Backend::ALL {
+        let written = backend_path(out, backend);
+        if same_file(scene_path, &written) {
+            return Err(Failure::usage(format!(
+                "--out {}: --backend all writes {}, which is the scene file {}; the image \
+                 would replace it. Choose another output file",
+                out.display(),
+                written.display(),
+                scene_path.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The tier to render (`--reference`, else `--tier`, else the scene's), refused with
+/// `--backend` when it is the reference.
+fn chosen_tier(args: &Args, scene: &Scene) -> Result<Tier, Failure> {
+    let tier = match (args.reference, args.tier) {
+        (true, _) => Tier::Reference,
+        (false, Some(t)) => t,
+        (false, None) => scene.render.tier,
+    };
+    if args.backend.is_some() && tier == Tier::Reference {
+        return Err(Failure::usage(
+            "--backend is for the GPU tiers (vertex, fragment, msaa4); this render is the \
+             reference tier",
+        ));
+    }
+    Ok(tier)
+}
+
+/// The reference tier: the options that are for the GPU refused, the scene held to the
+/// reference's limits, and rendered with `--supersample` (else one sample a pixel under
+/// `--reference`, the scene's under `--tier reference`).
+fn render_reference_tier(
+    args: &Args,
+    scene: &Scene,
+    out: &Path,
+    default_out: bool,
+    human: bool,
+) -> Result<Written, Problem> {
+    if args.approximation.is_some() {
+        return Err(Failure::usage(
+            "--approximation is for the per-pixel tiers (fragment, msaa4); this render is the \
+             reference tier",
+        )
+        .into());
+    }
+    let default = if args.reference {
+        1
+    } else {
+        scene.render.supersample
+    };
+    let supersample = args.supersample.unwrap_or(default);
+    check_reference_limits(args, scene)?;
+    render_reference(scene, supersample, out, default_out, human)
 }
 
 /// The human line and the `render` object of a file written.
