@@ -464,39 +464,45 @@ fn the_vendored_naga_is_the_published_one_and_its_patch() {
 /// the root) and the code of each outside its tests (from the first `#[cfg(test)]` on).
 fn modules_of(src: &Path) -> BTreeMap<Vec<String>, String> {
     let mut out = BTreeMap::new();
-    let mut stack = vec![src.to_path_buf()];
+    for path in rust_files(src) {
+        let rel = path.strip_prefix(src).unwrap();
+        let mut parts: Vec<String> = rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        let file = parts.pop().unwrap();
+        let stem = file.trim_end_matches(".rs");
+        if parts.is_empty() && matches!(stem, "lib" | "main") {
+            // the root
+        } else if stem != "mod" {
+            parts.push(stem.to_string());
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let code = text
+            .split("\n#[cfg(test)]")
+            .next()
+            .unwrap_or_default()
+            .lines()
+            .map(|l| l.split("//").next().unwrap_or_default())
+            .collect::<Vec<_>>()
+            .join("\n");
+        out.insert(parts, code);
+    }
+    out
+}
+
+/// The `.rs` files under `dir`, at any depth.
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
     while let Some(dir) = stack.pop() {
         for entry in std::fs::read_dir(&dir).unwrap() {
             let path = entry.unwrap().path();
             if path.is_dir() {
                 stack.push(path);
-                continue;
+            } else if path.extension().and_then(|e| e.to_str()) == Some("rs") {
+                out.push(path);
             }
-            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
-                continue;
-            }
-            let rel = path.strip_prefix(src).unwrap();
-            let mut parts: Vec<String> = rel
-                .components()
-                .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                .collect();
-            let file = parts.pop().unwrap();
-            let stem = file.trim_end_matches(".rs");
-            if parts.is_empty() && matches!(stem, "lib" | "main") {
-                // the root
-            } else if stem != "mod" {
-                parts.push(stem.to_string());
-            }
-            let text = std::fs::read_to_string(&path).unwrap();
-            let code = text
-                .split("\n#[cfg(test)]")
-                .next()
-                .unwrap_or_default()
-                .lines()
-                .map(|l| l.split("//").next().unwrap_or_default())
-                .collect::<Vec<_>>()
-                .join("\n");
-            out.insert(parts, code);
         }
     }
     out
@@ -650,6 +656,7 @@ fn a_cycle(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<S
 /// `render` module and its children import each other through `super::`) nor xtask.
 const LAYERED: &[&str] = &[
     "crates/luz-compare",
+    "crates/luz-probe",
     "crates/luz-io",
     "crates/luz-model",
     "crates/luz-reference",
@@ -723,34 +730,23 @@ const MAX_FUNCTION_LINES: usize = 80;
 /// starting `// Long:` says why it is long, and is not listed.
 fn oversized(src: &Path) -> Vec<String> {
     let mut out = Vec::new();
-    let mut stack = vec![src.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-                continue;
-            }
-            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
-                continue;
-            }
-            let text = std::fs::read_to_string(&path).unwrap();
-            let lines: Vec<&str> = text.lines().collect();
-            let end = lines
-                .iter()
-                .position(|l| l.starts_with("#[cfg(test)]"))
-                .unwrap_or(lines.len());
-            let shown = path.strip_prefix(root()).unwrap_or(&path).display();
-            if end > MAX_FILE_LINES {
-                out.push(format!("{shown}: {end} lines (at most {MAX_FILE_LINES})"));
-            }
-            out.extend(long_functions(&lines[..end]).into_iter().map(|(at, n)| {
-                format!(
-                    "{shown}:{}: a function of {n} lines (at most {MAX_FUNCTION_LINES})",
-                    at + 1
-                )
-            }));
+    for path in rust_files(src) {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let end = lines
+            .iter()
+            .position(|l| l.starts_with("#[cfg(test)]"))
+            .unwrap_or(lines.len());
+        let shown = path.strip_prefix(root()).unwrap_or(&path).display();
+        if end > MAX_FILE_LINES {
+            out.push(format!("{shown}: {end} lines (at most {MAX_FILE_LINES})"));
         }
+        out.extend(long_functions(&lines[..end]).into_iter().map(|(at, n)| {
+            format!(
+                "{shown}:{}: a function of {n} lines (at most {MAX_FUNCTION_LINES})",
+                at + 1
+            )
+        }));
     }
     out.sort();
     out
@@ -799,8 +795,9 @@ fn long_functions(lines: &[&str]) -> Vec<(usize, usize)> {
     out
 }
 
-/// The code held to the size bounds: every crate of ours (not yet xtask).
+/// The code held to the size bounds: every crate of ours.
 const SIZED: &[&str] = &[
+    "crates/luz-probe/src",
     "crates/luz-compare/src",
     "crates/luz-io/src",
     "crates/luz-model/src",
@@ -809,6 +806,7 @@ const SIZED: &[&str] = &[
     "crates/luz-scene/src",
     "crates/luz-shader/src",
     "crates/luz-tradeoff/src",
+    "xtask/src",
 ];
 
 #[test]

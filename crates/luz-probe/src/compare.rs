@@ -4,7 +4,7 @@ use luz_reference::precision::{self as bound, Bounded};
 use luz_render::probe::functions::{FunctionInput, ProbeFunction, ProbeStage};
 
 use crate::expected::range;
-use crate::regions::Region;
+use crate::region::Region;
 use crate::sampling::ulp_distance;
 
 /// What a sample's comparison found.

@@ -19,12 +19,14 @@
 mod compare;
 mod expected;
 mod lights;
+mod region;
 mod regions;
 mod report;
 mod run;
 mod sampling;
 
 pub use compare::{CaseReport, Outcome, Status};
-pub use regions::{Region, regions};
+pub use region::Region;
+pub use regions::regions;
 pub use report::Report;
 pub use run::run;

@@ -8,7 +8,7 @@ use luz_render::probe::functions::{
 };
 use luz_scene::{Fog, ViewDirectionalLight, ViewLight, ViewLights, ViewPointLight, ViewSpotLight};
 
-use crate::regions::{Draw, Region, at_angle, material_and_surface, scaled_normal};
+use crate::region::{Draw, Region, at_angle, material_and_surface, scaled_normal};
 use crate::sampling::{Rng, d3, f3};
 
 /// Coordinates of 10⁶, where Pl − P cancels.

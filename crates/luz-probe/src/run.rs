@@ -6,7 +6,8 @@ use luz_render::{Gpu, RenderError};
 use crate::compare::{CaseReport, compare};
 use crate::expected::expected;
 use crate::lights::all_kinds;
-use crate::regions::{Region, regions};
+use crate::region::Region;
+use crate::regions::regions;
 use crate::sampling::Rng;
 
 /// The samples of every region, drawn from `seed` (each region its own stream).
