@@ -1,76 +1,41 @@
 //! `cargo xtask validate` on OpenGL GLSL (`#version 330 core`, loose uniforms): the fixtures
 //! under `tests/fixtures/opengl/`, each checked by glslangValidator (its OpenGL rules, and its
 //! relaxed Vulkan rules to SPIR-V) and naga. glslangValidator runs on this path whatever
-//! `--external` says: it is the front end. Each fixture is a single permutation (two glslang
-//! runs; `type-error` two permutations), the valid one a small matrix.
+//! `--external` says: it is the front end. Each fixture says what it must report in its
+//! `expect.toml`; each is a single permutation (two glslang runs; `type-error` two
+//! permutations), the valid one a small matrix.
 
 mod common;
 
 use std::path::Path;
 use std::process::Output;
 
-use common::{assert_one_diagnostic, json_lines, xtask};
+use common::expect::External;
+use common::{assert_reported, fixture, fixtures, json_lines, validate_fixture, xtask};
 use serde_json::Value;
 
-/// (fixture folder, diagnostic code, file the finding is in, line, column)
-const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
-    // An error in an included file, below the `#define FOG 1` luz writes (FOG spans the
-    // matrix; only the `fog` permutation includes the error): at its own line.
-    ("type-error", "opengl-glsl", "type-error/fog.glsl", 11, 13),
-    // On the line that uses the light define the file fixes.
-    ("undeclared", "opengl-glsl", "undeclared/point.frag", 16, 71),
-    // Valid OpenGL GLSL that the path cannot carry: shown at the `#version` line.
-    (
-        "sampler-struct",
-        "opengl-path",
-        "sampler-struct/textured.frag",
-        1,
-        1,
-    ),
-    ("version-120", "opengl-path", "version-120/old.frag", 1, 1),
-    // GLSL ES 1.00 has no SPIR-V path: one finding at `#version`, no follow-on at `varying`.
-    ("version-100", "opengl-path", "version-100/s.frag", 1, 1),
-    // A plain `uniform sampler2D`: glslang's combined image sampler, said as such.
-    ("sampler2d", "opengl-path", "sampler2d/s.frag", 1, 1),
-    // A location on some inputs only: the clash, with what to do.
-    (
-        "partial-locations",
-        "opengl-path",
-        "partial-locations/m.vert",
-        1,
-        1,
-    ),
-    // No `main`: an error in the shader, not of the path.
-    ("no-main", "opengl-glsl", "no-main/nomain.frag", 1, 1),
-    // `nope` is undeclared; the caret is on it, not inside the `nope2` before it.
-    ("substring", "opengl-glsl", "substring/m.frag", 5, 37),
-];
-
+/// Each fixture of `tests/fixtures/opengl/` reports what its `expect.toml` says, and a failing
+/// one's human report matches its snapshot.
 #[test]
-fn each_opengl_fixture_exits_1_at_its_line_and_its_human_report_matches_its_snapshot() {
+fn each_opengl_fixture_reports_what_its_expect_toml_says_and_matches_its_snapshot() {
     let snapshot_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/opengl");
     let mut names = Vec::new();
-    for &(dir, code, file, line, column) in FIXTURES {
-        let path = format!("tests/fixtures/opengl/{dir}");
-        let args = ["validate", "--shaders", &path, "--external", "off"];
-        let out = xtask(&[&args[..], &["--format", "json"]].concat());
-        let lines = assert_one_diagnostic(
-            &out,
-            "tests/fixtures/opengl",
-            (dir, code, file, line, column),
-        );
-        assert_eq!(lines.last().unwrap()["exit_code"], 1, "{dir}");
-
-        let human = xtask(&args);
-        assert_eq!(human.status.code(), Some(1), "{dir}");
+    for f in fixtures("opengl") {
+        let out = validate_fixture(&f, &["--format", "json"]);
+        assert_reported(&out, &f);
+        if f.error.is_none() {
+            continue;
+        }
+        let human = validate_fixture(&f, &[]);
+        assert_eq!(human.status.code(), Some(1), "{}", f.name);
         insta::with_settings!({
             snapshot_path => snapshot_dir.clone(),
             prepend_module_to_snapshot => false,
             omit_expression => true,
         }, {
-            insta::assert_snapshot!(dir, String::from_utf8_lossy(&human.stdout));
+            insta::assert_snapshot!(f.name.as_str(), String::from_utf8_lossy(&human.stdout));
         });
-        names.push(format!("{dir}.snap"));
+        names.push(format!("{}.snap", f.name));
     }
     for entry in std::fs::read_dir(&snapshot_dir).unwrap() {
         let file = entry.unwrap().file_name().to_string_lossy().into_owned();
@@ -261,23 +226,13 @@ fn a_glslang_that_crashes_or_hangs_is_a_tool_failure_not_an_error_in_the_shader(
 
 #[test]
 fn a_glsl_450_core_shader_with_loose_uniforms_is_told_to_take_an_opengl_version() {
-    let out = xtask(&[
-        "validate",
-        "--shaders",
-        "tests/fixtures/opengl/core-450",
-        "--external",
-        "require",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    let lines = json_lines(&out);
+    // Its `expect.toml`: `glsl` at the loose uniform, with the Khronos tools (`require`).
+    let f = fixture("opengl", "core-450");
+    assert_eq!(f.external, External::Require);
+    let out = validate_fixture(&f, &["--format", "json"]);
+    let lines = assert_reported(&out, &f);
     let d = lines.iter().find(|v| v["kind"] == "diagnostic").unwrap();
     assert_eq!(d["code"], "glsl", "{d}");
-    assert_eq!(
-        (d["line"].as_u64(), d["column"].as_u64()),
-        (Some(3), Some(14))
-    );
     let notes = d["notes"].to_string();
     assert!(notes.contains("`#version 430 core` or below"), "{notes}");
 }

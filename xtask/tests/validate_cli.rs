@@ -1,96 +1,27 @@
-//! `cargo xtask validate` as a user runs it: exit codes, the reported positions of the failing
-//! fixtures under `tests/fixtures/shaders/`, and the three output formats.
+//! `cargo xtask validate` as a user runs it: exit codes, what each fixture under
+//! `tests/fixtures/shaders/` must report (its `expect.toml`: code, file, line, column), and the
+//! three output formats.
 
 mod common;
 
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::{assert_one_diagnostic, json_lines, root, xtask};
+use common::expect::{External, Fixture};
+use common::{assert_reported, fixture, fixtures, json_lines, root, validate_fixture, xtask};
 
 use serde_json::Value;
 
-/// (fixture folder, diagnostic code, file the error is in, line, column)
-const FIXTURES: &[(&str, &str, &str, u32, u32)] = &[
-    ("syntax-error", "glsl", "syntax-error/syntax.frag", 6, 5),
-    ("practica-fog", "glsl", "practica-fog/fog.frag", 19, 33),
-    (
-        "undefined-function",
-        "glsl",
-        "undefined-function/call.frag",
-        7,
-        22,
-    ),
-    (
-        "type-mismatch",
-        "validate",
-        "type-mismatch/mismatch.frag",
-        7,
-        15,
-    ),
-    (
-        "include-cycle",
-        "include-cycle",
-        "include-cycle/b.glsl",
-        2,
-        10,
-    ),
-    ("not-utf8", "not-utf8", "not-utf8/latin1.frag", 2, 6),
-    ("empty-file", "empty-file", "empty-file/empty.frag", 1, 1),
-    (
-        "include-outside-root/shaders",
-        "include",
-        "include-outside-root/shaders/main.frag",
-        2,
-        10,
-    ),
-    // Issue 9: a NUL byte, old Mac line ends, a missing `main` and a trailing carriage return.
-    ("nul-byte", "bad-character", "nul-byte/nul.frag", 4, 27),
-    ("cr-only", "glsl", "cr-only/cr.frag", 5, 29),
-    ("no-main", "glsl", "no-main/nomain.frag", 1, 1),
-    ("trailing-cr", "glsl", "trailing-cr/trailing.frag", 4, 29),
-    // A `#pragma luz` luz cannot read; an error in an f16 shader (glslang is its front end).
-    ("bad-pragma", "pragma", "bad-pragma/pragma.frag", 3, 1),
-    ("f16-error", "glslang", "f16-error/half.frag", 7, 33),
-    // A layout naga's WGSL writer cannot keep: WGSL is the target that cannot express it, shown
-    // at the block (it was `wgsl-revalidate`, an invalid shader, at a line of the emitted WGSL).
-    (
-        "ubo-float-array",
-        "target-unsupported",
-        "ubo-float-array/ubo.frag",
-        6,
-        38,
-    ),
-];
-
-/// `validate` on the fixture folder `dir` without the Khronos tools, as JSON lines, with `extra`.
-fn validate_fixture(dir: &str, extra: &[&str]) -> Output {
-    let path = format!("tests/fixtures/shaders/{dir}");
-    let args = [
-        "validate",
-        "--shaders",
-        &path,
-        "--external",
-        "off",
-        "--format",
-        "json",
-    ];
-    xtask(&[&args[..], extra].concat())
+/// The fixtures of `tests/fixtures/shaders/`, each with its `expect.toml`.
+fn shader_fixtures() -> Vec<Fixture> {
+    fixtures("shaders")
 }
 
 #[test]
-fn each_failing_fixture_exits_1_at_its_exact_line_and_column() {
-    for &(dir, code, file, line, column) in FIXTURES {
-        let out = validate_fixture(dir, &[]);
-        let lines = assert_one_diagnostic(
-            &out,
-            "tests/fixtures/shaders",
-            (dir, code, file, line, column),
-        );
-        let summary = lines.last().unwrap();
-        assert_eq!(summary["kind"], "summary");
-        assert_eq!(summary["exit_code"], 1);
-        assert_eq!(summary["invalid"], 1);
+fn each_fixture_reports_what_its_expect_toml_says() {
+    for f in shader_fixtures() {
+        let out = validate_fixture(&f, &["--format", "json"]);
+        assert_reported(&out, &f);
     }
 }
 
@@ -103,23 +34,13 @@ fn glslang_catches_what_naga_lets_through_at_the_original_line() {
         Some(0),
         "naga accepts the reserved word"
     );
-    // CI installs glslang-tools and spirv-tools: `require` makes their absence a failure.
-    let out = xtask(&[
-        "validate",
-        "--shaders",
-        path,
-        "--external",
-        "require",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let lines = json_lines(&out);
+    // CI installs glslang-tools and spirv-tools: its `expect.toml` says `external = "require"`,
+    // which makes their absence a failure.
+    let f = fixture("shaders", "reserved-word");
+    assert_eq!(f.shown, path);
+    assert_eq!(f.external, External::Require);
+    let out = validate_fixture(&f, &["--format", "json"]);
+    let lines = assert_reported(&out, &f);
     let d = lines
         .iter()
         .find(|v| v["kind"] == "diagnostic")
@@ -128,14 +49,6 @@ fn glslang_catches_what_naga_lets_through_at_the_original_line() {
     assert!(
         d["message"].as_str().unwrap().contains("Reserved word"),
         "{d}"
-    );
-    assert_eq!(
-        d["file"],
-        "tests/fixtures/shaders/reserved-word/reserved.frag"
-    );
-    assert_eq!(
-        (d["line"].as_u64(), d["column"].as_u64()),
-        (Some(5), Some(11))
     );
 }
 
@@ -157,15 +70,22 @@ fn the_practicals_fog_names_the_field_that_does_not_exist() {
     );
 }
 
+/// The name of a fixture's snapshot: the folder validated, under `tests/fixtures/shaders/`,
+/// with `-` for `/`.
+fn snapshot_name(f: &Fixture) -> String {
+    let dir = f.shown.strip_prefix("tests/fixtures/shaders/").unwrap();
+    dir.replace('/', "-")
+}
+
+/// Every failing fixture's human report, as its `expect.toml` says to run it.
 #[test]
 fn human_diagnostics_match_their_reviewed_snapshots() {
     let snapshot_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/diagnostics");
     let mut names = Vec::new();
-    for &(dir, ..) in FIXTURES {
-        let path = format!("tests/fixtures/shaders/{dir}");
-        let out = xtask(&["validate", "--shaders", &path, "--external", "off"]);
-        assert_eq!(out.status.code(), Some(1));
-        let name = dir.replace('/', "-");
+    for f in shader_fixtures().iter().filter(|f| f.error.is_some()) {
+        let out = validate_fixture(f, &[]);
+        assert_eq!(out.status.code(), Some(1), "{}", f.shown);
+        let name = snapshot_name(f);
         insta::with_settings!({
             snapshot_path => snapshot_dir.clone(),
             prepend_module_to_snapshot => false,
@@ -770,22 +690,13 @@ fn sarif_of_the_failing_fixtures_passes_the_sarif_multitool() {
     let refused = multitool_errors(&tool, dir.path(), "no-location", no_location);
     assert!(refused.iter().any(|e| e.contains("\"GH")), "{refused:?}");
     let mut errors = Vec::new();
-    for &(fixture, ..) in FIXTURES {
-        let path = format!("tests/fixtures/shaders/{fixture}");
-        let out = xtask(&[
-            "validate",
-            "--shaders",
-            &path,
-            "--external",
-            "off",
-            "--format",
-            "sarif",
-        ]);
-        assert_eq!(out.status.code(), Some(1), "{fixture}");
+    for f in shader_fixtures().iter().filter(|f| f.error.is_some()) {
+        let out = validate_fixture(f, &["--format", "sarif"]);
+        assert_eq!(out.status.code(), Some(1), "{}", f.shown);
         errors.extend(multitool_errors(
             &tool,
             dir.path(),
-            &fixture.replace('/', "-"),
+            &snapshot_name(f),
             &out.stdout,
         ));
     }
@@ -944,12 +855,16 @@ fn a_file_narrows_its_targets_with_a_pragma() {
 /// (onto a comment line). It is shown at the line that chose the path, `#version` here.
 #[test]
 fn a_validation_error_on_the_glslang_path_is_shown_at_the_line_that_chose_it() {
-    let out = validate_fixture("glslang-span", &["--targets", "wgsl"]);
-    let lines = assert_one_diagnostic(
-        &out,
-        "tests/fixtures/shaders",
-        ("glslang-span", "validate", "glslang-span/d.frag", 1, 1),
+    let f = fixture("shaders", "glslang-span");
+    let error = f.error.as_ref().unwrap();
+    assert_eq!(
+        (error.code.as_str(), error.line, error.column),
+        ("validate", 1, 1),
+        "at the #version line"
     );
+    assert_eq!(f.targets.as_deref(), Some("wgsl"));
+    let out = validate_fixture(&f, &["--format", "json"]);
+    let lines = assert_reported(&out, &f);
     let d = lines.iter().find(|v| v["kind"] == "diagnostic").unwrap();
     let notes = d["notes"].to_string();
     assert!(notes.contains("shown at the #version line"), "{d}");

@@ -31,31 +31,81 @@ pub fn json_lines(out: &Output) -> Vec<Value> {
         .collect()
 }
 
-/// Asserts that a `validate --format json` run on the fixture folder `dir` (under `fixtures`,
-/// the repository's fixture folder of its kind) exited 1 with exactly one diagnostic, of `code`,
-/// at `file`:`line`:`column`; returns the run's JSON lines.
+/// The fixture expectations shared with luz-shader's in-process tests.
 #[allow(dead_code)] // only the fixture tests
-pub fn assert_one_diagnostic(
-    out: &Output,
-    fixtures: &str,
-    (dir, code, file, line, column): (&str, &str, &str, u32, u32),
-) -> Vec<Value> {
+#[path = "../../../tests/fixtures/expect.rs"]
+pub mod expect;
+
+use expect::Fixture;
+
+/// The fixtures of `tests/fixtures/<kind>/`, each with its `expect.toml`.
+#[allow(dead_code)] // only the fixture tests
+pub fn fixtures(kind: &str) -> Vec<Fixture> {
+    expect::fixtures(&root(), kind)
+}
+
+/// The fixture `name` of `tests/fixtures/<kind>/`.
+#[allow(dead_code)] // only the fixture tests
+pub fn fixture(kind: &str, name: &str) -> Fixture {
+    fixtures(kind)
+        .into_iter()
+        .find(|f| f.name == name)
+        .unwrap_or_else(|| panic!("no fixture tests/fixtures/{kind}/{name}"))
+}
+
+/// `validate` on `fixture` as its `expect.toml` says (`--external`, `--targets`,
+/// `--max-lights`), with `extra`.
+#[allow(dead_code)] // only the fixture tests
+pub fn validate_fixture(fixture: &Fixture, extra: &[&str]) -> Output {
+    let max_lights = fixture.max_lights.map(|n| n.to_string());
+    let mut args = vec![
+        "validate",
+        "--shaders",
+        &fixture.shown,
+        "--external",
+        fixture.external.arg(),
+    ];
+    if let Some(targets) = &fixture.targets {
+        args.extend(["--targets", targets]);
+    }
+    if let Some(n) = &max_lights {
+        args.extend(["--max-lights", n]);
+    }
+    xtask(&[&args[..], extra].concat())
+}
+
+/// Asserts that a `validate --format json` run of `fixture` ([`validate_fixture`]) reported
+/// what its `expect.toml` says: the exit code; for a failing one, its number of diagnostics,
+/// each of its code at its file, line and column, and as many permutations invalid; for a valid
+/// one, no diagnostic and no permutation invalid. Returns the run's JSON lines.
+#[allow(dead_code)] // only the fixture tests
+pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
+    let name = &fixture.shown;
     assert_eq!(
         out.status.code(),
-        Some(1),
-        "{dir}: {}",
+        Some(fixture.exit()),
+        "{name}: {}{}",
+        String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
     let lines = json_lines(out);
     let diagnostics: Vec<&Value> = lines.iter().filter(|v| v["kind"] == "diagnostic").collect();
-    assert_eq!(diagnostics.len(), 1, "{dir}: {lines:?}");
-    let d = diagnostics[0];
-    assert_eq!(d["code"], code, "{dir}");
-    assert_eq!(d["file"], format!("{fixtures}/{file}"), "{dir}");
-    assert_eq!(
-        (d["line"].as_u64(), d["column"].as_u64()),
-        (Some(line.into()), Some(column.into())),
-        "{dir}"
-    );
+    let count = fixture.error.as_ref().map_or(0, |e| e.count);
+    assert_eq!(diagnostics.len(), count, "{name}: {lines:?}");
+    if let Some(e) = &fixture.error {
+        for d in diagnostics {
+            assert_eq!(d["code"], e.code.as_str(), "{name}: {d}");
+            assert_eq!(d["file"], e.file.as_str(), "{name}: {d}");
+            assert_eq!(
+                (d["line"].as_u64(), d["column"].as_u64()),
+                (Some(e.line.into()), Some(e.column.into())),
+                "{name}: {d}"
+            );
+        }
+    }
+    let summary = lines.last().unwrap();
+    assert_eq!(summary["kind"], "summary", "{name}");
+    assert_eq!(summary["exit_code"], fixture.exit(), "{name}: {summary}");
+    assert_eq!(summary["invalid"], count, "{name}: {summary}");
     lines
 }
