@@ -46,7 +46,8 @@ impl ExternalTools {
         }
         let tools = ExternalTools {
             spirv_val: find_on_path("spirv-val"),
-            glslang: find_on_path("glslangValidator"),
+            // The one lookup of glslangValidator, which the glslang front ends share.
+            glslang: crate::tool::glslang::glslang().ok().map(Path::to_path_buf),
         };
         if mode == ExternalMode::Require {
             let mut missing = Vec::new();
