@@ -12,7 +12,7 @@ use luz_render::{Backend, GpuTier, OutputKind, RenderError, Tier};
 use luz_scene::Scene;
 use serde_json::{Value, json};
 
-use crate::format::Format;
+use crate::output::Format;
 use crate::render::{
     self, Args, BackendChoice, Done, Problem, backend_path, render_gpu, shown, summary,
 };

@@ -5,7 +5,7 @@
 
 mod backends;
 mod ci;
-mod format;
+mod output;
 mod probe;
 mod progress;
 mod render;

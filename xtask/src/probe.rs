@@ -10,7 +10,7 @@ use luz_probe::Report;
 use luz_render::Gpu;
 
 use crate::Failure;
-use crate::format::{self, Format};
+use crate::output::{self, Format};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -19,7 +19,7 @@ pub struct Args {
     pub samples: u32,
     /// Output format: a table for a person (and the worst input of every case that fails), or
     /// one JSON object per case a line, then a summary object.
-    #[arg(long, default_value_t = Format::Human, value_parser = format::human_or_json())]
+    #[arg(long, default_value_t = Format::Human, value_parser = output::human_or_json())]
     pub format: Format,
     /// The adapter whose name contains NAME (default: WGPU_ADAPTER_NAME, else the first).
     #[arg(long, value_name = "NAME")]

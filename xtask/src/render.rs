@@ -14,7 +14,7 @@ use luz_render::{
 use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
 
-use crate::format::{self, Format};
+use crate::output::{self, Format};
 use crate::{Failure, error_json, progress, workspace_root};
 
 /// `--tier`'s parser: a tier's name, or the list of names.
@@ -96,7 +96,7 @@ pub struct Args {
     pub supersample: Option<u32>,
     /// The output: human text (errors drawn with their source line on stderr), or JSON objects
     /// on stdout, one a line: a `render` object, or the errors (see docs/render.md).
-    #[arg(long, default_value_t = Format::Human, value_parser = format::human_or_json())]
+    #[arg(long, default_value_t = Format::Human, value_parser = output::human_or_json())]
     pub format: Format,
 }
 

@@ -14,7 +14,7 @@ use luz_shader::{
     SarifPaths, ShaderSet, Targets, check_streaming, plan_entries,
 };
 
-use crate::format::Format;
+use crate::output::Format;
 use crate::{Failure, error_json, progress, workspace_root};
 
 /// The widest matrix `--max-lights` allows: (N + 1)³ × 2 permutations, 9826 at 16.

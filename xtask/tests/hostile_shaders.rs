@@ -279,7 +279,7 @@ fn a_macro_bomb_is_refused_at_the_line_that_expands_it() {
 #[test]
 fn a_large_file_without_macros_is_read_and_an_error_far_down_is_placed() {
     // 1,100,000 `;` are more tokens than the macro bound, and no macro adds any: the bound was
-    // counting every token, and refused this as a macro bomb (hostile review 5, section 4).
+    // counting every token, and refused this as a macro bomb.
     let semis = format!(
         "{HEAD}void main() {{ fragColor = vec4(1.0); {} }}\n",
         ";".repeat(1_100_000)
@@ -723,7 +723,7 @@ fn a_point_size_is_what_wgsl_cannot_express_and_spirv_still_checks_it() {
     let (code, places, d) = diagnose("s.vert", text, &["--external", "require"]);
     assert_eq!(code, Some(1));
     assert_eq!(places.len(), 1, "{d:?}");
-    // At the built-in WGSL lacks, where the shader writes it (session 5's hostile review: it
+    // At the built-in WGSL lacks, where the shader writes it (it
     // had no place).
     assert_eq!(places[0], ("target-unsupported".into(), 3, 5), "{d:?}");
     assert!(
@@ -748,7 +748,7 @@ fn literals_naga_or_glslang_refuse_are_placed_at_the_literal() {
     let (code, places, d) = diagnose("s.frag", &text, &["--external", "off"]);
     assert_eq!(code, Some(1));
     // One error: naga's follow-on "Unknown variable: ul" (its parser reading the suffix as a
-    // name) is dropped (session 5's hostile review).
+    // name) is dropped.
     assert_eq!(places, [("glsl".into(), 4, 14)], "{d:?}");
     let text = format!(
         "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
@@ -915,7 +915,7 @@ fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
     assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
 }
 
-/// Hostile review, session 5: a std140 storage buffer's `float` array (stride 16) came out of
+/// A std140 storage buffer's `float` array (stride 16) came out of
 /// naga's WGSL writer with stride 4, which WGSL's storage rules allow, so `validate` said "all
 /// valid" of WGSL that reads other bytes than the shader. The layouts are compared across the
 /// round trip: every buffer whose layout changed is named, at its declaration, and the other
@@ -957,7 +957,7 @@ fn a_layout_the_wgsl_changes_is_named_for_every_buffer_even_where_wgsl_allows_it
     );
 }
 
-/// Hostile review, session 5: a 127-arm `else if` chain (3 KB) failed the default run as
+/// A 127-arm `else if` chain (3 KB) failed the default run as
 /// `wgsl-reparse`, placed in the emitted WGSL; and a chain of 20,000 `?:` (418 KB) took 43 s
 /// and 11 GB, as naga's text writers indent each nested level (n²/2 for n arms) and its SPIR-V
 /// front end walks the enclosing blocks. WGSL's limit of 127 nested braces is what WGSL cannot
@@ -1030,7 +1030,7 @@ fn long_conditional_chains_are_what_the_text_targets_cannot_take_not_an_exhauste
     assert_eq!(places[0].0, "read-back-skipped");
 }
 
-/// Hostile review, session 5: naga's std140 layouter does not round a struct member up to 16
+/// naga's std140 layouter does not round a struct member up to 16
 /// (`struct S { float a; }` then `float b` in a std140 buffer: naga's SPIR-V put `b` at 4,
 /// glslangValidator's at 16), and it lays a push-constant block out by std140 where Vulkan
 /// GLSL's default is std430. Each module alone is valid, so spirv-val said nothing and
@@ -1078,7 +1078,7 @@ fn a_buffer_naga_lays_out_otherwise_than_glslang_is_a_layout_mismatch_at_its_blo
     assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
 }
 
-/// Session 5's hostile review: the summary of a run whose permutation naga rejected said the
+/// The summary of a run whose permutation naga rejected said the
 /// Khronos tools ran "on the 0 naga accepted", while the diagnostic's note gave their opinion
 /// of it. The summary says they were asked.
 #[test]
@@ -1104,7 +1104,7 @@ fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
     );
 }
 
-/// Session 5's hostile review: a million empty `{}` (2 MB, which glslangValidator takes in
+/// A million empty `{}` (2 MB, which glslangValidator takes in
 /// 0.4 s and 43 MB) took 4.2 s and 1.07 GB, naga's SPIR-V writer and reader holding several
 /// hundred bytes a block. Past 100,000 braces a shader is refused with `limit` at the brace,
 /// before naga reads it, and past 100,000 blocks (`if`s without braces counted) at `main`,
@@ -1149,7 +1149,7 @@ fn a_shader_past_the_block_bound_is_refused_before_naga_writes_it() {
     assert_eq!((code, places), (Some(0), vec![]), "{d:?}");
 }
 
-/// Session 6's hostile review: a diagnostic without a span of naga's was shown at `#version`
+/// A diagnostic without a span of naga's was shown at `#version`
 /// (1:1) when `main` was on the line after `void`; it is shown at `main`.
 #[test]
 fn a_place_less_diagnostic_finds_main_on_a_line_of_its_own() {

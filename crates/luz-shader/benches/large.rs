@@ -1,5 +1,5 @@
 //! Large inputs (issue 9): a sum of 100,000 terms, 5,000 small functions and 4,000,000 newlines
-//! inside one expression (hostile review 5, section 7: luz's own scans), through luz-shader
+//! inside one expression, through luz-shader
 //! (`check_one`, what `validate` runs per permutation; no external tools), against
 //! `glslangValidator -V` on the same file, measured in the same run so that the ratio is
 //! meaningful on a noisy machine. Before the timings, each input's time is printed stage by

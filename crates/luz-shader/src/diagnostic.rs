@@ -455,7 +455,7 @@ mod shown_tests {
         assert_eq!(shown.unmap(shown.map(last)), last);
         assert_eq!(shown.map(0), 0);
         // The window is around the first anchor given (the primary location), not the
-        // leftmost (session 6's hostile review: a label before it moved the window away).
+        // leftmost (a label before it moved the window away).
         let y = text.rfind('b').unwrap();
         let shown = Shown::of(&text, &[y, x]);
         assert_eq!(shown.unmap(shown.map(y)), y);

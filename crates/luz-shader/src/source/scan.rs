@@ -616,7 +616,7 @@ mod tests {
         assert_eq!(excess(&lines, 2, 4), None);
         assert_eq!(excess(&lines, 1, 4), Some((Excess::Nesting, (1, 11))));
         assert_eq!(excess(&lines, 2, 3), Some((Excess::Operands, (1, 16))));
-        // What `#if 0` drops is not counted (session 6's hostile review: braces and brackets
+        // What `#if 0` drops is not counted (braces and brackets
         // in it were); a nested `#if` inside does not end the region, its `#else` does.
         let dropped =
             code_text("#if 0\n((((\n#ifdef X\n#endif\n((((\n#else\n(a);\n#endif\n((b));\n");
@@ -644,7 +644,7 @@ mod tests {
     #[test]
     fn only_what_macros_add_counts_so_a_large_file_without_macros_is_no_bomb() {
         // 300,000 statements (3 MB, 1.8 million tokens) and 2,000,000 `;`: no macro, so
-        // nothing is added however many tokens there are (hostile review 5, section 4).
+        // nothing is added however many tokens there are.
         let statements = "x += 1.0;\n".repeat(300_000);
         assert_eq!(macro_bomb(&code_text(&statements), 1 << 20), None);
         let semicolons = format!("void main() {{{}}}\n", ";".repeat(2_000_000));
