@@ -13,7 +13,8 @@ use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::SPIRV_TARGET_ENV;
 use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, or_whole, without_line_directives,
+    STRICT_VULKAN_ARGS, compile_to_spirv, errors as glslang_errors, or_whole,
+    without_line_directives,
 };
 use crate::tool::process::{find_on_path, run_with_input};
 use crate::tool::spirv_val;
@@ -192,13 +193,8 @@ fn khronos_opinion(
     // glslang's SPIR-V goes to a scratch folder of luz_io's (compile_to_spirv): removed when
     // done, and when a signal stops the run.
     let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(
-        glslang,
-        &["-V", "--target-env", SPIRV_TARGET_ENV],
-        stage,
-        &input,
-    )
-    .map_err(|e| cannot_run(glslang, &e))?;
+    let compiled = compile_to_spirv(glslang, STRICT_VULKAN_ARGS, stage, &input)
+        .map_err(|e| cannot_run(glslang, &e))?;
     if !compiled.ok {
         return Ok(SecondOpinion::GlslangRejects);
     }
@@ -286,15 +282,8 @@ fn run_glslang(
 ) -> Vec<Diagnostic> {
     let mut command = Command::new(tool);
     command
-        .args([
-            "-V",
-            "--target-env",
-            SPIRV_TARGET_ENV,
-            "--stdin",
-            "-S",
-            stage.extension(),
-            "-o",
-        ])
+        .args(STRICT_VULKAN_ARGS)
+        .args(["--stdin", "-S", stage.extension(), "-o"])
         .arg(out);
     let input = without_line_directives(&expanded.text);
     let (ok, text) = match run_with_input(command, input.as_bytes()) {

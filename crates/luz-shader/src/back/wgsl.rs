@@ -7,7 +7,7 @@ use naga::valid::{Capabilities, ModuleInfo};
 
 use crate::back::cannot_express;
 use crate::code::Code;
-use crate::diagnostic::{Diagnostic, error_chain, locate_in};
+use crate::diagnostic::{Diagnostic, error_chain, error_with_cause, locate_in};
 use crate::failure::Failure;
 use crate::limits::WGSL_MAX_BRACE_NESTING;
 use crate::nesting::Nesting;
@@ -108,10 +108,7 @@ pub fn read_back_wgsl(
                 )]);
             }
             // The cause, not only naga's outermost "Global variable [2] 'u' is invalid".
-            let mut message = e.as_inner().to_string();
-            if let Some(cause) = error_chain(e.as_inner()).pop() {
-                message = format!("{message}: {cause}");
-            }
+            let message = error_with_cause(e.as_inner());
             let mut d = Diagnostic::error(
                 Code::WgslRevalidate,
                 format!("the emitted WGSL does not validate: {message}"),

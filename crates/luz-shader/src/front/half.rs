@@ -9,14 +9,14 @@
 use std::ops::Range;
 
 use crate::code::Code;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
 use crate::front::glslang::read_glslang_spirv;
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
-use crate::target::SPIRV_TARGET_ENV;
 use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, glslang, or_whole, without_line_directives,
+    STRICT_VULKAN_ARGS, compile_to_spirv, errors as glslang_errors, glslang, or_whole,
+    without_line_directives,
 };
 
 /// The extensions that give Vulkan GLSL f16 arithmetic (`float16_t`, `f16vec3`, their built-in
@@ -52,6 +52,11 @@ pub fn f16_extension(text: &str) -> Option<Range<usize>> {
     None
 }
 
+/// The f16 `#extension` line of `expanded`, where a finding about the path is shown.
+pub fn extension_line(set: &ShaderSet, expanded: &Expanded) -> Location {
+    expanded.locate(set, f16_extension(&expanded.text).unwrap_or(0..0))
+}
+
 /// The front end of the f16 path: glslangValidator -V (its strict Vulkan rules) on the expanded
 /// source, then naga's SPIR-V front end on its SPIR-V. glslang's errors are errors in the
 /// shader (`glslang`, at their original lines); what naga cannot read is `f16-path`, at the
@@ -61,10 +66,7 @@ pub fn half_front_end(
     stage: Stage,
     expanded: &Expanded,
 ) -> Result<naga::Module, Failure> {
-    let at_extension = || {
-        let range = f16_extension(&expanded.text).unwrap_or(0..0);
-        expanded.locate(set, range)
-    };
+    let at_extension = || extension_line(set, expanded);
     let limitation = |message: String| {
         Diagnostic::error(Code::F16Path, message)
             .at(at_extension())
@@ -75,13 +77,7 @@ pub fn half_front_end(
     let tool = glslang()
         .map_err(|e| Failure::many(vec![Diagnostic::error(Code::F16Path, e).at(at_extension())]))?;
     let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(
-        tool,
-        &["-V", "--target-env", SPIRV_TARGET_ENV],
-        stage,
-        &input,
-    )
-    .map_err(|e| {
+    let compiled = compile_to_spirv(tool, STRICT_VULKAN_ARGS, stage, &input).map_err(|e| {
         Failure::many(vec![
             Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
                 .at(at_extension()),

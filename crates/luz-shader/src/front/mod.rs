@@ -118,8 +118,7 @@ impl FrontEnd for Half {
         half::half_front_end(set, stage, e)
     }
     fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
-        let range = half::f16_extension(&e.text).unwrap_or(0..0);
-        Some((e.locate(set, range), "f16 #extension"))
+        Some((half::extension_line(set, e), "f16 #extension"))
     }
     fn through_glslang(&self) -> bool {
         true
