@@ -10,8 +10,8 @@ use luz_shader::report::json::permutation_json;
 use luz_shader::report::sarif;
 use luz_shader::snapshot::{self, SNAPSHOT_DIR, SNAPSHOT_PERMUTATIONS};
 use luz_shader::{
-    DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Outcome, Planned, Report,
-    SarifPaths, ShaderSet, Targets, check_streaming, plan_entries,
+    DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Outcome, Output, Planned, Report,
+    SarifPaths, ShaderSet, Target, Targets, check_streaming, plan_entries,
 };
 
 use crate::output::Format;
@@ -131,7 +131,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     report.external = tools
         .names()
         .into_iter()
-        .filter(|&tool| tool != "spirv-val" || args.targets.spirv)
+        .filter(|&tool| tool != "spirv-val" || args.targets.contains(Target::Spirv))
         .collect();
     report.other.extend(set.problems().iter().cloned());
     report.add_sources(&set);
@@ -399,18 +399,15 @@ fn emit(dir: &Path, o: &Outcome) -> Result<(), String> {
     if let Some(e) = &o.expanded {
         write(file("glsl"), e.text.as_bytes())?;
     }
-    // The WGSL of the compiled permutation, or the one whose read-back failed: the file its
-    // diagnostic points into.
-    let wgsl = o.compiled.as_ref().and_then(|c| c.wgsl.as_deref());
-    if let Some(wgsl) = wgsl.or_else(|| o.sources.emitted_wgsl()) {
-        write(file("wgsl"), wgsl.as_bytes())?;
-    }
-    if let Some(spirv) = o.compiled.as_ref().and_then(|c| c.spirv.as_ref()) {
-        let bytes: Vec<u8> = spirv.iter().flat_map(|w| w.to_le_bytes()).collect();
-        write(file("spv"), &bytes)?;
-    }
-    if let Some(glsl) = o.compiled.as_ref().and_then(|c| c.glsl.as_ref()) {
-        write(file("es.glsl"), glsl.as_bytes())?;
+    for target in Target::ALL {
+        // A failed read-back's output is the file its diagnostic points into.
+        let written = o.compiled.as_ref().and_then(|c| c.output(target));
+        let bytes = match written.or_else(|| o.sources.emitted(target).map(Output::Text)) {
+            Some(Output::Text(text)) => text.as_bytes().to_vec(),
+            Some(Output::Words(words)) => words.iter().flat_map(|w| w.to_le_bytes()).collect(),
+            None => continue,
+        };
+        write(file(target.emit_extension()), &bytes)?;
     }
     Ok(())
 }

@@ -18,7 +18,7 @@ use luz_shader::back::spirv::spirv_options;
 use luz_shader::front::spirv::spirv_in_options;
 use luz_shader::target::{SPIRV_CAPABILITIES, WGSL_CAPABILITIES};
 use luz_shader::{
-    ExternalTools, Permutation, Planned, ShaderSet, Stage, Targets, check_one, source,
+    ExternalTools, Permutation, Planned, ShaderSet, Stage, Target, Targets, check_one, source,
 };
 use naga::valid::{ValidationFlags, Validator};
 
@@ -66,11 +66,7 @@ struct Input {
 }
 
 fn inputs() -> Vec<Input> {
-    let spirv_only = Targets {
-        spirv: true,
-        wgsl: false,
-        glsl: false,
-    };
+    let spirv_only = Targets::NONE.with(Target::Spirv);
     vec![
         Input {
             name: "sum of 100,000 terms, --targets spirv",
@@ -132,7 +128,7 @@ fn stages(input: &Input) {
                     .validate(&module)
                     .unwrap()
             });
-            if targets.wgsl {
+            if targets.contains(Target::Wgsl) {
                 let wgsl = timed("WGSL out", || {
                     naga::back::wgsl::write_string(
                         &module,
@@ -150,7 +146,7 @@ fn stages(input: &Input) {
                         .unwrap()
                 });
             }
-            if targets.spirv {
+            if targets.contains(Target::Spirv) {
                 let pipeline = naga::back::spv::PipelineOptions {
                     shader_stage: naga::ShaderStage::Fragment,
                     entry_point: "main".to_string(),
@@ -191,7 +187,7 @@ fn stages(input: &Input) {
                     println!("  SPIR-V read-back             skipped (as compile skips it)");
                 }
             }
-            if targets.glsl {
+            if targets.contains(Target::Glsl) {
                 timed("GLSL out", || {
                     use naga::back::glsl::{Options, PipelineOptions, Writer};
                     let options = Options {

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::code::Code;
-use crate::diagnostic::{Diagnostic, Severity, SourceDb};
+use crate::diagnostic::{Cause, Diagnostic, Severity, SourceDb};
 use crate::entry::{Entry, entries};
 use crate::external::{ExternalTools, SecondOpinion};
 use crate::front::opengl;
@@ -238,7 +238,7 @@ fn second_opinion(
         )
         && diagnostics
             .iter()
-            .any(|d| d.message.contains("layout(binding"));
+            .any(|d| d.cause == Some(Cause::MissingBinding));
     for d in diagnostics {
         d.notes.push(note.clone());
         if vulkan_by_version {

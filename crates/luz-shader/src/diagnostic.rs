@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::code::Code;
 use crate::limits::SHOWN_LINE_BYTES;
+use crate::target::Target;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -59,6 +60,27 @@ pub struct Diagnostic {
     pub shader: Option<String>,
     pub permutation: Option<String>,
     pub defines: Vec<(String, String)>,
+    /// What the pipeline acts on beyond the code, classified where a tool's output is read.
+    #[serde(skip)]
+    pub cause: Option<Cause>,
+}
+
+/// A finding's cause, as a value: classified once, where another tool's error is read (its
+/// type where it has one, its text where text is all it gives), so that no later step reads a
+/// message to decide what to do.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Cause {
+    /// glslangValidator: the shader has no `main` (its link step's "Missing entry point").
+    MissingEntryPoint,
+    /// glslangValidator: an error of the `#version` directive itself (a version without a
+    /// path to SPIR-V), after which its other errors are follow-ons.
+    VersionDirective,
+    /// naga's GLSL front end: a resource without the `layout(binding = N)` Vulkan GLSL requires.
+    MissingBinding,
+    /// A target's writer: a built-in the target lacks, by its GLSL name (`gl_PrimitiveID`).
+    UnsupportedBuiltin(String),
+    /// naga's validator: two inputs or outputs of a stage at one location.
+    LocationCollision,
 }
 
 impl Diagnostic {
@@ -73,7 +95,13 @@ impl Diagnostic {
             shader: None,
             permutation: None,
             defines: Vec::new(),
+            cause: None,
         }
+    }
+
+    pub fn because(mut self, cause: Cause) -> Diagnostic {
+        self.cause = Some(cause);
+        self
     }
 
     pub fn at(mut self, location: Location) -> Diagnostic {
@@ -134,6 +162,8 @@ impl Diagnostic {
 #[derive(Clone, Debug, Default)]
 pub struct SourceDb {
     texts: BTreeMap<String, String>,
+    /// The name of each target's emitted text among `texts`.
+    emitted: BTreeMap<Target, String>,
 }
 
 impl SourceDb {
@@ -141,13 +171,16 @@ impl SourceDb {
         self.texts.entry(name.into()).or_insert_with(|| text.into());
     }
 
-    /// The emitted WGSL a failed read-back's diagnostic points into (named
-    /// `… [permutation].wgsl (emitted)`), if one is held.
-    pub fn emitted_wgsl(&self) -> Option<&str> {
-        self.texts
-            .iter()
-            .find(|(name, _)| name.ends_with(".wgsl (emitted)"))
-            .map(|(_, text)| text.as_str())
+    /// Holds a target's emitted text that a failed read-back's diagnostic points into.
+    pub fn insert_emitted(&mut self, target: Target, name: impl Into<String>, text: &str) {
+        let name = name.into();
+        self.insert(name.clone(), text);
+        self.emitted.entry(target).or_insert(name);
+    }
+
+    /// The emitted text of `target` a failed read-back's diagnostic points into, if one is held.
+    pub fn emitted(&self, target: Target) -> Option<&str> {
+        self.emitted.get(&target).and_then(|name| self.get(name))
     }
 
     pub fn get(&self, name: &str) -> Option<&str> {
@@ -157,6 +190,9 @@ impl SourceDb {
     pub fn extend(&mut self, other: SourceDb) {
         for (k, v) in other.texts {
             self.texts.entry(k).or_insert(v);
+        }
+        for (target, name) in other.emitted {
+            self.emitted.entry(target).or_insert(name);
         }
     }
 
@@ -461,5 +497,65 @@ mod shown_tests {
         assert_eq!(shown.unmap(shown.map(y)), y);
         // Short lines are shown whole.
         assert_eq!(Shown::of("a\nb\n", &[0]).text, "a\nb\n");
+    }
+}
+
+#[cfg(test)]
+mod cause_tests {
+    use std::path::Path;
+
+    /// The Rust files under `dir`, recursively.
+    fn sources(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                sources(&path, out);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
+            }
+        }
+    }
+
+    /// What a step decides from a finding, it decides from its code and cause: no code outside
+    /// tests reads a diagnostic's message (`d.message.contains(…)` and the like). Another
+    /// tool's words are read where its output is parsed, into a [`super::Cause`].
+    #[test]
+    fn no_step_reads_a_diagnostics_message_to_decide() {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+        let mut files = Vec::new();
+        sources(&src, &mut files);
+        let readers = [
+            "contains(",
+            "starts_with(",
+            "ends_with(",
+            "split(",
+            "split_once(",
+            "find(",
+            "strip_prefix(",
+            "strip_suffix(",
+            "trim_start_matches(",
+            "trim_end_matches(",
+            "matches(",
+        ];
+        let mut found = Vec::new();
+        for file in &files {
+            let text = std::fs::read_to_string(file).unwrap();
+            // The code before the file's tests.
+            let code = text.split("#[cfg(test)]").next().unwrap_or_default();
+            // Without white space: rustfmt splits `d.message.contains(…)` over lines.
+            let squashed: String = code.chars().filter(|c| !c.is_whitespace()).collect();
+            for (at, m) in squashed.match_indices(".message.") {
+                let after = &squashed[at + m.len()..];
+                if readers.iter().any(|r| after.starts_with(r)) {
+                    let end = after.char_indices().nth(40).map_or(after.len(), |(i, _)| i);
+                    found.push(format!("{}: …{m}{}", file.display(), &after[..end]));
+                }
+            }
+        }
+        assert!(
+            found.is_empty(),
+            "a message read to decide:\n{}",
+            found.join("\n")
+        );
     }
 }

@@ -11,7 +11,7 @@ use crate::front::naga_glsl::declaration;
 use crate::front::spirv::{spirv_bytes, spirv_words};
 use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
-use crate::target::SPIRV_TARGET_ENV;
+use crate::target::{SPIRV_TARGET_ENV, Target};
 use crate::tool::glslang::{
     STRICT_VULKAN_ARGS, compile_to_spirv, errors as glslang_errors, or_whole,
     without_line_directives,
@@ -89,30 +89,33 @@ impl ExternalTools {
         if let Some(glslang) = &self.glslang
             && !compiled.front.through_glslang()
         {
-            // glslang's SPIR-V is kept (in a scratch folder, removed when done and on a
-            // signal) when naga's is there to hold it against.
-            let scratch = compiled
-                .spirv
-                .as_ref()
-                .and_then(|_| luz_io::Scratch::new("luz-glslang-", "out.spv").ok());
-            let spv = scratch
-                .as_ref()
-                .map_or(Path::new("/dev/null"), |s| s.file());
-            let verdict = run_glslang(glslang, set, compiled.stage, &compiled.expanded, spv);
-            if verdict.is_empty()
-                && let (Some(scratch), Some(ours)) = (&scratch, &compiled.spirv)
-                && let Ok(bytes) = std::fs::read(scratch.file())
-            {
-                let theirs = spirv_words(&bytes);
-                out.extend(layout_mismatches(set, compiled, ours, &theirs));
+            let (verdict, theirs) = run_glslang(glslang, set, compiled.stage, &compiled.expanded);
+            if let (Some(theirs), Some(ours)) = (theirs, &compiled.spirv) {
+                out.extend(layout_mismatches(
+                    set,
+                    compiled,
+                    ours,
+                    &spirv_words(&theirs),
+                ));
             }
             out.extend(verdict);
         }
-        if let (Some(spirv_val), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
-            out.extend(run_spirv_val(spirv_val, spirv));
-        }
-        if let (Some(glslang), Some(glsl)) = (&self.glslang, &compiled.glsl) {
-            out.extend(run_glslang_on_glsl_out(glslang, compiled.stage, glsl));
+        // Each target's output, by the Khronos tool that reads it.
+        for target in Target::ALL {
+            match target {
+                Target::Spirv => {
+                    if let (Some(tool), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
+                        out.extend(run_spirv_val(tool, spirv));
+                    }
+                }
+                Target::Glsl => {
+                    if let (Some(tool), Some(glsl)) = (&self.glslang, &compiled.glsl) {
+                        out.extend(run_glslang_on_glsl_out(tool, compiled.stage, glsl));
+                    }
+                }
+                // No Khronos tool reads WGSL: naga's read-back is its check.
+                Target::Wgsl => {}
+            }
         }
         let p = &compiled.permutation;
         out.into_iter()
@@ -271,38 +274,27 @@ fn one_line(text: &str) -> String {
         .join(" ")
 }
 
-/// `glslangValidator -V` on the expanded source, its SPIR-V written to `out` (`/dev/null` when
-/// only its verdict matters): no diagnostic when it accepts.
+/// `glslangValidator -V` on the expanded source (its SPIR-V in a scratch folder of
+/// luz_io's, removed when done and on a signal): no diagnostic and its SPIR-V when it accepts.
 fn run_glslang(
     tool: &Path,
     set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
-    out: &Path,
-) -> Vec<Diagnostic> {
-    let mut command = Command::new(tool);
-    command
-        .args(STRICT_VULKAN_ARGS)
-        .args(["--stdin", "-S", stage.extension(), "-o"])
-        .arg(out);
+) -> (Vec<Diagnostic>, Option<Vec<u8>>) {
     let input = without_line_directives(&expanded.text);
-    let (ok, text) = match run_with_input(command, input.as_bytes()) {
-        Ok(r) => r,
+    let compiled = match compile_to_spirv(tool, STRICT_VULKAN_ARGS, stage, &input) {
+        Ok(compiled) => compiled,
         Err(e) => {
-            return vec![Diagnostic::error(
-                Code::Tool,
-                format!("cannot run {}: {e}", tool.display()),
-            )];
+            let d = Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()));
+            return (vec![d], None);
         }
     };
-    if ok {
-        return Vec::new();
+    if compiled.ok {
+        return (Vec::new(), Some(compiled.spirv));
     }
-    or_whole(
-        glslang_errors(set, expanded, Code::Glslang, &text),
-        Code::Glslang,
-        &text,
-    )
+    let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
+    (or_whole(errors, Code::Glslang, &compiled.output), None)
 }
 
 fn run_spirv_val(tool: &Path, spirv: &[u32]) -> Vec<Diagnostic> {

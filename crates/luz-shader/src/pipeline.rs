@@ -13,7 +13,7 @@ use crate::back::spirv::{
 use crate::back::wgsl::{read_back_wgsl, too_nested_for_wgsl, write_wgsl};
 use crate::back::{cannot_express, expressible, too_much_text};
 use crate::code::Code;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
 use crate::front::naga_glsl::declaration;
 use crate::front::spirv::spirv_for_read_back;
@@ -24,7 +24,7 @@ use crate::permutation::Permutation;
 use crate::reflect::Reflection;
 use crate::source::pragma::narrowed_targets;
 use crate::source::{Expanded, ShaderSet, Stage, expand};
-use crate::target::Targets;
+use crate::target::{Target, Targets};
 use crate::valid::validate_module;
 
 /// One permutation, compiled and checked by naga end to end.
@@ -50,6 +50,25 @@ pub struct Compiled {
     /// valid, and the other target's output was still produced and checked), and the warning of
     /// a read-back skipped for the module's size ([`Code::ReadBackSkipped`]).
     pub unsupported: Vec<Diagnostic>,
+}
+
+/// What one target's writer produced: a text, or SPIR-V's words.
+#[derive(Clone, Copy, Debug)]
+pub enum Output<'a> {
+    Text(&'a str),
+    Words(&'a [u32]),
+}
+
+impl Compiled {
+    /// What was written for `target`, when it is a target of the run and could express the
+    /// shader.
+    pub fn output(&self, target: Target) -> Option<Output<'_>> {
+        match target {
+            Target::Spirv => self.spirv.as_deref().map(Output::Words),
+            Target::Wgsl => self.wgsl.as_deref().map(Output::Text),
+            Target::Glsl => self.glsl.as_deref().map(Output::Text),
+        }
+    }
 }
 
 /// Compiles one permutation, on a thread with a stack of [`COMPILE_STACK_BYTES`]. A panic
@@ -211,6 +230,10 @@ fn read_and_validate(
     Ok((module, info, targets))
 }
 
+/// The order the targets are written in: the text targets' limits (WGSL's first) are found
+/// before SPIR-V's read-back.
+const WRITE_ORDER: [Target; 3] = [Target::Wgsl, Target::Spirv, Target::Glsl];
+
 /// What the writers produced, and the targets that could not take the shader.
 #[derive(Default)]
 struct Outputs {
@@ -250,22 +273,26 @@ impl Writing<'_> {
         }
         let mut out = Outputs::default();
         // The targets that cannot express the shader, for the notes that say which are left.
-        let mut unexpressible: Vec<&str> = Vec::new();
-        if targets.wgsl {
+        let mut unexpressible: Vec<Target> = Vec::new();
+        for target in WRITE_ORDER.into_iter().filter(|&t| targets.contains(t)) {
             let before = out.unsupported.len();
-            out.wgsl = self.wgsl(&mut out.unsupported)?;
-            if out.unsupported.len() > before {
-                unexpressible.push("wgsl");
-            }
-        }
-        if targets.spirv {
-            out.spirv = Some(self.spirv(&mut out.unsupported)?);
-        }
-        if targets.glsl {
-            let before = out.unsupported.len();
-            out.glsl = self.glsl(&mut out.unsupported)?;
-            if out.unsupported.len() > before {
-                unexpressible.push("glsl");
+            // What SPIR-V adds is a read-back warning: SPIR-V expresses every valid module.
+            let may_not_express = match target {
+                Target::Wgsl => {
+                    out.wgsl = self.wgsl(&mut out.unsupported)?;
+                    true
+                }
+                Target::Spirv => {
+                    out.spirv = Some(self.spirv(&mut out.unsupported)?);
+                    false
+                }
+                Target::Glsl => {
+                    out.glsl = self.glsl(&mut out.unsupported)?;
+                    true
+                }
+            };
+            if may_not_express && out.unsupported.len() > before {
+                unexpressible.push(target);
             }
         }
         self.say_targets_left(targets, &unexpressible, &mut out.unsupported);
@@ -277,7 +304,7 @@ impl Writing<'_> {
         if let Some(why) =
             too_nested_for_wgsl(&self.nesting).or_else(|| too_much_text(&self.nesting))
         {
-            unsupported.push(cannot_express("WGSL", &why));
+            unsupported.push(cannot_express(Target::Wgsl, &why));
             return Ok(None);
         }
         let name = format!(
@@ -320,7 +347,7 @@ impl Writing<'_> {
     /// The GLSL ES; `None` when it cannot express the shader.
     fn glsl(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Option<String>, Failure> {
         if let Some(why) = too_much_text(&self.nesting) {
-            unsupported.push(cannot_express("GLSL", &why));
+            unsupported.push(cannot_express(Target::Glsl, &why));
             return Ok(None);
         }
         match write_glsl(self.stage, self.module, self.info) {
@@ -335,25 +362,25 @@ impl Writing<'_> {
     fn say_targets_left(
         &self,
         targets: Targets,
-        unexpressible: &[&str],
+        unexpressible: &[Target],
         unsupported: &mut [Diagnostic],
     ) {
         let left: Vec<&str> = targets
-            .names()
-            .into_iter()
+            .iter()
             .filter(|t| !unexpressible.contains(t))
+            .map(Target::name)
             .collect();
         for d in unsupported
             .iter_mut()
             .filter(|d| d.code == Code::TargetUnsupported)
         {
             if d.location.is_none() {
-                let builtin = d
-                    .message
-                    .split("Unsupported builtin value: ")
-                    .nth(1)
-                    .map(|b| format!("gl_{}", b.trim()));
-                let named = builtin.and_then(|b| self.expanded.find_token(self.set, |t| t == b));
+                let named = match &d.cause {
+                    Some(Cause::UnsupportedBuiltin(name)) => {
+                        self.expanded.find_token(self.set, |t| t == name)
+                    }
+                    _ => None,
+                };
                 d.location = Some(named.unwrap_or_else(|| self.expanded.best_place(self.set)));
             }
             d.notes.push(if left.is_empty() {
@@ -361,7 +388,11 @@ impl Writing<'_> {
             } else {
                 format!(
                     "the shader may be valid for the other targets: if you do not target {}, validate with `--targets {}`",
-                    unexpressible.join(" or "),
+                    unexpressible
+                        .iter()
+                        .map(|t| t.name())
+                        .collect::<Vec<_>>()
+                        .join(" or "),
                     left.join(",")
                 )
             });
@@ -408,12 +439,15 @@ mod tests {
     }
 
     #[test]
+    fn every_target_is_written() {
+        let mut written = WRITE_ORDER.to_vec();
+        written.sort();
+        assert_eq!(written, Target::ALL);
+    }
+
+    #[test]
     fn the_read_back_cost_is_functions_times_module_scope_constants_and_globals() {
-        let spirv_only = Targets {
-            spirv: true,
-            wgsl: false,
-            glsl: false,
-        };
+        let spirv_only = Targets::NONE.with(Target::Spirv);
         let p = Permutation::default_for("m.frag");
         let cost_of = |n| {
             let c =

@@ -11,8 +11,9 @@ use crate::check::{DEFAULT_MAX_LIGHTS, Planned, plan};
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::entry::Entry;
-use crate::pipeline::Compiled;
+use crate::pipeline::{Compiled, Output};
 use crate::source::{ShaderSet, Stage};
+use crate::target::Target;
 
 /// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
 /// default scene's permutation, the largest of the default matrix, the vertex shader, the
@@ -77,13 +78,9 @@ pub fn expected_names() -> Vec<String> {
                 .read
                 .and_then(|r| r.file_targets)
                 .unwrap_or_default();
-            [
-                (targets.wgsl, format!("{base}.wgsl")),
-                (targets.spirv, format!("{base}.spvasm")),
-                (targets.glsl, format!("{base}.es.glsl")),
-            ]
-            .into_iter()
-            .filter_map(|(kept, name)| kept.then_some(name))
+            targets
+                .iter()
+                .map(move |t| format!("{base}.{}", t.snapshot_extension()))
         })
         .collect()
 }
@@ -98,22 +95,15 @@ pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<Snapsh
             continue;
         }
         let base = base_name(&p.shader, &p.name);
-        if let Some(wgsl) = &c.wgsl {
+        for target in Target::ALL {
+            let contents = match c.output(target) {
+                Some(Output::Text(text)) => text.to_string(),
+                Some(Output::Words(words)) => disassemble(words),
+                None => continue,
+            };
             out.push(SnapshotCase {
-                name: format!("{base}.wgsl"),
-                contents: wgsl.clone(),
-            });
-        }
-        if let Some(spirv) = &c.spirv {
-            out.push(SnapshotCase {
-                name: format!("{base}.spvasm"),
-                contents: disassemble(spirv),
-            });
-        }
-        if let Some(glsl) = &c.glsl {
-            out.push(SnapshotCase {
-                name: format!("{base}.es.glsl"),
-                contents: glsl.clone(),
+                name: format!("{base}.{}", target.snapshot_extension()),
+                contents,
             });
         }
     }

@@ -5,26 +5,99 @@ use naga::valid::Capabilities;
 /// The Vulkan environment glslangValidator compiles for and spirv-val validates against.
 pub const SPIRV_TARGET_ENV: &str = "vulkan1.1";
 
-/// What a shader is validated for: SPIR-V (Vulkan) and WGSL, both by default
-/// (`--targets spirv,wgsl`). The validator allows what the targets can express
+/// One target luz writes a shader for. Everything a target is (its `--targets` name, its
+/// language's name, what it can express, the files it is written to) is a method here, matched
+/// exhaustively: a new target is a variant, its writer in `back/`, and what the compiler then
+/// points at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Target {
+    /// SPIR-V for Vulkan [`SPIRV_TARGET_ENV`].
+    Spirv,
+    /// WGSL, for wgpu.
+    Wgsl,
+    /// GLSL ES [`GLSL_VERSION`] for wgpu's GL backend.
+    Glsl,
+}
+
+impl Target {
+    /// Every target, in `--targets` order.
+    pub const ALL: [Target; 3] = [Target::Spirv, Target::Wgsl, Target::Glsl];
+
+    /// Its `--targets` (and `#pragma luz targets`) spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Spirv => "spirv",
+            Target::Wgsl => "wgsl",
+            Target::Glsl => "glsl",
+        }
+    }
+
+    /// The language's name, as messages give it.
+    pub fn language(self) -> &'static str {
+        match self {
+            Target::Spirv => "SPIR-V",
+            Target::Wgsl => "WGSL",
+            Target::Glsl => "GLSL",
+        }
+    }
+
+    /// What the target can express beyond naga's defaults.
+    pub fn capabilities(self) -> Capabilities {
+        match self {
+            Target::Spirv => SPIRV_CAPABILITIES,
+            Target::Wgsl => WGSL_CAPABILITIES,
+            Target::Glsl => GLSL_CAPABILITIES,
+        }
+    }
+
+    /// The extension of its reviewed snapshot (`.spvasm` is the SPIR-V's disassembly).
+    pub fn snapshot_extension(self) -> &'static str {
+        match self {
+            Target::Spirv => "spvasm",
+            Target::Wgsl => "wgsl",
+            Target::Glsl => "es.glsl",
+        }
+    }
+
+    /// The extension of the file `--emit` writes.
+    pub fn emit_extension(self) -> &'static str {
+        match self {
+            Target::Spirv => "spv",
+            Target::Wgsl => "wgsl",
+            Target::Glsl => "es.glsl",
+        }
+    }
+
+    /// The target of a `--targets` name.
+    pub fn from_name(name: &str) -> Option<Target> {
+        Target::ALL.into_iter().find(|t| t.name() == name)
+    }
+}
+
+/// What a shader is validated for: a set of [`Target`]s, all by default
+/// (`--targets spirv,wgsl,glsl`). The validator allows what the targets can express
 /// ([`Targets::capabilities`]); each target's output is read back and validated with its own
 /// capabilities, and a target that cannot express a shader is reported as exactly that
 /// ([`Code::TargetUnsupported`]), not as an invalid shader.
+///
+/// [`Code::TargetUnsupported`]: crate::code::Code::TargetUnsupported
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Targets {
-    pub spirv: bool,
-    pub wgsl: bool,
-    /// GLSL ES [`GLSL_VERSION`] for wgpu's GL backend.
-    pub glsl: bool,
+    /// One bit per target, by its place in [`Target::ALL`].
+    bits: u8,
 }
 
 impl Default for Targets {
     fn default() -> Targets {
-        Targets {
-            spirv: true,
-            wgsl: true,
-            glsl: true,
-        }
+        Target::ALL.into_iter().collect()
+    }
+}
+
+impl FromIterator<Target> for Targets {
+    fn from_iter<I: IntoIterator<Item = Target>>(targets: I) -> Targets {
+        targets
+            .into_iter()
+            .fold(Targets::NONE, |set, t| set.with(t))
     }
 }
 
@@ -72,53 +145,104 @@ pub const WGSL_CAPABILITIES: Capabilities = Capabilities::MULTISAMPLED_SHADING
     .union(Capabilities::PRIMITIVE_INDEX);
 
 impl Targets {
-    /// `spirv`, `wgsl` or both, comma-separated.
-    pub fn parse(list: &str) -> Result<Targets, String> {
-        let mut t = Targets {
-            spirv: false,
-            wgsl: false,
-            glsl: false,
-        };
-        for name in list.split(',').map(str::trim) {
-            match name {
-                "spirv" => t.spirv = true,
-                "wgsl" => t.wgsl = true,
-                "glsl" => t.glsl = true,
-                other => {
-                    return Err(format!(
-                        "unknown target `{other}`: the targets are `spirv`, `wgsl` and `glsl` (comma-separated)"
-                    ));
-                }
-            }
+    /// No target.
+    pub const NONE: Targets = Targets { bits: 0 };
+
+    fn bit(target: Target) -> u8 {
+        1 << (target as u8)
+    }
+
+    /// This set and `target`.
+    pub fn with(self, target: Target) -> Targets {
+        Targets {
+            bits: self.bits | Targets::bit(target),
         }
-        Ok(t)
+    }
+
+    pub fn contains(self, target: Target) -> bool {
+        self.bits & Targets::bit(target) != 0
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.bits == 0
+    }
+
+    /// The targets in both sets.
+    pub fn intersection(self, other: Targets) -> Targets {
+        Targets {
+            bits: self.bits & other.bits,
+        }
+    }
+
+    /// The targets of the set, in [`Target::ALL`] order.
+    pub fn iter(self) -> impl Iterator<Item = Target> {
+        Target::ALL.into_iter().filter(move |&t| self.contains(t))
+    }
+
+    /// Target names, comma-separated (`spirv,wgsl`).
+    pub fn parse(list: &str) -> Result<Targets, String> {
+        list.split(',')
+            .map(str::trim)
+            .map(|name| {
+                Target::from_name(name).ok_or_else(|| {
+                    let names: Vec<String> = Target::ALL
+                        .iter()
+                        .map(|t| format!("`{}`", t.name()))
+                        .collect();
+                    format!(
+                        "unknown target `{name}`: the targets are {} and {} (comma-separated)",
+                        names[..names.len() - 1].join(", "),
+                        names[names.len() - 1]
+                    )
+                })
+            })
+            .collect()
     }
 
     /// The names of the targets, in `--targets` spelling.
     pub fn names(self) -> Vec<&'static str> {
-        [
-            (self.spirv, "spirv"),
-            (self.wgsl, "wgsl"),
-            (self.glsl, "glsl"),
-        ]
-        .into_iter()
-        .filter_map(|(on, name)| on.then_some(name))
-        .collect()
+        self.iter().map(Target::name).collect()
     }
 
     /// The validator's capabilities: those of any target (each output is then held to its own
     /// target's on read-back).
     pub fn capabilities(self) -> Capabilities {
-        let mut c = Capabilities::default();
-        if self.spirv {
-            c |= SPIRV_CAPABILITIES;
+        self.iter()
+            .fold(Capabilities::default(), |c, t| c | t.capabilities())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_list_of_names_is_the_set_of_their_targets() {
+        let t = Targets::parse("wgsl, spirv").unwrap();
+        assert!(t.contains(Target::Spirv) && t.contains(Target::Wgsl));
+        assert!(!t.contains(Target::Glsl));
+        assert_eq!(t.names(), ["spirv", "wgsl"]);
+        assert_eq!(Targets::default().names(), ["spirv", "wgsl", "glsl"]);
+        let e = Targets::parse("spirv,hlsl").unwrap_err();
+        assert_eq!(
+            e,
+            "unknown target `hlsl`: the targets are `spirv`, `wgsl` and `glsl` (comma-separated)"
+        );
+    }
+
+    #[test]
+    fn each_target_is_its_name_and_the_set_is_each_bit() {
+        for t in Target::ALL {
+            assert_eq!(Target::from_name(t.name()), Some(t));
+            let only = Targets::NONE.with(t);
+            assert_eq!(only.iter().collect::<Vec<_>>(), [t]);
+            assert_eq!(only.capabilities(), t.capabilities());
         }
-        if self.wgsl {
-            c |= WGSL_CAPABILITIES;
-        }
-        if self.glsl {
-            c |= GLSL_CAPABILITIES;
-        }
-        c
+        assert!(Targets::NONE.is_empty());
+        let both = Targets::parse("spirv,glsl").unwrap();
+        assert_eq!(
+            both.intersection(Targets::parse("glsl").unwrap()).names(),
+            ["glsl"]
+        );
     }
 }

@@ -8,7 +8,7 @@ use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
 use crate::source::Stage;
-use crate::target::GLSL_VERSION;
+use crate::target::{GLSL_VERSION, Target};
 
 /// Back end: the module as GLSL ES [`GLSL_VERSION`] for the stage's `main`, with the writer
 /// flags wgpu's GL backend sets (clip space adjusted to GL's, the point size written). naga's
@@ -41,7 +41,7 @@ pub fn write_glsl(
                 | Error::MultipleImmediateData
                 | Error::ImageMultipleSamplers
                 | Error::FirstSamplingNotSupported
-                | Error::UnsupportedExternal(_) => cannot_express("GLSL", &e.to_string()),
+                | Error::UnsupportedExternal(_) => cannot_express(Target::Glsl, &e.to_string()),
                 _ => Diagnostic::error(Code::GlslOut, format!("naga's GLSL back end failed: {e}")),
             }])
         })?;

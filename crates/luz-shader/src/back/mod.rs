@@ -11,6 +11,7 @@ use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
 use crate::limits::MAX_EMITTED_INDENTATION;
 use crate::nesting::Nesting;
+use crate::target::Target;
 
 /// Back end: the module as WGSL.
 /// A writer's failure that only says its target cannot express the shader: kept in
@@ -29,10 +30,10 @@ pub fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<O
 }
 
 /// A target that cannot express a shader (not an invalid shader).
-pub fn cannot_express(target: &str, why: &str) -> Diagnostic {
+pub fn cannot_express(target: Target, why: &str) -> Diagnostic {
     Diagnostic::error(
         Code::TargetUnsupported,
-        format!("{target} cannot express this shader: {why}"),
+        format!("{} cannot express this shader: {why}", target.language()),
     )
 }
 

@@ -7,11 +7,11 @@ use naga::valid::{Capabilities, ModuleInfo};
 
 use crate::back::cannot_express;
 use crate::code::Code;
-use crate::diagnostic::{Diagnostic, error_chain, error_with_cause, locate_in};
+use crate::diagnostic::{Cause, Diagnostic, error_chain, error_with_cause, locate_in};
 use crate::failure::Failure;
 use crate::limits::WGSL_MAX_BRACE_NESTING;
 use crate::nesting::Nesting;
-use crate::target::WGSL_CAPABILITIES;
+use crate::target::{Target, WGSL_CAPABILITIES};
 use crate::valid::validator;
 
 pub fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Failure> {
@@ -19,8 +19,15 @@ pub fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Fa
     naga::back::wgsl::write_string(module, info, naga::back::wgsl::WriterFlags::empty()).map_err(
         |e| {
             Failure::many(vec![match e {
+                // A built-in is what naga's `TryToWgsl for BuiltIn` calls a "builtin value";
+                // the value is its IR name, `gl_` + which is its GLSL name (`gl_PointSize`).
+                Error::Unsupported {
+                    kind: "builtin value",
+                    ref value,
+                } => cannot_express(Target::Wgsl, &e.to_string())
+                    .because(Cause::UnsupportedBuiltin(format!("gl_{value}"))),
                 Error::Unsupported { .. } | Error::UnsupportedRelationalFunction(_) => {
-                    cannot_express("WGSL", &e.to_string())
+                    cannot_express(Target::Wgsl, &e.to_string())
                 }
                 _ => Diagnostic::error(Code::WgslOut, format!("naga's WGSL back end failed: {e}")),
             }])
@@ -60,17 +67,17 @@ pub fn read_back_wgsl(
 ) -> Result<(), Failure> {
     let with_text = |d: Diagnostic| {
         let mut f = Failure::many(vec![d]);
-        f.sources.insert(name, wgsl);
+        f.sources.insert_emitted(Target::Wgsl, name, wgsl);
         f
     };
     let reparsed = naga::front::wgsl::parse_str(wgsl).map_err(|e| {
         // naga's WGSL front end stops at its own limits: what WGSL (as naga reads it) cannot
         // take, not a broken round trip. Its parse errors carry no kind, only their message.
         if e.message().contains("internal WGSL front end error") {
-            return Failure::one(cannot_express("WGSL", RECURSION_LIMIT));
+            return Failure::one(cannot_express(Target::Wgsl, RECURSION_LIMIT));
         }
         if e.message().contains("brace nesting limit reached") {
-            return Failure::one(cannot_express("WGSL", &wgsl_brace_limit(None)));
+            return Failure::one(cannot_express(Target::Wgsl, &wgsl_brace_limit(None)));
         }
         let mut d = Diagnostic::error(
             Code::WgslReparse,
@@ -89,7 +96,7 @@ pub fn read_back_wgsl(
     if !lost.is_empty() {
         return Err(Failure::many(
             lost.into_iter()
-                .map(|(h, why)| place(h, cannot_express("WGSL", &why)))
+                .map(|(h, why)| place(h, cannot_express(Target::Wgsl, &why)))
                 .collect(),
         ));
     }
@@ -103,7 +110,7 @@ pub fn read_back_wgsl(
                     .pop()
                     .unwrap_or_else(|| e.as_inner().to_string());
                 return Failure::many(vec![cannot_express(
-                    "WGSL",
+                    Target::Wgsl,
                     &format!("it needs a capability WGSL lacks: {cause}"),
                 )]);
             }

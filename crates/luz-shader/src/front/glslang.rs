@@ -74,12 +74,25 @@ pub fn read_glslang_spirv(bytes: &[u8], limitation: Limitation) -> Result<naga::
         let mut d = limitation(format!(
             "naga's validator rejects the module naga read from glslang's SPIR-V: {message}"
         ));
-        if message.contains("Multiple bindings at location") {
+        if is_location_collision(e.as_inner()) {
             d = d.with_note(PARTIAL_LOCATIONS);
         }
         return Err(Failure::many(vec![d]));
     }
     Ok(module)
+}
+
+/// Whether naga's validator refuses two inputs or outputs of a stage at one location.
+fn is_location_collision(e: &naga::valid::ValidationError) -> bool {
+    use naga::valid::{EntryPointError, ValidationError, VaryingError};
+    matches!(
+        e,
+        ValidationError::EntryPoint {
+            source: EntryPointError::Argument(_, VaryingError::BindingCollision { .. })
+                | EntryPointError::Result(VaryingError::BindingCollision { .. }),
+            ..
+        }
+    )
 }
 
 /// Why two inputs or outputs share a location, and what to do.

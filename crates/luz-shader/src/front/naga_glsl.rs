@@ -5,7 +5,7 @@ use naga::front::glsl::ErrorKind;
 use pp_rs::token::PreprocessorError;
 
 use crate::code::Code;
-use crate::diagnostic::{Diagnostic, Location};
+use crate::diagnostic::{Cause, Diagnostic, Location};
 use crate::failure::Failure;
 use crate::source::{Expanded, ShaderSet, Stage};
 
@@ -31,11 +31,12 @@ pub fn parse_glsl(
                 .iter()
                 .filter(|e| !(literal_64 && is_literal_suffix_error(&e.kind)))
                 .map(|e| {
-                    let d = if is_literal_64(&e.kind) {
+                    let mut d = if is_literal_64(&e.kind) {
                         Diagnostic::error(Code::Glsl, LITERAL_64)
                     } else {
                         Diagnostic::error(Code::Glsl, readable_glsl_message(&e.kind.to_string()))
                     };
+                    d.cause = cause_of(&e.kind);
                     match e.meta.to_range() {
                         Some(range) => d.at(expanded.locate(set, range)),
                         None if is_literal_64(&e.kind) => d.at(first_literal_64(set, expanded)),
@@ -45,6 +46,20 @@ pub fn parse_glsl(
                 .collect();
             Failure::many(out)
         })
+}
+
+/// naga's refusal of a resource without `layout(binding = N)`: a semantic error whose text is
+/// all it carries.
+const MISSING_BINDING: &str = "uniform/buffer blocks require layout(binding=X)";
+
+/// What luz acts on in one of naga's GLSL errors, read where the error is.
+fn cause_of(kind: &ErrorKind) -> Option<Cause> {
+    match kind {
+        ErrorKind::SemanticError(message) if message == MISSING_BINDING => {
+            Some(Cause::MissingBinding)
+        }
+        _ => None,
+    }
 }
 
 /// What luz says of a 64-bit literal, which naga's preprocessor refuses.

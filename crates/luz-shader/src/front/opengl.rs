@@ -17,13 +17,14 @@
 use std::process::Command;
 
 use crate::code::Code;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
 use crate::front::glslang::read_glslang_spirv;
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, glslang, or_whole, without_line_directives,
+    GlslangError, compile_to_spirv, errors as glslang_errors, glslang, or_whole, parse_errors,
+    without_line_directives,
 };
 use crate::tool::process::run_with_input;
 
@@ -187,42 +188,47 @@ fn relaxed_vulkan_verdict(
     limitation: &dyn Fn(String) -> Diagnostic,
 ) -> Result<(), Failure> {
     let (ok, text) = compiled;
-    let mut errors = glslang_errors(set, expanded, Code::OpenglPath, text);
+    let mut errors = parse_errors(set, expanded, text);
     // glslang's OpenGL check compiles without linking: a shader without `main` passes it,
     // and the relaxed Vulkan compile's link step is the first to say so. An error in the
     // shader (glslangValidator -l rejects it), at its `#version` line.
     if let Some(missing) = errors
         .iter()
-        .find(|d| d.message.contains("Missing entry point"))
+        .find(|e| e.cause == Some(Cause::MissingEntryPoint))
     {
         return Err(Failure::many(vec![
             Diagnostic::error(
                 Code::OpenglGlsl,
-                format!(
-                    "the shader has no `main` function ({})",
-                    missing.message.trim_start_matches("glslangValidator: ")
-                ),
+                format!("the shader has no `main` function ({})", missing.message),
             )
             .at(expanded.version_line(set)),
         ]));
     }
     // When the version itself has no SPIR-V path (`#version 100`, 300 es, 120 …), glslang
     // goes on under another version and its follow-on errors (`varying` in 100) are bogus.
-    if errors.iter().any(|d| d.message.contains("#version:")) {
-        errors.retain(|d| d.message.contains("#version:"));
+    let of_version = |e: &GlslangError| e.cause == Some(Cause::VersionDirective);
+    if errors.iter().any(of_version) {
+        errors.retain(of_version);
     }
     if !ok || !errors.is_empty() {
-        let errors = or_whole(errors, Code::OpenglPath, text);
+        let refused = |message: &str| {
+            limitation(format!(
+                "glslang's relaxed Vulkan rules (-V -R) do not compile this {version} shader to SPIR-V: {message}"
+            ))
+        };
+        if errors.is_empty() {
+            // glslang failed without a line luz can read: its whole output.
+            return Err(Failure::one(refused(&format!(
+                "glslangValidator rejected the shader:\n{}",
+                text.trim()
+            ))));
+        }
         return Err(Failure::many(
             errors
                 .into_iter()
-                .map(|d| {
-                    let message = format!(
-                        "glslang's relaxed Vulkan rules (-V -R) do not compile this {version} shader to SPIR-V: {}",
-                        d.message.trim_start_matches("glslangValidator: ")
-                    );
-                    let mut l = limitation(message);
-                    l.location = d.location.or(l.location);
+                .map(|e| {
+                    let mut l = refused(&e.message);
+                    l.location = e.location.or(l.location);
                     l
                 })
                 .collect(),

@@ -91,16 +91,8 @@ pub fn narrowed_targets(
     match file_targets(&expanded.text) {
         Ok(None) => Ok((requested, requested)),
         Ok(Some((file, _))) => {
-            let both = Targets {
-                spirv: requested.spirv && file.spirv,
-                wgsl: requested.wgsl && file.wgsl,
-                glsl: requested.glsl && file.glsl,
-            };
-            let validate_for = if both.spirv || both.wgsl || both.glsl {
-                both
-            } else {
-                file
-            };
+            let both = requested.intersection(file);
+            let validate_for = if both.is_empty() { file } else { both };
             Ok((both, validate_for))
         }
         Err((message, range)) => Err(Box::new(
@@ -112,10 +104,19 @@ pub fn narrowed_targets(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::target::Target;
 
     fn targets(text: &str) -> Result<Option<(bool, bool, bool)>, String> {
         file_targets(text)
-            .map(|o| o.map(|(t, _)| (t.spirv, t.wgsl, t.glsl)))
+            .map(|o| {
+                o.map(|(t, _)| {
+                    (
+                        t.contains(Target::Spirv),
+                        t.contains(Target::Wgsl),
+                        t.contains(Target::Glsl),
+                    )
+                })
+            })
             .map_err(|(m, _)| m)
     }
 

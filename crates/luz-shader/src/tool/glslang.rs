@@ -6,7 +6,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use crate::code::Code;
-use crate::diagnostic::{Diagnostic, Location};
+use crate::diagnostic::{Cause, Diagnostic, Location};
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::SPIRV_TARGET_ENV;
@@ -124,10 +124,50 @@ fn find_token(line: &str, token: &str) -> Option<usize> {
     whole.or_else(|| line.find(token))
 }
 
-/// glslang's `ERROR:` lines as diagnostics of `code`, each at its line of the original file
-/// (`ERROR: 0:12: 'foo' : undeclared identifier`, `ERROR: stdin:12: …`); an error without a
-/// line (`ERROR: #version: …`) at the `#version` line.
+/// One `ERROR:` line of glslangValidator: its words, where it points in the user's files, and
+/// its cause when luz acts on it.
+#[derive(Clone, Debug)]
+pub struct GlslangError {
+    /// glslang's message, without `ERROR: 0:12:`.
+    pub message: String,
+    pub location: Option<Location>,
+    pub cause: Option<Cause>,
+}
+
+impl GlslangError {
+    /// As a diagnostic of `code`: `glslangValidator: <its message>`.
+    pub fn into_diagnostic(self, code: Code) -> Diagnostic {
+        let mut d = Diagnostic::error(code, format!("glslangValidator: {}", self.message));
+        d.location = self.location;
+        d.cause = self.cause;
+        d
+    }
+}
+
+/// What luz acts on in an error glslang gives without a line (`what: why`): its words are all
+/// it gives, and this is the one place they are read.
+fn cause_of_unplaced_error(what: &str, why: &str) -> Option<Cause> {
+    if what == "#version" {
+        Some(Cause::VersionDirective)
+    } else if why.starts_with("Missing entry point") {
+        Some(Cause::MissingEntryPoint)
+    } else {
+        None
+    }
+}
+
+/// glslang's `ERROR:` lines as diagnostics of `code` (see [`parse_errors`]).
 pub fn errors(set: &ShaderSet, expanded: &Expanded, code: Code, text: &str) -> Vec<Diagnostic> {
+    parse_errors(set, expanded, text)
+        .into_iter()
+        .map(|e| e.into_diagnostic(code))
+        .collect()
+}
+
+/// glslang's `ERROR:` lines, each at its line of the original file (`ERROR: 0:12: 'foo' :
+/// undeclared identifier`, `ERROR: stdin:12: …`); an error without a line (`ERROR: #version:
+/// …`) at the `#version` line.
+pub fn parse_errors(set: &ShaderSet, expanded: &Expanded, text: &str) -> Vec<GlslangError> {
     let mut out = Vec::new();
     let terminated = text.contains("compilation terminated");
     let mut last = None;
@@ -156,21 +196,25 @@ pub fn errors(set: &ShaderSet, expanded: &Expanded, code: Code, text: &str) -> V
                     continue;
                 }
                 last = Some(line_no);
-                let mut d = Diagnostic::error(code, format!("glslangValidator: {message}"));
-                if let Some(loc) = glslang_location(set, expanded, line_no, message) {
-                    d = d.at(loc);
-                }
-                out.push(d);
+                out.push(GlslangError {
+                    message: message.to_string(),
+                    location: glslang_location(set, expanded, line_no, message),
+                    cause: None,
+                });
             }
             _ => {
-                let message = match (first, second) {
-                    (Some(what), Some(why)) => format!("{}: {}", what.trim(), why.trim()),
-                    _ => rest.to_string(),
+                let (message, cause) = match (first, second) {
+                    (Some(what), Some(why)) => (
+                        format!("{}: {}", what.trim(), why.trim()),
+                        cause_of_unplaced_error(what.trim(), why.trim()),
+                    ),
+                    _ => (rest.to_string(), None),
                 };
-                out.push(
-                    Diagnostic::error(code, format!("glslangValidator: {message}"))
-                        .at(expanded.version_line(set)),
-                );
+                out.push(GlslangError {
+                    message,
+                    location: Some(expanded.version_line(set)),
+                    cause,
+                });
             }
         }
     }
