@@ -60,6 +60,15 @@ pub struct Args {
     /// (push constants, f16; f64 with SPIR-V).
     #[arg(long, value_name = "LIST", default_value = "spirv,wgsl,glsl", value_parser = Targets::parse)]
     pub targets: Targets,
+    /// An include folder (repeat for more, searched in order): `#include "file"` looks next to
+    /// the including file, then in these; `#include <file>` in these only.
+    #[arg(short = 'I', long = "include-dir", value_name = "DIR")]
+    pub include_dirs: Vec<PathBuf>,
+    /// A define added to every permutation, as `#define NAME VALUE` after `#version` (VALUE
+    /// is 1 when not given, as with glslc). Not one luz sets for a shader's permutations (its
+    /// light counts and FOG).
+    #[arg(short = 'D', long = "define", value_name = "NAME[=VALUE]", value_parser = luz_shader::parse_define)]
+    pub defines: Vec<(String, String)>,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -111,6 +120,11 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     let mut planned = plan_entries(&entries, args.max_lights, &extra);
     for p in &mut planned {
         p.targets = args.targets;
+        p.permutation = p
+            .permutation
+            .clone()
+            .with_user_defines(&args.defines)
+            .map_err(Failure::usage)?;
     }
     if args.list {
         return list(args, &planned);
@@ -224,6 +238,12 @@ fn load_shaders(args: &Args, root: &Path) -> Result<(ShaderSet, Vec<LightConfig>
             (set, scene_configs(root)?)
         }
     };
+    let mut set = set;
+    for dir in &args.include_dirs {
+        set.add_include_dir(dir).map_err(|e| {
+            Failure::usage(format!("{e} (in the include folder {})", dir.display()))
+        })?;
+    }
     if set.entry_points().is_empty() {
         return Err(Failure::usage(format!(
             "no shaders in {}: entry points are files named *.vert, *.frag or *.comp",

@@ -869,3 +869,61 @@ fn a_validation_error_on_the_glslang_path_is_shown_at_the_line_that_chose_it() {
     let notes = d["notes"].to_string();
     assert!(notes.contains("shown at the #version line"), "{d}");
 }
+
+/// Each diagnostic of a JSON report as (code, file:line:column), and the exit code.
+fn findings(out: &Output) -> (Option<i32>, Vec<(String, String)>) {
+    let found = json_lines(out)
+        .iter()
+        .filter(|v| v["kind"] == "diagnostic")
+        .map(|d| {
+            let at = format!(
+                "{}:{}:{}",
+                d["file"].as_str().unwrap_or("?"),
+                d["line"],
+                d["column"]
+            );
+            (d["code"].as_str().unwrap_or("?").to_string(), at)
+        })
+        .collect();
+    (out.status.code(), found)
+}
+
+#[test]
+fn an_include_folder_and_defines_are_what_the_shaders_are_checked_with() {
+    let project = "tests/fixtures/projects/include-folder";
+    let shaders = format!("{project}/shaders");
+    let include = format!("{project}/include");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["validate", "--shaders", &shaders, "--format", "json"];
+        args.extend_from_slice(extra);
+        findings(&xtask(&args))
+    };
+    // `#include <…>` has no folder to come from.
+    assert_eq!(
+        run(&[]),
+        (
+            Some(1),
+            vec![("include".into(), format!("{shaders}/pbr.frag:3:10"))]
+        )
+    );
+    assert_eq!(run(&["-I", &include]), (Some(0), vec![]));
+    assert_eq!(
+        run(&["-I", &include, "-D", "USE_NORMAL_MAP"]),
+        (Some(0), vec![])
+    );
+    // The define opens the shadow path, whose error is in the include folder's file.
+    assert_eq!(
+        run(&["--include-dir", &include, "--define", "USE_SHADOWS=1"]),
+        (
+            Some(1),
+            vec![("glsl".into(), format!("{include}/common/shadows.glsl:9:12"))]
+        )
+    );
+    // A define luz sets per permutation, and a folder that is not there: usage errors.
+    let out = xtask(&["validate", "-D", "FOG=1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("luz sets `FOG`"));
+    let out = xtask(&["validate", "--shaders", &shaders, "-I", "no/such/folder"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("in the include folder no/such/folder"));
+}

@@ -55,7 +55,7 @@ pub use entry::{Entry, entries, require_glslang};
 pub use external::{ExternalMode, ExternalTools, SecondOpinion};
 pub use failure::Failure;
 pub use luz_model::{LightConfig, LightKind};
-pub use permutation::{Permutation, UsedDefines, light_defines, permutations_of};
+pub use permutation::{Permutation, UsedDefines, light_defines, parse_define, permutations_of};
 pub use pipeline::{Compiled, Output, compile, compile_for_targets};
 pub use reflect::Reflection;
 pub use report::Report;

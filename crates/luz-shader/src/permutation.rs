@@ -138,10 +138,44 @@ impl Permutation {
         self
     }
 
+    /// The permutation with the user's `defines` (`-D`) added. A define luz already sets for
+    /// it (a light count the matrix spans) is refused: the matrix, not the user, sets it.
+    pub fn with_user_defines(
+        mut self,
+        defines: &[(String, String)],
+    ) -> Result<Permutation, String> {
+        for (name, value) in defines {
+            if self.defines.iter().any(|(d, _)| d == name) {
+                return Err(format!(
+                    "-D {name}: luz sets `{name}` in each permutation of {} (choose the counts with --max-lights, or fix them in the shader with `#define {name} N`)",
+                    self.shader
+                ));
+            }
+            self.defines.push((name.clone(), value.clone()));
+        }
+        Ok(self)
+    }
+
     /// `phong.frag [p2-d1-s1-fog]`
     pub fn label(&self) -> String {
         format!("{} [{}]", self.shader, self.name)
     }
+}
+
+/// `-D NAME[=VALUE]`: NAME a GLSL identifier, VALUE one line (1 when not given).
+pub fn parse_define(s: &str) -> Result<(String, String), String> {
+    let (name, value) = s.split_once('=').unwrap_or((s, "1"));
+    let identifier = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !identifier {
+        return Err(format!(
+            "`{name}` is not a macro name: NAME[=VALUE] with NAME letters, digits and `_`, not starting with a digit"
+        ));
+    }
+    if value.contains(['\n', '\r']) {
+        return Err(format!("the value of `{name}` must be one line"));
+    }
+    Ok((name.to_string(), value.to_string()))
 }
 
 /// The permutations of one shader: one if it uses no light define, otherwise the matrix up to
@@ -172,6 +206,32 @@ pub fn permutations_of(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_define_is_a_name_and_a_value_of_one_line() {
+        assert_eq!(
+            parse_define("USE_NORMAL_MAP"),
+            Ok(("USE_NORMAL_MAP".into(), "1".into()))
+        );
+        assert_eq!(
+            parse_define("MAX_BONES=64"),
+            Ok(("MAX_BONES".into(), "64".into()))
+        );
+        assert_eq!(parse_define("EMPTY="), Ok(("EMPTY".into(), String::new())));
+        assert!(parse_define("2X").unwrap_err().contains("not a macro name"));
+        assert!(
+            parse_define("A-B=1")
+                .unwrap_err()
+                .contains("not a macro name")
+        );
+        assert!(parse_define("").unwrap_err().contains("not a macro name"));
+        assert!(
+            parse_define("A=1\n#define B")
+                .unwrap_err()
+                .contains("one line")
+        );
+    }
+
     use LightKind::{Directional, Point, Spot};
 
     #[test]

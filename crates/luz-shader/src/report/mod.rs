@@ -73,11 +73,8 @@ impl Report {
             .flat_map(|d| d.location.iter().chain(d.labels.iter().map(|(l, _)| l)))
             .map(|l| l.file.clone())
             .collect();
-        let root = set.display_path("");
         for file in files {
-            if let Some(rel) = file.strip_prefix(&root)
-                && let Some(text) = set.text_lossy(rel)
-            {
+            if let Some(text) = set.key_of_shown(&file).and_then(|key| set.text_lossy(&key)) {
                 self.sources.insert(file.clone(), text);
             }
         }

@@ -8,7 +8,7 @@ use crate::diagnostic::{Diagnostic, Location};
 use crate::limits::{MAX_EXPANDED_BYTES, MAX_INCLUDES};
 use crate::source::expanded::{Expanded, Run, column_of, mark_line, push_line};
 use crate::source::scan;
-use crate::source::set::ShaderSet;
+use crate::source::set::{ShaderSet, include_key, split_key};
 
 /// Expands `entry`: resolves its includes and writes `defines` as `#define` lines right after
 /// its `#version` line. Include paths are relative to the including file; a path that leaves
@@ -142,7 +142,7 @@ fn expand_into(
             Some(Err(col)) => {
                 return Err(Box::new(Diagnostic::error(
                     Code::Include,
-                    "malformed `#include`: expected `#include \"file\"` (a path in double quotes, relative to the including file)",
+                    "malformed `#include`: expected `#include \"file\"` (a path in double quotes, relative to the including file, then to the include folders) or `#include <file>` (in the include folders)",
                 )
                 .at(here(col, line.len() - col))));
             }
@@ -174,18 +174,24 @@ fn open_include<'s>(
     stack: &[String],
     at: Location,
 ) -> Result<(String, &'s str), Box<Diagnostic>> {
-    let Some(target) = resolve(file, include.path) else {
-        return Err(Box::new(
-            Diagnostic::error(
-                Code::Include,
-                format!(
-                    "`#include \"{}\"` leaves the shader root `{}`: includes must stay inside it",
-                    include.path,
-                    set.root().display()
-                ),
+    let places = places(set, file, include);
+    let found = places
+        .iter()
+        .find(|p| set.file(p).is_some() || set.outside_root(p).is_some());
+    let Some(target) = found.or(places.first()).cloned() else {
+        let message = if include.angled && set.include_dirs().is_empty() {
+            format!(
+                "`#include {}` looks in the include folders only, and none is given: name one with `-I DIR`",
+                include.written()
             )
-            .at(at),
-        ));
+        } else {
+            format!(
+                "`#include {}` leaves the shader root `{}`: includes must stay inside it (or an include folder)",
+                include.written(),
+                set.root().display()
+            )
+        };
+        return Err(Box::new(Diagnostic::error(Code::Include, message).at(at)));
     };
     if let Some(pos) = stack.iter().position(|f| *f == target) {
         let mut chain: Vec<String> = stack[pos..].iter().map(|f| set.display_path(f)).collect();
@@ -202,17 +208,20 @@ fn open_include<'s>(
         return Err(Box::new(outside_root(set, &target, real, Some(at))));
     }
     if set.file(&target).is_none() {
-        return Err(Box::new(
-            Diagnostic::error(
-                Code::Include,
-                format!(
-                    "cannot find `{}` (included as \"{}\")",
-                    set.display_path(&target),
-                    include.path
-                ),
-            )
-            .at(at),
-        ));
+        let mut d = Diagnostic::error(
+            Code::Include,
+            format!(
+                "cannot find `{}` (included as {})",
+                set.display_path(&target),
+                include.written()
+            ),
+        )
+        .at(at);
+        if places.len() > 1 {
+            let looked: Vec<String> = places.iter().map(|p| set.display_path(p)).collect();
+            d = d.with_note(format!("looked for it as {}", looked.join(", ")));
+        }
+        return Err(Box::new(d));
     }
     let included = read_utf8(set, &target, Some(at))?;
     Ok((target, included))
@@ -303,8 +312,21 @@ fn outside_root(
 
 struct Include<'a> {
     path: &'a str,
+    /// `#include <file>`: looked for in the include folders only.
+    angled: bool,
     /// Byte column of the opening quote.
     column: usize,
+}
+
+impl Include<'_> {
+    /// As written: `"file"` or `<file>`.
+    fn written(&self) -> String {
+        if self.angled {
+            format!("<{}>", self.path)
+        } else {
+            format!("\"{}\"", self.path)
+        }
+    }
 }
 
 /// `None` if the line is no include directive; `Some(Err(byte column))` if it is a malformed one.
@@ -324,10 +346,13 @@ fn parse_include(line: &str) -> Option<Result<Include<'_>, usize>> {
     }
     let arg = directive.trim_start();
     let column = line.len() - arg.len();
-    let Some(inner) = arg.strip_prefix('"') else {
-        return Some(Err(if arg.is_empty() { indent } else { column }));
+    let (angled, close) = match arg.chars().next() {
+        Some('"') => (false, '"'),
+        Some('<') => (true, '>'),
+        _ => return Some(Err(if arg.is_empty() { indent } else { column })),
     };
-    let Some(end) = inner.find('"') else {
+    let inner = &arg[1..];
+    let Some(end) = inner.find(close) else {
         return Some(Err(column));
     };
     let tail = inner[end + 1..].trim();
@@ -336,11 +361,32 @@ fn parse_include(line: &str) -> Option<Result<Include<'_>, usize>> {
     }
     Some(Ok(Include {
         path: &inner[..end],
+        angled,
         column,
     }))
 }
 
-/// Resolves `include` relative to the folder of `from`; `None` if it leaves the root.
+/// Where `include`, named in `from`, may be, in search order: for `"file"` next to `from`
+/// (within `from`'s root), then in each include folder; for `<file>` in the include folders
+/// only. A path that leaves a root is no place.
+fn places(set: &ShaderSet, from: &str, include: &Include<'_>) -> Vec<String> {
+    let (root, from_rel) = split_key(from);
+    let mut out = Vec::new();
+    if !include.angled
+        && let Some(rel) = resolve(from_rel, include.path)
+    {
+        out.push(root.map_or(rel.clone(), |i| include_key(i, &rel)));
+    }
+    for i in 0..set.include_dirs().len() {
+        if let Some(rel) = resolve("", include.path) {
+            out.push(include_key(i, &rel));
+        }
+    }
+    out
+}
+
+/// Resolves `include` relative to the folder of `from` (both within one root); `None` if it
+/// leaves the root.
 fn resolve(from: &str, include: &str) -> Option<String> {
     if include.starts_with('/') || Path::new(include).is_absolute() {
         return None;
@@ -571,7 +617,8 @@ mod tests {
             ("b.glsl", "\n  #include \"a.glsl\"\n"),
             ("up.frag", "#version 450\n#include \"../x.glsl\"\n"),
             ("missing.frag", "#version 450\n#include \"nope.glsl\"\n"),
-            ("bad.frag", "#version 450\n#include <x.glsl>\n"),
+            ("bad.frag", "#version 450\n#include x.glsl\n"),
+            ("angled.frag", "#version 450\n#include <x.glsl>\n"),
         ]);
         let d = expand(&s, "main.frag", &[]).unwrap_err();
         assert_eq!(d.code, "include-cycle");
@@ -598,7 +645,101 @@ mod tests {
             d.message
         );
         let d = expand(&s, "bad.frag", &[]).unwrap_err();
+        assert!(
+            d.message.starts_with("malformed `#include`"),
+            "{}",
+            d.message
+        );
         assert_eq!(d.location.unwrap().column, 10);
+        let d = expand(&s, "angled.frag", &[]).unwrap_err();
+        assert!(
+            d.message.contains("name one with `-I DIR`"),
+            "{}",
+            d.message
+        );
+        assert_eq!(d.location.unwrap().column, 10);
+    }
+
+    /// A project's shaders beside an include folder of shared headers (`-I include`).
+    fn project() -> (tempfile::TempDir, ShaderSet) {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |rel: &str, text: &str| {
+            let path = dir.path().join(rel);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
+        };
+        write(
+            "shaders/mesh.frag",
+            "#version 450\n#include <common/brdf.glsl>\n#include \"local.glsl\"\nvoid main() {}\n",
+        );
+        write("shaders/local.glsl", "// next to mesh.frag\n");
+        write(
+            "shaders/shared.frag",
+            "#version 450\n#include \"camera.glsl\"\n",
+        );
+        write("shaders/loop.frag", "#version 450\n#include <cycle.glsl>\n");
+        write("shaders/gone.frag", "#version 450\n#include <nope.glsl>\n");
+        write(
+            "include/common/brdf.glsl",
+            "#include \"consts.glsl\"\nfloat brdf();\n",
+        );
+        write("include/common/consts.glsl", "const float PI = 3.14159;\n");
+        write(
+            "include/camera.glsl",
+            "layout(binding = 0) uniform Camera { mat4 vp; };\n",
+        );
+        write("include/cycle.glsl", "#include <cycle.glsl>\n");
+        write("include/stage.vert", "#version 450\nvoid main() {}\n");
+        let mut set = ShaderSet::load(&dir.path().join("shaders"))
+            .unwrap()
+            .shown_as("shaders");
+        set.add_include_dir(&dir.path().join("include")).unwrap();
+        (dir, set.shown_include_dirs_as(&["include"]))
+    }
+
+    #[test]
+    fn angled_includes_come_from_the_include_folders_and_quoted_ones_from_beside_first() {
+        let (_dir, s) = project();
+        let e = expand(&s, "mesh.frag", &[]).unwrap();
+        assert!(e.text.contains("const float PI"), "{}", e.text);
+        assert!(e.text.contains("// next to mesh.frag"), "{}", e.text);
+        // A line of the include folder's file is shown at its own path.
+        let at = e.text.find("float brdf").unwrap();
+        let loc = e.locate(&s, at..at + 5);
+        assert_eq!(
+            (loc.file.as_str(), loc.line),
+            ("include/common/brdf.glsl", 2)
+        );
+        // `"camera.glsl"` is not beside shared.frag: the include folder has it.
+        let e = expand(&s, "shared.frag", &[]).unwrap();
+        assert!(e.text.contains("uniform Camera"), "{}", e.text);
+        // A file of an include folder is no entry point.
+        let entries: Vec<String> = s.entry_points().into_iter().map(|(p, _)| p).collect();
+        assert_eq!(
+            entries,
+            ["gone.frag", "loop.frag", "mesh.frag", "shared.frag"]
+        );
+    }
+
+    #[test]
+    fn include_folders_keep_the_refusals_of_cycles_and_missing_files() {
+        let (_dir, s) = project();
+        let d = expand(&s, "loop.frag", &[]).unwrap_err();
+        assert_eq!(d.code, "include-cycle");
+        assert!(
+            d.message
+                .contains("include/cycle.glsl → include/cycle.glsl"),
+            "{}",
+            d.message
+        );
+        let d = expand(&s, "gone.frag", &[]).unwrap_err();
+        assert!(
+            d.message
+                .contains("cannot find `include/nope.glsl` (included as <nope.glsl>)"),
+            "{}",
+            d.message
+        );
+        assert_eq!(d.position().as_deref(), Some("shaders/gone.frag:2:10"));
     }
 
     #[test]

@@ -69,6 +69,26 @@ pub struct ShaderSet {
     outside: BTreeMap<String, PathBuf>,
     /// What the set could not take, as diagnostics (a file name that is not UTF-8).
     problems: Vec<Diagnostic>,
+    /// The include folders (`-I DIR`), as shown: their files are in `files` under
+    /// [`include_key`]s, and only included, never entry points.
+    include_dirs: Vec<PathBuf>,
+}
+
+/// What starts the key of a file of an include folder: no file name under a root holds it.
+const INCLUDE_MARK: char = '\0';
+
+/// The key of `rel` in the `i`th include folder.
+pub fn include_key(i: usize, rel: &str) -> String {
+    format!("{INCLUDE_MARK}{i}/{rel}")
+}
+
+/// A key as the root it is under (`None`: the shader root; `Some(i)`: the `i`th include
+/// folder) and its path there.
+pub fn split_key(key: &str) -> (Option<usize>, &str) {
+    key.strip_prefix(INCLUDE_MARK)
+        .and_then(|rest| rest.split_once('/'))
+        .and_then(|(i, rel)| Some((Some(i.parse().ok()?), rel)))
+        .unwrap_or((None, key))
 }
 
 /// Why [`ShaderSet::load`] failed: the file or folder, and the error.
@@ -157,8 +177,28 @@ impl ShaderSet {
     /// resolved: one whose real path is outside `dir` is not read, and one to a folder is not
     /// followed. An error names the file or folder it happened on.
     pub fn load(dir: &Path) -> Result<ShaderSet, LoadError> {
-        let real_root = std::fs::canonicalize(dir).map_err(at(dir))?;
         let mut set = ShaderSet::from_files(dir, Vec::<(String, Vec<u8>)>::new());
+        set.read_folder(dir, &|rel| rel.to_string())?;
+        Ok(set)
+    }
+
+    /// Adds an include folder (`-I DIR`): its GLSL files, read as [`ShaderSet::load`] reads
+    /// the root's, are what `#include <file>` finds, and what `#include "file"` finds when the
+    /// including file's folder has no such file. Folders are searched in the order added.
+    pub fn add_include_dir(&mut self, dir: &Path) -> Result<(), LoadError> {
+        let i = self.include_dirs.len();
+        self.include_dirs.push(dir.to_path_buf());
+        self.read_folder(dir, &|rel| include_key(i, rel))
+    }
+
+    /// The include folders, as shown, in search order.
+    pub fn include_dirs(&self) -> &[PathBuf] {
+        &self.include_dirs
+    }
+
+    /// Reads the GLSL files under `dir` into the set, each under `key` of its path there.
+    fn read_folder(&mut self, dir: &Path, key: &dyn Fn(&str) -> String) -> Result<(), LoadError> {
+        let real_root = std::fs::canonicalize(dir).map_err(at(dir))?;
         let mut stack = vec![dir.to_path_buf()];
         while let Some(d) = stack.pop() {
             for entry in std::fs::read_dir(&d).map_err(at(&d))? {
@@ -174,11 +214,11 @@ impl ShaderSet {
                     .rsplit_once('.')
                     .is_some_and(|(_, ext)| SOURCE_EXTENSIONS.contains(&ext))
                 {
-                    set.add_file(dir, &real_root, &path, kind.is_symlink())?;
+                    self.add_file(dir, &real_root, &path, kind.is_symlink(), key)?;
                 }
             }
         }
-        Ok(set)
+        Ok(())
     }
 
     /// Adds the file at `path` (under `dir`, whose real path is `real_root`).
@@ -188,6 +228,7 @@ impl ShaderSet {
         real_root: &Path,
         path: &Path,
         is_link: bool,
+        key: &dyn Fn(&str) -> String,
     ) -> Result<(), LoadError> {
         let rel_path = path.strip_prefix(dir).expect("entry under its folder");
         let Some(rel) = rel_path
@@ -199,6 +240,7 @@ impl ShaderSet {
             self.problems.push(self.bad_name(dir, rel_path));
             return Ok(());
         };
+        let rel = key(&rel);
         if is_link {
             let real = std::fs::canonicalize(path).map_err(at(path))?;
             if !real.starts_with(real_root) {
@@ -245,6 +287,7 @@ impl ShaderSet {
                 .collect(),
             outside: BTreeMap::new(),
             problems: Vec::new(),
+            include_dirs: Vec::new(),
         }
     }
 
@@ -263,12 +306,21 @@ impl ShaderSet {
                 .collect(),
             outside: BTreeMap::new(),
             problems: Vec::new(),
+            include_dirs: Vec::new(),
         }
     }
 
     /// The same files, named under `label` in diagnostics (`shaders` rather than an absolute path).
     pub fn shown_as(mut self, label: impl Into<PathBuf>) -> ShaderSet {
         self.root = label.into();
+        self
+    }
+
+    /// The same files, the include folders named under `labels` in diagnostics (in order).
+    pub fn shown_include_dirs_as(mut self, labels: &[&str]) -> ShaderSet {
+        for (dir, label) in self.include_dirs.iter_mut().zip(labels) {
+            *dir = PathBuf::from(label);
+        }
         self
     }
 
@@ -283,6 +335,7 @@ impl ShaderSet {
             .files
             .keys()
             .chain(self.outside.keys())
+            .filter(|p| split_key(p).0.is_none())
             .filter_map(|p| Stage::from_path(p).map(|s| (p.clone(), s)))
             .collect();
         out.sort();
@@ -301,12 +354,37 @@ impl ShaderSet {
 
     /// How a file of the set is named in diagnostics: the root joined with its relative path.
     pub fn display_path(&self, rel: &str) -> String {
-        let root = self.root.to_string_lossy();
+        let (root, rel) = match split_key(rel) {
+            (Some(i), rel) => (self.include_dirs.get(i).unwrap_or(&self.root), rel),
+            (None, rel) => (&self.root, rel),
+        };
+        let root = root.to_string_lossy();
         if root.is_empty() || root == "." {
             rel.to_string()
         } else {
             format!("{}/{}", root.trim_end_matches('/'), rel)
         }
+    }
+
+    /// The key of the file shown as `shown` ([`ShaderSet::display_path`]), if it is one of the
+    /// set's.
+    pub fn key_of_shown(&self, shown: &str) -> Option<String> {
+        let under = |root: &Path, key: &dyn Fn(&str) -> String| {
+            let root = root.to_string_lossy();
+            let rel = if root.is_empty() || root == "." {
+                Some(shown)
+            } else {
+                shown
+                    .strip_prefix(root.trim_end_matches('/'))
+                    .and_then(|r| r.strip_prefix('/'))
+            }?;
+            let key = key(rel);
+            self.files.contains_key(&key).then_some(key)
+        };
+        under(&self.root, &|rel| rel.to_string()).or_else(|| {
+            (0..self.include_dirs.len())
+                .find_map(|i| under(&self.include_dirs[i], &|rel| include_key(i, rel)))
+        })
     }
 
     /// A file's text, as it is shown in diagnostics (invalid UTF-8 replaced).
