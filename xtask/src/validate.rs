@@ -11,7 +11,7 @@ use luz_shader::report::sarif;
 use luz_shader::snapshot::{self, SNAPSHOT_DIR, SNAPSHOT_PERMUTATIONS};
 use luz_shader::{
     DEFAULT_MAX_LIGHTS, ExternalMode, ExternalTools, LightConfig, Outcome, Output, Planned, Report,
-    SarifPaths, ShaderSet, Target, Targets, check_streaming, plan_entries,
+    SarifPaths, ShaderSet, Target, Targets, VulkanEnv, check_streaming, plan_entries,
 };
 
 use crate::output::Format;
@@ -69,6 +69,10 @@ pub struct Args {
     /// light counts and FOG).
     #[arg(short = 'D', long = "define", value_name = "NAME[=VALUE]", value_parser = luz_shader::parse_define)]
     pub defines: Vec<(String, String)>,
+    /// The Vulkan environment glslangValidator compiles for and spirv-val validates against:
+    /// vulkan1.0, vulkan1.1, vulkan1.2 or vulkan1.3.
+    #[arg(long, value_name = "ENV", default_value = "vulkan1.1", value_parser = VulkanEnv::parse)]
+    pub target_env: VulkanEnv,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -119,7 +123,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     let entries = luz_shader::entries(&set);
     let mut planned = plan_entries(&entries, args.max_lights, &extra);
     for p in &mut planned {
-        p.targets = args.targets;
+        p.targets = args.targets.with_vulkan(args.target_env);
         p.permutation = p
             .permutation
             .clone()

@@ -927,3 +927,46 @@ fn an_include_folder_and_defines_are_what_the_shaders_are_checked_with() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("in the include folder no/such/folder"));
 }
+
+#[test]
+fn the_target_environment_is_what_glslang_and_spirv_val_check_for() {
+    let notes = |env: &str| {
+        let out = xtask(&[
+            "validate",
+            "--shaders",
+            "tests/fixtures/projects/target-env",
+            "--external",
+            "require",
+            "--target-env",
+            env,
+            "--format",
+            "json",
+        ]);
+        let lines = json_lines(&out);
+        let d = lines
+            .iter()
+            .find(|v| v["kind"] == "diagnostic")
+            .unwrap_or_else(|| panic!("a diagnostic: {lines:?}"));
+        assert_eq!(
+            (d["file"].as_str(), d["line"].as_u64(), d["column"].as_u64()),
+            (
+                Some("tests/fixtures/projects/target-env/cull.comp"),
+                Some(6),
+                Some(9)
+            )
+        );
+        (out.status.code(), d["notes"].to_string())
+    };
+    // A subgroup operation needs SPIR-V 1.3: Vulkan 1.0 has none.
+    let (code, n) = notes("vulkan1.0");
+    assert_eq!(code, Some(1));
+    assert!(n.contains("glslangValidator rejects it too"), "{n}");
+    let (_, n) = notes("vulkan1.2");
+    assert!(
+        n.contains("glslangValidator accepts and spirv-val --target-env vulkan1.2 accepts"),
+        "{n}"
+    );
+    let out = xtask(&["validate", "--target-env", "vulkan9"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("one of vulkan1.0, vulkan1.1"));
+}

@@ -145,7 +145,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
             for d in &mut diagnostics {
                 *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
             }
-            diagnostics.extend(tools.check(set, &compiled));
+            diagnostics.extend(tools.check(set, &compiled, planned.targets.vulkan()));
             Outcome {
                 stage: planned.stage,
                 permutation: planned.permutation.clone(),
@@ -159,7 +159,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
         }
         Err(mut failure) => {
             let asked = failure.expanded.as_ref().is_some_and(|expanded| {
-                second_opinion(planned.stage, expanded, tools, &mut failure.diagnostics)
+                second_opinion(planned, expanded, tools, &mut failure.diagnostics)
             });
             Outcome {
                 stage: planned.stage,
@@ -195,7 +195,7 @@ const NAGA_REJECTIONS: &[Code] = &[
 /// cannot be run, crashes or hangs adds a `tool` diagnostic instead. Whether the tools gave
 /// their opinion.
 fn second_opinion(
-    stage: Stage,
+    planned: &Planned,
     expanded: &source::Expanded,
     tools: &ExternalTools,
     diagnostics: &mut Vec<Diagnostic>,
@@ -208,7 +208,8 @@ fn second_opinion(
     {
         return false;
     }
-    let opinion = match tools.second_opinion(stage, expanded) {
+    let vulkan = planned.targets.vulkan();
+    let opinion = match tools.second_opinion(planned.stage, expanded, vulkan) {
         None => return false,
         Some(Ok(opinion)) => opinion,
         // A tool that crashed or hung: no verdict, and a failure of the tool (exit 2).
@@ -228,7 +229,7 @@ fn second_opinion(
         }
     };
     let accepts = opinion != SecondOpinion::GlslangRejects;
-    let note = opinion.note();
+    let note = opinion.note(vulkan);
     // A desktop-GL 4.4–4.6 shader with loose uniforms: valid OpenGL GLSL, but its #version
     // makes it Vulkan GLSL here.
     let vulkan_by_version = !accepts

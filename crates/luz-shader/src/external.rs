@@ -11,9 +11,9 @@ use crate::front::naga_glsl::declaration;
 use crate::front::spirv::{spirv_bytes, spirv_words};
 use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
-use crate::target::{SPIRV_TARGET_ENV, Target};
+use crate::target::{Target, VulkanEnv};
 use crate::tool::glslang::{
-    STRICT_VULKAN_ARGS, compile_to_spirv, errors as glslang_errors, or_whole,
+    compile_to_spirv, errors as glslang_errors, or_whole, strict_vulkan_args,
     without_line_directives,
 };
 use crate::tool::process::{find_on_path, run_with_input};
@@ -80,8 +80,13 @@ impl ExternalTools {
         out
     }
 
-    /// Runs every available tool on one compiled permutation.
-    pub fn check(&self, set: &ShaderSet, compiled: &Compiled) -> Vec<Diagnostic> {
+    /// Runs every available tool on one compiled permutation, for Vulkan `vulkan`.
+    pub fn check(
+        &self,
+        set: &ShaderSet,
+        compiled: &Compiled,
+        vulkan: VulkanEnv,
+    ) -> Vec<Diagnostic> {
         let mut out = Vec::new();
         // A shader that glslang compiled itself (a glslang front end) is not compiled again:
         // for an f16 one it would repeat the front end; an OpenGL one's loose uniforms its
@@ -89,7 +94,7 @@ impl ExternalTools {
         if let Some(glslang) = &self.glslang
             && !compiled.front.through_glslang()
         {
-            let (verdict, theirs) = run_glslang(glslang, set, compiled.stage, &compiled.expanded);
+            let (verdict, theirs) = run_glslang(glslang, set, compiled, vulkan);
             if let (Some(theirs), Some(ours)) = (theirs, &compiled.spirv) {
                 out.extend(layout_mismatches(
                     set,
@@ -105,7 +110,7 @@ impl ExternalTools {
             match target {
                 Target::Spirv => {
                     if let (Some(tool), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
-                        out.extend(run_spirv_val(tool, spirv));
+                        out.extend(run_spirv_val(tool, spirv, vulkan));
                     }
                 }
                 Target::Glsl => {
@@ -133,6 +138,7 @@ impl ExternalTools {
         &self,
         stage: Stage,
         expanded: &Expanded,
+        vulkan: VulkanEnv,
     ) -> Option<Result<SecondOpinion, Box<Diagnostic>>> {
         let glslang = self.glslang.as_ref()?;
         Some(khronos_opinion(
@@ -140,6 +146,7 @@ impl ExternalTools {
             self.spirv_val.as_deref(),
             stage,
             expanded,
+            vulkan,
         ))
     }
 }
@@ -157,8 +164,8 @@ pub enum SecondOpinion {
 }
 
 impl SecondOpinion {
-    /// The note each of naga's diagnostics gets.
-    pub fn note(&self) -> String {
+    /// The note each of naga's diagnostics gets (spirv-val ran for `vulkan`).
+    pub fn note(&self, vulkan: VulkanEnv) -> String {
         const LIMITATION: &str =
             "this may be a limitation of naga rather than an error in the shader";
         match self {
@@ -169,12 +176,12 @@ impl SecondOpinion {
             SecondOpinion::GlslangAccepts {
                 spirv_val: Some(Ok(())),
             } => format!(
-                "naga rejects; glslangValidator accepts and spirv-val --target-env {SPIRV_TARGET_ENV} accepts its SPIR-V: {LIMITATION}"
+                "naga rejects; glslangValidator accepts and spirv-val --target-env {vulkan} accepts its SPIR-V: {LIMITATION}"
             ),
             SecondOpinion::GlslangAccepts {
                 spirv_val: Some(Err(message)),
             } => format!(
-                "naga rejects; glslangValidator accepts, but spirv-val --target-env {SPIRV_TARGET_ENV} rejects glslang's SPIR-V: {message}"
+                "naga rejects; glslangValidator accepts, but spirv-val --target-env {vulkan} rejects glslang's SPIR-V: {message}"
             ),
         }
     }
@@ -186,6 +193,7 @@ fn khronos_opinion(
     spirv_val: Option<&Path>,
     stage: Stage,
     expanded: &Expanded,
+    vulkan: VulkanEnv,
 ) -> Result<SecondOpinion, Box<Diagnostic>> {
     let cannot_run = |tool: &Path, e: &dyn std::fmt::Display| {
         Box::new(Diagnostic::error(
@@ -196,7 +204,7 @@ fn khronos_opinion(
     // glslang's SPIR-V goes to a scratch folder of luz_io's (compile_to_spirv): removed when
     // done, and when a signal stops the run.
     let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(glslang, STRICT_VULKAN_ARGS, stage, &input)
+    let compiled = compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input)
         .map_err(|e| cannot_run(glslang, &e))?;
     if !compiled.ok {
         return Ok(SecondOpinion::GlslangRejects);
@@ -204,8 +212,8 @@ fn khronos_opinion(
     let Some(spirv_val) = spirv_val else {
         return Ok(SecondOpinion::GlslangAccepts { spirv_val: None });
     };
-    let verdict =
-        spirv_val::verdict(spirv_val, &compiled.spirv).map_err(|e| cannot_run(spirv_val, &e))?;
+    let verdict = spirv_val::verdict(spirv_val, &compiled.spirv, vulkan)
+        .map_err(|e| cannot_run(spirv_val, &e))?;
     Ok(SecondOpinion::GlslangAccepts {
         spirv_val: Some(verdict.map_err(|text| one_line(&text))),
     })
@@ -279,11 +287,13 @@ fn one_line(text: &str) -> String {
 fn run_glslang(
     tool: &Path,
     set: &ShaderSet,
-    stage: Stage,
-    expanded: &Expanded,
+    compiled: &Compiled,
+    vulkan: VulkanEnv,
 ) -> (Vec<Diagnostic>, Option<Vec<u8>>) {
+    let expanded = &compiled.expanded;
     let input = without_line_directives(&expanded.text);
-    let compiled = match compile_to_spirv(tool, STRICT_VULKAN_ARGS, stage, &input) {
+    let args = strict_vulkan_args(vulkan);
+    let compiled = match compile_to_spirv(tool, &args, compiled.stage, &input) {
         Ok(compiled) => compiled,
         Err(e) => {
             let d = Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()));
@@ -297,15 +307,13 @@ fn run_glslang(
     (or_whole(errors, Code::Glslang, &compiled.output), None)
 }
 
-fn run_spirv_val(tool: &Path, spirv: &[u32]) -> Vec<Diagnostic> {
+fn run_spirv_val(tool: &Path, spirv: &[u32], vulkan: VulkanEnv) -> Vec<Diagnostic> {
     let bytes = spirv_bytes(spirv);
-    match spirv_val::verdict(tool, &bytes) {
+    match spirv_val::verdict(tool, &bytes, vulkan) {
         Ok(Ok(())) => Vec::new(),
         Ok(Err(text)) => vec![Diagnostic::error(
             Code::SpirvVal,
-            format!(
-                "spirv-val --target-env {SPIRV_TARGET_ENV} rejects the SPIR-V naga emitted:\n{text}"
-            ),
+            format!("spirv-val --target-env {vulkan} rejects the SPIR-V naga emitted:\n{text}"),
         )],
         Err(e) => vec![Diagnostic::error(
             Code::Tool,

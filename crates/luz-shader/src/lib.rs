@@ -62,4 +62,4 @@ pub use report::Report;
 pub use report::sarif::SarifPaths;
 pub use select::compile_for;
 pub use source::{ShaderSet, Stage};
-pub use target::{Target, Targets};
+pub use target::{Target, Targets, VulkanEnv};

@@ -215,7 +215,7 @@ fn read_and_validate(
     // The file's `#pragma luz targets(...)` narrows the run's targets.
     let (targets, validate_for) =
         narrowed_targets(set, expanded, targets).map_err(|d| Failure::one(*d))?;
-    let module = front.parse(set, stage, expanded)?;
+    let module = front.parse(set, stage, expanded, targets.vulkan())?;
     let info =
         validate_module(set, expanded, &module, validate_for.capabilities()).map_err(|f| {
             // A module read from glslang's SPIR-V has no GLSL positions: its spans would be

@@ -2,8 +2,55 @@
 
 use naga::valid::Capabilities;
 
-/// The Vulkan environment glslangValidator compiles for and spirv-val validates against.
-pub const SPIRV_TARGET_ENV: &str = "vulkan1.1";
+/// The Vulkan environment glslangValidator compiles for and spirv-val validates against
+/// (`--target-env`; Vulkan 1.1 unless the user chose).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum VulkanEnv {
+    Vulkan1_0,
+    #[default]
+    Vulkan1_1,
+    Vulkan1_2,
+    Vulkan1_3,
+}
+
+impl VulkanEnv {
+    pub const ALL: [VulkanEnv; 4] = [
+        VulkanEnv::Vulkan1_0,
+        VulkanEnv::Vulkan1_1,
+        VulkanEnv::Vulkan1_2,
+        VulkanEnv::Vulkan1_3,
+    ];
+
+    /// Its name for glslangValidator's and spirv-val's `--target-env` (`vulkan1.1`).
+    pub fn name(self) -> &'static str {
+        match self {
+            VulkanEnv::Vulkan1_0 => "vulkan1.0",
+            VulkanEnv::Vulkan1_1 => "vulkan1.1",
+            VulkanEnv::Vulkan1_2 => "vulkan1.2",
+            VulkanEnv::Vulkan1_3 => "vulkan1.3",
+        }
+    }
+
+    /// `vulkan1.0` … `vulkan1.3`.
+    pub fn parse(name: &str) -> Result<VulkanEnv, String> {
+        VulkanEnv::ALL
+            .into_iter()
+            .find(|e| e.name() == name.trim())
+            .ok_or_else(|| {
+                let names: Vec<&str> = VulkanEnv::ALL.iter().map(|e| e.name()).collect();
+                format!(
+                    "unknown target environment `{name}`: one of {}",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+impl std::fmt::Display for VulkanEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// One target luz writes a shader for. Everything a target is (its `--targets` name, its
 /// language's name, what it can express, the files it is written to) is a method here, matched
@@ -11,7 +58,7 @@ pub const SPIRV_TARGET_ENV: &str = "vulkan1.1";
 /// points at.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Target {
-    /// SPIR-V for Vulkan [`SPIRV_TARGET_ENV`].
+    /// SPIR-V for Vulkan (the run's [`VulkanEnv`]).
     Spirv,
     /// WGSL, for wgpu.
     Wgsl,
@@ -85,6 +132,8 @@ impl Target {
 pub struct Targets {
     /// One bit per target, by its place in [`Target::ALL`].
     bits: u8,
+    /// The Vulkan environment the SPIR-V is for.
+    vulkan: VulkanEnv,
 }
 
 impl Default for Targets {
@@ -146,7 +195,20 @@ pub const WGSL_CAPABILITIES: Capabilities = Capabilities::MULTISAMPLED_SHADING
 
 impl Targets {
     /// No target.
-    pub const NONE: Targets = Targets { bits: 0 };
+    pub const NONE: Targets = Targets {
+        bits: 0,
+        vulkan: VulkanEnv::Vulkan1_1,
+    };
+
+    /// The same targets, their SPIR-V for `vulkan`.
+    pub fn with_vulkan(self, vulkan: VulkanEnv) -> Targets {
+        Targets { vulkan, ..self }
+    }
+
+    /// The Vulkan environment glslangValidator and spirv-val check the SPIR-V against.
+    pub fn vulkan(self) -> VulkanEnv {
+        self.vulkan
+    }
 
     fn bit(target: Target) -> u8 {
         1 << (target as u8)
@@ -156,6 +218,7 @@ impl Targets {
     pub fn with(self, target: Target) -> Targets {
         Targets {
             bits: self.bits | Targets::bit(target),
+            ..self
         }
     }
 
@@ -171,6 +234,7 @@ impl Targets {
     pub fn intersection(self, other: Targets) -> Targets {
         Targets {
             bits: self.bits & other.bits,
+            ..self
         }
     }
 

@@ -14,8 +14,9 @@ use crate::failure::Failure;
 use crate::front::glslang::read_glslang_spirv;
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
+use crate::target::VulkanEnv;
 use crate::tool::glslang::{
-    STRICT_VULKAN_ARGS, compile_to_spirv, errors as glslang_errors, glslang, or_whole,
+    compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
     without_line_directives,
 };
 
@@ -65,6 +66,7 @@ pub fn half_front_end(
     set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
+    vulkan: VulkanEnv,
 ) -> Result<naga::Module, Failure> {
     let at_extension = || extension_line(set, expanded);
     let limitation = |message: String| {
@@ -77,12 +79,13 @@ pub fn half_front_end(
     let tool = glslang()
         .map_err(|e| Failure::many(vec![Diagnostic::error(Code::F16Path, e).at(at_extension())]))?;
     let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(tool, STRICT_VULKAN_ARGS, stage, &input).map_err(|e| {
-        Failure::many(vec![
-            Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
-                .at(at_extension()),
-        ])
-    })?;
+    let compiled =
+        compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input).map_err(|e| {
+            Failure::many(vec![
+                Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
+                    .at(at_extension()),
+            ])
+        })?;
     let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
     if !compiled.ok || !errors.is_empty() {
         return Err(Failure::many(or_whole(

@@ -18,6 +18,7 @@ pub mod spirv;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
 use crate::source::{Expanded, ShaderSet, Stage};
+use crate::target::VulkanEnv;
 
 /// One way from an expanded shader to a naga module.
 pub trait FrontEnd: Sync + std::fmt::Debug {
@@ -27,12 +28,14 @@ pub trait FrontEnd: Sync + std::fmt::Debug {
     /// Whether it reads `expanded` (asked in [`FRONT_ENDS`]' order).
     fn claims(&self, expanded: &Expanded) -> bool;
 
-    /// The module, or the shader's errors at their places in the original files.
+    /// The module, or the shader's errors at their places in the original files (a path
+    /// through glslang compiles for `vulkan`).
     fn parse(
         &self,
         set: &ShaderSet,
         stage: Stage,
         expanded: &Expanded,
+        vulkan: VulkanEnv,
     ) -> Result<naga::Module, Failure>;
 
     /// The line that chose this path and what it is (`#version`), when the path goes through
@@ -91,7 +94,15 @@ impl FrontEnd for OpenGl {
         opengl::is_opengl(expanded)
     }
 
-    fn parse(&self, set: &ShaderSet, stage: Stage, e: &Expanded) -> Result<naga::Module, Failure> {
+    fn parse(
+        &self,
+        set: &ShaderSet,
+        stage: Stage,
+        e: &Expanded,
+        _: VulkanEnv,
+    ) -> Result<naga::Module, Failure> {
+        // The relaxed Vulkan rules compile for glslang's default environment: the path only
+        // carries the shader to naga, and the OpenGL rules are its verdict.
         opengl::front_end(set, stage, e)
     }
     fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
@@ -114,8 +125,14 @@ impl FrontEnd for Half {
         half::f16_extension(&expanded.text).is_some()
     }
 
-    fn parse(&self, set: &ShaderSet, stage: Stage, e: &Expanded) -> Result<naga::Module, Failure> {
-        half::half_front_end(set, stage, e)
+    fn parse(
+        &self,
+        set: &ShaderSet,
+        stage: Stage,
+        e: &Expanded,
+        vulkan: VulkanEnv,
+    ) -> Result<naga::Module, Failure> {
+        half::half_front_end(set, stage, e, vulkan)
     }
     fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
         Some((half::extension_line(set, e), "f16 #extension"))
@@ -137,7 +154,13 @@ impl FrontEnd for NagaGlsl {
         true
     }
 
-    fn parse(&self, set: &ShaderSet, stage: Stage, e: &Expanded) -> Result<naga::Module, Failure> {
+    fn parse(
+        &self,
+        set: &ShaderSet,
+        stage: Stage,
+        e: &Expanded,
+        _: VulkanEnv,
+    ) -> Result<naga::Module, Failure> {
         naga_glsl::parse_glsl(set, stage, e)
     }
     fn path_line(&self, _: &ShaderSet, _: &Expanded) -> Option<(Location, &'static str)> {

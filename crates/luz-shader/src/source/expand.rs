@@ -185,8 +185,13 @@ fn open_include<'s>(
                 include.written()
             )
         } else {
+            let or_folders = if set.include_dirs().is_empty() {
+                ""
+            } else {
+                " (or an include folder)"
+            };
             format!(
-                "`#include {}` leaves the shader root `{}`: includes must stay inside it (or an include folder)",
+                "`#include {}` leaves the shader root `{}`: includes must stay inside it{or_folders}",
                 include.written(),
                 set.root().display()
             )

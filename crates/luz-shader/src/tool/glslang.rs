@@ -9,14 +9,16 @@ use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, Location};
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
-use crate::target::SPIRV_TARGET_ENV;
+use crate::target::VulkanEnv;
 use crate::tool::process::{find_on_path, run_with_input};
 
 /// The Debian package that brings glslangValidator.
 pub const GLSLANG_PACKAGE: &str = "glslang-tools";
 
 /// glslangValidator's strict Vulkan rules, for the environment spirv-val checks against.
-pub const STRICT_VULKAN_ARGS: &[&str] = &["-V", "--target-env", SPIRV_TARGET_ENV];
+pub fn strict_vulkan_args(env: VulkanEnv) -> [&'static str; 3] {
+    ["-V", "--target-env", env.name()]
+}
 
 /// glslangValidator on PATH (looked up once per process).
 pub fn glslang() -> Result<&'static Path, String> {
