@@ -16,14 +16,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use luz_test_support::root;
 use serde_json::Value;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
 
 /// Every package of the resolve graph: its name and the names of its normal (not dev, not
 /// build) dependencies.
@@ -104,6 +98,7 @@ const OURS: &[&str] = &[
     "luz-compare",
     "luz-tradeoff",
     "luz-probe",
+    "luz-test-support",
     "xtask",
 ];
 
@@ -141,6 +136,8 @@ fn crates_depend_only_on_what_the_architecture_allows() {
             false,
         ),
         ("luz-compare", &["luz-io"], false, false, true),
+        // Tests' helpers: only ever a dev-dependency, as no crate's list here names it.
+        ("luz-test-support", &[], false, false, false),
         (
             "luz-tradeoff",
             &[
@@ -805,6 +802,7 @@ const SIZED: &[&str] = &[
     "crates/luz-render/src",
     "crates/luz-scene/src",
     "crates/luz-shader/src",
+    "crates/luz-test-support/src",
     "crates/luz-tradeoff/src",
     "xtask/src",
 ];

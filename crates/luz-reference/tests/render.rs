@@ -8,12 +8,7 @@ use std::path::Path;
 use std::sync::Mutex;
 
 fn scene(name: &str) -> Scene {
-    load_scene(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../scenes")
-            .join(name),
-    )
-    .unwrap()
+    load_scene(luz_test_support::path("scenes").join(name)).unwrap()
 }
 
 fn draw(s: &Scene, supersample: u32) -> ReferenceImage {

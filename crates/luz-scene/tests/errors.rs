@@ -537,8 +537,7 @@ fn camera_errors_name_the_field_written_in_the_file() {
 
 #[test]
 fn every_code_is_documented() {
-    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/scenes.md"))
-        .unwrap();
+    let doc = std::fs::read_to_string(luz_test_support::path("docs/scenes.md")).unwrap();
     for kind in SceneErrorKind::ALL {
         assert!(
             doc.contains(&format!("| `{}` |", kind.code())),

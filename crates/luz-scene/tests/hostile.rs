@@ -37,7 +37,7 @@ const HOSTILE: &[&str] = &[
 ];
 
 fn scenes() -> Vec<(String, String)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = luz_test_support::root();
     ["practica2", "spheres"]
         .iter()
         .map(|n| {

@@ -8,7 +8,7 @@ use luz_scene::{
 use std::path::{Path, PathBuf};
 
 fn scenes_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+    luz_test_support::path("scenes")
 }
 
 fn assert_mat_eq(a: DMat4, b: DMat4, tol: f64) {
@@ -249,7 +249,7 @@ fn lights_in_view_space_with_a_moved_camera() {
 
 #[test]
 fn the_example_in_docs_scenes_md_parses() {
-    let doc_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenes.md");
+    let doc_path = luz_test_support::path("docs/scenes.md");
     let doc = std::fs::read_to_string(&doc_path).unwrap();
     let start = doc.find("```toml\n").expect("a toml example") + "```toml\n".len();
     let end = start + doc[start..].find("```").unwrap();

@@ -2,7 +2,6 @@
 //! it must list every code of `luz_shader::Code`, and no other.
 
 use std::collections::BTreeSet;
-use std::path::Path;
 
 use luz_shader::Code;
 
@@ -42,7 +41,7 @@ fn documented_codes(doc: &str) -> BTreeSet<String> {
 
 #[test]
 fn every_code_is_documented_and_every_documented_code_exists() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/validate.md");
+    let path = luz_test_support::path("docs/validate.md");
     let doc = std::fs::read_to_string(&path).unwrap();
     let documented = documented_codes(&doc);
     let in_enum: BTreeSet<String> = Code::ALL.iter().map(|c| c.as_str().to_string()).collect();

@@ -4,25 +4,12 @@
 //! checked as `cargo xtask validate` does, without spawning it; and a few diagnostics of
 //! shaders written here, at their code, line and column.
 
-#[allow(dead_code)] // what only the CLI tests read: `--external`'s spelling, the exit code
-#[path = "../../../tests/fixtures/expect.rs"]
-mod expect;
-
-use std::path::{Path, PathBuf};
-
-use expect::{External, Fixture};
 use luz_shader::{
     Code, DEFAULT_MAX_LIGHTS, Diagnostic, ExternalMode, ExternalTools, Severity, ShaderSet,
     Targets, check_one, plan,
 };
-
-/// The repository root.
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .unwrap()
-}
+use luz_test_support::expect::{self, External, Fixture};
+use luz_test_support::root;
 
 /// What checking every permutation of `set` finds (in plan order, then what the set could not
 /// take, as the report lists them), and how many permutations are invalid; over `max_lights`,

@@ -1,18 +1,13 @@
 //! OpenGL GLSL (`#version 330 core`, loose uniforms) through glslangValidator and naga: the
 //! practical's lights, written in that style (`tests/fixtures/opengl/lights`), validate and
 //! transpile, and the WGSL emitted reads back. Two glslang runs per compiled permutation.
-
-use std::path::Path;
-
 use luz_shader::{
     LightConfig, LightKind, Permutation, ShaderSet, Stage, UsedDefines, compile, define_use,
 };
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 
 fn fixture(name: &str) -> ShaderSet {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/fixtures/opengl")
-        .join(name);
+    let dir = luz_test_support::path("tests/fixtures/opengl").join(name);
     ShaderSet::load(&dir).unwrap()
 }
 

@@ -1,12 +1,9 @@
 //! `luz-tradeoff` as a user runs it (what `cargo xtask tradeoff` runs): the JSON object and
 //! every file, on a small scene and a few frames.
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use luz_test_support::root;
 
 fn tradeoff(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_luz-tradeoff"))

@@ -1,16 +1,11 @@
 //! Running the built `xtask` binary from the workspace root, as a user runs `cargo xtask`.
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use luz_test_support::expect::Fixture;
+#[allow(unused_imports)] // not every test file reads the fixtures
+pub use luz_test_support::{expect, fixture, fixtures, root};
 use serde_json::Value;
-
-pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
 
 /// `xtask ARGS` in the workspace root, with `CI` unset (so that output does not depend on it).
 pub fn xtask(args: &[&str]) -> Output {
@@ -29,28 +24,6 @@ pub fn json_lines(out: &Output) -> Vec<Value> {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
         .collect()
-}
-
-/// The fixture expectations shared with luz-shader's in-process tests.
-#[allow(dead_code)] // only the fixture tests
-#[path = "../../../tests/fixtures/expect.rs"]
-pub mod expect;
-
-use expect::Fixture;
-
-/// The fixtures of `tests/fixtures/<kind>/`, each with its `expect.toml`.
-#[allow(dead_code)] // only the fixture tests
-pub fn fixtures(kind: &str) -> Vec<Fixture> {
-    expect::fixtures(&root(), kind)
-}
-
-/// The fixture `name` of `tests/fixtures/<kind>/`.
-#[allow(dead_code)] // only the fixture tests
-pub fn fixture(kind: &str, name: &str) -> Fixture {
-    fixtures(kind)
-        .into_iter()
-        .find(|f| f.name == name)
-        .unwrap_or_else(|| panic!("no fixture tests/fixtures/{kind}/{name}"))
 }
 
 /// `validate` on `fixture` as its `expect.toml` says (`--external`, `--targets`,

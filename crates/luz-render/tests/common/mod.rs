@@ -7,12 +7,7 @@ use std::sync::OnceLock;
 
 use luz_render::Gpu;
 use luz_scene::Scene;
-
-/// The workspace root.
-pub fn root() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    root.canonicalize().unwrap_or(root)
-}
+pub use luz_test_support::root;
 
 /// The device all tests of a binary share. These tests need an adapter; CI has lavapipe.
 /// Without one they fail with the message that says what to install: they are never skipped.
