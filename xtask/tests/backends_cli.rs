@@ -4,9 +4,9 @@
 //! backend the machine lacks is reported as skipped.
 
 #[allow(dead_code)] // Its `xtask` is unused here: these tests set WGPU_BACKEND themselves.
-mod common;
+use crate::common;
 
-use common::json_lines;
+use crate::common::json_lines;
 
 use std::process::{Command, Output};
 

@@ -2,11 +2,11 @@
 //! write is refused with a place, or accepted, and never crashes the run or loses the other
 //! shaders' results. The large inputs are generated into a temporary folder.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
-use common::{json_lines, xtask};
+use crate::common::{json_lines, xtask};
 use serde_json::Value;
 
 fn validate_json(dir: &Path, extra: &[&str]) -> (Option<i32>, Vec<Value>) {

@@ -5,13 +5,13 @@
 //! `expect.toml`; each is a single permutation (two glslang runs; `type-error` two
 //! permutations), the valid one a small matrix.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Output;
 
-use common::expect::External;
-use common::{assert_reported, fixture, fixtures, json_lines, validate_fixture, xtask};
+use crate::common::expect::External;
+use crate::common::{assert_reported, fixture, fixtures, json_lines, validate_fixture, xtask};
 use serde_json::Value;
 
 /// Each fixture of `tests/fixtures/opengl/` reports what its `expect.toml` says, and a failing

@@ -1,9 +1,9 @@
 //! `cargo xtask probe` as a user (and CI) runs it: every function of `lighting.glsl` in both
 //! stages, at the default sample count, within its bound, finite and in range.
 
-mod common;
+use crate::common;
 
-use common::json_lines;
+use crate::common::json_lines;
 
 use std::collections::BTreeSet;
 

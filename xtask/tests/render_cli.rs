@@ -1,11 +1,11 @@
 //! `cargo xtask render` as a user runs it, on the adapter the machine has (lavapipe in CI).
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Output;
 
-use common::{json_lines, xtask};
+use crate::common::{json_lines, xtask};
 use serde_json::Value;
 
 fn stdout(out: &Output) -> String {

@@ -5,7 +5,9 @@
 //! - no file of the repository refers to a path outside it;
 //! - the light kinds are described once: no crate but the table's (luz-model) names a kind's
 //!   define or GPU size;
-//! - `vendor/naga` is naga as published plus `vendor/naga.patch`, nothing more.
+//! - `vendor/naga` is naga as published plus `vendor/naga.patch`, nothing more;
+//! - every file of a `tests/` folder is compiled into a test binary (the crates list theirs,
+//!   `autotests = false`).
 //!
 //! The checks of the repository's files skip `vendor/`: its code is not ours.
 //!
@@ -1053,5 +1055,113 @@ fn the_wildcard_check_tells_a_match_over_kinds_from_others() {
     assert_eq!(
         flagged("let s = r#\"\" match k { LightKind::Point => 1, _ => 2 }\"#;"),
         0
+    );
+}
+
+/// The files of `tests/` folders that no test binary compiles: a file directly in a `tests/`
+/// folder (`F.rs`, or `F/mod.rs`) is either the root of a test binary (one of `roots`, each
+/// with its text) or declared `mod F;` by a root in the same folder. With `autotests = false`
+/// cargo builds only the binaries a Cargo.toml lists, so a file that none declares would never
+/// run.
+fn uncompiled_test_files(roots: &[(PathBuf, String)], files: &[PathBuf]) -> Vec<PathBuf> {
+    let module_of = |path: &Path| -> Option<(PathBuf, String)> {
+        let parent = path.parent()?;
+        let (folder, stem) = if path.file_name()? == "mod.rs" {
+            (parent.parent()?, parent.file_name()?)
+        } else if path.extension()? == "rs" {
+            (parent, path.file_stem()?)
+        } else {
+            return None;
+        };
+        (folder.file_name()? == "tests")
+            .then(|| (folder.to_path_buf(), stem.to_string_lossy().into_owned()))
+    };
+    files
+        .iter()
+        .filter(|path| {
+            let Some((folder, stem)) = module_of(path) else {
+                return false;
+            };
+            let declaration = format!("mod {stem};");
+            let is_root = roots.iter().any(|(root, _)| root == *path);
+            let declared = roots.iter().any(|(root, text)| {
+                root.parent() == Some(folder.as_path())
+                    && text.lines().any(|l| l.trim() == declaration)
+            });
+            !is_root && !declared
+        })
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn every_file_of_a_tests_folder_is_compiled_into_a_test_binary() {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .args(["metadata", "--format-version", "1", "--no-deps"])
+        .current_dir(root())
+        .output()
+        .expect("cargo metadata runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let meta: Value = serde_json::from_slice(&out.stdout).expect("cargo metadata prints JSON");
+    let root = root();
+    let mut roots = Vec::new();
+    for target in meta["packages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|p| p["targets"].as_array().unwrap())
+        .filter(|t| t["kind"].as_array().unwrap().iter().any(|k| k == "test"))
+    {
+        let path = Path::new(target["src_path"].as_str().unwrap());
+        let path = path
+            .canonicalize()
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let relative = path
+            .strip_prefix(&root)
+            .expect("a test target of the workspace");
+        roots.push((relative.to_path_buf(), text));
+    }
+    assert!(!roots.is_empty(), "cargo metadata lists no test target");
+    let uncompiled = uncompiled_test_files(&roots, &repository_files());
+    assert!(
+        uncompiled.is_empty(),
+        "no test binary compiles these (declare each `mod NAME;` in its folder's tests/it.rs): {uncompiled:?}"
+    );
+}
+
+#[test]
+fn the_test_file_check_finds_a_file_no_binary_declares() {
+    let roots = [(
+        PathBuf::from("crates/a/tests/it.rs"),
+        "//! Doc.\n\nmod common;\nmod kept;\n".to_string(),
+    )];
+    let files: Vec<PathBuf> = [
+        "crates/a/tests/it.rs",
+        "crates/a/tests/kept.rs",
+        "crates/a/tests/common/mod.rs",
+        "crates/a/tests/forgotten.rs",
+        "crates/a/tests/lost/mod.rs",
+        "crates/a/tests/snapshots/x.snap",
+        "crates/a/tests/kept/helper.rs",
+        "crates/b/tests/kept.rs",
+        "crates/a/src/lib.rs",
+    ]
+    .iter()
+    .map(PathBuf::from)
+    .collect();
+    assert_eq!(
+        uncompiled_test_files(&roots, &files),
+        [
+            "crates/a/tests/forgotten.rs",
+            "crates/a/tests/lost/mod.rs",
+            "crates/b/tests/kept.rs"
+        ]
+        .map(PathBuf::from)
     );
 }

@@ -1,8 +1,8 @@
 //! `cargo xtask render --tier` and `--approximation` as a user runs them.
 
-mod common;
+use crate::common;
 
-use common::xtask;
+use crate::common::xtask;
 use serde_json::Value;
 
 fn render_json(args: &[&str]) -> (Option<i32>, Value) {

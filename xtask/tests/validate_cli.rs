@@ -2,13 +2,13 @@
 //! `tests/fixtures/shaders/` must report (its `expect.toml`: code, file, line, column), and the
 //! three output formats.
 
-mod common;
-
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::expect::{External, Fixture};
-use common::{assert_reported, fixture, fixtures, json_lines, root, validate_fixture, xtask};
+use crate::common::expect::{External, Fixture};
+use crate::common::{
+    assert_reported, fixture, fixtures, json_lines, root, validate_fixture, xtask,
+};
 
 use serde_json::Value;
 

@@ -8,7 +8,7 @@
 //!   without f16 arithmetic;
 //! - an approximation on the vertex tier is refused clearly.
 
-mod common;
+use crate::common;
 
 use luz_render::{Approximation, CULL_EPSILON, ColorFormat, RenderError, Tier, render_scene_tier};
 use luz_scene::Scene;

@@ -7,7 +7,7 @@
 //! At half each scene's size (320×240 for the shipped ones): the interior of the surfaces is
 //! what is compared, and it is there at that size; the time is a quarter.
 
-mod common;
+use crate::common;
 
 use std::sync::OnceLock;
 

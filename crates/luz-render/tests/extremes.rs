@@ -3,7 +3,7 @@
 //! 180° and a cone edge across a face. Every case: no NaN and no Inf in the shader's f32 output,
 //! every value in [0, 1], and a bounded difference from the reference on the interior.
 
-mod common;
+use crate::common;
 
 use luz_compare::compare_rgba8;
 use luz_reference::{ReferenceOptions, render};

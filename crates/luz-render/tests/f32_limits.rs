@@ -5,7 +5,7 @@
 //! beyond each bound, the scene is refused with its field and line (the fixtures under
 //! `tests/fixtures/scenes/`), so that no scene renders silently wrong.
 
-mod common;
+use crate::common;
 
 use luz_compare::compare_rgba8;
 use luz_reference::{ReferenceOptions, render};

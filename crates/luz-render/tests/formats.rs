@@ -2,7 +2,7 @@
 //! `.png` the `Rgba8Unorm` result; the readback handles rows that are not a multiple of 256
 //! bytes; a renderer draws many frames.
 
-mod common;
+use crate::common;
 
 use luz_compare::compare_rgba8;
 use luz_reference::{ReferenceOptions, render};

@@ -13,7 +13,7 @@
 //! A missing golden image fails with a message saying how to create it: run with
 //! `LUZ_BLESS=1` (which writes it from this render), look at it, commit it.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 
@@ -81,7 +81,7 @@ fn golden_rgba8(name: &str) -> Vec<u8> {
     image::open(&path)
         .unwrap_or_else(|e| {
             panic!(
-                "cannot read {}: {e} (create it with LUZ_BLESS=1 cargo test -p luz-render --test golden)",
+                "cannot read {}: {e} (create it with LUZ_BLESS=1 cargo test -p luz-render --test it golden::)",
                 path.display()
             )
         })

@@ -1,7 +1,7 @@
 //! Scenes the device cannot hold are refused before anything is drawn, with the field and its
 //! line, and nothing is written.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::path::Path;

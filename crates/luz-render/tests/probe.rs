@@ -4,7 +4,7 @@
 //! `pow(0, 0)`, which lavapipe makes 0), just inside and just outside a cone, a tiny k0, fog of
 //! density 0 and 10⁶, a light far beyond f32's d².
 
-mod common;
+use crate::common;
 
 use glam::{DVec3, dvec3};
 use luz_reference::shade;

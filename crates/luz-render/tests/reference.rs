@@ -2,9 +2,9 @@
 //! at least 99.9% of the interior pixels identical after quantization and every one of them
 //! within 1 LSB.
 
-mod common;
+use crate::common;
 
-use common::{MAX_DIFFERENCE, MIN_IDENTICAL};
+use crate::common::{MAX_DIFFERENCE, MIN_IDENTICAL};
 use luz_compare::compare_rgba8;
 use luz_reference::{ReferenceOptions, render};
 use luz_render::{ColorFormat, render_scene};

@@ -5,7 +5,7 @@
 //!   supersampled reference over the whole image (the edges anti-aliased);
 //! - the scene's `[render]` table selects the tier, and what a tier cannot do is refused.
 
-mod common;
+use crate::common;
 
 use luz_compare::{compare_rgba8, error_stats, write_comparison};
 use luz_reference::{ReferenceImage, ReferenceOptions, Shading, render};

@@ -2,7 +2,7 @@
 //! renders what the specialized shader renders: every pixel within 1 LSB, on the shipped scenes
 //! and on scenes that leave kinds and the fog out.
 
-mod common;
+use crate::common;
 
 use luz_compare::compare_rgba8;
 use luz_render::{

@@ -8,7 +8,7 @@
 //! `cargo test` replays the corpus of earlier failures (`tests/fuzz.proptest-regressions`) and a
 //! short run of new cases. The longer campaign (docs/robustness.md):
 //!
-//!     PROPTEST_CASES=5000 cargo test --release --workspace --test fuzz
+//!     PROPTEST_CASES=5000 cargo test --release -p luz-shader --test it fuzz::
 
 use luz_shader::source::{expand, scan};
 use luz_shader::{

@@ -3,7 +3,6 @@
 use std::process::{Command, Output};
 
 use luz_test_support::expect::Fixture;
-#[allow(unused_imports)] // not every test file reads the fixtures
 pub use luz_test_support::{expect, fixture, fixtures, root};
 use serde_json::Value;
 
@@ -18,7 +17,6 @@ pub fn xtask(args: &[&str]) -> Output {
 }
 
 /// Each line of `out`'s stdout as JSON (a command run with `--format json`).
-#[allow(dead_code)] // not every test file reads JSON
 pub fn json_lines(out: &Output) -> Vec<Value> {
     String::from_utf8_lossy(&out.stdout)
         .lines()
@@ -28,7 +26,6 @@ pub fn json_lines(out: &Output) -> Vec<Value> {
 
 /// `validate` on `fixture` as its `expect.toml` says (`--external`, `--targets`,
 /// `--max-lights`), with `extra`.
-#[allow(dead_code)] // only the fixture tests
 pub fn validate_fixture(fixture: &Fixture, extra: &[&str]) -> Output {
     let max_lights = fixture.max_lights.map(|n| n.to_string());
     let mut args = vec![
@@ -51,7 +48,6 @@ pub fn validate_fixture(fixture: &Fixture, extra: &[&str]) -> Output {
 /// what its `expect.toml` says: the exit code; for a failing one, its number of diagnostics,
 /// each of its code at its file, line and column, and as many permutations invalid; for a valid
 /// one, no diagnostic and no permutation invalid. Returns the run's JSON lines.
-#[allow(dead_code)] // only the fixture tests
 pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
     let name = &fixture.shown;
     assert_eq!(

@@ -1,6 +1,5 @@
-//! Helpers shared by the integration tests: one device per test binary, the repository's
+//! Helpers shared by the integration tests: the one device they all use, the repository's
 //! scenes, and where pictures of failures go.
-#![allow(dead_code)] // Each test binary uses its own part of these.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;

@@ -1,0 +1,18 @@
+//! luz-render's integration tests (renders on the adapter against the f64 reference, golden
+//! images, formats, limits, uniforms, the probe's buffer) as one test binary: the crate's
+//! dependencies, wgpu among them, are linked once rather than once per file. Each module is a
+//! file of this folder and names its tests: `cargo test -p luz-render --test it golden::`.
+
+mod approximations;
+mod backends;
+mod common;
+mod extremes;
+mod f32_limits;
+mod formats;
+mod golden;
+mod limits;
+mod probe;
+mod reference;
+mod tiers;
+mod uber;
+mod uniforms;
