@@ -47,7 +47,7 @@ pub fn validate_fixture(fixture: &Fixture, extra: &[&str]) -> Output {
 /// Asserts that a `validate --format json` run of `fixture` ([`validate_fixture`]) reported
 /// what its `expect.toml` says: the exit code; for a failing one, its number of diagnostics,
 /// each of its code at its file, line and column, and as many permutations invalid; for a valid
-/// one, no diagnostic and no permutation invalid. Returns the run's JSON lines.
+/// one, no diagnostic, no permutation invalid and some valid. Returns the run's JSON lines.
 pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
     let name = &fixture.shown;
     assert_eq!(
@@ -76,5 +76,9 @@ pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
     assert_eq!(summary["kind"], "summary", "{name}");
     assert_eq!(summary["exit_code"], fixture.exit(), "{name}: {summary}");
     assert_eq!(summary["invalid"], count, "{name}: {summary}");
+    if fixture.error.is_none() {
+        // Valid, not skipped: some permutation was checked.
+        assert!(summary["valid"].as_u64() > Some(0), "{name}: {summary}");
+    }
     lines
 }

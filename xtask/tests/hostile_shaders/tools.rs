@@ -1,0 +1,142 @@
+//! The Khronos tools beside naga: glslangValidator's and spirv-val's verdict on what naga
+//! rejects, with tools that fail or are missing, and what the summary says of them.
+
+use super::{HEAD, diagnose, diagnose_with_path, folder};
+use crate::common::xtask;
+
+/// A folder holding the real glslangValidator (a symbolic link) and, when given, a fake
+/// spirv-val: the shell script `spirv_val`.
+fn tools_folder(spirv_val: Option<&str>) -> tempfile::TempDir {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = tempfile::tempdir().unwrap();
+    let path = std::env::var_os("PATH").unwrap();
+    let glslang = std::env::split_paths(&path)
+        .map(|d| d.join("glslangValidator"))
+        .find(|p| p.is_file())
+        .expect("glslangValidator on PATH (`.ci/run` installs glslang-tools)");
+    std::os::unix::fs::symlink(glslang, bin.path().join("glslangValidator")).unwrap();
+    if let Some(script) = spirv_val {
+        let fake = bin.path().join("spirv-val");
+        // The run's PATH is this folder alone: the script finds its own tools.
+        std::fs::write(&fake, format!("#!/bin/sh\nPATH=/usr/bin:/bin\n{script}\n")).unwrap();
+        std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    bin
+}
+
+#[test]
+fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
+    // naga's preprocessor refuses the `lf` suffix; glslang takes it, and spirv-val takes the
+    // SPIR-V glslang compiles it to.
+    let text = format!(
+        "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
+    );
+    let spirv = ["--targets", "spirv"];
+    let (code, places, d) = diagnose(
+        "s.frag",
+        &text,
+        &[&["--external", "require"][..], &spirv].concat(),
+    );
+    assert!(!places.is_empty(), "{d:?}");
+    assert_eq!(code, Some(1), "{d:?}");
+    assert!(places.iter().all(|p| p.0 == "glsl"), "{d:?}");
+    for d in &d {
+        assert_eq!(
+            d["notes"][0],
+            "naga rejects; glslangValidator accepts and spirv-val --target-env vulkan1.1 accepts \
+             its SPIR-V: this may be a limitation of naga rather than an error in the shader",
+            "{d:?}"
+        );
+    }
+    // spirv-val is given glslang's SPIR-V (the fake prints its magic number) and its
+    // rejection is quoted.
+    let bin = tools_folder(Some(
+        "printf 'error: magic %s\\n' \"$(head -c 4 | od -An -tx1 | tr -d ' ')\"; exit 1",
+    ));
+    let path = bin.path().to_str().unwrap();
+    let (code, _, d) = diagnose_with_path(
+        "s.frag",
+        &text,
+        &[&["--external", "require"][..], &spirv].concat(),
+        Some(path),
+    );
+    assert_eq!(code, Some(1), "{d:?}");
+    assert_eq!(
+        d[0]["notes"][0],
+        "naga rejects; glslangValidator accepts, but spirv-val --target-env vulkan1.1 rejects \
+         glslang's SPIR-V: error: magic 03022307",
+        "{d:?}"
+    );
+    // A spirv-val that crashes gives no verdict: a failure of the tool, exit 2.
+    let bin = tools_folder(Some("kill -SEGV $$"));
+    let (code, places, d) = diagnose_with_path(
+        "s.frag",
+        &text,
+        &[&["--external", "require"][..], &spirv].concat(),
+        Some(bin.path().to_str().unwrap()),
+    );
+    assert_eq!(code, Some(2), "{d:?}");
+    assert!(places.iter().any(|p| p.0 == "tool"), "{d:?}");
+    assert!(
+        !d.iter()
+            .any(|d| d["notes"].to_string().contains("naga rejects")),
+        "{d:?}"
+    );
+    // `auto` without spirv-val on PATH: glslang's verdict alone, saying so.
+    let bin = tools_folder(None);
+    let (code, _, d) = diagnose_with_path(
+        "s.frag",
+        &text,
+        &[&["--external", "auto"][..], &spirv].concat(),
+        Some(bin.path().to_str().unwrap()),
+    );
+    assert_eq!(code, Some(1), "{d:?}");
+    assert!(
+        d[0]["notes"][0]
+            .as_str()
+            .unwrap()
+            .starts_with("naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V)"),
+        "{d:?}"
+    );
+    // `off`: neither is asked.
+    let (code, _, d) = diagnose(
+        "s.frag",
+        &text,
+        &[&["--external", "off"][..], &spirv].concat(),
+    );
+    assert_eq!(code, Some(1), "{d:?}");
+    assert!(d[0]["notes"].as_array().unwrap().is_empty(), "{d:?}");
+    let text = format!("{HEAD}void main() {{ fragColor = vec4(nope); }}\n");
+    let (_, _, d) = diagnose("s.frag", &text, &["--external", "require"]);
+    assert!(
+        d[0]["notes"]
+            .to_string()
+            .contains("glslangValidator rejects it too"),
+        "{d:?}"
+    );
+}
+
+/// When naga rejects a permutation the Khronos tools are still asked about it (the diagnostic's
+/// note gives their verdict): the summary says so, beside what they checked of what naga accepted.
+#[test]
+fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
+    let text = format!(
+        "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
+    );
+    let dir = folder(&[("s.frag", text.as_bytes())]);
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "require",
+        "--targets",
+        "spirv",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("on the 1 naga accepted, and asked about the 1 it rejected"),
+        "{text}"
+    );
+}
