@@ -5,8 +5,8 @@
 //! escapes, nothing aborts, each case ends (proptest's per-case timeout), and every error of the
 //! source's own checks has a place.
 //!
-//! `cargo test` replays the corpus of earlier failures (`tests/fuzz.proptest-regressions`) and a
-//! short run of new cases. The longer campaign (docs/robustness.md):
+//! `cargo test` replays the corpus of earlier failures (`tests/proptest-regressions/fuzz.txt`,
+//! once a failure writes it) and a short run of new cases. The longer campaign (docs/robustness.md):
 //!
 //!     PROPTEST_CASES=5000 cargo test --release -p luz-shader --test it fuzz::
 
