@@ -1,16 +1,10 @@
 //! Running the built `xtask` binary from the workspace root, as a user runs `cargo xtask`.
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use luz_test_support::expect::Fixture;
+pub use luz_test_support::{expect, fixture, fixtures, root};
 use serde_json::Value;
-
-pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
 
 /// `xtask ARGS` in the workspace root, with `CI` unset (so that output does not depend on it).
 pub fn xtask(args: &[&str]) -> Output {
@@ -23,7 +17,6 @@ pub fn xtask(args: &[&str]) -> Output {
 }
 
 /// Each line of `out`'s stdout as JSON (a command run with `--format json`).
-#[allow(dead_code)] // not every test file reads JSON
 pub fn json_lines(out: &Output) -> Vec<Value> {
     String::from_utf8_lossy(&out.stdout)
         .lines()
@@ -31,31 +24,8 @@ pub fn json_lines(out: &Output) -> Vec<Value> {
         .collect()
 }
 
-/// The fixture expectations shared with luz-shader's in-process tests.
-#[allow(dead_code)] // only the fixture tests
-#[path = "../../../tests/fixtures/expect.rs"]
-pub mod expect;
-
-use expect::Fixture;
-
-/// The fixtures of `tests/fixtures/<kind>/`, each with its `expect.toml`.
-#[allow(dead_code)] // only the fixture tests
-pub fn fixtures(kind: &str) -> Vec<Fixture> {
-    expect::fixtures(&root(), kind)
-}
-
-/// The fixture `name` of `tests/fixtures/<kind>/`.
-#[allow(dead_code)] // only the fixture tests
-pub fn fixture(kind: &str, name: &str) -> Fixture {
-    fixtures(kind)
-        .into_iter()
-        .find(|f| f.name == name)
-        .unwrap_or_else(|| panic!("no fixture tests/fixtures/{kind}/{name}"))
-}
-
 /// `validate` on `fixture` as its `expect.toml` says (`--external`, `--targets`,
 /// `--max-lights`), with `extra`.
-#[allow(dead_code)] // only the fixture tests
 pub fn validate_fixture(fixture: &Fixture, extra: &[&str]) -> Output {
     let max_lights = fixture.max_lights.map(|n| n.to_string());
     let mut args = vec![
@@ -77,8 +47,7 @@ pub fn validate_fixture(fixture: &Fixture, extra: &[&str]) -> Output {
 /// Asserts that a `validate --format json` run of `fixture` ([`validate_fixture`]) reported
 /// what its `expect.toml` says: the exit code; for a failing one, its number of diagnostics,
 /// each of its code at its file, line and column, and as many permutations invalid; for a valid
-/// one, no diagnostic and no permutation invalid. Returns the run's JSON lines.
-#[allow(dead_code)] // only the fixture tests
+/// one, no diagnostic, no permutation invalid and some valid. Returns the run's JSON lines.
 pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
     let name = &fixture.shown;
     assert_eq!(
@@ -107,5 +76,9 @@ pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
     assert_eq!(summary["kind"], "summary", "{name}");
     assert_eq!(summary["exit_code"], fixture.exit(), "{name}: {summary}");
     assert_eq!(summary["invalid"], count, "{name}: {summary}");
+    if fixture.error.is_none() {
+        // Valid, not skipped: some permutation was checked.
+        assert!(summary["valid"].as_u64() > Some(0), "{name}: {summary}");
+    }
     lines
 }

@@ -1,18 +1,12 @@
-//! Helpers shared by the integration tests: one device per test binary, the repository's
+//! Helpers shared by the integration tests: the one device they all use, the repository's
 //! scenes, and where pictures of failures go.
-#![allow(dead_code)] // Each test binary uses its own part of these.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use luz_render::Gpu;
 use luz_scene::Scene;
-
-/// The workspace root.
-pub fn root() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    root.canonicalize().unwrap_or(root)
-}
+pub use luz_test_support::root;
 
 /// The device all tests of a binary share. These tests need an adapter; CI has lavapipe.
 /// Without one they fail with the message that says what to install: they are never skipped.
