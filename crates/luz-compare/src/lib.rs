@@ -498,7 +498,7 @@ pub fn check_golden(
         }
         return Err(format!(
             "the golden image {} is missing. To create it from this render, run the test with \
-             {BLESS_VAR}=1 (e.g. `{BLESS_VAR}=1 cargo test -p luz-render --test golden`), look at \
+             {BLESS_VAR}=1 (e.g. `{BLESS_VAR}=1 cargo test -p luz-render --test it golden::`), look at \
              the image, and commit it",
             golden.display()
         ));

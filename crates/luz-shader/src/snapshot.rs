@@ -143,7 +143,7 @@ pub fn read_snapshot_file(text: &str) -> String {
 /// Compares `cases` with the snapshot files in `dir`: a missing, different or unreferenced
 /// snapshot is an error. Returns the diagnostics and how many snapshots matched.
 pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
-    let hint = "review with `cargo insta review` after `cargo test -p luz-shader --test snapshots` (see README)";
+    let hint = "review with `cargo insta review` after `cargo test -p luz-shader --test it snapshots::` (see README)";
     let mut out = Vec::new();
     let mut matched = 0;
     for case in cases {
