@@ -73,6 +73,10 @@ pub struct Args {
     /// vulkan1.0, vulkan1.1, vulkan1.2 or vulkan1.3.
     #[arg(long, value_name = "ENV", default_value = "vulkan1.1", value_parser = VulkanEnv::parse)]
     pub target_env: VulkanEnv,
+    /// Make a valid shader that naga does not carry to a target (`not-transpiled`,
+    /// `target-unsupported`: warnings) an error, for a project that needs every target.
+    #[arg(long)]
+    pub deny_not_transpiled: bool,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -143,7 +147,10 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     // OpenGL GLSL needs glslangValidator as its front end, whatever --external says.
     luz_shader::require_glslang(&set, &entries).map_err(Failure::usage)?;
 
-    let (outcomes, emit_error) = check_permutations(args, &set, &planned, &tools, repository);
+    let (mut outcomes, emit_error) = check_permutations(args, &set, &planned, &tools, repository);
+    if args.deny_not_transpiled {
+        outcomes.iter_mut().for_each(Outcome::deny_not_transpiled);
+    }
     let mut report = Report::for_entries(&set, &entries, outcomes);
     // spirv-val reads naga's SPIR-V only: without that target it never runs.
     report.external = tools

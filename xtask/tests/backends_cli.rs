@@ -233,7 +233,7 @@ fn xtask_with_env(env: &[(&str, Option<&str>)], args: &[&str]) -> Output {
     command.output().expect("xtask runs")
 }
 
-/// Hostile test D5: `all` writes NAME.vulkan.png and NAME.gl.png, not `--out`; a scene file
+/// `all` writes NAME.vulkan.png and NAME.gl.png, not `--out`; a scene file
 /// named like one of them (or linked to by one) is refused before anything is written.
 #[test]
 fn all_refuses_to_write_an_image_over_the_scene() {
@@ -283,7 +283,7 @@ fn all_refuses_to_write_an_image_over_the_scene() {
     );
 }
 
-/// Hostile test D6: wgpu's GL backend on llvmpipe cannot render to Rgba32Float (its format
+/// wgpu's GL backend on llvmpipe cannot render to Rgba32Float (its format
 /// features say so): an .exr on it is a usage error, before any pipeline is made.
 #[test]
 fn gl_refuses_an_exr_output_its_adapter_cannot_render() {
@@ -316,7 +316,7 @@ fn gl_refuses_an_exr_output_its_adapter_cannot_render() {
     assert!(!exr.exists());
 }
 
-/// Hostile test D10: a comparison that fails after both images are written keeps their
+/// a comparison that fails after both images are written keeps their
 /// `render` objects, says what cargo did (here: nothing), and without cargo says to install it.
 #[test]
 fn a_failed_comparison_keeps_the_renders_and_says_what_failed() {
@@ -364,7 +364,7 @@ fn a_failed_comparison_keeps_the_renders_and_says_what_failed() {
     );
 }
 
-/// Hostile test D11: `--adapter` matching no adapter of either backend says so, per backend,
+/// `--adapter` matching no adapter of either backend says so, per backend,
 /// rather than that the machine has no adapter.
 #[test]
 fn all_with_an_adapter_name_that_matches_none_says_so() {

@@ -27,7 +27,7 @@ fn each_opengl_fixture_reports_what_its_expect_toml_says_and_matches_its_snapsho
             continue;
         }
         let human = validate_fixture(&f, &[]);
-        assert_eq!(human.status.code(), Some(1), "{}", f.name);
+        assert_eq!(human.status.code(), Some(f.exit()), "{}", f.name);
         insta::with_settings!({
             snapshot_path => snapshot_dir.clone(),
             prepend_module_to_snapshot => false,
@@ -55,7 +55,7 @@ fn a_limitation_of_the_path_is_not_reported_as_an_error_in_the_shader() {
         "--format",
         "sarif",
     ]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(0));
     let log: Value = serde_json::from_slice(&out.stdout).unwrap();
     let result = &log["runs"][0]["results"][0];
     assert_eq!(result["ruleId"], "opengl-path");

@@ -77,14 +77,14 @@ fn snapshot_name(f: &Fixture) -> String {
     dir.replace('/', "-")
 }
 
-/// Every failing fixture's human report, as its `expect.toml` says to run it.
+/// Every fixture's human report that has a diagnostic, as its `expect.toml` says to run it.
 #[test]
 fn human_diagnostics_match_their_reviewed_snapshots() {
     let snapshot_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/diagnostics");
     let mut names = Vec::new();
     for f in shader_fixtures().iter().filter(|f| f.error.is_some()) {
         let out = validate_fixture(f, &[]);
-        assert_eq!(out.status.code(), Some(1), "{}", f.shown);
+        assert_eq!(out.status.code(), Some(f.exit()), "{}", f.shown);
         let name = snapshot_name(f);
         insta::with_settings!({
             snapshot_path => snapshot_dir.clone(),
@@ -692,7 +692,7 @@ fn sarif_of_the_failing_fixtures_passes_the_sarif_multitool() {
     let mut errors = Vec::new();
     for f in shader_fixtures().iter().filter(|f| f.error.is_some()) {
         let out = validate_fixture(f, &["--format", "sarif"]);
-        assert_eq!(out.status.code(), Some(1), "{}", f.shown);
+        assert_eq!(out.status.code(), Some(f.exit()), "{}", f.shown);
         errors.extend(multitool_errors(
             &tool,
             dir.path(),
@@ -731,7 +731,7 @@ fn sarif_of_the_failing_fixtures_passes_the_sarif_multitool() {
     assert!(errors.is_empty(), "{errors:#?}");
 }
 
-/// Hostile test D11: spirv-val reads naga's SPIR-V only, so without the `spirv` target it
+/// spirv-val reads naga's SPIR-V only, so without the `spirv` target it
 /// never runs and the summary must not say that it checked the shaders.
 #[test]
 fn the_summary_names_only_the_external_tools_that_ran() {
@@ -840,7 +840,7 @@ fn a_file_narrows_its_targets_with_a_pragma() {
     assert_eq!(files, ["default.glsl"], "{text}");
     std::fs::write(&file, format!("{head}{body}")).unwrap();
     let out = xtask(&["validate", "--shaders", shaders, "--format", "json"]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(0));
     let lines = json_lines(&out);
     let codes: Vec<&str> = lines
         .iter()
@@ -850,9 +850,9 @@ fn a_file_narrows_its_targets_with_a_pragma() {
     assert_eq!(codes, ["target-unsupported"], "{lines:?}");
 }
 
-/// Hostile test D2 of the glslang paths: naga's validation of a module read from glslang's
-/// SPIR-V was placed by the SPIR-V's spans, mapped into the GLSL as if they were its offsets
-/// (onto a comment line). It is shown at the line that chose the path, `#version` here.
+/// naga's validation of a module read from glslang's SPIR-V is not placed by the SPIR-V's
+/// spans (they are no offsets in the GLSL): it is shown at the line that chose the path,
+/// `#version` here.
 #[test]
 fn a_validation_error_on_the_glslang_path_is_shown_at_the_line_that_chose_it() {
     let f = fixture("shaders", "glslang-span");
@@ -969,4 +969,83 @@ fn the_target_environment_is_what_glslang_and_spirv_val_check_for() {
     let out = xtask(&["validate", "--target-env", "vulkan9"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("one of vulkan1.0, vulkan1.1"));
+}
+
+#[test]
+fn every_stage_is_checked_by_the_khronos_tools_and_none_is_skipped() {
+    let shaders = "tests/fixtures/projects/stages/shaders";
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        shaders,
+        "--external",
+        "require",
+        "--format",
+        "json",
+    ]);
+    let (code, found) = findings(&out);
+    let at = |file: &str, line: u32| {
+        (
+            "not-transpiled".to_string(),
+            format!("{shaders}/{file}:{line}:6"),
+        )
+    };
+    assert_eq!(
+        (code, found),
+        (
+            Some(0),
+            vec![
+                at("billboard.geom", 12),
+                at("rt/shadow.rgen", 11),
+                at("rt/shadow.rmiss", 6),
+                at("terrain/terrain.tesc", 15),
+                at("terrain/terrain.tese", 13),
+            ]
+        )
+    );
+    let lines = json_lines(&out);
+    let stages: Vec<&str> = lines
+        .iter()
+        .filter(|v| v["kind"] == "permutation")
+        .map(|v| v["stage"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        stages,
+        [
+            "geometry",
+            "ray-generation",
+            "miss",
+            "tess-control",
+            "tess-evaluation"
+        ]
+    );
+    let summary = lines.last().unwrap();
+    assert_eq!(summary["not_transpiled"]["wgsl"], 5, "{summary}");
+    // Ray tracing is checked for Vulkan 1.2 whatever the run's environment.
+    let rgen = lines
+        .iter()
+        .find(|v| v["kind"] == "diagnostic" && v["file"].as_str().unwrap().ends_with("rgen"))
+        .unwrap();
+    assert!(
+        rgen["notes"].to_string().contains("for vulkan1.2"),
+        "{rgen}"
+    );
+    // An error in a geometry shader is at its line; the run fails.
+    let broken = xtask(&[
+        "validate",
+        "--shaders",
+        "tests/fixtures/projects/broken-geometry",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        findings(&broken),
+        (
+            Some(1),
+            vec![(
+                "glslang".into(),
+                "tests/fixtures/projects/broken-geometry/outline.geom:11:5".into()
+            )]
+        )
+    );
 }

@@ -229,7 +229,7 @@ fn culling_per_object_leaves_out_only_lights_below_epsilon_on_every_vertex() {
     assert!(draw.renderers().len() > 1, "one pipeline for every mesh");
 }
 
-/// Hostile test D1 of the half approximation: f16's `length` of a light 300 units away
+/// f16's `length` of a light 300 units away
 /// overflowed (dot(v, v) > 65504) and the light vanished, and a sphere of radius 100 seen from
 /// 400 units rendered black. The lighting scales a vector by its largest component before its
 /// length: both now light as f32 does. A scene beyond f16's range is refused, naming the light.

@@ -137,7 +137,7 @@ fn the_largest_far_over_near_draws_a_cube_at_half_the_far_distance() {
     let scene = common::parse(&text, "near-bound.toml");
     let compared = holds_against_the_reference("near-bound", &scene);
     assert!(compared > 2000, "the cube is missing: {compared} pixels");
-    // Well beyond the bound (issue 8's scene, the parser bypassed), the GPU loses the cube:
+    // Well beyond the bound (the huge-distance scene, the parser bypassed), the GPU loses the cube:
     // that is what the bound refuses.
     let mut beyond = scene.clone();
     beyond.camera.near = 1e-12;

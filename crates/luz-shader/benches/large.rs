@@ -1,4 +1,4 @@
-//! Large inputs (issue 9): a sum of 100,000 terms, 5,000 small functions and 4,000,000 newlines
+//! Large inputs: a sum of 100,000 terms, 5,000 small functions and 4,000,000 newlines
 //! inside one expression, through luz-shader
 //! (`check_one`, what `validate` runs per permutation; no external tools), against
 //! `glslangValidator -V` on the same file, measured in the same run so that the ratio is

@@ -39,7 +39,11 @@ fn main() {
             };
             let e = source::expand(&set, &p.permutation.shader, &p.permutation.defines).unwrap();
             lap(0);
-            let options = naga::front::glsl::Options::from(p.stage.naga());
+            let stage = p
+                .stage
+                .naga()
+                .expect("the repository's shaders are naga's stages");
+            let options = naga::front::glsl::Options::from(stage);
             let module = naga::front::glsl::Frontend::default()
                 .parse(&options, &e.text)
                 .unwrap();
@@ -54,7 +58,7 @@ fn main() {
                 .unwrap();
             lap(4);
             let pipeline = naga::back::spv::PipelineOptions {
-                shader_stage: p.stage.naga(),
+                shader_stage: stage,
                 entry_point: "main".into(),
             };
             let words =

@@ -6,12 +6,12 @@ use rayon::prelude::*;
 use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, Severity, SourceDb};
 use crate::entry::{Entry, entries};
-use crate::external::{ExternalTools, SecondOpinion};
+use crate::external::{self, ExternalTools, SecondOpinion};
 use crate::front::opengl;
 use crate::permutation::{Permutation, UsedDefines, permutations_of};
 use crate::pipeline::{Compiled, compile_for_targets};
 use crate::source::{self, ShaderSet, Stage};
-use crate::target::Targets;
+use crate::target::{Target, Targets};
 use luz_model::LightConfig;
 
 /// The default matrix: every count 0..=3 of each light type.
@@ -63,11 +63,26 @@ pub fn define_use(set: &ShaderSet, entry: &str) -> (UsedDefines, Vec<(String, St
     Entry::read(set, entry, stage).defines()
 }
 
+/// What a permutation is, for one target or for all.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// Written for the target and read back.
+    Valid,
+    /// Valid (the Khronos tools accept it, or the target alone cannot express it), and naga
+    /// did not write it for the target: a warning.
+    NotTranspiled,
+    /// The shader is wrong: an error.
+    Invalid,
+}
+
 /// What checking one permutation found.
 #[derive(Debug)]
 pub struct Outcome {
     pub stage: Stage,
     pub permutation: Permutation,
+    /// What it was validated for.
+    pub targets: Targets,
     /// The compiled permutation, when naga accepted it (external tools may still have refused it).
     pub compiled: Option<Compiled>,
     /// The expanded source, when expansion succeeded (for `--emit`).
@@ -82,13 +97,62 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    /// Accepted by naga, and no error (warnings allowed).
+    /// No error (warnings allowed): valid, transpiled or not.
     pub fn is_valid(&self) -> bool {
-        self.accepted
-            && !self
-                .diagnostics
-                .iter()
-                .any(|d| d.severity == Severity::Error)
+        self.verdict() != Verdict::Invalid
+    }
+
+    /// Its worst verdict over its targets.
+    pub fn verdict(&self) -> Verdict {
+        self.targets
+            .iter()
+            .map(|t| self.verdict_for(t))
+            .max()
+            .unwrap_or(Verdict::Valid)
+    }
+
+    /// What it is for `target`: invalid on any error; not transpiled when naga did not carry
+    /// it (a `not-transpiled` warning) or the target cannot express it (`target-unsupported`);
+    /// else valid.
+    pub fn verdict_for(&self, target: Target) -> Verdict {
+        let errors = self
+            .diagnostics
+            .iter()
+            .any(|d| d.severity == Severity::Error);
+        if errors {
+            Verdict::Invalid
+        } else if !self.accepted
+            || self.diagnostics.iter().any(|d| {
+                matches!(
+                    d.code,
+                    Code::NotTranspiled | Code::OpenglPath | Code::F16Path
+                ) || (d.code == Code::TargetUnsupported && d.target == Some(target))
+            })
+        {
+            Verdict::NotTranspiled
+        } else {
+            Verdict::Valid
+        }
+    }
+
+    /// `--deny-not-transpiled`: every target it was not transpiled to is an error.
+    pub fn deny_not_transpiled(&mut self) {
+        for d in &mut self.diagnostics {
+            if matches!(
+                d.code,
+                Code::NotTranspiled | Code::TargetUnsupported | Code::OpenglPath | Code::F16Path
+            ) {
+                d.severity = Severity::Error;
+            }
+        }
+    }
+
+    /// The targets it was not transpiled to (none when it is invalid).
+    pub fn not_transpiled(&self) -> Vec<Target> {
+        self.targets
+            .iter()
+            .filter(|&t| self.verdict_for(t) == Verdict::NotTranspiled)
+            .collect()
     }
 
     /// The outcome without its compiled code and expanded source: what a report needs (the
@@ -149,6 +213,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
             Outcome {
                 stage: planned.stage,
                 permutation: planned.permutation.clone(),
+                targets: planned.targets,
                 expanded: Some(compiled.expanded.clone()),
                 compiled: Some(compiled),
                 diagnostics,
@@ -157,21 +222,88 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
                 second_opinion: false,
             }
         }
+        Err(failure) if planned.stage.naga().is_none() => {
+            outcome_without_naga(set, planned, tools, failure)
+        }
         Err(mut failure) => {
-            let asked = failure.expanded.as_ref().is_some_and(|expanded| {
+            let opinion = failure.expanded.as_ref().and_then(|expanded| {
                 second_opinion(planned, expanded, tools, &mut failure.diagnostics)
             });
+            if opinion.as_ref().is_some_and(SecondOpinion::accepts) {
+                for d in &mut failure.diagnostics {
+                    not_transpiled(d, planned.targets);
+                }
+            }
             Outcome {
                 stage: planned.stage,
                 permutation: planned.permutation.clone(),
+                targets: planned.targets,
                 compiled: None,
                 expanded: failure.expanded.map(|e| *e),
                 diagnostics: failure.diagnostics,
                 sources: failure.sources,
                 accepted: false,
-                second_opinion: asked,
+                second_opinion: opinion.is_some(),
             }
         }
+    }
+}
+
+/// The outcome of a permutation of a stage naga has none of (geometry, tessellation, mesh, ray
+/// tracing): the Khronos tools are its only check ([`external::without_naga`]); valid, it is
+/// not transpiled.
+fn outcome_without_naga(
+    set: &ShaderSet,
+    planned: &Planned,
+    tools: &ExternalTools,
+    mut failure: crate::failure::Failure,
+) -> Outcome {
+    // A stage naga has none of: the Khronos tools are its only check.
+    if let Some(expanded) = &failure.expanded {
+        let found = external::without_naga(
+            set,
+            planned.stage,
+            expanded,
+            planned.targets.vulkan(),
+            tools.spirv_val.as_deref(),
+        );
+        if found.iter().any(|d| d.severity == Severity::Error) {
+            failure.diagnostics = found;
+        } else {
+            let languages: Vec<&str> = planned.targets.iter().map(Target::language).collect();
+            let checked = if tools.spirv_val.is_some() {
+                "glslangValidator -V accepts it and spirv-val its SPIR-V"
+            } else {
+                "glslangValidator -V accepts it (spirv-val, not run, did not check its SPIR-V)"
+            };
+            for d in &mut failure.diagnostics {
+                d.message = format!(
+                    "valid, not transpiled to {}: {}",
+                    languages.join(", "),
+                    d.message
+                );
+                d.notes.push(format!(
+                    "{checked}, for {}",
+                    planned.targets.vulkan().max(planned.stage.min_vulkan())
+                ));
+            }
+        }
+    }
+    let p = &planned.permutation;
+    Outcome {
+        stage: planned.stage,
+        permutation: p.clone(),
+        targets: planned.targets,
+        compiled: None,
+        expanded: failure.expanded.map(|e| *e),
+        diagnostics: failure
+            .diagnostics
+            .into_iter()
+            .map(|d| d.in_permutation(&p.shader, &p.name, &p.defines))
+            .collect(),
+        sources: failure.sources,
+        accepted: false,
+        second_opinion: false,
     }
 }
 
@@ -199,18 +331,23 @@ fn second_opinion(
     expanded: &source::Expanded,
     tools: &ExternalTools,
     diagnostics: &mut Vec<Diagnostic>,
-) -> bool {
+) -> Option<SecondOpinion> {
     if diagnostics.is_empty()
         || opengl::is_opengl(expanded)
         || !diagnostics
             .iter()
             .all(|d| NAGA_REJECTIONS.contains(&d.code))
     {
-        return false;
+        return None;
     }
     let vulkan = planned.targets.vulkan();
     let opinion = match tools.second_opinion(planned.stage, expanded, vulkan) {
-        None => return false,
+        None => {
+            for d in diagnostics {
+                d.notes.push(NO_SECOND_OPINION.to_string());
+            }
+            return None;
+        }
         Some(Ok(opinion)) => opinion,
         // A tool that crashed or hung: no verdict, and a failure of the tool (exit 2).
         Some(Err(tool)) => {
@@ -225,7 +362,7 @@ fn second_opinion(
                 None => tool,
             };
             diagnostics.push(tool);
-            return false;
+            return None;
         }
     };
     let accepts = opinion != SecondOpinion::GlslangRejects;
@@ -246,7 +383,32 @@ fn second_opinion(
             d.notes.push(VULKAN_BY_VERSION.to_string());
         }
     }
-    true
+    Some(opinion)
+}
+
+/// Why naga's rejection is an error when no Khronos tool could say otherwise.
+const NO_SECOND_OPINION: &str = "naga's verdict alone: no Khronos tool gave a second opinion (glslangValidator did not run), so a limitation of naga would show as this error too";
+
+/// One of naga's rejections of a shader the Khronos tools accept, as the warning it is: valid,
+/// not transpiled to `targets`, with the part of naga that refused it and its words.
+fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
+    let part = match d.code {
+        Code::Glsl => "naga's GLSL front end cannot read it",
+        Code::Validate => "naga's validator refuses the module it read",
+        Code::WgslOut | Code::SpirvOut => "a naga writer cannot write the module",
+        Code::WgslReparse | Code::WgslRevalidate | Code::SpirvReparse | Code::SpirvRevalidate => {
+            "naga cannot read back what it wrote"
+        }
+        _ => return,
+    };
+    let languages: Vec<&str> = targets.iter().map(Target::language).collect();
+    d.message = format!(
+        "valid, not transpiled to {}: {part}: {}",
+        languages.join(", "),
+        d.message
+    );
+    d.code = Code::NotTranspiled;
+    d.severity = Severity::Warning;
 }
 
 /// The help note for a `#version 440`–`460` shader that declares loose uniforms.

@@ -27,6 +27,7 @@ pub enum Code {
     SpirvReparse,
     SpirvRevalidate,
     TargetUnsupported,
+    NotTranspiled,
     ReadBackSkipped,
     Glslang,
     SpirvVal,
@@ -43,7 +44,7 @@ pub enum Code {
 
 impl Code {
     /// Every code, in pipeline order.
-    pub const ALL: [Code; 28] = [
+    pub const ALL: [Code; 29] = [
         Code::Glsl,
         Code::Validate,
         Code::Include,
@@ -60,6 +61,7 @@ impl Code {
         Code::SpirvReparse,
         Code::SpirvRevalidate,
         Code::TargetUnsupported,
+        Code::NotTranspiled,
         Code::ReadBackSkipped,
         Code::Glslang,
         Code::SpirvVal,
@@ -93,6 +95,7 @@ impl Code {
             Code::SpirvReparse => "spirv-reparse",
             Code::SpirvRevalidate => "spirv-revalidate",
             Code::TargetUnsupported => "target-unsupported",
+            Code::NotTranspiled => "not-transpiled",
             Code::ReadBackSkipped => "read-back-skipped",
             Code::Glslang => "glslang",
             Code::SpirvVal => "spirv-val",
@@ -132,6 +135,9 @@ impl Code {
             Code::SpirvReparse => "the emitted SPIR-V does not read back",
             Code::SpirvRevalidate => "the emitted SPIR-V does not validate",
             Code::TargetUnsupported => "a target (WGSL, SPIR-V) cannot express the shader",
+            Code::NotTranspiled => {
+                "the Khronos tools accept the shader, and naga cannot carry it to the targets"
+            }
             Code::ReadBackSkipped => "a warning: the SPIR-V of a large module was not read back",
             Code::Glslang => "glslangValidator -V rejects the expanded source",
             Code::SpirvVal => "spirv-val rejects the emitted SPIR-V",
@@ -229,6 +235,14 @@ impl Code {
             Code::SpirvRevalidate => {
                 "The SPIR-V that naga emitted parses back but the resulting module does not \
                  validate in naga (a naga bug)."
+            }
+            Code::NotTranspiled => {
+                "A warning, not an error: naga rejects the shader, and glslangValidator -V \
+                 accepts it (and spirv-val its SPIR-V, when it is there): the shader is valid, \
+                 and naga cannot read, validate or write it, so no target was written for it. \
+                 The message names the part of naga (its GLSL front end, its validator, a \
+                 writer) and its words, at the construct. --deny-not-transpiled makes it an \
+                 error, for a project that needs every target written."
             }
             Code::TargetUnsupported => {
                 "The shader is valid, but one of the targets it is validated for cannot express \

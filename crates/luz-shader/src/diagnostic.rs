@@ -63,6 +63,9 @@ pub struct Diagnostic {
     /// What the pipeline acts on beyond the code, classified where a tool's output is read.
     #[serde(skip)]
     pub cause: Option<Cause>,
+    /// The target the finding is of, when it is one target's (it cannot express the shader).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<Target>,
 }
 
 /// A finding's cause, as a value: classified once, where another tool's error is read (its
@@ -96,7 +99,14 @@ impl Diagnostic {
             permutation: None,
             defines: Vec::new(),
             cause: None,
+            target: None,
         }
+    }
+
+    /// The same finding as a warning: it does not fail the run.
+    pub fn as_warning(mut self) -> Diagnostic {
+        self.severity = Severity::Warning;
+        self
     }
 
     pub fn because(mut self, cause: Cause) -> Diagnostic {

@@ -87,12 +87,15 @@ pub fn require_glslang(set: &ShaderSet, entries: &[Entry]) -> Result<(), String>
     let through: Vec<String> = entries
         .iter()
         .filter_map(|e| {
+            let shown = set.display_path(&e.path);
+            if e.stage.naga().is_none() {
+                return Some(format!(
+                    "{shown} (a {} shader, which naga has no stage for)",
+                    e.stage
+                ));
+            }
             let front = e.glslang_front()?;
-            Some(format!(
-                "{} ({})",
-                set.display_path(&e.path),
-                front::describe(front)
-            ))
+            Some(format!("{shown} ({})", front::describe(front)))
         })
         .collect();
     if through.is_empty() {

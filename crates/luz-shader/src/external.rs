@@ -13,7 +13,7 @@ use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::{Target, VulkanEnv};
 use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, or_whole, strict_vulkan_args,
+    compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
     without_line_directives,
 };
 use crate::tool::process::{find_on_path, run_with_input};
@@ -151,6 +151,54 @@ impl ExternalTools {
     }
 }
 
+/// The Khronos tools' verdict on a permutation of a stage naga has none of (geometry,
+/// tessellation, mesh, ray tracing): glslangValidator -V for `vulkan` (or the oldest Vulkan
+/// that has the stage, if later), its errors at the user's lines, then spirv-val (when
+/// `spirv_val` is there) on its SPIR-V. No diagnostic when both accept.
+pub fn without_naga(
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &Expanded,
+    vulkan: VulkanEnv,
+    spirv_val: Option<&Path>,
+) -> Vec<Diagnostic> {
+    let at_main = || expanded.best_place(set);
+    let cannot_run = |tool: &Path, e: &dyn std::fmt::Display| {
+        let d = Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()));
+        vec![d.at(at_main())]
+    };
+    let glslang = match glslang() {
+        Ok(tool) => tool,
+        Err(e) => return vec![Diagnostic::error(Code::Tool, e).at(at_main())],
+    };
+    let vulkan = vulkan.max(stage.min_vulkan());
+    let input = without_line_directives(&expanded.text);
+    let compiled = match compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input) {
+        Ok(compiled) => compiled,
+        Err(e) => return cannot_run(glslang, &e),
+    };
+    if !compiled.ok {
+        let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
+        return or_whole(errors, Code::Glslang, &compiled.output);
+    }
+    let Some(spirv_val) = spirv_val else {
+        return Vec::new();
+    };
+    match spirv_val::verdict(spirv_val, &compiled.spirv, vulkan) {
+        Ok(Ok(())) => Vec::new(),
+        Ok(Err(text)) => vec![
+            Diagnostic::error(
+                Code::SpirvVal,
+                format!(
+                    "spirv-val --target-env {vulkan} rejects the SPIR-V glslangValidator compiled this {stage} shader to:\n{text}"
+                ),
+            )
+            .at(at_main()),
+        ],
+        Err(e) => cannot_run(spirv_val, &e),
+    }
+}
+
 /// The Khronos tools' opinion of a permutation naga rejected ([`ExternalTools::second_opinion`]).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum SecondOpinion {
@@ -164,6 +212,17 @@ pub enum SecondOpinion {
 }
 
 impl SecondOpinion {
+    /// Whether the Khronos tools accept the shader: glslangValidator does, and spirv-val (when
+    /// it ran) accepts glslang's SPIR-V.
+    pub fn accepts(&self) -> bool {
+        matches!(
+            self,
+            SecondOpinion::GlslangAccepts {
+                spirv_val: None | Some(Ok(()))
+            }
+        )
+    }
+
     /// The note each of naga's diagnostics gets (spirv-val ran for `vulkan`).
     pub fn note(&self, vulkan: VulkanEnv) -> String {
         const LIMITATION: &str =

@@ -46,8 +46,8 @@ pub mod tool;
 pub mod valid;
 
 pub use check::{
-    DEFAULT_MAX_LIGHTS, Outcome, Planned, check_all, check_one, check_streaming, define_use, plan,
-    plan_entries, used_defines,
+    DEFAULT_MAX_LIGHTS, Outcome, Planned, Verdict, check_all, check_one, check_streaming,
+    define_use, plan, plan_entries, used_defines,
 };
 pub use code::Code;
 pub use diagnostic::{Diagnostic, Location, Severity, SourceDb};

@@ -157,6 +157,19 @@ pub fn guarded<T>(
     }
 }
 
+/// A stage naga has no IR for (geometry, tessellation, ray tracing …): not transpiled, a
+/// warning at `main` until the Khronos tools say whether the shader is valid.
+fn no_naga_stage(set: &ShaderSet, expanded: &Expanded, stage: Stage) -> Diagnostic {
+    Diagnostic::error(
+        Code::NotTranspiled,
+        format!(
+            "naga has no {stage} stage: its GLSL front end reads vertex, fragment and compute shaders"
+        ),
+    )
+    .as_warning()
+    .at(expanded.best_place(set))
+}
+
 /// The pipeline, stage by stage: expand, GLSL in, validate, reflect, WGSL out and read back,
 /// SPIR-V out and read back. Each stage's failure carries the expanded source (for `--emit`).
 fn compile_unguarded(
@@ -171,6 +184,11 @@ fn compile_unguarded(
         f.expanded = Some(Box::new(expanded.clone()));
         f
     };
+    let Some(naga_stage) = stage.naga() else {
+        return Err(with_source(Failure::one(no_naga_stage(
+            set, &expanded, stage,
+        ))));
+    };
     let front = front::of(&expanded);
     let (module, info, targets) =
         read_and_validate(set, stage, &expanded, front, targets).map_err(with_source)?;
@@ -178,7 +196,7 @@ fn compile_unguarded(
         .map_err(|e| with_source(Failure::one(Diagnostic::error(Code::Internal, e))))?;
     let writing = Writing {
         set,
-        stage,
+        stage: naga_stage,
         permutation,
         expanded: &expanded,
         front,
@@ -246,7 +264,7 @@ struct Outputs {
 /// A validated module on its way to the targets.
 struct Writing<'a> {
     set: &'a ShaderSet,
-    stage: Stage,
+    stage: naga::ShaderStage,
     permutation: &'a Permutation,
     expanded: &'a Expanded,
     front: &'a dyn FrontEnd,

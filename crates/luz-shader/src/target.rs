@@ -4,7 +4,7 @@ use naga::valid::Capabilities;
 
 /// The Vulkan environment glslangValidator compiles for and spirv-val validates against
 /// (`--target-env`; Vulkan 1.1 unless the user chose).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default)]
 pub enum VulkanEnv {
     Vulkan1_0,
     #[default]
@@ -56,7 +56,8 @@ impl std::fmt::Display for VulkanEnv {
 /// language's name, what it can express, the files it is written to) is a method here, matched
 /// exhaustively: a new target is a variant, its writer in `back/`, and what the compiler then
 /// points at.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Target {
     /// SPIR-V for Vulkan (the run's [`VulkanEnv`]).
     Spirv,

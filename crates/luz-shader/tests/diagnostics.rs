@@ -81,18 +81,23 @@ fn each_fixture_reports_its_expectation(kind: &str) {
         };
         let code = Code::from_name(&e.code)
             .unwrap_or_else(|| panic!("{name}: no diagnostic code `{}`", e.code));
+        let severity = if e.warning {
+            Severity::Warning
+        } else {
+            Severity::Error
+        };
         let first = diagnostics
             .iter()
-            .find(|d| d.severity == Severity::Error)
-            .unwrap_or_else(|| panic!("{name}: no error: {diagnostics:#?}"));
+            .find(|d| d.severity == severity)
+            .unwrap_or_else(|| panic!("{name}: no {severity:?}: {diagnostics:#?}"));
         let expected = (code, Some((e.file.clone(), e.line, e.column)));
         assert_eq!(place(first), expected, "{name}: {first:#?}");
         assert_eq!(diagnostics.len(), e.count, "{name}: {diagnostics:#?}");
         for d in &diagnostics {
-            assert_eq!(d.severity, Severity::Error, "{name}: {d:#?}");
+            assert_eq!(d.severity, severity, "{name}: {d:#?}");
             assert_eq!(place(d), expected, "{name}: {d:#?}");
         }
-        assert_eq!(invalid, e.count, "{name}");
+        assert_eq!(invalid, fixture.invalid(), "{name}");
     }
 }
 

@@ -1,4 +1,4 @@
-//! A mutation fuzzer over the validate entry point (issue 9): the repository's shaders,
+//! A mutation fuzzer over the validate entry point: the repository's shaders,
 //! expanded, mutated at the level of their own tokens (deleted, repeated, swapped, replaced by
 //! another token of the shaders, a stray byte, a run of brackets) and checked as
 //! `cargo xtask validate` checks a permutation. What must hold for every input: no panic

@@ -62,7 +62,7 @@ pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
     let count = fixture.error.as_ref().map_or(0, |e| e.count);
     assert_eq!(diagnostics.len(), count, "{name}: {lines:?}");
     if let Some(e) = &fixture.error {
-        for d in diagnostics {
+        for d in &diagnostics {
             assert_eq!(d["code"], e.code.as_str(), "{name}: {d}");
             assert_eq!(d["file"], e.file.as_str(), "{name}: {d}");
             assert_eq!(
@@ -75,8 +75,15 @@ pub fn assert_reported(out: &Output, fixture: &Fixture) -> Vec<Value> {
     let summary = lines.last().unwrap();
     assert_eq!(summary["kind"], "summary", "{name}");
     assert_eq!(summary["exit_code"], fixture.exit(), "{name}: {summary}");
-    assert_eq!(summary["invalid"], count, "{name}: {summary}");
-    if fixture.error.is_none() {
+    assert_eq!(summary["invalid"], fixture.invalid(), "{name}: {summary}");
+    if let Some(e) = &fixture.error {
+        let severity = if e.warning { "warning" } else { "error" };
+        assert!(
+            diagnostics.iter().all(|d| d["severity"] == severity),
+            "{name}: {diagnostics:?}"
+        );
+    }
+    if fixture.exit() == 0 {
         // Valid, not skipped: some permutation was checked.
         assert!(summary["valid"].as_u64() > Some(0), "{name}: {summary}");
     }

@@ -23,7 +23,7 @@ fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
             emit_dir.to_str().unwrap(),
         ],
     );
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     assert_eq!(places, [("target-unsupported".into(), 2, 1)], "{d:?}");
     let message = d[0]["message"].as_str().unwrap();
     assert!(
@@ -50,7 +50,7 @@ fn a_layout_wgsl_cannot_keep_is_the_target_that_cannot_express_it() {
 fn a_layout_the_wgsl_changes_is_named_for_every_buffer_even_where_wgsl_allows_it() {
     let storage = "#version 450\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0, std140) readonly buffer B { vec3 tint; float w[3]; } b;\nvoid main() { o = vec4(b.tint * b.w[1], 1.0); }\n";
     let (code, places, d) = diagnose("s.frag", storage, &["--external", "off"]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     assert_eq!(places, [("target-unsupported".into(), 3, 54)], "{d:?}");
     let message = d[0]["message"].as_str().unwrap();
     assert!(
@@ -71,7 +71,7 @@ fn a_layout_the_wgsl_changes_is_named_for_every_buffer_even_where_wgsl_allows_it
     // Two blocks: both named (naga's validator stops at the first it refuses).
     let two = "#version 450\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform A { float w[3]; } a;\nlayout(set = 0, binding = 1) uniform B { vec2 v[3]; } b;\nvoid main() { o = vec4(a.w[1] + b.v[1].x); }\n";
     let (code, places, d) = diagnose("s.frag", two, &["--external", "off"]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     let lines: Vec<u64> = places.iter().map(|p| p.1).collect();
     assert_eq!(lines, [3, 4], "{d:?}");
     assert!(

@@ -59,7 +59,7 @@ fn a_sum_of_a_hundred_thousand_terms_validates_for_spirv_and_wgsl_says_it_cannot
     // naga's WGSL reader stops at 200 levels: WGSL is reported as the target that cannot take
     // it, not as a crash nor as an invalid shader.
     let (code, lines) = validate_json(dir.path(), &[]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     let d = diagnostics(&lines);
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(d[0]["code"], "target-unsupported");
@@ -211,7 +211,7 @@ fn long_conditional_chains_are_what_the_text_targets_cannot_take_not_an_exhauste
     }
     chain.push_str("    o = vec4(x);\n}\n");
     let (code, places, d) = diagnose("s.frag", &chain, &["--external", "off"]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     // Shown at `main`: the function whose blocks nest too deep.
     assert_eq!(places, [("target-unsupported".into(), 4, 6)], "{d:?}");
     assert!(
@@ -234,7 +234,7 @@ fn long_conditional_chains_are_what_the_text_targets_cannot_take_not_an_exhauste
     let ternary = format!("{head}void main() {{\n    float x = {arms}0.0;\n    o = vec4(x);\n}}\n");
     assert!(ternary.len() > 400_000);
     let (code, places, d) = diagnose("s.frag", &ternary, &["--external", "off"]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     let codes: Vec<&str> = places.iter().map(|p| p.0.as_str()).collect();
     assert_eq!(
         codes,

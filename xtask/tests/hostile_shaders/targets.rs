@@ -23,7 +23,7 @@ fn capabilities_follow_the_targets() {
     assert_eq!((code, places), (Some(0), vec![]), "f16 for SPIR-V and WGSL");
     // GLSL ES has no f16: the GLSL target says so, and only it.
     let (code, places, d) = diagnose("s.frag", &f16, &["--external", "require"]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     // No span of naga's: shown at `main` (a place in the file, always).
     assert_eq!(places, [("target-unsupported".into(), 4, 6)], "{d:?}");
     assert!(
@@ -41,7 +41,7 @@ fn capabilities_follow_the_targets() {
     assert_eq!((code, places), (Some(0), vec![]), "f64 for SPIR-V");
     // Neither WGSL nor GLSL ES has f64.
     let (code, places, d) = diagnose("s.frag", &f64, &["--external", "off"]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     assert_eq!(places.len(), 2, "{d:?}");
     assert!(places.iter().all(|p| p.0 == "target-unsupported"), "{d:?}");
     let messages: Vec<&str> = d.iter().map(|d| d["message"].as_str().unwrap()).collect();
@@ -57,7 +57,7 @@ fn a_point_size_is_what_wgsl_cannot_express_and_spirv_still_checks_it() {
     let text =
         "#version 450\nvoid main() {\n    gl_PointSize = 2.0;\n    gl_Position = vec4(0.0);\n}\n";
     let (code, places, d) = diagnose("s.vert", text, &["--external", "require"]);
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     assert_eq!(places.len(), 1, "{d:?}");
     // At the built-in WGSL lacks, where the shader writes it.
     assert_eq!(places[0], ("target-unsupported".into(), 3, 5), "{d:?}");

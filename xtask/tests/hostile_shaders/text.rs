@@ -53,6 +53,6 @@ fn a_place_less_diagnostic_finds_main_on_a_line_of_its_own() {
         &text,
         &["--external", "off", "--targets", "spirv,glsl"],
     );
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(0));
     assert_eq!(places, [("target-unsupported".into(), 4, 1)], "{d:?}");
 }

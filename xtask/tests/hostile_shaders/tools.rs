@@ -37,10 +37,19 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
         &text,
         &[&["--external", "require"][..], &spirv].concat(),
     );
+    // Valid, not transpiled: a warning at the literal, that names the part of naga.
     assert!(!places.is_empty(), "{d:?}");
-    assert_eq!(code, Some(1), "{d:?}");
-    assert!(places.iter().all(|p| p.0 == "glsl"), "{d:?}");
+    assert_eq!(code, Some(0), "{d:?}");
+    assert!(places.iter().all(|p| p.0 == "not-transpiled"), "{d:?}");
     for d in &d {
+        assert_eq!(d["severity"], "warning", "{d:?}");
+        assert!(
+            d["message"]
+                .as_str()
+                .unwrap()
+                .starts_with("valid, not transpiled to SPIR-V: naga's GLSL front end cannot read it: a 64-bit literal"),
+            "{d:?}"
+        );
         assert_eq!(
             d["notes"][0],
             "naga rejects; glslangValidator accepts and spirv-val --target-env vulkan1.1 accepts \
@@ -48,8 +57,21 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
             "{d:?}"
         );
     }
+    // A project that needs every target written makes it an error.
+    let (code, places, d) = diagnose(
+        "s.frag",
+        &text,
+        &[
+            &["--external", "require", "--deny-not-transpiled"][..],
+            &spirv,
+        ]
+        .concat(),
+    );
+    assert_eq!(code, Some(1), "{d:?}");
+    assert!(places.iter().all(|p| p.0 == "not-transpiled"), "{d:?}");
+    assert!(d.iter().all(|d| d["severity"] == "error"), "{d:?}");
     // spirv-val is given glslang's SPIR-V (the fake prints its magic number) and its
-    // rejection is quoted.
+    // rejection is quoted: then the shader is invalid.
     let bin = tools_folder(Some(
         "printf 'error: magic %s\\n' \"$(head -c 4 | od -An -tx1 | tr -d ' ')\"; exit 1",
     ));
@@ -82,7 +104,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
             .any(|d| d["notes"].to_string().contains("naga rejects")),
         "{d:?}"
     );
-    // `auto` without spirv-val on PATH: glslang's verdict alone, saying so.
+    // `auto` without spirv-val on PATH: glslang's verdict alone, saying so; it accepts.
     let bin = tools_folder(None);
     let (code, _, d) = diagnose_with_path(
         "s.frag",
@@ -90,7 +112,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
         &[&["--external", "auto"][..], &spirv].concat(),
         Some(bin.path().to_str().unwrap()),
     );
-    assert_eq!(code, Some(1), "{d:?}");
+    assert_eq!(code, Some(0), "{d:?}");
     assert!(
         d[0]["notes"][0]
             .as_str()
@@ -98,14 +120,20 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
             .starts_with("naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V)"),
         "{d:?}"
     );
-    // `off`: neither is asked.
+    // `off`: neither is asked, and naga's rejection stands as an error, saying so.
     let (code, _, d) = diagnose(
         "s.frag",
         &text,
         &[&["--external", "off"][..], &spirv].concat(),
     );
     assert_eq!(code, Some(1), "{d:?}");
-    assert!(d[0]["notes"].as_array().unwrap().is_empty(), "{d:?}");
+    assert!(
+        d[0]["notes"][0]
+            .as_str()
+            .unwrap()
+            .starts_with("naga's verdict alone: no Khronos tool gave a second opinion"),
+        "{d:?}"
+    );
     let text = format!("{HEAD}void main() {{ fragColor = vec4(nope); }}\n");
     let (_, _, d) = diagnose("s.frag", &text, &["--external", "require"]);
     assert!(
@@ -133,10 +161,11 @@ fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
         "--targets",
         "spirv",
     ]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        text.contains("on the 1 naga accepted, and asked about the 1 it rejected"),
+        text.contains("all valid, 1 valid but not transpiled (1 to SPIR-V):")
+            && text.contains("on the 1 naga accepted, and asked about the 1 it rejected"),
         "{text}"
     );
 }

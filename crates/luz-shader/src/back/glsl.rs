@@ -7,7 +7,6 @@ use crate::back::cannot_express;
 use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
-use crate::source::Stage;
 use crate::target::{GLSL_VERSION, Target};
 
 /// Back end: the module as GLSL ES [`GLSL_VERSION`] for the stage's `main`, with the writer
@@ -15,7 +14,7 @@ use crate::target::{GLSL_VERSION, Target};
 /// GLSL front end reads only Vulkan GLSL, so there is no read-back: glslangValidator checks
 /// the text (`external`).
 pub fn write_glsl(
-    stage: Stage,
+    stage: naga::ShaderStage,
     module: &naga::Module,
     info: &ModuleInfo,
 ) -> Result<String, Failure> {
@@ -26,7 +25,7 @@ pub fn write_glsl(
         ..Options::default()
     };
     let pipeline = PipelineOptions {
-        shader_stage: stage.naga(),
+        shader_stage: stage,
         entry_point: "main".to_string(),
         multiview: None,
     };

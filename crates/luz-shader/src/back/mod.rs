@@ -7,7 +7,7 @@ pub mod spirv;
 pub mod wgsl;
 
 use crate::code::Code;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Severity};
 use crate::failure::Failure;
 use crate::limits::MAX_EMITTED_INDENTATION;
 use crate::nesting::Nesting;
@@ -29,12 +29,16 @@ pub fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<O
     }
 }
 
-/// A target that cannot express a shader (not an invalid shader).
+/// A target that cannot express a shader: a warning (the shader is valid, not transpiled to
+/// that target).
 pub fn cannot_express(target: Target, why: &str) -> Diagnostic {
-    Diagnostic::error(
+    let mut d = Diagnostic::error(
         Code::TargetUnsupported,
         format!("{} cannot express this shader: {why}", target.language()),
-    )
+    );
+    d.severity = Severity::Warning;
+    d.target = Some(target);
+    d
 }
 
 /// Why a text target is not written for a module whose indentation alone is past

@@ -9,7 +9,6 @@ use crate::failure::Failure;
 use crate::front::spirv::{spirv_bytes, spirv_in_options};
 use crate::limits::{MAX_SPIRV_READ_BACK_COST, MAX_SPIRV_READ_BACK_NESTING};
 use crate::nesting::Nesting;
-use crate::source::Stage;
 use crate::target::SPIRV_CAPABILITIES;
 use crate::valid::validator;
 
@@ -31,12 +30,12 @@ pub fn spirv_options() -> naga::back::spv::Options<'static> {
 
 /// Back end: the module as SPIR-V, with [`spirv_options`], for the stage's `main`.
 pub fn write_spirv(
-    stage: Stage,
+    stage: naga::ShaderStage,
     module: &naga::Module,
     info: &ModuleInfo,
 ) -> Result<Vec<u32>, Failure> {
     let pipeline = naga::back::spv::PipelineOptions {
-        shader_stage: stage.naga(),
+        shader_stage: stage,
         entry_point: "main".to_string(),
     };
     naga::back::spv::write_vec(module, info, &spirv_options(), Some(&pipeline)).map_err(|e| {

@@ -69,8 +69,10 @@ pub fn half_front_end(
     vulkan: VulkanEnv,
 ) -> Result<naga::Module, Failure> {
     let at_extension = || extension_line(set, expanded);
+    // A shader glslang accepts that the path does not carry to naga: not transpiled, a warning.
     let limitation = |message: String| {
         Diagnostic::error(Code::F16Path, message)
+            .as_warning()
             .at(at_extension())
             .with_note(
                 "glslangValidator -V accepts the shader: this is a limitation of luz's f16 path (glslang to SPIR-V, then naga), not an error in the shader",

@@ -16,10 +16,17 @@ pub fn parse_glsl(
     stage: Stage,
     expanded: &Expanded,
 ) -> Result<naga::Module, Failure> {
+    let Some(naga_stage) = stage.naga() else {
+        let d = Diagnostic::error(
+            Code::Internal,
+            format!("naga's GLSL front end has no {stage} stage"),
+        );
+        return Err(Failure::one(d.at(expanded.best_place(set))));
+    };
     let mut frontend = naga::front::glsl::Frontend::default();
     frontend
         .parse(
-            &naga::front::glsl::Options::from(stage.naga()),
+            &naga::front::glsl::Options::from(naga_stage),
             &expanded.naga_text(),
         )
         .map_err(|errors| {

@@ -131,8 +131,10 @@ pub fn front_end(
 ) -> Result<naga::Module, Failure> {
     let version = GlVersion::of(&expanded.text).expect("an OpenGL shader");
     let at_version = || expanded.version_line(set);
+    // Valid OpenGL GLSL that the path does not carry to naga: not transpiled, a warning.
     let limitation = |message: String| {
         Diagnostic::error(Code::OpenglPath, message)
+            .as_warning()
             .at(at_version())
             .with_note(
                 "glslangValidator's OpenGL rules accept the shader: this is a limitation of luz's OpenGL path (glslang to SPIR-V, then naga), not an error in the shader"

@@ -15,6 +15,13 @@ impl Report {
         for o in &self.outcomes {
             let mut v = permutation_json(o.stage, &o.permutation);
             v["valid"] = json!(o.is_valid());
+            v["verdict"] = json!(o.verdict());
+            v["targets"] = o
+                .targets
+                .iter()
+                .map(|t| (t.name().to_string(), json!(o.verdict_for(t))))
+                .collect::<serde_json::Map<String, Value>>()
+                .into();
             v["errors"] = json!(o.diagnostics.len());
             if with_reflection && let Some(c) = &o.compiled {
                 v["reflection"] = serde_json::to_value(&c.reflection).unwrap_or(Value::Null);
@@ -33,6 +40,11 @@ impl Report {
             "permutations": self.outcomes.len(),
             "valid": self.outcomes.len() - self.invalid_count(),
             "invalid": self.invalid_count(),
+            "not_transpiled": self
+                .not_transpiled_counts()
+                .into_iter()
+                .map(|(t, n)| (t.name().to_string(), json!(n)))
+                .collect::<serde_json::Map<String, Value>>(),
             "errors": self.error_count(),
             "external": self.external,
             "file_targets": self

@@ -4,13 +4,13 @@
 
 use std::collections::BTreeMap;
 
-use crate::check::Outcome;
+use crate::check::{Outcome, Verdict};
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity, SourceDb};
 use crate::entry::{Entry, entries};
 use crate::front::FrontEnd;
 use crate::source::ShaderSet;
-use crate::target::Targets;
+use crate::target::{Target, Targets};
 
 pub mod json;
 pub mod sarif;
@@ -92,6 +92,60 @@ impl Report {
         self.diagnostics()
             .filter(|d| d.severity == Severity::Error)
             .count()
+    }
+
+    /// How many permutations are valid and were not transpiled to each target, by target.
+    pub fn not_transpiled_counts(&self) -> Vec<(Target, usize)> {
+        Target::ALL
+            .into_iter()
+            .map(|t| {
+                let n = self
+                    .outcomes
+                    .iter()
+                    .filter(|o| o.targets.contains(t) && o.verdict_for(t) == Verdict::NotTranspiled)
+                    .count();
+                (t, n)
+            })
+            .filter(|&(_, n)| n > 0)
+            .collect()
+    }
+
+    /// `all valid`, or `K invalid, E errors`; then the permutations not transpiled, if any.
+    fn verdict_words(&self) -> String {
+        let verdict = if self.error_count() == 0 {
+            "all valid".to_string()
+        } else {
+            format!(
+                "{} invalid, {}",
+                self.invalid_count(),
+                plural(self.error_count(), "error")
+            )
+        };
+        match self.not_transpiled_line() {
+            Some(line) => format!("{verdict}, {line}"),
+            None => verdict,
+        }
+    }
+
+    /// `3 valid but not transpiled (3 to WGSL, 1 to GLSL)`, when any is.
+    fn not_transpiled_line(&self) -> Option<String> {
+        let n = self
+            .outcomes
+            .iter()
+            .filter(|o| o.verdict() == Verdict::NotTranspiled)
+            .count();
+        if n == 0 {
+            return None;
+        }
+        let per_target: Vec<String> = self
+            .not_transpiled_counts()
+            .into_iter()
+            .map(|(t, n)| format!("{n} to {}", t.language()))
+            .collect();
+        Some(format!(
+            "{n} valid but not transpiled ({})",
+            per_target.join(", ")
+        ))
     }
 
     pub fn invalid_count(&self) -> usize {
@@ -215,15 +269,7 @@ impl Report {
             Some((checked, matched)) => format!("; snapshots: {matched} of {checked} match"),
             None => String::new(),
         };
-        let verdict = if self.error_count() == 0 {
-            "all valid".to_string()
-        } else {
-            format!(
-                "{} invalid, {}",
-                self.invalid_count(),
-                plural(self.error_count(), "error")
-            )
-        };
+        let verdict = self.verdict_words();
         format!(
             "{verdict}: {} of {} ({}) checked by {external}{snapshots}",
             plural(self.outcomes.len(), "permutation"),
