@@ -2,12 +2,11 @@
 //! shading formula: the shaders' count define, the scene file's key, the permutation prefix,
 //! the GLSL names, the view-space parameters and their GPU layout.
 //!
-//! Adding a kind of light touches this file (a [`LightKind`] variant, a row of [`KINDS`], its
-//! view-space struct, its GPU struct and its arm in [`ViewLight`]), the scene definition
-//! (`crates/luz-scene/src/lights.rs`), one reference function (`crates/luz-reference/src/lights.rs`)
-//! and one shader file (`shaders/lighting.glsl`). The compiler points at every `match` to
-//! extend; everything else (permutation names and defines, the matrix, the device limits, the
-//! uniform upload, the messages) reads the table.
+//! Adding a kind of light starts here (a [`LightKind`] variant, a row of [`KINDS`], its
+//! view-space struct, its GPU struct and its arm in [`ViewLight`]); ARCHITECTURE.md ("Adding a
+//! kind of light") lists the other files and what points at each. Everything else
+//! (permutation names and defines, the matrix, the device limits, the uniform upload, the
+//! messages) reads the table.
 
 use encase::ShaderType;
 use glam::DVec3;

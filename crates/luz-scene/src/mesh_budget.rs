@@ -20,10 +20,10 @@ use crate::mesh::Shape;
 pub const MAX_SCENE_TRIANGLES: u64 = 1 << 22;
 
 /// The most meshes of a scene: 2¹⁴ = 16,384. Each mesh costs the GPU path its own three
-/// buffers (vertices, indices, object uniforms), a bind group and a draw call (about 16 KB
-/// and 0.3 ms each, measured), and the triangle budget alone would let 2,097,152
-/// two-triangle planes through. At this bound the GPU path's memory is that of the triangle
-/// budget (0.4 GB, measured: docs/performance.md, "At the mesh budget").
+/// buffers (vertices, indices, object uniforms), a bind group and a draw call, and the
+/// triangle budget alone would let 2,097,152 two-triangle planes through. At this bound the
+/// GPU path's memory is that of the triangle budget (docs/performance.md, "At the mesh
+/// budget").
 pub const MAX_MESHES: usize = 1 << 14;
 
 impl Shape {

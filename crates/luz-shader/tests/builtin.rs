@@ -1,8 +1,8 @@
 //! The repository's shaders: the default matrix is what it should be; the half-precision shader
 //! computes its lighting in f16. That every permutation of the matrix is valid is held by
 //! `the_repository_validates_with_its_snapshots` (xtask/tests/validate_cli.rs, the command a
-//! user runs, with the snapshots) and by `cargo xtask validate --external require` in CI:
-//! checking the 771 permutations a third time here took 36 s of CI.
+//! user runs, with the snapshots) and by `cargo xtask validate --external require` in CI, not
+//! a third time here.
 
 use luz_shader::{DEFAULT_MAX_LIGHTS, ShaderSet, compile, plan};
 
