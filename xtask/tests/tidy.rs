@@ -461,11 +461,16 @@ fn the_vendored_naga_is_the_published_one_and_its_patch() {
 }
 
 /// A crate's modules (one a file: `a/b.rs` and `a/b/mod.rs` are `a::b`, `lib.rs` or `main.rs`
-/// the root) and the code of each outside its tests (from the first `#[cfg(test)]` on).
+/// the root) and the code of each outside its tests (from the first `#[cfg(test)]` on). The
+/// binaries beside a library (`main.rs`, `bin/`) are crates of their own, not its modules.
 fn modules_of(src: &Path) -> BTreeMap<Vec<String>, String> {
     let mut out = BTreeMap::new();
+    let library = src.join("lib.rs").exists();
     for path in rust_files(src) {
         let rel = path.strip_prefix(src).unwrap();
+        if library && (rel == Path::new("main.rs") || rel.starts_with("bin")) {
+            continue;
+        }
         let mut parts: Vec<String> = rel
             .components()
             .map(|c| c.as_os_str().to_string_lossy().into_owned())
@@ -508,9 +513,10 @@ fn rust_files(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// The paths a module's code names: each `crate::…`, `super::…` and `self::…` path, and each
-/// `use` of a child module by its name, as module paths from the root (the items at their
-/// ends included: the caller keeps the longest prefix that is a module).
+/// The paths a module's code names: each `crate::…`, `super::…` and `self::…` path of a `use`,
+/// each `crate::…` and `super::…` path in code, and each `use` of a child module by its name,
+/// as module paths from the root (the items at their ends included: the caller keeps the
+/// longest prefix that is a module).
 fn named_paths(module: &[String], code: &str, children: &BTreeSet<String>) -> Vec<Vec<String>> {
     let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
     // `use a::{b, c::d}` becomes `a::b` and `a::c::d`.
@@ -550,25 +556,40 @@ fn named_paths(module: &[String], code: &str, children: &BTreeSet<String>) -> Ve
             flatten("", &tree, &mut paths);
         }
     }
-    // Paths in code, outside `use`.
-    for (i, _) in code.match_indices("crate::") {
-        if i > 0 && code[..i].ends_with(is_ident) {
-            continue;
+    // Paths in code, outside `use` (a `super::super::…` path once, from its start).
+    for start in ["crate::", "super::"] {
+        for (i, _) in code.match_indices(start) {
+            if i > 0 && code[..i].ends_with(|c: char| is_ident(c) || c == ':') {
+                continue;
+            }
+            let rest = &code[i..];
+            let end = rest
+                .find(|c: char| !(is_ident(c) || c == ':'))
+                .unwrap_or(rest.len());
+            // `crate::{…}` and `super::*` are a `use`'s, flattened above.
+            if !rest[..end].ends_with("::") {
+                paths.push(rest[..end].to_string());
+            }
         }
-        let rest = &code[i..];
-        let end = rest
-            .find(|c: char| !(is_ident(c) || c == ':'))
-            .unwrap_or(rest.len());
-        paths.push(rest[..end].to_string());
     }
     paths
         .into_iter()
         .filter_map(|p| {
             let mut parts: Vec<&str> = p.split("::").filter(|s| !s.is_empty()).collect();
             let mut from: Vec<String> = match parts.first().copied() {
-                Some("crate") => Vec::new(),
-                Some("super") => module[..module.len().saturating_sub(1)].to_vec(),
-                Some("self") => module.to_vec(),
+                Some("crate") => {
+                    parts.remove(0);
+                    Vec::new()
+                }
+                Some("super") => {
+                    let ups = parts.iter().take_while(|s| **s == "super").count();
+                    parts.drain(..ups);
+                    module[..module.len().saturating_sub(ups)].to_vec()
+                }
+                Some("self") => {
+                    parts.remove(0);
+                    module.to_vec()
+                }
                 Some(first) if children.contains(first) => {
                     let mut m = module.to_vec();
                     m.push(first.to_string());
@@ -577,9 +598,6 @@ fn named_paths(module: &[String], code: &str, children: &BTreeSet<String>) -> Ve
                 }
                 _ => return None,
             };
-            if matches!(parts.first().copied(), Some("crate" | "super" | "self")) {
-                parts.remove(0);
-            }
             from.extend(parts.iter().map(|s| s.to_string()));
             Some(from)
         })
@@ -652,17 +670,18 @@ fn a_cycle(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<S
         .find_map(|node| visit(node, graph, &mut done, &mut Vec::new()))
 }
 
-/// The crates whose modules are held to one direction of imports. Not yet luz-render (its
-/// `render` module and its children import each other through `super::`) nor xtask.
+/// The crates whose modules are held to one direction of imports: all of the workspace's.
 const LAYERED: &[&str] = &[
     "crates/luz-compare",
-    "crates/luz-probe",
     "crates/luz-io",
     "crates/luz-model",
+    "crates/luz-probe",
     "crates/luz-reference",
+    "crates/luz-render",
     "crates/luz-scene",
     "crates/luz-shader",
     "crates/luz-tradeoff",
+    "xtask",
 ];
 
 #[test]
@@ -719,6 +738,18 @@ fn the_cycle_check_finds_a_cycle_through_a_group_a_parent_and_a_re_export() {
     // Without the edge back, no cycle.
     write("b.rs", "pub struct B;\n");
     assert_eq!(a_cycle(&module_graph(src)), None);
+    // A `super::` path in code is an edge (`super::super::` from the grandparent), and a
+    // grouped `use` names its members, not the module it starts from.
+    write(
+        "a/inner.rs",
+        "use crate::{b::B};\nfn f() { let _ = super::super::b::B; let _ = super::A; }\n",
+    );
+    let graph = module_graph(src);
+    assert_eq!(graph[&m("a::inner")], BTreeSet::from([m("a"), m("b")]));
+    assert_eq!(
+        a_cycle(&graph).unwrap(),
+        ["a", "a::inner", "a"].map(String::from)
+    );
 }
 
 /// The most lines a source file may have outside its tests, and a function outside tests.

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use luz_scene::SceneError;
 
-use crate::render::ColorFormat;
+use crate::render::format::ColorFormat;
 
 /// What wgpu reported: [`wgpu::Error`] (from an error scope), [`wgpu::PollError`],
 /// [`wgpu::BufferAsyncError`], [`wgpu::MapRangeError`], ... The types vary with the stage, so

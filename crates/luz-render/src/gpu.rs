@@ -291,7 +291,7 @@ impl Gpu {
 
     /// Whether the adapter can render to `format` (its format features allow a render
     /// attachment): wgpu's GL backend on llvmpipe cannot render to `Rgba32Float`.
-    pub fn can_render_to(&self, format: crate::ColorFormat) -> bool {
+    pub fn can_render_to(&self, format: crate::render::format::ColorFormat) -> bool {
         self.adapter
             .get_texture_format_features(format.wgpu())
             .allowed_usages

@@ -20,8 +20,8 @@ use wgpu::util::DeviceExt;
 
 use crate::error::RenderError;
 use crate::gpu::Gpu;
+use crate::render::scope::{map_for_reading, scoped};
 use crate::render::shaders::compile_builtin;
-use crate::render::{map_for_reading, scoped};
 use crate::uniforms::{MaterialUniform, lights_bytes};
 
 /// The probe's entry point among the built-in shaders.

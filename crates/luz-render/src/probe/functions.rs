@@ -10,7 +10,6 @@ use std::borrow::Cow;
 
 use encase::ShaderType;
 use glam::DVec3;
-use luz_model::LightKind;
 use luz_model::gpu::storage_bytes;
 use luz_scene::{Fog, ViewLights};
 use luz_shader::{Compiled, LightConfig, ShaderSet};
@@ -18,19 +17,17 @@ use wgpu::util::DeviceExt;
 
 use crate::error::RenderError;
 use crate::gpu::Gpu;
+use crate::render::scope::{map_for_reading, scoped};
 use crate::render::shaders::compile_builtin;
-use crate::render::{map_for_reading, scoped};
 use crate::uniforms::lights_bytes;
 
 pub mod inputs;
 
 pub use inputs::{
-    AttenuationInput, ConeInput, DirectionalInput, FogInput, FunctionInput, LightInput, PointInput,
-    SpecularInput, SpotInput, SurfaceInput,
+    AttenuationInput, ConeInput, DirectionalInput, FogInput, FunctionInput, LightInput, PROBE_ARGS,
+    PointInput, ProbeFunction, SpecularInput, SpotInput, SurfaceInput,
 };
 
-/// The floats of one sample (`PROBE_ARGS` of `probe.glsl`).
-pub const PROBE_ARGS: usize = 32;
 /// The fragment probe's target width (`PROBE_WIDTH`): sample i is pixel (i % width, i / width).
 pub const FRAGMENT_WIDTH: u32 = 256;
 /// `local_size_x` of the compute probe.
@@ -59,66 +56,6 @@ const INCLUDED: [&str; 4] = [
     "material.glsl",
     "shade.glsl",
 ];
-
-/// The function a sample evaluates. Its inputs are [`FunctionInput`]'s.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum ProbeFunction {
-    /// `distanceAttenuation`.
-    Attenuation,
-    /// `specularFactor`.
-    Specular,
-    /// `insideCone`.
-    Cone,
-    /// `applyFog`.
-    Fog,
-    /// A kind's light term: the table's `shade_function` (`shadePLight` ...).
-    Light(LightKind),
-    /// `shadeFragment`, over the lights of the run.
-    Shade,
-}
-
-impl ProbeFunction {
-    /// Every function: those the light terms call, each kind's term, `shadeFragment`.
-    pub const ALL: [ProbeFunction; 5 + LightKind::COUNT] = {
-        let mut all = [ProbeFunction::Shade; 5 + LightKind::COUNT];
-        all[0] = ProbeFunction::Attenuation;
-        all[1] = ProbeFunction::Specular;
-        all[2] = ProbeFunction::Cone;
-        all[3] = ProbeFunction::Fog;
-        let mut i = 0;
-        while i < LightKind::COUNT {
-            all[4 + i] = ProbeFunction::Light(LightKind::ALL[i]);
-            i += 1;
-        }
-        all
-    };
-
-    /// The GLSL function's name.
-    pub fn glsl_name(self) -> &'static str {
-        match self {
-            ProbeFunction::Attenuation => "distanceAttenuation",
-            ProbeFunction::Specular => "specularFactor",
-            ProbeFunction::Cone => "insideCone",
-            ProbeFunction::Fog => "applyFog",
-            ProbeFunction::Light(kind) => kind.info().shade_function,
-            ProbeFunction::Shade => "shadeFragment",
-        }
-    }
-
-    /// Its number in the sample, `op` (`F_ATTENUATION` ... of `probe.glsl`).
-    pub fn op(self) -> u32 {
-        match self {
-            ProbeFunction::Attenuation => 0,
-            ProbeFunction::Specular => 1,
-            ProbeFunction::Cone => 2,
-            ProbeFunction::Fog => 3,
-            ProbeFunction::Light(LightKind::Point) => 4,
-            ProbeFunction::Light(LightKind::Directional) => 5,
-            ProbeFunction::Light(LightKind::Spot) => 6,
-            ProbeFunction::Shade => 7,
-        }
-    }
-}
 
 /// The stage a probe runs in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

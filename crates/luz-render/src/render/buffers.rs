@@ -8,8 +8,11 @@ use luz_scene::Scene;
 use luz_shader::LightConfig;
 use wgpu::util::DeviceExt;
 
+use super::checked::CheckedScene;
+use super::format::ColorFormat;
+use super::pipeline::Renderer;
+use super::scope::scoped;
 use super::shaders::Specialization;
-use super::{CheckedScene, ColorFormat, Renderer, scoped};
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 use crate::pixels::quantize;

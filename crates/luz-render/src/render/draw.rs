@@ -9,13 +9,14 @@ use std::time::Duration;
 
 use luz_model::{Approximation, LightConfig, ViewLights};
 
+use super::buffers::SceneBuffers;
+use super::checked::CheckedScene;
+use super::format::ColorFormat;
+use super::frame::{Frame, FrameTime, FrameTimer, Part, draw_parts, time_parts};
 use super::objects::{MeshLights, lights_per_mesh};
-use super::pipeline::{Part, draw_parts, time_parts};
-use super::shaders::Specialization;
-use super::{
-    CheckedScene, ColorFormat, Frame, FrameTime, FrameTimer, Renderer, SceneBuffers, Shaders,
-    Target,
-};
+use super::pipeline::Renderer;
+use super::shaders::{Shaders, Specialization};
+use super::target::Target;
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 

@@ -10,129 +10,52 @@
 //!   groups;
 //! - [`Target`] ([`target`]): the colour and depth textures of one size and the readback
 //!   buffer;
-//! - [`Renderer::draw`]: one frame into a target, read back to tightly packed pixels;
+//! - [`Renderer::draw`] ([`frame`]): one frame into a target, read back to tightly packed
+//!   pixels;
 //! - [`Timings`] ([`timings`]): where the time went.
 //!
-//! [`render_scene`] and [`render_to_file`] do all of it for one scene, after [`check_scene`].
+//! [`render_scene`] and [`render_to_file`] do all of it for one scene, after [`check_scene`]
+//! ([`checked`]).
+//!
+//! The children import each other downward, never this module: [`format`], `scope` (waiting
+//! on the GPU, catching its errors) and [`checked`] at the bottom, then [`shaders`],
+//! [`pipeline`], [`target`], [`buffers`], [`frame`], [`objects`] and [`draw`].
 
 pub mod buffers;
+pub mod checked;
 pub mod draw;
+pub mod format;
+pub mod frame;
 pub mod objects;
 pub mod pipeline;
+pub(crate) mod scope;
 pub mod shaders;
 pub mod target;
 pub mod timings;
 
 use std::path::Path;
-use std::time::Duration;
 
-use luz_scene::{Scene, SceneError, SceneErrorKind};
+use luz_scene::Scene;
 
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 use crate::output::{OutputKind, save};
 use crate::pixels::Image;
-use crate::uniforms;
-use luz_model::{GpuTier, KINDS, KindInfo, LightConfig};
+use luz_model::GpuTier;
 
 pub use buffers::SceneBuffers;
+pub use checked::{CheckedScene, check_scene};
 pub use draw::SceneDraw;
+pub use format::ColorFormat;
+pub use frame::{Frame, FrameTime, FrameTimer};
 pub use objects::{MeshLights, bounding_sphere, lights_per_mesh};
-pub use pipeline::{BlockSizes, DEPTH_FORMAT, FrameTime, FrameTimer, Renderer};
+pub use pipeline::{BlockSizes, DEPTH_FORMAT, Renderer};
 pub use shaders::{
     FRAGMENT_SHADER, FRAGMENT_TIER, PendingShaders, Shaders, Specialization, UBER_MAX, UBER_SHADER,
     VERTEX_SHADER,
 };
 pub use target::{Target, padded_bytes_per_row};
 pub use timings::Timings;
-
-/// The colour target's format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ColorFormat {
-    /// `Rgba8Unorm`: the spec's quantized result (PNG).
-    Rgba8Unorm,
-    /// `Rgba32Float`: the shader's exact f32 output (EXR).
-    Rgba32Float,
-}
-
-impl ColorFormat {
-    /// The wgpu format.
-    pub fn wgpu(self) -> wgpu::TextureFormat {
-        match self {
-            ColorFormat::Rgba8Unorm => wgpu::TextureFormat::Rgba8Unorm,
-            ColorFormat::Rgba32Float => wgpu::TextureFormat::Rgba32Float,
-        }
-    }
-
-    /// Bytes per pixel.
-    pub fn bytes_per_pixel(self) -> u32 {
-        match self {
-            ColorFormat::Rgba8Unorm => 4,
-            ColorFormat::Rgba32Float => 16,
-        }
-    }
-}
-
-/// Maps `slice` for reading and waits until it is mapped. `waiting` and `reading` name the two
-/// stages in errors ("waiting for the frame", "reading the frame back").
-pub(crate) fn map_for_reading(
-    gpu: &Gpu,
-    slice: &wgpu::BufferSlice<'_>,
-    waiting: &'static str,
-    reading: &'static str,
-) -> Result<(), RenderError> {
-    let (send, receive) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = send.send(r);
-    });
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Gpu {
-            stage: waiting,
-            source: e.into(),
-        })?;
-    let read_error = |source: crate::error::GpuErrorSource| RenderError::Gpu {
-        stage: reading,
-        source,
-    };
-    match receive.recv() {
-        Ok(Ok(())) => Ok(()),
-        Ok(Err(e)) => Err(read_error(e.into())),
-        Err(_) => Err(read_error("the map callback was dropped".into())),
-    }
-}
-
-/// Runs `work` inside validation and out-of-memory error scopes; their first error becomes a
-/// [`RenderError::Gpu`] for `stage`.
-pub(crate) fn scoped<T>(
-    gpu: &Gpu,
-    stage: &'static str,
-    work: impl FnOnce() -> T,
-) -> Result<T, RenderError> {
-    let oom = gpu.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-    let validation = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let value = work();
-    let errors = [
-        pollster::block_on(validation.pop()),
-        pollster::block_on(oom.pop()),
-    ];
-    match errors.into_iter().flatten().next() {
-        Some(e) => Err(RenderError::Gpu {
-            stage,
-            source: e.into(),
-        }),
-        None => Ok(value),
-    }
-}
-
-/// One frame drawn and read back.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Frame {
-    /// The pixels, tightly packed, top row first.
-    pub image: Image,
-    /// From command encoding to the pixels read back (submit, the GPU's work, the map).
-    pub time: Duration,
-}
 
 /// A rendered scene.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,90 +64,6 @@ pub struct Rendered {
     pub image: Image,
     /// Where the time went (`adapter`, `encode` and `write` are `None`).
     pub timings: Timings,
-}
-
-/// A scene that [`check_scene`] accepted for a device. The renderer, the buffers and the
-/// target take only this, so a scene that has not been checked cannot reach the device, and a
-/// render checks its scene once.
-///
-/// ```compile_fail
-/// # fn f(gpu: &luz_render::Gpu, scene: &luz_scene::Scene) {
-/// // An unchecked scene does not reach the device:
-/// let target = luz_render::Target::new(gpu, scene, luz_render::ColorFormat::Rgba8Unorm);
-/// # }
-/// ```
-///
-/// ```no_run
-/// # fn f(gpu: &luz_render::Gpu, scene: &luz_scene::Scene) -> Result<(), luz_render::RenderError> {
-/// let checked = luz_render::check_scene(gpu, scene)?;
-/// let target = luz_render::Target::new(gpu, &checked, luz_render::ColorFormat::Rgba8Unorm)?;
-/// # Ok(()) }
-/// ```
-#[derive(Debug, Clone, Copy)]
-pub struct CheckedScene<'a> {
-    scene: &'a Scene,
-    config: LightConfig,
-}
-
-impl<'a> CheckedScene<'a> {
-    /// The scene.
-    pub fn scene(&self) -> &'a Scene {
-        self.scene
-    }
-
-    /// The shader permutation it needs.
-    pub fn config(&self) -> LightConfig {
-        self.config
-    }
-}
-
-impl std::ops::Deref for CheckedScene<'_> {
-    type Target = Scene;
-    fn deref(&self) -> &Scene {
-        self.scene
-    }
-}
-
-/// Checks that the device can hold `scene`: [`Scene::check_limits`] with the device's
-/// [`Gpu::scene_limits`], and then that all its lights fit in one uniform block together.
-/// The error names the field and its line.
-pub fn check_scene<'a>(gpu: &Gpu, scene: &'a Scene) -> Result<CheckedScene<'a>, RenderError> {
-    scene.check_limits(&gpu.scene_limits())?;
-    let config = scene.light_config();
-    let size = uniforms::lights_size(config) as u64;
-    let max = gpu.device.limits().max_uniform_buffer_binding_size;
-    if size > max {
-        return Err(lights_too_large(scene, config, size, max).into());
-    }
-    Ok(CheckedScene { scene, config })
-}
-
-/// The error for lights that do not fit in one uniform block together.
-fn lights_too_large(scene: &Scene, config: LightConfig, size: u64, max: u64) -> SceneError {
-    let list = |f: &dyn Fn(&KindInfo) -> String, sep: &str| {
-        KINDS.iter().map(f).collect::<Vec<_>>().join(sep)
-    };
-    let counts = list(&|k| format!("{} {}", config.count(k.kind), k.plural), ", ");
-    let sizes = list(
-        &|k| format!("{} bytes per {}", k.gpu_size, k.scene_key),
-        ", ",
-    );
-    SceneError::at(
-        SceneErrorKind::Limit,
-        &scene.path,
-        &scene.source,
-        scene.spans.lights.first().cloned().unwrap_or(0..0),
-        list(&|k| k.scene_key.to_string(), ", "),
-        format!(
-            "{} entries",
-            list(&|k| config.count(k.kind).to_string(), " + ")
-        ),
-        format!(
-            "{counts} take {size} bytes of uniform data ({sizes}, and {} for ambient and \
-             fog), but the device's uniform blocks hold at most {max} bytes",
-            uniforms::LIGHTS_FIXED_BYTES,
-        ),
-    )
 }
 
 /// The GPU tier a scene's `[render]` table asks for, with its approximation; the `reference`

@@ -3,7 +3,10 @@
 //! the colour texture through a buffer whose rows are padded to wgpu's 256-byte alignment,
 //! gathered back into tightly packed rows.
 
-use super::{CheckedScene, ColorFormat, DEPTH_FORMAT, map_for_reading, scoped};
+use super::checked::CheckedScene;
+use super::format::ColorFormat;
+use super::pipeline::DEPTH_FORMAT;
+use super::scope::{map_for_reading, scoped};
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 use crate::pixels::Image;

@@ -10,7 +10,68 @@ use encase::internal::WriteInto;
 use luz_model::LightKind;
 use luz_model::gpu::storage_bytes;
 
-use super::{PROBE_ARGS, ProbeFunction};
+/// The floats of one sample (`PROBE_ARGS` of `probe.glsl`).
+pub const PROBE_ARGS: usize = 32;
+
+/// The function a sample evaluates. Its inputs are [`FunctionInput`]'s.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ProbeFunction {
+    /// `distanceAttenuation`.
+    Attenuation,
+    /// `specularFactor`.
+    Specular,
+    /// `insideCone`.
+    Cone,
+    /// `applyFog`.
+    Fog,
+    /// A kind's light term: the table's `shade_function` (`shadePLight` ...).
+    Light(LightKind),
+    /// `shadeFragment`, over the lights of the run.
+    Shade,
+}
+
+impl ProbeFunction {
+    /// Every function: those the light terms call, each kind's term, `shadeFragment`.
+    pub const ALL: [ProbeFunction; 5 + LightKind::COUNT] = {
+        let mut all = [ProbeFunction::Shade; 5 + LightKind::COUNT];
+        all[0] = ProbeFunction::Attenuation;
+        all[1] = ProbeFunction::Specular;
+        all[2] = ProbeFunction::Cone;
+        all[3] = ProbeFunction::Fog;
+        let mut i = 0;
+        while i < LightKind::COUNT {
+            all[4 + i] = ProbeFunction::Light(LightKind::ALL[i]);
+            i += 1;
+        }
+        all
+    };
+
+    /// The GLSL function's name.
+    pub fn glsl_name(self) -> &'static str {
+        match self {
+            ProbeFunction::Attenuation => "distanceAttenuation",
+            ProbeFunction::Specular => "specularFactor",
+            ProbeFunction::Cone => "insideCone",
+            ProbeFunction::Fog => "applyFog",
+            ProbeFunction::Light(kind) => kind.info().shade_function,
+            ProbeFunction::Shade => "shadeFragment",
+        }
+    }
+
+    /// Its number in the sample, `op` (`F_ATTENUATION` ... of `probe.glsl`).
+    pub fn op(self) -> u32 {
+        match self {
+            ProbeFunction::Attenuation => 0,
+            ProbeFunction::Specular => 1,
+            ProbeFunction::Cone => 2,
+            ProbeFunction::Fog => 3,
+            ProbeFunction::Light(LightKind::Point) => 4,
+            ProbeFunction::Light(LightKind::Directional) => 5,
+            ProbeFunction::Light(LightKind::Spot) => 6,
+            ProbeFunction::Shade => 7,
+        }
+    }
+}
 
 /// A part of a sample: a float, a vec3 (`[f32; 3]`) or a group of them.
 pub trait ProbeArg {
