@@ -16,16 +16,16 @@ use crate::output::Format;
 use crate::render::{
     self, Args, BackendChoice, Done, Problem, backend_path, render_gpu, shown, summary,
 };
-use crate::{Failure, workspace_root};
+use crate::{CommandError, workspace_root};
 
 /// `cargo xtask backends`: `render --backend all`.
-pub fn run(mut args: Args) -> Result<(), Failure> {
+pub fn run(mut args: Args) -> Result<(), CommandError> {
     match args.backend {
         None | Some(BackendChoice::All) => {
             args.backend = Some(BackendChoice::All);
             render::run(&args, render_all)
         }
-        Some(_) => Err(Failure::usage(
+        Some(_) => Err(CommandError::usage(
             "`backends` renders on every backend; for one, use `cargo xtask render --backend vulkan|gl`",
         )),
     }
@@ -52,7 +52,7 @@ pub(crate) fn render_all(
     started: Instant,
 ) -> Result<Done, Problem> {
     if OutputKind::from_path(out)? != OutputKind::Png {
-        return Err(Failure::usage(format!(
+        return Err(CommandError::usage(format!(
             "--out {}: --backend all compares the backends' 8-bit images; give a .png",
             out.display()
         ))
@@ -153,7 +153,7 @@ fn render_each(
 }
 
 /// The failure when no backend rendered: why each was skipped, led by what they had in common.
-fn none_rendered(unmatched: usize, reasons: &[String], adapter: Option<&str>) -> Failure {
+fn none_rendered(unmatched: usize, reasons: &[String], adapter: Option<&str>) -> CommandError {
     // Backends whose adapters the name filter left out have adapters all the same.
     let lead = match (unmatched, adapter) {
         (0, _) => "no backend has an adapter on this machine".to_string(),
@@ -162,7 +162,7 @@ fn none_rendered(unmatched: usize, reasons: &[String], adapter: Option<&str>) ->
         }
         _ => "no backend has an adapter that luz may use".to_string(),
     };
-    Failure::usage(format!("--backend all: {lead} ({})", reasons.join("; ")))
+    CommandError::usage(format!("--backend all: {lead} ({})", reasons.join("; ")))
 }
 
 /// One backend's image compared with the first backend's: the human line and the
@@ -170,7 +170,7 @@ fn none_rendered(unmatched: usize, reasons: &[String], adapter: Option<&str>) ->
 fn compared_with_first(
     (first, first_path): (Backend, &Path),
     (backend, path): (Backend, &Path),
-) -> Result<(String, Value), Failure> {
+) -> Result<(String, Value), CommandError> {
     let root = workspace_root();
     let c = compare(first_path, path)?;
     let line = format!(
@@ -201,9 +201,9 @@ fn compared_with_first(
 /// luz-compare`: cargo unifies the dependencies' features over the packages it is given, so
 /// luz-compare built alone would resolve image and its dependencies differently from the
 /// workspace and build them (and FLIP) a second time; over the workspace it reuses its build.
-fn compare(a: &Path, b: &Path) -> Result<Value, Failure> {
+fn compare(a: &Path, b: &Path) -> Result<Value, CommandError> {
     let failed = |why: String| {
-        Failure::usage(format!(
+        CommandError::usage(format!(
             "the images are written, but comparing {} with {} failed: {why}",
             b.display(),
             a.display()

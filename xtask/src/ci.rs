@@ -4,7 +4,7 @@
 use std::process::Command;
 use std::time::Instant;
 
-use crate::{Failure, workspace_root};
+use crate::{CommandError, workspace_root};
 
 /// The steps, in order; the first failure stops the run.
 const STEPS: &[(&str, &[&str])] = &[
@@ -36,7 +36,7 @@ const STEPS: &[(&str, &[&str])] = &[
     ),
 ];
 
-pub fn run() -> Result<(), Failure> {
+pub fn run() -> Result<(), CommandError> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     let start = Instant::now();
     for (name, args) in STEPS {
@@ -46,9 +46,9 @@ pub fn run() -> Result<(), Failure> {
             .args(*args)
             .current_dir(workspace_root())
             .status()
-            .map_err(|e| Failure::usage(format!("cannot run {cargo}: {e}")))?;
+            .map_err(|e| CommandError::usage(format!("cannot run {cargo}: {e}")))?;
         if !status.success() {
-            return Err(Failure::invalid(format!(
+            return Err(CommandError::invalid(format!(
                 "ci: step `{name}` failed ({status}) after {:.1} s",
                 step.elapsed().as_secs_f64()
             )));

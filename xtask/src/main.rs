@@ -54,8 +54,10 @@ pub fn workspace_root() -> PathBuf {
     manifest.parent().map(PathBuf::from).unwrap_or(manifest)
 }
 
-/// A failure of a command: its exit code and what to print.
-pub struct Failure {
+/// Why a command failed: its exit code (1 invalid, 2 usage, I/O or a missing prerequisite) and
+/// the message for stderr (empty when the command has printed it already). The libraries'
+/// errors become one where the command prints them (`render::Problem`, the shader report).
+pub struct CommandError {
     pub code: u8,
     pub message: String,
 }
@@ -70,15 +72,17 @@ pub fn error_json(message: &str, exit_code: u8) -> serde_json::Value {
     })
 }
 
-impl Failure {
-    pub fn usage(message: impl Into<String>) -> Failure {
-        Failure {
+impl CommandError {
+    /// Exit 2: usage, I/O, a missing prerequisite.
+    pub fn usage(message: impl Into<String>) -> CommandError {
+        CommandError {
             code: 2,
             message: message.into(),
         }
     }
-    pub fn invalid(message: impl Into<String>) -> Failure {
-        Failure {
+    /// Exit 1: a shader or scene is invalid, or a check failed.
+    pub fn invalid(message: impl Into<String>) -> CommandError {
+        CommandError {
             code: 1,
             message: message.into(),
         }

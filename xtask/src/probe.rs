@@ -9,7 +9,7 @@
 use luz_probe::Report;
 use luz_render::Gpu;
 
-use crate::Failure;
+use crate::CommandError;
 use crate::output::{self, Format};
 
 #[derive(clap::Args, Debug)]
@@ -30,19 +30,19 @@ pub struct Args {
 }
 
 /// Writes `text` to stdout; a reader that went away (`probe | head`) is not an error.
-fn write_stdout(text: &str) -> Result<(), Failure> {
+fn write_stdout(text: &str) -> Result<(), CommandError> {
     use std::io::Write as _;
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(Failure::usage(format!("probe: writing the report: {e}")))
-        }
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(CommandError::usage(format!(
+            "probe: writing the report: {e}"
+        ))),
         _ => Ok(()),
     }
 }
 
-pub fn run(args: &Args) -> Result<(), Failure> {
-    let failed = |e: luz_render::RenderError| Failure::usage(format!("probe: {e}"));
+pub fn run(args: &Args) -> Result<(), CommandError> {
+    let failed = |e: luz_render::RenderError| CommandError::usage(format!("probe: {e}"));
     let gpu = Gpu::new(args.adapter.as_deref()).map_err(failed)?;
     let adapter = gpu.adapter().to_string();
     if args.format == Format::Human {
@@ -62,7 +62,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     write_stdout(&text)?;
     if report.failed_cases() > 0 {
-        return Err(Failure::invalid(format!(
+        return Err(CommandError::invalid(format!(
             "probe: {} of {} cases broke a bound or gave an output that is not finite or not in range",
             report.failed_cases(),
             report.cases.len()

@@ -15,7 +15,7 @@ use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
 
 use crate::output::{self, Format};
-use crate::{Failure, error_json, progress, workspace_root};
+use crate::{CommandError, error_json, progress, workspace_root};
 
 /// `--tier`'s parser: a tier's name, or the list of names.
 pub fn parse_tier(s: &str) -> Result<Tier, String> {
@@ -103,15 +103,15 @@ pub struct Args {
 /// Why a render failed, kept structured until it is printed as text or as JSON.
 pub(crate) enum Problem {
     /// A failure without a place in a file (usage, I/O, a size on the command line).
-    Plain(Failure),
+    Plain(CommandError),
     /// The scene file was rejected.
     Scene(Box<SceneError>),
     /// The renderer failed (a scene beyond the device's limits, a shader, the GPU, ...).
     Render(RenderError),
 }
 
-impl From<Failure> for Problem {
-    fn from(f: Failure) -> Problem {
+impl From<CommandError> for Problem {
+    fn from(f: CommandError) -> Problem {
         Problem::Plain(f)
     }
 }
@@ -121,6 +121,16 @@ impl From<RenderError> for Problem {
         match e {
             RenderError::Scene(e) => Problem::Scene(e),
             e => Problem::Render(e),
+        }
+    }
+}
+
+impl From<Problem> for CommandError {
+    /// The exit code, and the text for stderr (a scene error drawn in colour on a terminal).
+    fn from(problem: Problem) -> CommandError {
+        CommandError {
+            code: problem.exit_code(),
+            message: problem.human(colour_on_stderr()),
         }
     }
 }
@@ -213,7 +223,7 @@ pub fn backend_path(out: &Path, backend: Backend) -> PathBuf {
 pub(crate) type RenderAll =
     fn(&Args, &Scene, Tier, GpuTier, &Path, bool, Instant) -> Result<Done, Problem>;
 
-pub fn run(args: &Args, render_all: RenderAll) -> Result<(), Failure> {
+pub fn run(args: &Args, render_all: RenderAll) -> Result<(), CommandError> {
     match render(args, render_all) {
         Ok(mut done) => {
             let failure = done.failure.take();
@@ -242,10 +252,7 @@ pub fn run(args: &Args, render_all: RenderAll) -> Result<(), Failure> {
                 }
             }
             // The text goes to stderr in both formats (as `validate` does).
-            Err(Failure {
-                code: problem.exit_code(),
-                message: problem.human(colour_on_stderr()),
-            })
+            Err(problem.into())
         }
     }
 }
@@ -257,7 +264,7 @@ pub fn run(args: &Args, render_all: RenderAll) -> Result<(), Failure> {
 pub(crate) struct Done {
     pub line: String,
     pub json: Vec<Value>,
-    pub failure: Option<Failure>,
+    pub failure: Option<CommandError>,
 }
 
 /// What a renderer reports: the file and its size, the adapter (GPU only), the timings.
@@ -292,7 +299,7 @@ fn render(args: &Args, render_all: RenderAll) -> Result<Done, Problem> {
     let written = match tier.gpu() {
         None => render_reference_tier(args, &scene, &out, default_out, human)?,
         Some(_) if args.supersample.is_some() => {
-            return Err(Failure::usage(format!(
+            return Err(CommandError::usage(format!(
                 "--supersample is for the reference tier; this render is the {tier} tier"
             ))
             .into());
@@ -342,7 +349,7 @@ fn check_out(out: &Path, default_out: bool) -> Result<(), Problem> {
         .filter(|d| !default_out && !d.as_os_str().is_empty())
         && !dir.is_dir()
     {
-        return Err(Failure::usage(format!(
+        return Err(CommandError::usage(format!(
             "--out {}: the folder {} does not exist",
             out.display(),
             dir.display()
@@ -354,11 +361,11 @@ fn check_out(out: &Path, default_out: bool) -> Result<(), Problem> {
 
 /// `--backend all` writes one file per backend, not `--out` itself: none of them may be the
 /// scene.
-fn refuse_writing_all_over_the_scene(scene_path: &Path, out: &Path) -> Result<(), Failure> {
+fn refuse_writing_all_over_the_scene(scene_path: &Path, out: &Path) -> Result<(), CommandError> {
     for backend in Backend::ALL {
         let written = backend_path(out, backend);
         if same_file(scene_path, &written) {
-            return Err(Failure::usage(format!(
+            return Err(CommandError::usage(format!(
                 "--out {}: --backend all writes {}, which is the scene file {}; the image \
                  would replace it. Choose another output file",
                 out.display(),
@@ -372,14 +379,14 @@ fn refuse_writing_all_over_the_scene(scene_path: &Path, out: &Path) -> Result<()
 
 /// The tier to render (`--reference`, else `--tier`, else the scene's), refused with
 /// `--backend` when it is the reference.
-fn chosen_tier(args: &Args, scene: &Scene) -> Result<Tier, Failure> {
+fn chosen_tier(args: &Args, scene: &Scene) -> Result<Tier, CommandError> {
     let tier = match (args.reference, args.tier) {
         (true, _) => Tier::Reference,
         (false, Some(t)) => t,
         (false, None) => scene.render.tier,
     };
     if args.backend.is_some() && tier == Tier::Reference {
-        return Err(Failure::usage(
+        return Err(CommandError::usage(
             "--backend is for the GPU tiers (vertex, fragment, msaa4); this render is the \
              reference tier",
         ));
@@ -398,7 +405,7 @@ fn render_reference_tier(
     human: bool,
 ) -> Result<Written, Problem> {
     if args.approximation.is_some() {
-        return Err(Failure::usage(
+        return Err(CommandError::usage(
             "--approximation is for the per-pixel tiers (fragment, msaa4); this render is the \
              reference tier",
         )
@@ -488,7 +495,7 @@ pub(crate) fn render_gpu(
     }
     let format = format_for(out)?;
     if !gpu.can_render_to(format) {
-        return Err(Failure::usage(format!(
+        return Err(CommandError::usage(format!(
             "--out {}: the adapter {} ({}) cannot render to {format:?}, the f32 format of an \
              .exr; give a .png, or another backend (--backend)",
             out.display(),
@@ -520,10 +527,10 @@ pub(crate) fn render_gpu(
 
 /// A size given on the command line is checked apart, so that the message names the option
 /// (the scene's own check would point at the file's line).
-fn check_size_options(args: &Args, max: u32, what: &str) -> Result<(), Failure> {
+fn check_size_options(args: &Args, max: u32, what: &str) -> Result<(), CommandError> {
     for (option, value) in [("--width", args.width), ("--height", args.height)] {
         if let Some(v) = value.filter(|&v| v > max) {
-            return Err(Failure::invalid(format!(
+            return Err(CommandError::invalid(format!(
                 "{option} {v}: {what} can be at most {max} pixels wide and high"
             )));
         }
@@ -576,9 +583,9 @@ fn check_reference_limits(args: &Args, scene: &Scene) -> Result<(), Problem> {
 
 /// Refuses `--out` naming the scene file itself (the same file by any path: a link, `./`,
 /// another spelling), which the render would replace by the image.
-fn refuse_overwriting_the_scene(scene: &Path, out: &Path) -> Result<(), Failure> {
+fn refuse_overwriting_the_scene(scene: &Path, out: &Path) -> Result<(), CommandError> {
     if same_file(scene, out) {
-        return Err(Failure::usage(format!(
+        return Err(CommandError::usage(format!(
             "--out {}: that is the scene file {}; the image would replace it. Choose another \
              output file",
             out.display(),
@@ -683,10 +690,10 @@ fn render_reference(
 }
 
 /// Creates the default output folder (`target/luz`), only once the scene has been accepted.
-pub(crate) fn prepare_out_dir(out: &Path, default_out: bool) -> Result<(), Failure> {
+pub(crate) fn prepare_out_dir(out: &Path, default_out: bool) -> Result<(), CommandError> {
     if let (true, Some(dir)) = (default_out, out.parent()) {
         std::fs::create_dir_all(dir)
-            .map_err(|e| Failure::usage(format!("cannot create {}: {e}", dir.display())))?;
+            .map_err(|e| CommandError::usage(format!("cannot create {}: {e}", dir.display())))?;
     }
     Ok(())
 }

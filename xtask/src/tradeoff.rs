@@ -5,7 +5,7 @@
 
 use std::process::Command;
 
-use crate::{Failure, workspace_root};
+use crate::{CommandError, workspace_root};
 
 #[derive(clap::Args, Debug)]
 #[command(disable_help_flag = true)]
@@ -16,7 +16,7 @@ pub struct Args {
 }
 
 /// Runs luz-tradeoff; its own output and messages pass through, its exit code is ours.
-pub fn run(args: &Args) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<(), CommandError> {
     let root = workspace_root();
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let status = Command::new(cargo)
@@ -25,13 +25,13 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         .args(&args.args)
         .env("LUZ_WORKSPACE", &root)
         .status()
-        .map_err(|e| Failure::usage(format!("cannot run cargo for luz-tradeoff: {e}")))?;
+        .map_err(|e| CommandError::usage(format!("cannot run cargo for luz-tradeoff: {e}")))?;
     match status.code() {
         Some(0) => Ok(()),
-        Some(code) => Err(Failure {
+        Some(code) => Err(CommandError {
             code: u8::try_from(code).unwrap_or(2),
             message: String::new(),
         }),
-        None => Err(Failure::usage("luz-tradeoff was stopped by a signal")),
+        None => Err(CommandError::usage("luz-tradeoff was stopped by a signal")),
     }
 }

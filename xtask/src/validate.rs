@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use clap::ValueEnum;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use luz_shader::report::json::permutation_json;
 use luz_shader::report::sarif;
 use luz_shader::snapshot::{self, SNAPSHOT_DIR, SNAPSHOT_PERMUTATIONS};
@@ -15,19 +15,36 @@ use luz_shader::{
 };
 
 use crate::output::Format;
-use crate::{Failure, error_json, progress, workspace_root};
+use crate::{CommandError, error_json, progress, workspace_root};
 
 /// The widest matrix `--max-lights` allows: (N + 1)³ × 2 permutations, 9826 at 16.
 const MAX_MAX_LIGHTS: u32 = 16;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum External {
-    /// Run glslangValidator and spirv-val when they are on PATH.
-    Auto,
-    /// Run them; their absence is an error (CI uses this).
-    Require,
-    /// naga alone.
-    Off,
+/// `--external`'s values: each one's name, its [`ExternalMode`] and its help.
+const EXTERNAL_MODES: [(&str, ExternalMode, &str); 3] = [
+    (
+        "auto",
+        ExternalMode::Auto,
+        "Run glslangValidator and spirv-val when they are on PATH",
+    ),
+    (
+        "require",
+        ExternalMode::Require,
+        "Run them; their absence is an error (CI uses this)",
+    ),
+    ("off", ExternalMode::Off, "naga alone"),
+];
+
+/// The parser of `--external`: one of [`EXTERNAL_MODES`], as its [`ExternalMode`].
+fn external_mode() -> impl TypedValueParser<Value = ExternalMode> {
+    let values = EXTERNAL_MODES.map(|(name, _, help)| PossibleValue::new(name).help(help));
+    PossibleValuesParser::new(values).map(|name| {
+        EXTERNAL_MODES
+            .iter()
+            .find(|(n, ..)| *n == name)
+            .map(|(_, mode, _)| *mode)
+            .expect("one of the possible values")
+    })
 }
 
 #[derive(clap::Args, Debug)]
@@ -53,8 +70,8 @@ pub struct Args {
     /// Print each permutation's bindings and uniform-block layout.
     #[arg(long)]
     pub reflect: bool,
-    #[arg(long, value_enum, default_value_t = External::Auto)]
-    pub external: External,
+    #[arg(long, default_value = "auto", value_parser = external_mode())]
+    pub external: ExternalMode,
     /// What the shaders are validated for, comma-separated: `spirv` (Vulkan), `wgsl`, `glsl`
     /// (GLSL ES 3.20, wgpu's GL backend). The validator allows what the targets can express
     /// (push constants, f16; f64 with SPIR-V).
@@ -62,7 +79,7 @@ pub struct Args {
     pub targets: Targets,
 }
 
-pub fn run(args: &Args) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<(), CommandError> {
     let mut reported = false;
     let result = check(args, &mut reported);
     // A failure before any report (a usage or I/O error, a bad scene) is also an answer on
@@ -99,7 +116,7 @@ fn sarif_paths(args: &Args) -> SarifPaths {
 }
 
 /// The run; `reported` is set once the report is on stdout.
-fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
+fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     let root = workspace_root();
     let repository = args.shaders.is_none();
     let (set, extra) = load_shaders(args, &root)?;
@@ -116,14 +133,9 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
         return list(args, &planned);
     }
 
-    let mode = match args.external {
-        External::Auto => ExternalMode::Auto,
-        External::Require => ExternalMode::Require,
-        External::Off => ExternalMode::Off,
-    };
-    let tools = ExternalTools::find(mode).map_err(Failure::usage)?;
+    let tools = ExternalTools::find(args.external).map_err(CommandError::usage)?;
     // OpenGL GLSL needs glslangValidator as its front end, whatever --external says.
-    luz_shader::require_glslang(&set, &entries).map_err(Failure::usage)?;
+    luz_shader::require_glslang(&set, &entries).map_err(CommandError::usage)?;
 
     let (outcomes, emit_error) = check_permutations(args, &set, &planned, &tools, repository);
     let mut report = Report::for_entries(&set, &entries, outcomes);
@@ -143,13 +155,13 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), Failure> {
     print_out(&rendered(args, &set, &report));
     *reported = true;
     if let Some(e) = &report.io_error {
-        return Err(Failure::usage(e.to_string()));
+        return Err(CommandError::usage(e.to_string()));
     }
     match report.exit_code() {
         0 => Ok(()),
         // An external tool that crashed, hung or could not run (`tool`, shown above).
-        2 => Err(Failure::usage("")),
-        _ => Err(Failure::invalid("")),
+        2 => Err(CommandError::usage("")),
+        _ => Err(CommandError::invalid("")),
     }
 }
 
@@ -208,24 +220,24 @@ fn rendered(args: &Args, set: &ShaderSet, report: &Report) -> String {
 
 /// The shaders to check (`--shaders DIR`, or the repository's `shaders/`) and, for the
 /// repository, the configurations its scenes need.
-fn load_shaders(args: &Args, root: &Path) -> Result<(ShaderSet, Vec<LightConfig>), Failure> {
+fn load_shaders(args: &Args, root: &Path) -> Result<(ShaderSet, Vec<LightConfig>), CommandError> {
     let (set, extra) = match &args.shaders {
         Some(dir) => {
             let set = ShaderSet::load(dir).map_err(|e| {
-                Failure::usage(format!("{e} (in the shader folder {})", dir.display()))
+                CommandError::usage(format!("{e} (in the shader folder {})", dir.display()))
             })?;
             (set, Vec::new())
         }
         None => {
             let dir = root.join("shaders");
             let set = ShaderSet::load(&dir)
-                .map_err(|e| Failure::usage(e.to_string()))?
+                .map_err(|e| CommandError::usage(e.to_string()))?
                 .shown_as("shaders");
             (set, scene_configs(root)?)
         }
     };
     if set.entry_points().is_empty() {
-        return Err(Failure::usage(format!(
+        return Err(CommandError::usage(format!(
             "no shaders in {}: entry points are files named *.vert, *.frag or *.comp",
             set.root().display()
         )));
@@ -234,9 +246,9 @@ fn load_shaders(args: &Args, root: &Path) -> Result<(ShaderSet, Vec<LightConfig>
 }
 
 /// `--list`: the permutations and their defines.
-fn list(args: &Args, planned: &[Planned]) -> Result<(), Failure> {
+fn list(args: &Args, planned: &[Planned]) -> Result<(), CommandError> {
     if args.format == Format::Sarif {
-        return Err(Failure::usage(
+        return Err(CommandError::usage(
             "--list prints permutations, not findings: use --format human or json with it",
         ));
     }
@@ -336,7 +348,7 @@ fn with_quiet_panics<T>(work: impl FnOnce() -> T) -> T {
 }
 
 /// The light configurations that the scenes under `scenes/` need.
-fn scene_configs(root: &Path) -> Result<Vec<LightConfig>, Failure> {
+fn scene_configs(root: &Path) -> Result<Vec<LightConfig>, CommandError> {
     let dir = root.join("scenes");
     let Ok(entries) = std::fs::read_dir(&dir) else {
         return Ok(Vec::new());
@@ -348,7 +360,8 @@ fn scene_configs(root: &Path) -> Result<Vec<LightConfig>, Failure> {
     paths.sort();
     let mut configs = Vec::new();
     for path in paths {
-        let scene = luz_scene::load_scene(&path).map_err(|e| Failure::invalid(e.to_string()))?;
+        let scene =
+            luz_scene::load_scene(&path).map_err(|e| CommandError::invalid(e.to_string()))?;
         configs.push(scene.light_config());
     }
     Ok(configs)
@@ -357,17 +370,18 @@ fn scene_configs(root: &Path) -> Result<Vec<LightConfig>, Failure> {
 /// `--emit DIR`, before the run: DIR must not be the shader folder or inside it (the emitted
 /// `<shader>/` folders would collide with the shaders, and their `.glsl` be read as shaders
 /// the next run), and it must be creatable. Both fail now, not after the whole run.
-fn prepare_emit(dir: &Path, shader_dir: &Path) -> Result<(), Failure> {
+fn prepare_emit(dir: &Path, shader_dir: &Path) -> Result<(), CommandError> {
     let shaders = std::fs::canonicalize(shader_dir).unwrap_or_else(|_| shader_dir.to_path_buf());
     if real_path(dir).starts_with(&shaders) {
-        return Err(Failure::usage(format!(
+        return Err(CommandError::usage(format!(
             "--emit {}: that is inside the shader folder {}: the emitted files would be mixed with the shaders; choose a folder outside it",
             dir.display(),
             shader_dir.display()
         )));
     }
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Failure::usage(format!("--emit {}: cannot create it: {e}", dir.display())))
+    std::fs::create_dir_all(dir).map_err(|e| {
+        CommandError::usage(format!("--emit {}: cannot create it: {e}", dir.display()))
+    })
 }
 
 /// The real path of `path`, which may not exist yet: its longest existing ancestor resolved,
