@@ -1,17 +1,18 @@
 //! The command line and a whole run: scenes read, every tier measured at every size, the
-//! Pareto fronts marked, the table printed, the files written.
+//! Pareto fronts marked, the files written; the report, or why the run failed, for the binary
+//! to print.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
-use clap::{Parser, ValueEnum};
+use clap::Parser;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use indicatif::{ProgressBar, ProgressStyle};
 use luz_compare::error_stats;
 use luz_render::{
     Approximation, CULL_EPSILON, FrameTimer, Gpu, RenderError, Shading, Tier, UBER_MAX,
 };
-use luz_scene::SceneError;
+use luz_scene::{SceneError, SceneErrorKind};
 
 use crate::chart;
 use crate::errors::{References, errors_of};
@@ -33,14 +34,6 @@ pub const DEFAULT_SCENES: &str = "scenes";
 /// Where the files go when no `--out` is given (relative to the workspace root).
 pub const DEFAULT_OUT: &str = "target/luz/tradeoff";
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// A table for a person.
-    Human,
-    /// `tradeoff.json`'s object on stdout.
-    Json,
-}
-
 /// `cargo xtask tradeoff`: every quality tier of every scene, timed on the adapter and held
 /// against the f64 reference.
 #[derive(Parser, Debug)]
@@ -60,8 +53,8 @@ pub struct Args {
     #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub frames: u32,
     /// The output on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Human)]
-    pub format: Format,
+    #[arg(long = "format", value_name = "FORMAT", action = clap::ArgAction::Set, default_value = "human", value_parser = json_or_human())]
+    pub json: bool,
     /// The folder for tradeoff.json, tradeoff.md, the charts and the images [default:
     /// target/luz/tradeoff in the workspace].
     #[arg(long, value_name = "DIR")]
@@ -75,47 +68,103 @@ pub struct Args {
     pub adapter: Option<String>,
 }
 
+/// The parser of `--format`: `human` (a table for a person) or `json` (whether the output is
+/// `tradeoff.json`'s object).
+fn json_or_human() -> impl TypedValueParser<Value = bool> {
+    let values = [
+        PossibleValue::new("human").help("A table for a person"),
+        PossibleValue::new("json").help("`tradeoff.json`'s object on stdout"),
+    ];
+    PossibleValuesParser::new(values).map(|name| name == "json")
+}
+
 fn parse_tier(s: &str) -> Result<Tier, String> {
     s.parse()
         .map_err(|e: luz_render::UnknownTier| e.to_string())
 }
 
-/// Why a run failed: its exit code (1 a scene or shader is invalid, 2 usage, I/O, no adapter)
-/// and the message.
+/// Why a run failed, kept as a value until it is printed: [`TradeoffError::exit_code`] and
+/// [`TradeoffError::message`].
 #[derive(Debug)]
-pub struct Failure {
-    pub code: u8,
-    pub message: String,
+pub enum TradeoffError {
+    /// The adapter, a shader, a scene beyond the device's limits, the GPU.
+    Render(RenderError),
+    /// A scene file that cannot be read or is rejected.
+    Scene(Box<SceneError>),
+    /// A `--size` larger than [`MAX_PIXELS`].
+    TooLarge(Size),
+    /// A file or folder that cannot be read or written, and why.
+    Io { path: PathBuf, reason: String },
+    /// A chart that cannot be drawn or written.
+    Chart(String),
+    /// Variants of a tier that nothing measures (a bug in luz-tradeoff).
+    Unmeasured(String),
 }
 
-impl From<RenderError> for Failure {
-    fn from(e: RenderError) -> Failure {
-        Failure {
-            code: e.exit_code(),
-            message: e.to_string(),
+impl TradeoffError {
+    /// 1: a scene or shader is invalid; 2: usage, I/O, no adapter.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            TradeoffError::Render(e) => e.exit_code(),
+            TradeoffError::Scene(e) if e.kind == SceneErrorKind::Io => 2,
+            TradeoffError::Scene(_) => 1,
+            TradeoffError::TooLarge(_)
+            | TradeoffError::Io { .. }
+            | TradeoffError::Chart(_)
+            | TradeoffError::Unmeasured(_) => 2,
+        }
+    }
+
+    /// The message; a scene error drawn with its source line, in colour if `colour`.
+    pub fn message(&self, colour: bool) -> String {
+        match self {
+            TradeoffError::Render(e) => e.to_string(),
+            TradeoffError::Scene(e) => e.draw(colour),
+            TradeoffError::TooLarge(big) => format!(
+                "--size {big}: tradeoff renders the f64 reference at every size, and measures \
+                 at most 3840x2160 ({MAX_PIXELS} pixels)"
+            ),
+            TradeoffError::Io { path, reason } => format!("{}: {reason}", path.display()),
+            TradeoffError::Chart(m) => m.clone(),
+            TradeoffError::Unmeasured(variants) => {
+                format!("internal error: nothing measures {variants}")
+            }
         }
     }
 }
 
-impl From<SceneError> for Failure {
-    fn from(e: SceneError) -> Failure {
-        let code = if e.kind == luz_scene::SceneErrorKind::Io {
-            2
-        } else {
-            1
-        };
-        let colour = std::io::stderr().is_terminal();
-        Failure {
-            code,
-            message: e.draw(colour),
+impl std::fmt::Display for TradeoffError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message(false))
+    }
+}
+
+impl std::error::Error for TradeoffError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            TradeoffError::Render(e) => Some(e),
+            TradeoffError::Scene(e) => Some(e.as_ref()),
+            _ => None,
         }
     }
 }
 
-fn io_failure(what: &Path, e: impl std::fmt::Display) -> Failure {
-    Failure {
-        code: 2,
-        message: format!("{}: {e}", what.display()),
+impl From<RenderError> for TradeoffError {
+    fn from(e: RenderError) -> TradeoffError {
+        TradeoffError::Render(e)
+    }
+}
+
+impl From<SceneError> for TradeoffError {
+    fn from(e: SceneError) -> TradeoffError {
+        TradeoffError::Scene(Box::new(e))
+    }
+}
+
+fn io_failure(path: &Path, e: impl std::fmt::Display) -> TradeoffError {
+    TradeoffError::Io {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
     }
 }
 
@@ -131,15 +180,9 @@ fn root() -> PathBuf {
 /// supersampled.
 pub const MAX_PIXELS: u64 = 3840 * 2160;
 
-pub fn plan(args: &Args) -> Result<Plan, Failure> {
+pub fn plan(args: &Args) -> Result<Plan, TradeoffError> {
     if let Some(big) = args.size.iter().find(|s| s.pixels() > MAX_PIXELS) {
-        return Err(Failure {
-            code: 2,
-            message: format!(
-                "--size {big}: tradeoff renders the f64 reference at every size, and measures \
-                 at most 3840x2160 ({MAX_PIXELS} pixels)"
-            ),
-        });
+        return Err(TradeoffError::TooLarge(*big));
     }
     let paths = if args.scene.is_empty() {
         let dir = root().join(DEFAULT_SCENES);
@@ -278,7 +321,7 @@ impl Session {
         scene: &luz_scene::Scene,
         variants: &[Variant],
         refs: &References,
-    ) -> Result<Vec<Measured>, Failure> {
+    ) -> Result<Vec<Measured>, TradeoffError> {
         let mut prepared = Vec::with_capacity(variants.len());
         for v in variants {
             match (v.tier.gpu(), v.shader, &refs.truth) {
@@ -290,12 +333,7 @@ impl Session {
                 (None, _, Some(truth)) if variants.len() == 1 => {
                     return Ok(vec![measure::reference_tier(&truth.image, truth.time)]);
                 }
-                _ => {
-                    return Err(Failure {
-                        code: 2,
-                        message: format!("internal error: nothing measures {variants:?}"),
-                    });
-                }
+                _ => return Err(TradeoffError::Unmeasured(format!("{variants:?}"))),
             }
         }
         let timer = self.timer.as_ref();
@@ -315,7 +353,7 @@ impl Session {
         scene: &luz_scene::Scene,
         variants: Vec<Variant>,
         refs: &References,
-    ) -> Result<Vec<(Variant, Row, Measured)>, Failure> {
+    ) -> Result<Vec<(Variant, Row, Measured)>, TradeoffError> {
         let Some(tier) = variants.first().map(|v| v.tier) else {
             return Ok(Vec::new());
         };
@@ -356,7 +394,7 @@ fn scene_rows(
     size: Size,
     tiers: &[Tier],
     bar: &ProgressBar,
-) -> Result<Vec<Row>, Failure> {
+) -> Result<Vec<Row>, TradeoffError> {
     let scene = planned.at(size);
     // The device's limits first: the f64 references of a size it refuses are not rendered.
     luz_render::check_scene(&session.gpu, &scene)?;
@@ -391,7 +429,7 @@ fn scaling_rows(
     session: &Session,
     pixels_scene: &PlannedScene,
     bar: &ProgressBar,
-) -> Result<Vec<Row>, Failure> {
+) -> Result<Vec<Row>, TradeoffError> {
     let mut rows = Vec::new();
     let mut study = |study: &'static str, name: &str, scene: luz_scene::Scene| {
         bar.set_message(format!("{study}: {name} {}x{}", scene.width, scene.height));
@@ -403,7 +441,7 @@ fn scaling_rows(
         let measured = session.rows(study, name, &scene, variants, &refs)?;
         rows.extend(measured.into_iter().map(|(_, row, _)| row));
         bar.inc(1);
-        Ok::<(), Failure>(())
+        Ok::<(), TradeoffError>(())
     };
     for n in LIGHT_STEPS {
         study("lights", LIGHTS_SCENE, scaling::lights_scene(n))?;
@@ -432,7 +470,7 @@ fn bound_lsb(a: Approximation, scene: &luz_scene::Scene) -> Option<f64> {
     }
 }
 
-fn write_png(path: &Path, size: Size, rgba: &[u8]) -> Result<(), Failure> {
+fn write_png(path: &Path, size: Size, rgba: &[u8]) -> Result<(), TradeoffError> {
     let png =
         luz_compare::encode_png(size.width, size.height, rgba).map_err(|e| io_failure(path, e))?;
     luz_io::write_atomic(path, &png).map_err(|e| io_failure(path, e))
@@ -471,7 +509,7 @@ pub fn mark_fronts(rows: &mut [Row]) {
 }
 
 /// Measures the whole plan, and the scaling studies when `plan.scaling` (on the first scene).
-pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, Failure> {
+pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, TradeoffError> {
     let mut steps: usize = plan
         .scenes
         .iter()
@@ -502,9 +540,13 @@ pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, Failure> 
 }
 
 /// Writes tradeoff.json, tradeoff.md and each scene's chart (at its first size).
-pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathBuf>, Failure> {
+pub fn write_files(
+    report: &Report,
+    plan: &Plan,
+    out: &Path,
+) -> Result<Vec<PathBuf>, TradeoffError> {
     let mut written = Vec::new();
-    let mut put = |name: &str, bytes: &[u8]| -> Result<(), Failure> {
+    let mut put = |name: &str, bytes: &[u8]| -> Result<(), TradeoffError> {
         let path = out.join(name);
         luz_io::write_atomic(&path, bytes).map_err(|e| io_failure(&path, e))?;
         written.push(path);
@@ -521,11 +563,8 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
             .filter(|r| (r.key.width, r.key.height) == (size.width, size.height))
             .collect();
         let c = chart::scene_chart(&planned.name, &rows);
-        let paths =
-            chart::write(out, &format!("{}-chart", planned.name), &c).map_err(|m| Failure {
-                code: 2,
-                message: m,
-            })?;
+        let paths = chart::write(out, &format!("{}-chart", planned.name), &c)
+            .map_err(TradeoffError::Chart)?;
         written.extend(paths);
     }
     let study =
@@ -555,10 +594,7 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
     ];
     for (stem, c, empty) in charts {
         if !empty {
-            let paths = chart::write(out, stem, &c).map_err(|m| Failure {
-                code: 2,
-                message: m,
-            })?;
+            let paths = chart::write(out, stem, &c).map_err(TradeoffError::Chart)?;
             written.extend(paths);
         }
     }
@@ -566,7 +602,7 @@ pub fn write_files(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathB
 }
 
 /// A whole run: the report, with every file written.
-pub fn run(args: &Args) -> Result<Report, Failure> {
+pub fn run(args: &Args) -> Result<Report, TradeoffError> {
     let plan = plan(args)?;
     let out = args.out.clone().unwrap_or_else(|| root().join(DEFAULT_OUT));
     std::fs::create_dir_all(&out).map_err(|e| io_failure(&out, e))?;
@@ -595,29 +631,36 @@ pub fn run(args: &Args) -> Result<Report, Failure> {
     Ok(report)
 }
 
-/// The command: runs, prints, and returns the exit code.
-pub fn main(args: &Args) -> ExitCode {
-    match run(args) {
-        Ok(report) => {
-            match args.format {
-                Format::Human => {
-                    println!("{}", report.heading());
-                    println!("{}", report.table());
-                    print!("{}", report.unavailable_lines());
-                }
-                Format::Json => println!("{}", report.json()),
-            }
-            ExitCode::SUCCESS
-        }
-        Err(f) => {
-            match args.format {
-                Format::Human => eprintln!("{}", f.message),
-                Format::Json => println!(
-                    "{}",
-                    serde_json::json!({"kind": "error", "message": f.message, "exit_code": f.code})
-                ),
-            }
-            ExitCode::from(f.code)
-        }
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failed_run_keeps_the_exit_code_and_the_message_of_its_cause() {
+        let scene = |kind| {
+            let e = SceneError::at(kind, Path::new("s.toml"), "x = 1\n", 0..1, "x", "1", "bad");
+            TradeoffError::from(e)
+        };
+        assert_eq!(scene(SceneErrorKind::Io).exit_code(), 2);
+        assert_eq!(scene(SceneErrorKind::Invalid).exit_code(), 1);
+        assert!(
+            scene(SceneErrorKind::Invalid)
+                .message(false)
+                .contains("s.toml")
+        );
+
+        let big = Size {
+            width: 4000,
+            height: 4000,
+        };
+        let too_large = TradeoffError::TooLarge(big);
+        assert_eq!(too_large.exit_code(), 2);
+        assert!(too_large.to_string().starts_with("--size 4000x4000: "));
+
+        let render = || RenderError::NotAGpuTier(Tier::Reference);
+        let e = TradeoffError::from(render());
+        assert_eq!(e.exit_code(), render().exit_code());
+        assert_eq!(e.to_string(), render().to_string());
+        assert!(std::error::Error::source(&e).is_some());
     }
 }
