@@ -17,9 +17,9 @@
 //! [`render_scene`] and [`render_to_file`] do all of it for one scene, after [`check_scene`]
 //! ([`checked`]).
 //!
-//! The children import each other downward, never this module: [`format`], `scope` (waiting
-//! on the GPU, catching its errors) and [`checked`] at the bottom, then [`shaders`],
-//! [`pipeline`], [`target`], [`buffers`], [`frame`], [`objects`] and [`draw`].
+//! The children import each other downward, never this module: [`format`](mod@format),
+//! `scope` (waiting on the GPU, catching its errors) and [`checked`] at the bottom, then
+//! [`shaders`], [`pipeline`], [`target`], [`buffers`], [`frame`], [`objects`] and [`draw`].
 
 pub mod buffers;
 pub mod checked;
