@@ -149,7 +149,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
             .permutation
             .clone()
             .with_user_defines(&args.defines)
-            .map_err(Failure::usage)?;
+            .map_err(CommandError::usage)?;
     }
     if args.list {
         return list(args, &planned);
@@ -264,7 +264,7 @@ fn load_shaders(args: &Args, root: &Path) -> Result<(ShaderSet, Vec<LightConfig>
     let mut set = set;
     for dir in &args.include_dirs {
         set.add_include_dir(dir).map_err(|e| {
-            Failure::usage(format!("{e} (in the include folder {})", dir.display()))
+            CommandError::usage(format!("{e} (in the include folder {})", dir.display()))
         })?;
     }
     if set.entry_points().is_empty() {
