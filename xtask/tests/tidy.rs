@@ -1010,6 +1010,10 @@ fn kind_wildcards(code: &str) -> Vec<String> {
         });
         if wildcard && arms.iter().any(|p| names_kind(p)) {
             out.push(format!("a match over a light kind has a `_` arm: {arms:?}"));
+        } else if wildcard && dispatches_over_per_kind_enum(&arms) {
+            out.push(format!(
+                "a match over two kinds of a per-kind enum has a `_` arm: {arms:?}"
+            ));
         }
     }
     for (at, _) in code.match_indices("matches!(") {
@@ -1024,6 +1028,32 @@ fn kind_wildcards(code: &str) -> Vec<String> {
         }
     }
     out
+}
+
+/// The enums with one variant per light kind, besides `LightKind` itself.
+const PER_KIND_ENUMS: [&str; 4] = ["ViewLight", "Light", "LightInput", "BoundedKind"];
+
+/// Whether `arms` name two variants or more of one per-kind enum: a dispatch over kinds, whose
+/// `_` would take a new kind for another (picking one kind out, `ViewLight::Point(p) =>
+/// Some(p), _ => None`, names one).
+fn dispatches_over_per_kind_enum(arms: &[String]) -> bool {
+    PER_KIND_ENUMS.iter().any(|name| {
+        let mut variants: Vec<&str> = Vec::new();
+        for arm in arms {
+            let prefix = format!("{name}::");
+            for (at, _) in arm.match_indices(&prefix) {
+                let joined = arm[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_');
+                let rest = &arm[at + prefix.len()..];
+                let end = rest
+                    .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                    .unwrap_or(rest.len());
+                if !joined && end > 0 && !variants.contains(&&rest[..end]) {
+                    variants.push(&rest[..end]);
+                }
+            }
+        }
+        variants.len() >= 2
+    })
 }
 
 /// A new light kind is pointed out by the compiler at every `match` over kinds: none may have
@@ -1070,6 +1100,23 @@ fn the_wildcard_check_tells_a_match_over_kinds_from_others() {
         0
     );
     assert_eq!(flagged("if matches!(l.kind(), LightKind::Point) {}"), 1);
+    // A dispatch over two kinds of a per-kind enum with a fallback, as a probe once had;
+    // picking one kind out is not.
+    assert_eq!(
+        flagged(
+            "match f { ViewLight::Point(p) => a(p), ViewLight::Directional(d) => b(d), _ => c() }"
+        ),
+        1
+    );
+    assert_eq!(
+        flagged("match l { ViewLight::Point(p) => Some(p), _ => None }"),
+        0
+    );
+    assert_eq!(
+        flagged("match l { SceneLight::Point(p) => 1, SceneLight::Spot(s) => 2, _ => 3 }"),
+        0,
+        "not a per-kind enum of the list"
+    );
     assert_eq!(
         flagged("match k { LightKind::Point => p, _ if x => q, }"),
         1
