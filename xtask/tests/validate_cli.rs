@@ -1027,8 +1027,35 @@ fn every_stage_is_checked_by_the_khronos_tools_and_none_is_skipped() {
         .find(|v| v["kind"] == "diagnostic" && v["file"].as_str().unwrap().ends_with("rgen"))
         .unwrap();
     assert!(
-        rgen["notes"].to_string().contains("for vulkan1.2"),
+        rgen["notes"]
+            .to_string()
+            .contains("glslangValidator -V and spirv-val --target-env vulkan1.2 accept it"),
         "{rgen}"
+    );
+    // An OpenGL geometry shader (a loose uniform) is held to glslang's OpenGL rules, not Vulkan's.
+    let gl = xtask(&[
+        "validate",
+        "--shaders",
+        "tests/fixtures/projects/opengl-geometry",
+        "--format",
+        "json",
+    ]);
+    let gl_lines = json_lines(&gl);
+    assert_eq!(
+        findings(&gl),
+        (
+            Some(0),
+            vec![(
+                "not-transpiled".into(),
+                "tests/fixtures/projects/opengl-geometry/explode.geom:6:6".into()
+            )]
+        ),
+        "{gl_lines:?}"
+    );
+    assert!(
+        gl_lines[1]["notes"]
+            .to_string()
+            .contains("glslangValidator's OpenGL rules accept it")
     );
     // An error in a geometry shader is at its line; the run fails.
     let broken = xtask(&[

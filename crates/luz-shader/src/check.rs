@@ -260,32 +260,25 @@ fn outcome_without_naga(
 ) -> Outcome {
     // A stage naga has none of: the Khronos tools are its only check.
     if let Some(expanded) = &failure.expanded {
-        let found = external::without_naga(
+        let verdict = external::without_naga(
             set,
             planned.stage,
             expanded,
             planned.targets.vulkan(),
             tools.spirv_val.as_deref(),
         );
-        if found.iter().any(|d| d.severity == Severity::Error) {
-            failure.diagnostics = found;
-        } else {
-            let languages: Vec<&str> = planned.targets.iter().map(Target::language).collect();
-            let checked = if tools.spirv_val.is_some() {
-                "glslangValidator -V accepts it and spirv-val its SPIR-V"
-            } else {
-                "glslangValidator -V accepts it (spirv-val, not run, did not check its SPIR-V)"
-            };
-            for d in &mut failure.diagnostics {
-                d.message = format!(
-                    "valid, not transpiled to {}: {}",
-                    languages.join(", "),
-                    d.message
-                );
-                d.notes.push(format!(
-                    "{checked}, for {}",
-                    planned.targets.vulkan().max(planned.stage.min_vulkan())
-                ));
+        match verdict {
+            Err(errors) => failure.diagnostics = errors,
+            Ok(accepted) => {
+                let languages: Vec<&str> = planned.targets.iter().map(Target::language).collect();
+                for d in &mut failure.diagnostics {
+                    d.message = format!(
+                        "valid, not transpiled to {}: {}",
+                        languages.join(", "),
+                        d.message
+                    );
+                    d.notes.push(accepted.clone());
+                }
             }
         }
     }

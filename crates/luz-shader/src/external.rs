@@ -8,6 +8,7 @@ use std::process::Command;
 use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::front::naga_glsl::declaration;
+use crate::front::opengl;
 use crate::front::spirv::{spirv_bytes, spirv_words};
 use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
@@ -152,41 +153,52 @@ impl ExternalTools {
 }
 
 /// The Khronos tools' verdict on a permutation of a stage naga has none of (geometry,
-/// tessellation, mesh, ray tracing): glslangValidator -V for `vulkan` (or the oldest Vulkan
-/// that has the stage, if later), its errors at the user's lines, then spirv-val (when
-/// `spirv_val` is there) on its SPIR-V. No diagnostic when both accept.
+/// tessellation, mesh, ray tracing): for OpenGL GLSL, glslangValidator's OpenGL rules; else
+/// glslangValidator -V for `vulkan` (or the oldest Vulkan that has the stage, if later), then
+/// spirv-val (when `spirv_val` is there) on its SPIR-V. `Ok`: what accepted it, for the note;
+/// `Err`: the errors, at the user's lines.
 pub fn without_naga(
     set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
     vulkan: VulkanEnv,
     spirv_val: Option<&Path>,
-) -> Vec<Diagnostic> {
+) -> Result<String, Vec<Diagnostic>> {
     let at_main = || expanded.best_place(set);
     let cannot_run = |tool: &Path, e: &dyn std::fmt::Display| {
         let d = Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()));
         vec![d.at(at_main())]
     };
-    let glslang = match glslang() {
-        Ok(tool) => tool,
-        Err(e) => return vec![Diagnostic::error(Code::Tool, e).at(at_main())],
-    };
-    let vulkan = vulkan.max(stage.min_vulkan());
+    let glslang = glslang().map_err(|e| vec![Diagnostic::error(Code::Tool, e).at(at_main())])?;
     let input = without_line_directives(&expanded.text);
-    let compiled = match compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input) {
-        Ok(compiled) => compiled,
-        Err(e) => return cannot_run(glslang, &e),
-    };
+    if opengl::is_opengl(expanded) {
+        let mut command = Command::new(glslang);
+        command.args(["--stdin", "-S", stage.extension()]);
+        let (ok, text) =
+            run_with_input(command, input.as_bytes()).map_err(|e| cannot_run(glslang, &e))?;
+        let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
+        if !ok || !errors.is_empty() {
+            return Err(or_whole(errors, Code::OpenglGlsl, &text));
+        }
+        return Ok("glslangValidator's OpenGL rules accept it".to_string());
+    }
+    let vulkan = vulkan.max(stage.min_vulkan());
+    let compiled = compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input)
+        .map_err(|e| cannot_run(glslang, &e))?;
     if !compiled.ok {
         let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
-        return or_whole(errors, Code::Glslang, &compiled.output);
+        return Err(or_whole(errors, Code::Glslang, &compiled.output));
     }
     let Some(spirv_val) = spirv_val else {
-        return Vec::new();
+        return Ok(format!(
+            "glslangValidator -V --target-env {vulkan} accepts it (spirv-val, not run, did not check its SPIR-V)"
+        ));
     };
     match spirv_val::verdict(spirv_val, &compiled.spirv, vulkan) {
-        Ok(Ok(())) => Vec::new(),
-        Ok(Err(text)) => vec![
+        Ok(Ok(())) => Ok(format!(
+            "glslangValidator -V and spirv-val --target-env {vulkan} accept it"
+        )),
+        Ok(Err(text)) => Err(vec![
             Diagnostic::error(
                 Code::SpirvVal,
                 format!(
@@ -194,8 +206,8 @@ pub fn without_naga(
                 ),
             )
             .at(at_main()),
-        ],
-        Err(e) => cannot_run(spirv_val, &e),
+        ]),
+        Err(e) => Err(cannot_run(spirv_val, &e)),
     }
 }
 
