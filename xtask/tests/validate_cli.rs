@@ -1076,3 +1076,40 @@ fn every_stage_is_checked_by_the_khronos_tools_and_none_is_skipped() {
         )
     );
 }
+
+#[test]
+fn a_shader_not_transpiled_is_so_for_the_targets_its_pragma_leaves() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("t.frag"),
+        "#version 450\n#pragma luz targets(spirv)\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform sampler2D tex;\nvoid main() { o = texture(tex, uv); }\n",
+    )
+    .unwrap();
+    let shaders = dir.path().to_str().unwrap();
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        shaders,
+        "--external",
+        "require",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let lines = json_lines(&out);
+    let permutation = &lines[0];
+    assert_eq!(
+        permutation["targets"],
+        serde_json::json!({"spirv": "not-transpiled"})
+    );
+    let d = lines.iter().find(|v| v["kind"] == "diagnostic").unwrap();
+    assert!(
+        d["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("valid, not transpiled to SPIR-V: "),
+        "{d}"
+    );
+    let summary = lines.last().unwrap();
+    assert_eq!(summary["not_transpiled"], serde_json::json!({"spirv": 1}));
+}

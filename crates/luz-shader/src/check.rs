@@ -10,6 +10,7 @@ use crate::external::{self, ExternalTools, SecondOpinion};
 use crate::front::opengl;
 use crate::permutation::{Permutation, UsedDefines, permutations_of};
 use crate::pipeline::{Compiled, compile_for_targets};
+use crate::source::pragma::narrowed_targets;
 use crate::source::{self, ShaderSet, Stage};
 use crate::target::{Target, Targets};
 use luz_model::LightConfig;
@@ -213,7 +214,7 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
             Outcome {
                 stage: planned.stage,
                 permutation: planned.permutation.clone(),
-                targets: planned.targets,
+                targets: narrowed(set, planned, Some(&compiled.expanded)),
                 expanded: Some(compiled.expanded.clone()),
                 compiled: Some(compiled),
                 diagnostics,
@@ -229,15 +230,16 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
             let opinion = failure.expanded.as_ref().and_then(|expanded| {
                 second_opinion(planned, expanded, tools, &mut failure.diagnostics)
             });
+            let targets = narrowed(set, planned, failure.expanded.as_deref());
             if opinion.as_ref().is_some_and(SecondOpinion::accepts) {
                 for d in &mut failure.diagnostics {
-                    not_transpiled(d, planned.targets);
+                    not_transpiled(d, targets);
                 }
             }
             Outcome {
                 stage: planned.stage,
                 permutation: planned.permutation.clone(),
-                targets: planned.targets,
+                targets,
                 compiled: None,
                 expanded: failure.expanded.map(|e| *e),
                 diagnostics: failure.diagnostics,
@@ -258,6 +260,7 @@ fn outcome_without_naga(
     tools: &ExternalTools,
     mut failure: crate::failure::Failure,
 ) -> Outcome {
+    let targets = narrowed(set, planned, failure.expanded.as_deref());
     // A stage naga has none of: the Khronos tools are its only check.
     if let Some(expanded) = &failure.expanded {
         let verdict = external::without_naga(
@@ -270,7 +273,7 @@ fn outcome_without_naga(
         match verdict {
             Err(errors) => failure.diagnostics = errors,
             Ok(accepted) => {
-                let languages: Vec<&str> = planned.targets.iter().map(Target::language).collect();
+                let languages: Vec<&str> = targets.iter().map(Target::language).collect();
                 for d in &mut failure.diagnostics {
                     d.message = format!(
                         "valid, not transpiled to {}: {}",
@@ -286,7 +289,7 @@ fn outcome_without_naga(
     Outcome {
         stage: planned.stage,
         permutation: p.clone(),
-        targets: planned.targets,
+        targets,
         compiled: None,
         expanded: failure.expanded.map(|e| *e),
         diagnostics: failure
@@ -298,6 +301,13 @@ fn outcome_without_naga(
         accepted: false,
         second_opinion: false,
     }
+}
+
+/// The targets of a permutation: the run's, narrowed by its file's `#pragma luz targets`.
+fn narrowed(set: &ShaderSet, planned: &Planned, expanded: Option<&source::Expanded>) -> Targets {
+    expanded
+        .and_then(|e| narrowed_targets(set, e, planned.targets).ok())
+        .map_or(planned.targets, |(targets, _)| targets)
 }
 
 /// The codes of naga's own rejections, on which glslangValidator's opinion is asked.

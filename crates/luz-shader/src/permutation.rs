@@ -172,8 +172,17 @@ pub fn parse_define(s: &str) -> Result<(String, String), String> {
             "`{name}` is not a macro name: NAME[=VALUE] with NAME letters, digits and `_`, not starting with a digit"
         ));
     }
-    if value.contains(['\n', '\r']) {
-        return Err(format!("the value of `{name}` must be one line"));
+    if value.chars().any(|c| c.is_control() && c != '\t') {
+        return Err(format!(
+            "the value of `{name}` must be one line, without control characters"
+        ));
+    }
+    // Written as `#define NAME VALUE` on a line of its own: a final `\` would join the
+    // shader's next line to it, a `/*` comment the shader out.
+    if value.trim_end().ends_with('\\') || value.contains("/*") {
+        return Err(format!(
+            "the value of `{name}` may not end with `\\` nor open a `/*` comment: it would reach into the shader's own lines"
+        ));
     }
     Ok((name.to_string(), value.to_string()))
 }
@@ -230,6 +239,18 @@ mod tests {
                 .unwrap_err()
                 .contains("one line")
         );
+        assert!(
+            parse_define("A=1.0\u{b}")
+                .unwrap_err()
+                .contains("control characters")
+        );
+        assert!(
+            parse_define("A=1.0\\")
+                .unwrap_err()
+                .contains("may not end with")
+        );
+        assert!(parse_define("A=1 /*").unwrap_err().contains("/*"));
+        assert_eq!(parse_define("A=x // y").unwrap().1, "x // y");
     }
 
     use LightKind::{Directional, Point, Spot};

@@ -127,6 +127,25 @@ impl Report {
         }
     }
 
+    /// `; the 5 of stages naga has none of by glslangValidator alone`, when there are any
+    /// (spirv-val, when it ran, checked their SPIR-V too).
+    fn without_naga_words(&self) -> String {
+        let n = self
+            .outcomes
+            .iter()
+            .filter(|o| o.stage.naga().is_none())
+            .count();
+        if n == 0 {
+            return String::new();
+        }
+        let tools = if self.external.contains(&"spirv-val") {
+            "glslangValidator and spirv-val"
+        } else {
+            "glslangValidator"
+        };
+        format!("; the {n} of stages naga has none of by {tools} alone")
+    }
+
     /// `3 valid but not transpiled (3 to WGSL, 1 to GLSL)`, when any is.
     fn not_transpiled_line(&self) -> Option<String> {
         let n = self
@@ -195,7 +214,12 @@ impl Report {
             out.push('\n');
             if count > 1 {
                 out.push_str(&format!(
-                    "  = the same error in {}\n",
+                    "  = the same {} in {}\n",
+                    if d.severity == Severity::Warning {
+                        "warning"
+                    } else {
+                        "error"
+                    },
                     plural(count - 1, "more permutation")
                 ));
             }
@@ -270,8 +294,9 @@ impl Report {
             None => String::new(),
         };
         let verdict = self.verdict_words();
+        let without_naga = self.without_naga_words();
         format!(
-            "{verdict}: {} of {} ({}) checked by {external}{snapshots}",
+            "{verdict}: {} of {} ({}) checked by {external}{without_naga}{snapshots}",
             plural(self.outcomes.len(), "permutation"),
             plural(shaders.len(), "shader"),
             per_shader.join(", "),

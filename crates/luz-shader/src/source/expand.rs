@@ -222,8 +222,13 @@ fn open_include<'s>(
             ),
         )
         .at(at);
-        if places.len() > 1 {
-            let looked: Vec<String> = places.iter().map(|p| set.display_path(p)).collect();
+        let mut looked: Vec<String> = Vec::new();
+        for shown in places.iter().map(|p| set.display_path(p)) {
+            if !looked.contains(&shown) {
+                looked.push(shown);
+            }
+        }
+        if looked.len() > 1 {
             d = d.with_note(format!("looked for it as {}", looked.join(", ")));
         }
         return Err(Box::new(d));
@@ -377,10 +382,13 @@ fn parse_include(line: &str) -> Option<Result<Include<'_>, usize>> {
 fn places(set: &ShaderSet, from: &str, include: &Include<'_>) -> Vec<String> {
     let (root, from_rel) = split_key(from);
     let mut out = Vec::new();
-    if !include.angled
-        && let Some(rel) = resolve(from_rel, include.path)
-    {
-        out.push(root.map_or(rel.clone(), |i| include_key(i, &rel)));
+    if !include.angled {
+        match resolve(from_rel, include.path) {
+            Some(rel) => out.push(root.map_or(rel.clone(), |i| include_key(i, &rel))),
+            // Out of its own root, a `..` may land in another (a header of an include folder
+            // inside the shader folder that includes a file beside it).
+            None => out.extend(elsewhere(set, root, from_rel, include.path)),
+        }
     }
     for i in 0..set.include_dirs().len() {
         if let Some(rel) = resolve("", include.path) {
@@ -388,6 +396,41 @@ fn places(set: &ShaderSet, from: &str, include: &Include<'_>) -> Vec<String> {
         }
     }
     out
+}
+
+/// The key of `include`, named in `from_rel` under `root`, when the path it names on disk
+/// (`..` taken lexically, as the shader root's own includes are) is in another root.
+fn elsewhere(
+    set: &ShaderSet,
+    root: Option<usize>,
+    from_rel: &str,
+    include: &str,
+) -> Option<String> {
+    if Path::new(include).is_absolute() {
+        return None;
+    }
+    let mut path = set.real_root_of(root)?.to_path_buf();
+    for part in from_rel
+        .split('/')
+        .rev()
+        .skip(1)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+    {
+        path.push(part);
+    }
+    for component in Path::new(include).components() {
+        match component {
+            Component::Normal(c) => path.push(c),
+            Component::ParentDir => {
+                path.pop();
+            }
+            Component::CurDir => {}
+            Component::RootDir | Component::Prefix(_) => return None,
+        }
+    }
+    set.key_of_real(&path)
 }
 
 /// Resolves `include` relative to the folder of `from` (both within one root); `None` if it
@@ -723,6 +766,38 @@ mod tests {
         assert_eq!(
             entries,
             ["gone.frag", "loop.frag", "mesh.frag", "shared.frag"]
+        );
+    }
+
+    #[test]
+    fn a_header_of_an_include_folder_inside_the_root_may_include_beside_it_with_dot_dot() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |rel: &str, text: &str| {
+            let path = dir.path().join(rel);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
+        };
+        write(
+            "a.frag",
+            "#version 450\n#include <h2.glsl>\nvoid main() {}\n",
+        );
+        write("escape.glsl", "#define F 2.0\n");
+        write("sub/h2.glsl", "#include \"../escape.glsl\"\n");
+        write("sub/up.glsl", "#include \"../../outside.glsl\"\n");
+        write(
+            "b.frag",
+            "#version 450\n#include <up.glsl>\nvoid main() {}\n",
+        );
+        let mut s = ShaderSet::load(dir.path()).unwrap();
+        s.add_include_dir(&dir.path().join("sub")).unwrap();
+        let e = expand(&s, "a.frag", &[]).unwrap();
+        assert!(e.text.contains("#define F 2.0"), "{}", e.text);
+        // Out of every root, it is still refused.
+        let d = expand(&s, "b.frag", &[]).unwrap_err();
+        assert!(
+            d.message.contains("leaves the shader root"),
+            "{}",
+            d.message
         );
     }
 

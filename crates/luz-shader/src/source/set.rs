@@ -154,6 +154,9 @@ pub struct ShaderSet {
     /// The include folders (`-I DIR`), as shown: their files are in `files` under
     /// [`include_key`]s, and only included, never entry points.
     include_dirs: Vec<PathBuf>,
+    /// The real path of the shader root and of each include folder after it, when read from
+    /// disk: where a `..` that leaves one root lands in another.
+    real_roots: Vec<(Option<usize>, PathBuf)>,
 }
 
 /// What starts the key of a file of an include folder: no file name under a root holds it.
@@ -262,6 +265,8 @@ impl ShaderSet {
     pub fn load(dir: &Path) -> Result<ShaderSet, LoadError> {
         let mut set = ShaderSet::from_files(dir, Vec::<(String, Vec<u8>)>::new());
         set.read_folder(dir, &|rel| rel.to_string())?;
+        let real = std::fs::canonicalize(dir).map_err(at(dir))?;
+        set.real_roots.push((None, real));
         Ok(set)
     }
 
@@ -271,7 +276,32 @@ impl ShaderSet {
     pub fn add_include_dir(&mut self, dir: &Path) -> Result<(), LoadError> {
         let i = self.include_dirs.len();
         self.include_dirs.push(dir.to_path_buf());
-        self.read_folder(dir, &|rel| include_key(i, rel))
+        self.read_folder(dir, &|rel| include_key(i, rel))?;
+        let real = std::fs::canonicalize(dir).map_err(at(dir))?;
+        self.real_roots.push((Some(i), real));
+        Ok(())
+    }
+
+    /// The key of the file at the real path `real` (`..` resolved), under the first root it is
+    /// in (the shader root first), if any is.
+    pub fn key_of_real(&self, real: &Path) -> Option<String> {
+        self.real_roots.iter().find_map(|(root, dir)| {
+            let rel = real.strip_prefix(dir).ok()?;
+            let rel: Vec<&str> = rel
+                .components()
+                .map(|c| c.as_os_str().to_str())
+                .collect::<Option<_>>()?;
+            let rel = rel.join("/");
+            Some(root.map_or(rel.clone(), |i| include_key(i, &rel)))
+        })
+    }
+
+    /// The real path of the root a key is under, when the set was read from disk.
+    pub fn real_root_of(&self, root: Option<usize>) -> Option<&Path> {
+        self.real_roots
+            .iter()
+            .find(|(r, _)| *r == root)
+            .map(|(_, dir)| dir.as_path())
     }
 
     /// The include folders, as shown, in search order.
@@ -371,6 +401,7 @@ impl ShaderSet {
             outside: BTreeMap::new(),
             problems: Vec::new(),
             include_dirs: Vec::new(),
+            real_roots: Vec::new(),
         }
     }
 
@@ -390,6 +421,7 @@ impl ShaderSet {
             outside: BTreeMap::new(),
             problems: Vec::new(),
             include_dirs: Vec::new(),
+            real_roots: Vec::new(),
         }
     }
 

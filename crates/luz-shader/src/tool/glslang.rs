@@ -28,7 +28,7 @@ pub fn glslang() -> Result<&'static Path, String> {
         .as_deref()
         .ok_or_else(|| {
             format!(
-                "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like) and for Vulkan GLSL with f16 arithmetic, and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
+                "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like), for Vulkan GLSL with f16 arithmetic and for the stages naga has none of (geometry, tessellation, mesh, ray tracing), and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
             )
         })
 }
