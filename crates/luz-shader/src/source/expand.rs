@@ -709,35 +709,42 @@ mod tests {
     }
 
     /// A project's shaders beside an include folder of shared headers (`-I include`).
-    fn project() -> (tempfile::TempDir, ShaderSet) {
+    /// A folder on disk holding `files` (path, text).
+    fn folder(files: &[(&str, &str)]) -> tempfile::TempDir {
         let dir = tempfile::tempdir().unwrap();
-        let write = |rel: &str, text: &str| {
+        for (rel, text) in files {
             let path = dir.path().join(rel);
             std::fs::create_dir_all(path.parent().unwrap()).unwrap();
             std::fs::write(path, text).unwrap();
-        };
-        write(
-            "shaders/mesh.frag",
-            "#version 450\n#include <common/brdf.glsl>\n#include \"local.glsl\"\nvoid main() {}\n",
-        );
-        write("shaders/local.glsl", "// next to mesh.frag\n");
-        write(
-            "shaders/shared.frag",
-            "#version 450\n#include \"camera.glsl\"\n",
-        );
-        write("shaders/loop.frag", "#version 450\n#include <cycle.glsl>\n");
-        write("shaders/gone.frag", "#version 450\n#include <nope.glsl>\n");
-        write(
-            "include/common/brdf.glsl",
-            "#include \"consts.glsl\"\nfloat brdf();\n",
-        );
-        write("include/common/consts.glsl", "const float PI = 3.14159;\n");
-        write(
-            "include/camera.glsl",
-            "layout(binding = 0) uniform Camera { mat4 vp; };\n",
-        );
-        write("include/cycle.glsl", "#include <cycle.glsl>\n");
-        write("include/stage.vert", "#version 450\nvoid main() {}\n");
+        }
+        dir
+    }
+
+    fn project() -> (tempfile::TempDir, ShaderSet) {
+        let dir = folder(&[
+            (
+                "shaders/mesh.frag",
+                "#version 450\n#include <common/brdf.glsl>\n#include \"local.glsl\"\nvoid main() {}\n",
+            ),
+            ("shaders/local.glsl", "// next to mesh.frag\n"),
+            (
+                "shaders/shared.frag",
+                "#version 450\n#include \"camera.glsl\"\n",
+            ),
+            ("shaders/loop.frag", "#version 450\n#include <cycle.glsl>\n"),
+            ("shaders/gone.frag", "#version 450\n#include <nope.glsl>\n"),
+            (
+                "include/common/brdf.glsl",
+                "#include \"consts.glsl\"\nfloat brdf();\n",
+            ),
+            ("include/common/consts.glsl", "const float PI = 3.14159;\n"),
+            (
+                "include/camera.glsl",
+                "layout(binding = 0) uniform Camera { mat4 vp; };\n",
+            ),
+            ("include/cycle.glsl", "#include <cycle.glsl>\n"),
+            ("include/stage.vert", "#version 450\nvoid main() {}\n"),
+        ]);
         let mut set = ShaderSet::load(&dir.path().join("shaders"))
             .unwrap()
             .shown_as("shaders");
@@ -771,23 +778,19 @@ mod tests {
 
     #[test]
     fn a_header_of_an_include_folder_inside_the_root_may_include_beside_it_with_dot_dot() {
-        let dir = tempfile::tempdir().unwrap();
-        let write = |rel: &str, text: &str| {
-            let path = dir.path().join(rel);
-            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-            std::fs::write(path, text).unwrap();
-        };
-        write(
-            "a.frag",
-            "#version 450\n#include <h2.glsl>\nvoid main() {}\n",
-        );
-        write("escape.glsl", "#define F 2.0\n");
-        write("sub/h2.glsl", "#include \"../escape.glsl\"\n");
-        write("sub/up.glsl", "#include \"../../outside.glsl\"\n");
-        write(
-            "b.frag",
-            "#version 450\n#include <up.glsl>\nvoid main() {}\n",
-        );
+        let dir = folder(&[
+            (
+                "a.frag",
+                "#version 450\n#include <h2.glsl>\nvoid main() {}\n",
+            ),
+            ("escape.glsl", "#define F 2.0\n"),
+            ("sub/h2.glsl", "#include \"../escape.glsl\"\n"),
+            ("sub/up.glsl", "#include \"../../outside.glsl\"\n"),
+            (
+                "b.frag",
+                "#version 450\n#include <up.glsl>\nvoid main() {}\n",
+            ),
+        ]);
         let mut s = ShaderSet::load(dir.path()).unwrap();
         s.add_include_dir(&dir.path().join("sub")).unwrap();
         let e = expand(&s, "a.frag", &[]).unwrap();
