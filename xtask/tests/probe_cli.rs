@@ -7,6 +7,8 @@ use crate::common::json_lines;
 
 use std::collections::BTreeSet;
 
+use luz_render::probe::functions::{ProbeFunction, ProbeStage};
+
 #[test]
 fn every_function_in_both_stages_stays_within_its_bound() {
     let out = common::xtask(&["probe", "--format", "json"]);
@@ -39,17 +41,9 @@ fn every_function_in_both_stages_stays_within_its_bound() {
         .iter()
         .map(|c| (c["function"].to_string(), c["stage"].to_string()))
         .collect();
-    for f in [
-        "distanceAttenuation",
-        "specularFactor",
-        "insideCone",
-        "applyFog",
-        "shadePLight",
-        "shadeDLight",
-        "shadeSLight",
-        "shadeFragment",
-    ] {
-        for stage in ["compute", "fragment"] {
+    // Every function of the probe's table, a new kind's light term among them.
+    for f in ProbeFunction::ALL.map(ProbeFunction::glsl_name) {
+        for stage in ProbeStage::ALL.map(ProbeStage::name) {
             assert!(
                 functions.contains(&(format!("\"{f}\""), format!("\"{stage}\""))),
                 "{f} in {stage} is not probed"

@@ -2,7 +2,7 @@
 
 use serde_json::{Value, json};
 
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Severity};
 use crate::permutation::Permutation;
 use crate::report::Report;
 use crate::source::Stage;
@@ -22,7 +22,13 @@ impl Report {
                 .map(|t| (t.name().to_string(), json!(o.verdict_for(t))))
                 .collect::<serde_json::Map<String, Value>>()
                 .into();
-            v["errors"] = json!(o.diagnostics.len());
+            let errors = o
+                .diagnostics
+                .iter()
+                .filter(|d| d.severity == Severity::Error)
+                .count();
+            v["errors"] = json!(errors);
+            v["warnings"] = json!(o.diagnostics.len() - errors);
             if with_reflection && let Some(c) = &o.compiled {
                 v["reflection"] = serde_json::to_value(&c.reflection).unwrap_or(Value::Null);
             }

@@ -190,10 +190,18 @@ fn open_include<'s>(
             } else {
                 " (or an include folder)"
             };
+            // The root the include left: the include folders for `<…>`, else the including
+            // file's.
+            let left = match (include.angled, split_key(file).0) {
+                (true, _) => "the include folders".to_string(),
+                (false, Some(i)) => {
+                    format!("the include folder `{}`", set.include_dirs()[i].display())
+                }
+                (false, None) => format!("the shader root `{}`", set.root().display()),
+            };
             format!(
-                "`#include {}` leaves the shader root `{}`: includes must stay inside it{or_folders}",
+                "`#include {}` leaves {left}: includes must stay inside it{or_folders}",
                 include.written(),
-                set.root().display()
             )
         };
         return Err(Box::new(Diagnostic::error(Code::Include, message).at(at)));
@@ -391,8 +399,9 @@ fn places(set: &ShaderSet, from: &str, include: &Include<'_>) -> Vec<String> {
         }
     }
     for i in 0..set.include_dirs().len() {
-        if let Some(rel) = resolve("", include.path) {
-            out.push(include_key(i, &rel));
+        match resolve("", include.path) {
+            Some(rel) => out.push(include_key(i, &rel)),
+            None => out.extend(elsewhere(set, Some(i), "", include.path)),
         }
     }
     out
@@ -790,18 +799,22 @@ mod tests {
                 "b.frag",
                 "#version 450\n#include <up.glsl>\nvoid main() {}\n",
             ),
+            ("c.frag", "#version 450\n#include <../escape.glsl>\n"),
         ]);
         let mut s = ShaderSet::load(dir.path()).unwrap();
         s.add_include_dir(&dir.path().join("sub")).unwrap();
         let e = expand(&s, "a.frag", &[]).unwrap();
         assert!(e.text.contains("#define F 2.0"), "{}", e.text);
-        // Out of every root, it is still refused.
+        // `<../escape.glsl>`, from the include folder, lands in the shader root too.
+        let e = expand(&s, "c.frag", &[]).unwrap();
+        assert!(e.text.contains("#define F 2.0"), "{}", e.text);
+        // Out of every root, it is still refused, naming the root it left.
         let d = expand(&s, "b.frag", &[]).unwrap_err();
-        assert!(
-            d.message.contains("leaves the shader root"),
-            "{}",
-            d.message
+        let left = format!(
+            "leaves the include folder `{}`",
+            dir.path().join("sub").display()
         );
+        assert!(d.message.contains(&left), "{}", d.message);
     }
 
     #[test]
