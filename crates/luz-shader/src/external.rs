@@ -17,7 +17,7 @@ use crate::tool::glslang::{
     compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
     without_line_directives,
 };
-use crate::tool::process::{find_on_path, run_with_input};
+use crate::tool::process::{cannot_run, find_on_path, run_with_input};
 use crate::tool::spirv_val;
 
 /// When the external validators run.
@@ -165,8 +165,8 @@ pub fn without_naga(
     spirv_val: Option<&Path>,
 ) -> Result<String, Vec<Diagnostic>> {
     let at_main = || expanded.best_place(set);
-    let cannot_run = |tool: &Path, e: &dyn std::fmt::Display| {
-        let d = Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()));
+    let unrunnable = |tool: &Path, e: &dyn std::fmt::Display| {
+        let d = cannot_run(tool, e);
         vec![d.at(at_main())]
     };
     let glslang = glslang().map_err(|e| vec![Diagnostic::error(Code::Tool, e).at(at_main())])?;
@@ -175,7 +175,7 @@ pub fn without_naga(
         let mut command = Command::new(glslang);
         command.args(["--stdin", "-S", stage.extension()]);
         let (ok, text) =
-            run_with_input(command, input.as_bytes()).map_err(|e| cannot_run(glslang, &e))?;
+            run_with_input(command, input.as_bytes()).map_err(|e| unrunnable(glslang, &e))?;
         let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
         if !ok || !errors.is_empty() {
             return Err(or_whole(errors, Code::OpenglGlsl, &text));
@@ -184,7 +184,7 @@ pub fn without_naga(
     }
     let vulkan = vulkan.max(stage.min_vulkan());
     let compiled = compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input)
-        .map_err(|e| cannot_run(glslang, &e))?;
+        .map_err(|e| unrunnable(glslang, &e))?;
     if !compiled.ok {
         let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
         return Err(or_whole(errors, Code::Glslang, &compiled.output));
@@ -207,7 +207,7 @@ pub fn without_naga(
             )
             .at(at_main()),
         ]),
-        Err(e) => Err(cannot_run(spirv_val, &e)),
+        Err(e) => Err(unrunnable(spirv_val, &e)),
     }
 }
 
@@ -266,17 +266,12 @@ fn khronos_opinion(
     expanded: &Expanded,
     vulkan: VulkanEnv,
 ) -> Result<SecondOpinion, Box<Diagnostic>> {
-    let cannot_run = |tool: &Path, e: &dyn std::fmt::Display| {
-        Box::new(Diagnostic::error(
-            Code::Tool,
-            format!("cannot run {}: {e}", tool.display()),
-        ))
-    };
+    let unrunnable = |tool: &Path, e: &dyn std::fmt::Display| Box::new(cannot_run(tool, e));
     // glslang's SPIR-V goes to a scratch folder of luz_io's (compile_to_spirv): removed when
     // done, and when a signal stops the run.
     let input = without_line_directives(&expanded.text);
     let compiled = compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input)
-        .map_err(|e| cannot_run(glslang, &e))?;
+        .map_err(|e| unrunnable(glslang, &e))?;
     if !compiled.ok {
         return Ok(SecondOpinion::GlslangRejects);
     }
@@ -284,7 +279,7 @@ fn khronos_opinion(
         return Ok(SecondOpinion::GlslangAccepts { spirv_val: None });
     };
     let verdict = spirv_val::verdict(spirv_val, &compiled.spirv, vulkan)
-        .map_err(|e| cannot_run(spirv_val, &e))?;
+        .map_err(|e| unrunnable(spirv_val, &e))?;
     Ok(SecondOpinion::GlslangAccepts {
         spirv_val: Some(verdict.map_err(|text| one_line(&text))),
     })
@@ -367,7 +362,7 @@ fn run_glslang(
     let compiled = match compile_to_spirv(tool, &args, compiled.stage, &input) {
         Ok(compiled) => compiled,
         Err(e) => {
-            let d = Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()));
+            let d = cannot_run(tool, &e);
             return (vec![d], None);
         }
     };
@@ -386,10 +381,7 @@ fn run_spirv_val(tool: &Path, spirv: &[u32], vulkan: VulkanEnv) -> Vec<Diagnosti
             Code::SpirvVal,
             format!("spirv-val --target-env {vulkan} rejects the SPIR-V naga emitted:\n{text}"),
         )],
-        Err(e) => vec![Diagnostic::error(
-            Code::Tool,
-            format!("cannot run {}: {e}", tool.display()),
-        )],
+        Err(e) => vec![cannot_run(tool, &e)],
     }
 }
 
@@ -408,10 +400,7 @@ fn run_glslang_on_glsl_out(tool: &Path, stage: Stage, glsl: &str) -> Vec<Diagnos
                 text.trim()
             ),
         )],
-        Err(e) => vec![Diagnostic::error(
-            Code::Tool,
-            format!("cannot run {}: {e}", tool.display()),
-        )],
+        Err(e) => vec![cannot_run(tool, &e)],
     }
 }
 

@@ -19,6 +19,7 @@ use crate::tool::glslang::{
     compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
     without_line_directives,
 };
+use crate::tool::process::cannot_run;
 
 /// The extensions that give Vulkan GLSL f16 arithmetic (`float16_t`, `f16vec3`, their built-in
 /// functions).
@@ -81,13 +82,8 @@ pub fn half_front_end(
     let tool = glslang()
         .map_err(|e| Failure::many(vec![Diagnostic::error(Code::F16Path, e).at(at_extension())]))?;
     let input = without_line_directives(&expanded.text);
-    let compiled =
-        compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input).map_err(|e| {
-            Failure::many(vec![
-                Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
-                    .at(at_extension()),
-            ])
-        })?;
+    let compiled = compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input)
+        .map_err(|e| Failure::many(vec![cannot_run(tool, &e).at(at_extension())]))?;
     let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
     if !compiled.ok || !errors.is_empty() {
         return Err(Failure::many(or_whole(

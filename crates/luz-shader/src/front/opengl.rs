@@ -26,7 +26,7 @@ use crate::tool::glslang::{
     GlslangError, compile_to_spirv, errors as glslang_errors, glslang, or_whole, parse_errors,
     without_line_directives,
 };
-use crate::tool::process::run_with_input;
+use crate::tool::process::{cannot_run, run_with_input};
 
 /// glslangValidator's arguments for the relaxed Vulkan path: OpenGL-style GLSL to SPIR-V, with
 /// the default uniform block, locations and bindings assigned by glslang.
@@ -157,18 +157,13 @@ pub fn front_end(
     });
     // At the `#version` line: the failure is of this shader's run (not merged with another
     // shader's in the report).
-    let cannot_run = |e: std::io::Error| {
-        Failure::many(vec![
-            Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
-                .at(at_version()),
-        ])
-    };
-    let (ok, text) = opengl.map_err(cannot_run)?;
+    let unrunnable = |e: std::io::Error| Failure::many(vec![cannot_run(tool, &e).at(at_version())]);
+    let (ok, text) = opengl.map_err(unrunnable)?;
     let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
     if !ok || !errors.is_empty() {
         return Err(Failure::many(or_whole(errors, Code::OpenglGlsl, &text)));
     }
-    let vulkan = vulkan.map_err(cannot_run)?;
+    let vulkan = vulkan.map_err(unrunnable)?;
     relaxed_vulkan_verdict(
         set,
         expanded,
