@@ -273,13 +273,8 @@ fn outcome_without_naga(
         match verdict {
             Err(errors) => failure.diagnostics = errors,
             Ok(accepted) => {
-                let languages: Vec<&str> = targets.iter().map(Target::language).collect();
                 for d in &mut failure.diagnostics {
-                    d.message = format!(
-                        "valid, not transpiled to {}: {}",
-                        languages.join(", "),
-                        d.message
-                    );
+                    d.message = valid_not_transpiled(targets, &d.message);
                     d.notes.push(accepted.clone());
                 }
             }
@@ -389,6 +384,13 @@ fn second_opinion(
     Some(opinion)
 }
 
+/// `valid, not transpiled to SPIR-V, WGSL: {why}`, the message of a valid shader no target
+/// was written for.
+fn valid_not_transpiled(targets: Targets, why: &str) -> String {
+    let languages: Vec<&str> = targets.iter().map(Target::language).collect();
+    format!("valid, not transpiled to {}: {why}", languages.join(", "))
+}
+
 /// Why naga's rejection is an error when no Khronos tool could say otherwise.
 const NO_SECOND_OPINION: &str = "naga's verdict alone: no Khronos tool gave a second opinion (glslangValidator did not run), so a limitation of naga would show as this error too";
 
@@ -404,12 +406,7 @@ fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
         }
         _ => return,
     };
-    let languages: Vec<&str> = targets.iter().map(Target::language).collect();
-    d.message = format!(
-        "valid, not transpiled to {}: {part}: {}",
-        languages.join(", "),
-        d.message
-    );
+    d.message = valid_not_transpiled(targets, &format!("{part}: {}", d.message));
     d.code = Code::NotTranspiled;
     d.severity = Severity::Warning;
 }
