@@ -7,6 +7,8 @@ use naga::common::wgsl::TypeContext;
 use naga::proc::Layouter;
 use serde::Serialize;
 
+use crate::front::combined::SplitSampler;
+
 /// The bindings and block layouts of one compiled permutation.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Reflection {
@@ -29,6 +31,10 @@ pub struct Binding {
     /// Every field, nested ones and array elements included, in offset order of declaration (a
     /// runtime-sized array with its first [`RUNTIME_ARRAY_ELEMENTS`] elements).
     pub fields: Vec<Field>,
+    /// The GLSL name of the combined image sampler (`sampler2D albedoMap`) this texture or
+    /// sampler was split from, when it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub combined: Option<String>,
 }
 
 /// One field of a block, by its path from the block (`plights[1].attenuation`).
@@ -79,10 +85,25 @@ impl Reflection {
                 size: layout.size,
                 align: layout.alignment.round_up(1),
                 fields,
+                combined: None,
             });
         }
         bindings.sort_by_key(|b| (b.group, b.binding));
         Ok(Reflection { bindings })
+    }
+
+    /// Marks the texture and the sampler of each combined image sampler in `split` with the
+    /// combined sampler's name.
+    pub fn with_split(mut self, split: &[SplitSampler]) -> Reflection {
+        for s in split {
+            for b in &mut self.bindings {
+                if b.group == s.group && [s.texture_binding, s.sampler_binding].contains(&b.binding)
+                {
+                    b.combined = Some(s.name.clone());
+                }
+            }
+        }
+        self
     }
 
     /// The binding at `(group, binding)`.
@@ -107,6 +128,11 @@ impl Reflection {
                 "set {} binding {}: {}{variable} ({}), size {}, align {}\n",
                 b.group, b.binding, b.space, b.type_name, b.size, b.align
             ));
+            if let Some(name) = &b.combined {
+                out.push_str(&format!(
+                    "  split from the combined image sampler `{name}`\n"
+                ));
+            }
             for f in &b.fields {
                 out.push_str(&format!(
                     "  {:>5}  {:<36} {:<20} size {:>4}  align {:>2}\n",

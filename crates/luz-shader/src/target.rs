@@ -165,11 +165,25 @@ pub const GLSL_VERSION: naga::back::glsl::Version = naga::back::glsl::Version::E
 pub const GLSL_CAPABILITIES: Capabilities =
     Capabilities::MULTISAMPLED_SHADING.union(Capabilities::CUBE_ARRAY_TEXTURES);
 
+/// Arrays of textures, samplers, storage textures and buffers (`uniform sampler2D maps[4]`),
+/// indexed uniformly or not (`nonuniformEXT`): Vulkan's descriptor arrays and descriptor
+/// indexing, wgpu's `TEXTURE_BINDING_ARRAY`, `BUFFER_BINDING_ARRAY`,
+/// `STORAGE_RESOURCE_BINDING_ARRAY` and their non-uniform indexing features. Not GLSL ES.
+pub const BINDING_ARRAYS: Capabilities = Capabilities::TEXTURE_AND_SAMPLER_BINDING_ARRAY
+    .union(Capabilities::BUFFER_BINDING_ARRAY)
+    .union(Capabilities::STORAGE_TEXTURE_BINDING_ARRAY)
+    .union(Capabilities::STORAGE_BUFFER_BINDING_ARRAY)
+    .union(Capabilities::TEXTURE_AND_SAMPLER_BINDING_ARRAY_NON_UNIFORM_INDEXING)
+    .union(Capabilities::BUFFER_BINDING_ARRAY_NON_UNIFORM_INDEXING)
+    .union(Capabilities::STORAGE_TEXTURE_BINDING_ARRAY_NON_UNIFORM_INDEXING)
+    .union(Capabilities::STORAGE_BUFFER_BINDING_ARRAY_NON_UNIFORM_INDEXING);
+
 /// What SPIR-V for Vulkan can express beyond naga's defaults (each a Vulkan feature or
 /// extension that spirv-val and glslangValidator accept): push constants, f64, f16, 64- and
 /// 16-bit integers, clip and cull distances, multiview, primitive index, early depth test,
-/// dual-source blending.
-pub const SPIRV_CAPABILITIES: Capabilities = Capabilities::MULTISAMPLED_SHADING
+/// dual-source blending, and arrays of bindings ([`BINDING_ARRAYS`]).
+pub const SPIRV_CAPABILITIES: Capabilities = BINDING_ARRAYS
+    .union(Capabilities::MULTISAMPLED_SHADING)
     .union(Capabilities::CUBE_ARRAY_TEXTURES)
     .union(Capabilities::IMMEDIATES)
     .union(Capabilities::FLOAT64)
@@ -185,8 +199,10 @@ pub const SPIRV_CAPABILITIES: Capabilities = Capabilities::MULTISAMPLED_SHADING
 
 /// What WGSL (with the extensions wgpu implements) can express beyond naga's defaults:
 /// push constants (`var<immediate>`), f16 (`enable f16`), clip distances, dual-source
-/// blending, primitive index. Not f64, nor 64-bit integers.
-pub const WGSL_CAPABILITIES: Capabilities = Capabilities::MULTISAMPLED_SHADING
+/// blending, primitive index, arrays of bindings (`binding_array`, [`BINDING_ARRAYS`]). Not
+/// f64, nor 64-bit integers.
+pub const WGSL_CAPABILITIES: Capabilities = BINDING_ARRAYS
+    .union(Capabilities::MULTISAMPLED_SHADING)
     .union(Capabilities::CUBE_ARRAY_TEXTURES)
     .union(Capabilities::IMMEDIATES)
     .union(Capabilities::SHADER_FLOAT16)

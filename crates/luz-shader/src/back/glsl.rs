@@ -29,6 +29,19 @@ pub fn write_glsl(
         entry_point: "main".to_string(),
         multiview: None,
     };
+    // naga's GLSL writer has no binding arrays (it reaches `unreachable!`), and GLSL ES none.
+    let arrays = module.global_variables.iter().any(|(_, g)| {
+        matches!(
+            module.types[g.ty].inner,
+            naga::TypeInner::BindingArray { .. }
+        )
+    });
+    if arrays {
+        return Err(Failure::one(cannot_express(
+            Target::Glsl,
+            "it declares an array of textures, samplers or buffers (a binding array), which GLSL ES has none of",
+        )));
+    }
     let mut out = String::new();
     let policies = naga::proc::BoundsCheckPolicies::default();
     Writer::new(&mut out, module, info, &options, &pipeline, policies)

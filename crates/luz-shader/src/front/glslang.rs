@@ -9,10 +9,9 @@ use naga::valid::Capabilities;
 
 use crate::diagnostic::{Diagnostic, Location, error_with_cause};
 use crate::failure::Failure;
-use crate::front::spirv::{
-    OP_TYPE_SAMPLED_IMAGE, count_op, spirv_bytes, spirv_for_read_back, spirv_in_options,
-    spirv_words,
-};
+use crate::front::Read;
+use crate::front::combined;
+use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
 use crate::limits::MAX_SPIRV_READ_BACK_COST;
 use crate::valid::validator;
 
@@ -30,45 +29,32 @@ pub fn at_path_line(place: Location, what: &str, mut d: Diagnostic) -> Diagnosti
 /// How a path words its limitations: a diagnostic for a message.
 pub type Limitation<'a> = &'a dyn Fn(String) -> Diagnostic;
 
-/// naga's SPIR-V front end on glslang's SPIR-V, then naga's validator with every capability
-/// (what only the targets lack is reported by the common validation stage, as for any
-/// shader). A module too large to read, one naga cannot read and one it reads but rejects are
-/// the path's limitations.
-pub fn read_glslang_spirv(bytes: &[u8], limitation: Limitation) -> Result<naga::Module, Failure> {
+/// naga's SPIR-V front end on glslang's SPIR-V, its combined image samplers split first
+/// ([`combined::split`]), then naga's validator with every capability (what only the targets
+/// lack is reported by the common validation stage, as for any shader). A module too large to
+/// read, one the split or naga cannot read and one naga reads but rejects are the path's
+/// limitations.
+pub fn read_glslang_spirv(bytes: &[u8], limitation: Limitation) -> Result<Read, Failure> {
+    let words = spirv_words(bytes);
+    let (words, split) = combined::split(&words).map_err(|why| {
+        Failure::many(vec![limitation(format!(
+            "luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}"
+        ))])
+    })?;
     // naga's SPIR-V front end grows with functions × module-scope constants and globals: the
     // bound of the read-back (compile::spirv_for_read_back), duplicate null constants merged.
-    let words = spirv_words(bytes);
     let readable = spirv_for_read_back(&words).map_err(|cost| {
         Failure::many(vec![limitation(format!(
             "glslang's SPIR-V of this shader is too large for naga's SPIR-V front end, whose time and memory grow with functions × (module-scope constants + globals): {cost} here, past luz's limit of {MAX_SPIRV_READ_BACK_COST}"
         ))])
     })?;
-    // naga reads bytes: glslang's own, or the merged module's.
-    let merged: Vec<u8>;
-    let readable_bytes = match &readable {
-        std::borrow::Cow::Borrowed(_) => bytes,
-        std::borrow::Cow::Owned(w) => {
-            merged = spirv_bytes(w);
-            &merged
-        }
-    };
-    let module = naga::front::spv::parse_u8_slice(readable_bytes, &spirv_in_options())
-    .map_err(|e| {
-        let d = if count_op(&words, OP_TYPE_SAMPLED_IMAGE) > 0 {
-            limitation(format!(
-                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: it samples a texture through a combined image sampler (`sampler2D` and the like), which glslang emits as one `OpTypeSampledImage` uniform and naga's SPIR-V reader cannot load ({e})"
-            ))
-            .with_note(
-                "luz's glslang path cannot carry a shader that declares a `sampler*` (alone, in an array or in a struct) until naga reads combined image samplers; a Vulkan GLSL shader that naga's GLSL front end reads (#version 450 with a separate `texture2D` and `sampler`, and no f16) can",
-            )
-        } else {
-            limitation(format!(
+    let module = naga::front::spv::parse_u8_slice(&spirv_bytes(&readable), &spirv_in_options())
+        .map_err(|e| {
+            Failure::many(vec![limitation(format!(
                 "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
             ))
-            .with_note("naga's SPIR-V front end does not read every construct glslang emits")
-        };
-        Failure::many(vec![d])
-    })?;
+            .with_note("naga's SPIR-V front end does not read every construct glslang emits")])
+        })?;
     if let Err(e) = validator(Capabilities::all()).validate(&module) {
         let message = error_with_cause(e.as_inner());
         let mut d = limitation(format!(
@@ -79,7 +65,7 @@ pub fn read_glslang_spirv(bytes: &[u8], limitation: Limitation) -> Result<naga::
         }
         return Err(Failure::many(vec![d]));
     }
-    Ok(module)
+    Ok(Read { module, split })
 }
 
 /// Whether naga's validator refuses two inputs or outputs of a stage at one location.

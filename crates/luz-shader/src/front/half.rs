@@ -68,7 +68,7 @@ pub fn half_front_end(
     stage: Stage,
     expanded: &Expanded,
     vulkan: VulkanEnv,
-) -> Result<naga::Module, Failure> {
+) -> Result<crate::front::Read, Failure> {
     let at_extension = || extension_line(set, expanded);
     // A shader glslang accepts that the path does not carry to naga: not transpiled, a warning.
     let limitation = |message: String| {

@@ -130,9 +130,6 @@ pub fn spirv_bytes(words: &[u32]) -> Vec<u8> {
     words.iter().flat_map(|w| w.to_le_bytes()).collect()
 }
 
-/// `OpTypeSampledImage`: a combined image sampler (`sampler2D` and the like).
-pub const OP_TYPE_SAMPLED_IMAGE: u32 = 27;
-
 /// The words of a SPIR-V module's little-endian bytes (a trailing partial word dropped).
 pub fn spirv_words(bytes: &[u8]) -> Vec<u32> {
     bytes
