@@ -51,7 +51,7 @@ fn a_limitation_of_the_path_is_not_reported_as_an_error_in_the_shader() {
     let out = xtask(&[
         "validate",
         "--shaders",
-        "tests/fixtures/opengl/sampler-struct",
+        "tests/fixtures/opengl/sampler-struct-argument",
         "--format",
         "sarif",
     ]);
@@ -60,15 +60,12 @@ fn a_limitation_of_the_path_is_not_reported_as_an_error_in_the_shader() {
     let result = &log["runs"][0]["results"][0];
     assert_eq!(result["ruleId"], "opengl-path");
     let text = result["message"]["text"].as_str().unwrap();
-    assert!(
-        text.contains("naga's SPIR-V front end cannot read"),
-        "{text}"
-    );
+    assert!(text.contains("inside a struct"), "{text}");
     let shown = String::from_utf8_lossy(
         &xtask(&[
             "validate",
             "--shaders",
-            "tests/fixtures/opengl/sampler-struct",
+            "tests/fixtures/opengl/sampler-struct-argument",
         ])
         .stdout,
     )

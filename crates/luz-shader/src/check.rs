@@ -7,9 +7,9 @@ use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, Severity, SourceDb};
 use crate::entry::{Entry, entries};
 use crate::external::{self, ExternalTools, SecondOpinion};
-use crate::front::opengl;
+use crate::front::{self, opengl};
 use crate::permutation::{Permutation, UsedDefines, permutations_of};
-use crate::pipeline::{Compiled, compile_for_targets};
+use crate::pipeline::{Compiled, compile_for_targets, compile_through};
 use crate::source::pragma::narrowed_targets;
 use crate::source::{self, ShaderSet, Stage};
 use crate::target::{Target, Targets};
@@ -95,6 +95,9 @@ pub struct Outcome {
     /// Whether the Khronos tools gave their opinion on naga's rejection of it (a note on each
     /// of naga's diagnostics).
     pub second_opinion: bool,
+    /// Whether naga's GLSL front end refused it and it was compiled through glslang's SPIR-V
+    /// ([`front::FALLBACK`]).
+    pub through_fallback: bool,
 }
 
 impl Outcome {
@@ -201,53 +204,83 @@ pub fn check_streaming(
         .collect()
 }
 
-/// Compiles and checks one permutation.
+/// Compiles and checks one permutation. When naga rejects a Vulkan GLSL permutation that the
+/// Khronos tools accept, it goes on through glslang's SPIR-V ([`front::FALLBACK`]); when that
+/// fails too, naga's rejections are `not-transpiled` warnings, each with a note of why the
+/// fallback failed.
 pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> Outcome {
-    match compile_for_targets(set, planned.stage, &planned.permutation, planned.targets) {
-        Ok(mut compiled) => {
-            let mut diagnostics = std::mem::take(&mut compiled.unsupported);
-            let p = &planned.permutation;
-            for d in &mut diagnostics {
-                *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
+    let mut failure =
+        match compile_for_targets(set, planned.stage, &planned.permutation, planned.targets) {
+            Ok(compiled) => return compiled_outcome(set, planned, tools, compiled, false),
+            Err(failure) if planned.stage.naga().is_none() => {
+                return outcome_without_naga(set, planned, tools, failure);
             }
-            diagnostics.extend(tools.check(set, &compiled, planned.targets.vulkan()));
-            Outcome {
-                stage: planned.stage,
-                permutation: planned.permutation.clone(),
-                targets: narrowed(set, planned, Some(&compiled.expanded)),
-                expanded: Some(compiled.expanded.clone()),
-                compiled: Some(compiled),
-                diagnostics,
-                sources: SourceDb::default(),
-                accepted: true,
-                second_opinion: false,
-            }
-        }
-        Err(failure) if planned.stage.naga().is_none() => {
-            outcome_without_naga(set, planned, tools, failure)
-        }
-        Err(mut failure) => {
-            let opinion = failure.expanded.as_ref().and_then(|expanded| {
-                second_opinion(planned, expanded, tools, &mut failure.diagnostics)
-            });
-            let targets = narrowed(set, planned, failure.expanded.as_deref());
-            if opinion.as_ref().is_some_and(SecondOpinion::accepts) {
+            Err(failure) => failure,
+        };
+    let opinion = failure
+        .expanded
+        .as_ref()
+        .and_then(|expanded| second_opinion(planned, expanded, tools, &mut failure.diagnostics));
+    let targets = narrowed(set, planned, failure.expanded.as_deref());
+    if opinion.as_ref().is_some_and(SecondOpinion::accepts) {
+        let p = &planned.permutation;
+        match compile_through(set, planned.stage, p, planned.targets, front::FALLBACK) {
+            Ok(compiled) => return compiled_outcome(set, planned, tools, compiled, true),
+            Err(fallback) => {
+                let why: Vec<&str> = fallback.diagnostics.iter().map(|d| &*d.message).collect();
                 for d in &mut failure.diagnostics {
                     not_transpiled(d, targets);
                 }
-            }
-            Outcome {
-                stage: planned.stage,
-                permutation: planned.permutation.clone(),
-                targets,
-                compiled: None,
-                expanded: failure.expanded.map(|e| *e),
-                diagnostics: failure.diagnostics,
-                sources: failure.sources,
-                accepted: false,
-                second_opinion: opinion.is_some(),
+                // Said once, on the first of naga's rejections.
+                if let Some(first) = failure.diagnostics.first_mut() {
+                    first.notes.push(format!(
+                        "luz's fallback through glslang's SPIR-V (glslangValidator -V, then naga's SPIR-V front end) did not carry it either: {}",
+                        why.join("; ")
+                    ));
+                }
             }
         }
+    }
+    Outcome {
+        stage: planned.stage,
+        permutation: planned.permutation.clone(),
+        targets,
+        compiled: None,
+        expanded: failure.expanded.map(|e| *e),
+        diagnostics: failure.diagnostics,
+        sources: failure.sources,
+        accepted: false,
+        second_opinion: opinion.is_some(),
+        through_fallback: false,
+    }
+}
+
+/// The outcome of a permutation naga compiled (`through_fallback`: by way of
+/// [`front::FALLBACK`]): what the targets could not express, and the Khronos tools' checks.
+fn compiled_outcome(
+    set: &ShaderSet,
+    planned: &Planned,
+    tools: &ExternalTools,
+    mut compiled: Compiled,
+    through_fallback: bool,
+) -> Outcome {
+    let mut diagnostics = std::mem::take(&mut compiled.unsupported);
+    let p = &planned.permutation;
+    for d in &mut diagnostics {
+        *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
+    }
+    diagnostics.extend(tools.check(set, &compiled, planned.targets.vulkan()));
+    Outcome {
+        stage: planned.stage,
+        permutation: planned.permutation.clone(),
+        targets: narrowed(set, planned, Some(&compiled.expanded)),
+        expanded: Some(compiled.expanded.clone()),
+        compiled: Some(compiled),
+        diagnostics,
+        sources: SourceDb::default(),
+        accepted: true,
+        second_opinion: false,
+        through_fallback,
     }
 }
 
@@ -295,6 +328,7 @@ fn outcome_without_naga(
         sources: failure.sources,
         accepted: false,
         second_opinion: false,
+        through_fallback: false,
     }
 }
 

@@ -89,11 +89,36 @@ pub fn compile_for_targets(
     permutation: &Permutation,
     targets: Targets,
 ) -> Result<Compiled, Failure> {
+    compile_with(set, stage, permutation, targets, None)
+}
+
+/// [`compile_for_targets`] through front end `front`, whichever would claim the shader (the
+/// fallback of a shader naga's GLSL front end refuses, [`front::FALLBACK`]).
+pub fn compile_through(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+    targets: Targets,
+    front: &'static dyn FrontEnd,
+) -> Result<Compiled, Failure> {
+    compile_with(set, stage, permutation, targets, Some(front))
+}
+
+/// [`compile_for_targets`], through `forced` when it is given.
+fn compile_with(
+    set: &ShaderSet,
+    stage: Stage,
+    permutation: &Permutation,
+    targets: Targets,
+    forced: Option<&'static dyn FrontEnd>,
+) -> Result<Compiled, Failure> {
     std::thread::scope(|scope| {
         let spawned = std::thread::Builder::new()
             .name("luz-compile".to_string())
             .stack_size(COMPILE_STACK_BYTES)
-            .spawn_scoped(scope, || compile_here(set, stage, permutation, targets));
+            .spawn_scoped(scope, || {
+                compile_here(set, stage, permutation, targets, forced)
+            });
         match spawned {
             Ok(handle) => handle.join().unwrap_or_else(|_| {
                 Err(Failure::many(vec![Diagnostic::error(
@@ -102,7 +127,7 @@ pub fn compile_for_targets(
                 )]))
             }),
             // No thread to be had (the system's limit): on this one.
-            Err(_) => compile_here(set, stage, permutation, targets),
+            Err(_) => compile_here(set, stage, permutation, targets, forced),
         }
     })
 }
@@ -113,6 +138,7 @@ fn compile_here(
     stage: Stage,
     permutation: &Permutation,
     targets: Targets,
+    forced: Option<&'static dyn FrontEnd>,
 ) -> Result<Compiled, Failure> {
     let tag = |mut f: Failure| {
         f.diagnostics = f
@@ -123,7 +149,7 @@ fn compile_here(
         f
     };
     guarded(set, permutation, || {
-        compile_unguarded(set, stage, permutation, targets)
+        compile_unguarded(set, stage, permutation, targets, forced)
     })
     .map_err(tag)
 }
@@ -177,6 +203,7 @@ fn compile_unguarded(
     stage: Stage,
     permutation: &Permutation,
     targets: Targets,
+    forced: Option<&'static dyn FrontEnd>,
 ) -> Result<Compiled, Failure> {
     let expanded =
         expand(set, &permutation.shader, &permutation.defines).map_err(|d| Failure::one(*d))?;
@@ -189,11 +216,13 @@ fn compile_unguarded(
             set, &expanded, stage,
         ))));
     };
-    let front = front::of(&expanded);
-    let (module, info, targets) =
+    let front = forced.unwrap_or_else(|| front::of(&expanded));
+    let (read, info, targets) =
         read_and_validate(set, stage, &expanded, front, targets).map_err(with_source)?;
+    let module = read.module;
     let reflection = Reflection::of(&module)
-        .map_err(|e| with_source(Failure::one(Diagnostic::error(Code::Internal, e))))?;
+        .map_err(|e| with_source(Failure::one(Diagnostic::error(Code::Internal, e))))?
+        .with_split(&read.split);
     let writing = Writing {
         set,
         stage: naga_stage,
@@ -228,14 +257,14 @@ fn read_and_validate(
     expanded: &Expanded,
     front: &dyn FrontEnd,
     targets: Targets,
-) -> Result<(naga::Module, ModuleInfo, Targets), Failure> {
+) -> Result<(front::Read, ModuleInfo, Targets), Failure> {
     expanded.check_bounds(set).map_err(|d| Failure::one(*d))?;
     // The file's `#pragma luz targets(...)` narrows the run's targets.
     let (targets, validate_for) =
         narrowed_targets(set, expanded, targets).map_err(|d| Failure::one(*d))?;
-    let module = front.parse(set, stage, expanded, targets.vulkan())?;
+    let read = front.parse(set, stage, expanded, targets.vulkan())?;
     let info =
-        validate_module(set, expanded, &module, validate_for.capabilities()).map_err(|f| {
+        validate_module(set, expanded, &read.module, validate_for.capabilities()).map_err(|f| {
             // A module read from glslang's SPIR-V has no GLSL positions: its spans would be
             // mapped into the text as if they were (onto a comment, say).
             Failure::many(
@@ -245,7 +274,7 @@ fn read_and_validate(
                     .collect(),
             )
         })?;
-    Ok((module, info, targets))
+    Ok((read, info, targets))
 }
 
 /// The order the targets are written in: the text targets' limits (WGSL's first) are found

@@ -6,11 +6,16 @@
 //! - [`half`]: Vulkan GLSL with f16 arithmetic, through glslangValidator;
 //! - [`naga_glsl`]: Vulkan GLSL, naga's own GLSL front end (it claims what is left).
 //!
+//! [`FALLBACK`] ([`fallback`]) claims nothing: a Vulkan GLSL shader that naga's GLSL front end
+//! refuses and the Khronos tools accept is taken through it, glslang's SPIR-V read by naga.
 //! [`glslang`] is what the glslang ways share (glslang's SPIR-V read by naga's SPIR-V front end,
 //! [`spirv`]). A new way in is a new module and one entry in [`FRONT_ENDS`].
 
+pub mod combined;
+pub mod fallback;
 pub mod glslang;
 pub mod half;
+pub mod hoist;
 pub mod naga_glsl;
 pub mod opengl;
 pub mod spirv;
@@ -19,6 +24,14 @@ use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
+
+/// What a front end read: the module, and the combined image samplers it split into a texture
+/// and a sampler on the way ([`combined`]).
+#[derive(Debug)]
+pub struct Read {
+    pub module: naga::Module,
+    pub split: Vec<combined::SplitSampler>,
+}
 
 /// One way from an expanded shader to a naga module.
 pub trait FrontEnd: Sync + std::fmt::Debug {
@@ -36,7 +49,7 @@ pub trait FrontEnd: Sync + std::fmt::Debug {
         stage: Stage,
         expanded: &Expanded,
         vulkan: VulkanEnv,
-    ) -> Result<naga::Module, Failure>;
+    ) -> Result<Read, Failure>;
 
     /// The line that chose this path and what it is (`#version`), when the path goes through
     /// glslangValidator: naga then read the module from glslang's SPIR-V, whose spans are no
@@ -53,6 +66,10 @@ pub trait FrontEnd: Sync + std::fmt::Debug {
 
 /// Every front end, in the order they are asked; the last claims every shader.
 pub static FRONT_ENDS: &[&dyn FrontEnd] = &[&OpenGl, &Half, &NagaGlsl];
+
+/// The way in for Vulkan GLSL that naga's GLSL front end refuses and the Khronos tools accept
+/// ([`fallback`]).
+pub static FALLBACK: &dyn FrontEnd = &Fallback;
 
 /// The front end that reads `expanded`.
 pub fn of(expanded: &Expanded) -> &'static dyn FrontEnd {
@@ -100,7 +117,7 @@ impl FrontEnd for OpenGl {
         stage: Stage,
         e: &Expanded,
         _: VulkanEnv,
-    ) -> Result<naga::Module, Failure> {
+    ) -> Result<Read, Failure> {
         // The relaxed Vulkan rules compile for glslang's default environment: the path only
         // carries the shader to naga, and the OpenGL rules are its verdict.
         opengl::front_end(set, stage, e)
@@ -131,7 +148,7 @@ impl FrontEnd for Half {
         stage: Stage,
         e: &Expanded,
         vulkan: VulkanEnv,
-    ) -> Result<naga::Module, Failure> {
+    ) -> Result<Read, Failure> {
         half::half_front_end(set, stage, e, vulkan)
     }
     fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
@@ -160,10 +177,42 @@ impl FrontEnd for NagaGlsl {
         stage: Stage,
         e: &Expanded,
         _: VulkanEnv,
-    ) -> Result<naga::Module, Failure> {
-        naga_glsl::parse_glsl(set, stage, e)
+    ) -> Result<Read, Failure> {
+        naga_glsl::parse_glsl(set, stage, e).map(|module| Read {
+            module,
+            split: Vec::new(),
+        })
     }
     fn path_line(&self, _: &ShaderSet, _: &Expanded) -> Option<(Location, &'static str)> {
         None
+    }
+}
+
+/// Vulkan GLSL that naga's GLSL front end refuses, through glslangValidator ([`fallback`]).
+#[derive(Debug)]
+pub struct Fallback;
+
+impl FrontEnd for Fallback {
+    fn what(&self) -> &'static str {
+        "Vulkan GLSL naga's GLSL front end refuses, read"
+    }
+    fn claims(&self, _: &Expanded) -> bool {
+        false
+    }
+
+    fn parse(
+        &self,
+        set: &ShaderSet,
+        stage: Stage,
+        e: &Expanded,
+        vulkan: VulkanEnv,
+    ) -> Result<Read, Failure> {
+        fallback::fallback_front_end(set, stage, e, vulkan)
+    }
+    fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
+        Some((fallback::fallback_line(set, e), "`main`"))
+    }
+    fn through_glslang(&self) -> bool {
+        true
     }
 }

@@ -5,10 +5,11 @@
 //! glslangValidator twice, in parallel: once with its OpenGL rules (an error there is an error
 //! in the shader, [`Code::OpenglGlsl`], at its original file and line), and once with its
 //! relaxed Vulkan rules (`-V -R --auto-map-locations --auto-map-bindings`) to SPIR-V, which
-//! naga's SPIR-V front end reads. The module then goes through the same stages as a Vulkan
+//! naga's SPIR-V front end reads (samplers inside uniform structs hoisted out first,
+//! [`crate::front::hoist`]). The module then goes through the same stages as a Vulkan
 //! GLSL shader's (validation, WGSL and SPIR-V out, both read back). What the path cannot carry
 //! although glslang's OpenGL rules accept it (a version glslang does not compile to SPIR-V,
-//! samplers inside structs that naga's SPIR-V front end cannot read) is [`Code::OpenglPath`]: a
+//! a struct of samplers passed to a function) is [`Code::OpenglPath`]: a
 //! limitation of the path, not an error in the shader.
 //!
 //! glslangValidator is required for this path (Debian package [`crate::tool::glslang::GLSLANG_PACKAGE`]), whatever
@@ -20,6 +21,7 @@ use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
 use crate::front::glslang::read_glslang_spirv;
+use crate::front::hoist::hoist_opaque_members;
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::tool::glslang::{
@@ -128,7 +130,7 @@ pub fn front_end(
     set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
-) -> Result<naga::Module, Failure> {
+) -> Result<crate::front::Read, Failure> {
     let version = GlVersion::of(&expanded.text).expect("an OpenGL shader");
     let at_version = || expanded.version_line(set);
     // Valid OpenGL GLSL that the path does not carry to naga: not transpiled, a warning.
@@ -152,7 +154,11 @@ pub fn front_end(
             c.args(["--stdin", "-S", stage.extension()]);
             run_with_input(c, input.as_bytes())
         });
-        let vulkan = compile_to_spirv(tool, RELAXED_VULKAN_ARGS, stage, &input);
+        // Samplers inside uniform structs hoisted out: glslang's SPIR-V would keep them in the
+        // default uniform block.
+        let hoisted = hoist_opaque_members(&input);
+        let vulkan_input = hoisted.as_deref().unwrap_or(&input);
+        let vulkan = compile_to_spirv(tool, RELAXED_VULKAN_ARGS, stage, vulkan_input);
         (opengl.join().expect("glslang's thread"), vulkan)
     });
     // At the `#version` line: the failure is of this shader's run (not merged with another

@@ -29,6 +29,9 @@ impl Report {
                 .count();
             v["errors"] = json!(errors);
             v["warnings"] = json!(o.diagnostics.len() - errors);
+            if o.through_fallback {
+                v["glslang_fallback"] = json!(true);
+            }
             if with_reflection && let Some(c) = &o.compiled {
                 v["reflection"] = serde_json::to_value(&c.reflection).unwrap_or(Value::Null);
             }

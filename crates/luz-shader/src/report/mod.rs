@@ -55,6 +55,14 @@ impl Report {
             ..Report::default()
         };
         report.add_sources(set);
+        for outcome in report.outcomes.iter().filter(|o| o.through_fallback) {
+            let shader = &outcome.permutation.shader;
+            if !report.through_glslang.iter().any(|(s, _)| s == shader) {
+                report
+                    .through_glslang
+                    .push((shader.clone(), crate::front::FALLBACK));
+            }
+        }
         for entry in entries {
             if let Some(front) = entry.glslang_front() {
                 report.through_glslang.push((entry.path.clone(), front));
