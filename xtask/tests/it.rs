@@ -8,5 +8,6 @@ mod hostile_shaders;
 mod opengl_cli;
 mod probe_cli;
 mod render_cli;
+mod textures_cli;
 mod tier_cli;
 mod validate_cli;

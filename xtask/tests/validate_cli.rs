@@ -1082,7 +1082,7 @@ fn a_shader_not_transpiled_is_so_for_the_targets_its_pragma_leaves() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
         dir.path().join("t.frag"),
-        "#version 450\n#pragma luz targets(spirv)\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 o;\nlayout(set = 0, binding = 0) uniform sampler2D tex;\nvoid main() { o = texture(tex, uv); }\n",
+        "#version 450\n#extension GL_EXT_buffer_reference : require\n#pragma luz targets(spirv)\nlayout(location = 0) out vec4 o;\nlayout(buffer_reference, std430) buffer Data { vec4 v; };\nlayout(push_constant) uniform Push { Data data; } push;\nvoid main() { o = push.data.v; }\n",
     )
     .unwrap();
     let shaders = dir.path().to_str().unwrap();

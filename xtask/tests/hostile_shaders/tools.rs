@@ -24,30 +24,55 @@ fn tools_folder(spirv_val: Option<&str>) -> tempfile::TempDir {
     bin
 }
 
+/// A shader naga cannot carry by either way in: its GLSL front end refuses the buffer reference,
+/// its SPIR-V front end glslang's physical storage buffers. glslang takes it, and spirv-val
+/// takes the SPIR-V glslang compiles it to.
+const NAGA_CANNOT_CARRY: &str = "#version 450\n#extension GL_EXT_buffer_reference : require\nlayout(location = 0) out vec4 fragColor;\nlayout(buffer_reference, std430) buffer Data { vec4 v; };\nlayout(push_constant) uniform Push { Data data; } push;\nvoid main() {\n    fragColor = push.data.v;\n}\n";
+
 #[test]
-fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
-    // naga's preprocessor refuses the `lf` suffix; glslang takes it, and spirv-val takes the
-    // SPIR-V glslang compiles it to.
+fn a_shader_naga_s_glsl_front_end_refuses_goes_through_glslang_s_spirv() {
+    // naga's preprocessor refuses the `lf` suffix; through glslang's SPIR-V, naga reads it.
     let text = format!(
         "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
     );
+    let (code, places, d) = diagnose("s.frag", &text, &["--external", "require"]);
+    // Valid for SPIR-V; WGSL and GLSL ES have no f64.
+    assert_eq!(code, Some(0), "{d:?}");
+    assert!(
+        places.iter().all(|p| p.0 == "target-unsupported") && places.len() == 2,
+        "{d:?}"
+    );
+    // With no glslangValidator to carry it, naga's rejection stands.
+    let (code, _, _) = diagnose("s.frag", &text, &["--external", "off"]);
+    assert_eq!(code, Some(1));
+}
+
+#[test]
+fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
+    let text = NAGA_CANNOT_CARRY;
     let spirv = ["--targets", "spirv"];
     let (code, places, d) = diagnose(
         "s.frag",
-        &text,
+        text,
         &[&["--external", "require"][..], &spirv].concat(),
     );
-    // Valid, not transpiled: a warning at the literal, that names the part of naga.
+    // Valid, not transpiled: warnings at what naga refused, that name the part of naga.
     assert!(!places.is_empty(), "{d:?}");
     assert_eq!(code, Some(0), "{d:?}");
     assert!(places.iter().all(|p| p.0 == "not-transpiled"), "{d:?}");
+    assert!(
+        d[0]["notes"][1]
+            .as_str()
+            .unwrap()
+            .contains("did not carry it either: naga's SPIR-V front end cannot read"),
+        "{d:?}"
+    );
     for d in &d {
         assert_eq!(d["severity"], "warning", "{d:?}");
         assert!(
-            d["message"]
-                .as_str()
-                .unwrap()
-                .starts_with("valid, not transpiled to SPIR-V: naga's GLSL front end cannot read it: a 64-bit literal"),
+            d["message"].as_str().unwrap().starts_with(
+                "valid, not transpiled to SPIR-V: naga's GLSL front end cannot read it: "
+            ),
             "{d:?}"
         );
         assert_eq!(
@@ -60,7 +85,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     // A project that needs every target written makes it an error.
     let (code, places, d) = diagnose(
         "s.frag",
-        &text,
+        text,
         &[
             &["--external", "require", "--deny-not-transpiled"][..],
             &spirv,
@@ -78,7 +103,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     let path = bin.path().to_str().unwrap();
     let (code, _, d) = diagnose_with_path(
         "s.frag",
-        &text,
+        text,
         &[&["--external", "require"][..], &spirv].concat(),
         Some(path),
     );
@@ -93,7 +118,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     let bin = tools_folder(Some("kill -SEGV $$"));
     let (code, places, d) = diagnose_with_path(
         "s.frag",
-        &text,
+        text,
         &[&["--external", "require"][..], &spirv].concat(),
         Some(bin.path().to_str().unwrap()),
     );
@@ -108,7 +133,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     let bin = tools_folder(None);
     let (code, _, d) = diagnose_with_path(
         "s.frag",
-        &text,
+        text,
         &[&["--external", "auto"][..], &spirv].concat(),
         Some(bin.path().to_str().unwrap()),
     );
@@ -123,7 +148,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     // `off`: neither is asked, and naga's rejection stands as an error, saying so.
     let (code, _, d) = diagnose(
         "s.frag",
-        &text,
+        text,
         &[&["--external", "off"][..], &spirv].concat(),
     );
     assert_eq!(code, Some(1), "{d:?}");
@@ -148,10 +173,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
 /// note gives their verdict): the summary says so, beside what they checked of what naga accepted.
 #[test]
 fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
-    let text = format!(
-        "{HEAD}void main() {{\n    double d = 1.0lf;\n    fragColor = vec4(float(d));\n}}\n"
-    );
-    let dir = folder(&[("s.frag", text.as_bytes())]);
+    let dir = folder(&[("s.frag", NAGA_CANNOT_CARRY.as_bytes())]);
     let out = xtask(&[
         "validate",
         "--shaders",
