@@ -923,6 +923,13 @@ fn an_include_folder_and_defines_are_what_the_shaders_are_checked_with() {
     let out = xtask(&["validate", "-D", "FOG=1"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("luz sets `FOG`"));
+    // A value GLSL cannot read names -D, not a place in the shader.
+    let out = xtask(&["validate", "--shaders", &shaders, "-D", "F=\"x\""]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("'--define <NAME[=VALUE]>': the value of `F` holds `\"`")
+    );
     let out = xtask(&["validate", "--shaders", &shaders, "-I", "no/such/folder"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("in the include folder no/such/folder"));

@@ -177,6 +177,16 @@ pub fn parse_define(s: &str) -> Result<(String, String), String> {
             "the value of `{name}` must be one line, without control characters"
         ));
     }
+    // GLSL's character set (GLSL 4.60 §3.1): no strings, no `@`, `$`, `'`, `` ` ``, nothing
+    // outside ASCII. Such a value would be refused inside the shader, at no place of its own.
+    if let Some(c) = value
+        .chars()
+        .find(|&c| !c.is_ascii() || matches!(c, '"' | '\'' | '@' | '$' | '`'))
+    {
+        return Err(format!(
+            "the value of `{name}` holds `{c}`, which GLSL cannot read outside a comment (it has no strings)"
+        ));
+    }
     // Written as `#define NAME VALUE` on a line of its own: a final `\` would join the
     // shader's next line to it, a `/*` comment the shader out.
     if value.trim_end().ends_with('\\') || value.contains("/*") {
@@ -234,6 +244,12 @@ mod tests {
                 .contains("not a macro name")
         );
         assert!(parse_define("").unwrap_err().contains("not a macro name"));
+        for value in ["F=\"x\"", "F='x'", "F=a@b", "F=é"] {
+            assert!(
+                parse_define(value).unwrap_err().contains("cannot read"),
+                "{value}"
+            );
+        }
         assert!(
             parse_define("A=1\n#define B")
                 .unwrap_err()
