@@ -9,32 +9,9 @@
 
 use crate::common;
 
-use std::sync::OnceLock;
-
 use luz_compare::compare_rgba8;
 use luz_reference::{ReferenceOptions, render};
-use luz_render::{Backend, ColorFormat, FRAGMENT_TIER, Gpu, render_scene_tier};
-
-/// One device per backend the machine has, opened once for the whole binary.
-fn gpus() -> &'static [(Backend, Gpu)] {
-    static GPUS: OnceLock<Vec<(Backend, Gpu)>> = OnceLock::new();
-    GPUS.get_or_init(|| {
-        let ci = std::env::var("CI").is_ok_and(|v| v == "true");
-        let mut gpus = Vec::new();
-        for backend in Backend::ALL {
-            match Gpu::on_backend(backend) {
-                Ok(gpu) => {
-                    eprintln!("{backend}: {}", gpu.adapter());
-                    gpus.push((backend, gpu));
-                }
-                Err(e) if ci => panic!("CI renders on every backend, and {backend} has none: {e}"),
-                Err(e) => eprintln!("skipped {backend} (this machine lacks it): {e}"),
-            }
-        }
-        assert!(!gpus.is_empty(), "no backend has an adapter");
-        gpus
-    })
-}
+use luz_render::{Backend, ColorFormat, FRAGMENT_TIER, render_scene_tier};
 
 /// The shipped scenes, by file name.
 fn shipped_scenes() -> Vec<(String, luz_scene::Scene)> {
@@ -60,7 +37,7 @@ fn shipped_scenes() -> Vec<(String, luz_scene::Scene)> {
 
 #[test]
 fn every_scene_on_every_backend_matches_the_reference_and_the_other_backends() {
-    let gpus = gpus();
+    let gpus = common::gpus();
     let mut failures = Vec::new();
     for (name, scene) in shipped_scenes() {
         let reference = render(&scene, &ReferenceOptions::default(), &|_| {});

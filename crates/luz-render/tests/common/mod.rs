@@ -1,10 +1,10 @@
-//! Helpers shared by the integration tests: the one device they all use, the repository's
-//! scenes, and where pictures of failures go.
+//! Helpers shared by the integration tests: the one device they all use, one device per
+//! backend, the repository's scenes, and where pictures of failures go.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use luz_render::Gpu;
+use luz_render::{Backend, Gpu};
 use luz_scene::Scene;
 pub use luz_test_support::root;
 
@@ -18,6 +18,29 @@ pub fn gpu() -> &'static Gpu {
             gpu
         }
         Err(e) => panic!("{e}"),
+    })
+}
+
+/// One device per backend the machine has, opened once for the whole binary. A backend the
+/// machine lacks is skipped with a message, except under CI (`CI=true`), where every backend
+/// must be there (`.ci/run` installs them).
+pub fn gpus() -> &'static [(Backend, Gpu)] {
+    static GPUS: OnceLock<Vec<(Backend, Gpu)>> = OnceLock::new();
+    GPUS.get_or_init(|| {
+        let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+        let mut gpus = Vec::new();
+        for backend in Backend::ALL {
+            match Gpu::on_backend(backend) {
+                Ok(gpu) => {
+                    eprintln!("{backend}: {}", gpu.adapter());
+                    gpus.push((backend, gpu));
+                }
+                Err(e) if ci => panic!("CI renders on every backend, and {backend} has none: {e}"),
+                Err(e) => eprintln!("skipped {backend} (this machine lacks it): {e}"),
+            }
+        }
+        assert!(!gpus.is_empty(), "no backend has an adapter");
+        gpus
     })
 }
 
