@@ -1,5 +1,8 @@
 //! Helpers shared by the integration tests: the one device they all use, one device per
-//! backend, the repository's scenes, and where pictures of failures go.
+//! backend, the repository's scenes, and where pictures of failures go; [`sampling`]: a
+//! fragment shader's textures and samplers bound and drawn.
+
+pub mod sampling;
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -21,14 +24,18 @@ pub fn gpu() -> &'static Gpu {
     })
 }
 
-/// One device per backend the machine has, opened once for the whole binary. A backend the
-/// machine lacks is skipped with a message, except under CI (`CI=true`), where every backend
-/// must be there (`.ci/run` installs them).
-pub fn gpus() -> &'static [(Backend, Gpu)] {
-    static GPUS: OnceLock<Vec<(Backend, Gpu)>> = OnceLock::new();
-    GPUS.get_or_init(|| {
+/// The devices of [`Backend::ALL`] on this machine, opened once for the whole binary, and why
+/// each of the others has none.
+struct Devices {
+    gpus: Vec<(Backend, Gpu)>,
+    missing: Vec<(Backend, String)>,
+}
+
+fn devices() -> &'static Devices {
+    static DEVICES: OnceLock<Devices> = OnceLock::new();
+    DEVICES.get_or_init(|| {
         let ci = std::env::var("CI").is_ok_and(|v| v == "true");
-        let mut gpus = Vec::new();
+        let (mut gpus, mut missing) = (Vec::new(), Vec::new());
         for backend in Backend::ALL {
             match Gpu::on_backend(backend) {
                 Ok(gpu) => {
@@ -36,12 +43,32 @@ pub fn gpus() -> &'static [(Backend, Gpu)] {
                     gpus.push((backend, gpu));
                 }
                 Err(e) if ci => panic!("CI renders on every backend, and {backend} has none: {e}"),
-                Err(e) => eprintln!("skipped {backend} (this machine lacks it): {e}"),
+                Err(e) => {
+                    eprintln!("skipped {backend} (this machine lacks it): {e}");
+                    missing.push((backend, e.to_string()));
+                }
             }
         }
         assert!(!gpus.is_empty(), "no backend has an adapter");
-        gpus
+        Devices { gpus, missing }
     })
+}
+
+/// One device per backend the machine has. A backend the machine lacks is skipped with a
+/// message, except under CI (`CI=true`), where every backend must be there (`.ci/run` installs
+/// them).
+pub fn gpus() -> &'static [(Backend, Gpu)] {
+    &devices().gpus
+}
+
+/// The device of every backend in [`Backend::ALL`], from [`gpus`], for the tests that must run
+/// on each: they fail, even outside CI, when one is missing.
+pub fn every_backend() -> impl Iterator<Item = (Backend, &'static Gpu)> {
+    let devices = devices();
+    if let Some((backend, why)) = devices.missing.first() {
+        panic!("this test runs on every backend, and {backend} has no device: {why}");
+    }
+    devices.gpus.iter().map(|(b, g)| (*b, g))
 }
 
 /// `scenes/<name>.toml`.
