@@ -1,10 +1,13 @@
-//! Helpers shared by the integration tests: the one device they all use, the repository's
-//! scenes, and where pictures of failures go.
+//! Helpers shared by the integration tests: the one device they all use, one device per
+//! backend, the repository's scenes, and where pictures of failures go; [`sampling`]: a
+//! fragment shader's textures and samplers bound and drawn.
+
+pub mod sampling;
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use luz_render::Gpu;
+use luz_render::{Backend, Gpu};
 use luz_scene::Scene;
 pub use luz_test_support::root;
 
@@ -19,6 +22,53 @@ pub fn gpu() -> &'static Gpu {
         }
         Err(e) => panic!("{e}"),
     })
+}
+
+/// The devices of [`Backend::ALL`] on this machine, opened once for the whole binary, and why
+/// each of the others has none.
+struct Devices {
+    gpus: Vec<(Backend, Gpu)>,
+    missing: Vec<(Backend, String)>,
+}
+
+fn devices() -> &'static Devices {
+    static DEVICES: OnceLock<Devices> = OnceLock::new();
+    DEVICES.get_or_init(|| {
+        let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+        let (mut gpus, mut missing) = (Vec::new(), Vec::new());
+        for backend in Backend::ALL {
+            match Gpu::on_backend(backend) {
+                Ok(gpu) => {
+                    eprintln!("{backend}: {}", gpu.adapter());
+                    gpus.push((backend, gpu));
+                }
+                Err(e) if ci => panic!("CI renders on every backend, and {backend} has none: {e}"),
+                Err(e) => {
+                    eprintln!("skipped {backend} (this machine lacks it): {e}");
+                    missing.push((backend, e.to_string()));
+                }
+            }
+        }
+        assert!(!gpus.is_empty(), "no backend has an adapter");
+        Devices { gpus, missing }
+    })
+}
+
+/// One device per backend the machine has. A backend the machine lacks is skipped with a
+/// message, except under CI (`CI=true`), where every backend must be there (`.ci/run` installs
+/// them).
+pub fn gpus() -> &'static [(Backend, Gpu)] {
+    &devices().gpus
+}
+
+/// The device of every backend in [`Backend::ALL`], from [`gpus`], for the tests that must run
+/// on each: they fail, even outside CI, when one is missing.
+pub fn every_backend() -> impl Iterator<Item = (Backend, &'static Gpu)> {
+    let devices = devices();
+    if let Some((backend, why)) = devices.missing.first() {
+        panic!("this test runs on every backend, and {backend} has no device: {why}");
+    }
+    devices.gpus.iter().map(|(b, g)| (*b, g))
 }
 
 /// `scenes/<name>.toml`.
