@@ -80,8 +80,7 @@ fn swaps_show(expected: &[[f64; 4]], swaps: &[(&str, Vec<[f64; 4]>)]) {
     }
 }
 
-/// Draws `fragment` on every backend with the resources its reflection lists, each one's
-/// contents from `supply` by variable name, and holds the pixels to `expected`.
+/// Draws WGSL `fragment` on every backend ([`module_holds_on_every_backend`]).
 fn holds_on_every_backend(
     fragment: &str,
     supply: impl Fn(&str, Declared) -> Kind,
@@ -89,7 +88,36 @@ fn holds_on_every_backend(
 ) {
     let module = sampling::wgsl(fragment);
     let reflection = Reflection::of(&module).unwrap_or_else(|e| panic!("{e}"));
-    let resources = sampling::resources(&reflection, |b, d| supply(&b.variable, d))
+    module_holds_on_every_backend(module, &reflection, supply, expected);
+}
+
+/// Vulkan GLSL fragment shader `glsl` as `validate` carries it (its combined image samplers
+/// split by luz-shader, through glslang's SPIR-V): the module and its reflection. Valid for
+/// every target, with no diagnostic.
+fn transpiled(glsl: &str) -> (naga::Module, Reflection) {
+    use luz_shader::{ExternalMode, ExternalTools, ShaderSet, check_one, plan};
+    let set = ShaderSet::from_files("sampling", [("textured.frag", glsl)]);
+    let tools = ExternalTools::find(ExternalMode::Require).unwrap_or_else(|e| panic!("{e}"));
+    let planned = plan(&set, 0, &[]);
+    let outcome = check_one(&set, &planned[0], &tools);
+    assert!(
+        outcome.diagnostics.is_empty() && outcome.through_fallback,
+        "{:?}",
+        outcome.diagnostics
+    );
+    let compiled = outcome.compiled.expect("compiled");
+    (compiled.module, compiled.reflection)
+}
+
+/// Draws `module` on every backend with the resources `reflection` lists, each one's contents
+/// from `supply` by variable name, and holds the pixels to `expected`.
+fn module_holds_on_every_backend(
+    module: naga::Module,
+    reflection: &Reflection,
+    supply: impl Fn(&str, Declared) -> Kind,
+    expected: &[[f64; 4]],
+) {
+    let resources = sampling::resources(reflection, |b, d| supply(&b.variable, d))
         .unwrap_or_else(|e| panic!("{e}"));
     let mut failures = Vec::new();
     for (backend, gpu) in common::every_backend() {
@@ -186,12 +214,43 @@ fn main(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
     let supply = |variable: &str, _: Declared| match variable {
         "diffuse_map" => texture(DIFFUSE),
         "specular_map" => texture(SPECULAR),
-        "diffuse_sampler" => Kind::Sampler(addresses.0),
-        "specular_sampler" => Kind::Sampler(addresses.1),
-        "weights" => Kind::Uniform(bytemuck::cast_slice(&weights).to_vec()),
+        "diffuse_sampler" | "diffuse_map_sampler" => Kind::Sampler(addresses.0),
+        "specular_sampler" | "specular_map_sampler" => Kind::Sampler(addresses.1),
+        "weights" | "w" => Kind::Uniform(bytemuck::cast_slice(&weights).to_vec()),
         other => panic!("no resource for {other}"),
     };
     holds_on_every_backend(FRAGMENT, supply, &expected);
+    // The same shader in Vulkan GLSL with combined image samplers, as luz-shader splits them:
+    // the textures keep bindings 1 and 2, their samplers take 3 and 4.
+    const GLSL: &str = "#version 450
+layout(location = 0) in vec2 uv;
+layout(location = 0) out vec4 color;
+layout(set = 0, binding = 1) uniform sampler2D diffuse_map;
+layout(set = 0, binding = 2) uniform sampler2D specular_map;
+layout(set = 1, binding = 0) uniform Weights { vec4 weights; } w;
+vec4 fetch(sampler2D map, vec2 at) { return texture(map, at); }
+void main() {
+    vec2 at = uv * 2.0 - 0.5;
+    color = fetch(diffuse_map, at) * w.weights.x + texture(specular_map, at) * w.weights.y;
+}
+";
+    let (module, reflection) = transpiled(GLSL);
+    let placed: Vec<(u32, &str, Option<&str>)> = reflection
+        .bindings
+        .iter()
+        .filter(|b| b.group == 0)
+        .map(|b| (b.binding, &*b.variable, b.combined.as_deref()))
+        .collect();
+    assert_eq!(
+        placed,
+        [
+            (1, "diffuse_map", Some("diffuse_map")),
+            (2, "specular_map", Some("specular_map")),
+            (3, "diffuse_map_sampler", Some("diffuse_map")),
+            (4, "specular_map_sampler", Some("specular_map")),
+        ]
+    );
+    module_holds_on_every_backend(module, &reflection, supply, &expected);
 }
 
 /// Two depth textures, each with its own comparison sampler (less and greater), at split
@@ -237,11 +296,23 @@ fn main(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
     let supply = |variable: &str, _: Declared| match variable {
         "near_map" => Kind::Depth(NEAR),
         "far_map" => Kind::Depth(FAR),
-        "near_sampler" => Kind::ComparisonSampler(compares.0),
-        "far_sampler" => Kind::ComparisonSampler(compares.1),
+        "near_sampler" | "near_map_sampler" => Kind::ComparisonSampler(compares.0),
+        "far_sampler" | "far_map_sampler" => Kind::ComparisonSampler(compares.1),
         other => panic!("no resource for {other}"),
     };
     holds_on_every_backend(FRAGMENT, supply, &expected);
+    // `sampler2DShadow` in Vulkan GLSL, as luz-shader splits it.
+    const GLSL: &str = "#version 450
+layout(location = 0) in vec2 uv;
+layout(location = 0) out vec4 color;
+layout(set = 0, binding = 1) uniform sampler2DShadow near_map;
+layout(set = 0, binding = 2) uniform sampler2DShadow far_map;
+void main() {
+    color = vec4(texture(near_map, vec3(uv, 0.5)), texture(far_map, vec3(uv, 0.5)), 0.0, 1.0);
+}
+";
+    let (module, reflection) = transpiled(GLSL);
+    module_holds_on_every_backend(module, &reflection, supply, &expected);
 }
 
 /// A texture array of four layers, one a quadrant of the target, each quadrant all four texels

@@ -33,19 +33,22 @@ pub(crate) fn map_for_reading(
     }
 }
 
-/// Runs `work` inside validation and out-of-memory error scopes; their first error becomes a
-/// [`RenderError::Gpu`] for `stage`.
+/// Runs `work` inside validation, out-of-memory and internal error scopes (wgpu's GL backend
+/// reports a pipeline it cannot link, a texture read through two samplers, as internal); their
+/// first error becomes a [`RenderError::Gpu`] for `stage`.
 pub(crate) fn scoped<T>(
     gpu: &Gpu,
     stage: &'static str,
     work: impl FnOnce() -> T,
 ) -> Result<T, RenderError> {
+    let internal = gpu.device.push_error_scope(wgpu::ErrorFilter::Internal);
     let oom = gpu.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
     let validation = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
     let value = work();
     let errors = [
         pollster::block_on(validation.pop()),
         pollster::block_on(oom.pop()),
+        pollster::block_on(internal.pop()),
     ];
     match errors.into_iter().flatten().next() {
         Some(e) => Err(RenderError::Gpu {
