@@ -164,3 +164,113 @@ fn what_naga_cannot_carry_at_all_is_valid_and_not_transpiled_with_the_fallback_s
     let (code, _) = validate(&["--deny-not-transpiled", "--targets", "spirv,wgsl"]);
     assert_eq!(code, Some(1));
 }
+
+/// `validate --external require --reflect --format json` on one shader `name` of `text`.
+fn one(name: &str, text: &str) -> (Option<i32>, Vec<Value>) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(name), text).unwrap();
+    let shaders = dir.path().to_str().unwrap();
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        shaders,
+        "--external",
+        "require",
+        "--reflect",
+        "--format",
+        "json",
+    ]);
+    (out.status.code(), json_lines(&out))
+}
+
+/// `(code, line, column)` of each diagnostic.
+fn places(lines: &[Value]) -> Vec<(String, u64, u64)> {
+    lines
+        .iter()
+        .filter(|v| v["kind"] == "diagnostic")
+        .map(|d| {
+            let n = |k: &str| d[k].as_u64().unwrap_or(0);
+            (
+                d["code"].as_str().unwrap().to_string(),
+                n("line"),
+                n("column"),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_combined_sampler_beside_a_separate_sampler_is_split() {
+    // glslang declares `OpTypeSampler` after the combined sampler's type: the split's halves
+    // must not name it before it is declared.
+    let (code, lines) = one(
+        "s.frag",
+        "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D x;\nlayout(set = 0, binding = 1) uniform texture2D y;\nlayout(set = 0, binding = 2) uniform sampler x_sampler;\nlayout(location = 0) out vec4 o;\nvoid main() { o = texture(x, vec2(0.5)) + texture(sampler2D(y, x_sampler), vec2(0.1)); }\n",
+    );
+    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
+    let p = permutation(&lines, "s.frag");
+    // The user's `x_sampler` keeps its name; the split's takes another.
+    let b = |binding, variable: &str, ty: &str, combined: &str| {
+        (
+            binding,
+            variable.to_string(),
+            ty.to_string(),
+            combined.to_string(),
+        )
+    };
+    assert_eq!(
+        bindings(p, 0),
+        [
+            b(0, "x", "texture_2d<f32>", "x"),
+            b(1, "y", "texture_2d<f32>", ""),
+            b(2, "x_sampler", "sampler", ""),
+            b(3, "x_sampler_1", "sampler", "x"),
+        ]
+    );
+}
+
+#[test]
+fn glslang_s_error_is_shown_where_naga_stopped_at_a_sampler() {
+    // naga's GLSL front end stops at the `sampler2D`; glslang finds the mistake on line 8.
+    let (code, lines) = one(
+        "s.frag",
+        "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D t;\nlayout(set = 0, binding = 1) uniform sampler2DArray arr;\nlayout(location = 0) in vec3 p;\nlayout(location = 0) out vec4 o;\nvoid main() {\n  o = texture(t, p.xy);\n  o += textureProj(arr, vec4(p, 1.0));\n}\n",
+    );
+    assert_eq!(code, Some(1));
+    let found = places(&lines);
+    assert!(
+        found
+            .iter()
+            .any(|(c, line, _)| c == "glslang" && *line == 8),
+        "{found:?}"
+    );
+}
+
+#[test]
+fn opengl_struct_samplers_are_hoisted_under_names_the_shader_does_not_use() {
+    // The shader already has a `material_diffuse`, and `m.x_y` and `m_x.y` would both be
+    // `m_x_y`: valid OpenGL GLSL, no error.
+    for text in [
+        "#version 330 core\nstruct Material { sampler2D diffuse; float k; };\nuniform Material material;\nuniform sampler2D material_diffuse;\nin vec2 uv;\nout vec4 o;\nvoid main() { o = texture(material.diffuse, uv) * material.k + texture(material_diffuse, uv * 2.0); }\n",
+        "#version 330 core\nstruct A { sampler2D x_y; float k; };\nstruct B { sampler2D y; float k; };\nuniform A m;\nuniform B m_x;\nin vec2 uv;\nout vec4 o;\nvoid main() { o = texture(m.x_y, uv) * m.k + texture(m_x.y, uv) * m_x.k; }\n",
+    ] {
+        let (code, lines) = one("s.frag", text);
+        assert_eq!(code, Some(0), "{lines:?}");
+        assert!(
+            !places(&lines)
+                .iter()
+                .any(|(c, _, _)| c == "opengl-path" || c == "opengl-glsl"),
+            "{lines:?}"
+        );
+    }
+    // A parameter named like the uniform: not hoisted (its `material.diffuse` is the
+    // parameter's), so not transpiled, at `#version`, and nothing blamed on line 8.
+    let (code, lines) = one(
+        "s.frag",
+        "#version 330 core\nstruct Material { sampler2D diffuse; float k; };\nstruct Light { vec3 diffuse; vec3 pos; };\nuniform Material material;\nuniform Light light;\nin vec2 uv;\nout vec4 o;\nvec3 lit(Light material) { return material.diffuse; }\nvoid main() { o = texture(material.diffuse, uv) * material.k + vec4(lit(light), 0.0); }\n",
+    );
+    assert_eq!(
+        (code, places(&lines)),
+        (Some(0), vec![("opengl-path".to_string(), 1, 1)])
+    );
+}

@@ -13,6 +13,7 @@ use crate::pipeline::{Compiled, compile_for_targets, compile_through};
 use crate::source::pragma::narrowed_targets;
 use crate::source::{self, ShaderSet, Stage};
 use crate::target::{Target, Targets};
+use crate::tool::glslang::parse_errors as parse_glslang_errors;
 use luz_model::LightConfig;
 
 /// The default matrix: every count 0..=3 of each light type.
@@ -217,10 +218,9 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
             }
             Err(failure) => failure,
         };
-    let opinion = failure
-        .expanded
-        .as_ref()
-        .and_then(|expanded| second_opinion(planned, expanded, tools, &mut failure.diagnostics));
+    let opinion = failure.expanded.as_ref().and_then(|expanded| {
+        second_opinion(set, planned, expanded, tools, &mut failure.diagnostics)
+    });
     let targets = narrowed(set, planned, failure.expanded.as_deref());
     if opinion.as_ref().is_some_and(SecondOpinion::accepts) {
         let p = &planned.permutation;
@@ -359,6 +359,7 @@ const NAGA_REJECTIONS: &[Code] = &[
 /// cannot be run, crashes or hangs adds a `tool` diagnostic instead. Whether the tools gave
 /// their opinion.
 fn second_opinion(
+    set: &ShaderSet,
     planned: &Planned,
     expanded: &source::Expanded,
     tools: &ExternalTools,
@@ -397,8 +398,30 @@ fn second_opinion(
             return None;
         }
     };
-    let accepts = opinion != SecondOpinion::GlslangRejects;
+    let accepts = matches!(opinion, SecondOpinion::GlslangAccepts { .. });
     let note = opinion.note(vulkan);
+    // glslang's own errors on lines naga did not complain of: where naga stops at what it
+    // cannot read (a `sampler2D`), glslang finds the mistake.
+    let glslang_found: Vec<Diagnostic> = match &opinion {
+        SecondOpinion::GlslangRejects { output } => {
+            let naga_lines: Vec<(String, u32)> = diagnostics
+                .iter()
+                .filter_map(|d| d.location.as_ref().map(|l| (l.file.clone(), l.line)))
+                .collect();
+            // Not the link step's "Missing entry point", a follow-on of the compile's error.
+            parse_glslang_errors(set, expanded, output)
+                .into_iter()
+                .filter(|g| g.cause != Some(Cause::MissingEntryPoint))
+                .filter(|g| {
+                    g.location
+                        .as_ref()
+                        .is_some_and(|l| !naga_lines.contains(&(l.file.clone(), l.line)))
+                })
+                .map(|g| g.into_diagnostic(Code::Glslang))
+                .collect()
+        }
+        SecondOpinion::GlslangAccepts { .. } => Vec::new(),
+    };
     // A desktop-GL 4.4–4.6 shader with loose uniforms: valid OpenGL GLSL, but its #version
     // makes it Vulkan GLSL here.
     let vulkan_by_version = !accepts
@@ -409,12 +432,18 @@ fn second_opinion(
         && diagnostics
             .iter()
             .any(|d| d.cause == Some(Cause::MissingBinding));
-    for d in diagnostics {
+    for d in diagnostics.iter_mut() {
         d.notes.push(note.clone());
         if vulkan_by_version {
             d.notes.push(VULKAN_BY_VERSION.to_string());
         }
     }
+    let p = &planned.permutation;
+    diagnostics.extend(
+        glslang_found
+            .into_iter()
+            .map(|d| d.in_permutation(&p.shader, &p.name, &p.defines)),
+    );
     Some(opinion)
 }
 

@@ -214,8 +214,8 @@ pub fn without_naga(
 /// The Khronos tools' opinion of a permutation naga rejected ([`ExternalTools::second_opinion`]).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum SecondOpinion {
-    /// `glslangValidator -V` rejects the expanded source too.
-    GlslangRejects,
+    /// `glslangValidator -V` rejects the expanded source too; its output.
+    GlslangRejects { output: String },
     /// `glslangValidator -V` accepts it; `spirv_val` is spirv-val's verdict on the SPIR-V
     /// glslang emitted (`Err` holds its message), or `None` when spirv-val is not available.
     GlslangAccepts {
@@ -240,7 +240,7 @@ impl SecondOpinion {
         const LIMITATION: &str =
             "this may be a limitation of naga rather than an error in the shader";
         match self {
-            SecondOpinion::GlslangRejects => "glslangValidator rejects it too".to_string(),
+            SecondOpinion::GlslangRejects { .. } => "glslangValidator rejects it too".to_string(),
             SecondOpinion::GlslangAccepts { spirv_val: None } => format!(
                 "naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V): {LIMITATION}"
             ),
@@ -273,7 +273,9 @@ fn khronos_opinion(
     let compiled = compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input)
         .map_err(|e| unrunnable(glslang, &e))?;
     if !compiled.ok {
-        return Ok(SecondOpinion::GlslangRejects);
+        return Ok(SecondOpinion::GlslangRejects {
+            output: compiled.output,
+        });
     }
     let Some(spirv_val) = spirv_val else {
         return Ok(SecondOpinion::GlslangAccepts { spirv_val: None });

@@ -11,7 +11,7 @@ use crate::back::spirv::{
     read_back_skipped, read_back_skipped_for_nesting, read_back_spirv, write_spirv,
 };
 use crate::back::wgsl::{read_back_wgsl, too_nested_for_wgsl, write_wgsl};
-use crate::back::{cannot_express, expressible, too_much_text};
+use crate::back::{cannot_express, expressible, too_much_text, with_overrides_at_defaults};
 use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
@@ -208,6 +208,13 @@ fn compile_unguarded(
     let expanded =
         expand(set, &permutation.shader, &permutation.defines).map_err(|d| Failure::one(*d))?;
     let with_source = |mut f: Failure| {
+        // A finding of naga's with no place of its own (a writer's failure) is the shader's:
+        // shown at its `main`.
+        for d in &mut f.diagnostics {
+            if d.location.is_none() {
+                d.location = Some(expanded.best_place(set));
+            }
+        }
         f.expanded = Some(Box::new(expanded.clone()));
         f
     };
@@ -380,7 +387,8 @@ impl Writing<'_> {
 
     /// The SPIR-V, read back unless the module is past the read-back's bounds.
     fn spirv(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Vec<u32>, Failure> {
-        let spirv = write_spirv(self.stage, self.module, self.info)?;
+        let (module, info) = with_overrides_at_defaults(self.module, self.info)?;
+        let spirv = write_spirv(self.stage, &module, &info)?;
         match spirv_for_read_back(&spirv) {
             Ok(_) if self.nesting.depth_sum > MAX_SPIRV_READ_BACK_NESTING => {
                 unsupported.push(read_back_skipped_for_nesting(&self.nesting))
@@ -397,7 +405,8 @@ impl Writing<'_> {
             unsupported.push(cannot_express(Target::Glsl, &why));
             return Ok(None);
         }
-        match write_glsl(self.stage, self.module, self.info) {
+        let (module, info) = with_overrides_at_defaults(self.module, self.info)?;
+        match write_glsl(self.stage, &module, &info) {
             Ok(glsl) => Ok(Some(glsl)),
             Err(f) => expressible(f, unsupported),
         }

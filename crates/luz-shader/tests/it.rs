@@ -5,6 +5,7 @@
 
 mod builtin;
 mod codes_documented;
+mod combined;
 mod diagnostics;
 mod fuzz;
 mod opengl;

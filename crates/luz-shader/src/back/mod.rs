@@ -13,7 +13,33 @@ use crate::limits::MAX_EMITTED_INDENTATION;
 use crate::nesting::Nesting;
 use crate::target::Target;
 
-/// Back end: the module as WGSL.
+/// `module` with its overrides (`layout(constant_id = N) const`, WGSL's `override`) replaced by
+/// their default values, for the writers that take no overrides (naga's SPIR-V and GLSL
+/// writers refuse them: "overrides should not be present at this stage"); `module` itself when
+/// it has none.
+pub fn with_overrides_at_defaults<'a>(
+    module: &'a naga::Module,
+    info: &'a naga::valid::ModuleInfo,
+) -> Result<
+    (
+        std::borrow::Cow<'a, naga::Module>,
+        std::borrow::Cow<'a, naga::valid::ModuleInfo>,
+    ),
+    Failure,
+> {
+    use std::borrow::Cow;
+    if module.overrides.is_empty() {
+        return Ok((Cow::Borrowed(module), Cow::Borrowed(info)));
+    }
+    naga::back::pipeline_constants::process_overrides(module, info, None, &Default::default())
+        .map_err(|e| {
+            Failure::one(Diagnostic::error(
+                Code::Validate,
+                format!("naga cannot give the shader's specialization constants their default values: {e}"),
+            ))
+        })
+}
+
 /// A writer's failure that only says its target cannot express the shader: kept in
 /// `unsupported` (reported as `target-unsupported`, the other targets still checked), and no
 /// output for that target. Any other failure is the permutation's.

@@ -121,7 +121,19 @@ impl Splitter {
     /// Rewrites the module's types and global variables: each type that holds a combined
     /// sampler is followed by its halves, each such variable by its sampler half.
     fn types_and_globals(&mut self, module: &mut Module) -> Result<(), String> {
-        let old = std::mem::take(&mut module.types_global_values);
+        let mut old = std::mem::take(&mut module.types_global_values);
+        // The halves name the sampler type: one glslang declares after a combined sampler (a
+        // separate `sampler` beside a `sampler2D`) moves before it (it has no operands).
+        let sampler_at = old.iter().position(|i| i.result_id == self.sampler_type);
+        let first_sampled = old
+            .iter()
+            .position(|i| i.class.opcode == Op::TypeSampledImage);
+        if let (Some(a), Some(b)) = (sampler_at, first_sampled)
+            && a > b
+        {
+            let sampler = old.remove(a);
+            old.insert(b, sampler);
+        }
         let mut out = Vec::with_capacity(old.len() + 8);
         for inst in old {
             let id = inst.result_id.unwrap_or(0);
@@ -245,9 +257,8 @@ impl Splitter {
             let sampler_binding = *next;
             let name = names.get(&variable).cloned().unwrap_or_default();
             if !name.is_empty() {
-                module
-                    .debug_names
-                    .push(name_instruction(sampler, &sampler_name(&name)));
+                let free = free_name(&names, &sampler_name(&name));
+                module.debug_names.push(name_instruction(sampler, &free));
             }
             let copies: Vec<Instruction> = module
                 .annotations
@@ -428,6 +439,18 @@ fn ids_of(inst: &Instruction) -> Vec<Word> {
             _ => None,
         })
         .collect()
+}
+
+/// `name`, or `name_1`, `name_2` … the first no id of `names` has (naga's namer would rename a
+/// second `x_sampler`, and the reflection name another variable than the WGSL).
+fn free_name(names: &HashMap<Word, String>, name: &str) -> String {
+    let mut candidate = name.to_string();
+    let mut n = 0;
+    while names.values().any(|v| *v == candidate) {
+        n += 1;
+        candidate = format!("{name}_{n}");
+    }
+    candidate
 }
 
 /// Each id's `OpName`.

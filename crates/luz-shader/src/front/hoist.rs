@@ -8,6 +8,9 @@
 //! the code becomes `name_member`; the struct keeps its other members (and goes, with its
 //! uniform, when it has none). Lines stay where they were, so glslang's errors keep their line.
 
+use std::collections::HashSet;
+use std::ops::Range;
+
 use crate::source::scan;
 
 /// Whether a GLSL type is opaque (a sampler or an image), which a uniform block cannot hold.
@@ -34,7 +37,13 @@ pub fn hoist_opaque_members(text: &str) -> Option<String> {
     let code = scan::code_text(text);
     let tokens: Vec<(usize, &str)> = scan::token_iter(&code).collect();
     let structs = structs_with_opaque_members(&tokens)?;
-    let mut edits: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+    // Every name the text uses, so that a hoisted uniform's takes none of them.
+    let mut taken: HashSet<String> = tokens
+        .iter()
+        .flat_map(|(_, t)| t.split('.'))
+        .map(str::to_string)
+        .collect();
+    let mut edits: Vec<(Range<usize>, String)> = Vec::new();
     for s in &structs {
         if s.rest {
             for (_, _, _, range) in &s.opaque {
@@ -43,50 +52,64 @@ pub fn hoist_opaque_members(text: &str) -> Option<String> {
         } else {
             edits.push((s.range.clone(), String::new()));
         }
-        let mut variables = Vec::new();
+        let mut variables: Vec<(&str, Vec<String>)> = Vec::new();
         for (i, &(at, token)) in tokens.iter().enumerate() {
             if token != s.name || s.range.contains(&at) {
                 continue;
             }
             // `uniform S name ;`, and nothing else.
-            match (
+            let (Some((start, "uniform")), Some((_, variable)), Some((end, ";"))) = (
                 tokens.get(i.wrapping_sub(1)),
                 tokens.get(i + 1),
                 tokens.get(i + 2),
-            ) {
-                (Some((start, "uniform")), Some((_, variable)), Some((end, ";"))) => {
-                    let hoisted: String = s
-                        .opaque
-                        .iter()
-                        .map(|(ty, member, array, _)| {
-                            format!(" uniform {ty} {variable}_{member}{array};")
-                        })
-                        .collect();
-                    let kept = if s.rest {
-                        format!("uniform {} {variable};", s.name)
-                    } else {
-                        String::new()
-                    };
-                    edits.push((*start..end + 1, format!("{kept}{hoisted}")));
-                    variables.push(*variable);
-                }
-                _ => return None,
+            ) else {
+                return None;
+            };
+            // A `name` that is also a parameter's or a local's would be rewritten where it is
+            // not the uniform.
+            if tokens.iter().filter(|t| t.1 == *variable).count() > 1 {
+                return None;
             }
+            let mut declared = if s.rest {
+                format!("uniform {} {variable};", s.name)
+            } else {
+                String::new()
+            };
+            let mut names = Vec::new();
+            for (ty, member, array, _) in &s.opaque {
+                let name = fresh(&mut taken, &format!("{variable}_{member}"));
+                declared.push_str(&format!(" uniform {ty} {name}{array};"));
+                names.push(name);
+            }
+            edits.push((*start..end + 1, declared));
+            variables.push((variable, names));
         }
         for &(at, token) in &tokens {
-            for variable in &variables {
-                for (_, member, _, _) in &s.opaque {
+            for (variable, names) in &variables {
+                for ((_, member, _, _), name) in s.opaque.iter().zip(names) {
                     let dotted = format!("{variable}.{member}");
                     if let Some(after) = token.strip_prefix(&dotted)
                         && (after.is_empty() || after.starts_with('.'))
                     {
-                        edits.push((at..at + dotted.len(), format!("{variable}_{member}")));
+                        edits.push((at..at + dotted.len(), name.clone()));
                     }
                 }
             }
         }
     }
     Some(apply(text, edits))
+}
+
+/// `name`, or `name_1`, `name_2` … the first the text does not use; taken from then on.
+fn fresh(taken: &mut HashSet<String>, name: &str) -> String {
+    let mut candidate = name.to_string();
+    let mut n = 0;
+    while taken.contains(&candidate) {
+        n += 1;
+        candidate = format!("{name}_{n}");
+    }
+    taken.insert(candidate.clone());
+    candidate
 }
 
 /// The structs of `tokens` with opaque members; `None` when there is none.
@@ -175,11 +198,24 @@ mod tests {
     }
 
     #[test]
+    fn a_hoisted_uniform_takes_a_name_the_shader_does_not_use() {
+        let text = "struct M { sampler2D x_y; sampler2D x; vec3 y; };\nuniform M m;\nuniform sampler2D m_x;\nvoid main() { f(m.x_y, m.x, m_x); }\n";
+        let out = hoist_opaque_members(text).unwrap();
+        assert!(
+            out.contains("uniform sampler2D m_x_y; uniform sampler2D m_x_1;")
+                && out.contains("f(m_x_y, m_x_1, m_x)"),
+            "{out}"
+        );
+    }
+
+    #[test]
     fn a_struct_of_samplers_used_otherwise_than_as_one_uniform_is_left_alone() {
         for text in [
             "#version 330 core\nuniform vec3 tint;\nvoid main() {}\n",
             "struct M { sampler2D d; };\nuniform M m;\nvec4 f(M x) { return texture(x.d, uv); }\n",
             "struct M { sampler2D d; };\nuniform M m[2];\n",
+            // `m` is also a parameter: `m.d` there is not the uniform's.
+            "struct M { sampler2D d; };\nuniform M m;\nstruct L { vec3 d; };\nvec3 f(L m) { return m.d; }\n",
         ] {
             assert_eq!(hoist_opaque_members(text), None, "{text}");
         }

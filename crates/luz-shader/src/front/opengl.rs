@@ -195,9 +195,15 @@ fn relaxed_vulkan_verdict(
     // glslang's OpenGL check compiles without linking: a shader without `main` passes it,
     // and the relaxed Vulkan compile's link step is the first to say so. An error in the
     // shader (glslangValidator -l rejects it), at its `#version` line.
+    // Only when it is glslang's one complaint: a compile error also fails the link step.
     if let Some(missing) = errors
         .iter()
         .find(|e| e.cause == Some(Cause::MissingEntryPoint))
+        .filter(|_| {
+            errors
+                .iter()
+                .all(|e| e.cause == Some(Cause::MissingEntryPoint))
+        })
     {
         return Err(Failure::many(vec![
             Diagnostic::error(
