@@ -274,3 +274,37 @@ fn opengl_struct_samplers_are_hoisted_under_names_the_shader_does_not_use() {
         (Some(0), vec![("opengl-path".to_string(), 1, 1)])
     );
 }
+
+#[test]
+fn specialization_constants_are_written_for_every_target() {
+    // naga's SPIR-V writer refused the overrides glslang's `constant_id` becomes ("overrides
+    // should not be present at this stage"), in a diagnostic with no file.
+    let (code, lines) = one(
+        "s.frag",
+        "#version 450\nlayout(constant_id = 0) const int MODEL = 0;\nlayout(constant_id = 1) const float DESATURATION = 0.0;\nlayout(location = 0) in vec3 inColor;\nlayout(location = 0) out vec4 outColor;\nvoid main() {\n    vec3 c = inColor;\n    if (MODEL == 1) { c = mix(c, vec3(dot(c, vec3(0.3))), DESATURATION); }\n    outColor = vec4(c, 1.0);\n}\n",
+    );
+    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
+    assert_eq!(permutation(&lines, "s.frag")["verdict"], "valid");
+}
+
+#[test]
+fn what_naga_writes_wrong_on_the_fallback_is_not_transpiled_to_that_target_only() {
+    // naga's SPIR-V for a runtime array of textures lacks the `RuntimeDescriptorArray`
+    // capability, which spirv-val requires; glslang's own SPIR-V passed spirv-val.
+    let (code, lines) = one(
+        "s.frag",
+        "#version 450\n#extension GL_EXT_nonuniform_qualifier : require\nlayout(set = 0, binding = 0) uniform sampler2D ts[];\nlayout(location = 0) flat in int i;\nlayout(location = 1) in vec2 uv;\nlayout(location = 0) out vec4 o;\nvoid main() { o = texture(ts[nonuniformEXT(i)], uv); }\n",
+    );
+    assert_eq!(code, Some(0), "{lines:?}");
+    let p = permutation(&lines, "s.frag");
+    assert_eq!(p["targets"]["spirv"], "not-transpiled", "{p}");
+    assert_eq!(p["targets"]["wgsl"], "valid", "{p}");
+    let d = lines
+        .iter()
+        .find(|v| v["kind"] == "diagnostic" && v["message"].as_str().unwrap().contains("spirv-val"))
+        .unwrap_or_else(|| panic!("{lines:?}"));
+    assert_eq!(
+        (d["code"].as_str(), d["line"].as_u64()),
+        (Some("not-transpiled"), Some(7))
+    );
+}

@@ -128,10 +128,12 @@ impl Outcome {
             Verdict::Invalid
         } else if !self.accepted
             || self.diagnostics.iter().any(|d| {
-                matches!(
+                let for_target = d.target.is_none_or(|t| t == target);
+                (matches!(
                     d.code,
                     Code::NotTranspiled | Code::OpenglPath | Code::F16Path
-                ) || (d.code == Code::TargetUnsupported && d.target == Some(target))
+                ) && for_target)
+                    || (d.code == Code::TargetUnsupported && d.target == Some(target))
             })
         {
             Verdict::NotTranspiled
@@ -269,7 +271,17 @@ fn compiled_outcome(
     for d in &mut diagnostics {
         *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
     }
-    diagnostics.extend(tools.check(set, &compiled, planned.targets.vulkan()));
+    let mut checked = tools.check(set, &compiled, planned.targets.vulkan());
+    for d in &mut checked {
+        // A Khronos tool's rejection of what naga wrote is the shader's: shown at `main`.
+        if d.location.is_none() {
+            d.location = Some(compiled.expanded.best_place(set));
+        }
+        if through_fallback {
+            writer_not_transpiled(d);
+        }
+    }
+    diagnostics.extend(checked);
     Outcome {
         stage: planned.stage,
         permutation: planned.permutation.clone(),
@@ -472,6 +484,27 @@ fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
     d.message = valid_not_transpiled(targets, &format!("{part}: {}", d.message));
     d.code = Code::NotTranspiled;
     d.severity = Severity::Warning;
+}
+
+/// On the fallback, the Khronos tools accepted the shader and glslang's SPIR-V: their rejection
+/// of what naga then wrote for a target (spirv-val of its SPIR-V, glslang of its GLSL ES) is
+/// naga's writer's, so the shader is valid and not transpiled to that target.
+fn writer_not_transpiled(d: &mut Diagnostic) {
+    let target = match d.code {
+        Code::SpirvVal => Target::Spirv,
+        Code::GlslangGlslOut => Target::Glsl,
+        _ => return,
+    };
+    d.message = valid_not_transpiled(
+        Targets::NONE.with(target),
+        &format!(
+            "naga's writer wrote what a Khronos tool rejects: {}",
+            d.message
+        ),
+    );
+    d.code = Code::NotTranspiled;
+    d.severity = Severity::Warning;
+    d.target = Some(target);
 }
 
 /// The help note for a `#version 440`–`460` shader that declares loose uniforms.
