@@ -71,8 +71,9 @@ fn combined_image_samplers_are_split_and_their_bindings_reflected() {
             combined.to_string(),
         )
     };
-    // The textures keep their bindings; the samplers follow the set's last binding, in the
-    // order of the textures'.
+    // The textures keep their bindings; a sampler is at its texture's binding plus one past
+    // the highest binding of the set in the project's files (3 in set 0, 2 in set 1): the same
+    // in every stage.
     assert_eq!(
         bindings(frag, 1),
         [
@@ -105,12 +106,12 @@ fn combined_image_samplers_are_split_and_their_bindings_reflected() {
             ),
             b(3, "irradianceMap", "texture_cube<f32>", "irradianceMap"),
             b(
-                4,
+                6,
                 "shadowCascades_sampler",
                 "sampler_comparison",
                 "shadowCascades"
             ),
-            b(5, "irradianceMap_sampler", "sampler", "irradianceMap"),
+            b(7, "irradianceMap_sampler", "sampler", "irradianceMap"),
         ]
     );
     assert_eq!(
@@ -307,4 +308,42 @@ fn what_naga_writes_wrong_on_the_fallback_is_not_transpiled_to_that_target_only(
         (d["code"].as_str(), d["line"].as_u64()),
         (Some("not-transpiled"), Some(7))
     );
+}
+
+#[test]
+fn a_sampler_split_in_two_stages_of_a_pipeline_has_one_binding_in_both() {
+    // The vertex shader samples the height map and has no other binding; the fragment shader
+    // has a uniform block at binding 1. Module by module, the vertex shader's sampler would
+    // take binding 1, the fragment shader's uniform block's.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("terrain.vert"),
+        "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D heightmap;\nlayout(location = 0) in vec2 p;\nlayout(location = 0) out vec2 uv;\nvoid main() { uv = p; gl_Position = vec4(p, textureLod(heightmap, p, 0.0).r, 1.0); }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("terrain.frag"),
+        "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D heightmap;\nlayout(set = 0, binding = 1) uniform Params { vec4 tint; } params;\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 o;\nvoid main() { o = texture(heightmap, uv) * params.tint; }\n",
+    )
+    .unwrap();
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        dir.path().to_str().unwrap(),
+        "--external",
+        "require",
+        "--reflect",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let lines = json_lines(&out);
+    let sampler = |shader: &str| {
+        bindings(permutation(&lines, shader), 0)
+            .into_iter()
+            .find(|b| b.1 == "heightmap_sampler")
+            .map(|b| b.0)
+    };
+    assert_eq!(sampler("terrain.vert"), Some(2));
+    assert_eq!(sampler("terrain.frag"), Some(2));
 }

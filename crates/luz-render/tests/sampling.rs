@@ -221,7 +221,8 @@ fn main(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
     };
     holds_on_every_backend(FRAGMENT, supply, &expected);
     // The same shader in Vulkan GLSL with combined image samplers, as luz-shader splits them:
-    // the textures keep bindings 1 and 2, their samplers take 3 and 4.
+    // the textures keep bindings 1 and 2, their samplers 1 + 3 and 2 + 3 (one past the set's
+    // highest binding).
     const GLSL: &str = "#version 450
 layout(location = 0) in vec2 uv;
 layout(location = 0) out vec4 color;
@@ -246,8 +247,8 @@ void main() {
         [
             (1, "diffuse_map", Some("diffuse_map")),
             (2, "specular_map", Some("specular_map")),
-            (3, "diffuse_map_sampler", Some("diffuse_map")),
-            (4, "specular_map_sampler", Some("specular_map")),
+            (4, "diffuse_map_sampler", Some("diffuse_map")),
+            (5, "specular_map_sampler", Some("specular_map")),
         ]
     );
     module_holds_on_every_backend(module, &reflection, supply, &expected);

@@ -412,25 +412,9 @@ fn second_opinion(
     };
     let accepts = matches!(opinion, SecondOpinion::GlslangAccepts { .. });
     let note = opinion.note(vulkan);
-    // glslang's own errors on lines naga did not complain of: where naga stops at what it
-    // cannot read (a `sampler2D`), glslang finds the mistake.
-    let glslang_found: Vec<Diagnostic> = match &opinion {
+    let glslang_found = match &opinion {
         SecondOpinion::GlslangRejects { output } => {
-            let naga_lines: Vec<(String, u32)> = diagnostics
-                .iter()
-                .filter_map(|d| d.location.as_ref().map(|l| (l.file.clone(), l.line)))
-                .collect();
-            // Not the link step's "Missing entry point", a follow-on of the compile's error.
-            parse_glslang_errors(set, expanded, output)
-                .into_iter()
-                .filter(|g| g.cause != Some(Cause::MissingEntryPoint))
-                .filter(|g| {
-                    g.location
-                        .as_ref()
-                        .is_some_and(|l| !naga_lines.contains(&(l.file.clone(), l.line)))
-                })
-                .map(|g| g.into_diagnostic(Code::Glslang))
-                .collect()
+            glslang_errors_elsewhere(set, expanded, output, diagnostics)
         }
         SecondOpinion::GlslangAccepts { .. } => Vec::new(),
     };
@@ -457,6 +441,31 @@ fn second_opinion(
             .map(|d| d.in_permutation(&p.shader, &p.name, &p.defines)),
     );
     Some(opinion)
+}
+
+/// glslang's own errors (its `output`) on lines none of naga's `diagnostics` is on: where naga
+/// stops at what it cannot read (a `sampler2D`), glslang finds the mistake. Not the link
+/// step's "Missing entry point", a follow-on of a compile error.
+fn glslang_errors_elsewhere(
+    set: &ShaderSet,
+    expanded: &source::Expanded,
+    output: &str,
+    diagnostics: &[Diagnostic],
+) -> Vec<Diagnostic> {
+    let naga_lines: Vec<(String, u32)> = diagnostics
+        .iter()
+        .filter_map(|d| d.location.as_ref().map(|l| (l.file.clone(), l.line)))
+        .collect();
+    parse_glslang_errors(set, expanded, output)
+        .into_iter()
+        .filter(|g| g.cause != Some(Cause::MissingEntryPoint))
+        .filter(|g| {
+            g.location
+                .as_ref()
+                .is_some_and(|l| !naga_lines.contains(&(l.file.clone(), l.line)))
+        })
+        .map(|g| g.into_diagnostic(Code::Glslang))
+        .collect()
 }
 
 /// `valid, not transpiled to SPIR-V, WGSL: {why}`, the message of a valid shader no target

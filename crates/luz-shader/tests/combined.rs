@@ -46,7 +46,8 @@ fn the_split_is_valid_spirv_that_naga_reads_for_every_environment() {
     for file in fixtures {
         for env in ["vulkan1.0", "vulkan1.2", "vulkan1.3"] {
             let glslang = glslang(file, env);
-            let (words, splits) = split(&glslang).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let (words, splits) =
+                split(&glslang, &Default::default()).unwrap_or_else(|e| panic!("{file}: {e}"));
             assert!(!splits.is_empty(), "{file}");
             spirv_val(&words, env).unwrap_or_else(|e| panic!("{file} for {env}: {e}"));
             let module =
@@ -68,7 +69,7 @@ fn each_sampler_takes_a_binding_past_its_set_s_highest_in_the_textures_order() {
         "tests/fixtures/shaders/sampler2d-maps/lit.frag",
         "vulkan1.1",
     );
-    let (_, splits) = split(&words).unwrap();
+    let (_, splits) = split(&words, &Default::default()).unwrap();
     let s = |name: &str, texture_binding, sampler_binding| SplitSampler {
         name: name.to_string(),
         group: 1,
@@ -81,5 +82,8 @@ fn each_sampler_takes_a_binding_past_its_set_s_highest_in_the_textures_order() {
         "tests/fixtures/projects/textured/shaders/mesh.vert",
         "vulkan1.1",
     );
-    assert_eq!(split(&plain).unwrap(), (plain, Vec::new()));
+    assert_eq!(
+        split(&plain, &Default::default()).unwrap(),
+        (plain, Vec::new())
+    );
 }

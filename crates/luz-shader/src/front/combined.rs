@@ -4,8 +4,9 @@
 //!
 //! A combined variable at `(set, binding)` becomes a texture variable at the same place (it
 //! keeps the variable's id, name and decorations) and a sampler variable named
-//! `{name}_sampler` at a binding of the same set past every binding the module uses, in the
-//! order of the combined variables' bindings. An array of combined samplers becomes an array
+//! `{name}_sampler` at `binding + B` in the same set, where `B` is one past the highest binding
+//! of the set in every file of the run and in this module: past every binding, and the same in
+//! every stage of a pipeline. An array of combined samplers becomes an array
 //! of textures and an array of samplers. A pointer to a combined sampler becomes a pair of
 //! pointers wherever it goes (access chains, function parameters, call arguments), and each
 //! load of one becomes a load of each half and an `OpSampledImage` of the two, so that every
@@ -38,7 +39,12 @@ pub fn sampler_name(name: &str) -> String {
 /// `words` with every combined image sampler split, and what was split; `words` unchanged
 /// when it has none. `Err`: what the split cannot carry (a combined sampler inside a struct,
 /// a use of one it does not know), or a module rspirv cannot load.
-pub fn split(words: &[u32]) -> Result<(Vec<u32>, Vec<SplitSampler>), String> {
+/// `ceilings`: the highest binding of each set in the run's files
+/// ([`crate::source::ShaderSet::binding_ceilings`]).
+pub fn split(
+    words: &[u32],
+    ceilings: &BTreeMap<u32, u32>,
+) -> Result<(Vec<u32>, Vec<SplitSampler>), String> {
     let mut module =
         rspirv::dr::load_words(words).map_err(|e| format!("rspirv cannot load it: {e}"))?;
     let mut splitter = Splitter::new(&module);
@@ -46,7 +52,7 @@ pub fn split(words: &[u32]) -> Result<(Vec<u32>, Vec<SplitSampler>), String> {
         return Ok((words.to_vec(), Vec::new()));
     }
     splitter.types_and_globals(&mut module)?;
-    let splits = splitter.bind(&mut module)?;
+    let splits = splitter.bind(&mut module, ceilings)?;
     let before = splitter.sampler_of.clone();
     for function in &mut module.functions {
         splitter.function(function)?;
@@ -122,18 +128,7 @@ impl Splitter {
     /// sampler is followed by its halves, each such variable by its sampler half.
     fn types_and_globals(&mut self, module: &mut Module) -> Result<(), String> {
         let mut old = std::mem::take(&mut module.types_global_values);
-        // The halves name the sampler type: one glslang declares after a combined sampler (a
-        // separate `sampler` beside a `sampler2D`) moves before it (it has no operands).
-        let sampler_at = old.iter().position(|i| i.result_id == self.sampler_type);
-        let first_sampled = old
-            .iter()
-            .position(|i| i.class.opcode == Op::TypeSampledImage);
-        if let (Some(a), Some(b)) = (sampler_at, first_sampled)
-            && a > b
-        {
-            let sampler = old.remove(a);
-            old.insert(b, sampler);
-        }
+        self.sampler_type_first(&mut old);
         let mut out = Vec::with_capacity(old.len() + 8);
         for inst in old {
             let id = inst.result_id.unwrap_or(0);
@@ -210,29 +205,31 @@ impl Splitter {
         Ok(())
     }
 
+    /// The module's `OpTypeSampler` moved before its first combined sampler's type when glslang
+    /// declared it after (a separate `sampler` beside a `sampler2D`): the halves name it. It
+    /// has no operands, so it may come anywhere before.
+    fn sampler_type_first(&self, types: &mut Vec<Instruction>) {
+        let sampler_at = types.iter().position(|i| i.result_id == self.sampler_type);
+        let first_sampled = types
+            .iter()
+            .position(|i| i.class.opcode == Op::TypeSampledImage);
+        if let (Some(a), Some(b)) = (sampler_at, first_sampled)
+            && a > b
+        {
+            let sampler = types.remove(a);
+            types.insert(b, sampler);
+        }
+    }
+
     /// The sampler halves' names, decorations and bindings, and the entry points' interfaces:
     /// what was split.
-    fn bind(&mut self, module: &mut Module) -> Result<Vec<SplitSampler>, String> {
-        let decoration = |inst: &Instruction| match (&inst.operands[..], inst.class.opcode) {
-            ([Operand::IdRef(target), Operand::Decoration(d), rest @ ..], Op::Decorate) => {
-                Some((*target, *d, rest.first().cloned()))
-            }
-            _ => None,
-        };
-        // Every binding each set uses, and each combined variable's place.
+    fn bind(
+        &mut self,
+        module: &mut Module,
+        ceilings: &BTreeMap<u32, u32>,
+    ) -> Result<Vec<SplitSampler>, String> {
+        let places = places_of(module);
         let mut highest: BTreeMap<u32, u32> = BTreeMap::new();
-        let mut places: HashMap<Word, (Option<u32>, Option<u32>)> = HashMap::new();
-        for inst in &module.annotations {
-            let Some((target, d, Some(Operand::LiteralBit32(value)))) = decoration(inst) else {
-                continue;
-            };
-            let place = places.entry(target).or_default();
-            match d {
-                Decoration::DescriptorSet => place.0 = Some(value),
-                Decoration::Binding => place.1 = Some(value),
-                _ => {}
-            }
-        }
         for (set, binding) in places.values() {
             if let Some(b) = binding {
                 let h = highest.entry(set.unwrap_or(0)).or_insert(0);
@@ -252,9 +249,10 @@ impl Splitter {
         let mut splits = Vec::new();
         for (set, binding, variable) in combined {
             let sampler = self.sampler_of[&variable];
-            let next = highest.entry(set).or_insert(0);
-            *next += 1;
-            let sampler_binding = *next;
+            let ceiling = highest.get(&set).max(ceilings.get(&set)).copied();
+            let sampler_binding = binding
+                .checked_add(ceiling.map_or(0, |c| c.saturating_add(1)))
+                .ok_or("a binding number past u32's range")?;
             let name = names.get(&variable).cloned().unwrap_or_default();
             if !name.is_empty() {
                 let free = free_name(&names, &sampler_name(&name));
@@ -428,6 +426,33 @@ impl Splitter {
         }
         Ok(())
     }
+}
+
+/// The target, decoration and value of an `OpDecorate`.
+fn decoration(inst: &Instruction) -> Option<(Word, Decoration, Option<Operand>)> {
+    match (&inst.operands[..], inst.class.opcode) {
+        ([Operand::IdRef(target), Operand::Decoration(d), rest @ ..], Op::Decorate) => {
+            Some((*target, *d, rest.first().cloned()))
+        }
+        _ => None,
+    }
+}
+
+/// Each decorated id's `DescriptorSet` and `Binding`.
+fn places_of(module: &Module) -> HashMap<Word, (Option<u32>, Option<u32>)> {
+    let mut places: HashMap<Word, (Option<u32>, Option<u32>)> = HashMap::new();
+    for inst in &module.annotations {
+        let Some((target, d, Some(Operand::LiteralBit32(value)))) = decoration(inst) else {
+            continue;
+        };
+        let place = places.entry(target).or_default();
+        match d {
+            Decoration::DescriptorSet => place.0 = Some(value),
+            Decoration::Binding => place.1 = Some(value),
+            _ => {}
+        }
+    }
+    places
 }
 
 /// The ids an instruction's operands name.

@@ -46,7 +46,7 @@ pub fn fallback_front_end(
             &compiled.output,
         )));
     }
-    read_glslang_spirv(&compiled.spirv, &limitation)
+    read_glslang_spirv(set, &compiled.spirv, &limitation)
 }
 
 /// Where a finding on a module the fallback read is shown: the shader's `main`.

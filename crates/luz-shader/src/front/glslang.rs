@@ -13,6 +13,7 @@ use crate::front::Read;
 use crate::front::combined;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
 use crate::limits::MAX_SPIRV_READ_BACK_COST;
+use crate::source::ShaderSet;
 use crate::valid::validator;
 
 /// `d` shown at the line that chose the path (the `#version` of OpenGL GLSL, the f16
@@ -34,9 +35,13 @@ pub type Limitation<'a> = &'a dyn Fn(String) -> Diagnostic;
 /// lack is reported by the common validation stage, as for any shader). A module too large to
 /// read, one the split or naga cannot read and one naga reads but rejects are the path's
 /// limitations.
-pub fn read_glslang_spirv(bytes: &[u8], limitation: Limitation) -> Result<Read, Failure> {
+pub fn read_glslang_spirv(
+    set: &ShaderSet,
+    bytes: &[u8],
+    limitation: Limitation,
+) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
-    let (words, split) = combined::split(&words).map_err(|why| {
+    let (words, split) = combined::split(&words, set.binding_ceilings()).map_err(|why| {
         Failure::many(vec![limitation(format!(
             "luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}"
         ))])

@@ -92,7 +92,7 @@ pub fn half_front_end(
             &compiled.output,
         )));
     }
-    read_glslang_spirv(&compiled.spirv, &limitation)
+    read_glslang_spirv(set, &compiled.spirv, &limitation)
 }
 
 #[cfg(test)]

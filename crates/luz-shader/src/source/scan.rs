@@ -255,6 +255,39 @@ pub fn token_iter(code: &str) -> impl Iterator<Item = (usize, &str)> + '_ {
     })
 }
 
+/// The `(set, binding)` of each `layout(…)` qualifier of `code` (comments blanked) that gives a
+/// literal `binding = N`, with `set = M` or set 0. A number written as a macro is not read.
+pub fn layout_bindings(code: &str) -> Vec<(u32, u32)> {
+    let number = |t: &str| match t.strip_prefix("0x").or_else(|| t.strip_prefix("0X")) {
+        Some(hex) => u32::from_str_radix(hex.trim_end_matches(['u', 'U']), 16).ok(),
+        None => t.trim_end_matches(['u', 'U']).parse().ok(),
+    };
+    let tokens: Vec<&str> = token_iter(code).map(|(_, t)| t).collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i + 1 < tokens.len() {
+        if tokens[i] != "layout" || tokens[i + 1] != "(" {
+            i += 1;
+            continue;
+        }
+        let end = (i..tokens.len())
+            .find(|&k| tokens[k] == ")")
+            .unwrap_or(tokens.len());
+        let qualifiers = &tokens[i + 2..end];
+        let value = |name: &str| {
+            qualifiers
+                .windows(3)
+                .find(|w| w[0] == name && w[1] == "=")
+                .and_then(|w| number(w[2]))
+        };
+        if let Some(binding) = value("binding") {
+            out.push((value("set").unwrap_or(0), binding));
+        }
+        i = end;
+    }
+    out
+}
+
 /// Which bound of the code's shape a shader passes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Excess {
@@ -600,6 +633,12 @@ pub fn substitute_defines<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn layout_bindings_are_read_with_their_set() {
+        let code = "layout(set = 1, binding = 3) uniform sampler2D a;\nlayout(binding=0x2, std140) uniform B { vec4 x; } b;\nlayout(std430, set = 2, binding = N) buffer C { float c[]; };\nlayout(location = 0) in vec2 uv;\n";
+        assert_eq!(layout_bindings(code), [(1, 3), (0, 2)]);
+    }
 
     #[test]
     fn comments_are_blanked_byte_for_byte_across_lines() {
