@@ -163,12 +163,17 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     if args.deny_not_transpiled {
         outcomes.iter_mut().for_each(Outcome::deny_not_transpiled);
     }
+    // spirv-val reads naga's SPIR-V, and glslang's where naga rejected a shader (the second
+    // opinion, the fallback) or has no stage for it: without any of those it never ran.
+    let spirv_val_ran = args.targets.contains(Target::Spirv)
+        || outcomes
+            .iter()
+            .any(|o| o.second_opinion || o.through_fallback || o.stage.naga().is_none());
     let mut report = Report::for_entries(&set, &entries, outcomes);
-    // spirv-val reads naga's SPIR-V only: without that target it never runs.
     report.external = tools
         .names()
         .into_iter()
-        .filter(|&tool| tool != "spirv-val" || args.targets.contains(Target::Spirv))
+        .filter(|&tool| tool != "spirv-val" || spirv_val_ran)
         .collect();
     report.other.extend(set.problems().iter().cloned());
     report.add_sources(&set);

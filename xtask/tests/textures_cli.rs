@@ -347,3 +347,25 @@ fn a_sampler_split_in_two_stages_of_a_pipeline_has_one_binding_in_both() {
     assert_eq!(sampler("terrain.vert"), Some(2));
     assert_eq!(sampler("terrain.frag"), Some(2));
 }
+
+#[test]
+fn the_summary_names_spirv_val_when_it_checked_glslang_s_spirv_for_a_wgsl_run() {
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        SHADERS,
+        "--external",
+        "require",
+        "--targets",
+        "wgsl",
+        "--format",
+        "json",
+    ]);
+    let lines = json_lines(&out);
+    let summary = lines.last().unwrap();
+    assert_eq!(
+        summary["external"],
+        serde_json::json!(["glslangValidator", "spirv-val"]),
+        "{summary}"
+    );
+}
