@@ -32,6 +32,7 @@ const STEPS: &[(&str, &[&str])] = &[
             "validate",
             "--external",
             "require",
+            "--deny-not-transpiled",
         ],
     ),
 ];

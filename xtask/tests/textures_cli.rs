@@ -369,3 +369,37 @@ fn the_summary_names_spirv_val_when_it_checked_glslang_s_spirv_for_a_wgsl_run() 
         "{summary}"
     );
 }
+
+#[test]
+fn vulkan_glsl_written_at_an_opengl_es_version_is_read_as_vulkan_glsl() {
+    // Khronos' samples write their Vulkan shaders as `#version 320 es`: glslang's OpenGL ES
+    // rules refuse the push constant and `gl_VertexIndex`, its Vulkan rules accept them.
+    let vulkan = "#version 320 es\nprecision mediump float;\nlayout(push_constant) uniform Push { mat4 mvp; } push;\nlayout(location = 0) in vec3 pos;\nlayout(location = 0) out vec2 uv;\nvoid main() {\n    uv = vec2(float(gl_VertexIndex & 1), float(gl_VertexIndex >> 1));\n    gl_Position = push.mvp * vec4(pos, 1.0);\n}\n";
+    let (code, lines) = one("s.vert", vulkan);
+    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
+    // A mistake in it is the Vulkan rules' error, at its line, not the push constant the
+    // OpenGL rules refuse.
+    let broken = vulkan.replace("gl_VertexIndex >> 1", "gl_VertexIndx >> 1");
+    let (code, lines) = one("s.vert", &broken);
+    assert_eq!(code, Some(1));
+    let found = places(&lines);
+    assert!(
+        !found.is_empty()
+            && found
+                .iter()
+                .all(|(c, line, _)| c == "glslang" && *line == 7),
+        "{found:?}"
+    );
+    // An OpenGL ES shader with a mistake keeps the OpenGL rules' error.
+    let opengl = "#version 300 es\nprecision mediump float;\nuniform mat4 mvp;\nin vec3 pos;\nvoid main() { gl_Position = mvp * vec4(psos, 1.0); }\n";
+    let (code, lines) = one("s.vert", opengl);
+    assert_eq!(code, Some(1));
+    let found = places(&lines);
+    assert!(
+        !found.is_empty()
+            && found
+                .iter()
+                .all(|(c, line, _)| c == "opengl-glsl" && *line == 5),
+        "{found:?}"
+    );
+}

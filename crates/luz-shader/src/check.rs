@@ -272,12 +272,18 @@ fn compiled_outcome(
         *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
     }
     let mut checked = tools.check(set, &compiled, planned.targets.vulkan());
+    // glslang accepted the source: on a glslang way in, or as the independent check.
+    let source_accepted = compiled.front.through_glslang()
+        || (tools.glslang.is_some()
+            && !checked
+                .iter()
+                .any(|d| d.code == Code::Glslang && d.severity == Severity::Error));
     for d in &mut checked {
         // A Khronos tool's rejection of what naga wrote is the shader's: shown at `main`.
         if d.location.is_none() {
             d.location = Some(compiled.expanded.best_place(set));
         }
-        if through_fallback {
+        if source_accepted {
             writer_not_transpiled(d);
         }
     }
@@ -495,9 +501,10 @@ fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
     d.severity = Severity::Warning;
 }
 
-/// On the fallback, the Khronos tools accepted the shader and glslang's SPIR-V: their rejection
-/// of what naga then wrote for a target (spirv-val of its SPIR-V, glslang of its GLSL ES) is
-/// naga's writer's, so the shader is valid and not transpiled to that target.
+/// When glslang accepted the shader, a Khronos tool's rejection of what naga wrote for a target
+/// (spirv-val of its SPIR-V, glslang of its GLSL ES) is naga's writer's (or the tool's: glslang
+/// 12 knows no `GL_NV_image_formats`), so the shader is valid and not transpiled to that
+/// target. luz's own CI validates with `--deny-not-transpiled`.
 fn writer_not_transpiled(d: &mut Diagnostic) {
     let target = match d.code {
         Code::SpirvVal => Target::Spirv,

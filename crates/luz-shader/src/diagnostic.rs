@@ -84,6 +84,9 @@ pub enum Cause {
     UnsupportedBuiltin(String),
     /// naga's validator: two inputs or outputs of a stage at one location.
     LocationCollision,
+    /// glslangValidator's OpenGL rules: a construct only Vulkan GLSL has (a push constant,
+    /// `gl_VertexIndex`): the shader is Vulkan GLSL at an OpenGL version.
+    VulkanOnly,
 }
 
 impl Diagnostic {

@@ -116,11 +116,12 @@ impl FrontEnd for OpenGl {
         set: &ShaderSet,
         stage: Stage,
         e: &Expanded,
-        _: VulkanEnv,
+        vulkan: VulkanEnv,
     ) -> Result<Read, Failure> {
         // The relaxed Vulkan rules compile for glslang's default environment: the path only
-        // carries the shader to naga, and the OpenGL rules are its verdict.
-        opengl::front_end(set, stage, e)
+        // carries the shader to naga, and the OpenGL rules are its verdict (`vulkan` is for a
+        // shader they reject and glslang's Vulkan rules accept).
+        opengl::front_end(set, stage, e, vulkan)
     }
     fn path_line(&self, set: &ShaderSet, e: &Expanded) -> Option<(Location, &'static str)> {
         Some((e.version_line(set), "#version"))

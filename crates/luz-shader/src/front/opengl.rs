@@ -18,12 +18,14 @@
 use std::process::Command;
 
 use crate::code::Code;
-use crate::diagnostic::{Cause, Diagnostic};
+use crate::diagnostic::{Cause, Diagnostic, Severity};
 use crate::failure::Failure;
+use crate::front::fallback::fallback_front_end;
 use crate::front::glslang::read_glslang_spirv;
 use crate::front::hoist::hoist_opaque_members;
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
+use crate::target::VulkanEnv;
 use crate::tool::glslang::{
     GlslangError, compile_to_spirv, errors as glslang_errors, glslang, or_whole, parse_errors,
     without_line_directives,
@@ -130,6 +132,7 @@ pub fn front_end(
     set: &ShaderSet,
     stage: Stage,
     expanded: &Expanded,
+    vulkan_env: VulkanEnv,
 ) -> Result<crate::front::Read, Failure> {
     let version = GlVersion::of(&expanded.text).expect("an OpenGL shader");
     let at_version = || expanded.version_line(set);
@@ -167,7 +170,24 @@ pub fn front_end(
     let (ok, text) = opengl.map_err(unrunnable)?;
     let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
     if !ok || !errors.is_empty() {
-        return Err(Failure::many(or_whole(errors, Code::OpenglGlsl, &text)));
+        // Vulkan GLSL written at an OpenGL version (`#version 320 es` with push constants and
+        // `gl_VertexIndex`, as Khronos' own samples are): what glslang's Vulkan rules accept is
+        // read as Vulkan GLSL, and what they reject too keeps the OpenGL rules' errors.
+        // A shader the OpenGL rules refuse for its Vulkan constructs is held to the Vulkan
+        // rules' errors.
+        let vulkan_intended = errors.iter().any(|e| e.cause == Some(Cause::VulkanOnly));
+        return match fallback_front_end(set, stage, expanded, vulkan_env) {
+            Ok(read) => Ok(read),
+            Err(f) if vulkan_intended => Err(f),
+            Err(f)
+                if f.diagnostics
+                    .iter()
+                    .all(|d| d.severity == Severity::Warning) =>
+            {
+                Err(f)
+            }
+            Err(_) => Err(Failure::many(or_whole(errors, Code::OpenglGlsl, &text))),
+        };
     }
     let vulkan = vulkan.map_err(unrunnable)?;
     relaxed_vulkan_verdict(

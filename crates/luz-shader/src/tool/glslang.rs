@@ -146,6 +146,21 @@ impl GlslangError {
     }
 }
 
+/// What luz acts on in an error glslang gives at a line: its OpenGL rules' refusal of what only
+/// Vulkan GLSL has (`'push_constant' : only allowed when using GLSL for Vulkan`, `constant_id`
+/// "only allowed when generating SPIR-V", `gl_VertexIndex` and `gl_InstanceIndex` undeclared).
+fn cause_of_placed_error(message: &str) -> Option<Cause> {
+    let vulkan_only = message.contains("only allowed when using GLSL for Vulkan")
+        || message.contains("only allowed when generating SPIR-V")
+        || [
+            "'gl_VertexIndex' : undeclared",
+            "'gl_InstanceIndex' : undeclared",
+        ]
+        .iter()
+        .any(|m| message.starts_with(m));
+    vulkan_only.then_some(Cause::VulkanOnly)
+}
+
 /// What luz acts on in an error glslang gives without a line (`what: why`): its words are all
 /// it gives, and this is the one place they are read.
 fn cause_of_unplaced_error(what: &str, why: &str) -> Option<Cause> {
@@ -201,7 +216,7 @@ pub fn parse_errors(set: &ShaderSet, expanded: &Expanded, text: &str) -> Vec<Gls
                 out.push(GlslangError {
                     message: message.to_string(),
                     location: glslang_location(set, expanded, line_no, message),
-                    cause: None,
+                    cause: cause_of_placed_error(message),
                 });
             }
             _ => {
