@@ -148,18 +148,27 @@ fn what_naga_cannot_carry_at_all_is_valid_and_not_transpiled_with_the_fallback_s
         (Some("not-transpiled"), Some(7), Some(70)),
         "{d:?}"
     );
-    let notes = d[0]["notes"].to_string();
+    // The headline names what stopped both ways in: naga's SPIR-V front end, then its GLSL
+    // front end.
+    let message = d[0]["message"].as_str().unwrap();
     assert!(
-        notes.contains("did not carry it either")
-            && notes.contains("naga's SPIR-V front end cannot read")
-            && notes.contains("SPV_KHR_physical_storage_buffer"),
-        "{notes}"
+        message.starts_with(
+            "valid, not transpiled to SPIR-V, WGSL, GLSL: naga's SPIR-V front end cannot read"
+        ) && message.contains("SPV_KHR_physical_storage_buffer")
+            && message.contains("(and naga's GLSL front end cannot read it: "),
+        "{message}"
+    );
+    assert!(
+        d[0]["notes"]
+            .to_string()
+            .contains("luz went on through glslang's SPIR-V")
     );
     // Said once, not on each of naga's rejections.
     assert!(
-        !d[1]["notes"]
-            .to_string()
-            .contains("did not carry it either")
+        !d[1]["message"]
+            .as_str()
+            .unwrap()
+            .contains("SPIR-V front end")
     );
     // A user who needs WGSL makes it an error.
     let (code, _) = validate(&["--deny-not-transpiled", "--targets", "spirv,wgsl"]);

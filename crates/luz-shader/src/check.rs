@@ -230,15 +230,19 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
             Ok(compiled) => return compiled_outcome(set, planned, tools, compiled, true),
             Err(fallback) => {
                 let why: Vec<&str> = fallback.diagnostics.iter().map(|d| &*d.message).collect();
+                // The first of naga's rejections says what stopped the fallback: the part of
+                // naga that could not carry the shader by either way in.
+                let headline = failure.diagnostics.first().and_then(|d| {
+                    let part = naga_part(d.code)?;
+                    let both = format!("{} (and {part}: {})", why.join("; "), d.message);
+                    Some(valid_not_transpiled(targets, &both))
+                });
                 for d in &mut failure.diagnostics {
                     not_transpiled(d, targets);
                 }
-                // Said once, on the first of naga's rejections.
-                if let Some(first) = failure.diagnostics.first_mut() {
-                    first.notes.push(format!(
-                        "luz's fallback through glslang's SPIR-V (glslangValidator -V, then naga's SPIR-V front end) did not carry it either: {}",
-                        why.join("; ")
-                    ));
+                if let (Some(first), Some(headline)) = (failure.diagnostics.first_mut(), headline) {
+                    first.message = headline;
+                    first.notes.push(FALLBACK_TRIED.to_string());
                 }
             }
         }
@@ -484,17 +488,27 @@ fn valid_not_transpiled(targets: Targets, why: &str) -> String {
 /// Why naga's rejection is an error when no Khronos tool could say otherwise.
 const NO_SECOND_OPINION: &str = "naga's verdict alone: no Khronos tool gave a second opinion (glslangValidator did not run), so a limitation of naga would show as this error too";
 
-/// One of naga's rejections of a shader the Khronos tools accept, as the warning it is: valid,
-/// not transpiled to `targets`, with the part of naga that refused it and its words.
-fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
-    let part = match d.code {
+/// The note of a shader neither of naga's ways in carried.
+const FALLBACK_TRIED: &str = "luz went on through glslang's SPIR-V (glslangValidator -V, then naga's SPIR-V front end) when naga's GLSL way refused it";
+
+/// The part of naga that refused a shader, by the code of its rejection.
+fn naga_part(code: Code) -> Option<&'static str> {
+    Some(match code {
         Code::Glsl => "naga's GLSL front end cannot read it",
         Code::Validate => "naga's validator refuses the module it read",
         Code::WgslOut | Code::SpirvOut => "a naga writer cannot write the module",
         Code::WgslReparse | Code::WgslRevalidate | Code::SpirvReparse | Code::SpirvRevalidate => {
             "naga cannot read back what it wrote"
         }
-        _ => return,
+        _ => return None,
+    })
+}
+
+/// One of naga's rejections of a shader the Khronos tools accept, as the warning it is: valid,
+/// not transpiled to `targets`, with the part of naga that refused it and its words.
+fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
+    let Some(part) = naga_part(d.code) else {
+        return;
     };
     d.message = valid_not_transpiled(targets, &format!("{part}: {}", d.message));
     d.code = Code::NotTranspiled;

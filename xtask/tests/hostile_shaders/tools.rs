@@ -61,18 +61,19 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     assert_eq!(code, Some(0), "{d:?}");
     assert!(places.iter().all(|p| p.0 == "not-transpiled"), "{d:?}");
     assert!(
-        d[0]["notes"][1]
+        d[0]["message"]
             .as_str()
             .unwrap()
-            .contains("did not carry it either: naga's SPIR-V front end cannot read"),
+            .starts_with("valid, not transpiled to SPIR-V: naga's SPIR-V front end cannot read"),
         "{d:?}"
     );
     for d in &d {
         assert_eq!(d["severity"], "warning", "{d:?}");
         assert!(
-            d["message"].as_str().unwrap().starts_with(
-                "valid, not transpiled to SPIR-V: naga's GLSL front end cannot read it: "
-            ),
+            d["message"]
+                .as_str()
+                .unwrap()
+                .contains("naga's GLSL front end cannot read it: "),
             "{d:?}"
         );
         assert_eq!(
