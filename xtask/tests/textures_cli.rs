@@ -412,3 +412,14 @@ fn vulkan_glsl_written_at_an_opengl_es_version_is_read_as_vulkan_glsl() {
         "{found:?}"
     );
 }
+
+#[test]
+fn a_vertex_shader_s_integer_output_is_carried_flat() {
+    // GLSL needs `flat` on the fragment shader's integer input only; naga's validator wants it
+    // on the vertex shader's output too.
+    let (code, lines) = one(
+        "s.vert",
+        "#version 450\nlayout(location = 0) in vec3 pos;\nlayout(location = 1) in int material;\nlayout(location = 0) out vec3 worldPos;\nlayout(location = 1) out int outMaterial;\nout gl_PerVertex { vec4 gl_Position; };\nvoid main() { worldPos = pos; outMaterial = material; gl_Position = vec4(pos, 1.0); }\n",
+    );
+    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
+}

@@ -10,8 +10,8 @@ use naga::valid::Capabilities;
 use crate::diagnostic::{Diagnostic, Location, error_with_cause};
 use crate::failure::Failure;
 use crate::front::Read;
-use crate::front::combined;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
+use crate::front::{combined, flat};
 use crate::limits::MAX_SPIRV_READ_BACK_COST;
 use crate::source::ShaderSet;
 use crate::valid::validator;
@@ -30,17 +30,18 @@ pub fn at_path_line(place: Location, what: &str, mut d: Diagnostic) -> Diagnosti
 /// How a path words its limitations: a diagnostic for a message.
 pub type Limitation<'a> = &'a dyn Fn(String) -> Diagnostic;
 
-/// naga's SPIR-V front end on glslang's SPIR-V, its combined image samplers split first
-/// ([`combined::split`]), then naga's validator with every capability (what only the targets
-/// lack is reported by the common validation stage, as for any shader). A module too large to
-/// read, one the split or naga cannot read and one naga reads but rejects are the path's
-/// limitations.
+/// naga's SPIR-V front end on glslang's SPIR-V, its vertex shader's integer outputs made flat
+/// ([`flat::flat_outputs`]) and its combined image samplers split ([`combined::split`]), then
+/// naga's validator with every capability (what only the targets lack is reported by the
+/// common validation stage, as for any shader). A module too large to read, one the split or
+/// naga cannot read and one naga reads but rejects are the path's limitations.
 pub fn read_glslang_spirv(
     set: &ShaderSet,
     bytes: &[u8],
     limitation: Limitation,
 ) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
+    let words = flat::flat_outputs(&words).unwrap_or(words);
     let (words, split) = combined::split(&words, set.binding_ceilings()).map_err(|why| {
         Failure::many(vec![limitation(format!(
             "luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}"

@@ -13,6 +13,7 @@
 
 pub mod combined;
 pub mod fallback;
+pub mod flat;
 pub mod glslang;
 pub mod half;
 pub mod hoist;
