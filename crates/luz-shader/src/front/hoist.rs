@@ -24,8 +24,9 @@ struct Struct<'a> {
     name: &'a str,
     /// The byte range of `struct … };`.
     range: std::ops::Range<usize>,
-    /// Each opaque member: its type, name, array suffix (`[4]` or empty) and byte range.
-    opaque: Vec<(&'a str, &'a str, String, std::ops::Range<usize>)>,
+    /// Each opaque member: its type (with its precision, `mediump sampler2D`), name, array
+    /// suffix (`[4]` or empty) and the byte range of its declaration.
+    opaque: Vec<(String, &'a str, String, std::ops::Range<usize>)>,
     /// Whether it has members that are not opaque.
     rest: bool,
 }
@@ -130,17 +131,26 @@ fn structs_with_opaque_members<'a>(tokens: &[(usize, &'a str)]) -> Option<Vec<St
             rest: false,
         };
         let mut j = i + 3;
-        // Each member: `TYPE name [N] ;` (one declarator: `sampler2D a, b;` is left alone).
+        // Each member: `[PRECISION] TYPE name [N], name [N] … ;`.
         while j < tokens.len() && tokens[j].1 != "}" {
             let end = (j..tokens.len()).find(|&k| tokens[k].1 == ";")?;
             let member = &tokens[j..end];
-            match member {
-                [(at, ty), (_, member_name), array @ ..]
-                    if is_opaque(ty) && !array.iter().any(|t| t.1 == ",") =>
-                {
-                    let array: String = array.iter().map(|t| t.1).collect();
-                    s.opaque
-                        .push((ty, member_name, array, *at..tokens[end].0 + 1));
+            let at = member.first().map_or(0, |t| t.0);
+            let (precision, rest) = match member {
+                [(_, p @ ("lowp" | "mediump" | "highp")), rest @ ..] => (format!("{p} "), rest),
+                _ => (String::new(), member),
+            };
+            match rest {
+                [(_, ty), declarators @ ..] if is_opaque(ty) && !declarators.is_empty() => {
+                    for declarator in declarators.split(|t| t.1 == ",") {
+                        let [(_, name), array @ ..] = declarator else {
+                            return None;
+                        };
+                        let array: String = array.iter().map(|t| t.1).collect();
+                        let range = at..tokens[end].0 + 1;
+                        s.opaque
+                            .push((format!("{precision}{ty}"), name, array, range));
+                    }
                 }
                 _ => s.rest = true,
             }
@@ -198,6 +208,15 @@ mod tests {
     }
 
     #[test]
+    fn members_with_a_precision_or_several_declarators_are_hoisted() {
+        let text = "struct M {\n    mediump sampler2D a, b[2];\n    float k;\n};\nuniform M m;\nvoid main() { f(m.a, m.b[1], m.k); }\n";
+        assert_eq!(
+            hoist_opaque_members(text).unwrap(),
+            "struct M {\n    \n    float k;\n};\nuniform M m; uniform mediump sampler2D m_a; uniform mediump sampler2D m_b[2];\nvoid main() { f(m_a, m_b[1], m.k); }\n"
+        );
+    }
+
+    #[test]
     fn a_hoisted_uniform_takes_a_name_the_shader_does_not_use() {
         let text = "struct M { sampler2D x_y; sampler2D x; vec3 y; };\nuniform M m;\nuniform sampler2D m_x;\nvoid main() { f(m.x_y, m.x, m_x); }\n";
         let out = hoist_opaque_members(text).unwrap();
@@ -214,6 +233,7 @@ mod tests {
             "#version 330 core\nuniform vec3 tint;\nvoid main() {}\n",
             "struct M { sampler2D d; };\nuniform M m;\nvec4 f(M x) { return texture(x.d, uv); }\n",
             "struct M { sampler2D d; };\nuniform M m[2];\n",
+            "struct M { sampler2D , d; };\nuniform M m;\n",
             // `m` is also a parameter: `m.d` there is not the uniform's.
             "struct M { sampler2D d; };\nuniform M m;\nstruct L { vec3 d; };\nvec3 f(L m) { return m.d; }\n",
         ] {
