@@ -9,12 +9,13 @@ use crate::common::{json_lines, xtask};
 
 const SHADERS: &str = "tests/fixtures/projects/textured/shaders";
 
-/// `validate` on the project with `--reflect`, as JSON lines.
-fn validate(extra: &[&str]) -> (Option<i32>, Vec<Value>) {
+/// `validate --external require --reflect --format json` on `shaders` with `extra`: the exit
+/// code and the JSON lines.
+fn json_run(shaders: &str, extra: &[&str]) -> (Option<i32>, Vec<Value>) {
     let mut args = vec![
         "validate",
         "--shaders",
-        SHADERS,
+        shaders,
         "--external",
         "require",
         "--reflect",
@@ -24,6 +25,11 @@ fn validate(extra: &[&str]) -> (Option<i32>, Vec<Value>) {
     args.extend_from_slice(extra);
     let out = xtask(&args);
     (out.status.code(), json_lines(&out))
+}
+
+/// `validate` on the project with `--reflect`, as JSON lines.
+fn validate(extra: &[&str]) -> (Option<i32>, Vec<Value>) {
+    json_run(SHADERS, extra)
 }
 
 /// The permutation line of `shader`.
@@ -175,22 +181,11 @@ fn what_naga_cannot_carry_at_all_is_valid_and_not_transpiled_with_the_fallback_s
     assert_eq!(code, Some(1));
 }
 
-/// `validate --external require --reflect --format json` on one shader `name` of `text`.
+/// [`json_run`] on one shader `name` of `text`.
 fn one(name: &str, text: &str) -> (Option<i32>, Vec<Value>) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join(name), text).unwrap();
-    let shaders = dir.path().to_str().unwrap();
-    let out = xtask(&[
-        "validate",
-        "--shaders",
-        shaders,
-        "--external",
-        "require",
-        "--reflect",
-        "--format",
-        "json",
-    ]);
-    (out.status.code(), json_lines(&out))
+    json_run(dir.path().to_str().unwrap(), &[])
 }
 
 /// `(code, line, column)` of each diagnostic.
@@ -335,18 +330,8 @@ fn a_sampler_split_in_two_stages_of_a_pipeline_has_one_binding_in_both() {
         "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D heightmap;\nlayout(set = 0, binding = 1) uniform Params { vec4 tint; } params;\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 o;\nvoid main() { o = texture(heightmap, uv) * params.tint; }\n",
     )
     .unwrap();
-    let out = xtask(&[
-        "validate",
-        "--shaders",
-        dir.path().to_str().unwrap(),
-        "--external",
-        "require",
-        "--reflect",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(out.status.code(), Some(0));
-    let lines = json_lines(&out);
+    let (code, lines) = json_run(dir.path().to_str().unwrap(), &[]);
+    assert_eq!(code, Some(0));
     let sampler = |shader: &str| {
         bindings(permutation(&lines, shader), 0)
             .into_iter()
@@ -359,18 +344,7 @@ fn a_sampler_split_in_two_stages_of_a_pipeline_has_one_binding_in_both() {
 
 #[test]
 fn the_summary_names_spirv_val_when_it_checked_glslang_s_spirv_for_a_wgsl_run() {
-    let out = xtask(&[
-        "validate",
-        "--shaders",
-        SHADERS,
-        "--external",
-        "require",
-        "--targets",
-        "wgsl",
-        "--format",
-        "json",
-    ]);
-    let lines = json_lines(&out);
+    let (_, lines) = validate(&["--targets", "wgsl"]);
     let summary = lines.last().unwrap();
     assert_eq!(
         summary["external"],

@@ -9,14 +9,9 @@ use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
 use crate::front::Read;
-use crate::front::glslang::read_glslang_spirv;
+use crate::front::glslang::strict_vulkan_front_end;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
-use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
-    without_line_directives,
-};
-use crate::tool::process::cannot_run;
 
 /// glslangValidator -V for `vulkan` on the expanded source, then naga's SPIR-V front end on
 /// its SPIR-V. glslang's errors are errors in the shader (`glslang`, at their lines); what
@@ -33,20 +28,14 @@ pub fn fallback_front_end(
             .as_warning()
             .at(at_main())
     };
-    let tool = glslang()
-        .map_err(|e| Failure::many(vec![Diagnostic::error(Code::Tool, e).at(at_main())]))?;
-    let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input)
-        .map_err(|e| Failure::many(vec![cannot_run(tool, &e).at(at_main())]))?;
-    let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
-    if !compiled.ok || !errors.is_empty() {
-        return Err(Failure::many(or_whole(
-            errors,
-            Code::Glslang,
-            &compiled.output,
-        )));
-    }
-    read_glslang_spirv(set, &compiled.spirv, &limitation)
+    strict_vulkan_front_end(
+        set,
+        stage,
+        expanded,
+        vulkan,
+        (at_main(), Code::Tool),
+        &limitation,
+    )
 }
 
 /// Where a finding on a module the fallback read is shown: the shader's `main`.

@@ -7,13 +7,20 @@
 
 use naga::valid::Capabilities;
 
+use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location, error_with_cause};
 use crate::failure::Failure;
 use crate::front::Read;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
 use crate::front::{combined, flat};
 use crate::limits::MAX_SPIRV_READ_BACK_COST;
-use crate::source::ShaderSet;
+use crate::source::{Expanded, ShaderSet, Stage};
+use crate::target::VulkanEnv;
+use crate::tool::glslang::{
+    compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
+    without_line_directives,
+};
+use crate::tool::process::cannot_run;
 use crate::valid::validator;
 
 /// `d` shown at the line that chose the path (the `#version` of OpenGL GLSL, the f16
@@ -29,6 +36,34 @@ pub fn at_path_line(place: Location, what: &str, mut d: Diagnostic) -> Diagnosti
 
 /// How a path words its limitations: a diagnostic for a message.
 pub type Limitation<'a> = &'a dyn Fn(String) -> Diagnostic;
+
+/// glslangValidator -V for `vulkan` (its strict Vulkan rules) on the expanded source, then
+/// [`read_glslang_spirv`]: the f16 path's and the fallback's way. glslang's errors are errors
+/// in the shader (`glslang`, at their original lines); a glslang that cannot be run is shown at
+/// `place` with `missing` as its code when it is not on PATH.
+pub fn strict_vulkan_front_end(
+    set: &ShaderSet,
+    stage: Stage,
+    expanded: &Expanded,
+    vulkan: VulkanEnv,
+    (place, missing): (Location, Code),
+    limitation: Limitation,
+) -> Result<Read, Failure> {
+    let at = |d: Diagnostic| Failure::many(vec![d.at(place.clone())]);
+    let tool = glslang().map_err(|e| at(Diagnostic::error(missing, e)))?;
+    let input = without_line_directives(&expanded.text);
+    let compiled = compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input)
+        .map_err(|e| at(cannot_run(tool, &e)))?;
+    let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
+    if !compiled.ok || !errors.is_empty() {
+        return Err(Failure::many(or_whole(
+            errors,
+            Code::Glslang,
+            &compiled.output,
+        )));
+    }
+    read_glslang_spirv(set, &compiled.spirv, limitation)
+}
 
 /// naga's SPIR-V front end on glslang's SPIR-V, its vertex shader's integer outputs made flat
 /// ([`flat::flat_outputs`]) and its combined image samplers split ([`combined::split`]), then

@@ -11,15 +11,10 @@ use std::ops::Range;
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
-use crate::front::glslang::read_glslang_spirv;
+use crate::front::glslang::strict_vulkan_front_end;
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
-use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
-    without_line_directives,
-};
-use crate::tool::process::cannot_run;
 
 /// The extensions that give Vulkan GLSL f16 arithmetic (`float16_t`, `f16vec3`, their built-in
 /// functions).
@@ -79,20 +74,14 @@ pub fn half_front_end(
                 "glslangValidator -V accepts the shader: this is a limitation of luz's f16 path (glslang to SPIR-V, then naga), not an error in the shader",
             )
     };
-    let tool = glslang()
-        .map_err(|e| Failure::many(vec![Diagnostic::error(Code::F16Path, e).at(at_extension())]))?;
-    let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input)
-        .map_err(|e| Failure::many(vec![cannot_run(tool, &e).at(at_extension())]))?;
-    let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
-    if !compiled.ok || !errors.is_empty() {
-        return Err(Failure::many(or_whole(
-            errors,
-            Code::Glslang,
-            &compiled.output,
-        )));
-    }
-    read_glslang_spirv(set, &compiled.spirv, &limitation)
+    strict_vulkan_front_end(
+        set,
+        stage,
+        expanded,
+        vulkan,
+        (at_extension(), Code::F16Path),
+        &limitation,
+    )
 }
 
 #[cfg(test)]
