@@ -397,3 +397,21 @@ fn a_vertex_shader_s_integer_output_is_carried_flat() {
     );
     assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
 }
+
+#[test]
+fn the_fallback_reads_glslang_s_spirv_1_0_when_the_shader_compiles_there() {
+    // For Vulkan 1.2 glslang writes the struct copy as SPIR-V 1.4's OpCopyLogical, which
+    // naga's SPIR-V front end does not read; the shader needs nothing past Vulkan 1.0.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("s.frag"),
+        "#version 450\nstruct Light { vec4 position; vec4 color; };\nlayout(set = 0, binding = 0) uniform Lights { Light lights[4]; } ubo;\nlayout(location = 0) out vec4 o;\nvoid main() {\n    Light l = ubo.lights[1];\n    o = l.color * l.position.w * float(1.0lf);\n}\n",
+    )
+    .unwrap();
+    let (code, lines) = json_run(
+        dir.path().to_str().unwrap(),
+        &["--target-env", "vulkan1.2", "--targets", "spirv"],
+    );
+    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
+    assert_eq!(permutation(&lines, "s.frag")["glslang_fallback"], true);
+}
