@@ -415,3 +415,112 @@ fn the_fallback_reads_glslang_s_spirv_1_0_when_the_shader_compiles_there() {
     assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
     assert_eq!(permutation(&lines, "s.frag")["glslang_fallback"], true);
 }
+
+#[test]
+fn matrix_and_array_inputs_and_outputs_are_split_into_their_locations() {
+    // A per-instance `mat4` vertex input, an array output, and their fragment side: WGSL takes
+    // scalars and vectors only, one a location, as Vulkan gives a matrix's columns.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("inst.vert"), "#version 450\nlayout(location = 0) in vec3 inPos;\nlayout(location = 1) in mat4 instanceModel;\nlayout(set = 0, binding = 0) uniform Camera { mat4 viewProj; } camera;\nlayout(location = 0) out vec3 outLightColor[2];\nlayout(location = 2) out vec3 outNormal;\nvoid main() {\n    outLightColor[0] = vec3(1.0);\n    outLightColor[1] = instanceModel[2].xyz;\n    outNormal = mat3(instanceModel) * vec3(0.0, 1.0, 0.0);\n    gl_Position = camera.viewProj * instanceModel * vec4(inPos, 1.0);\n}\n").unwrap();
+    std::fs::write(dir.path().join("inst.frag"), "#version 450\nlayout(location = 0) in vec3 inLightColor[2];\nlayout(location = 2) in vec3 inNormal;\nlayout(location = 3) in mat2 inM;\nlayout(location = 0) out vec4 o;\nvoid main() { vec3 c = inLightColor[0] + inLightColor[1]; o = vec4(c * inNormal, inM[1].x); }\n").unwrap();
+    let (code, lines) = json_run(dir.path().to_str().unwrap(), &[]);
+    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
+    for shader in ["inst.vert", "inst.frag"] {
+        assert_eq!(permutation(&lines, shader)["verdict"], "valid");
+    }
+}
+
+/// Each file of `files` in a folder of its own, through [`json_run`].
+fn folder_run(files: &[(&str, &str)]) -> (Option<i32>, Vec<Value>) {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    json_run(dir.path().to_str().unwrap(), &[])
+}
+
+#[test]
+fn an_opengl_es_shader_s_own_mistakes_are_not_hidden_by_glslang_s_vulkan_rules() {
+    // A mistake in the branch glslang -V does not compile (it defines VULKAN), and an OpenGL
+    // ES limit Vulkan does not have: the OpenGL rules' errors, exit 1.
+    for (text, line) in [
+        (
+            "#version 310 es\nprecision highp float;\nlayout(location = 0) in vec3 pos;\n#ifdef VULKAN\nlayout(push_constant) uniform PC { mat4 mvp; } pc;\n#define MVP pc.mvp\n#else\nuniform mat4 mvp;\n#define MVP mpv\n#endif\nvoid main() {\n    gl_Position = MVP * vec4(pos, 1.0);\n}\n",
+            12,
+        ),
+        (
+            "#version 310 es\nprecision mediump float;\nlayout(binding = 200) uniform sampler2D tex;\nlayout(location = 0) out vec4 color;\nvoid main() { color = texture(tex, vec2(0.5)); }\n",
+            3,
+        ),
+    ] {
+        let (code, lines) = one("s.vert", text);
+        assert_eq!(code, Some(1), "{lines:?}");
+        let found = places(&lines);
+        assert!(
+            found
+                .iter()
+                .any(|(c, l, _)| c == "opengl-glsl" && *l == line),
+            "{found:?}"
+        );
+    }
+    // Vulkan GLSL at an ES version whose Vulkan errors are shown without the link step's
+    // follow-on "Missing entry point".
+    let (code, lines) = one(
+        "s.vert",
+        "#version 310 es\nprecision highp float;\nuniform mat4 mvp;\nlayout(push_constant) uniform PC { vec4 tint; } pc;\nin vec3 pos;\nvoid main() { gl_Position = mvp * vec4(pos, 1.0) + pc.tint; }\n",
+    );
+    assert_eq!(code, Some(1));
+    assert!(
+        !format!("{lines:?}").contains("Missing entry point"),
+        "{lines:?}"
+    );
+    // A workgroup size by specialization constant is Vulkan's too: valid.
+    let (code, lines) = one(
+        "s.comp",
+        "#version 310 es\nlayout(local_size_x_id = 0) in;\nlayout(std430, set = 0, binding = 0) buffer B { uint d[]; } b;\nvoid main() { b.d[gl_GlobalInvocationID.x] *= 2u; }\n",
+    );
+    assert_eq!(code, Some(0), "{lines:?}");
+}
+
+#[test]
+fn a_sampler_s_binding_is_past_a_binding_another_stage_gives_by_a_macro() {
+    let (code, lines) = folder_run(&[
+        (
+            "a.frag",
+            "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D tex;\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 c;\nvoid main() { c = texture(tex, uv); }\n",
+        ),
+        (
+            "a.vert",
+            "#version 450\n#define UBO_B 1\nlayout(set = 0, binding = UBO_B) uniform U { mat4 mvp; } u;\nlayout(location = 0) in vec3 p;\nlayout(location = 0) out vec2 uv;\nvoid main() { uv = p.xy; gl_Position = u.mvp * vec4(p, 1.0); }\n",
+        ),
+        // A header nothing includes does not move the samplers.
+        (
+            "unused.glsl",
+            "layout(binding = 60000) uniform sampler2D far;\n",
+        ),
+    ]);
+    assert_eq!(code, Some(0), "{lines:?}");
+    let sampler = bindings(permutation(&lines, "a.frag"), 0)
+        .into_iter()
+        .find(|b| b.1 == "tex_sampler")
+        .map(|b| b.0);
+    assert_eq!(sampler, Some(2));
+}
+
+#[test]
+fn subgroups_and_a_centroid_integer_output_are_transpiled() {
+    let (code, lines) = folder_run(&[
+        (
+            "sg.comp",
+            "#version 450\n#extension GL_KHR_shader_subgroup_arithmetic : require\nlayout(local_size_x = 64) in;\nlayout(set = 0, binding = 0) buffer B { float d[]; } b;\nvoid main() { b.d[gl_GlobalInvocationID.x] = subgroupAdd(b.d[gl_GlobalInvocationID.x]); }\n",
+        ),
+        (
+            "c.vert",
+            "#version 450\nlayout(location = 0) in vec3 p;\nlayout(location = 0) centroid out int id;\nvoid main() { id = 1; gl_Position = vec4(p, 1.0); }\n",
+        ),
+    ]);
+    assert_eq!(code, Some(0), "{lines:?}");
+    assert_eq!(permutation(&lines, "sg.comp")["targets"]["spirv"], "valid");
+    assert_eq!(permutation(&lines, "sg.comp")["targets"]["wgsl"], "valid");
+    assert_eq!(permutation(&lines, "c.vert")["verdict"], "valid");
+}

@@ -270,6 +270,7 @@ fn compiled_outcome(
     mut compiled: Compiled,
     through_fallback: bool,
 ) -> Outcome {
+    let through_fallback = through_fallback || compiled.fallback;
     let mut diagnostics = std::mem::take(&mut compiled.unsupported);
     let p = &planned.permutation;
     for d in &mut diagnostics {

@@ -36,6 +36,8 @@ pub struct Compiled {
     pub expanded: Expanded,
     /// The front end that read it.
     pub front: &'static dyn FrontEnd,
+    /// Whether it was read through [`front::FALLBACK`]'s way (glslang's Vulkan rules).
+    pub fallback: bool,
     /// The module naga built from the GLSL: what the render crate hands to wgpu.
     pub module: naga::Module,
     pub info: ModuleInfo,
@@ -227,6 +229,7 @@ fn compile_unguarded(
     let (read, info, targets) =
         read_and_validate(set, stage, &expanded, front, targets).map_err(with_source)?;
     let module = read.module;
+    let fallback = read.fallback || forced.is_some();
     let reflection = Reflection::of(&module)
         .map_err(|e| with_source(Failure::one(Diagnostic::error(Code::Internal, e))))?
         .with_split(&read.split);
@@ -246,6 +249,7 @@ fn compile_unguarded(
         stage,
         expanded,
         front,
+        fallback,
         module,
         info,
         wgsl: outputs.wgsl,

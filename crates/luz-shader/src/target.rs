@@ -178,11 +178,16 @@ pub const BINDING_ARRAYS: Capabilities = Capabilities::TEXTURE_AND_SAMPLER_BINDI
     .union(Capabilities::STORAGE_TEXTURE_BINDING_ARRAY_NON_UNIFORM_INDEXING)
     .union(Capabilities::STORAGE_BUFFER_BINDING_ARRAY_NON_UNIFORM_INDEXING);
 
+/// Subgroup operations and barriers (`GL_KHR_shader_subgroup_*`): Vulkan 1.1's subgroups,
+/// wgpu's `SUBGROUP` and `SUBGROUP_BARRIER` features. Not GLSL ES.
+pub const SUBGROUPS: Capabilities = Capabilities::SUBGROUP.union(Capabilities::SUBGROUP_BARRIER);
+
 /// What SPIR-V for Vulkan can express beyond naga's defaults (each a Vulkan feature or
 /// extension that spirv-val and glslangValidator accept): push constants, f64, f16, 64- and
 /// 16-bit integers, clip and cull distances, multiview, primitive index, early depth test,
-/// dual-source blending, and arrays of bindings ([`BINDING_ARRAYS`]).
+/// dual-source blending, arrays of bindings ([`BINDING_ARRAYS`]) and subgroups ([`SUBGROUPS`]).
 pub const SPIRV_CAPABILITIES: Capabilities = BINDING_ARRAYS
+    .union(SUBGROUPS)
     .union(Capabilities::MULTISAMPLED_SHADING)
     .union(Capabilities::CUBE_ARRAY_TEXTURES)
     .union(Capabilities::IMMEDIATES)
@@ -199,9 +204,10 @@ pub const SPIRV_CAPABILITIES: Capabilities = BINDING_ARRAYS
 
 /// What WGSL (with the extensions wgpu implements) can express beyond naga's defaults:
 /// push constants (`var<immediate>`), f16 (`enable f16`), clip distances, dual-source
-/// blending, primitive index, arrays of bindings (`binding_array`, [`BINDING_ARRAYS`]). Not
-/// f64, nor 64-bit integers.
+/// blending, primitive index, arrays of bindings (`binding_array`, [`BINDING_ARRAYS`]),
+/// subgroups ([`SUBGROUPS`]). Not f64, nor 64-bit integers.
 pub const WGSL_CAPABILITIES: Capabilities = BINDING_ARRAYS
+    .union(SUBGROUPS)
     .union(Capabilities::MULTISAMPLED_SHADING)
     .union(Capabilities::CUBE_ARRAY_TEXTURES)
     .union(Capabilities::IMMEDIATES)

@@ -38,12 +38,36 @@ pub fn write_spirv(
         shader_stage: stage,
         entry_point: "main".to_string(),
     };
-    naga::back::spv::write_vec(module, info, &spirv_options(), Some(&pipeline)).map_err(|e| {
-        Failure::many(vec![Diagnostic::error(
-            Code::SpirvOut,
-            format!("naga's SPIR-V back end failed: {e}"),
-        )])
-    })
+    let mut words = naga::back::spv::write_vec(module, info, &spirv_options(), Some(&pipeline))
+        .map_err(|e| {
+            Failure::many(vec![Diagnostic::error(
+                Code::SpirvOut,
+                format!("naga's SPIR-V back end failed: {e}"),
+            )])
+        })?;
+    at_subgroup_version(&mut words);
+    Ok(words)
+}
+
+/// SPIR-V 1.3 in the header of a module that declares a `GroupNonUniform*` capability (the
+/// subgroup operations, which SPIR-V 1.0 does not have; naga's writer writes them under the
+/// version it is given, 1.0). The rest of what naga writes for 1.0 is SPIR-V 1.3 too.
+fn at_subgroup_version(words: &mut [u32]) {
+    const OP_CAPABILITY: u32 = 17;
+    const GROUP_NON_UNIFORM: std::ops::RangeInclusive<u32> = 61..=68;
+    const VERSION_1_3: u32 = 0x0001_0300;
+    let mut i = 5;
+    let mut subgroups = false;
+    while i + 1 < words.len() {
+        let (count, op) = ((words[i] >> 16) as usize, words[i] & 0xffff);
+        if op == OP_CAPABILITY && GROUP_NON_UNIFORM.contains(&words[i + 1]) {
+            subgroups = true;
+        }
+        i += count.max(1);
+    }
+    if subgroups && words.len() > 1 && words[1] < VERSION_1_3 {
+        words[1] = VERSION_1_3;
+    }
 }
 
 /// Read-back: the emitted SPIR-V through naga's SPIR-V front end and the validator again.

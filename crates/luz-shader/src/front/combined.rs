@@ -40,7 +40,7 @@ pub fn sampler_name(name: &str) -> String {
 /// when it has none. `Err`: what the split cannot carry (a combined sampler inside a struct,
 /// a use of one it does not know), or a module rspirv cannot load.
 /// `ceilings`: the highest binding of each set in the run's files
-/// ([`crate::source::ShaderSet::binding_ceilings`]).
+/// ([`crate::source::bindings::ceilings`]).
 pub fn split(
     words: &[u32],
     ceilings: &BTreeMap<u32, u32>,

@@ -70,6 +70,11 @@ pub fn flat_outputs(words: &[u32]) -> Option<Vec<u32>> {
     if unflat.is_empty() {
         return None;
     }
+    // Flat takes no sampling qualifier (`centroid out int`): on a vertex output it meant
+    // nothing, the fragment input's decides.
+    module.annotations.retain(|a| {
+        !matches!(&a.operands[..], [Operand::IdRef(t), Operand::Decoration(Decoration::Centroid | Decoration::Sample)] if unflat.contains(t))
+    });
     for id in unflat {
         module.annotations.push(Instruction::new(
             Op::Decorate,

@@ -8,11 +8,11 @@
 use naga::valid::Capabilities;
 
 use crate::code::Code;
-use crate::diagnostic::{Diagnostic, Location, error_with_cause};
+use crate::diagnostic::{Cause, Diagnostic, Location, error_with_cause};
 use crate::failure::Failure;
 use crate::front::Read;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
-use crate::front::{combined, flat};
+use crate::front::{combined, flat, varyings};
 use crate::limits::MAX_SPIRV_READ_BACK_COST;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
@@ -54,7 +54,14 @@ pub fn strict_vulkan_front_end(
     let input = without_line_directives(&expanded.text);
     let compiled = compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input)
         .map_err(|e| at(cannot_run(tool, &e)))?;
-    let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
+    let mut errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
+    // The link step's "Missing entry point" after a compile error is a follow-on of it.
+    if errors
+        .iter()
+        .any(|e| e.cause != Some(Cause::MissingEntryPoint))
+    {
+        errors.retain(|e| e.cause != Some(Cause::MissingEntryPoint));
+    }
     if !compiled.ok || !errors.is_empty() {
         return Err(Failure::many(or_whole(
             errors,
@@ -66,7 +73,8 @@ pub fn strict_vulkan_front_end(
 }
 
 /// naga's SPIR-V front end on glslang's SPIR-V, its vertex shader's integer outputs made flat
-/// ([`flat::flat_outputs`]) and its combined image samplers split ([`combined::split`]), then
+/// ([`flat::flat_outputs`]), its matrix and array inputs and outputs split
+/// ([`varyings::split_varyings`]) and its combined image samplers split ([`combined::split`]), then
 /// naga's validator with every capability (what only the targets lack is reported by the
 /// common validation stage, as for any shader). A module too large to read, one the split or
 /// naga cannot read and one naga reads but rejects are the path's limitations.
@@ -77,7 +85,8 @@ pub fn read_glslang_spirv(
 ) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
     let words = flat::flat_outputs(&words).unwrap_or(words);
-    let (words, split) = combined::split(&words, set.binding_ceilings()).map_err(|why| {
+    let words = varyings::split_varyings(&words).unwrap_or(words);
+    let (words, split) = combined::split(&words, crate::source::bindings::ceilings(set)).map_err(|why| {
         Failure::many(vec![limitation(format!(
             "luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}"
         ))])
@@ -106,7 +115,11 @@ pub fn read_glslang_spirv(
         }
         return Err(Failure::many(vec![d]));
     }
-    Ok(Read { module, split })
+    Ok(Read {
+        module,
+        split,
+        fallback: false,
+    })
 }
 
 /// Whether naga's validator refuses two inputs or outputs of a stage at one location.

@@ -20,6 +20,7 @@ pub mod hoist;
 pub mod naga_glsl;
 pub mod opengl;
 pub mod spirv;
+pub mod varyings;
 
 use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
@@ -32,6 +33,9 @@ use crate::target::VulkanEnv;
 pub struct Read {
     pub module: naga::Module,
     pub split: Vec<combined::SplitSampler>,
+    /// Whether it was read as Vulkan GLSL through [`fallback`] (an OpenGL ES version's Vulkan
+    /// GLSL, on the OpenGL path).
+    pub fallback: bool,
 }
 
 /// One way from an expanded shader to a naga module.
@@ -183,6 +187,7 @@ impl FrontEnd for NagaGlsl {
         naga_glsl::parse_glsl(set, stage, e).map(|module| Read {
             module,
             split: Vec::new(),
+            fallback: false,
         })
     }
     fn path_line(&self, _: &ShaderSet, _: &Expanded) -> Option<(Location, &'static str)> {

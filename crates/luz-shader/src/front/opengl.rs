@@ -18,7 +18,7 @@
 use std::process::Command;
 
 use crate::code::Code;
-use crate::diagnostic::{Cause, Diagnostic, Severity};
+use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
 use crate::front::fallback::fallback_front_end;
 use crate::front::glslang::read_glslang_spirv;
@@ -171,23 +171,26 @@ pub fn front_end(
     let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
     if !ok || !errors.is_empty() {
         // Vulkan GLSL written at an OpenGL version (`#version 320 es` with push constants and
-        // `gl_VertexIndex`, as Khronos' own samples are): what glslang's Vulkan rules accept is
-        // read as Vulkan GLSL, and what they reject too keeps the OpenGL rules' errors.
-        // A shader the OpenGL rules refuse for its Vulkan constructs is held to the Vulkan
-        // rules' errors.
-        let vulkan_intended = errors.iter().any(|e| e.cause == Some(Cause::VulkanOnly));
-        return match fallback_front_end(set, stage, expanded, vulkan_env) {
-            Ok(read) => Ok(read),
-            Err(f) if vulkan_intended => Err(f),
-            Err(f)
-                if f.diagnostics
-                    .iter()
-                    .all(|d| d.severity == Severity::Warning) =>
-            {
-                Err(f)
-            }
-            Err(_) => Err(Failure::many(or_whole(errors, Code::OpenglGlsl, &text))),
-        };
+        // `gl_VertexIndex`, as Khronos' own samples are): a shader the OpenGL rules refuse for
+        // a construct only Vulkan GLSL has is held to glslang's Vulkan rules instead, and read
+        // as Vulkan GLSL. Any other refusal is an error in the shader (a mistake in an
+        // `#ifdef VULKAN`'s other branch, an OpenGL limit).
+        if !errors.iter().any(|e| e.cause == Some(Cause::VulkanOnly)) {
+            return Err(Failure::many(or_whole(errors, Code::OpenglGlsl, &text)));
+        }
+        return fallback_front_end(set, stage, expanded, vulkan_env)
+            .map(|read| crate::front::Read {
+                fallback: true,
+                ..read
+            })
+            .map_err(|mut f| {
+                for d in &mut f.diagnostics {
+                    if d.code == Code::NotTranspiled {
+                        d.message = format!("valid, not transpiled: {}", d.message);
+                    }
+                }
+                f
+            });
     }
     let vulkan = vulkan.map_err(unrunnable)?;
     relaxed_vulkan_verdict(

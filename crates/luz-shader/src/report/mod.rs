@@ -64,7 +64,8 @@ impl Report {
             }
         }
         for entry in entries {
-            if let Some(front) = entry.glslang_front() {
+            let listed = report.through_glslang.iter().any(|(s, _)| *s == entry.path);
+            if let Some(front) = entry.glslang_front().filter(|_| !listed) {
                 report.through_glslang.push((entry.path.clone(), front));
             }
             if let Some(t) = entry.read.as_ref().and_then(|r| r.file_targets) {

@@ -6,6 +6,7 @@
 //! ([`expand`]). The lexical scans made before naga ([`scan`]) and what a file says of itself
 //! to luz ([`pragma`]) are read from the text here too.
 
+pub mod bindings;
 pub mod expand;
 pub mod expanded;
 pub mod pragma;

@@ -255,13 +255,18 @@ pub fn token_iter(code: &str) -> impl Iterator<Item = (usize, &str)> + '_ {
     })
 }
 
-/// The `(set, binding)` of each `layout(…)` qualifier of `code` (comments blanked) that gives a
-/// literal `binding = N`, with `set = M` or set 0. A number written as a macro is not read.
-pub fn layout_bindings(code: &str) -> Vec<(u32, u32)> {
-    let number = |t: &str| match t.strip_prefix("0x").or_else(|| t.strip_prefix("0X")) {
+/// A GLSL integer literal's value (`3`, `0x1F`, `2u`).
+pub fn number(t: &str) -> Option<u32> {
+    match t.strip_prefix("0x").or_else(|| t.strip_prefix("0X")) {
         Some(hex) => u32::from_str_radix(hex.trim_end_matches(['u', 'U']), 16).ok(),
         None => t.trim_end_matches(['u', 'U']).parse().ok(),
-    };
+    }
+}
+
+/// The `(set, binding)` of each `layout(…)` qualifier of `code` (comments blanked) that gives
+/// `binding = N`, with `set = M` or set 0; a value that is no number is looked up with
+/// `resolve` (a macro's), and a qualifier whose value neither gives is not read.
+pub fn layout_bindings(code: &str, resolve: &dyn Fn(&str) -> Option<u32>) -> Vec<(u32, u32)> {
     let tokens: Vec<&str> = token_iter(code).map(|(_, t)| t).collect();
     let mut out = Vec::new();
     let mut i = 0;
@@ -274,14 +279,22 @@ pub fn layout_bindings(code: &str) -> Vec<(u32, u32)> {
             .find(|&k| tokens[k] == ")")
             .unwrap_or(tokens.len());
         let qualifiers = &tokens[i + 2..end];
+        // `name = value`, the value alone before `,` or `)`.
         let value = |name: &str| {
-            qualifiers
-                .windows(3)
-                .find(|w| w[0] == name && w[1] == "=")
-                .and_then(|w| number(w[2]))
+            let at = qualifiers.iter().position(|t| *t == name)?;
+            match qualifiers.get(at + 1..at + 4) {
+                Some([_, _, next]) if *next != "," => return Some(None),
+                _ => {}
+            }
+            let v = qualifiers
+                .get(at + 2)
+                .filter(|_| qualifiers.get(at + 1) == Some(&"="))?;
+            Some(number(v).or_else(|| resolve(v)))
         };
-        if let Some(binding) = value("binding") {
-            out.push((value("set").unwrap_or(0), binding));
+        match (value("binding"), value("set")) {
+            (Some(Some(binding)), None) => out.push((0, binding)),
+            (Some(Some(binding)), Some(Some(group))) => out.push((group, binding)),
+            _ => {}
         }
         i = end;
     }
@@ -636,8 +649,11 @@ mod tests {
 
     #[test]
     fn layout_bindings_are_read_with_their_set() {
-        let code = "layout(set = 1, binding = 3) uniform sampler2D a;\nlayout(binding=0x2, std140) uniform B { vec4 x; } b;\nlayout(std430, set = 2, binding = N) buffer C { float c[]; };\nlayout(location = 0) in vec2 uv;\n";
-        assert_eq!(layout_bindings(code), [(1, 3), (0, 2)]);
+        let code = "layout(set = 1, binding = 3) uniform sampler2D a;\nlayout(binding=0x2, std140) uniform B { vec4 x; } b;\nlayout(std430, set = 2, binding = N) buffer C { float c[]; };\nlayout(set = S, binding = 1) uniform sampler2D d;\nlayout(binding = 0 + 4) uniform sampler2D e;\nlayout(location = 0) in vec2 uv;\n";
+        let none = |_: &str| None;
+        assert_eq!(layout_bindings(code, &none), [(1, 3), (0, 2)]);
+        let n = |name: &str| (name == "N").then_some(5);
+        assert_eq!(layout_bindings(code, &n), [(1, 3), (0, 2), (2, 5)]);
     }
 
     #[test]

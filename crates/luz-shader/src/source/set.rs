@@ -157,7 +157,7 @@ pub struct ShaderSet {
     /// The real path of the shader root and of each include folder after it, when read from
     /// disk: where a `..` that leaves one root lands in another.
     real_roots: Vec<(Option<usize>, PathBuf)>,
-    /// The highest `layout(binding = N)` each descriptor set has in any file ([`Self::binding_ceilings`]).
+    /// The highest binding of each descriptor set in the shaders ([`Self::cached_ceilings`]).
     ceilings: std::sync::OnceLock<BTreeMap<u32, u32>>,
 }
 
@@ -429,22 +429,13 @@ impl ShaderSet {
         }
     }
 
-    /// The highest binding each descriptor set is given in any file of the set (entry points,
-    /// includes, include folders), by `layout(set = S, binding = N)` with literal numbers (`set`
-    /// 0 when not given): where the samplers split from combined image samplers start, the same
-    /// for every stage of a pipeline ([`crate::front::combined`]). Read once.
-    pub fn binding_ceilings(&self) -> &BTreeMap<u32, u32> {
-        self.ceilings.get_or_init(|| {
-            let mut out = BTreeMap::new();
-            for bytes in self.files.values() {
-                let code = crate::source::scan::code_text(&String::from_utf8_lossy(bytes));
-                for (set, binding) in crate::source::scan::layout_bindings(&code) {
-                    let highest = out.entry(set).or_insert(binding);
-                    *highest = (*highest).max(binding);
-                }
-            }
-            out
-        })
+    /// The highest binding of each descriptor set in the set's shaders
+    /// ([`crate::source::bindings::ceilings`]), computed by `compute` the first time.
+    pub fn cached_ceilings(
+        &self,
+        compute: impl FnOnce() -> BTreeMap<u32, u32>,
+    ) -> &BTreeMap<u32, u32> {
+        self.ceilings.get_or_init(compute)
     }
 
     /// The same files, named under `label` in diagnostics (`shaders` rather than an absolute path).

@@ -148,16 +148,30 @@ impl GlslangError {
 
 /// What luz acts on in an error glslang gives at a line: its OpenGL rules' refusal of what only
 /// Vulkan GLSL has (`'push_constant' : only allowed when using GLSL for Vulkan`, `constant_id`
-/// "only allowed when generating SPIR-V", `gl_VertexIndex` and `gl_InstanceIndex` undeclared).
+/// "only allowed when generating SPIR-V", `gl_VertexIndex` undeclared, `local_size_x_id`).
 fn cause_of_placed_error(message: &str) -> Option<Cause> {
+    // What Vulkan GLSL alone names, as glslang quotes it first (`'local_size_x_id' : there is
+    // no such layout identifier…`).
+    const VULKAN_NAMES: &[&str] = &[
+        "push_constant",
+        "constant_id",
+        "local_size_x_id",
+        "local_size_y_id",
+        "local_size_z_id",
+        "input_attachment_index",
+        "set",
+        "gl_VertexIndex",
+        "gl_InstanceIndex",
+        "subpassInput",
+        "subpassInputMS",
+    ];
+    let quoted = message
+        .strip_prefix('\'')
+        .and_then(|m| m.split_once('\''))
+        .map(|(name, _)| name);
     let vulkan_only = message.contains("only allowed when using GLSL for Vulkan")
         || message.contains("only allowed when generating SPIR-V")
-        || [
-            "'gl_VertexIndex' : undeclared",
-            "'gl_InstanceIndex' : undeclared",
-        ]
-        .iter()
-        .any(|m| message.starts_with(m));
+        || quoted.is_some_and(|q| VULKAN_NAMES.contains(&q));
     vulkan_only.then_some(Cause::VulkanOnly)
 }
 

@@ -1,0 +1,80 @@
+//! The highest binding each descriptor set is given in a shader set's entry points, their
+//! includes with them ([`ceilings`]): where the samplers split from combined image samplers
+//! start, the same for every stage of a pipeline ([`crate::front::combined`]).
+
+use std::collections::{BTreeMap, HashMap};
+
+use crate::source::expand::expand;
+use crate::source::scan;
+use crate::source::set::ShaderSet;
+
+/// The highest `layout(set = S, binding = N)` of each set over the expanded entry points of
+/// `set` (`set` 0 when not given), `N` and `S` literal numbers or names a file `#define`s as
+/// one. Read once per set. A file that nothing includes does not count; a binding inside an
+/// inactive `#if` does (the preprocessor is not run).
+pub fn ceilings(set: &ShaderSet) -> &BTreeMap<u32, u32> {
+    set.cached_ceilings(|| {
+        let mut out = BTreeMap::new();
+        for (path, _) in set.entry_points() {
+            let Ok(expanded) = expand(set, &path, &[]) else {
+                continue;
+            };
+            let code = scan::code_text(&expanded.text);
+            let defined = numeric_defines(&code);
+            for (group, binding) in scan::layout_bindings(&code, &|name| defined.get(name).copied())
+            {
+                let highest = out.entry(group).or_insert(binding);
+                *highest = (*highest).max(binding);
+            }
+        }
+        out
+    })
+}
+
+/// Each `#define NAME N` of `code` (comments blanked) with `N` a number, the last one's value.
+fn numeric_defines(code: &str) -> HashMap<String, u32> {
+    let mut out = HashMap::new();
+    for line in code.lines() {
+        if let Some(("define", rest)) = scan::directive(line) {
+            let mut words = rest.split_whitespace();
+            if let (Some(name), Some(value), None) = (words.next(), words.next(), words.next())
+                && let Some(n) = scan::number(value)
+            {
+                out.insert(name.to_string(), n);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ceiling_of_a_set_is_over_every_entry_point_and_its_includes_with_their_defines() {
+        let set = ShaderSet::from_files(
+            "s",
+            [
+                (
+                    "a.vert",
+                    "#version 450\n#include \"b.glsl\"\nlayout(set = 0, binding = UBO) uniform U { vec4 x; } u;\n",
+                ),
+                (
+                    "b.glsl",
+                    "#define UBO 3\nlayout(set = 1, binding = 7) uniform sampler2D t;\n",
+                ),
+                (
+                    "c.frag",
+                    "#version 450\nlayout(binding = 1) uniform sampler2D m;\n",
+                ),
+                // Included by nothing: not counted.
+                (
+                    "unused.glsl",
+                    "layout(binding = 60000) uniform sampler2D n;\n",
+                ),
+            ],
+        );
+        assert_eq!(ceilings(&set), &BTreeMap::from([(0, 3), (1, 7)]));
+    }
+}
