@@ -524,3 +524,19 @@ fn subgroups_and_a_centroid_integer_output_are_transpiled() {
     assert_eq!(permutation(&lines, "sg.comp")["targets"]["wgsl"], "valid");
     assert_eq!(permutation(&lines, "c.vert")["verdict"], "valid");
 }
+
+#[test]
+fn a_nonuniform_combined_sampler_built_from_a_texture_array_is_transpiled_to_wgsl() {
+    // `nonuniformEXT(sampler2D(...))`: glslang copies the combined value (OpCopyObject), which
+    // naga's SPIR-V front end could not follow ("invalid id").
+    let (code, lines) = one(
+        "s.frag",
+        "#version 450\n#extension GL_EXT_nonuniform_qualifier : require\nlayout(set = 0, binding = 0) uniform texture2D textures[];\nlayout(set = 1, binding = 0) uniform sampler linearSampler;\nlayout(location = 0) in vec2 uv;\nlayout(location = 1) flat in int index;\nlayout(location = 0) out vec4 color;\nvoid main() { color = texture(nonuniformEXT(sampler2D(textures[index], linearSampler)), uv); }\n",
+    );
+    assert_eq!(code, Some(0), "{lines:?}");
+    assert_eq!(
+        permutation(&lines, "s.frag")["targets"]["wgsl"],
+        "valid",
+        "{lines:?}"
+    );
+}

@@ -69,6 +69,10 @@ pub fn split(
         }
     }
     splitter.no_other_use(&module)?;
+    // The dropped copies' decorations (`NonUniform`) go with them.
+    module
+        .annotations
+        .retain(|a| !matches!(a.operands.first(), Some(Operand::IdRef(t)) if splitter.copies.contains_key(t)));
     if let Some(header) = &mut module.header {
         header.bound = splitter.bound;
     }
@@ -91,6 +95,8 @@ struct Splitter {
     /// Each value that points at a combined sampler (its id stays the texture half's) and the
     /// id of its sampler half.
     sampler_of: HashMap<Word, Word>,
+    /// Each `OpCopyObject` of a combined sampler's value dropped, and the value it copied.
+    copies: HashMap<Word, Word>,
 }
 
 impl Splitter {
@@ -116,6 +122,7 @@ impl Splitter {
             halves: HashMap::new(),
             function_types: HashMap::new(),
             sampler_of: HashMap::new(),
+            copies: HashMap::new(),
         }
     }
 
@@ -333,6 +340,24 @@ impl Splitter {
         mut inst: Instruction,
         out: &mut Vec<Instruction>,
     ) -> Result<(), String> {
+        for o in &mut inst.operands {
+            if let Operand::IdRef(id) = o
+                && let Some(&copied) = self.copies.get(id)
+            {
+                *id = copied;
+            }
+        }
+        // A copy of a combined sampler's value (`nonuniformEXT(sampler2D(t, s))`), which
+        // naga's SPIR-V front end cannot follow: its uses take the value itself.
+        if inst.class.opcode == Op::CopyObject
+            && inst
+                .result_type
+                .is_some_and(|t| self.sampled.contains_key(&t))
+            && let (Some(id), Some(Operand::IdRef(value))) = (inst.result_id, inst.operands.first())
+        {
+            self.copies.insert(id, *value);
+            return Ok(());
+        }
         let base = match inst.operands.first() {
             Some(Operand::IdRef(id)) => self.sampler_of.get(id).copied(),
             _ => None,
