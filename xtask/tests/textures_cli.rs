@@ -59,6 +59,16 @@ fn bindings(p: &Value, group: u64) -> Vec<(u64, String, String, String)> {
         .collect()
 }
 
+/// A row of [`bindings`].
+fn b(binding: u64, variable: &str, ty: &str, combined: &str) -> (u64, String, String, String) {
+    (
+        binding,
+        variable.to_string(),
+        ty.to_string(),
+        combined.to_string(),
+    )
+}
+
 #[test]
 fn combined_image_samplers_are_split_and_their_bindings_reflected() {
     let (code, lines) = validate(&[]);
@@ -69,14 +79,6 @@ fn combined_image_samplers_are_split_and_their_bindings_reflected() {
     assert_eq!(frag["targets"]["wgsl"], "valid", "{frag}");
     // GLSL ES has no arrays of textures (`decals[2]`).
     assert_eq!(frag["targets"]["glsl"], "not-transpiled", "{frag}");
-    let b = |binding, variable: &str, ty: &str, combined: &str| {
-        (
-            binding,
-            variable.to_string(),
-            ty.to_string(),
-            combined.to_string(),
-        )
-    };
     // The textures keep their bindings; a sampler is at its texture's binding plus one past
     // the highest binding of the set in the project's files (3 in set 0, 2 in set 1): the same
     // in every stage.
@@ -215,14 +217,6 @@ fn a_combined_sampler_beside_a_separate_sampler_is_split() {
     assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
     let p = permutation(&lines, "s.frag");
     // The user's `x_sampler` keeps its name; the split's takes another.
-    let b = |binding, variable: &str, ty: &str, combined: &str| {
-        (
-            binding,
-            variable.to_string(),
-            ty.to_string(),
-            combined.to_string(),
-        )
-    };
     assert_eq!(
         bindings(p, 0),
         [
