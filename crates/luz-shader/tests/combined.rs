@@ -7,6 +7,7 @@ use std::process::Command;
 use luz_shader::front::combined::{SplitSampler, split};
 use luz_shader::front::spirv::{spirv_bytes, spirv_in_options, spirv_words};
 use luz_test_support::path;
+use rspirv::binary::Assemble;
 
 /// glslangValidator -V on `file` (its includes beside it), the SPIR-V's words.
 fn glslang(file: &str, env: &str) -> Vec<u32> {
@@ -37,6 +38,15 @@ fn spirv_val(words: &[u32], env: &str) -> Result<(), String> {
     }
 }
 
+/// [`split`] on `words`: the module's words after it, and what was split.
+fn split_words(words: &[u32]) -> (Vec<u32>, Vec<SplitSampler>) {
+    let mut module = rspirv::dr::load_words(words).unwrap();
+    let splits = split(&mut module, &Default::default())
+        .unwrap()
+        .expect("combined samplers to split");
+    (module.assemble(), splits)
+}
+
 #[test]
 fn the_split_is_valid_spirv_that_naga_reads_for_every_environment() {
     let fixtures = [
@@ -45,9 +55,7 @@ fn the_split_is_valid_spirv_that_naga_reads_for_every_environment() {
     ];
     for file in fixtures {
         for env in ["vulkan1.0", "vulkan1.2", "vulkan1.3"] {
-            let glslang = glslang(file, env);
-            let (words, splits) =
-                split(&glslang, &Default::default()).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let (words, splits) = split_words(&glslang(file, env));
             assert!(!splits.is_empty(), "{file}");
             spirv_val(&words, env).unwrap_or_else(|e| panic!("{file} for {env}: {e}"));
             let module =
@@ -69,7 +77,7 @@ fn each_sampler_takes_a_binding_past_its_set_s_highest_in_the_textures_order() {
         "tests/fixtures/shaders/sampler2d-maps/lit.frag",
         "vulkan1.1",
     );
-    let (_, splits) = split(&words, &Default::default()).unwrap();
+    let (_, splits) = split_words(&words);
     let s = |name: &str, texture_binding, sampler_binding| SplitSampler {
         name: name.to_string(),
         group: 1,
@@ -82,8 +90,8 @@ fn each_sampler_takes_a_binding_past_its_set_s_highest_in_the_textures_order() {
         "tests/fixtures/projects/textured/shaders/mesh.vert",
         "vulkan1.1",
     );
-    assert_eq!(
-        split(&plain, &Default::default()).unwrap(),
-        (plain, Vec::new())
-    );
+    let mut module = rspirv::dr::load_words(&plain).unwrap();
+    let before = module.assemble();
+    assert_eq!(split(&mut module, &Default::default()), Ok(None));
+    assert_eq!(module.assemble(), before);
 }

@@ -14,7 +14,6 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use rspirv::binary::Assemble;
 use rspirv::dr::{Instruction, Module, Operand};
 use rspirv::spirv::{Decoration, Op, Word};
 use serde::Serialize;
@@ -36,29 +35,26 @@ pub fn sampler_name(name: &str) -> String {
     format!("{name}_sampler")
 }
 
-/// `words` with every combined image sampler split, and what was split; `words` unchanged
-/// when it has none. `Err`: what the split cannot carry (a combined sampler inside a struct,
-/// a use of one it does not know), or a module rspirv cannot load.
-/// `ceilings`: the highest binding of each set in the run's files
-/// ([`crate::source::bindings::ceilings`]).
+/// `module` with every combined image sampler split, and what was split; `None` (and
+/// `module` untouched) when it has no combined sampler type. `Err`: what the split cannot
+/// carry (a combined sampler inside a struct, a use of one it does not know). `ceilings`: the
+/// highest binding of each set in the run's files ([`crate::source::bindings::ceilings`]).
 pub fn split(
-    words: &[u32],
+    module: &mut Module,
     ceilings: &BTreeMap<u32, u32>,
-) -> Result<(Vec<u32>, Vec<SplitSampler>), String> {
-    let mut module =
-        rspirv::dr::load_words(words).map_err(|e| format!("rspirv cannot load it: {e}"))?;
-    let mut splitter = Splitter::new(&module);
+) -> Result<Option<Vec<SplitSampler>>, String> {
+    let mut splitter = Splitter::new(module);
     if splitter.sampled.is_empty() {
-        return Ok((words.to_vec(), Vec::new()));
+        return Ok(None);
     }
-    splitter.types_and_globals(&mut module)?;
-    let splits = splitter.bind(&mut module, ceilings)?;
+    splitter.types_and_globals(module)?;
+    let splits = splitter.bind(module, ceilings)?;
     let before = splitter.sampler_of.clone();
     for function in &mut module.functions {
         splitter.function(function)?;
     }
     // The parameters' sampler halves named after them, as the variables' are.
-    let names = names_of(&module);
+    let names = names_of(module);
     for (value, sampler) in &splitter.sampler_of {
         if !before.contains_key(value)
             && let Some(name) = names.get(value)
@@ -68,7 +64,7 @@ pub fn split(
                 .push(name_instruction(*sampler, &sampler_name(name)));
         }
     }
-    splitter.no_other_use(&module)?;
+    splitter.no_other_use(module)?;
     // The dropped copies' decorations (`NonUniform`) go with them.
     module
         .annotations
@@ -76,7 +72,7 @@ pub fn split(
     if let Some(header) = &mut module.header {
         header.bound = splitter.bound;
     }
-    Ok((module.assemble(), splits))
+    Ok(Some(splits))
 }
 
 /// The state of one split.

@@ -6,14 +6,12 @@
 
 use std::collections::{HashMap, HashSet};
 
-use rspirv::binary::Assemble;
-use rspirv::dr::{Instruction, Operand};
+use rspirv::dr::{Instruction, Module, Operand};
 use rspirv::spirv::{Decoration, ExecutionModel, Op, StorageClass, Word};
 
-/// `words` with each integer `Output` variable of a vertex entry point that has no `Flat`
-/// decorated `Flat`; `None` when there is none (or rspirv cannot load the module).
-pub fn flat_outputs(words: &[u32]) -> Option<Vec<u32>> {
-    let mut module = rspirv::dr::load_words(words).ok()?;
+/// Each integer `Output` variable of a vertex entry point of `module` that has no `Flat`
+/// decorated `Flat`; whether there was one.
+pub fn flat_outputs(module: &mut Module) -> bool {
     let mut interface: HashSet<Word> = HashSet::new();
     for entry in &module.entry_points {
         if let Some(Operand::ExecutionModel(ExecutionModel::Vertex)) = entry.operands.first() {
@@ -68,7 +66,7 @@ pub fn flat_outputs(words: &[u32]) -> Option<Vec<u32>> {
         .filter(|&id| !decorated(id, &|d| *d == Decoration::Flat || *d == Decoration::BuiltIn))
         .collect();
     if unflat.is_empty() {
-        return None;
+        return false;
     }
     // Flat takes no sampling qualifier (`centroid out int`): on a vertex output it meant
     // nothing, the fragment input's decides.
@@ -83,5 +81,5 @@ pub fn flat_outputs(words: &[u32]) -> Option<Vec<u32>> {
             vec![Operand::IdRef(id), Operand::Decoration(Decoration::Flat)],
         ));
     }
-    Some(module.assemble())
+    true
 }

@@ -84,9 +84,7 @@ pub fn read_glslang_spirv(
     limitation: Limitation,
 ) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
-    let words = flat::flat_outputs(&words).unwrap_or(words);
-    let words = varyings::split_varyings(&words).unwrap_or(words);
-    let (words, split) = combined::split(&words, crate::source::bindings::ceilings(set)).map_err(|why| {
+    let (words, split) = prepared(set, &words).map_err(|why| {
         Failure::many(vec![limitation(format!(
             "luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}"
         ))])
@@ -119,6 +117,28 @@ pub fn read_glslang_spirv(
         module,
         split,
         fallback: false,
+    })
+}
+
+/// glslang's SPIR-V as naga's SPIR-V front end can read it, loaded by rspirv once for the three
+/// rewrites: integer vertex outputs flat, matrix and array varyings split, combined samplers
+/// split; `words` itself when none applies. What was split of the combined samplers.
+fn prepared<'w>(
+    set: &ShaderSet,
+    words: &'w [u32],
+) -> Result<(std::borrow::Cow<'w, [u32]>, Vec<combined::SplitSampler>), String> {
+    use rspirv::binary::Assemble;
+    let mut module =
+        rspirv::dr::load_words(words).map_err(|e| format!("rspirv cannot load it: {e}"))?;
+    let flat = flat::flat_outputs(&mut module);
+    let varyings = varyings::split_varyings(&mut module);
+    let split = combined::split(&mut module, crate::source::bindings::ceilings(set))?;
+    Ok(match (flat || varyings || split.is_some(), split) {
+        (false, _) => (std::borrow::Cow::Borrowed(words), Vec::new()),
+        (true, split) => (
+            std::borrow::Cow::Owned(module.assemble()),
+            split.unwrap_or_default(),
+        ),
     })
 }
 

@@ -138,26 +138,12 @@ pub fn spirv_words(bytes: &[u8]) -> Vec<u32> {
         .collect()
 }
 
-/// The number of instructions with opcode `op` of a SPIR-V module (0 for what is not SPIR-V).
-pub fn count_op(words: &[u32], op: u32) -> usize {
-    let mut i = 5;
-    let mut count = 0;
-    while i < words.len() {
-        let word_count = (words[i] >> 16) as usize;
-        if words[i] & 0xffff == op {
-            count += 1;
-        }
-        i += word_count.max(1);
-    }
-    count
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn instructions_are_counted_in_spirv_words() {
+    fn spirv_words_are_its_little_endian_bytes_a_partial_word_dropped() {
         let header = [0x0723_0203u32, 0x0001_0000, 0, 10, 0];
         // OpFunction (5 words), OpFunctionEnd (1), OpFunction again.
         let body = [
@@ -178,8 +164,10 @@ mod tests {
             .chain(&body)
             .flat_map(|w| w.to_le_bytes())
             .collect();
-        const OP_FUNCTION: u32 = 54;
-        assert_eq!(count_op(&spirv_words(&bytes), OP_FUNCTION), 2);
-        assert_eq!(count_op(&spirv_words(b"not spir-v"), OP_FUNCTION), 0);
+        let words: Vec<u32> = header.iter().chain(&body).copied().collect();
+        assert_eq!(spirv_words(&bytes), words);
+        assert_eq!(spirv_bytes(&words), bytes);
+        // Ten bytes: two words, the last two bytes dropped.
+        assert_eq!(spirv_words(b"not spir-v").len(), 2);
     }
 }

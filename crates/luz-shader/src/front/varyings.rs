@@ -8,7 +8,6 @@
 
 use std::collections::{HashMap, HashSet};
 
-use rspirv::binary::Assemble;
 use rspirv::dr::{Function, Instruction, Module, Operand};
 use rspirv::spirv::{Decoration, ExecutionModel, Op, StorageClass, Word};
 
@@ -20,21 +19,36 @@ struct Split {
     parts: Vec<Word>,
 }
 
-/// `words` with its vertex and fragment shaders' matrix and array inputs and outputs split;
-/// `None` when there is none, or when one is used otherwise than by a whole load, a whole
-/// store or an access chain by a constant index (it is left as it is).
-pub fn split_varyings(words: &[u32]) -> Option<Vec<u32>> {
-    let mut module = rspirv::dr::load_words(words).ok()?;
-    let candidates = candidates(&module);
+/// `module` with its vertex and fragment shaders' matrix and array inputs and outputs split;
+/// whether it was. It is left as it is when it has none, or when one is used otherwise than by
+/// a whole load, a whole store or an access chain by a constant index.
+pub fn split_varyings(module: &mut Module) -> bool {
+    let constants = integer_constants(module);
+    let candidates = candidates(module, &constants);
     if candidates.is_empty() {
-        return None;
+        return false;
     }
+    // Rewritten on a copy, kept only when every use could be rewritten.
+    let mut copy = module.clone();
+    let split = split_into(&mut copy, candidates, &constants).is_some();
+    if split {
+        *module = copy;
+    }
+    split
+}
+
+/// [`split_varyings`] of `candidates` in `module`; `None` on a use it cannot rewrite (the
+/// module is then half rewritten).
+fn split_into(
+    module: &mut Module,
+    candidates: Vec<(Word, StorageClass, Word, u32, u32)>,
+    constants: &HashMap<Word, u32>,
+) -> Option<()> {
     let mut bound = module.header.as_ref()?.bound;
     let mut fresh = || {
         bound += 1;
         bound - 1
     };
-    let constants = integer_constants(&module);
     let mut splits: HashMap<Word, Split> = HashMap::new();
     let mut new_globals: Vec<Instruction> = Vec::new();
     for (variable, class, part, count, location) in candidates {
@@ -53,12 +67,12 @@ pub fn split_varyings(words: &[u32]) -> Option<Vec<u32>> {
                 Some(id),
                 vec![Operand::StorageClass(class)],
             ));
-            decorate_part(&mut module, variable, id, location + k as u32);
+            decorate_part(module, variable, id, location + k as u32);
         }
         splits.insert(variable, Split { part, parts });
     }
     for function in &mut module.functions {
-        rewrite(function, &splits, &constants, &mut fresh)?;
+        rewrite(function, &splits, constants, &mut fresh)?;
     }
     // The whole variables go, their parts take their place.
     module
@@ -98,13 +112,16 @@ pub fn split_varyings(words: &[u32]) -> Option<Vec<u32>> {
     if let Some(h) = &mut module.header {
         h.bound = bound;
     }
-    Some(module.assemble())
+    Some(())
 }
 
 /// Each matrix or array (of scalars or vectors) `Input` or `Output` variable of a vertex or
 /// fragment entry point with a `Location` and no `BuiltIn`: (variable, storage class, part
 /// type, count, location).
-fn candidates(module: &Module) -> Vec<(Word, StorageClass, Word, u32, u32)> {
+fn candidates(
+    module: &Module,
+    constants: &HashMap<Word, u32>,
+) -> Vec<(Word, StorageClass, Word, u32, u32)> {
     let mut staged: HashSet<Word> = HashSet::new();
     for entry in &module.entry_points {
         if let Some(Operand::ExecutionModel(ExecutionModel::Vertex | ExecutionModel::Fragment)) =
@@ -116,7 +133,6 @@ fn candidates(module: &Module) -> Vec<(Word, StorageClass, Word, u32, u32)> {
             }));
         }
     }
-    let constants = integer_constants(module);
     let mut vector: HashSet<Word> = HashSet::new();
     let mut composite: HashMap<Word, (Word, u32)> = HashMap::new();
     let mut pointers: HashMap<Word, (StorageClass, Word)> = HashMap::new();
