@@ -1,7 +1,8 @@
 //! Real projects' textured shaders (`tests/fixtures/projects/textured`): combined image samplers
 //! split into a texture and a sampler, with the bindings the split gave in the reflection; what
-//! naga's GLSL front end refuses carried through glslang's SPIR-V; what naga cannot carry at
-//! all, valid and not transpiled.
+//! naga's GLSL front end refuses carried through glslang's SPIR-V, with what naga's SPIR-V front
+//! end does not read of it lowered (`tests/fixtures/projects/deferred`); what naga cannot carry
+//! at all, valid and not transpiled.
 
 use serde_json::Value;
 
@@ -533,4 +534,35 @@ fn a_nonuniform_combined_sampler_built_from_a_texture_array_is_transpiled_to_wgs
         "valid",
         "{lines:?}"
     );
+}
+
+#[test]
+fn what_naga_s_spirv_front_end_does_not_read_of_glslang_s_spirv_is_lowered_for_every_target() {
+    // A function that can end without a return (OpUndef), a comparison on a specialization
+    // constant (OpSpecConstantOp), a struct copied out of a buffer (OpCopyLogical, from SPIR-V
+    // 1.4 on, which the subgroup operation needs), a write-only buffer, and a shadow map
+    // passed to a PCF function (a comparison sampler parameter).
+    let (code, lines) = json_run(
+        "tests/fixtures/projects/deferred/shaders",
+        &[
+            "-I",
+            "tests/fixtures/projects/deferred/include",
+            "--target-env",
+            "vulkan1.2",
+            "--deny-not-transpiled",
+        ],
+    );
+    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
+    for shader in [
+        "composition.frag",
+        "blur.frag",
+        "cull.comp",
+        "spot_shadow.frag",
+    ] {
+        let p = permutation(&lines, shader);
+        assert_eq!(p["glslang_fallback"], true, "{shader}");
+        for target in ["spirv", "wgsl", "glsl"] {
+            assert_eq!(p["targets"][target], "valid", "{shader}: {target}");
+        }
+    }
 }

@@ -73,12 +73,16 @@ fn at_subgroup_version(words: &mut [u32]) {
 /// Read-back: the emitted SPIR-V through naga's SPIR-V front end and the validator again.
 pub fn read_back_spirv(spirv: &[u32]) -> Result<(), Failure> {
     let bytes = spirv_bytes(spirv);
-    let reparsed = naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
-        Failure::many(vec![Diagnostic::error(
-            Code::SpirvReparse,
-            format!("naga cannot read back the SPIR-V it emitted: {e}"),
-        )])
-    })?;
+    let mut reparsed =
+        naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
+            Failure::many(vec![Diagnostic::error(
+                Code::SpirvReparse,
+                format!("naga cannot read back the SPIR-V it emitted: {e}"),
+            )])
+        })?;
+    // naga's SPIR-V front end leaves a compared sampler parameter a plain sampler, in its own
+    // SPIR-V as in glslang's.
+    crate::front::compare::comparison_parameters(&mut reparsed);
     validator(SPIRV_CAPABILITIES)
         .validate(&reparsed)
         .map(drop)

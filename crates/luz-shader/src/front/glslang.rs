@@ -12,7 +12,7 @@ use crate::diagnostic::{Cause, Diagnostic, Location, error_with_cause};
 use crate::failure::Failure;
 use crate::front::Read;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
-use crate::front::{combined, flat, varyings};
+use crate::front::{combined, compare, flat, lower, varyings};
 use crate::limits::MAX_SPIRV_READ_BACK_COST;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
@@ -73,9 +73,10 @@ pub fn strict_vulkan_front_end(
 }
 
 /// naga's SPIR-V front end on glslang's SPIR-V, its vertex shader's integer outputs made flat
-/// ([`flat::flat_outputs`]), its matrix and array inputs and outputs split
-/// ([`varyings::split_varyings`]) and its combined image samplers split ([`combined::split`]), then
-/// naga's validator with every capability (what only the targets lack is reported by the
+/// ([`flat::flat_outputs`]), what it does not read lowered ([`lower::lower`]), its matrix and array inputs and outputs split
+/// ([`varyings::split_varyings`]) and its combined image samplers split ([`combined::split`]),
+/// the sampler parameters a function compares with made comparison samplers
+/// ([`compare::comparison_parameters`]), then naga's validator with every capability (what only the targets lack is reported by the
 /// common validation stage, as for any shader). A module too large to read, one the split or
 /// naga cannot read and one naga reads but rejects are the path's limitations.
 pub fn read_glslang_spirv(
@@ -96,13 +97,14 @@ pub fn read_glslang_spirv(
             "glslang's SPIR-V of this shader is too large for naga's SPIR-V front end, whose time and memory grow with functions × (module-scope constants + globals): {cost} here, past luz's limit of {MAX_SPIRV_READ_BACK_COST}"
         ))])
     })?;
-    let module = naga::front::spv::parse_u8_slice(&spirv_bytes(&readable), &spirv_in_options())
+    let mut module = naga::front::spv::parse_u8_slice(&spirv_bytes(&readable), &spirv_in_options())
         .map_err(|e| {
             Failure::many(vec![limitation(format!(
                 "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
             ))
             .with_note("naga's SPIR-V front end does not read every construct glslang emits")])
         })?;
+    compare::comparison_parameters(&mut module);
     if let Err(e) = validator(Capabilities::all()).validate(&module) {
         let message = error_with_cause(e.as_inner());
         let mut d = limitation(format!(
@@ -120,9 +122,10 @@ pub fn read_glslang_spirv(
     })
 }
 
-/// glslang's SPIR-V as naga's SPIR-V front end can read it, loaded by rspirv once for the three
-/// rewrites: integer vertex outputs flat, matrix and array varyings split, combined samplers
-/// split; `words` itself when none applies. What was split of the combined samplers.
+/// glslang's SPIR-V as naga's SPIR-V front end can read it, loaded by rspirv once for the
+/// rewrites: constructs naga does not read lowered ([`lower::lower`]), integer vertex outputs
+/// flat, matrix and array varyings split, combined samplers split; `words` itself when none
+/// applies. What was split of the combined samplers.
 fn prepared<'w>(
     set: &ShaderSet,
     words: &'w [u32],
@@ -130,16 +133,19 @@ fn prepared<'w>(
     use rspirv::binary::Assemble;
     let mut module =
         rspirv::dr::load_words(words).map_err(|e| format!("rspirv cannot load it: {e}"))?;
+    let lowered = lower::lower(&mut module);
     let flat = flat::flat_outputs(&mut module);
     let varyings = varyings::split_varyings(&mut module);
     let split = combined::split(&mut module, crate::source::bindings::ceilings(set))?;
-    Ok(match (flat || varyings || split.is_some(), split) {
-        (false, _) => (std::borrow::Cow::Borrowed(words), Vec::new()),
-        (true, split) => (
-            std::borrow::Cow::Owned(module.assemble()),
-            split.unwrap_or_default(),
-        ),
-    })
+    Ok(
+        match (lowered || flat || varyings || split.is_some(), split) {
+            (false, _) => (std::borrow::Cow::Borrowed(words), Vec::new()),
+            (true, split) => (
+                std::borrow::Cow::Owned(module.assemble()),
+                split.unwrap_or_default(),
+            ),
+        },
+    )
 }
 
 /// Whether naga's validator refuses two inputs or outputs of a stage at one location.

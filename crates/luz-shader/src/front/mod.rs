@@ -12,11 +12,13 @@
 //! [`spirv`]). A new way in is a new module and one entry in [`FRONT_ENDS`].
 
 pub mod combined;
+pub mod compare;
 pub mod fallback;
 pub mod flat;
 pub mod glslang;
 pub mod half;
 pub mod hoist;
+pub mod lower;
 pub mod naga_glsl;
 pub mod opengl;
 pub mod spirv;
