@@ -566,3 +566,26 @@ fn what_naga_s_spirv_front_end_does_not_read_of_glslang_s_spirv_is_lowered_for_e
         }
     }
 }
+
+#[test]
+fn the_summary_says_which_shaders_were_read_from_glslang_s_spirv() {
+    let out = xtask(&[
+        "validate",
+        "--shaders",
+        "tests/fixtures/projects/deferred/shaders",
+        "-I",
+        "tests/fixtures/projects/deferred/include",
+        "--target-env",
+        "vulkan1.2",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let summary = text.lines().last().unwrap_or_default();
+    assert!(
+        summary.contains("(blur.frag ×1, read from glslangValidator's SPIR-V, composition.frag ×1, read from glslangValidator's SPIR-V,"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("checked by naga (Vulkan GLSL that naga's GLSL front end refuses through glslangValidator first)"),
+        "{summary}"
+    );
+}

@@ -69,6 +69,11 @@ pub trait FrontEnd: Sync + std::fmt::Debug {
     fn through_glslang(&self) -> bool {
         false
     }
+
+    /// What the summary says of a shader this front end read, when it is a glslang path.
+    fn described(&self) -> String {
+        format!("{} through glslangValidator", self.what())
+    }
 }
 
 /// Every front end, in the order they are asked; the last claims every shader.
@@ -103,7 +108,7 @@ pub fn place_on_module(
 
 /// What the summary says of a shader on a glslang path.
 pub fn describe(front: &dyn FrontEnd) -> String {
-    format!("{} through glslangValidator", front.what())
+    front.described()
 }
 
 /// OpenGL GLSL ([`opengl`]).
@@ -203,7 +208,10 @@ pub struct Fallback;
 
 impl FrontEnd for Fallback {
     fn what(&self) -> &'static str {
-        "Vulkan GLSL naga's GLSL front end refuses, read"
+        "Vulkan GLSL that naga's GLSL front end refuses"
+    }
+    fn described(&self) -> String {
+        "read from glslangValidator's SPIR-V".to_string()
     }
     fn claims(&self, _: &Expanded) -> bool {
         false
