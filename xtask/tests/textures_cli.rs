@@ -503,6 +503,32 @@ fn a_sampler_s_binding_is_past_a_binding_another_stage_gives_by_a_macro() {
 }
 
 #[test]
+fn a_sampler_s_binding_is_past_a_binding_the_run_s_defines_give() {
+    // The vertex shader's uniform block is at the binding `-D UBO_BINDING=4` gives.
+    let dir = tempfile::tempdir().unwrap();
+    let files = [
+        (
+            "a.frag",
+            "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D tex;\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 c;\nvoid main() { c = texture(tex, uv); }\n",
+        ),
+        (
+            "a.vert",
+            "#version 450\nlayout(set = 0, binding = UBO_BINDING) uniform U { mat4 mvp; } u;\nlayout(location = 0) in vec3 p;\nlayout(location = 0) out vec2 uv;\nvoid main() { uv = p.xy; gl_Position = u.mvp * vec4(p, 1.0); }\n",
+        ),
+    ];
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    let (code, lines) = json_run(dir.path().to_str().unwrap(), &["-D", "UBO_BINDING=4"]);
+    assert_eq!(code, Some(0), "{lines:?}");
+    let sampler = bindings(permutation(&lines, "a.frag"), 0)
+        .into_iter()
+        .find(|b| b.1 == "tex_sampler")
+        .map(|b| b.0);
+    assert_eq!(sampler, Some(5));
+}
+
+#[test]
 fn subgroups_and_a_centroid_integer_output_are_transpiled() {
     let (code, lines) = folder_run(&[
         (

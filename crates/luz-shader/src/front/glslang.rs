@@ -69,7 +69,7 @@ pub fn strict_vulkan_front_end(
             &compiled.output,
         )));
     }
-    read_glslang_spirv(set, &compiled.spirv, limitation)
+    read_glslang_spirv(set, &expanded.defines, &compiled.spirv, limitation)
 }
 
 /// naga's SPIR-V front end on glslang's SPIR-V, its vertex shader's integer outputs made flat
@@ -81,11 +81,12 @@ pub fn strict_vulkan_front_end(
 /// naga cannot read and one naga reads but rejects are the path's limitations.
 pub fn read_glslang_spirv(
     set: &ShaderSet,
+    defines: &[(String, String)],
     bytes: &[u8],
     limitation: Limitation,
 ) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
-    let (words, split) = prepared(set, &words).map_err(|why| {
+    let (words, split) = prepared(set, defines, &words).map_err(|why| {
         Failure::many(vec![limitation(format!(
             "luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}"
         ))])
@@ -128,6 +129,7 @@ pub fn read_glslang_spirv(
 /// applies. What was split of the combined samplers.
 fn prepared<'w>(
     set: &ShaderSet,
+    defines: &[(String, String)],
     words: &'w [u32],
 ) -> Result<(std::borrow::Cow<'w, [u32]>, Vec<combined::SplitSampler>), String> {
     use rspirv::binary::Assemble;
@@ -136,7 +138,16 @@ fn prepared<'w>(
     let lowered = lower::lower(&mut module);
     let flat = flat::flat_outputs(&mut module);
     let varyings = varyings::split_varyings(&mut module);
-    let split = combined::split(&mut module, crate::source::bindings::ceilings(set))?;
+    // The run's own defines (`-D`) may give bindings; the light defines of the permutation do
+    // not, and leaving them out computes the ceilings once per run, not once per permutation.
+    let lights: Vec<&str> = crate::permutation::light_defines().collect();
+    let given: Vec<(String, String)> = defines
+        .iter()
+        .filter(|(name, _)| !lights.contains(&name.as_str()))
+        .cloned()
+        .collect();
+    let ceilings = crate::source::bindings::ceilings(set, &given);
+    let split = combined::split(&mut module, &ceilings)?;
     Ok(
         match (lowered || flat || varyings || split.is_some(), split) {
             (false, _) => (std::borrow::Cow::Borrowed(words), Vec::new()),

@@ -200,7 +200,7 @@ pub fn front_end(
         (vulkan.ok, &vulkan.output),
         &limitation,
     )?;
-    read_glslang_spirv(set, &vulkan.spirv, &limitation)
+    read_glslang_spirv(set, &expanded.defines, &vulkan.spirv, &limitation)
 }
 
 /// What glslang's relaxed Vulkan compile (`compiled`: whether it succeeded, its output) says of

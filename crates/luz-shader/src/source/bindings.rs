@@ -8,15 +8,16 @@ use crate::source::expand::expand;
 use crate::source::scan;
 use crate::source::set::ShaderSet;
 
-/// The highest `layout(set = S, binding = N)` of each set over the expanded entry points of
-/// `set` (`set` 0 when not given), `N` and `S` literal numbers or names a file `#define`s as
-/// one. Read once per set. A file that nothing includes does not count; a binding inside an
-/// inactive `#if` does (the preprocessor is not run).
-pub fn ceilings(set: &ShaderSet) -> &BTreeMap<u32, u32> {
-    set.cached_ceilings(|| {
+/// The highest `layout(set = S, binding = N)` of each set over the entry points of `set`
+/// expanded with `defines` (the run's `-D`), `set` 0 when not given, `N` and `S` literal
+/// numbers or names a file `#define`s (or `defines` gives) as one. Read once per set and
+/// defines. A file that nothing includes does not count; a binding inside an inactive `#if`
+/// does (the preprocessor is not run).
+pub fn ceilings(set: &ShaderSet, defines: &[(String, String)]) -> BTreeMap<u32, u32> {
+    set.cached_ceilings(defines, || {
         let mut out = BTreeMap::new();
         for (path, _) in set.entry_points() {
-            let Ok(expanded) = expand(set, &path, &[]) else {
+            let Ok(expanded) = expand(set, &path, defines) else {
                 continue;
             };
             let code = scan::code_text(&expanded.text);
@@ -75,6 +76,21 @@ mod tests {
                 ),
             ],
         );
-        assert_eq!(ceilings(&set), &BTreeMap::from([(0, 3), (1, 7)]));
+        assert_eq!(ceilings(&set, &[]), BTreeMap::from([(0, 3), (1, 7)]));
+    }
+
+    #[test]
+    fn a_binding_the_run_s_defines_give_counts() {
+        let set = ShaderSet::from_files(
+            "s",
+            [(
+                "shadow.frag",
+                "#version 450\nlayout(set = 2, binding = SHADOW_MAP_BINDING) uniform sampler2DShadow s;\n",
+            )],
+        );
+        let given = [("SHADOW_MAP_BINDING".to_string(), "5".to_string())];
+        assert_eq!(ceilings(&set, &given), BTreeMap::from([(2, 5)]));
+        // Without them the name is no number: nothing is known of set 2.
+        assert_eq!(ceilings(&set, &[]), BTreeMap::new());
     }
 }

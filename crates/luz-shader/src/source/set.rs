@@ -157,14 +157,34 @@ pub struct ShaderSet {
     /// The real path of the shader root and of each include folder after it, when read from
     /// disk: where a `..` that leaves one root lands in another.
     real_roots: Vec<(Option<usize>, PathBuf)>,
-    /// The highest binding of each descriptor set in the shaders ([`Self::cached_ceilings`]).
-    ceilings: std::sync::OnceLock<BTreeMap<u32, u32>>,
+    /// The highest binding of each descriptor set in the shaders, by the defines they were
+    /// expanded with ([`Self::cached_ceilings`]).
+    ceilings: CeilingCache,
 }
 
 /// What starts the key of a file of an include folder: no file name under a root holds it.
 const INCLUDE_MARK: char = '\0';
 
 /// The key of `rel` in the `i`th include folder.
+/// The highest binding of each descriptor set, by the defines the shaders were expanded with.
+type Ceilings = std::collections::HashMap<Vec<(String, String)>, BTreeMap<u32, u32>>;
+
+/// [`Ceilings`] shared by the threads of a run; a clone of the set gets a copy of its own.
+#[derive(Debug, Default)]
+struct CeilingCache(std::sync::Mutex<Ceilings>);
+
+impl CeilingCache {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Ceilings> {
+        self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl Clone for CeilingCache {
+    fn clone(&self) -> Self {
+        CeilingCache(std::sync::Mutex::new(self.lock().clone()))
+    }
+}
+
 pub fn include_key(i: usize, rel: &str) -> String {
     format!("{INCLUDE_MARK}{i}/{rel}")
 }
@@ -404,7 +424,7 @@ impl ShaderSet {
             problems: Vec::new(),
             include_dirs: Vec::new(),
             real_roots: Vec::new(),
-            ceilings: std::sync::OnceLock::new(),
+            ceilings: Default::default(),
         }
     }
 
@@ -425,17 +445,27 @@ impl ShaderSet {
             problems: Vec::new(),
             include_dirs: Vec::new(),
             real_roots: Vec::new(),
-            ceilings: std::sync::OnceLock::new(),
+            ceilings: Default::default(),
         }
     }
 
-    /// The highest binding of each descriptor set in the set's shaders
+    /// The highest binding of each descriptor set in the set's shaders expanded with `defines`
     /// ([`crate::source::bindings::ceilings`]), computed by `compute` the first time.
     pub fn cached_ceilings(
         &self,
+        defines: &[(String, String)],
         compute: impl FnOnce() -> BTreeMap<u32, u32>,
-    ) -> &BTreeMap<u32, u32> {
-        self.ceilings.get_or_init(compute)
+    ) -> BTreeMap<u32, u32> {
+        let cached = |c: &Ceilings| c.get(defines).cloned();
+        if let Some(c) = cached(&self.ceilings.lock()) {
+            return c;
+        }
+        // Computed outside the lock: two threads may both compute it, to the same value.
+        let computed = compute();
+        self.ceilings
+            .lock()
+            .insert(defines.to_vec(), computed.clone());
+        computed
     }
 
     /// The same files, named under `label` in diagnostics (`shaders` rather than an absolute path).
