@@ -70,11 +70,11 @@ pub fn comparison_parameters(module: &mut Module) -> bool {
     any
 }
 
+/// What [`visit_calls`] calls with each call's callee and arguments.
+type OnCall<'a> = &'a mut dyn FnMut(Handle<naga::Function>, &[Handle<Expression>]);
+
 /// `f` on the callee and arguments of each call in `block`, nested blocks included.
-fn visit_calls(
-    block: &naga::Block,
-    f: &mut dyn FnMut(Handle<naga::Function>, &[Handle<Expression>]),
-) {
+fn visit_calls(block: &naga::Block, f: OnCall) {
     for s in block.iter() {
         match s {
             Statement::Call {
