@@ -94,6 +94,10 @@ pub struct Args {
     /// `target-unsupported`: warnings) an error, for a project that needs every target.
     #[arg(long)]
     pub deny_not_transpiled: bool,
+    /// Run every Khronos tool again instead of taking its answers from the tool cache
+    /// (`target/luz-cache`, or `LUZ_CACHE_DIR`).
+    #[arg(long)]
+    pub no_cache: bool,
 }
 
 pub fn run(args: &Args) -> Result<(), CommandError> {
@@ -135,6 +139,7 @@ fn sarif_paths(args: &Args) -> SarifPaths {
 /// The run; `reported` is set once the report is on stdout.
 fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     let root = workspace_root();
+    crate::tool_cache::configure(!args.no_cache, &root);
     let repository = args.shaders.is_none();
     let (set, extra) = load_shaders(args, &root)?;
     if let Some(dir) = &args.emit {
@@ -177,6 +182,8 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
         .collect();
     report.other.extend(set.problems().iter().cloned());
     report.add_sources(&set);
+    report.tool_cache =
+        luz_shader::tool::cache::folder().map(|_| luz_shader::tool::cache::counts());
     if repository {
         check_snapshots(&set, &root, &mut report);
     }

@@ -3,6 +3,7 @@
 //! and names its tests: `cargo test -p xtask --test it validate_cli::`.
 
 mod backends_cli;
+mod cache_cli;
 mod common;
 mod hostile_shaders;
 mod opengl_cli;

@@ -34,6 +34,9 @@ pub struct Report {
     /// The entry points whose `#pragma luz targets(...)` names their targets, with them: the
     /// targets of the run they leave out were not written or checked for them.
     pub file_targets: Vec<(String, Targets)>,
+    /// With the [tool cache](crate::tool::cache) on: the Khronos tool answers it gave, and
+    /// the tool runs made.
+    pub tool_cache: Option<(usize, usize)>,
 }
 
 impl Report {

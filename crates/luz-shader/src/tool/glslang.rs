@@ -10,7 +10,7 @@ use crate::diagnostic::{Cause, Diagnostic, Location};
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
-use crate::tool::process::{find_on_path, run_with_input};
+use crate::tool::process::{find_on_path, run_uncached};
 
 /// The Debian package that brings glslangValidator.
 pub const GLSLANG_PACKAGE: &str = "glslang-tools";
@@ -42,25 +42,38 @@ pub struct GlslangSpirv {
 }
 
 /// Runs glslangValidator with `args` on `input` (the stage given by `-S`), writing its SPIR-V
-/// into a scratch file, and reads it.
+/// into a scratch file, and reads it; through the [tool cache](crate::tool::cache), keyed on
+/// all of that but the scratch file's name.
 pub fn compile_to_spirv(
     tool: &Path,
     args: &[&str],
     stage: Stage,
     input: &str,
 ) -> std::io::Result<GlslangSpirv> {
-    let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
-    let mut c = Command::new(tool);
-    c.args(args)
-        .args(["--stdin", "-S", stage.extension(), "-o"])
-        .arg(scratch.file());
-    let (ok, output) = run_with_input(c, input.as_bytes())?;
-    let spirv = if ok {
-        std::fs::read(scratch.file())?
-    } else {
-        Vec::new()
-    };
-    Ok(GlslangSpirv { ok, output, spirv })
+    let mut parts: Vec<&[u8]> = Vec::new();
+    let identity = crate::tool::cache::identity(tool);
+    parts.extend([b"glslang -o".as_slice(), &identity]);
+    parts.extend(args.iter().map(|a| a.as_bytes()));
+    parts.extend([stage.extension().as_bytes(), input.as_bytes()]);
+    let answer = crate::tool::cache::through(&parts, || {
+        let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
+        let mut c = Command::new(tool);
+        c.args(args)
+            .args(["--stdin", "-S", stage.extension(), "-o"])
+            .arg(scratch.file());
+        let (ok, output) = run_uncached(c, input.as_bytes())?;
+        let data = if ok {
+            std::fs::read(scratch.file())?
+        } else {
+            Vec::new()
+        };
+        Ok(crate::tool::cache::Answer { ok, output, data })
+    })?;
+    Ok(GlslangSpirv {
+        ok: answer.ok,
+        output: answer.output,
+        spirv: answer.data,
+    })
 }
 
 /// The expanded text with each `#line` directive made an empty line: glslang then reports the

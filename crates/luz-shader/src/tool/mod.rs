@@ -2,6 +2,7 @@
 //! verdict) and one driver per tool. What their verdicts mean for a shader is
 //! [`crate::external`]'s and the glslang front ends' ([`crate::front`]).
 
+pub mod cache;
 pub mod glslang;
 pub mod process;
 pub mod spirv_val;

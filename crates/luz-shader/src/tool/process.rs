@@ -61,10 +61,46 @@ fn with_stack_room(command: Command) -> Command {
     command
 }
 
-/// Runs a command with `input` on its standard input; returns (success, stdout + stderr).
-/// A tool killed by a signal (a crash) or that runs longer than [`tool_timeout`] (it is then
-/// killed) is an error, not a verdict on the input.
+/// Runs a command with `input` on its standard input; returns (success, stdout + stderr),
+/// through the [tool cache](crate::tool::cache) (keyed on the program, its arguments,
+/// environment and folder, and `input`).
 pub fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
+    let mut parts: Vec<Vec<u8>> = vec![
+        b"run".to_vec(),
+        crate::tool::cache::identity(Path::new(command.get_program())),
+    ];
+    parts.extend(command.get_args().map(os_bytes));
+    for (key, value) in command.get_envs() {
+        parts.push(os_bytes(key));
+        parts.push(value.map(os_bytes).unwrap_or_default());
+    }
+    parts.push(
+        command
+            .get_current_dir()
+            .map(|d| os_bytes(d.as_os_str()))
+            .unwrap_or_default(),
+    );
+    parts.push(input.to_vec());
+    let parts: Vec<&[u8]> = parts.iter().map(Vec::as_slice).collect();
+    let answer = crate::tool::cache::through(&parts, || {
+        let (ok, output) = run_uncached(command, input)?;
+        Ok(crate::tool::cache::Answer {
+            ok,
+            output,
+            data: Vec::new(),
+        })
+    })?;
+    Ok((answer.ok, answer.output))
+}
+
+/// The bytes of an OS string, for a cache key.
+pub fn os_bytes(s: &std::ffi::OsStr) -> Vec<u8> {
+    s.to_string_lossy().into_owned().into_bytes()
+}
+
+/// [`run_with_input`] without the cache. A tool killed by a signal (a crash) or that runs
+/// longer than [`tool_timeout`] (it is then killed) is an error, not a verdict on the input.
+pub fn run_uncached(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
     use std::io::Read;
     use wait_timeout::ChildExt;
     let mut command = with_stack_room(command);

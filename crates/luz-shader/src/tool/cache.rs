@@ -1,0 +1,244 @@
+//! What the Khronos tools said, remembered between runs ([`through`]): each run of a tool is
+//! keyed on everything its answer depends on (the tool's file — its path, size and
+//! modification time —, its arguments, environment and folder, its input bytes, luz's version
+//! and this cache's format) and its answer (success, output, the SPIR-V it wrote) is kept in a
+//! file named by the SHA-256 of the key. A changed input, an edited include (the expanded
+//! source changes), another tool or another version of one is another key: a changed input
+//! never meets a stale answer. A run that could not be made (a crash, a time-out) is not kept.
+//!
+//! The folder is the run's to choose ([`configure`]); with none, nothing is kept. Entries are
+//! written to a temporary file and renamed into place, so two runs sharing the folder each
+//! see a whole entry or none; an entry that cannot be read is a miss. The folder is bounded:
+//! past its limit when a run starts, the entries used longest ago go first.
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use sha2::{Digest, Sha256};
+
+/// Bumped when what an entry holds, or how a key is made, changes.
+const FORMAT: &str = "luz tool cache 1";
+
+/// The first bytes of an entry.
+const MAGIC: &[u8] = b"LUZC1\n";
+
+/// The cache's bound, in bytes, unless `LUZ_CACHE_MAX_MB` says otherwise.
+pub const DEFAULT_MAX_BYTES: u64 = 512 << 20;
+
+/// One tool run's answer.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Answer {
+    pub ok: bool,
+    /// Its standard output and error.
+    pub output: String,
+    /// The file it wrote (glslang's SPIR-V), empty when none.
+    pub data: Vec<u8>,
+}
+
+/// The cache's folder, once [`configure`]d; `None`: nothing is kept.
+static FOLDER: OnceLock<Option<PathBuf>> = OnceLock::new();
+static HITS: AtomicUsize = AtomicUsize::new(0);
+static MISSES: AtomicUsize = AtomicUsize::new(0);
+
+/// Keep the tools' answers in `folder` for this process (`None`: keep none), pruned to
+/// `max_bytes` first. The first call decides; later ones change nothing.
+pub fn configure(folder: Option<PathBuf>, max_bytes: u64) {
+    if let Some(dir) = &folder {
+        prune(dir, max_bytes);
+    }
+    let _ = FOLDER.set(folder);
+}
+
+/// The cache's folder, when there is one.
+pub fn folder() -> Option<&'static Path> {
+    FOLDER.get().and_then(|f| f.as_deref())
+}
+
+/// How many tool runs this process took from the cache, and how many it made.
+pub fn counts() -> (usize, usize) {
+    (HITS.load(Ordering::Relaxed), MISSES.load(Ordering::Relaxed))
+}
+
+/// The answer kept for the key made of `parts`, else `run`'s, then kept (when it ran).
+pub fn through(parts: &[&[u8]], run: impl FnOnce() -> io::Result<Answer>) -> io::Result<Answer> {
+    let Some(dir) = folder() else {
+        return run();
+    };
+    let file = entry_path(dir, parts);
+    if let Some(answer) = read_entry(&file) {
+        HITS.fetch_add(1, Ordering::Relaxed);
+        // Used now: the last to be pruned.
+        if let Ok(f) = std::fs::File::options().append(true).open(&file) {
+            let _ = f.set_modified(std::time::SystemTime::now());
+        }
+        return Ok(answer);
+    }
+    MISSES.fetch_add(1, Ordering::Relaxed);
+    let answer = run()?;
+    // A cache that cannot be written is no cache: the answer stands.
+    let _ = write_entry(&file, &answer);
+    Ok(answer)
+}
+
+/// What identifies the tool at `path`: its canonical path, size and modification time.
+pub fn identity(path: &Path) -> Vec<u8> {
+    let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut out = real.to_string_lossy().into_owned().into_bytes();
+    if let Ok(m) = std::fs::metadata(&real) {
+        let modified = m
+            .modified()
+            .ok()
+            .and_then(|t| t.duration_since(std::time::UNIX_EPOCH).ok())
+            .map_or(0, |d| d.as_nanos());
+        out.extend(format!("\0{}\0{modified}", m.len()).bytes());
+    }
+    out
+}
+
+/// The file of the key made of `parts` (each length-prefixed, so no two lists of parts make
+/// one key), with luz's version and the format.
+fn entry_path(dir: &Path, parts: &[&[u8]]) -> PathBuf {
+    let mut hash = Sha256::new();
+    for part in [FORMAT.as_bytes(), env!("CARGO_PKG_VERSION").as_bytes()]
+        .iter()
+        .chain(parts)
+    {
+        hash.update((part.len() as u64).to_le_bytes());
+        hash.update(part);
+    }
+    let hex: String = hash.finalize().iter().map(|b| format!("{b:02x}")).collect();
+    dir.join(&hex[..2]).join(&hex[2..])
+}
+
+/// The answer in `file`, when it holds a whole one.
+fn read_entry(file: &Path) -> Option<Answer> {
+    let bytes = std::fs::read(file).ok()?;
+    let rest = bytes.strip_prefix(MAGIC)?;
+    let (&ok, rest) = rest.split_first()?;
+    let (output, rest) = take(rest)?;
+    let (data, rest) = take(rest)?;
+    (rest.is_empty() && ok <= 1).then(|| Answer {
+        ok: ok == 1,
+        output: String::from_utf8_lossy(output).into_owned(),
+        data: data.to_vec(),
+    })
+}
+
+/// A length-prefixed field of `bytes`, and what follows it.
+fn take(bytes: &[u8]) -> Option<(&[u8], &[u8])> {
+    let (len, rest) = bytes.split_first_chunk::<8>()?;
+    let len = usize::try_from(u64::from_le_bytes(*len)).ok()?;
+    (rest.len() >= len).then(|| rest.split_at(len))
+}
+
+/// `answer` written to `file` atomically: a temporary file beside it, renamed into place.
+fn write_entry(file: &Path, answer: &Answer) -> io::Result<()> {
+    let dir = file.parent().ok_or_else(|| io::Error::other("no folder"))?;
+    std::fs::create_dir_all(dir)?;
+    let mut bytes = MAGIC.to_vec();
+    bytes.push(u8::from(answer.ok));
+    for field in [answer.output.as_bytes(), &answer.data] {
+        bytes.extend((field.len() as u64).to_le_bytes());
+        bytes.extend(field);
+    }
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    tmp.write_all(&bytes)?;
+    tmp.persist(file).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// The entries of `dir` removed, those used longest ago first, until they take at most three
+/// quarters of `max_bytes`, when they take more than `max_bytes`.
+fn prune(dir: &Path, max_bytes: u64) {
+    let mut entries: Vec<(std::time::SystemTime, u64, PathBuf)> = Vec::new();
+    let Ok(shards) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for shard in shards.flatten() {
+        let Ok(files) = std::fs::read_dir(shard.path()) else {
+            continue;
+        };
+        for f in files.flatten() {
+            if let Ok(m) = f.metadata()
+                && m.is_file()
+            {
+                let used = m.modified().unwrap_or(std::time::UNIX_EPOCH);
+                entries.push((used, m.len(), f.path()));
+            }
+        }
+    }
+    let mut total: u64 = entries.iter().map(|e| e.1).sum();
+    if total <= max_bytes {
+        return;
+    }
+    entries.sort();
+    for (_, len, path) in entries {
+        if total <= max_bytes / 4 * 3 {
+            break;
+        }
+        if std::fs::remove_file(&path).is_ok() {
+            total -= len;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_entry_reads_back_as_written_and_a_damaged_one_is_a_miss() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = entry_path(dir.path(), &[b"glslangValidator", b"-V"]);
+        let answer = Answer {
+            ok: true,
+            output: "warning: x\n".to_string(),
+            data: vec![3, 2, 0x23, 7],
+        };
+        write_entry(&file, &answer).unwrap();
+        assert_eq!(read_entry(&file), Some(answer));
+        let bytes = std::fs::read(&file).unwrap();
+        std::fs::write(&file, &bytes[..bytes.len() - 1]).unwrap();
+        assert_eq!(read_entry(&file), None);
+    }
+
+    #[test]
+    fn the_parts_of_a_key_cannot_run_into_each_other() {
+        let dir = Path::new("d");
+        assert_ne!(
+            entry_path(dir, &[b"ab", b"c"]),
+            entry_path(dir, &[b"a", b"bc"])
+        );
+        assert_eq!(entry_path(dir, &[b"ab"]), entry_path(dir, &[b"ab"]));
+    }
+
+    #[test]
+    fn pruning_removes_the_entries_used_longest_ago_down_to_three_quarters() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = std::time::SystemTime::now() - std::time::Duration::from_secs(100);
+        for i in 0..8u64 {
+            let file = entry_path(dir.path(), &[&i.to_le_bytes()]);
+            let answer = Answer {
+                ok: true,
+                output: String::new(),
+                data: vec![0; 1000],
+            };
+            write_entry(&file, &answer).unwrap();
+            let f = std::fs::File::options().append(true).open(&file).unwrap();
+            f.set_modified(base + std::time::Duration::from_secs(i))
+                .unwrap();
+        }
+        let size = std::fs::metadata(entry_path(dir.path(), &[&0u64.to_le_bytes()]))
+            .unwrap()
+            .len();
+        prune(dir.path(), size * 6);
+        let kept: Vec<u64> = (0..8u64)
+            .filter(|i| entry_path(dir.path(), &[&i.to_le_bytes()]).exists())
+            .collect();
+        // 8 entries past a bound of 6: down to 4 (three quarters of 6, rounded down), the
+        // newest.
+        assert_eq!(kept, [4, 5, 6, 7]);
+    }
+}

@@ -1,0 +1,133 @@
+//! The tool cache (`validate`'s Khronos tool answers kept between runs): a second run takes
+//! them from the cache and reports the same; an edited include is a new question; runs
+//! sharing the cache agree; `--no-cache` keeps none.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+use crate::common::{json_lines, root};
+
+/// An OpenGL GLSL shader (glslangValidator is its front end, so its verdict is the tool's) and
+/// the header it includes, which has the mistake when `broken`.
+fn project(dir: &Path, broken: bool) {
+    std::fs::write(
+        dir.join("lit.frag"),
+        "#version 330 core\n#include \"material.glsl\"\nout vec4 color;\nvoid main() { color = shade(vec3(0.2)); }\n",
+    )
+    .unwrap();
+    let body = if broken {
+        "uniform vec3 tint;\nvec4 shade(vec3 c) { return vec4(c * tint, undeclared_alpha); }\n"
+    } else {
+        "uniform vec3 tint;\nvec4 shade(vec3 c) { return vec4(c * tint, 1.0); }\n"
+    };
+    std::fs::write(dir.join("material.glsl"), body).unwrap();
+}
+
+/// `validate --format json` of `shaders` with `LUZ_CACHE_DIR=cache` and `extra`.
+fn run(shaders: &Path, cache: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--shaders"])
+        .arg(shaders)
+        .args(["--external", "require", "--format", "json"])
+        .args(extra)
+        .current_dir(root())
+        .env_remove("CI")
+        .env("LUZ_CACHE_DIR", cache)
+        .output()
+        .expect("xtask runs")
+}
+
+/// The exit code, the diagnostics, and the summary's `tool_cache` (hits, runs).
+fn outcome(out: &Output) -> (Option<i32>, Vec<Value>, Value) {
+    let lines = json_lines(out);
+    let diagnostics = lines
+        .iter()
+        .filter(|l| l["kind"] == "diagnostic")
+        .cloned()
+        .collect();
+    let summary = lines.last().expect("a summary line");
+    (
+        out.status.code(),
+        diagnostics,
+        summary["tool_cache"].clone(),
+    )
+}
+
+#[test]
+fn a_second_run_takes_the_tools_answers_from_the_cache_and_an_edited_include_is_asked_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let (shaders, cache) = (dir.path().join("shaders"), dir.path().join("cache"));
+    std::fs::create_dir(&shaders).unwrap();
+    project(&shaders, true);
+    let (code, first, counts) = outcome(&run(&shaders, &cache, &[]));
+    assert_eq!(code, Some(1), "{first:?}");
+    // glslang's error, on the header's line.
+    let at = |d: &Vec<Value>| -> Vec<(String, String, u64)> {
+        d.iter()
+            .map(|d| {
+                let file = d["file"].as_str().unwrap_or_default();
+                let name = Path::new(file).file_name().unwrap_or_default();
+                (
+                    d["code"].to_string(),
+                    name.to_string_lossy().into_owned(),
+                    d["line"].as_u64().unwrap_or(0),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(
+        at(&first),
+        [(
+            "\"opengl-glsl\"".to_string(),
+            "material.glsl".to_string(),
+            2
+        )]
+    );
+    assert_eq!(counts["hits"], 0, "{counts}");
+    assert!(counts["runs"].as_u64() > Some(0), "{counts}");
+
+    // Unchanged: every answer from the cache, the same report.
+    let (code, again, counts) = outcome(&run(&shaders, &cache, &[]));
+    assert_eq!((code, &again), (Some(1), &first));
+    assert_eq!(counts["runs"], 0, "{counts}");
+
+    // The include fixed: a new question, a new verdict.
+    project(&shaders, false);
+    let (code, fixed, counts) = outcome(&run(&shaders, &cache, &[]));
+    assert_eq!((code, fixed), (Some(0), vec![]));
+    assert!(counts["runs"].as_u64() > Some(0), "{counts}");
+
+    // Broken again: the first answer, from the cache, reported as it was.
+    project(&shaders, true);
+    let (code, back, counts) = outcome(&run(&shaders, &cache, &[]));
+    assert_eq!((code, &back), (Some(1), &first));
+    assert_eq!(counts["runs"], 0, "{counts}");
+}
+
+#[test]
+fn runs_sharing_a_cache_agree_with_a_run_without_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let (shaders, cache) = (dir.path().join("shaders"), dir.path().join("cache"));
+    std::fs::create_dir(&shaders).unwrap();
+    project(&shaders, true);
+    let uncached = run(&shaders, &cache, &["--no-cache"]);
+    let (code, expected, counts) = outcome(&uncached);
+    assert_eq!((code, counts), (Some(1), Value::Null));
+    assert!(!cache.exists(), "--no-cache made {}", cache.display());
+    // Four runs at once into one empty cache.
+    let runs: Vec<_> = (0..4)
+        .map(|_| {
+            let (s, c) = (shaders.clone(), cache.clone());
+            std::thread::spawn(move || run(&s, &c, &[]))
+        })
+        .collect();
+    for r in runs {
+        let (code, diagnostics, _) = outcome(&r.join().unwrap());
+        assert_eq!((code, diagnostics), (Some(1), expected.clone()));
+    }
+    let (code, diagnostics, counts) = outcome(&run(&shaders, &cache, &[]));
+    assert_eq!((code, diagnostics), (Some(1), expected));
+    assert_eq!(counts["runs"], 0, "{counts}");
+}
