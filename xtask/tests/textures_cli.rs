@@ -564,33 +564,60 @@ fn a_nonuniform_combined_sampler_built_from_a_texture_array_is_transpiled_to_wgs
 
 #[test]
 fn what_naga_s_spirv_front_end_does_not_read_of_glslang_s_spirv_is_lowered_for_every_target() {
-    // A function that can end without a return (OpUndef), a comparison on a specialization
-    // constant (OpSpecConstantOp), a struct copied out of a buffer (OpCopyLogical, from SPIR-V
-    // 1.4 on, which the subgroup operation needs), a write-only buffer, and a shadow map
-    // passed to a PCF function (a comparison sampler parameter).
-    let (code, lines) = json_run(
-        "tests/fixtures/projects/deferred/shaders",
-        &[
-            "-I",
-            "tests/fixtures/projects/deferred/include",
-            "--target-env",
-            "vulkan1.2",
-            "--deny-not-transpiled",
-        ],
-    );
-    assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
-    for shader in [
-        "composition.frag",
-        "blur.frag",
-        "cull.comp",
-        "spot_shadow.frag",
-    ] {
-        let p = permutation(&lines, shader);
-        assert_eq!(p["glslang_fallback"], true, "{shader}");
-        for target in ["spirv", "wgsl", "glsl"] {
-            assert_eq!(p["targets"][target], "valid", "{shader}: {target}");
+    // A function that can end without a return (OpUndef), operations and a vector on a
+    // specialization constant (OpSpecConstantOp, OpSpecConstantComposite), structs copied out
+    // of a buffer and from a constant (OpCopyLogical, from SPIR-V 1.4 on, which the subgroup
+    // operation needs), write-only and read-only buffers, a shadow map passed to a PCF
+    // function and to one that asks its size; for Vulkan 1.3 a compute shader's size is an
+    // OpExecutionModeId.
+    for env in ["vulkan1.2", "vulkan1.3"] {
+        let (code, lines) = json_run(
+            "tests/fixtures/projects/deferred/shaders",
+            &[
+                "-I",
+                "tests/fixtures/projects/deferred/include",
+                "--target-env",
+                env,
+                "--deny-not-transpiled",
+            ],
+        );
+        assert_eq!(
+            (code, places(&lines)),
+            (Some(0), vec![]),
+            "{env}: {lines:?}"
+        );
+        for shader in [
+            "composition.frag",
+            "blur.frag",
+            "cull.comp",
+            "spot_shadow.frag",
+        ] {
+            let p = permutation(&lines, shader);
+            assert_eq!(p["glslang_fallback"], true, "{env}: {shader}");
+            for target in ["spirv", "wgsl", "glsl"] {
+                assert_eq!(p["targets"][target], "valid", "{env}: {shader}: {target}");
+            }
         }
     }
+}
+
+#[test]
+fn glslang_s_spirv_that_luz_cannot_load_is_said_to_be_that_not_a_failed_sampler_split() {
+    // rspirv misreads a swizzle of a specialization-constant vector (OpSpecConstantOp
+    // VectorShuffle); the shader has no sampler at all.
+    let (code, lines) = folder_run(&[(
+        "a.comp",
+        "#version 450\n#extension GL_KHR_shader_subgroup_arithmetic : require\nlayout(local_size_x = 64) in;\nlayout(constant_id = 0) const int N = 2;\nconst ivec3 V = ivec3(N, 1, 2);\nconst ivec2 S = V.zx;\nlayout(set = 0, binding = 0) buffer B { int data[]; };\nvoid main() { data[gl_GlobalInvocationID.x] = subgroupAdd(S.x); }\n",
+    )]);
+    assert_eq!(code, Some(0), "{lines:?}");
+    let message = lines
+        .iter()
+        .find(|l| l["code"] == "not-transpiled")
+        .and_then(|l| l["message"].as_str())
+        .unwrap_or_else(|| panic!("{lines:?}"))
+        .to_string();
+    assert!(message.contains("rspirv cannot load it"), "{message}");
+    assert!(!message.contains("combined image samplers"), "{message}");
 }
 
 #[test]

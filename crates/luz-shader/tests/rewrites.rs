@@ -160,18 +160,22 @@ fn what_naga_does_not_read_of_glslang_s_spirv_is_lowered_to_valid_spirv_it_reads
                 });
                 assert!(reads_override, "{:?}", module.functions);
             }
-            // The copy is made member by member, and the write-only buffer is writable.
+            // The copies are made member by member, the write-only buffer is writable and the
+            // read-only one is not.
             "cull.comp" => {
                 assert!(!ops(&lowered).contains(&Op::CopyLogical));
-                let draws = module
-                    .global_variables
-                    .iter()
-                    .find(|(_, g)| module.types[g.ty].name.as_deref() == Some("Draws"))
-                    .map(|(_, g)| g.space);
-                assert!(
-                    matches!(draws, Some(naga::AddressSpace::Storage { access }) if access.contains(naga::StorageAccess::STORE)),
-                    "{draws:?}"
-                );
+                let access = |block: &str| {
+                    let g = module
+                        .global_variables
+                        .iter()
+                        .find(|(_, g)| module.types[g.ty].name.as_deref() == Some(block));
+                    match g.map(|(_, g)| g.space) {
+                        Some(naga::AddressSpace::Storage { access }) => access,
+                        other => panic!("{block}: {other:?}"),
+                    }
+                };
+                assert!(access("Draws").contains(naga::StorageAccess::STORE));
+                assert!(!access("Meshes").contains(naga::StorageAccess::STORE));
             }
             _ => unreachable!(),
         }

@@ -82,7 +82,7 @@ pub fn read_back_spirv(spirv: &[u32]) -> Result<(), Failure> {
         })?;
     // naga's SPIR-V front end leaves a compared sampler parameter a plain sampler, in its own
     // SPIR-V as in glslang's.
-    crate::front::compare::comparison_parameters(&mut reparsed);
+    crate::front::compare::comparison_samplers(&mut reparsed, &[]);
     validator(SPIRV_CAPABILITIES)
         .validate(&reparsed)
         .map(drop)

@@ -75,8 +75,8 @@ pub fn strict_vulkan_front_end(
 /// naga's SPIR-V front end on glslang's SPIR-V, its vertex shader's integer outputs made flat
 /// ([`flat::flat_outputs`]), what it does not read lowered ([`lower::lower`]), its matrix and array inputs and outputs split
 /// ([`varyings::split_varyings`]) and its combined image samplers split ([`combined::split`]),
-/// the sampler parameters a function compares with made comparison samplers
-/// ([`compare::comparison_parameters`]), then naga's validator with every capability (what only the targets lack is reported by the
+/// its shadow maps' samplers and the parameters that take them made comparison samplers
+/// ([`compare::comparison_samplers`]), then naga's validator with every capability (what only the targets lack is reported by the
 /// common validation stage, as for any shader). A module too large to read, one the split or
 /// naga cannot read and one naga reads but rejects are the path's limitations.
 pub fn read_glslang_spirv(
@@ -86,11 +86,8 @@ pub fn read_glslang_spirv(
     limitation: Limitation,
 ) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
-    let (words, split) = prepared(set, defines, &words).map_err(|why| {
-        Failure::many(vec![limitation(format!(
-            "luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}"
-        ))])
-    })?;
+    let (words, split) =
+        prepared(set, defines, &words).map_err(|why| Failure::many(vec![limitation(why)]))?;
     // naga's SPIR-V front end grows with functions × module-scope constants and globals: the
     // bound of the read-back (compile::spirv_for_read_back), duplicate null constants merged.
     let readable = spirv_for_read_back(&words).map_err(|cost| {
@@ -105,7 +102,7 @@ pub fn read_glslang_spirv(
             ))
             .with_note("naga's SPIR-V front end does not read every construct glslang emits")])
         })?;
-    compare::comparison_parameters(&mut module);
+    compare::comparison_samplers(&mut module, &split);
     if let Err(e) = validator(Capabilities::all()).validate(&module) {
         let message = error_with_cause(e.as_inner());
         let mut d = limitation(format!(
@@ -133,8 +130,10 @@ fn prepared<'w>(
     words: &'w [u32],
 ) -> Result<(std::borrow::Cow<'w, [u32]>, Vec<combined::SplitSampler>), String> {
     use rspirv::binary::Assemble;
-    let mut module =
-        rspirv::dr::load_words(words).map_err(|e| format!("rspirv cannot load it: {e}"))?;
+    let literal = lower::literal_local_size(words);
+    let mut module = rspirv::dr::load_words(literal.as_deref().unwrap_or(words)).map_err(|e| {
+        format!("luz cannot rewrite glslang's SPIR-V for naga's SPIR-V front end: rspirv cannot load it: {e}")
+    })?;
     let lowered = lower::lower(&mut module);
     let flat = flat::flat_outputs(&mut module);
     let varyings = varyings::split_varyings(&mut module);
@@ -147,7 +146,10 @@ fn prepared<'w>(
         .cloned()
         .collect();
     let ceilings = crate::source::bindings::ceilings(set, &given);
-    let split = combined::split(&mut module, &ceilings)?;
+    let split = combined::split(&mut module, &ceilings).map_err(|why| {
+        format!("luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}")
+    })?;
+    let lowered = lowered || literal.is_some();
     Ok(
         match (lowered || flat || varyings || split.is_some(), split) {
             (false, _) => (std::borrow::Cow::Borrowed(words), Vec::new()),

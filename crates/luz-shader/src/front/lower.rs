@@ -9,9 +9,11 @@
 //! - `NonReadable` on a buffer (GLSL's `writeonly buffer`) is dropped: naga has no write-only
 //!   storage buffer, and a shader that never reads a buffer computes the same with it readable.
 //!   A write-only storage image keeps it;
-//! - an `OpSpecConstantOp` that only functions use (`if (dir == 1)` on a `constant_id`) is
-//!   computed by those functions instead, from the same specialization constants, so the
-//!   operation still follows them;
+//! - a `readonly buffer`'s members' `NonWritable` is put on the buffer's variable too, where
+//!   naga reads it for SPIR-V 1.3's buffers;
+//! - an `OpSpecConstantOp` or `OpSpecConstantComposite` that only functions use (`if (dir ==
+//!   1)` on a `constant_id`, `ivec2(N) * 2`) is computed by those functions instead, from the
+//!   same specialization constants, so the operation still follows them;
 //! - `OpCopyLogical` (SPIR-V 1.4's copy between two struct or array types of the same shape,
 //!   which glslang writes for `Model m = models[i];`) is copied member by member.
 
@@ -33,12 +35,53 @@ pub fn lower(module: &mut Module) -> bool {
     };
     let undef = hoist_undef(module);
     let readable = readable_buffers(module);
+    let read_only = read_only_buffers(module);
     let spec = spec_constant_ops(module, &mut fresh);
     let copies = copy_logical(module, &mut fresh);
     if let Some(h) = &mut module.header {
         h.bound = bound;
     }
-    undef || readable || spec || copies
+    undef || readable || read_only || spec || copies
+}
+
+/// `words` with each `OpExecutionModeId … LocalSizeId X Y Z` whose sizes are constants written
+/// as `OpExecutionMode … LocalSize x y z` (what glslang writes for a compute shader from SPIR-V
+/// 1.6 on; rspirv cannot load the first, naga reads the second); `None` when there is none.
+/// Sizes that are specialization constants are left, and the load then fails as before.
+pub fn literal_local_size(words: &[u32]) -> Option<Vec<u32>> {
+    const OP_CONSTANT: u32 = 43;
+    const OP_EXECUTION_MODE: u32 = 16;
+    const OP_EXECUTION_MODE_ID: u32 = 331;
+    const LOCAL_SIZE: u32 = 17;
+    const LOCAL_SIZE_ID: u32 = 38;
+    let instructions = || {
+        let mut at = 5;
+        std::iter::from_fn(move || {
+            let count = (*words.get(at)? >> 16) as usize;
+            let inst = words.get(at..at + count.max(1))?;
+            let start = at;
+            at += count.max(1);
+            Some((start, inst))
+        })
+    };
+    let constants: HashMap<u32, u32> = instructions()
+        .filter(|(_, i)| i[0] & 0xffff == OP_CONSTANT && i.len() == 4)
+        .map(|(_, i)| (i[2], i[3]))
+        .collect();
+    let mut out: Option<Vec<u32>> = None;
+    for (start, i) in instructions() {
+        if i[0] & 0xffff != OP_EXECUTION_MODE_ID || i.len() != 6 || i[2] != LOCAL_SIZE_ID {
+            continue;
+        }
+        let sizes: Option<Vec<u32>> = i[3..].iter().map(|id| constants.get(id).copied()).collect();
+        if let Some(sizes) = sizes {
+            let out = out.get_or_insert_with(|| words.to_vec());
+            out[start] = (6 << 16) | OP_EXECUTION_MODE;
+            out[start + 2] = LOCAL_SIZE;
+            out[start + 3..start + 6].copy_from_slice(&sizes);
+        }
+    }
+    out
 }
 
 /// Each `OpUndef` of a function moved to module scope, where its type is already declared.
@@ -98,8 +141,79 @@ fn readable_buffers(module: &mut Module) -> bool {
     module.annotations.len() != before
 }
 
-/// Each `OpSpecConstantOp` used only by functions (and by other such operations) computed at
-/// the start of each function that uses it, as the instruction it names.
+/// `NonWritable` on each `StorageBuffer` variable whose block has it on every member (GLSL's
+/// `readonly buffer` from SPIR-V 1.3 on): naga's SPIR-V front end reads it from the members of
+/// a `BufferBlock` (SPIR-V 1.0's buffers) only, and would make the buffer writable.
+fn read_only_buffers(module: &mut Module) -> bool {
+    let mut non_writable: HashMap<Word, HashSet<u32>> = HashMap::new();
+    for a in &module.annotations {
+        if let (
+            Op::MemberDecorate,
+            [
+                Operand::IdRef(t),
+                Operand::LiteralBit32(m),
+                Operand::Decoration(Decoration::NonWritable),
+            ],
+        ) = (a.class.opcode, &a.operands[..])
+        {
+            non_writable.entry(*t).or_default().insert(*m);
+        }
+    }
+    let globals = &module.types_global_values;
+    let by_id = |id: Word| globals.iter().find(|i| i.result_id == Some(id));
+    let read_only_struct = |ty: Word| {
+        let members = by_id(ty)
+            .filter(|i| i.class.opcode == Op::TypeStruct)?
+            .operands
+            .len();
+        let marked = non_writable.get(&ty)?;
+        (members > 0 && (0..members as u32).all(|m| marked.contains(&m))).then_some(())
+    };
+    let mut variables = Vec::new();
+    for v in globals.iter().filter(|i| i.class.opcode == Op::Variable) {
+        let pointee = v
+            .result_type
+            .and_then(by_id)
+            .and_then(|p| match &p.operands[..] {
+                [
+                    Operand::StorageClass(rspirv::spirv::StorageClass::StorageBuffer),
+                    Operand::IdRef(t),
+                ] => Some(*t),
+                _ => None,
+            });
+        if let (Some(id), Some(t)) = (v.result_id, pointee)
+            && read_only_struct(t).is_some()
+        {
+            variables.push(id);
+        }
+    }
+    let decorated = |id: Word| {
+        module.annotations.iter().any(|a| {
+            a.operands[..]
+                == [
+                    Operand::IdRef(id),
+                    Operand::Decoration(Decoration::NonWritable),
+                ]
+        })
+    };
+    variables.retain(|&v| !decorated(v));
+    for &v in &variables {
+        module.annotations.push(Instruction::new(
+            Op::Decorate,
+            None,
+            None,
+            vec![
+                Operand::IdRef(v),
+                Operand::Decoration(Decoration::NonWritable),
+            ],
+        ));
+    }
+    !variables.is_empty()
+}
+
+/// Each `OpSpecConstantOp` and `OpSpecConstantComposite` used only by functions (and by other
+/// such operations), and not decorated, computed at the start of each function that uses it:
+/// as the instruction it names, and as `OpCompositeConstruct`.
 fn spec_constant_ops(module: &mut Module, fresh: &mut dyn FnMut() -> Word) -> bool {
     let globals = &module.types_global_values;
     // What a module-scope instruction other than such an operation uses stays at module
@@ -109,10 +223,21 @@ fn spec_constant_ops(module: &mut Module, fresh: &mut dyn FnMut() -> Word) -> bo
     for inst in module.entry_points.iter().chain(&module.execution_modes) {
         staying.extend(ids(inst));
     }
+    // A decorated one (`gl_WorkGroupSize`, a built-in) is the module's.
+    for a in &module.annotations {
+        staying.extend(a.operands.first().and_then(|o| match o {
+            Operand::IdRef(id) => Some(*id),
+            _ => None,
+        }));
+    }
     let mut movable: HashSet<Word> = HashSet::new();
     for inst in globals.iter().rev() {
         let id = inst.result_id.unwrap_or_default();
-        if inst.class.opcode == Op::SpecConstantOp && !staying.contains(&id) {
+        let operation = matches!(
+            inst.class.opcode,
+            Op::SpecConstantOp | Op::SpecConstantComposite
+        );
+        if operation && !staying.contains(&id) {
             movable.insert(id);
         } else {
             staying.extend(ids(inst));
@@ -162,15 +287,20 @@ fn compute_in(function: &mut Function, ops: &[Instruction], fresh: &mut dyn FnMu
         if !needed.contains(&id) {
             continue;
         }
-        let Some(Operand::LiteralSpecConstantOpInteger(opcode)) = op.operands.first() else {
-            continue;
+        // A composite of specialization constants is built as any composite.
+        let (opcode, operands) = match op.operands.first() {
+            Some(Operand::LiteralSpecConstantOpInteger(opcode)) => (*opcode, &op.operands[1..]),
+            _ if op.class.opcode == Op::SpecConstantComposite => {
+                (Op::CompositeConstruct, &op.operands[..])
+            }
+            _ => continue,
         };
         let new = fresh();
         renamed.insert(id, new);
-        let mut operands = op.operands[1..].to_vec();
+        let mut operands = operands.to_vec();
         rename(&mut operands, &renamed);
         computed.push(Instruction::new(
-            *opcode,
+            opcode,
             op.result_type,
             Some(new),
             operands,
@@ -203,9 +333,11 @@ fn copy_logical(module: &mut Module, fresh: &mut dyn FnMut() -> Word) -> bool {
         .collect();
     let mut any = false;
     for function in &mut module.functions {
-        let mut value_type: HashMap<Word, Word> = function
-            .parameters
+        // Module-scope values (a constant struct copied into a buffer) and parameters too.
+        let mut value_type: HashMap<Word, Word> = module
+            .types_global_values
             .iter()
+            .chain(&function.parameters)
             .filter_map(|p| Some((p.result_id?, p.result_type?)))
             .collect();
         for block in &mut function.blocks {

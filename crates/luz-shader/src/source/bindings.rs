@@ -32,17 +32,34 @@ pub fn ceilings(set: &ShaderSet, defines: &[(String, String)]) -> BTreeMap<u32, 
     })
 }
 
-/// Each `#define NAME N` of `code` (comments blanked) with `N` a number, the last one's value.
+/// Each `#define NAME N` of `code` (comments blanked) with `N` a number. GLSL allows no second
+/// `#define` of a name without an `#undef` between: a second one is in a branch the
+/// preprocessor does not take (`#ifndef NAME`, a default after `-D NAME=…`), so the first
+/// value stands until an `#undef`.
 fn numeric_defines(code: &str) -> HashMap<String, u32> {
     let mut out = HashMap::new();
+    let mut defined: std::collections::HashSet<String> = Default::default();
     for line in code.lines() {
-        if let Some(("define", rest)) = scan::directive(line) {
-            let mut words = rest.split_whitespace();
-            if let (Some(name), Some(value), None) = (words.next(), words.next(), words.next())
-                && let Some(n) = scan::number(value)
-            {
-                out.insert(name.to_string(), n);
+        match scan::directive(line) {
+            Some(("define", rest)) => {
+                let mut words = rest.split_whitespace();
+                let Some(name) = words.next() else { continue };
+                if !defined.insert(name.to_string()) {
+                    continue;
+                }
+                if let (Some(value), None) = (words.next(), words.next())
+                    && let Some(n) = scan::number(value)
+                {
+                    out.insert(name.to_string(), n);
+                }
             }
+            Some(("undef", rest)) => {
+                if let Some(name) = rest.split_whitespace().next() {
+                    defined.remove(name);
+                    out.remove(name);
+                }
+            }
+            _ => {}
         }
     }
     out
@@ -92,5 +109,29 @@ mod tests {
         assert_eq!(ceilings(&set, &given), BTreeMap::from([(2, 5)]));
         // Without them the name is no number: nothing is known of set 2.
         assert_eq!(ceilings(&set, &[]), BTreeMap::new());
+    }
+
+    #[test]
+    fn a_default_after_ifndef_does_not_override_the_run_s_define() {
+        let set = ShaderSet::from_files(
+            "s",
+            [(
+                "lit.frag",
+                "#version 450\n#ifndef SHADOW_BINDING\n#define SHADOW_BINDING 1\n#endif\nlayout(binding = SHADOW_BINDING) uniform sampler2DShadow s;\nlayout(binding = BASE + 2) uniform sampler2D t;\n",
+            )],
+        );
+        let given = |v: &str| {
+            [
+                ("SHADOW_BINDING".to_string(), v.to_string()),
+                ("BASE".to_string(), "10".to_string()),
+            ]
+        };
+        assert_eq!(ceilings(&set, &given("7")), BTreeMap::from([(0, 12)]));
+        assert_eq!(ceilings(&set, &given("20")), BTreeMap::from([(0, 20)]));
+        // Without the define, the file's default.
+        assert_eq!(
+            ceilings(&set, &[("BASE".to_string(), "0".to_string())]),
+            BTreeMap::from([(0, 2)])
+        );
     }
 }

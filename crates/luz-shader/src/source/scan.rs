@@ -279,17 +279,15 @@ pub fn layout_bindings(code: &str, resolve: &dyn Fn(&str) -> Option<u32>) -> Vec
             .find(|&k| tokens[k] == ")")
             .unwrap_or(tokens.len());
         let qualifiers = &tokens[i + 2..end];
-        // `name = value`, the value alone before `,` or `)`.
+        // `name = value` before `,` or `)`: a number or a name, or a sum or product of them.
         let value = |name: &str| {
             let at = qualifiers.iter().position(|t| *t == name)?;
-            match qualifiers.get(at + 1..at + 4) {
-                Some([_, _, next]) if *next != "," => return Some(None),
-                _ => {}
+            if qualifiers.get(at + 1) != Some(&"=") {
+                return None;
             }
-            let v = qualifiers
-                .get(at + 2)
-                .filter(|_| qualifiers.get(at + 1) == Some(&"="))?;
-            Some(number(v).or_else(|| resolve(v)))
+            let rest = &qualifiers[at + 2..];
+            let end = rest.iter().position(|t| *t == ",").unwrap_or(rest.len());
+            Some(evaluate(&rest[..end], resolve))
         };
         match (value("binding"), value("set")) {
             (Some(Some(binding)), None) => out.push((0, binding)),
@@ -299,6 +297,34 @@ pub fn layout_bindings(code: &str, resolve: &dyn Fn(&str) -> Option<u32>) -> Vec
         i = end;
     }
     out
+}
+
+/// The value of `tokens`, numbers and names (`resolve`d) joined by `+`, `-` and `*` (a sum of
+/// products); `None` for anything else, a parenthesis, a value out of `u32`'s range.
+fn evaluate(tokens: &[&str], resolve: &dyn Fn(&str) -> Option<u32>) -> Option<u32> {
+    let mut sum: i64 = 0;
+    let (mut product, mut sign): (i64, i64) = (1, 1);
+    let mut expect_value = true;
+    for t in tokens {
+        if expect_value {
+            let v = number(t).or_else(|| resolve(t))?;
+            product = product.checked_mul(i64::from(v))?;
+        } else {
+            match *t {
+                "*" => {}
+                "+" | "-" => {
+                    sum = sum.checked_add(sign * product)?;
+                    (product, sign) = (1, if *t == "-" { -1 } else { 1 });
+                }
+                _ => return None,
+            }
+        }
+        expect_value = !expect_value;
+    }
+    if expect_value {
+        return None;
+    }
+    u32::try_from(sum.checked_add(sign * product)?).ok()
 }
 
 /// Which bound of the code's shape a shader passes.
@@ -649,11 +675,14 @@ mod tests {
 
     #[test]
     fn layout_bindings_are_read_with_their_set() {
-        let code = "layout(set = 1, binding = 3) uniform sampler2D a;\nlayout(binding=0x2, std140) uniform B { vec4 x; } b;\nlayout(std430, set = 2, binding = N) buffer C { float c[]; };\nlayout(set = S, binding = 1) uniform sampler2D d;\nlayout(binding = 0 + 4) uniform sampler2D e;\nlayout(location = 0) in vec2 uv;\n";
+        let code = "layout(set = 1, binding = 3) uniform sampler2D a;\nlayout(binding=0x2, std140) uniform B { vec4 x; } b;\nlayout(std430, set = 2, binding = N) buffer C { float c[]; };\nlayout(set = S, binding = 1) uniform sampler2D d;\nlayout(binding = 0 + 4) uniform sampler2D e;\nlayout(binding = N * 2 - 1, set = 3) uniform sampler2D f;\nlayout(binding = (2)) uniform sampler2D g;\nlayout(binding = 1 - 2) uniform sampler2D h;\nlayout(location = 0) in vec2 uv;\n";
         let none = |_: &str| None;
-        assert_eq!(layout_bindings(code, &none), [(1, 3), (0, 2)]);
+        assert_eq!(layout_bindings(code, &none), [(1, 3), (0, 2), (0, 4)]);
         let n = |name: &str| (name == "N").then_some(5);
-        assert_eq!(layout_bindings(code, &n), [(1, 3), (0, 2), (2, 5)]);
+        assert_eq!(
+            layout_bindings(code, &n),
+            [(1, 3), (0, 2), (2, 5), (0, 4), (3, 9)]
+        );
     }
 
     #[test]
