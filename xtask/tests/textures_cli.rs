@@ -563,6 +563,30 @@ fn a_nonuniform_combined_sampler_built_from_a_texture_array_is_transpiled_to_wgs
 }
 
 #[test]
+fn denied_not_transpiled_to_one_target_is_invalid_for_that_target_only() {
+    // GLSL ES has no arrays of textures, and spirv-val refuses naga's SPIR-V of an unsized
+    // one: with --deny-not-transpiled the run fails, and the shader is invalid for those two,
+    // still valid for WGSL.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("s.frag"),
+        "#version 450\n#extension GL_EXT_nonuniform_qualifier : require\nlayout(set = 0, binding = 0) uniform texture2D textures[];\nlayout(set = 1, binding = 0) uniform sampler linearSampler;\nlayout(location = 0) in vec2 uv;\nlayout(location = 1) flat in int index;\nlayout(location = 0) out vec4 color;\nvoid main() { color = texture(nonuniformEXT(sampler2D(textures[index], linearSampler)), uv); }\n",
+    )
+    .unwrap();
+    let (code, lines) = json_run(dir.path().to_str().unwrap(), &["--deny-not-transpiled"]);
+    assert_eq!(code, Some(1), "{lines:?}");
+    let p = permutation(&lines, "s.frag");
+    assert_eq!(
+        (&p["verdict"], &p["targets"]),
+        (
+            &"invalid".into(),
+            &serde_json::json!({"glsl": "invalid", "spirv": "invalid", "wgsl": "valid"})
+        ),
+        "{lines:?}"
+    );
+}
+
+#[test]
 fn what_naga_s_spirv_front_end_does_not_read_of_glslang_s_spirv_is_lowered_for_every_target() {
     // A function that can end without a return (OpUndef), operations and a vector on a
     // specialization constant (OpSpecConstantOp, OpSpecConstantComposite), structs copied out

@@ -116,14 +116,15 @@ impl Outcome {
             .unwrap_or(Verdict::Valid)
     }
 
-    /// What it is for `target`: invalid on any error; not transpiled when naga did not carry
-    /// it (a `not-transpiled` warning) or the target cannot express it (`target-unsupported`);
-    /// else valid.
+    /// What it is for `target`: invalid on any error (one of another target's only, as
+    /// `--deny-not-transpiled` makes them, is that target's); not transpiled when naga did not
+    /// carry it (a `not-transpiled` warning) or the target cannot express it
+    /// (`target-unsupported`); else valid.
     pub fn verdict_for(&self, target: Target) -> Verdict {
         let errors = self
             .diagnostics
             .iter()
-            .any(|d| d.severity == Severity::Error);
+            .any(|d| d.severity == Severity::Error && d.target.is_none_or(|t| t == target));
         if errors {
             Verdict::Invalid
         } else if !self.accepted
