@@ -9,6 +9,7 @@ mod output;
 mod probe;
 mod progress;
 mod render;
+mod run_cache;
 mod tool_cache;
 mod tradeoff;
 mod validate;

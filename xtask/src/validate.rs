@@ -142,6 +142,14 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     crate::tool_cache::configure(!args.no_cache, &root);
     let repository = args.shaders.is_none();
     let (set, extra) = load_shaders(args, &root)?;
+    // A run that writes files, or only lists, is made whatever was kept.
+    let kept_key = (!args.no_cache && args.emit.is_none() && !args.list)
+        .then(|| crate::run_cache::key(&set, &root, repository));
+    if let Some(kept) = kept_key.as_deref().and_then(crate::run_cache::lookup) {
+        print_out(&from_the_cache(args.format, &kept.text));
+        *reported = true;
+        return exit_result(kept.code);
+    }
     if let Some(dir) = &args.emit {
         let shader_dir = args.shaders.clone().unwrap_or_else(|| root.join("shaders"));
         prepare_emit(dir, &shader_dir)?;
@@ -189,16 +197,51 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     }
     // The report (its summary's exit code, the SARIF invocation) tells of a failed write.
     report.io_error = emit_error.map(String::into_boxed_str);
-    print_out(&rendered(args, &set, &report));
+    let text = rendered(args, &set, &report);
+    print_out(&text);
     *reported = true;
     if let Some(e) = &report.io_error {
         return Err(CommandError::usage(e.to_string()));
     }
-    match report.exit_code() {
+    let code = u8::try_from(report.exit_code()).unwrap_or(2);
+    // A tool that could not be run is no answer to keep.
+    if let Some(key) = kept_key.filter(|_| code != 2) {
+        crate::run_cache::keep(&key, &crate::run_cache::Kept { text, code });
+    }
+    exit_result(code)
+}
+
+/// The command's result for a report's exit code.
+fn exit_result(code: u8) -> Result<(), CommandError> {
+    match code {
         0 => Ok(()),
         // An external tool that crashed, hung or could not run (`tool`, shown above).
         2 => Err(CommandError::usage("")),
         _ => Err(CommandError::invalid("")),
+    }
+}
+
+/// A kept report's `text` as this run prints it: in JSON, the summary's `tool_cache` says
+/// that the whole report came from the cache, and no tool ran.
+fn from_the_cache(format: Format, text: &str) -> String {
+    let Some((head, last)) = text
+        .trim_end()
+        .rsplit_once('\n')
+        .or(Some(("", text.trim_end())))
+    else {
+        return text.to_string();
+    };
+    match (format, serde_json::from_str::<serde_json::Value>(last)) {
+        (Format::Json, Ok(mut summary)) if summary["kind"] == "summary" => {
+            summary["tool_cache"] = serde_json::json!({"hits": 0, "runs": 0, "whole_report": true});
+            let head = if head.is_empty() {
+                String::new()
+            } else {
+                format!("{head}\n")
+            };
+            format!("{head}{summary}\n")
+        }
+        _ => text.to_string(),
     }
 }
 

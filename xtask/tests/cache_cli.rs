@@ -1,6 +1,7 @@
-//! The tool cache (`validate`'s Khronos tool answers kept between runs): a second run takes
-//! them from the cache and reports the same; an edited include is a new question; runs
-//! sharing the cache agree; `--no-cache` keeps none.
+//! The cache of `validate`: a run of the same command on the same files takes the whole report
+//! from it; one asked otherwise takes the Khronos tools' answers from it and reports the same;
+//! an edited include, a new file, another environment is a new question; runs sharing the
+//! cache agree; `--no-cache` keeps none.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -88,10 +89,22 @@ fn a_second_run_takes_the_tools_answers_from_the_cache_and_an_edited_include_is_
     assert_eq!(counts["hits"], 0, "{counts}");
     assert!(counts["runs"].as_u64() > Some(0), "{counts}");
 
-    // Unchanged: every answer from the cache, the same report.
+    // Unchanged: the whole report from the cache, as it was.
     let (code, again, counts) = outcome(&run(&shaders, &cache, &[]));
     assert_eq!((code, &again), (Some(1), &first));
-    assert_eq!(counts["runs"], 0, "{counts}");
+    assert_eq!(counts["whole_report"], true, "{counts}");
+
+    // Asked otherwise (the same targets, named): a new report, every tool answer from the
+    // cache.
+    let named = ["--targets", "spirv,wgsl,glsl"];
+    let (code, asked, counts) = outcome(&run(&shaders, &cache, &named));
+    assert_eq!((code, &asked), (Some(1), &first));
+    assert_eq!(
+        (&counts["runs"], &counts["whole_report"]),
+        (&0.into(), &false.into()),
+        "{counts}"
+    );
+    assert!(counts["hits"].as_u64() > Some(0), "{counts}");
 
     // The include fixed: a new question, a new verdict.
     project(&shaders, false);
@@ -99,11 +112,11 @@ fn a_second_run_takes_the_tools_answers_from_the_cache_and_an_edited_include_is_
     assert_eq!((code, fixed), (Some(0), vec![]));
     assert!(counts["runs"].as_u64() > Some(0), "{counts}");
 
-    // Broken again: the first answer, from the cache, reported as it was.
+    // Broken again: the first report, from the cache, as it was.
     project(&shaders, true);
     let (code, back, counts) = outcome(&run(&shaders, &cache, &[]));
     assert_eq!((code, &back), (Some(1), &first));
-    assert_eq!(counts["runs"], 0, "{counts}");
+    assert_eq!(counts["whole_report"], true, "{counts}");
 }
 
 #[test]
@@ -129,5 +142,31 @@ fn runs_sharing_a_cache_agree_with_a_run_without_one() {
     }
     let (code, diagnostics, counts) = outcome(&run(&shaders, &cache, &[]));
     assert_eq!((code, diagnostics), (Some(1), expected));
-    assert_eq!(counts["runs"], 0, "{counts}");
+    assert_eq!(counts["whole_report"], true, "{counts}");
+}
+
+#[test]
+fn a_report_is_made_again_when_the_environment_or_a_file_beside_the_shaders_changes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (shaders, cache) = (dir.path().join("shaders"), dir.path().join("cache"));
+    std::fs::create_dir(&shaders).unwrap();
+    project(&shaders, false);
+    let whole = |out: &Output| outcome(out).2["whole_report"].clone();
+    assert_eq!(whole(&run(&shaders, &cache, &[])), false);
+    assert_eq!(whole(&run(&shaders, &cache, &[])), true);
+    // A header nothing includes yet is a file of the set: another key.
+    std::fs::write(shaders.join("unused.glsl"), "// later\n").unwrap();
+    assert_eq!(whole(&run(&shaders, &cache, &[])), false);
+    // So is another environment (a tool's time-out, here).
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--shaders"])
+        .arg(&shaders)
+        .args(["--external", "require", "--format", "json"])
+        .current_dir(root())
+        .env_remove("CI")
+        .env("LUZ_CACHE_DIR", &cache)
+        .env("LUZ_TOOL_TIMEOUT_SECS", "30")
+        .output()
+        .unwrap();
+    assert_eq!(whole(&out), false);
 }

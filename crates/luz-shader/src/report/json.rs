@@ -62,7 +62,7 @@ impl Report {
                 .map(|(e, t)| (e.clone(), json!(t.names())))
                 .collect::<serde_json::Map<String, Value>>(),
             "snapshots": self.snapshots.map(|(c, m)| json!({"checked": c, "matched": m})),
-            "tool_cache": self.tool_cache.map(|(hits, runs)| json!({"hits": hits, "runs": runs})),
+            "tool_cache": self.tool_cache.map(|(hits, runs)| json!({"hits": hits, "runs": runs, "whole_report": false})),
             "exit_code": self.exit_code(),
             "error": self.io_error,
         });

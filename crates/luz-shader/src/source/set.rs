@@ -468,6 +468,12 @@ impl ShaderSet {
         computed
     }
 
+    /// Every file of the set, by its key (a path under the root, or an include folder's), with
+    /// its bytes; in key order.
+    pub fn files(&self) -> impl Iterator<Item = (&str, &[u8])> {
+        self.files.iter().map(|(k, v)| (k.as_str(), v.as_slice()))
+    }
+
     /// The same files, named under `label` in diagnostics (`shaders` rather than an absolute path).
     pub fn shown_as(mut self, label: impl Into<PathBuf>) -> ShaderSet {
         self.root = label.into();

@@ -63,23 +63,36 @@ pub fn counts() -> (usize, usize) {
 
 /// The answer kept for the key made of `parts`, else `run`'s, then kept (when it ran).
 pub fn through(parts: &[&[u8]], run: impl FnOnce() -> io::Result<Answer>) -> io::Result<Answer> {
-    let Some(dir) = folder() else {
+    if folder().is_none() {
         return run();
-    };
-    let file = entry_path(dir, parts);
-    if let Some(answer) = read_entry(&file) {
+    }
+    if let Some(answer) = lookup(parts) {
         HITS.fetch_add(1, Ordering::Relaxed);
-        // Used now: the last to be pruned.
-        if let Ok(f) = std::fs::File::options().append(true).open(&file) {
-            let _ = f.set_modified(std::time::SystemTime::now());
-        }
         return Ok(answer);
     }
     MISSES.fetch_add(1, Ordering::Relaxed);
     let answer = run()?;
-    // A cache that cannot be written is no cache: the answer stands.
-    let _ = write_entry(&file, &answer);
+    keep(parts, &answer);
     Ok(answer)
+}
+
+/// The answer kept for the key made of `parts`, if any (not counted: a command's own use).
+pub fn lookup(parts: &[&[u8]]) -> Option<Answer> {
+    let file = entry_path(folder()?, parts);
+    let answer = read_entry(&file)?;
+    // Used now: the last to be pruned.
+    if let Ok(f) = std::fs::File::options().append(true).open(&file) {
+        let _ = f.set_modified(std::time::SystemTime::now());
+    }
+    Some(answer)
+}
+
+/// `answer` kept for the key made of `parts`. A cache that cannot be written is no cache:
+/// nothing is said.
+pub fn keep(parts: &[&[u8]], answer: &Answer) {
+    if let Some(dir) = folder() {
+        let _ = write_entry(&entry_path(dir, parts), answer);
+    }
 }
 
 /// What identifies the tool at `path`: its canonical path, size and modification time.

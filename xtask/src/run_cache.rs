@@ -1,0 +1,101 @@
+//! A whole `validate` report kept between runs: when nothing it depends on has changed, the
+//! report is the one printed before, and no shader is compiled again. Its key is everything a
+//! run reads ([`key`]): the luz binary itself, the command line, the current folder, the whole
+//! environment, the Khronos tools on PATH, every file of the shader set and its include folders
+//! with its bytes, and in the repository the scenes and snapshots too. A changed byte anywhere
+//! is another key; the run is then made (its tool runs still taken from the tool cache). It
+//! lives beside the tool cache ([`luz_shader::tool::cache`]), bounded and shared as it is.
+
+use std::path::Path;
+
+use luz_shader::ShaderSet;
+use luz_shader::tool::cache;
+
+/// Bumped when what a kept report holds, or how its key is made, changes.
+const FORMAT: &[u8] = b"luz validate report 1";
+
+/// A report kept: the text printed and the exit code.
+pub struct Kept {
+    pub text: String,
+    pub code: u8,
+}
+
+/// The key of a run on `set` (with `repository`: of luz's own repository at `root`).
+pub fn key(set: &ShaderSet, root: &Path, repository: bool) -> Vec<Vec<u8>> {
+    let exe = std::env::current_exe().unwrap_or_default();
+    let mut parts: Vec<Vec<u8>> = vec![FORMAT.to_vec(), cache::identity(&exe)];
+    let cwd = std::env::current_dir().unwrap_or_default();
+    parts.push(cwd.to_string_lossy().into_owned().into_bytes());
+    parts.push(b"args".to_vec());
+    parts.extend(
+        std::env::args_os()
+            .skip(1)
+            .map(|a| a.to_string_lossy().into_owned().into_bytes()),
+    );
+    parts.push(b"env".to_vec());
+    let mut env: Vec<_> = std::env::vars_os().collect();
+    env.sort();
+    for (k, v) in env {
+        parts.push(format!("{}={}", k.to_string_lossy(), v.to_string_lossy()).into_bytes());
+    }
+    parts.push(b"tools".to_vec());
+    for tool in ["glslangValidator", "spirv-val"] {
+        let found = luz_shader::tool::process::find_on_path(tool);
+        parts.push(found.map(|p| cache::identity(&p)).unwrap_or_default());
+    }
+    parts.push(b"shaders".to_vec());
+    parts.push(set.root().to_string_lossy().into_owned().into_bytes());
+    for dir in set.include_dirs() {
+        parts.push(dir.to_string_lossy().into_owned().into_bytes());
+    }
+    for (name, bytes) in set.files() {
+        parts.push(name.as_bytes().to_vec());
+        parts.push(bytes.to_vec());
+    }
+    parts.push(format!("{:?}", set.problems()).into_bytes());
+    if repository {
+        for dir in ["scenes", luz_shader::snapshot::SNAPSHOT_DIR] {
+            parts.push(dir.as_bytes().to_vec());
+            folder_parts(&root.join(dir), &mut parts);
+        }
+    }
+    parts
+}
+
+/// Each file under `dir` (its path and bytes), in name order, folders included.
+fn folder_parts(dir: &Path, parts: &mut Vec<Vec<u8>>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut paths: Vec<_> = entries.flatten().map(|e| e.path()).collect();
+    paths.sort();
+    for path in paths {
+        if path.is_dir() {
+            folder_parts(&path, parts);
+        } else {
+            parts.push(path.to_string_lossy().into_owned().into_bytes());
+            parts.push(std::fs::read(&path).unwrap_or_default());
+        }
+    }
+}
+
+/// The report kept for `key`, if any.
+pub fn lookup(key: &[Vec<u8>]) -> Option<Kept> {
+    let parts: Vec<&[u8]> = key.iter().map(Vec::as_slice).collect();
+    let answer = cache::lookup(&parts)?;
+    Some(Kept {
+        text: answer.output,
+        code: *answer.data.first()?,
+    })
+}
+
+/// `kept` kept for `key`.
+pub fn keep(key: &[Vec<u8>], kept: &Kept) {
+    let parts: Vec<&[u8]> = key.iter().map(Vec::as_slice).collect();
+    let answer = cache::Answer {
+        ok: kept.code == 0,
+        output: kept.text.clone(),
+        data: vec![kept.code],
+    };
+    cache::keep(&parts, &answer);
+}
