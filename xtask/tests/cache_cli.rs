@@ -26,8 +26,22 @@ fn project(dir: &Path, broken: bool) {
     std::fs::write(dir.join("material.glsl"), body).unwrap();
 }
 
+/// A folder of its own with the [`project`] in `shaders` and an empty `cache` beside it.
+fn fresh(broken: bool) -> (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let (shaders, cache) = (dir.path().join("shaders"), dir.path().join("cache"));
+    std::fs::create_dir(&shaders).unwrap();
+    project(&shaders, broken);
+    (dir, shaders, cache)
+}
+
 /// `validate --format json` of `shaders` with `LUZ_CACHE_DIR=cache` and `extra`.
 fn run(shaders: &Path, cache: &Path, extra: &[&str]) -> Output {
+    run_with_env(shaders, cache, extra, &[])
+}
+
+/// [`run`] with `env` set too.
+fn run_with_env(shaders: &Path, cache: &Path, extra: &[&str], env: &[(&str, &str)]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_xtask"))
         .args(["validate", "--shaders"])
         .arg(shaders)
@@ -36,6 +50,7 @@ fn run(shaders: &Path, cache: &Path, extra: &[&str]) -> Output {
         .current_dir(root())
         .env_remove("CI")
         .env("LUZ_CACHE_DIR", cache)
+        .envs(env.iter().copied())
         .output()
         .expect("xtask runs")
 }
@@ -58,10 +73,7 @@ fn outcome(out: &Output) -> (Option<i32>, Vec<Value>, Value) {
 
 #[test]
 fn a_second_run_takes_the_tools_answers_from_the_cache_and_an_edited_include_is_asked_again() {
-    let dir = tempfile::tempdir().unwrap();
-    let (shaders, cache) = (dir.path().join("shaders"), dir.path().join("cache"));
-    std::fs::create_dir(&shaders).unwrap();
-    project(&shaders, true);
+    let (_dir, shaders, cache) = fresh(true);
     let (code, first, counts) = outcome(&run(&shaders, &cache, &[]));
     assert_eq!(code, Some(1), "{first:?}");
     // glslang's error, on the header's line.
@@ -121,10 +133,7 @@ fn a_second_run_takes_the_tools_answers_from_the_cache_and_an_edited_include_is_
 
 #[test]
 fn runs_sharing_a_cache_agree_with_a_run_without_one() {
-    let dir = tempfile::tempdir().unwrap();
-    let (shaders, cache) = (dir.path().join("shaders"), dir.path().join("cache"));
-    std::fs::create_dir(&shaders).unwrap();
-    project(&shaders, true);
+    let (_dir, shaders, cache) = fresh(true);
     let uncached = run(&shaders, &cache, &["--no-cache"]);
     let (code, expected, counts) = outcome(&uncached);
     assert_eq!((code, counts), (Some(1), Value::Null));
@@ -147,10 +156,7 @@ fn runs_sharing_a_cache_agree_with_a_run_without_one() {
 
 #[test]
 fn a_report_is_made_again_when_the_environment_or_a_file_beside_the_shaders_changes() {
-    let dir = tempfile::tempdir().unwrap();
-    let (shaders, cache) = (dir.path().join("shaders"), dir.path().join("cache"));
-    std::fs::create_dir(&shaders).unwrap();
-    project(&shaders, false);
+    let (_dir, shaders, cache) = fresh(false);
     let whole = |out: &Output| outcome(out).2["whole_report"].clone();
     assert_eq!(whole(&run(&shaders, &cache, &[])), false);
     assert_eq!(whole(&run(&shaders, &cache, &[])), true);
@@ -158,15 +164,6 @@ fn a_report_is_made_again_when_the_environment_or_a_file_beside_the_shaders_chan
     std::fs::write(shaders.join("unused.glsl"), "// later\n").unwrap();
     assert_eq!(whole(&run(&shaders, &cache, &[])), false);
     // So is another environment (a tool's time-out, here).
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(["validate", "--shaders"])
-        .arg(&shaders)
-        .args(["--external", "require", "--format", "json"])
-        .current_dir(root())
-        .env_remove("CI")
-        .env("LUZ_CACHE_DIR", &cache)
-        .env("LUZ_TOOL_TIMEOUT_SECS", "30")
-        .output()
-        .unwrap();
+    let out = run_with_env(&shaders, &cache, &[], &[("LUZ_TOOL_TIMEOUT_SECS", "30")]);
     assert_eq!(whole(&out), false);
 }

@@ -427,11 +427,16 @@ fn matrix_and_array_inputs_and_outputs_are_split_into_their_locations() {
 
 /// Each file of `files` in a folder of its own, through [`json_run`].
 fn folder_run(files: &[(&str, &str)]) -> (Option<i32>, Vec<Value>) {
+    folder_run_with(files, &[])
+}
+
+/// [`folder_run`] with `extra` arguments.
+fn folder_run_with(files: &[(&str, &str)], extra: &[&str]) -> (Option<i32>, Vec<Value>) {
     let dir = tempfile::tempdir().unwrap();
     for (name, text) in files {
         std::fs::write(dir.path().join(name), text).unwrap();
     }
-    json_run(dir.path().to_str().unwrap(), &[])
+    json_run(dir.path().to_str().unwrap(), extra)
 }
 
 #[test]
@@ -505,7 +510,6 @@ fn a_sampler_s_binding_is_past_a_binding_another_stage_gives_by_a_macro() {
 #[test]
 fn a_sampler_s_binding_is_past_a_binding_the_run_s_defines_give() {
     // The vertex shader's uniform block is at the binding `-D UBO_BINDING=4` gives.
-    let dir = tempfile::tempdir().unwrap();
     let files = [
         (
             "a.frag",
@@ -516,10 +520,7 @@ fn a_sampler_s_binding_is_past_a_binding_the_run_s_defines_give() {
             "#version 450\nlayout(set = 0, binding = UBO_BINDING) uniform U { mat4 mvp; } u;\nlayout(location = 0) in vec3 p;\nlayout(location = 0) out vec2 uv;\nvoid main() { uv = p.xy; gl_Position = u.mvp * vec4(p, 1.0); }\n",
         ),
     ];
-    for (name, text) in files {
-        std::fs::write(dir.path().join(name), text).unwrap();
-    }
-    let (code, lines) = json_run(dir.path().to_str().unwrap(), &["-D", "UBO_BINDING=4"]);
+    let (code, lines) = folder_run_with(&files, &["-D", "UBO_BINDING=4"]);
     assert_eq!(code, Some(0), "{lines:?}");
     let sampler = bindings(permutation(&lines, "a.frag"), 0)
         .into_iter()
@@ -546,14 +547,14 @@ fn subgroups_and_a_centroid_integer_output_are_transpiled() {
     assert_eq!(permutation(&lines, "c.vert")["verdict"], "valid");
 }
 
+/// A fragment shader that samples an array of textures through one sampler, non-uniformly.
+const NONUNIFORM: &str = "#version 450\n#extension GL_EXT_nonuniform_qualifier : require\nlayout(set = 0, binding = 0) uniform texture2D textures[];\nlayout(set = 1, binding = 0) uniform sampler linearSampler;\nlayout(location = 0) in vec2 uv;\nlayout(location = 1) flat in int index;\nlayout(location = 0) out vec4 color;\nvoid main() { color = texture(nonuniformEXT(sampler2D(textures[index], linearSampler)), uv); }\n";
+
 #[test]
 fn a_nonuniform_combined_sampler_built_from_a_texture_array_is_transpiled_to_wgsl() {
     // `nonuniformEXT(sampler2D(...))`: glslang copies the combined value (OpCopyObject), which
     // naga's SPIR-V front end could not follow ("invalid id").
-    let (code, lines) = one(
-        "s.frag",
-        "#version 450\n#extension GL_EXT_nonuniform_qualifier : require\nlayout(set = 0, binding = 0) uniform texture2D textures[];\nlayout(set = 1, binding = 0) uniform sampler linearSampler;\nlayout(location = 0) in vec2 uv;\nlayout(location = 1) flat in int index;\nlayout(location = 0) out vec4 color;\nvoid main() { color = texture(nonuniformEXT(sampler2D(textures[index], linearSampler)), uv); }\n",
-    );
+    let (code, lines) = one("s.frag", NONUNIFORM);
     assert_eq!(code, Some(0), "{lines:?}");
     assert_eq!(
         permutation(&lines, "s.frag")["targets"]["wgsl"],
@@ -567,13 +568,7 @@ fn denied_not_transpiled_to_one_target_is_invalid_for_that_target_only() {
     // GLSL ES has no arrays of textures, and spirv-val refuses naga's SPIR-V of an unsized
     // one: with --deny-not-transpiled the run fails, and the shader is invalid for those two,
     // still valid for WGSL.
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("s.frag"),
-        "#version 450\n#extension GL_EXT_nonuniform_qualifier : require\nlayout(set = 0, binding = 0) uniform texture2D textures[];\nlayout(set = 1, binding = 0) uniform sampler linearSampler;\nlayout(location = 0) in vec2 uv;\nlayout(location = 1) flat in int index;\nlayout(location = 0) out vec4 color;\nvoid main() { color = texture(nonuniformEXT(sampler2D(textures[index], linearSampler)), uv); }\n",
-    )
-    .unwrap();
-    let (code, lines) = json_run(dir.path().to_str().unwrap(), &["--deny-not-transpiled"]);
+    let (code, lines) = folder_run_with(&[("s.frag", NONUNIFORM)], &["--deny-not-transpiled"]);
     assert_eq!(code, Some(1), "{lines:?}");
     let p = permutation(&lines, "s.frag");
     assert_eq!(
