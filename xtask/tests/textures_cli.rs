@@ -394,9 +394,9 @@ fn a_vertex_shader_s_integer_output_is_carried_flat() {
 }
 
 #[test]
-fn the_fallback_reads_glslang_s_spirv_1_0_when_the_shader_compiles_there() {
+fn a_struct_copy_glslang_writes_for_vulkan_1_2_is_transpiled() {
     // For Vulkan 1.2 glslang writes the struct copy as SPIR-V 1.4's OpCopyLogical, which
-    // naga's SPIR-V front end does not read; the shader needs nothing past Vulkan 1.0.
+    // naga's SPIR-V front end does not read: luz copies it member by member.
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
         dir.path().join("s.frag"),

@@ -13,8 +13,8 @@ use crate::front::glslang::strict_vulkan_front_end;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
 
-/// glslangValidator -V on the expanded source (for Vulkan 1.0 when it compiles there, else for
-/// `vulkan`), then naga's SPIR-V front end on its SPIR-V. glslang's errors are errors in the shader (`glslang`, at their lines); what
+/// glslangValidator -V on the expanded source for `vulkan`, then naga's SPIR-V front end on its
+/// SPIR-V. glslang's errors are errors in the shader (`glslang`, at their lines); what
 /// the path cannot carry is a `not-transpiled` warning at `main`.
 pub fn fallback_front_end(
     set: &ShaderSet,
@@ -38,15 +38,9 @@ pub fn fallback_front_end(
             &limitation,
         )
     };
-    // The run's verdict is the Khronos tools' (at `vulkan`); this compile only carries the
-    // shader to naga, whose SPIR-V front end reads SPIR-V 1.0 best (glslang writes a struct
-    // copy as SPIR-V 1.4's `OpCopyLogical`, which naga does not read). The SPIR-V naga then
-    // writes is checked for `vulkan` as any other.
-    if vulkan > VulkanEnv::Vulkan1_0
-        && let Ok(read) = through(VulkanEnv::Vulkan1_0)
-    {
-        return Ok(read);
-    }
+    // The compile the Khronos tools' verdict came from (at `vulkan`), so that with the tool
+    // cache it is not made again; what naga's SPIR-V front end does not read of SPIR-V 1.4 and
+    // later (`OpCopyLogical`, `LocalSizeId`) is lowered on the way.
     through(vulkan)
 }
 
