@@ -18,11 +18,32 @@ fn folder(root: &Path) -> PathBuf {
     target.join("luz-cache")
 }
 
-/// The tool cache on (`enabled`) or off for this process.
+/// The tool cache on (`enabled`) or off for this process. A folder that cannot be made, or a
+/// bound that is no number, is said on stderr, and the run goes on without the cache or with
+/// the default bound.
 pub fn configure(enabled: bool, root: &Path) {
-    let max_bytes = std::env::var("LUZ_CACHE_MAX_MB")
-        .ok()
-        .and_then(|mb| mb.trim().parse::<u64>().ok())
-        .map_or(cache::DEFAULT_MAX_BYTES, |mb| mb << 20);
-    cache::configure(enabled.then(|| folder(root)), max_bytes);
+    let max_bytes = match std::env::var("LUZ_CACHE_MAX_MB") {
+        Ok(mb) => match mb.trim().parse::<u64>() {
+            Ok(mb) => mb.saturating_mul(1 << 20),
+            Err(_) => {
+                eprintln!(
+                    "luz: LUZ_CACHE_MAX_MB={mb} is not a whole number of megabytes; the cache is bounded by {} MB",
+                    cache::DEFAULT_MAX_BYTES >> 20
+                );
+                cache::DEFAULT_MAX_BYTES
+            }
+        },
+        Err(_) => cache::DEFAULT_MAX_BYTES,
+    };
+    let dir = enabled.then(|| folder(root)).filter(|dir| {
+        let made = std::fs::create_dir_all(dir);
+        if let Err(e) = &made {
+            eprintln!(
+                "luz: the cache folder {} cannot be used ({e}); running without the cache",
+                dir.display()
+            );
+        }
+        made.is_ok()
+    });
+    cache::configure(dir, max_bytes);
 }

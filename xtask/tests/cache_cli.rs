@@ -167,3 +167,18 @@ fn a_report_is_made_again_when_the_environment_or_a_file_beside_the_shaders_chan
     let out = run_with_env(&shaders, &cache, &[], &[("LUZ_TOOL_TIMEOUT_SECS", "30")]);
     assert_eq!(whole(&out), false);
 }
+
+#[test]
+fn a_cache_folder_that_cannot_be_made_is_said_and_the_run_goes_on_without_it() {
+    let (dir, shaders, _) = fresh(true);
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "").unwrap();
+    let out = run(&shaders, &file, &[]);
+    let (code, diagnostics, counts) = outcome(&out);
+    assert_eq!((code, diagnostics.len(), counts), (Some(1), 1, Value::Null));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("cannot be used") && stderr.contains("running without the cache"),
+        "{stderr}"
+    );
+}
