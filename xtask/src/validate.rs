@@ -94,8 +94,8 @@ pub struct Args {
     /// `target-unsupported`: warnings) an error, for a project that needs every target.
     #[arg(long)]
     pub deny_not_transpiled: bool,
-    /// Run every Khronos tool again instead of taking its answers from the tool cache
-    /// (`target/luz-cache`, or `LUZ_CACHE_DIR`).
+    /// Make the whole run again: take no report and no Khronos tool answer from the cache
+    /// (`target/luz-cache`, or `LUZ_CACHE_DIR`), and keep none.
     #[arg(long)]
     pub no_cache: bool,
 }
@@ -224,13 +224,8 @@ fn exit_result(code: u8) -> Result<(), CommandError> {
 /// A kept report's `text` as this run prints it: in JSON, the summary's `tool_cache` says
 /// that the whole report came from the cache, and no tool ran.
 fn from_the_cache(format: Format, text: &str) -> String {
-    let Some((head, last)) = text
-        .trim_end()
-        .rsplit_once('\n')
-        .or(Some(("", text.trim_end())))
-    else {
-        return text.to_string();
-    };
+    let trimmed = text.trim_end();
+    let (head, last) = trimmed.rsplit_once('\n').unwrap_or(("", trimmed));
     match (format, serde_json::from_str::<serde_json::Value>(last)) {
         (Format::Json, Ok(mut summary)) if summary["kind"] == "summary" => {
             summary["tool_cache"] = serde_json::json!({"hits": 0, "runs": 0, "whole_report": true});

@@ -72,13 +72,14 @@ pub fn strict_vulkan_front_end(
     read_glslang_spirv(set, &expanded.defines, &compiled.spirv, limitation)
 }
 
-/// naga's SPIR-V front end on glslang's SPIR-V, its vertex shader's integer outputs made flat
-/// ([`flat::flat_outputs`]), what it does not read lowered ([`lower::lower`]), its matrix and array inputs and outputs split
-/// ([`varyings::split_varyings`]) and its combined image samplers split ([`combined::split`]),
-/// its shadow maps' samplers and the parameters that take them made comparison samplers
-/// ([`compare::comparison_samplers`]), then naga's validator with every capability (what only the targets lack is reported by the
-/// common validation stage, as for any shader). A module too large to read, one the split or
-/// naga cannot read and one naga reads but rejects are the path's limitations.
+/// naga's SPIR-V front end on glslang's SPIR-V once [`prepared`] (what naga does not read of
+/// it lowered, integer vertex outputs flat, matrix and array varyings split, combined image
+/// samplers split), its shadow maps' samplers and the parameters that take them made comparison
+/// samplers ([`compare::comparison_samplers`]), then naga's validator with every capability
+/// (what only the targets lack is reported by the common validation stage, as for any shader).
+/// `defines` are the permutation's, for the bindings they give. A module too large to read,
+/// one the rewrites or naga cannot read and one naga reads but rejects are the path's
+/// limitations.
 pub fn read_glslang_spirv(
     set: &ShaderSet,
     defines: &[(String, String)],

@@ -165,7 +165,6 @@ pub struct ShaderSet {
 /// What starts the key of a file of an include folder: no file name under a root holds it.
 const INCLUDE_MARK: char = '\0';
 
-/// The key of `rel` in the `i`th include folder.
 /// The highest binding of each descriptor set, by the defines the shaders were expanded with.
 type Ceilings = std::collections::HashMap<Vec<(String, String)>, BTreeMap<u32, u32>>;
 
@@ -185,6 +184,7 @@ impl Clone for CeilingCache {
     }
 }
 
+/// The key of `rel` in the `i`th include folder.
 pub fn include_key(i: usize, rel: &str) -> String {
     format!("{INCLUDE_MARK}{i}/{rel}")
 }
