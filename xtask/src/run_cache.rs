@@ -1,7 +1,7 @@
 //! A whole `validate` report kept between runs: when nothing it depends on has changed, the
 //! report is the one printed before, and no shader is compiled again. Its key is everything a
-//! run reads ([`key`]): the luz binary itself, the command line, the current folder, the whole
-//! environment, the Khronos tools on PATH, every file of the shader set and its include folders
+//! run reads ([`key`]): the luz binary itself, the command line, the current folder and the git
+//! repository that holds it, the whole environment, the Khronos tools on PATH, every file of the shader set and its include folders
 //! with its bytes, and in the repository the scenes and snapshots too. A changed byte anywhere
 //! is another key; the run is then made (its tool runs still taken from the tool cache). It
 //! lives beside the tool cache ([`luz_shader::tool::cache`]), bounded and shared as it is.
@@ -26,6 +26,9 @@ pub fn key(set: &ShaderSet, root: &Path, repository: bool) -> Vec<Vec<u8>> {
     let mut parts: Vec<Vec<u8>> = vec![FORMAT.to_vec(), cache::identity(&exe)];
     let cwd = std::env::current_dir().unwrap_or_default();
     parts.push(cwd.to_string_lossy().into_owned().into_bytes());
+    // SARIF names files from the repository that holds the current folder.
+    let git = luz_shader::report::sarif::repository_root(&cwd).unwrap_or_default();
+    parts.push(git.to_string_lossy().into_owned().into_bytes());
     parts.push(b"args".to_vec());
     parts.extend(
         std::env::args_os()

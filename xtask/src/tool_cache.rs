@@ -27,7 +27,7 @@ pub fn configure(enabled: bool, root: &Path) {
             Ok(mb) => mb.saturating_mul(1 << 20),
             Err(_) => {
                 eprintln!(
-                    "luz: LUZ_CACHE_MAX_MB={mb} is not a whole number of megabytes; the cache is bounded by {} MB",
+                    "luz: LUZ_CACHE_MAX_MB={mb} is not a number of megabytes luz can use (a whole number, at most 2^64 - 1); the cache is bounded by {} MB",
                     cache::DEFAULT_MAX_BYTES >> 20
                 );
                 cache::DEFAULT_MAX_BYTES

@@ -182,3 +182,114 @@ fn a_cache_folder_that_cannot_be_made_is_said_and_the_run_goes_on_without_it() {
         "{stderr}"
     );
 }
+
+/// A folder of `tools` on PATH before the system's, each `(name, script)` made executable
+/// unless `executable` is false; the PATH to run with.
+fn tools_first(dir: &Path, tools: &[(&str, &str)], executable: bool) -> String {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    for (name, script) in tools {
+        let file = bin.join(name);
+        std::fs::write(&file, script).unwrap();
+        let mode = if executable { 0o755 } else { 0o644 };
+        std::fs::set_permissions(&file, std::fs::Permissions::from_mode(mode)).unwrap();
+    }
+    format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    )
+}
+
+/// Where `tool` is on this process's PATH.
+fn system_tool(tool: &str) -> String {
+    let out = Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout).trim().to_string()
+}
+
+#[test]
+fn a_tool_that_cannot_be_started_is_a_tool_failure_and_is_not_kept() {
+    // The shell that starts a tool exits 126 when the tool is not executable: that is no
+    // verdict on the shader, and once the tool is fixed its answer is asked for.
+    let (dir, shaders, cache) = fresh(true);
+    let real = system_tool("glslangValidator");
+    let script = format!("#!/bin/sh\nexec {real} \"$@\"\n");
+    let path = tools_first(dir.path(), &[("glslangValidator", &script)], false);
+    let env = [("PATH", path.as_str())];
+    let (code, diagnostics, _) = outcome(&run_with_env(&shaders, &cache, &[], &env));
+    assert_eq!(code, Some(2), "{diagnostics:?}");
+    assert!(
+        diagnostics.iter().any(|d| d["code"] == "tool"
+            && d["message"]
+                .as_str()
+                .unwrap_or_default()
+                .contains("could not be started")),
+        "{diagnostics:?}"
+    );
+    tools_first(dir.path(), &[("glslangValidator", &script)], true);
+    let (code, fixed, _) = outcome(&run_with_env(&shaders, &cache, &[], &env));
+    let (_, uncached, _) = outcome(&run_with_env(&shaders, &cache, &["--no-cache"], &env));
+    assert_eq!((code, &fixed), (Some(1), &uncached));
+}
+
+#[test]
+fn a_tool_s_answers_are_asked_for_again_in_another_environment() {
+    // A wrapper that picks the compiler by a variable of its own: the variable changes the
+    // answer, so it is part of the question.
+    let (dir, shaders, cache) = fresh(false);
+    let real = system_tool("glslangValidator");
+    std::fs::create_dir_all(dir.path().join("sdk-good")).unwrap();
+    std::os::unix::fs::symlink(&real, dir.path().join("sdk-good/glslangValidator")).unwrap();
+    let failing = "#!/bin/sh\necho \"ERROR: 0:1: '' : this SDK rejects everything\"\nexit 1\n";
+    tools_first(
+        &dir.path().join("sdk-bad"),
+        &[("glslangValidator", failing)],
+        true,
+    );
+    let wrapper = "#!/bin/sh\nexec \"$SDK/glslangValidator\" \"$@\"\n";
+    let path = tools_first(dir.path(), &[("glslangValidator", wrapper)], true);
+    let sdk = |name: &str| dir.path().join(name).display().to_string();
+    let good = sdk("sdk-good");
+    let bad = format!("{}/bin", sdk("sdk-bad"));
+    let with = |sdk: &str| {
+        let env = [("PATH", path.as_str()), ("SDK", sdk)];
+        outcome(&run_with_env(&shaders, &cache, &[], &env)).0
+    };
+    assert_eq!(with(&good), Some(0));
+    assert_eq!(with(&bad), Some(1));
+    assert_eq!(with(&good), Some(0));
+}
+
+#[test]
+fn a_report_in_sarif_is_made_again_when_a_repository_appears_above_the_current_folder() {
+    // SARIF names files from the git repository that holds the current folder.
+    let (dir, _, cache) = fresh(false);
+    let work = dir.path().join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    let sarif = |cwd: &Path| -> Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args([
+                "validate",
+                "--shaders",
+                "../shaders",
+                "--external",
+                "require",
+            ])
+            .args(["--format", "sarif"])
+            .current_dir(cwd)
+            .env_remove("CI")
+            .env("LUZ_CACHE_DIR", &cache)
+            .output()
+            .unwrap();
+        let log: Value = serde_json::from_slice(&out.stdout).unwrap();
+        log["runs"][0]["originalUriBaseIds"]["SRCROOT"]["uri"].clone()
+    };
+    let before = sarif(&work);
+    std::fs::create_dir(dir.path().join(".git")).unwrap();
+    let after = sarif(&work);
+    assert_ne!(before, after);
+}

@@ -95,6 +95,29 @@ pub fn keep(parts: &[&[u8]], answer: &Answer) {
     }
 }
 
+/// What a tool inherits from this process and could answer by: the environment (luz's own
+/// `LUZ_` settings aside, which change no answer) and the current folder. Read once; part of
+/// every tool run's key.
+pub fn inherited() -> &'static [u8] {
+    static CONTEXT: OnceLock<Vec<u8>> = OnceLock::new();
+    CONTEXT.get_or_init(|| {
+        let mut env: Vec<_> = std::env::vars_os()
+            .filter(|(k, _)| !k.to_string_lossy().starts_with("LUZ_"))
+            .collect();
+        env.sort();
+        let mut out = Vec::new();
+        for (k, v) in env {
+            out.extend(k.as_encoded_bytes());
+            out.push(b'=');
+            out.extend(v.as_encoded_bytes());
+            out.push(0);
+        }
+        let cwd = std::env::current_dir().unwrap_or_default();
+        out.extend(cwd.as_os_str().as_encoded_bytes());
+        out
+    })
+}
+
 /// What identifies the tool at `path`: its canonical path, size and modification time.
 pub fn identity(path: &Path) -> Vec<u8> {
     let real = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
@@ -156,13 +179,34 @@ fn write_entry(file: &Path, answer: &Answer) -> io::Result<()> {
         bytes.extend((field.len() as u64).to_le_bytes());
         bytes.extend(field);
     }
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    let mut tmp = tempfile::Builder::new()
+        .prefix(TEMPORARY)
+        .tempfile_in(dir)?;
     tmp.write_all(&bytes)?;
+    // Readable by the others sharing the folder (tempfile makes it the owner's only).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
     tmp.persist(file).map_err(|e| e.error)?;
     Ok(())
 }
 
-/// The entries of `dir` removed, those used longest ago first, until they take at most three
+/// Whether `name` is `len` lowercase hexadecimal digits (an entry's folder, 2, or file, 62).
+fn is_hex(name: &str, len: usize) -> bool {
+    name.len() == len
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+/// The first characters of an entry's temporary file.
+const TEMPORARY: &str = ".luz-tmp";
+
+/// The entries of `dir` (files shaped as this cache names them; any other file is left alone)
+/// removed, those used longest ago first, until they take at most three
 /// quarters of `max_bytes`, when they take more than `max_bytes`.
 fn prune(dir: &Path, max_bytes: u64) {
     let mut entries: Vec<(std::time::SystemTime, u64, PathBuf)> = Vec::new();
@@ -170,10 +214,18 @@ fn prune(dir: &Path, max_bytes: u64) {
         return;
     };
     for shard in shards.flatten() {
+        if !is_hex(&shard.file_name().to_string_lossy(), 2) {
+            continue;
+        }
         let Ok(files) = std::fs::read_dir(shard.path()) else {
             continue;
         };
         for f in files.flatten() {
+            // Only what this cache writes: entries, and the temporaries of writes cut short.
+            let name = f.file_name().to_string_lossy().into_owned();
+            if !(is_hex(&name, 62) || name.starts_with(TEMPORARY)) {
+                continue;
+            }
             if let Ok(m) = f.metadata()
                 && m.is_file()
             {
@@ -253,5 +305,18 @@ mod tests {
         // 8 entries past a bound of 6: down to 4 (three quarters of 6, rounded down), the
         // newest.
         assert_eq!(kept, [4, 5, 6, 7]);
+        // A folder that is not only the cache's: what it did not write is left, however old.
+        let theirs = [
+            dir.path().join("photos/holiday.jpg"),
+            dir.path().join("ab/notes.txt"),
+        ];
+        for f in &theirs {
+            std::fs::create_dir_all(f.parent().unwrap()).unwrap();
+            std::fs::write(f, vec![0; 100_000]).unwrap();
+            let f = std::fs::File::options().append(true).open(f).unwrap();
+            f.set_modified(base).unwrap();
+        }
+        prune(dir.path(), size);
+        assert!(theirs.iter().all(|f| f.exists()));
     }
 }

@@ -52,7 +52,11 @@ pub fn compile_to_spirv(
 ) -> std::io::Result<GlslangSpirv> {
     let mut parts: Vec<&[u8]> = Vec::new();
     let identity = crate::tool::cache::identity(tool);
-    parts.extend([b"glslang -o".as_slice(), &identity]);
+    parts.extend([
+        b"glslang -o".as_slice(),
+        &identity,
+        crate::tool::cache::inherited(),
+    ]);
     parts.extend(args.iter().map(|a| a.as_bytes()));
     parts.extend([stage.extension().as_bytes(), input.as_bytes()]);
     let answer = crate::tool::cache::through(&parts, || {

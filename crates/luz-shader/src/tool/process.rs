@@ -62,12 +62,13 @@ fn with_stack_room(command: Command) -> Command {
 }
 
 /// Runs a command with `input` on its standard input; returns (success, stdout + stderr),
-/// through the [tool cache](crate::tool::cache) (keyed on the program, its arguments,
-/// environment and folder, and `input`).
+/// through the [tool cache](crate::tool::cache) (keyed on the program, its arguments, the
+/// environment and folder it is given and inherits, and `input`).
 pub fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
     let mut parts: Vec<Vec<u8>> = vec![
         b"run".to_vec(),
         crate::tool::cache::identity(Path::new(command.get_program())),
+        crate::tool::cache::inherited().to_vec(),
     ];
     parts.extend(command.get_args().map(os_bytes));
     for (key, value) in command.get_envs() {
@@ -165,6 +166,18 @@ pub fn run_uncached(command: Command, input: &[u8]) -> std::io::Result<(bool, St
                 }
             )));
         }
+    }
+    // The shell that raises the stack limit exits 126 (found, not executable) or 127 (not
+    // found: a missing interpreter or library) when the tool cannot be started: no verdict.
+    if let Some(code @ (126 | 127)) = status.code() {
+        return Err(std::io::Error::other(format!(
+            "it could not be started (exit {code}){}",
+            if text.trim().is_empty() {
+                String::new()
+            } else {
+                format!(": {}", text.trim())
+            }
+        )));
     }
     Ok((status.success(), text))
 }
