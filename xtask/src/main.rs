@@ -9,8 +9,6 @@ mod output;
 mod probe;
 mod progress;
 mod render;
-mod run_cache;
-mod tool_cache;
 mod tradeoff;
 mod validate;
 

@@ -1,6 +1,9 @@
 //! `cargo xtask validate`: every permutation of every shader through naga (and Khronos' tools),
 //! the snapshots checked, diagnostics as text, JSON lines or SARIF.
 
+mod run_cache;
+mod tool_cache;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -139,13 +142,13 @@ fn sarif_paths(args: &Args) -> SarifPaths {
 /// The run; `reported` is set once the report is on stdout.
 fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     let root = workspace_root();
-    crate::tool_cache::configure(!args.no_cache, &root);
+    tool_cache::configure(!args.no_cache, &root);
     let repository = args.shaders.is_none();
     let (set, extra) = load_shaders(args, &root)?;
     // A run that writes files, or only lists, is made whatever was kept.
     let kept_key = (!args.no_cache && args.emit.is_none() && !args.list)
-        .then(|| crate::run_cache::key(&set, &root, repository));
-    if let Some(kept) = kept_key.as_deref().and_then(crate::run_cache::lookup) {
+        .then(|| run_cache::key(&set, &root, repository));
+    if let Some(kept) = kept_key.as_deref().and_then(run_cache::lookup) {
         print_out(&from_the_cache(args.format, &kept.text));
         *reported = true;
         return exit_result(kept.code);
@@ -206,7 +209,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     let code = u8::try_from(report.exit_code()).unwrap_or(2);
     // A tool that could not be run is no answer to keep.
     if let Some(key) = kept_key.filter(|_| code != 2) {
-        crate::run_cache::keep(&key, &crate::run_cache::Kept { text, code });
+        run_cache::keep(&key, &run_cache::Kept { text, code });
     }
     exit_result(code)
 }

@@ -186,9 +186,7 @@ fn what_naga_cannot_carry_at_all_is_valid_and_not_transpiled_with_the_fallback_s
 
 /// [`json_run`] on one shader `name` of `text`.
 fn one(name: &str, text: &str) -> (Option<i32>, Vec<Value>) {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join(name), text).unwrap();
-    json_run(dir.path().to_str().unwrap(), &[])
+    folder_run(&[(name, text)])
 }
 
 /// `(code, line, column)` of each diagnostic.
@@ -314,18 +312,16 @@ fn a_sampler_split_in_two_stages_of_a_pipeline_has_one_binding_in_both() {
     // The vertex shader samples the height map and has no other binding; the fragment shader
     // has a uniform block at binding 1. Module by module, the vertex shader's sampler would
     // take binding 1, the fragment shader's uniform block's.
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("terrain.vert"),
-        "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D heightmap;\nlayout(location = 0) in vec2 p;\nlayout(location = 0) out vec2 uv;\nvoid main() { uv = p; gl_Position = vec4(p, textureLod(heightmap, p, 0.0).r, 1.0); }\n",
-    )
-    .unwrap();
-    std::fs::write(
-        dir.path().join("terrain.frag"),
-        "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D heightmap;\nlayout(set = 0, binding = 1) uniform Params { vec4 tint; } params;\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 o;\nvoid main() { o = texture(heightmap, uv) * params.tint; }\n",
-    )
-    .unwrap();
-    let (code, lines) = json_run(dir.path().to_str().unwrap(), &[]);
+    let (code, lines) = folder_run(&[
+        (
+            "terrain.vert",
+            "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D heightmap;\nlayout(location = 0) in vec2 p;\nlayout(location = 0) out vec2 uv;\nvoid main() { uv = p; gl_Position = vec4(p, textureLod(heightmap, p, 0.0).r, 1.0); }\n",
+        ),
+        (
+            "terrain.frag",
+            "#version 450\nlayout(set = 0, binding = 0) uniform sampler2D heightmap;\nlayout(set = 0, binding = 1) uniform Params { vec4 tint; } params;\nlayout(location = 0) in vec2 uv;\nlayout(location = 0) out vec4 o;\nvoid main() { o = texture(heightmap, uv) * params.tint; }\n",
+        ),
+    ]);
     assert_eq!(code, Some(0));
     let sampler = |shader: &str| {
         bindings(permutation(&lines, shader), 0)
@@ -397,14 +393,11 @@ fn a_vertex_shader_s_integer_output_is_carried_flat() {
 fn a_struct_copy_glslang_writes_for_vulkan_1_2_is_transpiled() {
     // For Vulkan 1.2 glslang writes the struct copy as SPIR-V 1.4's OpCopyLogical, which
     // naga's SPIR-V front end does not read: luz copies it member by member.
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("s.frag"),
-        "#version 450\nstruct Light { vec4 position; vec4 color; };\nlayout(set = 0, binding = 0) uniform Lights { Light lights[4]; } ubo;\nlayout(location = 0) out vec4 o;\nvoid main() {\n    Light l = ubo.lights[1];\n    o = l.color * l.position.w * float(1.0lf);\n}\n",
-    )
-    .unwrap();
-    let (code, lines) = json_run(
-        dir.path().to_str().unwrap(),
+    let (code, lines) = folder_run_with(
+        &[(
+            "s.frag",
+            "#version 450\nstruct Light { vec4 position; vec4 color; };\nlayout(set = 0, binding = 0) uniform Lights { Light lights[4]; } ubo;\nlayout(location = 0) out vec4 o;\nvoid main() {\n    Light l = ubo.lights[1];\n    o = l.color * l.position.w * float(1.0lf);\n}\n",
+        )],
         &["--target-env", "vulkan1.2", "--targets", "spirv"],
     );
     assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
@@ -415,14 +408,28 @@ fn a_struct_copy_glslang_writes_for_vulkan_1_2_is_transpiled() {
 fn matrix_and_array_inputs_and_outputs_are_split_into_their_locations() {
     // A per-instance `mat4` vertex input, an array output, and their fragment side: WGSL takes
     // scalars and vectors only, one a location, as Vulkan gives a matrix's columns.
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("inst.vert"), "#version 450\nlayout(location = 0) in vec3 inPos;\nlayout(location = 1) in mat4 instanceModel;\nlayout(set = 0, binding = 0) uniform Camera { mat4 viewProj; } camera;\nlayout(location = 0) out vec3 outLightColor[2];\nlayout(location = 2) out vec3 outNormal;\nvoid main() {\n    outLightColor[0] = vec3(1.0);\n    outLightColor[1] = instanceModel[2].xyz;\n    outNormal = mat3(instanceModel) * vec3(0.0, 1.0, 0.0);\n    gl_Position = camera.viewProj * instanceModel * vec4(inPos, 1.0);\n}\n").unwrap();
-    std::fs::write(dir.path().join("inst.frag"), "#version 450\nlayout(location = 0) in vec3 inLightColor[2];\nlayout(location = 2) in vec3 inNormal;\nlayout(location = 3) in mat2 inM;\nlayout(location = 0) out vec4 o;\nvoid main() { vec3 c = inLightColor[0] + inLightColor[1]; o = vec4(c * inNormal, inM[1].x); }\n").unwrap();
-    let (code, lines) = json_run(dir.path().to_str().unwrap(), &[]);
+    let (code, lines) = folder_run(&[
+        (
+            "inst.vert",
+            "#version 450\nlayout(location = 0) in vec3 inPos;\nlayout(location = 1) in mat4 instanceModel;\nlayout(set = 0, binding = 0) uniform Camera { mat4 viewProj; } camera;\nlayout(location = 0) out vec3 outLightColor[2];\nlayout(location = 2) out vec3 outNormal;\nvoid main() {\n    outLightColor[0] = vec3(1.0);\n    outLightColor[1] = instanceModel[2].xyz;\n    outNormal = mat3(instanceModel) * vec3(0.0, 1.0, 0.0);\n    gl_Position = camera.viewProj * instanceModel * vec4(inPos, 1.0);\n}\n",
+        ),
+        (
+            "inst.frag",
+            "#version 450\nlayout(location = 0) in vec3 inLightColor[2];\nlayout(location = 2) in vec3 inNormal;\nlayout(location = 3) in mat2 inM;\nlayout(location = 0) out vec4 o;\nvoid main() { vec3 c = inLightColor[0] + inLightColor[1]; o = vec4(c * inNormal, inM[1].x); }\n",
+        ),
+    ]);
     assert_eq!((code, places(&lines)), (Some(0), vec![]), "{lines:?}");
     for shader in ["inst.vert", "inst.frag"] {
         assert_eq!(permutation(&lines, shader)["verdict"], "valid");
     }
+}
+
+/// The binding in set 0 of `variable` in `shader`'s reflection.
+fn binding_of(lines: &[Value], shader: &str, variable: &str) -> Option<u64> {
+    bindings(permutation(lines, shader), 0)
+        .into_iter()
+        .find(|b| b.1 == variable)
+        .map(|b| b.0)
 }
 
 /// Each file of `files` in a folder of its own, through [`json_run`].
@@ -500,10 +507,7 @@ fn a_sampler_s_binding_is_past_a_binding_another_stage_gives_by_a_macro() {
         ),
     ]);
     assert_eq!(code, Some(0), "{lines:?}");
-    let sampler = bindings(permutation(&lines, "a.frag"), 0)
-        .into_iter()
-        .find(|b| b.1 == "tex_sampler")
-        .map(|b| b.0);
+    let sampler = binding_of(&lines, "a.frag", "tex_sampler");
     assert_eq!(sampler, Some(2));
 }
 
@@ -522,10 +526,7 @@ fn a_sampler_s_binding_is_past_a_binding_the_run_s_defines_give() {
     ];
     let (code, lines) = folder_run_with(&files, &["-D", "UBO_BINDING=4"]);
     assert_eq!(code, Some(0), "{lines:?}");
-    let sampler = bindings(permutation(&lines, "a.frag"), 0)
-        .into_iter()
-        .find(|b| b.1 == "tex_sampler")
-        .map(|b| b.0);
+    let sampler = binding_of(&lines, "a.frag", "tex_sampler");
     assert_eq!(sampler, Some(5));
 }
 
