@@ -326,6 +326,17 @@ fn compute_in(function: &mut Function, ops: &[Instruction], fresh: &mut dyn FnMu
 /// construction as the result's type, recursively; one that would take more than
 /// [`MAX_COPIED_PARTS`] instructions, or whose types do not match, is left as it is.
 fn copy_logical(module: &mut Module, fresh: &mut dyn FnMut() -> Word) -> bool {
+    let has_copy = module
+        .functions
+        .iter()
+        .flat_map(|f| &f.blocks)
+        .flat_map(|b| &b.instructions)
+        .any(|i| i.class.opcode == Op::CopyLogical);
+    if !has_copy {
+        return false;
+    }
+    // Module-scope instructions by id: the types, and the values (a constant struct copied
+    // into a buffer) a copy may read.
     let types: HashMap<Word, Instruction> = module
         .types_global_values
         .iter()
@@ -333,11 +344,9 @@ fn copy_logical(module: &mut Module, fresh: &mut dyn FnMut() -> Word) -> bool {
         .collect();
     let mut any = false;
     for function in &mut module.functions {
-        // Module-scope values (a constant struct copied into a buffer) and parameters too.
-        let mut value_type: HashMap<Word, Word> = module
-            .types_global_values
+        let mut value_type: HashMap<Word, Word> = function
+            .parameters
             .iter()
-            .chain(&function.parameters)
             .filter_map(|p| Some((p.result_id?, p.result_type?)))
             .collect();
         for block in &mut function.blocks {
@@ -353,11 +362,16 @@ fn copy_logical(module: &mut Module, fresh: &mut dyn FnMut() -> Word) -> bool {
                             fresh: &mut *fresh,
                             out: Vec::new(),
                         };
-                        value_type.get(source).and_then(|&from| {
-                            let to = inst.result_type?;
-                            copy.value(*source, from, to, inst.result_id)?;
-                            Some(copy.out)
-                        })
+                        let global = || types.get(source)?.result_type;
+                        value_type
+                            .get(source)
+                            .copied()
+                            .or_else(global)
+                            .and_then(|from| {
+                                let to = inst.result_type?;
+                                copy.value(*source, from, to, inst.result_id)?;
+                                Some(copy.out)
+                            })
                     }
                     _ => None,
                 };

@@ -157,27 +157,27 @@ pub fn run_uncached(command: Command, input: &[u8]) -> std::io::Result<(bool, St
     {
         use std::os::unix::process::ExitStatusExt;
         if let Some(signal) = status.signal() {
-            return Err(std::io::Error::other(format!(
-                "it crashed (killed by signal {signal}){}",
-                if text.trim().is_empty() {
-                    String::new()
-                } else {
-                    format!(": {}", text.trim())
-                }
-            )));
+            return Err(failed(
+                &format!("it crashed (killed by signal {signal})"),
+                &text,
+            ));
         }
     }
     // The shell that raises the stack limit exits 126 (found, not executable) or 127 (not
     // found: a missing interpreter or library) when the tool cannot be started: no verdict.
     if let Some(code @ (126 | 127)) = status.code() {
-        return Err(std::io::Error::other(format!(
-            "it could not be started (exit {code}){}",
-            if text.trim().is_empty() {
-                String::new()
-            } else {
-                format!(": {}", text.trim())
-            }
-        )));
+        return Err(failed(
+            &format!("it could not be started (exit {code})"),
+            &text,
+        ));
     }
     Ok((status.success(), text))
+}
+
+/// A run that is no verdict: `what` happened, with the tool's output when it said anything.
+fn failed(what: &str, output: &str) -> std::io::Error {
+    match output.trim() {
+        "" => std::io::Error::other(what.to_string()),
+        said => std::io::Error::other(format!("{what}: {said}")),
+    }
 }
