@@ -4,7 +4,8 @@
 use std::process::Command;
 use std::time::Instant;
 
-use crate::{CommandError, workspace_root};
+use luz::CommandError;
+use luz::project::root as workspace_root;
 
 /// The steps, in order; the first failure stops the run.
 const STEPS: &[(&str, &[&str])] = &[

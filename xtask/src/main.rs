@@ -1,19 +1,13 @@
-//! `cargo xtask`: the front door of luz. One module per command, as in rust-analyzer's xtask.
+//! `cargo xtask`: luz's commands as this repository runs them, plus what serves only this
+//! repository. Every command of the `luz` binary (`luz::cli::Command`) is one here, through
+//! the same code and arguments; `ci` is this repository's own.
 //!
 //! Exit codes: 0 success, 1 a shader or scene is invalid (or a check failed), 2 usage or I/O
 //! errors and missing prerequisites.
 
-mod backends;
 mod ci;
-mod output;
-mod probe;
-mod progress;
-mod render;
-mod tradeoff;
-mod validate;
 
 use std::ffi::OsString;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -22,6 +16,7 @@ use clap::{Parser, Subcommand};
 #[command(
     name = "cargo xtask",
     bin_name = "cargo xtask",
+    version,
     about = "luz: GLSL lighting shaders, validated, transpiled and rendered"
 )]
 struct Cli {
@@ -31,141 +26,20 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Parse, validate, transpile and re-validate every shader permutation; check the snapshots.
-    Validate(validate::Args),
-    /// Render a scene headless on wgpu (or with the f64 reference) to a PNG or EXR.
-    Render(render::Args),
-    /// Render a scene on every backend the machine has (Vulkan, GL), an image each
-    /// (`<out>.<backend>.png`), and compare them: `render --backend all`.
-    Backends(render::Args),
-    /// Time every quality tier of every scene and measure its error against the f64 reference:
-    /// a table, tradeoff.json, tradeoff.md and charts (docs/tradeoff.md).
-    Tradeoff(tradeoff::Args),
-    /// Each lighting function on the adapter (compute and fragment) against f64, within the
-    /// Vulkan precision bounds (docs/precision.md).
-    Probe(probe::Args),
+    #[command(flatten)]
+    Luz(luz::Command),
     /// What CI runs: formatting, clippy (warnings denied), the tests, `validate --external require`.
     Ci,
-}
-
-/// The workspace root (xtask lives one level below it).
-pub fn workspace_root() -> PathBuf {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    manifest.parent().map(PathBuf::from).unwrap_or(manifest)
-}
-
-/// Why a command failed: its exit code (1 invalid, 2 usage, I/O or a missing prerequisite) and
-/// the message for stderr (empty when the command has printed it already). The libraries'
-/// errors become one where the command prints them (`render::Problem`, the shader report).
-pub struct CommandError {
-    pub code: u8,
-    pub message: String,
-}
-
-/// An error without a place, as `validate` and `render` print it under `--format json`:
-/// `{"kind": "error", "message", "exit_code"}`.
-pub fn error_json(message: &str, exit_code: u8) -> serde_json::Value {
-    serde_json::json!({
-        "kind": "error",
-        "message": message,
-        "exit_code": exit_code,
-    })
-}
-
-impl CommandError {
-    /// Exit 2: usage, I/O, a missing prerequisite.
-    pub fn usage(message: impl Into<String>) -> CommandError {
-        CommandError {
-            code: 2,
-            message: message.into(),
-        }
-    }
-    /// Exit 1: a shader or scene is invalid, or a check failed.
-    pub fn invalid(message: impl Into<String>) -> CommandError {
-        CommandError {
-            code: 1,
-            message: message.into(),
-        }
-    }
-}
-
-/// A command line clap refuses (a missing, repeated or unknown argument, a value out of
-/// range): clap's message with the usage on stderr, exit 2; under `--format json` also one
-/// `error` object on stdout, as every other failure. `--help` and `--version` print and exit 0.
-fn refused(e: &clap::Error, args: &[OsString]) -> ExitCode {
-    if !e.use_stderr() {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
-    }
-    let code = 2;
-    let message = with_usage(&e.render().to_string(), args);
-    match asked_format(args) {
-        Some("json") => println!("{}", error_json(&message, code)),
-        Some("sarif") => {
-            let cwd = std::env::current_dir().unwrap_or_else(|_| workspace_root());
-            let paths = luz_shader::SarifPaths::new(&cwd, &cwd);
-            println!(
-                "{}",
-                luz_shader::report::sarif::failure_log(&message, i32::from(code), &paths)
-            );
-        }
-        _ => {}
-    }
-    eprintln!("{message}");
-    ExitCode::from(code)
-}
-
-/// clap's message, with the usage of the subcommand (or of `cargo xtask`) where clap left it
-/// out (`a value is required for '--scene <FILE>'` has none).
-fn with_usage(message: &str, args: &[OsString]) -> String {
-    let message = message.trim_end();
-    if message.contains("Usage:") {
-        return message.to_string();
-    }
-    let mut command = <Cli as clap::CommandFactory>::command();
-    command.build();
-    let sub = args.get(1).and_then(|a| a.to_str());
-    let usage = match sub.and_then(|s| command.find_subcommand_mut(s)) {
-        Some(sub) => sub.render_usage(),
-        None => command.render_usage(),
-    };
-    match message.split_once("\n\nFor more information") {
-        Some((error, rest)) => format!("{error}\n\n{usage}\n\nFor more information{rest}"),
-        None => format!("{message}\n\n{usage}"),
-    }
-}
-
-/// The machine format the command line asks for (`--format json`, `--format=sarif`), even
-/// when it is refused for another argument.
-fn asked_format(args: &[OsString]) -> Option<&'static str> {
-    let args: Vec<&str> = args.iter().filter_map(|a| a.to_str()).collect();
-    ["json", "sarif"].into_iter().find(|f| {
-        args.windows(2).any(|w| w[0] == "--format" && w[1] == *f)
-            || args.contains(&format!("--format={f}").as_str())
-    })
 }
 
 fn main() -> ExitCode {
     let args: Vec<OsString> = std::env::args_os().collect();
     let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
-        Err(e) => return refused(&e, &args),
+        Err(e) => return luz::cli::refused::<Cli>(&e, &args),
     };
-    let result = match cli.command {
-        Command::Validate(args) => validate::run(&args),
-        Command::Render(args) => render::run(&args, backends::render_all),
-        Command::Backends(args) => backends::run(args),
-        Command::Tradeoff(args) => tradeoff::run(&args),
-        Command::Probe(args) => probe::run(&args),
+    luz::cli::exit(match cli.command {
+        Command::Luz(command) => luz::cli::run(command),
         Command::Ci => ci::run(),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            if !f.message.is_empty() {
-                eprintln!("{}", f.message);
-            }
-            ExitCode::from(f.code)
-        }
-    }
+    })
 }

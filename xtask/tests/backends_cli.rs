@@ -1,6 +1,6 @@
 //! `cargo xtask render --backend vulkan|gl|all` as a user runs it: the flag wins over
-//! `WGPU_BACKEND`, and `all` writes an image per backend and compares them (the comparison runs
-//! luz-compare's binary through cargo). Under CI both backends must be there; elsewhere a
+//! `WGPU_BACKEND`, and `all` writes an image per backend and compares them (in process, FLIP
+//! included). Under CI both backends must be there; elsewhere a
 //! backend the machine lacks is reported as skipped.
 
 #[allow(dead_code)] // Its `xtask` is unused here: these tests set WGPU_BACKEND themselves.
@@ -316,10 +316,10 @@ fn gl_refuses_an_exr_output_its_adapter_cannot_render() {
     assert!(!exr.exists());
 }
 
-/// a comparison that fails after both images are written keeps their
-/// `render` objects, says what cargo did (here: nothing), and without cargo says to install it.
+/// The comparison runs in process: no cargo is run, so a cargo that fails, or none on PATH,
+/// changes nothing.
 #[test]
-fn a_failed_comparison_keeps_the_renders_and_says_what_failed() {
+fn the_comparison_needs_no_cargo() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("c.png");
     let args = [
@@ -335,33 +335,20 @@ fn a_failed_comparison_keeps_the_renders_and_says_what_failed() {
         "--out",
         png.to_str().unwrap(),
     ];
-    // A cargo that fails and prints nothing.
-    let out = xtask_with_env(&[("CARGO", Some("/bin/false"))], &args);
-    let lines = json_lines(&out);
-    if lines.iter().any(|v| v["kind"] == "skipped") && !ci() {
-        eprintln!("skipped: this machine lacks a backend: {}", text(&out));
-        return;
+    for env in [
+        &[("CARGO", Some("/bin/false"))][..],
+        &[("CARGO", None), ("PATH", Some("/usr/bin:/bin"))],
+    ] {
+        let out = xtask_with_env(env, &args);
+        let lines = json_lines(&out);
+        if lines.iter().any(|v| v["kind"] == "skipped") && !ci() {
+            eprintln!("skipped: this machine lacks a backend: {}", text(&out));
+            return;
+        }
+        assert_eq!(out.status.code(), Some(0), "{env:?}: {}", text(&out));
+        let kinds: Vec<&str> = lines.iter().map(|v| v["kind"].as_str().unwrap()).collect();
+        assert_eq!(kinds, ["render", "render", "comparison"], "{}", text(&out));
     }
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    let kinds: Vec<&str> = lines.iter().map(|v| v["kind"].as_str().unwrap()).collect();
-    assert_eq!(kinds, ["render", "render", "error"], "{}", text(&out));
-    let message = lines[2]["message"].as_str().unwrap();
-    assert!(
-        message.contains("the images are written, but comparing")
-            && message.contains("exited with code 1 and printed nothing")
-            && !message.contains("g++"),
-        "{message}"
-    );
-    assert_eq!(lines[2]["exit_code"], 2);
-    // No cargo at all (PATH without ~/.cargo/bin, CARGO unset).
-    let out = xtask_with_env(&[("CARGO", None), ("PATH", Some("/usr/bin:/bin"))], &args);
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    let lines = json_lines(&out);
-    let message = lines.last().unwrap()["message"].as_str().unwrap();
-    assert!(
-        message.contains("cargo is not on PATH: install the Rust toolchain"),
-        "{message}"
-    );
 }
 
 /// `--adapter` matching no adapter of either backend says so, per backend,

@@ -11,4 +11,5 @@ mod probe_cli;
 mod render_cli;
 mod textures_cli;
 mod tier_cli;
+mod tradeoff_cli;
 mod validate_cli;

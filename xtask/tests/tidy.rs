@@ -91,6 +91,7 @@ fn closure(graph: &BTreeMap<String, BTreeSet<String>>, package: &str) -> BTreeSe
 }
 
 const OURS: &[&str] = &[
+    "luz",
     "luz-model",
     "luz-io",
     "luz-scene",
@@ -110,6 +111,58 @@ fn is_gpu(name: &str) -> bool {
     name == "wgpu" || name.starts_with("wgpu-") || name == "ash"
 }
 const CPP: &[&str] = &["nv-flip", "nv-flip-sys"];
+
+/// The crates of ours that `luz`, the binary's crate, may depend on.
+const LUZ_DEPENDENCIES: &[&str] = &[
+    "luz-model",
+    "luz-io",
+    "luz-scene",
+    "luz-shader",
+    "luz-reference",
+    "luz-render",
+    "luz-compare",
+    "luz-tradeoff",
+    "luz-probe",
+];
+
+#[test]
+fn luz_without_default_features_needs_no_gpu_crate_and_no_cpp() {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .args([
+            "tree",
+            "--package",
+            "luz",
+            "--no-default-features",
+            "--edges",
+            "normal",
+        ])
+        .args(["--prefix", "none", "--format", "{p}", "--target"])
+        .arg(host_triple())
+        .current_dir(root())
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        out.status.success(),
+        "cargo tree: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tree = String::from_utf8_lossy(&out.stdout);
+    let names: BTreeSet<&str> = tree.lines().filter_map(|l| l.split(' ').next()).collect();
+    assert!(names.contains("luz-shader"), "{tree}");
+    let bad: Vec<&&str> = names
+        .iter()
+        .filter(|n| {
+            is_gpu(n)
+                || CPP.contains(n)
+                || ["luz-render", "luz-compare", "luz-tradeoff", "luz-probe"].contains(n)
+        })
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "luz --no-default-features depends on {bad:?}"
+    );
+}
 
 #[test]
 fn crates_depend_only_on_what_the_architecture_allows() {
@@ -170,20 +223,15 @@ fn crates_depend_only_on_what_the_architecture_allows() {
             true,
             false,
         ),
+        // With its default features; without them, see
+        // `luz_without_default_features_needs_no_gpu_crate_and_no_cpp`.
+        ("luz", LUZ_DEPENDENCIES, true, true, true),
         (
             "xtask",
-            &[
-                "luz-model",
-                "luz-io",
-                "luz-scene",
-                "luz-shader",
-                "luz-reference",
-                "luz-render",
-                "luz-probe",
-            ],
+            &[&["luz"], LUZ_DEPENDENCIES].concat(),
             true,
             true,
-            false,
+            true,
         ),
     ];
     let mut problems = Vec::new();
@@ -671,6 +719,7 @@ fn a_cycle(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<S
 
 /// The crates whose modules are held to one direction of imports: all of the workspace's.
 const LAYERED: &[&str] = &[
+    "crates/luz",
     "crates/luz-compare",
     "crates/luz-io",
     "crates/luz-model",
@@ -827,6 +876,7 @@ fn long_functions(lines: &[&str]) -> Vec<(usize, usize)> {
 
 /// The code held to the size bounds: every crate of ours.
 const SIZED: &[&str] = &[
+    "crates/luz/src",
     "crates/luz-probe/src",
     "crates/luz-compare/src",
     "crates/luz-io/src",

@@ -21,6 +21,7 @@
 //! assert_eq!((scene.width, scene.height), (640, 480));
 //! ```
 
+pub mod builtin;
 mod convert;
 pub mod defaults;
 mod error;

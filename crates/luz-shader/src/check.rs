@@ -10,6 +10,7 @@ use crate::external::{self, ExternalTools, SecondOpinion};
 use crate::front::{self, opengl};
 use crate::permutation::{Permutation, UsedDefines, permutations_of};
 use crate::pipeline::{Compiled, compile_for_targets, compile_through};
+use crate::project::Project;
 use crate::source::pragma::narrowed_targets;
 use crate::source::{self, ShaderSet, Stage};
 use crate::target::{Target, Targets};
@@ -37,18 +38,41 @@ pub fn plan(set: &ShaderSet, max_lights: u32, extra: &[LightConfig]) -> Vec<Plan
 
 /// [`plan`] for entry points already read.
 pub fn plan_entries(entries: &[Entry], max_lights: u32, extra: &[LightConfig]) -> Vec<Planned> {
+    let project = Project::of_folder(std::path::Path::new("."), max_lights);
+    plan_project(entries, &project, extra).expect("the default project spans no axis twice")
+}
+
+/// The permutations of every entry point as `project` says: for each shader, the light counts
+/// of the rules that give them (plus `extra`, the configurations scenes need), crossed with
+/// the combinations of its own axes. Refused: a shader whose axes two rules span, or span too
+/// many combinations.
+pub fn plan_project(
+    entries: &[Entry],
+    project: &Project,
+    extra: &[LightConfig],
+) -> Result<Vec<Planned>, String> {
     let mut out = Vec::new();
     for entry in entries {
+        let axes = project.axes_for(&entry.path)?;
         let (used, fixed) = entry.defines();
-        for permutation in permutations_of(&entry.path, used, max_lights, extra) {
-            out.push(Planned {
-                stage: entry.stage,
-                permutation: permutation.fixed_by_file(fixed.clone()),
-                targets: Targets::default(),
-            });
+        let used = if axes.lights.is_some() {
+            used
+        } else {
+            UsedDefines::default()
+        };
+        let lights = axes.lights.unwrap_or(0);
+        for permutation in permutations_of(&entry.path, used, lights, extra) {
+            let permutation = permutation.fixed_by_file(fixed.clone());
+            for combination in &axes.combinations {
+                out.push(Planned {
+                    stage: entry.stage,
+                    permutation: permutation.clone().with_axes(combination),
+                    targets: Targets::default(),
+                });
+            }
         }
     }
-    out
+    Ok(out)
 }
 
 /// Which light defines `entry` (with its includes) mentions outside comments and leaves open:
@@ -61,7 +85,7 @@ pub fn used_defines(set: &ShaderSet, entry: &str) -> UsedDefines {
 /// The light defines `entry` leaves open ([`used_defines`]), and those its files set
 /// unconditionally ([`EntryFacts::fixed`](crate::entry::EntryFacts::fixed)).
 pub fn define_use(set: &ShaderSet, entry: &str) -> (UsedDefines, Vec<(String, String)>) {
-    let stage = Stage::from_path(entry).unwrap_or(Stage::Fragment);
+    let stage = set.stage_of(entry).unwrap_or(Stage::Fragment);
     Entry::read(set, entry, stage).defines()
 }
 

@@ -35,6 +35,7 @@ pub mod limits;
 pub mod nesting;
 pub mod permutation;
 pub mod pipeline;
+pub mod project;
 pub mod reflect;
 pub mod report;
 pub mod select;
@@ -47,7 +48,7 @@ pub mod valid;
 
 pub use check::{
     DEFAULT_MAX_LIGHTS, Outcome, Planned, Verdict, check_all, check_one, check_streaming,
-    define_use, plan, plan_entries, used_defines,
+    define_use, plan, plan_entries, plan_project, used_defines,
 };
 pub use code::Code;
 pub use diagnostic::{Diagnostic, Location, Severity, SourceDb};

@@ -60,6 +60,19 @@ pub const MAX_SPIRV_READ_BACK_COST: u64 = 1_000_000;
 /// with statements × depth.
 pub const MAX_SPIRV_READ_BACK_NESTING: u64 = 100_000_000;
 
+// ---- The permutations ----
+
+/// The largest light count a permutation rule spans (`lights = N`, `--max-lights N`): each kind
+/// 0..=N and fog, (N + 1)³ × 2 permutations, 9,826 at 16.
+pub const MAX_LIGHTS_AXIS: u32 = 16;
+
+/// The most values one permutation axis may have (an integer range is its values).
+pub const MAX_AXIS_VALUES: usize = 4096;
+
+/// The most combinations of its own axes one shader may span, before skips (the light counts
+/// multiply them again, up to [`MAX_LIGHTS_AXIS`]).
+pub const MAX_AXIS_COMBINATIONS: u64 = 100_000;
+
 // ---- The processes ----
 
 /// The stack of the thread a permutation is compiled on. naga's parser, lowering and writers

@@ -146,14 +146,41 @@ impl Permutation {
     ) -> Result<Permutation, String> {
         for (name, value) in defines {
             if self.defines.iter().any(|(d, _)| d == name) {
+                let how = if light_defines().any(|d| d == name) {
+                    format!(
+                        "choose the counts with --max-lights, or fix them in the shader with `#define {name} N`"
+                    )
+                } else {
+                    "it is a permutation axis of luz.toml: give its values there".to_string()
+                };
                 return Err(format!(
-                    "-D {name}: luz sets `{name}` in each permutation of {} (choose the counts with --max-lights, or fix them in the shader with `#define {name} N`)",
+                    "-D {name}: luz sets `{name}` in each permutation of {} ({how})",
                     self.shader
                 ));
             }
             self.defines.push((name.clone(), value.clone()));
         }
         Ok(self)
+    }
+
+    /// The permutation at one combination of a project's own axes (`[("USE_SHADOWS", "1")]`):
+    /// their defines added, and its name theirs (`USE_SHADOWS=1`), after the light counts'
+    /// (`p2-fog,USE_SHADOWS=1`). No axes leave it as it is.
+    pub fn with_axes(mut self, combination: &[(String, String)]) -> Permutation {
+        if combination.is_empty() {
+            return self;
+        }
+        let own: Vec<String> = combination
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        self.name = if self.lights.is_none() {
+            own.join(",")
+        } else {
+            format!("{},{}", self.name, own.join(","))
+        };
+        self.defines.extend(combination.iter().cloned());
+        self
     }
 
     /// `phong.frag [p2-d1-s1-fog]`

@@ -15,7 +15,7 @@ use crate::target::Targets;
 // The report is the error whole (it renders itself); the path is taken once per scene.
 #[allow(clippy::result_large_err)]
 pub fn compile_for(set: &ShaderSet, shader: &str, lights: LightConfig) -> Result<Compiled, Report> {
-    let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
+    let stage = set.stage_of(shader).unwrap_or(Stage::Fragment);
     let (used, fixed) = define_use(set, shader);
     let permutation = Permutation::with_lights(shader, used, lights).fixed_by_file(fixed);
     let planned = Planned {

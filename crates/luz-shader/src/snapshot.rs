@@ -1,46 +1,23 @@
-//! The reviewed snapshots of what naga emits: WGSL, a SPIR-V disassembly and GLSL ES for a
-//! representative subset of the permutations (all of them are still validated).
+//! Reviewed snapshots of what naga emits: WGSL, a SPIR-V disassembly and GLSL for the
+//! permutations a project selects (`[snapshots]` of its luz.toml; all of them are still
+//! validated). The files are insta `.snap` files: `cargo insta review` reviews them, and
+//! `luz snapshot` writes, checks and accepts them without insta.
 //!
-//! One list of cases serves both the insta test (`tests/snapshots.rs`, which writes and reviews
-//! them) and `cargo xtask validate` (which checks them without insta, and also refuses snapshot
-//! files that no case refers to).
+//! luz's own selection is in its luz.toml: every light kind alone, fog alone, nothing, the
+//! default scene's permutation, the largest of the default matrix, the vertex shader, the
+//! Gouraud pair, the probe, the uber-shader and the approximations.
 
 use std::path::Path;
 
-use crate::check::{DEFAULT_MAX_LIGHTS, Planned, plan};
+use crate::check::{Planned, plan_project};
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
-use crate::entry::Entry;
+use crate::entry::{Entry, entries};
+use crate::permutation::Permutation;
 use crate::pipeline::{Compiled, Output};
+use crate::project::Project;
 use crate::source::{ShaderSet, Stage};
-use crate::target::Target;
-
-/// The permutations whose output is snapshotted: every light type alone, fog alone, nothing, the
-/// default scene's permutation, the largest of the default matrix, the vertex shader, the
-/// Gouraud (vertex tier) pair in the default scene's permutation, the lighting probe with one
-/// light of each type, the uber-shader (at its own maxima), and the approximations (culling,
-/// Blinn-Phong, half precision: WGSL and SPIR-V only, as its file says) in the default scene's
-/// permutation.
-pub const SNAPSHOT_PERMUTATIONS: &[(&str, &str)] = &[
-    ("gouraud.frag", "default"),
-    ("gouraud.vert", "p2-d1-s1-fog"),
-    ("phong.vert", "default"),
-    ("phong.frag", "p0-d0-s0-nofog"),
-    ("phong.frag", "p1-d0-s0-nofog"),
-    ("phong.frag", "p0-d1-s0-nofog"),
-    ("phong.frag", "p0-d0-s1-nofog"),
-    ("phong.frag", "p0-d0-s0-fog"),
-    ("phong.frag", "p2-d1-s1-fog"),
-    ("phong.frag", "p3-d3-s3-fog"),
-    ("phong_blinn.frag", "p2-d1-s1-fog"),
-    ("phong_cull.frag", "p2-d1-s1-fog"),
-    ("phong_half.frag", "p2-d1-s1-fog"),
-    ("probe.comp", "p1-d1-s1-fog"),
-    ("uber.frag", "default"),
-];
-
-/// Where the snapshot files are, relative to the workspace root.
-pub const SNAPSHOT_DIR: &str = "crates/luz-shader/tests/snapshots/output";
+use crate::target::{Target, Targets};
 
 /// One snapshot: its name (the file is `<name>.snap`) and its contents.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -49,15 +26,23 @@ pub struct SnapshotCase {
     pub contents: String,
 }
 
-/// The snapshotted permutations of `set`, whatever matrix a run checks.
-pub fn planned(set: &ShaderSet) -> Vec<Planned> {
-    plan(set, DEFAULT_MAX_LIGHTS, &[])
-        .into_iter()
-        .filter(|p| {
-            SNAPSHOT_PERMUTATIONS
-                .contains(&(p.permutation.shader.as_str(), p.permutation.name.as_str()))
-        })
-        .collect()
+/// The permutations of `set` that `project` snapshots, as its rules span them (whatever
+/// matrix a run checks), each validated for `targets`. None without `[snapshots]`.
+pub fn planned(
+    set: &ShaderSet,
+    project: &Project,
+    targets: Targets,
+) -> Result<Vec<Planned>, String> {
+    let Some(snapshots) = &project.snapshots else {
+        return Ok(Vec::new());
+    };
+    let mut planned = plan_project(&entries(set), project, &[])?;
+    planned.retain(|p| snapshots.selects(&p.permutation.shader, &p.permutation.name));
+    for p in &mut planned {
+        p.targets = targets;
+        p.permutation = p.permutation.clone().with_user_defines(&project.defines)?;
+    }
+    Ok(planned)
 }
 
 /// The file stem shared by a permutation's snapshots: `phong_frag@p1-d0-s0-nofog`.
@@ -65,19 +50,21 @@ fn base_name(shader: &str, permutation: &str) -> String {
     format!("{}@{permutation}", shader.replace(['/', '.'], "_"))
 }
 
-/// The names of every snapshot the list calls for (what a snapshot file must be to be
-/// referenced): each target of the built-in shader, as its `#pragma luz targets` narrows them.
-pub fn expected_names() -> Vec<String> {
-    let set = ShaderSet::builtin();
-    SNAPSHOT_PERMUTATIONS
+/// The names of every snapshot `planned` calls for (what a snapshot file must be to be
+/// referenced): each target it is validated for, as its file's `#pragma luz targets` narrows
+/// them.
+pub fn expected_names(set: &ShaderSet, planned: &[Planned]) -> Vec<String> {
+    planned
         .iter()
-        .flat_map(|(shader, name)| {
-            let base = base_name(shader, name);
-            let stage = Stage::from_path(shader).unwrap_or(Stage::Fragment);
-            let targets = Entry::read(&set, shader, stage)
+        .flat_map(|p| {
+            let shader = &p.permutation.shader;
+            let base = base_name(shader, &p.permutation.name);
+            let stage = set.stage_of(shader).unwrap_or(Stage::Fragment);
+            let targets = Entry::read(set, shader, stage)
                 .read
                 .and_then(|r| r.file_targets)
-                .unwrap_or_default();
+                .unwrap_or_default()
+                .intersection(p.targets);
             targets
                 .iter()
                 .map(move |t| format!("{base}.{}", t.snapshot_extension()))
@@ -85,13 +72,16 @@ pub fn expected_names() -> Vec<String> {
         .collect()
 }
 
-/// The snapshot cases among `compiled` (permutations not in [`SNAPSHOT_PERMUTATIONS`] are
-/// skipped).
-pub fn cases<'a>(compiled: impl IntoIterator<Item = &'a Compiled>) -> Vec<SnapshotCase> {
+/// The snapshot cases among `compiled`: those whose permutation `selected` says, each
+/// target's output, sorted by name.
+pub fn cases<'a>(
+    compiled: impl IntoIterator<Item = &'a Compiled>,
+    selected: impl Fn(&Permutation) -> bool,
+) -> Vec<SnapshotCase> {
     let mut out = Vec::new();
     for c in compiled {
         let p = &c.permutation;
-        if !SNAPSHOT_PERMUTATIONS.contains(&(p.shader.as_str(), p.name.as_str())) {
+        if !selected(p) {
             continue;
         }
         let base = base_name(&p.shader, &p.name);
@@ -140,10 +130,14 @@ pub fn read_snapshot_file(text: &str) -> String {
         .replace("\r\n", "\n")
 }
 
-/// Compares `cases` with the snapshot files in `dir`: a missing, different or unreferenced
-/// snapshot is an error. Returns the diagnostics and how many snapshots matched.
-pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
-    let hint = "review with `cargo insta review` after `cargo test -p luz-shader --test it snapshots::` (see README)";
+/// What a snapshot diagnostic says to do.
+pub const HINT: &str = "write the new ones with `luz snapshot`, then review them with `cargo insta review` or take them with `luz snapshot --accept`";
+
+/// Compares `cases` with the snapshot files in `dir`: a missing or different snapshot is an
+/// error, and so is a file of `dir` that is none of the `expected` names. Returns the
+/// diagnostics and how many snapshots matched.
+pub fn check(dir: &Path, cases: &[SnapshotCase], expected: &[String]) -> (Vec<Diagnostic>, usize) {
+    let hint = HINT;
     let mut out = Vec::new();
     let mut matched = 0;
     for case in cases {
@@ -190,7 +184,6 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
             ),
         }
     }
-    let expected = expected_names();
     if let Ok(entries) = std::fs::read_dir(dir) {
         let mut names: Vec<String> = entries
             .filter_map(|e| e.ok())
@@ -207,7 +200,7 @@ pub fn check(dir: &Path, cases: &[SnapshotCase]) -> (Vec<Diagnostic>, usize) {
                 out.push(Diagnostic::error(
                     Code::Snapshot,
                     if pending {
-                        format!("{} is an unreviewed snapshot: accept or reject it with `cargo insta review`", dir.join(&name).display())
+                        format!("{} is an unreviewed snapshot: accept it with `luz snapshot --accept` or `cargo insta review`, or delete it", dir.join(&name).display())
                     } else {
                         format!("{} is not referenced by any snapshotted permutation: delete it", dir.join(&name).display())
                     },
@@ -229,7 +222,7 @@ mod tests {
             name: "phong_frag@p0-d0-s0-nofog.wgsl".to_string(),
             contents: "fn main() {}".to_string(),
         };
-        let (diagnostics, matched) = check(dir.path(), &[case]);
+        let (diagnostics, matched) = check(dir.path(), &[case], &[]);
         assert_eq!(matched, 0);
         let missing = diagnostics
             .iter()

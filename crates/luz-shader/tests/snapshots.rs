@@ -1,18 +1,27 @@
-//! Reviewed snapshots of the emitted WGSL and SPIR-V (disassembled) for the representative
-//! permutations of `luz_shader::snapshot::SNAPSHOT_PERMUTATIONS`. `cargo xtask validate` checks
-//! the same files, and refuses any that no case refers to.
+//! Reviewed snapshots of the emitted WGSL, SPIR-V (disassembled) and GLSL for the permutations
+//! luz's own luz.toml selects. `cargo xtask validate` and `luz snapshot --check` check the same
+//! files, and refuse any that no case refers to.
 
-use luz_shader::snapshot::{SNAPSHOT_PERMUTATIONS, cases, expected_names, planned};
-use luz_shader::{ExternalTools, ShaderSet, check_one};
+use luz_shader::project::Project;
+use luz_shader::snapshot::{cases, expected_names, planned};
+use luz_shader::{ExternalTools, ShaderSet, Targets, check_one};
+use luz_test_support::root;
 
 #[test]
 fn emitted_code_matches_the_reviewed_snapshots() {
     let set = ShaderSet::builtin();
-    let outcomes: Vec<_> = planned(&set)
+    let project = Project::load(&root().join("luz.toml")).unwrap();
+    let planned = planned(&set, &project, Targets::default()).unwrap();
+    let selected = project.snapshots.as_ref().unwrap().select.len();
+    assert_eq!(
+        planned.len(),
+        selected,
+        "each selection names one permutation"
+    );
+    let outcomes: Vec<_> = planned
         .iter()
         .map(|p| check_one(&set, p, &ExternalTools::default()))
         .collect();
-    assert_eq!(outcomes.len(), SNAPSHOT_PERMUTATIONS.len());
     let compiled: Vec<_> = outcomes
         .iter()
         .map(|o| {
@@ -21,9 +30,9 @@ fn emitted_code_matches_the_reviewed_snapshots() {
                 .expect("snapshotted permutations compile")
         })
         .collect();
-    let cases = cases(compiled);
+    let cases = cases(compiled, |_| true);
     assert_eq!(cases.iter().map(|c| c.name.clone()).collect::<Vec<_>>(), {
-        let mut names = expected_names();
+        let mut names = expected_names(&set, &planned);
         names.sort();
         names
     });

@@ -5,7 +5,6 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use clap::Parser;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use indicatif::{ProgressBar, ProgressStyle};
 use luz_compare::error_stats;
@@ -34,12 +33,12 @@ pub const DEFAULT_SCENES: &str = "scenes";
 /// Where the files go when no `--out` is given (relative to the workspace root).
 pub const DEFAULT_OUT: &str = "target/luz/tradeoff";
 
-/// `cargo xtask tradeoff`: every quality tier of every scene, timed on the adapter and held
-/// against the f64 reference.
-#[derive(Parser, Debug)]
-#[command(name = "cargo xtask tradeoff")]
+/// `luz tradeoff`: every quality tier of every scene, timed on the adapter and held against
+/// the f64 reference.
+#[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A scene file (repeat for more) [default: every scenes/*.toml].
+    /// A scene file (repeat for more) [default: every scenes/*.toml of the project, else the
+    /// built-in scenes].
     #[arg(long, value_name = "FILE")]
     pub scene: Vec<PathBuf>,
     /// The tiers to measure, comma-separated [default: vertex,fragment,msaa4,reference].
@@ -56,7 +55,7 @@ pub struct Args {
     #[arg(long = "format", value_name = "FORMAT", action = clap::ArgAction::Set, default_value = "human", value_parser = json_or_human())]
     pub json: bool,
     /// The folder for tradeoff.json, tradeoff.md, the charts and the images [default:
-    /// target/luz/tradeoff in the workspace].
+    /// target/luz/tradeoff in the project].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Leave out the scaling studies (frame time against 1 to 256 point lights and against
@@ -168,35 +167,44 @@ fn io_failure(path: &Path, e: impl std::fmt::Display) -> TradeoffError {
     }
 }
 
-/// The workspace root: `LUZ_WORKSPACE` (set by `cargo xtask`), else the current folder.
-fn root() -> PathBuf {
-    std::env::var_os("LUZ_WORKSPACE")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("."))
-}
-
-/// The plan of `args`: the scenes read and checked, the tiers, the sizes.
 /// The largest image `tradeoff` measures: every size is also rendered by the f64 reference,
 /// supersampled.
 pub const MAX_PIXELS: u64 = 3840 * 2160;
 
-pub fn plan(args: &Args) -> Result<Plan, TradeoffError> {
-    if let Some(big) = args.size.iter().find(|s| s.pixels() > MAX_PIXELS) {
-        return Err(TradeoffError::TooLarge(*big));
-    }
-    let paths = if args.scene.is_empty() {
-        let dir = root().join(DEFAULT_SCENES);
-        scenes_in(&dir).map_err(|e| io_failure(&dir, e))?
-    } else {
-        args.scene.clone()
-    };
+/// The scene files at `paths`, read and checked.
+fn loaded(paths: &[PathBuf]) -> Result<Vec<PlannedScene>, TradeoffError> {
     let mut scenes = Vec::with_capacity(paths.len());
-    for path in &paths {
+    for path in paths {
         scenes.push(PlannedScene {
             name: scene_name(path),
             scene: luz_scene::load_scene(path)?,
         });
     }
+    Ok(scenes)
+}
+
+/// The plan of `args` in the project at `root`: the scenes (`--scene`, else the project's
+/// `scenes/*.toml`, else the built-in scenes) read and checked, the tiers, the sizes.
+pub fn plan(args: &Args, root: &Path) -> Result<Plan, TradeoffError> {
+    if let Some(big) = args.size.iter().find(|s| s.pixels() > MAX_PIXELS) {
+        return Err(TradeoffError::TooLarge(*big));
+    }
+    let scenes = if !args.scene.is_empty() {
+        loaded(&args.scene)?
+    } else if root.join(DEFAULT_SCENES).is_dir() {
+        let dir = root.join(DEFAULT_SCENES);
+        loaded(&scenes_in(&dir).map_err(|e| io_failure(&dir, e))?)?
+    } else {
+        let mut scenes = Vec::new();
+        for (name, _) in luz_scene::builtin::SCENES {
+            let scene = luz_scene::builtin::load(name).expect("a built-in scene's name")?;
+            scenes.push(PlannedScene {
+                name: name.to_string(),
+                scene,
+            });
+        }
+        scenes
+    };
     let mut tiers = if args.tiers.is_empty() {
         Tier::ALL.to_vec()
     } else {
@@ -601,10 +609,10 @@ pub fn write_files(
     Ok(written)
 }
 
-/// A whole run: the report, with every file written.
-pub fn run(args: &Args) -> Result<Report, TradeoffError> {
-    let plan = plan(args)?;
-    let out = args.out.clone().unwrap_or_else(|| root().join(DEFAULT_OUT));
+/// A whole run in the project at `root`: the report, with every file written.
+pub fn run(args: &Args, root: &Path) -> Result<Report, TradeoffError> {
+    let plan = plan(args, root)?;
+    let out = args.out.clone().unwrap_or_else(|| root.join(DEFAULT_OUT));
     std::fs::create_dir_all(&out).map_err(|e| io_failure(&out, e))?;
     let gpu = Gpu::new(args.adapter.as_deref())?;
     let session = Session {

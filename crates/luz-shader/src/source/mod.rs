@@ -9,10 +9,12 @@
 pub mod bindings;
 pub mod expand;
 pub mod expanded;
+pub mod layout;
 pub mod pragma;
 pub mod scan;
 pub mod set;
 
 pub use expand::expand;
 pub use expanded::{Expanded, LineOrigin};
+pub use layout::Layout;
 pub use set::{LoadError, SOURCE_EXTENSIONS, ShaderSet, Stage, normalized};

@@ -8,6 +8,8 @@ use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::target::VulkanEnv;
 
+use super::layout::Layout;
+
 /// The stage of an entry-point shader, from its extension (glslangValidator's names).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -160,6 +162,8 @@ pub struct ShaderSet {
     /// The highest binding of each descriptor set in the shaders, by the defines they were
     /// expanded with ([`Self::cached_ceilings`]).
     ceilings: CeilingCache,
+    /// The stage of a file by glob, and the entry points left out.
+    layout: Layout,
 }
 
 /// What starts the key of a file of an include folder: no file name under a root holds it.
@@ -285,7 +289,14 @@ impl ShaderSet {
     /// resolved: one whose real path is outside `dir` is not read, and one to a folder is not
     /// followed. An error names the file or folder it happened on.
     pub fn load(dir: &Path) -> Result<ShaderSet, LoadError> {
+        ShaderSet::load_with(dir, Layout::default())
+    }
+
+    /// [`ShaderSet::load`], with a project's `layout`: a file a stage glob matches is read and
+    /// is an entry point whatever its extension; an excluded file is no entry point.
+    pub fn load_with(dir: &Path, layout: Layout) -> Result<ShaderSet, LoadError> {
         let mut set = ShaderSet::from_files(dir, Vec::<(String, Vec<u8>)>::new());
+        set.layout = layout;
         set.read_folder(dir, &|rel| rel.to_string())?;
         let real = std::fs::canonicalize(dir).map_err(at(dir))?;
         set.real_roots.push((None, real));
@@ -348,12 +359,23 @@ impl ShaderSet {
                 } else if name
                     .rsplit_once('.')
                     .is_some_and(|(_, ext)| SOURCE_EXTENSIONS.contains(&ext))
+                    || self.staged_by_glob(dir, &path)
                 {
                     self.add_file(dir, &real_root, &path, kind.is_symlink(), key)?;
                 }
             }
         }
         Ok(())
+    }
+
+    /// Whether a stage glob of the layout names the file at `path` of the root `dir`.
+    fn staged_by_glob(&self, dir: &Path, path: &Path) -> bool {
+        !self.layout.is_default()
+            && path
+                .strip_prefix(dir)
+                .ok()
+                .and_then(|rel| rel.to_str())
+                .is_some_and(|rel| self.layout.stage_by_glob(&rel.replace('\\', "/")).is_some())
     }
 
     /// Adds the file at `path` (under `dir`, whose real path is `real_root`).
@@ -425,6 +447,7 @@ impl ShaderSet {
             include_dirs: Vec::new(),
             real_roots: Vec::new(),
             ceilings: Default::default(),
+            layout: Layout::default(),
         }
     }
 
@@ -446,6 +469,7 @@ impl ShaderSet {
             include_dirs: Vec::new(),
             real_roots: Vec::new(),
             ceilings: Default::default(),
+            layout: Layout::default(),
         }
     }
 
@@ -492,18 +516,25 @@ impl ShaderSet {
         &self.root
     }
 
-    /// The entry points, sorted by path: every `.vert`, `.frag` and `.comp` file (those that
-    /// link outside the root too: they are reported, not skipped).
+    /// The entry points, sorted by path: every file whose extension or stage glob names a
+    /// stage, and that is not excluded (those that link outside the root too: they are
+    /// reported, not skipped).
     pub fn entry_points(&self) -> Vec<(String, Stage)> {
         let mut out: Vec<(String, Stage)> = self
             .files
             .keys()
             .chain(self.outside.keys())
             .filter(|p| split_key(p).0.is_none())
-            .filter_map(|p| Stage::from_path(p).map(|s| (p.clone(), s)))
+            .filter_map(|p| self.layout.stage_of(p).map(|s| (p.clone(), s)))
             .collect();
         out.sort();
         out
+    }
+
+    /// The stage of the entry point at `path` (relative to the root): by the layout's globs,
+    /// else by its extension; `None` for a file that is no entry point.
+    pub fn stage_of(&self, path: &str) -> Option<Stage> {
+        self.layout.stage_of(path)
     }
 
     /// The real path of a file that is a symbolic link to a place outside the root.

@@ -1,0 +1,408 @@
+//! `luz.toml` from TOML ([`super::raw`]) to a checked [`Project`]: each value refused with
+//! its place and field.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use globset::{GlobBuilder, GlobSetBuilder};
+use toml::Spanned;
+
+use super::raw::{Ordered, RawProject, RawRule, RawShaders, RawSnapshots};
+use super::{Axis, Project, ProjectError, Rule, Select, Skip, Snapshots};
+use crate::limits::{MAX_AXIS_VALUES, MAX_LIGHTS_AXIS};
+use crate::permutation::{light_defines, parse_define};
+use crate::source::{Layout, Stage};
+use crate::target::{Targets, VulkanEnv};
+
+/// What the checks of one file share: the file and its text, for the places of errors.
+struct Checker<'a> {
+    file: &'a Path,
+    text: &'a str,
+}
+
+impl Checker<'_> {
+    fn error(&self, span: Range<usize>, message: impl Into<String>) -> ProjectError {
+        ProjectError::at(self.file, self.text, span, message)
+    }
+
+    fn glob(&self, field: &str, pattern: &Spanned<String>) -> Result<globset::Glob, ProjectError> {
+        GlobBuilder::new(pattern.get_ref())
+            .backslash_escape(true)
+            .build()
+            .map_err(|e| {
+                self.error(
+                    pattern.span(),
+                    format!(
+                        "{field}: `{}` is not a glob: {}",
+                        pattern.get_ref(),
+                        e.kind()
+                    ),
+                )
+            })
+    }
+}
+
+/// The rule of a folder without a project file: every shader, with the light counts.
+pub(super) fn every_shader(max_lights: u32) -> Rule {
+    let mut set = GlobSetBuilder::new();
+    set.add(globset::Glob::new("**").expect("a glob"));
+    Rule {
+        patterns: vec!["**".into()],
+        matcher: set.build().expect("a glob set"),
+        lights: Some(max_lights),
+        axes: Vec::new(),
+        skip: Vec::new(),
+        line: 0,
+    }
+}
+
+pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> {
+    let c = Checker { file, text };
+    let raw: RawProject = toml::from_str(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        c.error(span, e.message().trim_end().to_string())
+    })?;
+    let dir = match file.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let (root, layout, include, defines) = shaders(&c, &dir, &raw.shaders)?;
+    let rules = raw
+        .permutations
+        .iter()
+        .map(|r| rule(&c, r))
+        .collect::<Result<Vec<_>, _>>()?;
+    let targets = match &raw.targets {
+        None => None,
+        Some(list) => {
+            let names: Vec<&str> = list
+                .get_ref()
+                .iter()
+                .map(|t| t.get_ref().as_str())
+                .collect();
+            Some(
+                Targets::parse(&names.join(","))
+                    .map_err(|e| c.error(list.span(), format!("targets: {e}")))?,
+            )
+        }
+    };
+    let target_env = match &raw.target_env {
+        None => None,
+        Some(env) => Some(
+            VulkanEnv::parse(env.get_ref())
+                .map_err(|e| c.error(env.span(), format!("target_env: {e}")))?,
+        ),
+    };
+    for scene in &raw.scenes {
+        c.glob("scenes", scene)?;
+    }
+    let snapshots = match &raw.snapshots {
+        None => None,
+        Some(s) => Some(snapshots(&c, &dir, s.get_ref())?),
+    };
+    Ok(Project {
+        file: Some(file.to_path_buf()),
+        root,
+        layout,
+        include,
+        defines,
+        rules,
+        targets,
+        target_env,
+        scenes: raw.scenes.iter().map(|s| s.get_ref().clone()).collect(),
+        snapshots,
+        dir,
+    })
+}
+
+type ShaderParts = (PathBuf, Layout, Vec<PathBuf>, Vec<(String, String)>);
+
+/// `[shaders]`: the root, the layout, the include folders and the defines.
+fn shaders(c: &Checker, dir: &Path, raw: &RawShaders) -> Result<ShaderParts, ProjectError> {
+    let root = raw
+        .root
+        .as_ref()
+        .map_or_else(|| dir.to_path_buf(), |r| dir.join(r.get_ref()));
+    let mut layout = Layout::default();
+    for (pattern, stage) in &raw.stages.0 {
+        let Some(s) = stage_named(stage.get_ref()) else {
+            let names: Vec<&str> = Stage::ALL.iter().map(|s| s.extension()).collect();
+            return Err(c.error(
+                stage.span(),
+                format!(
+                    "[shaders] stages: `{}` is no stage: one of {} (or its name: vertex, fragment, …)",
+                    stage.get_ref(),
+                    names.join(", ")
+                ),
+            ));
+        };
+        c.glob("[shaders] stages", pattern)?;
+        layout
+            .add_stage(pattern.get_ref(), s)
+            .map_err(|e| c.error(pattern.span(), format!("[shaders] stages: {e}")))?;
+    }
+    for pattern in &raw.exclude {
+        c.glob("[shaders] exclude", pattern)?;
+        layout
+            .add_exclude(pattern.get_ref())
+            .map_err(|e| c.error(pattern.span(), format!("[shaders] exclude: {e}")))?;
+    }
+    let include = raw.include.iter().map(|i| dir.join(i.get_ref())).collect();
+    let mut defines = Vec::new();
+    for (name, value) in &raw.defines.0 {
+        let value = define_value(c, &format!("[shaders] defines.{}", name.get_ref()), value)?;
+        let define = parse_define(&format!("{}={value}", name.get_ref()))
+            .map_err(|e| c.error(name.span(), format!("[shaders] defines: {e}")))?;
+        defines.push(define);
+    }
+    Ok((root, layout, include, defines))
+}
+
+/// A stage by its extension (`vert`) or its name (`vertex`, `tess-control`).
+fn stage_named(name: &str) -> Option<Stage> {
+    Stage::ALL.into_iter().find(|s| {
+        s.extension() == name
+            || serde_json::to_value(s)
+                .ok()
+                .and_then(|v| v.as_str().map(|n| n == name))
+                == Some(true)
+    })
+}
+
+/// A define's value as the shader gets it: a string as written, a number in decimal, a bool
+/// as 1 or 0.
+fn define_value(
+    c: &Checker,
+    field: &str,
+    value: &Spanned<toml::Value>,
+) -> Result<String, ProjectError> {
+    match value.get_ref() {
+        toml::Value::String(s) => Ok(s.clone()),
+        toml::Value::Integer(i) => Ok(i.to_string()),
+        toml::Value::Float(f) if f.is_finite() => Ok(format!("{f:?}")),
+        toml::Value::Boolean(b) => Ok(if *b { "1" } else { "0" }.to_string()),
+        _ => Err(c.error(
+            value.span(),
+            format!("{field}: a define's value is a string, a number or a bool"),
+        )),
+    }
+}
+
+/// The 1-based line of byte `at`.
+fn line_of(c: &Checker, at: usize) -> usize {
+    c.text[..at.min(c.text.len())].matches('\n').count() + 1
+}
+
+/// One `[[permutations]]`.
+fn rule(c: &Checker, raw: &Spanned<RawRule>) -> Result<Rule, ProjectError> {
+    let r = raw.get_ref();
+    let mut set = GlobSetBuilder::new();
+    let patterns: Vec<String> = r
+        .shaders
+        .get_ref()
+        .items()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    if patterns.is_empty() {
+        return Err(c.error(
+            r.shaders.span(),
+            "[[permutations]] shaders: name at least one glob",
+        ));
+    }
+    for p in &patterns {
+        set.add(c.glob(
+            "[[permutations]] shaders",
+            &Spanned::new(r.shaders.span(), p.clone()),
+        )?);
+    }
+    let lights = match &r.lights {
+        None => None,
+        Some(n) => Some(
+            u32::try_from(*n.get_ref())
+                .ok()
+                .filter(|n| *n <= MAX_LIGHTS_AXIS)
+                .ok_or_else(|| {
+                    c.error(
+                        n.span(),
+                        format!("[[permutations]] lights: {} is not a light count 0..={MAX_LIGHTS_AXIS}", n.get_ref()),
+                    )
+                })?,
+        ),
+    };
+    let axes = r
+        .axes
+        .0
+        .iter()
+        .map(|(name, value)| axis(c, name, value))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (i, a) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|b| b.name == a.name) {
+            return Err(c.error(
+                r.axes.0[i].0.span(),
+                format!("[[permutations]] axes: `{}` is given twice", a.name),
+            ));
+        }
+    }
+    let skip = r
+        .skip
+        .iter()
+        .map(|s| skip_rule(c, &axes, s))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Rule {
+        patterns,
+        matcher: set
+            .build()
+            .map_err(|e| c.error(r.shaders.span(), e.to_string()))?,
+        lights,
+        axes,
+        skip,
+        line: line_of(c, raw.span().start),
+    })
+}
+
+/// One axis: `"bool"`, a list of values, or `{ range = [FIRST, LAST] }`.
+fn axis(
+    c: &Checker,
+    name: &Spanned<String>,
+    value: &Spanned<toml::Value>,
+) -> Result<Axis, ProjectError> {
+    let field = format!("[[permutations]] axes.{}", name.get_ref());
+    parse_define(name.get_ref()).map_err(|e| c.error(name.span(), format!("{field}: {e}")))?;
+    if light_defines().any(|d| d == name.get_ref()) {
+        return Err(c.error(
+            name.span(),
+            format!(
+                "{field}: `{}` is a light count luz spans with `lights = N`",
+                name.get_ref()
+            ),
+        ));
+    }
+    let wrong = || {
+        c.error(
+            value.span(),
+            format!(
+                "{field}: an axis is \"bool\", a list of values, or {{ range = [FIRST, LAST] }}"
+            ),
+        )
+    };
+    let values: Vec<String> = match value.get_ref() {
+        toml::Value::String(s) if s == "bool" => vec!["0".into(), "1".into()],
+        toml::Value::Array(items) => items
+            .iter()
+            .map(|v| define_value(c, &field, &Spanned::new(value.span(), v.clone())))
+            .collect::<Result<_, _>>()?,
+        toml::Value::Table(t) if t.len() == 1 && t.contains_key("range") => {
+            let bounds = t["range"]
+                .as_array()
+                .filter(|a| a.len() == 2)
+                .ok_or_else(wrong)?;
+            let (Some(first), Some(last)) = (bounds[0].as_integer(), bounds[1].as_integer()) else {
+                return Err(wrong());
+            };
+            let count = last.checked_sub(first).map(|d| d + 1).filter(|n| *n >= 1);
+            match count {
+                Some(n) if n as u64 <= MAX_AXIS_VALUES as u64 => {
+                    (first..=last).map(|i| i.to_string()).collect()
+                }
+                _ => {
+                    return Err(c.error(
+                        value.span(),
+                        format!("{field}: the range {first}..={last} is not 1 to {MAX_AXIS_VALUES} values"),
+                    ));
+                }
+            }
+        }
+        _ => return Err(wrong()),
+    };
+    if values.is_empty() || values.len() > MAX_AXIS_VALUES {
+        return Err(c.error(
+            value.span(),
+            format!("{field}: an axis has 1 to {MAX_AXIS_VALUES} values"),
+        ));
+    }
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].contains(v) {
+            return Err(c.error(
+                value.span(),
+                format!("{field}: the value {v} is given twice"),
+            ));
+        }
+        parse_define(&format!("{}={v}", name.get_ref()))
+            .map_err(|e| c.error(value.span(), format!("{field}: {e}")))?;
+    }
+    Ok(Axis {
+        name: name.get_ref().clone(),
+        values,
+    })
+}
+
+/// One `skip` entry: axes of its rule, each at values the axis has.
+fn skip_rule(
+    c: &Checker,
+    axes: &[Axis],
+    raw: &Spanned<Ordered<Spanned<toml::Value>>>,
+) -> Result<Skip, ProjectError> {
+    if raw.get_ref().0.is_empty() {
+        return Err(c.error(
+            raw.span(),
+            "[[permutations]] skip: an empty entry would skip every combination",
+        ));
+    }
+    let mut out = Vec::new();
+    for (name, value) in &raw.get_ref().0 {
+        let field = format!("[[permutations]] skip.{}", name.get_ref());
+        let Some(axis) = axes.iter().find(|a| &a.name == name.get_ref()) else {
+            let names: Vec<&str> = axes.iter().map(|a| a.name.as_str()).collect();
+            return Err(c.error(
+                name.span(),
+                format!(
+                    "{field}: not an axis of this rule (its axes: {})",
+                    names.join(", ")
+                ),
+            ));
+        };
+        let items = match value.get_ref() {
+            toml::Value::Array(items) => items.clone(),
+            v => vec![v.clone()],
+        };
+        let mut values = Vec::new();
+        for item in items {
+            let v = define_value(c, &field, &Spanned::new(value.span(), item))?;
+            if !axis.values.contains(&v) {
+                return Err(c.error(
+                    value.span(),
+                    format!(
+                        "{field}: {v} is not one of the axis's values ({})",
+                        axis.values.join(", ")
+                    ),
+                ));
+            }
+            values.push(v);
+        }
+        out.push((axis.name.clone(), values));
+    }
+    Ok(Skip(out))
+}
+
+/// `[snapshots]`.
+fn snapshots(c: &Checker, dir: &Path, raw: &RawSnapshots) -> Result<Snapshots, ProjectError> {
+    let select = raw
+        .select
+        .iter()
+        .map(|s| {
+            let s = s.get_ref();
+            Ok(Select {
+                shader: s.shader.get_ref().clone(),
+                matcher: c
+                    .glob("[[snapshots.select]] shader", &s.shader)?
+                    .compile_matcher(),
+                permutation: s.permutation.as_ref().map(|p| p.get_ref().clone()),
+            })
+        })
+        .collect::<Result<Vec<_>, ProjectError>>()?;
+    Ok(Snapshots {
+        dir: dir.join(raw.dir.get_ref()),
+        select,
+    })
+}

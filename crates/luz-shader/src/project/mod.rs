@@ -1,0 +1,186 @@
+//! A project file, `luz.toml`: where a project's shaders are and how they are read (the root,
+//! the entry points left out, include folders, the stage of a file by glob, defines), the
+//! permutation axes of each shader, what they are validated for, the scenes whose permutations
+//! are checked too, and the snapshots. docs/config.md is its reference, with a JSON Schema.
+//!
+//! ```
+//! let text = r#"
+//! [shaders]
+//! root = "src/shaders"
+//! stages = { "*.vs" = "vert", "*.fs" = "frag" }
+//!
+//! [[permutations]]
+//! shaders = "*.fs"
+//! axes = { USE_SHADOWS = "bool", QUALITY = { range = [0, 2] } }
+//! skip = [{ USE_SHADOWS = 0, QUALITY = 2 }]
+//! "#;
+//! let project = luz_shader::project::Project::parse(text, "luz.toml".as_ref()).unwrap();
+//! let axes = project.axes_for("lit.fs").unwrap();
+//! assert_eq!(axes.combinations.len(), 2 * 3 - 1);
+//! assert!(project.axes_for("lit.vs").unwrap().combinations == vec![vec![]]);
+//! ```
+
+pub mod axes;
+mod check;
+pub mod error;
+mod raw;
+
+use std::path::{Path, PathBuf};
+
+pub use axes::{Axis, Rule, Skip};
+pub use error::ProjectError;
+
+use crate::source::Layout;
+use crate::target::{Targets, VulkanEnv};
+
+/// The project file's name, found by walking up from the current folder.
+pub const FILE_NAME: &str = "luz.toml";
+
+/// The nearest project file in `start` or a folder above it.
+pub fn find(start: &Path) -> Option<PathBuf> {
+    start
+        .ancestors()
+        .map(|dir| dir.join(FILE_NAME))
+        .find(|file| file.is_file())
+}
+
+/// A project, checked: every path is relative to the folder of its file (`dir`).
+#[derive(Clone, Debug)]
+pub struct Project {
+    /// The project file (`None` for the default project of a folder).
+    pub file: Option<PathBuf>,
+    /// The folder every path of the file is relative to.
+    pub dir: PathBuf,
+    /// The folder of shaders (`[shaders] root`, else `dir`).
+    pub root: PathBuf,
+    /// The stage of a file by glob, and the entry points left out.
+    pub layout: Layout,
+    /// The include folders, searched in order.
+    pub include: Vec<PathBuf>,
+    /// Defines of every permutation of every shader.
+    pub defines: Vec<(String, String)>,
+    /// The `[[permutations]]` rules, in order.
+    pub rules: Vec<Rule>,
+    pub targets: Option<Targets>,
+    pub target_env: Option<VulkanEnv>,
+    /// Scene files whose light configurations are checked too: globs under `dir`.
+    pub scenes: Vec<String>,
+    pub snapshots: Option<Snapshots>,
+}
+
+/// `[snapshots]`: where the snapshots are, and which permutations have one.
+#[derive(Clone, Debug)]
+pub struct Snapshots {
+    pub dir: PathBuf,
+    pub select: Vec<Select>,
+}
+
+/// The permutations of the shaders matching `shader`: `permutation` names one, else all.
+#[derive(Clone, Debug)]
+pub struct Select {
+    pub shader: String,
+    pub(crate) matcher: globset::GlobMatcher,
+    pub permutation: Option<String>,
+}
+
+impl Select {
+    /// Whether the permutation `name` of `shader` is selected.
+    pub fn selects(&self, shader: &str, name: &str) -> bool {
+        self.matcher.is_match(shader) && self.permutation.as_deref().is_none_or(|p| p == name)
+    }
+}
+
+impl Snapshots {
+    /// Whether the permutation `name` of `shader` has a snapshot.
+    pub fn selects(&self, shader: &str, name: &str) -> bool {
+        self.select.iter().any(|s| s.selects(shader, name))
+    }
+}
+
+/// The axes one shader is spanned by: the light counts up to `lights` (when a rule gives them),
+/// and the combinations of its own axes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ShaderAxes {
+    pub lights: Option<u32>,
+    pub combinations: Vec<Vec<(String, String)>>,
+}
+
+impl Project {
+    /// The project of a folder of shaders with no project file: the folder is the root, and
+    /// every shader is spanned by the light counts up to `max_lights`.
+    pub fn of_folder(root: &Path, max_lights: u32) -> Project {
+        Project {
+            file: None,
+            dir: root.to_path_buf(),
+            root: root.to_path_buf(),
+            layout: Layout::default(),
+            include: Vec::new(),
+            defines: Vec::new(),
+            rules: vec![check::every_shader(max_lights)],
+            targets: None,
+            target_env: None,
+            scenes: Vec::new(),
+            snapshots: None,
+        }
+    }
+
+    /// Reads and checks the project file at `file`.
+    pub fn load(file: &Path) -> Result<Project, ProjectError> {
+        let text = std::fs::read_to_string(file).map_err(|e| ProjectError::unread(file, &e))?;
+        Project::parse(&text, file)
+    }
+
+    /// Checks the project file `text`; `file` names it in errors, and its folder is the one
+    /// its paths are relative to.
+    pub fn parse(text: &str, file: &Path) -> Result<Project, ProjectError> {
+        check::project(text, file)
+    }
+
+    /// The rules for the shader at `path` (under the root).
+    pub fn rules_for<'a>(&'a self, path: &'a str) -> impl Iterator<Item = &'a Rule> + 'a {
+        self.rules.iter().filter(move |r| r.matches(path))
+    }
+
+    /// The axes of the shader at `path`: the light counts of the rules that give them (the
+    /// largest), and the combinations of every matching rule's axes, crossed. An axis that
+    /// two matching rules both span is refused.
+    pub fn axes_for(&self, path: &str) -> Result<ShaderAxes, String> {
+        let rules: Vec<&Rule> = self.rules_for(path).collect();
+        let mut seen: Vec<(&str, usize)> = Vec::new();
+        for rule in &rules {
+            for axis in &rule.axes {
+                if let Some((_, line)) = seen.iter().find(|(n, _)| *n == axis.name) {
+                    return Err(format!(
+                        "{path}: the axis `{}` is spanned twice, by the rules of lines {line} and {} of {FILE_NAME}: give it in one",
+                        axis.name, rule.line
+                    ));
+                }
+                seen.push((&axis.name, rule.line));
+            }
+        }
+        let span: u128 = rules.iter().map(|r| r.span()).product();
+        if span > crate::limits::MAX_AXIS_COMBINATIONS as u128 {
+            return Err(format!(
+                "{path}: its axes span {span} combinations, more than luz builds ({}): narrow them, or skip those that never ship",
+                crate::limits::MAX_AXIS_COMBINATIONS
+            ));
+        }
+        Ok(ShaderAxes {
+            lights: rules.iter().filter_map(|r| r.lights).max(),
+            combinations: axes::crossed(rules),
+        })
+    }
+
+    /// The project with `--max-lights N` given: every rule's light counts go up to N.
+    pub fn with_max_lights(mut self, n: u32) -> Project {
+        for rule in &mut self.rules {
+            if rule.lights.is_some() {
+                rule.lights = Some(n);
+            }
+        }
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,209 @@
+use std::path::Path;
+
+use super::*;
+use crate::source::Stage;
+
+fn parse(text: &str) -> Result<Project, ProjectError> {
+    Project::parse(text, Path::new("proj/luz.toml"))
+}
+
+fn refused(text: &str) -> ProjectError {
+    parse(text).expect_err("refused")
+}
+
+#[test]
+fn a_whole_file_is_read_with_paths_relative_to_its_folder() {
+    let p = parse(
+        r#"
+targets = ["spirv", "wgsl"]
+target_env = "vulkan1.2"
+scenes = ["scenes/*.toml"]
+
+[shaders]
+root = "shaders"
+exclude = ["third_party/**"]
+include = ["shaders/include"]
+defines = { QUALITY = 2, USE_FOG = true, NAME = "x" }
+stages = { "*.vs" = "vert", "*.fs" = "fragment", "*.vert.glsl" = "vert" }
+
+[[permutations]]
+shaders = ["*.fs", "*.frag"]
+lights = 2
+axes = { USE_SHADOWS = "bool", MAX_LIGHTS = [4, 16], TIER = { range = [0, 2] } }
+skip = [{ USE_SHADOWS = 0, MAX_LIGHTS = [16] }]
+
+[snapshots]
+dir = "snapshots"
+select = [{ shader = "*.fs", permutation = "default" }, { shader = "post.frag" }]
+"#,
+    )
+    .unwrap();
+    assert_eq!(p.root, Path::new("proj/shaders"));
+    assert_eq!(p.include, [Path::new("proj/shaders/include")]);
+    let defines: Vec<(&str, &str)> = p
+        .defines
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    assert_eq!(defines, [("QUALITY", "2"), ("USE_FOG", "1"), ("NAME", "x")]);
+    assert_eq!(p.layout.stage_of("a.vs"), Some(Stage::Vertex));
+    assert_eq!(p.layout.stage_of("a.fs"), Some(Stage::Fragment));
+    assert_eq!(p.layout.stage_of("third_party/b.frag"), None);
+    assert_eq!(p.target_env, Some(crate::target::VulkanEnv::Vulkan1_2));
+    let axes = p.axes_for("lit.fs").unwrap();
+    assert_eq!(axes.lights, Some(2));
+    // 2 × 2 × 3, less USE_SHADOWS=0 with MAX_LIGHTS=16 (3).
+    assert_eq!(axes.combinations.len(), 9);
+    assert_eq!(p.axes_for("lit.vs").unwrap().combinations, vec![Vec::new()]);
+    assert_eq!(p.axes_for("lit.vs").unwrap().lights, None);
+    let snapshots = p.snapshots.as_ref().unwrap();
+    assert_eq!(snapshots.dir, Path::new("proj/snapshots"));
+    assert!(snapshots.selects("a.fs", "default") && !snapshots.selects("a.fs", "p1"));
+    assert!(snapshots.selects("post.frag", "anything"));
+    assert_eq!(
+        p.with_max_lights(5).axes_for("x.frag").unwrap().lights,
+        Some(5)
+    );
+}
+
+#[test]
+fn an_unknown_key_is_refused_with_its_line_and_column() {
+    let e = refused("[shaders]\nroot = \"s\"\nrooot = \"t\"\n");
+    assert_eq!((e.line, e.column), (3, 1), "{e}");
+    assert!(e.to_string().contains("unknown field `rooot`"), "{e}");
+    assert!(e.to_string().starts_with("proj/luz.toml:3:1: "), "{e}");
+    assert!(e.to_string().contains("rooot = \"t\""), "{e}");
+    let e = refused("tragets = []\n");
+    assert!(e.to_string().contains("unknown field `tragets`"), "{e}");
+}
+
+#[test]
+fn bad_values_are_refused_with_their_field_and_place() {
+    let cases: &[(&str, (usize, usize), &str)] = &[
+        ("[shaders]\nroot = 5\n", (2, 8), "invalid type"),
+        (
+            "[shaders]\nstages = { \"*.vs\" = \"vertx\" }\n",
+            (2, 21),
+            "[shaders] stages: `vertx` is no stage",
+        ),
+        (
+            "[shaders]\nexclude = [\"a[\"]\n",
+            (2, 12),
+            "[shaders] exclude: `a[` is not a glob",
+        ),
+        (
+            "[shaders]\ndefines = { \"2X\" = 1 }\n",
+            (2, 13),
+            "[shaders] defines: `2X` is not a macro name",
+        ),
+        (
+            "[shaders]\ndefines = { A = [1] }\n",
+            (2, 17),
+            "defines.A: a define's value is",
+        ),
+        ("targets = [\"metal\"]\n", (1, 11), "targets: "),
+        ("target_env = \"vulkan2\"\n", (1, 14), "target_env: "),
+        (
+            "[[permutations]]\nshaders = \"*\"\nlights = 17\n",
+            (3, 10),
+            "lights: 17 is not a light count",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = \"boolean\" }\n",
+            (3, 14),
+            "axes.A: an axis is",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = { range = [3, 1] } }\n",
+            (3, 14),
+            "the range 3..=1",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = { range = [0, 100000] } }\n",
+            (3, 14),
+            "is not 1 to 4096 values",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = [1, 1] }\n",
+            (3, 14),
+            "the value 1 is given twice",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { NUM_PLIGHTS = \"bool\" }\n",
+            (3, 10),
+            "is a light count",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = \"bool\" }\nskip = [{ B = 1 }]\n",
+            (4, 11),
+            "skip.B: not an axis of this rule",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = \"bool\" }\nskip = [{ A = 2 }]\n",
+            (4, 15),
+            "skip.A: 2 is not one of the axis's values (0, 1)",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = \"bool\" }\nskip = [{}]\n",
+            (4, 9),
+            "an empty entry",
+        ),
+        (
+            "[[permutations]]\nshaders = []\n",
+            (2, 11),
+            "name at least one glob",
+        ),
+        (
+            "[[permutations]]\naxes = { A = \"bool\" }\n",
+            (1, 1),
+            "missing field `shaders`",
+        ),
+        (
+            "[snapshots]\ndir = \"s\"\nselect = [{ shader = \"{a\" }]\n",
+            (3, 22),
+            "shader: `{a` is not a glob",
+        ),
+    ];
+    for (text, place, message) in cases {
+        let e = refused(text);
+        assert!(e.to_string().contains(message), "{text}: {e}");
+        assert_eq!((e.line, e.column), *place, "{text}: {e}");
+    }
+}
+
+#[test]
+fn an_axis_two_rules_span_for_one_shader_is_refused_when_it_is_planned() {
+    let p = parse(
+        "[[permutations]]\nshaders = \"*.frag\"\naxes = { A = \"bool\" }\n\n[[permutations]]\nshaders = \"lit.*\"\naxes = { A = [1, 2] }\n",
+    )
+    .unwrap();
+    let e = p.axes_for("lit.frag").unwrap_err();
+    assert!(
+        e.contains("`A` is spanned twice, by the rules of lines 1 and 5"),
+        "{e}"
+    );
+    assert_eq!(p.axes_for("other.frag").unwrap().combinations.len(), 2);
+}
+
+#[test]
+fn too_many_combinations_are_refused_before_they_are_built() {
+    let p = parse(
+        "[[permutations]]\nshaders = \"*\"\naxes = { A = { range = [0, 999] }, B = { range = [0, 999] } }\n",
+    )
+    .unwrap();
+    assert!(
+        p.axes_for("a.frag")
+            .unwrap_err()
+            .contains("1000000 combinations")
+    );
+}
+
+#[test]
+fn the_project_file_is_found_in_the_folder_or_above() {
+    let dir = tempfile::tempdir().unwrap();
+    let deep = dir.path().join("a/b");
+    std::fs::create_dir_all(&deep).unwrap();
+    assert_eq!(find(&deep).filter(|f| f.starts_with(dir.path())), None);
+    std::fs::write(dir.path().join(FILE_NAME), "").unwrap();
+    assert_eq!(find(&deep), Some(dir.path().join(FILE_NAME)));
+}

@@ -1,0 +1,24 @@
+//! luz's commands, as the `luz` binary and `cargo xtask` run them: one module per command
+//! (`validate`, `render`, `backends`, `tradeoff`, `probe`), the command line in [`cli`], and
+//! the project a command works on in [`project`].
+//!
+//! Features: `gpu` (default) adds `render`, `backends` and `probe` (wgpu); `flip` (default)
+//! adds `tradeoff` and the comparison of `backends` (NVIDIA's FLIP, C++, built with g++).
+//! Without them (`--no-default-features`) luz validates and snapshots, with no wgpu.
+
+pub mod cli;
+mod output;
+mod progress;
+pub mod project;
+mod validate;
+
+#[cfg(feature = "gpu")]
+mod backends;
+#[cfg(feature = "gpu")]
+mod probe;
+#[cfg(feature = "gpu")]
+mod render;
+#[cfg(feature = "flip")]
+mod tradeoff;
+
+pub use cli::{Command, CommandError, error_json};
