@@ -7,7 +7,7 @@
 //! default scene's permutation, the largest of the default matrix, the vertex shader, the
 //! Gouraud pair, the probe, the uber-shader and the approximations.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::check::{Planned, plan_project};
 use crate::code::Code;
@@ -23,6 +23,8 @@ use crate::target::{Target, Targets};
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SnapshotCase {
     pub name: String,
+    /// The shader it is an output of (under the root).
+    pub shader: String,
     pub contents: String,
 }
 
@@ -93,6 +95,7 @@ pub fn cases<'a>(
             };
             out.push(SnapshotCase {
                 name: format!("{base}.{}", target.snapshot_extension()),
+                shader: p.shader.clone(),
                 contents,
             });
         }
@@ -133,80 +136,162 @@ pub fn read_snapshot_file(text: &str) -> String {
 /// What a snapshot diagnostic says to do.
 pub const HINT: &str = "write the new ones with `luz snapshot`, then review them with `cargo insta review` or take them with `luz snapshot --accept`";
 
+/// How a case stands against its snapshot file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum State {
+    /// The file holds the case's contents.
+    Matches,
+    /// The file holds other contents (its body, as insta compares it).
+    Differs { old: String },
+    /// There is no file (or it cannot be read: why).
+    Missing { why: String },
+}
+
+/// A case, its snapshot file, and how it stands.
+#[derive(Clone, Debug)]
+pub struct Compared<'a> {
+    pub case: &'a SnapshotCase,
+    pub path: PathBuf,
+    pub state: State,
+}
+
+/// Each of `cases` against its file `dir/<name>.snap`.
+pub fn compare<'a>(dir: &Path, cases: &'a [SnapshotCase]) -> Vec<Compared<'a>> {
+    cases
+        .iter()
+        .map(|case| {
+            let path = dir.join(format!("{}.snap", case.name));
+            let state = match std::fs::read_to_string(&path) {
+                Ok(text) => {
+                    let old = read_snapshot_file(&text);
+                    if old == normalized_body(&case.contents) {
+                        State::Matches
+                    } else {
+                        State::Differs { old }
+                    }
+                }
+                Err(e) => State::Missing { why: e.to_string() },
+            };
+            Compared { case, path, state }
+        })
+        .collect()
+}
+
+/// A snapshot's body as insta compares it: trailing white space trimmed, CRLF as LF.
+fn normalized_body(text: &str) -> String {
+    text.trim_end().replace("\r\n", "\n")
+}
+
+impl Stray {
+    /// Whether it is the `.snap.new` of one of the `expected` snapshots (a change waiting for
+    /// review, not a file nobody refers to).
+    pub fn is_pending_for(&self, expected: &[String]) -> bool {
+        let name = self
+            .path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned());
+        name.as_deref()
+            .and_then(|n| n.strip_suffix(".snap.new"))
+            .is_some_and(|n| expected.iter().any(|e| e == n))
+    }
+}
+
+/// A file of the snapshot folder that no case refers to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Stray {
+    pub path: PathBuf,
+    /// A `.snap.new` or `.pending-snap` (a snapshot never reviewed), not a `.snap`.
+    pub pending: bool,
+}
+
+/// The files of `dir` that are none of the `expected` snapshots (`<name>.snap`), in name order.
+pub fn strays(dir: &Path, expected: &[String]) -> Vec<Stray> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+        .into_iter()
+        .filter(|name| {
+            !name
+                .strip_suffix(".snap")
+                .is_some_and(|n| expected.iter().any(|e| e == n))
+        })
+        .map(|name| Stray {
+            pending: name.ends_with(".snap.new") || name.ends_with(".pending-snap"),
+            path: dir.join(name),
+        })
+        .collect()
+}
+
+/// A snapshot file as insta writes one: a metadata block naming where it comes from, then the
+/// contents.
+pub fn snap_file(source: &str, case: &SnapshotCase) -> String {
+    format!(
+        "---\nsource: {source}\n---\n{}\n",
+        normalized_body(&case.contents)
+    )
+}
+
+/// A unified diff of a snapshot's `old` and `new` contents, headed by the file's path.
+pub fn unified_diff(path: &Path, old: &str, new: &str) -> String {
+    let shown = path.display().to_string();
+    similar::TextDiff::from_lines(old, new)
+        .unified_diff()
+        .context_radius(3)
+        .header(&shown, &format!("{shown}.new"))
+        .to_string()
+}
+
 /// Compares `cases` with the snapshot files in `dir`: a missing or different snapshot is an
 /// error, and so is a file of `dir` that is none of the `expected` names. Returns the
 /// diagnostics and how many snapshots matched.
 pub fn check(dir: &Path, cases: &[SnapshotCase], expected: &[String]) -> (Vec<Diagnostic>, usize) {
-    let hint = HINT;
     let mut out = Vec::new();
     let mut matched = 0;
-    for case in cases {
-        let path = dir.join(format!("{}.snap", case.name));
-        match std::fs::read_to_string(&path) {
-            Ok(text) => {
-                if read_snapshot_file(&text) == case.contents.trim_end().replace("\r\n", "\n") {
-                    matched += 1;
-                } else {
-                    out.push(
-                        Diagnostic::error(
-                            Code::Snapshot,
-                            format!(
-                                "{} differs from its reviewed snapshot {}",
-                                case.name,
-                                path.display()
-                            ),
-                        )
-                        .with_note(hint)
-                        // At the snapshot file, so that SARIF consumers (code scanning takes no
-                        // result without a location) can show it.
-                        .at(Location::new(
-                            path.display().to_string(),
-                            1,
-                            1,
-                            0..0,
-                        )),
-                    );
-                }
+    // At the snapshot file, or where it is to be: SARIF consumers (code scanning) take no
+    // result without a location.
+    let at = |path: &Path| Location::new(path.display().to_string(), 1, 1, 0..0);
+    for c in compare(dir, cases) {
+        let message = match &c.state {
+            State::Matches => {
+                matched += 1;
+                continue;
             }
-            Err(e) => out.push(
-                Diagnostic::error(
-                    Code::Snapshot,
-                    format!(
-                        "no reviewed snapshot for {} ({}: {e})",
-                        case.name,
-                        path.display()
-                    ),
-                )
-                .with_note(hint)
-                // Where the snapshot is to be: SARIF consumers take no result without a
-                // location (the differing snapshot is shown at its file too).
-                .at(Location::new(path.display().to_string(), 1, 1, 0..0)),
+            State::Differs { .. } => format!(
+                "{} differs from its reviewed snapshot {}",
+                c.case.name,
+                c.path.display()
             ),
-        }
+            State::Missing { why } => format!(
+                "no reviewed snapshot for {} ({}: {why})",
+                c.case.name,
+                c.path.display()
+            ),
+        };
+        out.push(
+            Diagnostic::error(Code::Snapshot, message)
+                .with_note(HINT)
+                .at(at(&c.path)),
+        );
     }
-    if let Ok(entries) = std::fs::read_dir(dir) {
-        let mut names: Vec<String> = entries
-            .filter_map(|e| e.ok())
-            .map(|e| e.file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        for name in names {
-            let referenced = name
-                .strip_suffix(".snap")
-                .is_some_and(|n| expected.iter().any(|e| e == n));
-            let pending = name.ends_with(".snap.new") || name.ends_with(".pending-snap");
-            if !referenced {
-                let file = dir.join(&name).display().to_string();
-                out.push(Diagnostic::error(
-                    Code::Snapshot,
-                    if pending {
-                        format!("{} is an unreviewed snapshot: accept it with `luz snapshot --accept` or `cargo insta review`, or delete it", dir.join(&name).display())
-                    } else {
-                        format!("{} is not referenced by any snapshotted permutation: delete it", dir.join(&name).display())
-                    },
-                ).at(Location::new(file, 1, 1, 0..0)));
-            }
-        }
+    for stray in strays(dir, expected) {
+        let shown = stray.path.display();
+        let message = if stray.pending {
+            format!(
+                "{shown} is an unreviewed snapshot: accept it with `luz snapshot --accept` or `cargo insta review`, or delete it"
+            )
+        } else {
+            format!(
+                "{shown} is not referenced by any snapshotted permutation: delete it (`luz snapshot --accept` does)"
+            )
+        };
+        out.push(Diagnostic::error(Code::Snapshot, message).at(at(&stray.path)));
     }
     (out, matched)
 }
@@ -220,6 +305,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let case = SnapshotCase {
             name: "phong_frag@p0-d0-s0-nofog.wgsl".to_string(),
+            shader: "phong.frag".to_string(),
             contents: "fn main() {}".to_string(),
         };
         let (diagnostics, matched) = check(dir.path(), &[case], &[]);

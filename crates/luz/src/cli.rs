@@ -31,6 +31,9 @@ pub struct Luz {
 pub enum Command {
     /// Parse, validate, transpile and re-validate every shader permutation; check the snapshots.
     Validate(validate::Args),
+    /// Write, check (`--check`) or accept (`--accept`) the snapshots of the outputs of the
+    /// permutations the project's `[snapshots]` selects, as insta `.snap` files.
+    Snapshot(crate::snapshot::Args),
     /// Render a scene headless on wgpu (or with the f64 reference) to a PNG or EXR.
     #[cfg(feature = "gpu")]
     Render(render::Args),
@@ -52,6 +55,7 @@ pub enum Command {
 pub fn run(command: Command) -> Result<(), CommandError> {
     match command {
         Command::Validate(args) => validate::run(&args),
+        Command::Snapshot(args) => crate::snapshot::run(&args),
         #[cfg(feature = "gpu")]
         Command::Render(args) => render::run(&args, backends::render_all),
         #[cfg(feature = "gpu")]

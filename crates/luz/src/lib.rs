@@ -10,6 +10,7 @@ pub mod cli;
 mod output;
 mod progress;
 pub mod project;
+mod snapshot;
 mod validate;
 
 #[cfg(feature = "gpu")]

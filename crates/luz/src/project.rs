@@ -25,6 +25,20 @@ pub fn root() -> PathBuf {
     }
 }
 
+/// `path` as a message shows it: relative to the current folder when it is inside it.
+pub fn shown(path: &Path) -> PathBuf {
+    let cwd = current_dir();
+    path.strip_prefix(&cwd)
+        .map(|p| {
+            if p.as_os_str().is_empty() {
+                PathBuf::from(".")
+            } else {
+                p.to_path_buf()
+            }
+        })
+        .unwrap_or_else(|_| path.to_path_buf())
+}
+
 /// Where a command's shaders come from.
 pub struct Source<'a> {
     /// `--config FILE`.

@@ -426,7 +426,8 @@ fn check_snapshots(
         |p| snapshots.selects(&p.shader, &p.name),
     );
     let expected = snapshot::expected_names(set, &planned);
-    let (diagnostics, matched) = snapshot::check(&snapshots.dir, &cases, &expected);
+    let (diagnostics, matched) =
+        snapshot::check(&project::shown(&snapshots.dir), &cases, &expected);
     report.snapshots = Some((cases.len(), matched));
     report.other.extend(diagnostics);
     Ok(())

@@ -10,7 +10,7 @@ use toml::Spanned;
 use super::raw::{Ordered, RawProject, RawRule, RawShaders, RawSnapshots};
 use super::{Axis, Project, ProjectError, Rule, Select, Skip, Snapshots};
 use crate::limits::{MAX_AXIS_VALUES, MAX_LIGHTS_AXIS};
-use crate::permutation::{light_defines, parse_define};
+use crate::permutation::parse_define;
 use crate::source::{Layout, Stage};
 use crate::target::{Targets, VulkanEnv};
 
@@ -269,15 +269,6 @@ fn axis(
 ) -> Result<Axis, ProjectError> {
     let field = format!("[[permutations]] axes.{}", name.get_ref());
     parse_define(name.get_ref()).map_err(|e| c.error(name.span(), format!("{field}: {e}")))?;
-    if light_defines().any(|d| d == name.get_ref()) {
-        return Err(c.error(
-            name.span(),
-            format!(
-                "{field}: `{}` is a light count luz spans with `lights = N`",
-                name.get_ref()
-            ),
-        ));
-    }
     let wrong = || {
         c.error(
             value.span(),

@@ -158,6 +158,19 @@ impl Project {
                 seen.push((&axis.name, rule.line));
             }
         }
+        let lights = rules
+            .iter()
+            .filter_map(|r| r.lights.map(|n| (n, r.line)))
+            .max();
+        if let Some((_, line)) = lights
+            && let Some((name, axis_line)) = seen
+                .iter()
+                .find(|(n, _)| crate::permutation::light_defines().any(|d| d == *n))
+        {
+            return Err(format!(
+                "{path}: the axis `{name}` (line {axis_line} of {FILE_NAME}) is a define the light counts set (`lights` of the rule of line {line}): rename it, or take the light counts away from this shader"
+            ));
+        }
         let span: u128 = rules.iter().map(|r| r.span()).product();
         if span > crate::limits::MAX_AXIS_COMBINATIONS as u128 {
             return Err(format!(
@@ -166,7 +179,7 @@ impl Project {
             ));
         }
         Ok(ShaderAxes {
-            lights: rules.iter().filter_map(|r| r.lights).max(),
+            lights: lights.map(|(n, _)| n),
             combinations: axes::crossed(rules),
         })
     }

@@ -129,11 +129,6 @@ fn bad_values_are_refused_with_their_field_and_place() {
             "the value 1 is given twice",
         ),
         (
-            "[[permutations]]\nshaders = \"*\"\naxes = { NUM_PLIGHTS = \"bool\" }\n",
-            (3, 10),
-            "is a light count",
-        ),
-        (
             "[[permutations]]\nshaders = \"*\"\naxes = { A = \"bool\" }\nskip = [{ B = 1 }]\n",
             (4, 11),
             "skip.B: not an axis of this rule",
@@ -183,6 +178,17 @@ fn an_axis_two_rules_span_for_one_shader_is_refused_when_it_is_planned() {
         "{e}"
     );
     assert_eq!(p.axes_for("other.frag").unwrap().combinations.len(), 2);
+}
+
+#[test]
+fn an_axis_on_a_light_define_is_refused_only_where_the_light_counts_span_the_shader() {
+    let p = parse(
+        "[[permutations]]\nshaders = \"*\"\naxes = { FOG = [\"NONE\", \"EXP\"] }\n\n[[permutations]]\nshaders = \"lit.*\"\nlights = 2\n",
+    )
+    .unwrap();
+    assert_eq!(p.axes_for("post.frag").unwrap().combinations.len(), 2);
+    let e = p.axes_for("lit.frag").unwrap_err();
+    assert!(e.contains("the axis `FOG` (line 1 of luz.toml) is a define the light counts set (`lights` of the rule of line 5)"), "{e}");
 }
 
 #[test]
