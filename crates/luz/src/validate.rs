@@ -1,6 +1,7 @@
 //! `luz validate`: every permutation of every shader through naga (and Khronos' tools),
 //! the snapshots checked, diagnostics as text, JSON lines or SARIF.
 
+mod files;
 mod run_cache;
 mod tool_cache;
 
@@ -55,6 +56,10 @@ pub struct Args {
     /// The project file [default: the nearest luz.toml in the current folder or above it].
     #[arg(long, value_name = "FILE", conflicts_with = "shaders")]
     pub config: Option<PathBuf>,
+    /// Check only the entry points these files are or include (a pre-commit hook passes the
+    /// staged files); the snapshots are then not checked [default: every entry point].
+    #[arg(value_name = "FILES")]
+    pub files: Vec<PathBuf>,
     /// Validate this folder of shaders, with no project file (`.vert`, `.frag`, `.comp`, …
     /// are entry points, each spanned by the light counts; no snapshot or scene is checked).
     #[arg(long, value_name = "DIR")]
@@ -133,20 +138,24 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
     result
 }
 
-/// How SARIF names files: relative to the repository root (or the current folder outside a
-/// repository). `--shaders DIR` names files relative to the current folder; a project's
-/// relative to the folder of its file.
+/// How SARIF names files: relative to `SRCROOT`, the git repository that holds the project
+/// file (else the file's folder); with `--shaders DIR`, the repository of the current folder
+/// (else the current folder). A project's own file names are relative to its file's folder.
 fn sarif_paths(args: &Args) -> SarifPaths {
     let cwd = project::current_dir();
-    let files_relative_to = match (&args.shaders, &args.config) {
-        (Some(_), _) => cwd.clone(),
-        (None, Some(file)) => file
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .map_or_else(|| cwd.clone(), |p| cwd.join(p)),
-        (None, None) => project::root(),
+    let project_dir = match (&args.shaders, &args.config) {
+        (Some(_), _) => None,
+        (None, Some(file)) => Some(
+            file.parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .map_or_else(|| cwd.clone(), |p| cwd.join(p)),
+        ),
+        (None, None) => Some(project::root()),
     };
-    SarifPaths::new(&cwd, &files_relative_to)
+    match project_dir {
+        Some(dir) => SarifPaths::new(&dir, &dir),
+        None => SarifPaths::new(&cwd, &cwd),
+    }
 }
 
 /// The targets of the run: `--targets`, else the project's, else all; SPIR-V for
@@ -167,12 +176,11 @@ fn targets(args: &Args, project: &Project) -> Targets {
 fn planned(
     args: &Args,
     project: &Project,
-    set: &ShaderSet,
+    entries: &[luz_shader::Entry],
     extra: &[luz_shader::LightConfig],
     targets: Targets,
 ) -> Result<Vec<Planned>, CommandError> {
-    let entries = luz_shader::entries(set);
-    let mut planned = plan_project(&entries, project, extra).map_err(CommandError::usage)?;
+    let mut planned = plan_project(entries, project, extra).map_err(CommandError::usage)?;
     let defines: Vec<(String, String)> = project
         .defines
         .iter()
@@ -212,12 +220,17 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     if let Some(dir) = &args.emit {
         prepare_emit(dir, &project.root)?;
     }
-    let entries = luz_shader::entries(&set);
+    let entries = files::selected(&set, luz_shader::entries(&set), &args.files);
+    if entries.is_empty() {
+        // A pre-commit hook's files, none of them a shader of the project.
+        println!("nothing to check: no entry point is, or includes, one of the files given");
+        return Ok(());
+    }
     let targets = targets(args, &project);
     let planned = planned(
         args,
         &project::spanned(&project, args.max_lights),
-        &set,
+        &entries,
         &extra,
         targets,
     )?;
@@ -249,7 +262,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     report.add_sources(&set);
     report.tool_cache =
         luz_shader::tool::cache::folder().map(|_| luz_shader::tool::cache::counts());
-    if project.snapshots.is_some() {
+    if project.snapshots.is_some() && args.files.is_empty() {
         check_snapshots(&set, &project, targets, &mut report)?;
     }
     // The report (its summary's exit code, the SARIF invocation) tells of a failed write.

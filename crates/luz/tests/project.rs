@@ -1,88 +1,12 @@
 //! `luz` in a user's project: the fixture `tests/fixtures/projects/lantern` (its own luz.toml,
 //! an include folder, two axes and a skip, `.vs`/`.fs` names mapped by glob, a GL 3.3 file,
-//! snapshots and a scene), copied with the built binary into a folder outside any checkout,
-//! and run there as a user runs it.
+//! snapshots and a scene), run as a user runs it.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use serde_json::Value;
 
-/// The fixture and the binary, copied outside the repository.
-struct Copy {
-    _dir: tempfile::TempDir,
-    luz: PathBuf,
-    project: PathBuf,
-}
-
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_tree(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), &target).unwrap();
-        }
-    }
-}
-
-fn lantern() -> Copy {
-    let dir = tempfile::tempdir().unwrap();
-    let project = dir.path().join("lantern");
-    copy_tree(
-        &luz_test_support::root().join("tests/fixtures/projects/lantern"),
-        &project,
-    );
-    let luz = dir.path().join("bin/luz");
-    std::fs::create_dir_all(luz.parent().unwrap()).unwrap();
-    std::fs::copy(env!("CARGO_BIN_EXE_luz"), &luz).unwrap();
-    Copy {
-        _dir: dir,
-        luz,
-        project,
-    }
-}
-
-impl Copy {
-    /// `luz ARGS` in `dir` (relative to the project), with the cache off and CI unset.
-    fn run_in(&self, dir: &str, args: &[&str]) -> Output {
-        Command::new(&self.luz)
-            .args(args)
-            .current_dir(self.project.join(dir))
-            .env_remove("CI")
-            .env("LUZ_CACHE_DIR", self.project.join("target/cache"))
-            .output()
-            .expect("luz runs")
-    }
-
-    fn run(&self, args: &[&str]) -> Output {
-        self.run_in(".", args)
-    }
-
-    fn edit(&self, file: &str, from: &str, to: &str) {
-        let path = self.project.join(file);
-        let text = std::fs::read_to_string(&path).unwrap();
-        assert!(text.contains(from), "{file} has no `{from}`");
-        std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    }
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn json_lines(o: &Output) -> Vec<Value> {
-    String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
-        .collect()
-}
+use crate::common::{Copy, json_lines, lantern, text};
 
 /// The permutations `validate --list` plans for `shader`.
 fn listed(c: &Copy, shader: &str) -> Vec<String> {

@@ -200,6 +200,14 @@ fn rule(code: Code) -> sarif::ReportingDescriptor {
         .build()
 }
 
+/// `automationDetails`: the category of the run, so that code scanning keeps luz's alerts
+/// apart from another tool's uploaded for the same commit.
+fn automation_details() -> sarif::RunAutomationDetails {
+    sarif::RunAutomationDetails::builder()
+        .id("luz/validate/".to_string())
+        .build()
+}
+
 fn log(run: sarif::Run) -> String {
     let log = sarif::Sarif::builder()
         .schema(sarif::SCHEMA_URL.to_string())
@@ -247,6 +255,7 @@ impl Report {
         };
         let run = sarif::Run::builder()
             .tool(driver(rules))
+            .automation_details(automation_details())
             .invocations(vec![invocation])
             .column_kind(json!("unicodeCodePoints"))
             .original_uri_base_ids(base_ids(paths))
@@ -272,6 +281,40 @@ impl Report {
                     .build(),
             )
             .build()
+    }
+
+    /// `partialFingerprints`: what tracks a result across commits (GitHub code scanning
+    /// matches alerts by it). `luz/v1` hashes the code, the file's URI, the text of the line
+    /// (trimmed, so that moving the line keeps it) and the message, not the line number.
+    fn fingerprints(
+        &self,
+        d: &Diagnostic,
+        l: &Location,
+        location: &sarif::Location,
+    ) -> BTreeMap<String, String> {
+        use sha2::Digest;
+        let uri = location
+            .physical_location
+            .as_ref()
+            .and_then(|p| p.artifact_location.as_ref())
+            .and_then(|a| a.uri.clone())
+            .unwrap_or_default();
+        let line = self
+            .sources
+            .get(&l.file)
+            .and_then(|text| text.lines().nth((l.line as usize).saturating_sub(1)))
+            .unwrap_or_default()
+            .trim();
+        let mut hash = sha2::Sha256::new();
+        for part in [d.code.as_str(), &uri, line, &d.message] {
+            hash.update(part.as_bytes());
+            hash.update([0]);
+        }
+        let hex: String = hash.finalize()[..16]
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        [("luz/v1".to_string(), hex)].into_iter().collect()
     }
 
     fn sarif_result(&self, d: &Diagnostic, count: usize, paths: &SarifPaths) -> sarif::Result {
@@ -306,7 +349,9 @@ impl Report {
             ))
         };
         if let Some(l) = d.location.clone().or_else(entry_point) {
-            result.locations = Some(vec![self.sarif_location(&l, paths)]);
+            let location = self.sarif_location(&l, paths);
+            result.partial_fingerprints = Some(self.fingerprints(d, &l, &location));
+            result.locations = Some(vec![location]);
         }
         if !d.labels.is_empty() {
             result.related_locations = Some(
@@ -356,6 +401,7 @@ pub fn failure_log(failure: &str, exit_code: i32, paths: &SarifPaths) -> String 
         .build();
     let run = sarif::Run::builder()
         .tool(driver(Vec::new()))
+        .automation_details(automation_details())
         .invocations(vec![invocation])
         .column_kind(json!("unicodeCodePoints"))
         .original_uri_base_ids(base_ids(paths))

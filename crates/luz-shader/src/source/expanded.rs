@@ -53,6 +53,12 @@ pub struct Expanded {
 }
 
 impl Expanded {
+    /// The keys of the files its lines came from (the entry point and what it includes),
+    /// each once.
+    pub fn files(&self) -> &[String] {
+        &self.files
+    }
+
     /// Maps a byte range of the expanded text to a location in an original file, with the
     /// column and range counted in that file. `set` supplies the file's display path.
     pub fn locate(&self, set: &ShaderSet, range: Range<usize>) -> Location {

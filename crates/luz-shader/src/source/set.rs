@@ -318,15 +318,24 @@ impl ShaderSet {
     /// The key of the file at the real path `real` (`..` resolved), under the first root it is
     /// in (the shader root first), if any is.
     pub fn key_of_real(&self, real: &Path) -> Option<String> {
-        self.real_roots.iter().find_map(|(root, dir)| {
-            let rel = real.strip_prefix(dir).ok()?;
-            let rel: Vec<&str> = rel
-                .components()
-                .map(|c| c.as_os_str().to_str())
-                .collect::<Option<_>>()?;
-            let rel = rel.join("/");
-            Some(root.map_or(rel.clone(), |i| include_key(i, &rel)))
-        })
+        self.keys_of_real(real).into_iter().next()
+    }
+
+    /// Every key the file at the real path `real` has: one per root it is under (a file of an
+    /// include folder inside the shader root has two).
+    pub fn keys_of_real(&self, real: &Path) -> Vec<String> {
+        self.real_roots
+            .iter()
+            .filter_map(|(root, dir)| {
+                let rel = real.strip_prefix(dir).ok()?;
+                let rel: Vec<&str> = rel
+                    .components()
+                    .map(|c| c.as_os_str().to_str())
+                    .collect::<Option<_>>()?;
+                let rel = rel.join("/");
+                Some(root.map_or(rel.clone(), |i| include_key(i, &rel)))
+            })
+            .collect()
     }
 
     /// The real path of the root a key is under, when the set was read from disk.
