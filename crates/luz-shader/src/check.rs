@@ -75,6 +75,24 @@ pub fn plan_project(
     Ok(out)
 }
 
+impl Project {
+    /// Every permutation the project's rules span over the entry points of `set` (plus the
+    /// light configurations `extra` names, as its scenes'), each with the project's defines,
+    /// for its targets. A shader two rules span on one axis is refused.
+    pub fn plan(&self, set: &ShaderSet, extra: &[LightConfig]) -> Result<Vec<Planned>, String> {
+        let targets = self.targets.unwrap_or_default().with_vulkan(
+            self.target_env
+                .unwrap_or(crate::target::VulkanEnv::Vulkan1_1),
+        );
+        let mut planned = plan_project(&entries(set), self, extra)?;
+        for p in &mut planned {
+            p.targets = targets;
+            p.permutation = p.permutation.clone().with_user_defines(&self.defines)?;
+        }
+        Ok(planned)
+    }
+}
+
 /// Which light defines `entry` (with its includes) mentions outside comments and leaves open:
 /// those the matrix spans. A shader whose expansion fails uses none: it gets one permutation,
 /// which reports the failure.

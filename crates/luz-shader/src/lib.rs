@@ -6,6 +6,7 @@
 //! - [`source`]: a folder of shaders, `#include` expansion and the line map back to the
 //!   files, the lexical scans made before naga, `#pragma luz`; [`failure`], what a stage
 //!   returns when it fails; [`permutation`]: which define sets each shader is compiled with;
+//!   [`project`]: a project file (`luz.toml`), its layout and permutation rules;
 //! - [`tool`]: the Khronos tools as processes (one runner, one glslangValidator driver with
 //!   one error parser, spirv-val);
 //! - [`front`]: one [`front::FrontEnd`] per way from GLSL to a naga module (naga's GLSL front
@@ -18,6 +19,57 @@
 //!   spirv-val as independent checks; [`check`]: a run's permutations, checked in parallel;
 //! - [`report`]: the run as text, JSON lines or SARIF; [`snapshot`]: the reviewed snapshots;
 //!   [`select`]: the permutation a scene selects.
+//!
+//! ## From your own xtask or build.rs
+//!
+//! A project file ([`project::Project`]) names the shaders and how each is spanned; the plan
+//! is every permutation; [`Report::validate`] checks them and gives the findings as values
+//! ([`Diagnostic`]: code, severity, message, file, line and column); [`snapshot::check_project`]
+//! compares the snapshots.
+//!
+//! ```
+//! use luz_shader::project::Project;
+//! use luz_shader::{Code, ExternalTools, Report, Severity};
+//!
+//! let dir = std::env::temp_dir().join(format!("luz-doc-{}", std::process::id()));
+//! std::fs::create_dir_all(dir.join("shaders")).unwrap();
+//! std::fs::write(dir.join("luz.toml"), r#"
+//! [shaders]
+//! root = "shaders"
+//! [[permutations]]
+//! shaders = "*.frag"
+//! axes = { TINTED = "bool" }
+//! "#).unwrap();
+//! std::fs::write(dir.join("shaders/flat.frag"), "#version 450
+//! layout(location = 0) out vec4 color;
+//! void main() {
+//! #if TINTED
+//!     color = vec4(1.0, 0.5, 0.2, 1.0) * undefined_tint;
+//! #else
+//!     color = vec4(1.0);
+//! #endif
+//! }
+//! ").unwrap();
+//!
+//! let project = Project::load(&dir.join("luz.toml")).unwrap();
+//! let set = project.shader_set().unwrap();
+//! let planned = project.plan(&set, &[]).unwrap();
+//! assert_eq!(planned.len(), 2);
+//! // Khronos' tools as second opinions: `ExternalTools::find(ExternalMode::Auto)`.
+//! let report = Report::validate(&set, &planned, &ExternalTools::default());
+//! let errors: Vec<_> = report.diagnostics().filter(|d| d.severity == Severity::Error).collect();
+//! assert_eq!(errors.len(), 1);
+//! assert_eq!(errors[0].code, Code::Glsl);
+//! let at = errors[0].location.as_ref().unwrap();
+//! assert_eq!((at.file.as_str(), at.line), ("shaders/flat.frag", 5));
+//! assert_eq!(report.exit_code(), 1);
+//! # std::fs::remove_dir_all(&dir).unwrap();
+//! ```
+//!
+//! luz's workspace builds naga with a patch of its own (`vendor/naga`; the GLSL front end was
+//! quadratic in the operands of one statement). `[patch]` applies only in the workspace that
+//! declares it: a crate that depends on luz-shader by path or git gets the published naga
+//! unless it declares the same patch (docs/config.md, "Using luz as a library").
 //!
 //! No module imports from one below it (a tidy test reads the `use crate::` paths). This crate
 //! knows nothing of scenes or GPUs: it must never depend on wgpu, the scene crate or the render

@@ -47,6 +47,42 @@ pub fn planned(
     Ok(planned)
 }
 
+/// A project's snapshots checked, as `validate` checks them: the permutations its
+/// `[snapshots]` selects compiled (naga alone) and compared with the files of its snapshot
+/// folder. The diagnostics (a permutation that does not compile among them) and how many
+/// snapshots matched; none without `[snapshots]`.
+pub fn check_project(
+    set: &ShaderSet,
+    project: &Project,
+) -> Result<(Vec<Diagnostic>, usize), String> {
+    let Some(snapshots) = &project.snapshots else {
+        return Ok((Vec::new(), 0));
+    };
+    let targets = project.targets.unwrap_or_default().with_vulkan(
+        project
+            .target_env
+            .unwrap_or(crate::target::VulkanEnv::Vulkan1_1),
+    );
+    let planned = planned(set, project, targets)?;
+    let outcomes = crate::check::check_all(
+        set,
+        &planned,
+        &crate::external::ExternalTools::default(),
+        &|| {},
+    );
+    let mut failed: Vec<Diagnostic> = outcomes
+        .iter()
+        .filter(|o| o.compiled.is_none())
+        .flat_map(|o| o.diagnostics.iter().cloned())
+        .collect();
+    let cases = cases(outcomes.iter().filter_map(|o| o.compiled.as_ref()), |_| {
+        true
+    });
+    let (mut diagnostics, matched) = check(&snapshots.dir, &cases, &expected_names(set, &planned));
+    failed.append(&mut diagnostics);
+    Ok((failed, matched))
+}
+
 /// The file stem shared by a permutation's snapshots: `phong_frag@p1-d0-s0-nofog`.
 fn base_name(shader: &str, permutation: &str) -> String {
     format!("{}@{permutation}", shader.replace(['/', '.'], "_"))

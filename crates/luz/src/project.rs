@@ -81,18 +81,14 @@ pub fn spanned(project: &Project, max_lights: Option<u32>) -> Project {
 }
 
 /// The project's shaders read, with its include folders and then `include_dirs` (`-I`).
-/// A project file's root is shown relative to the file's folder (`shaders`), a `--shaders`
-/// folder as given.
 pub fn shader_set(project: &Project, include_dirs: &[PathBuf]) -> Result<ShaderSet, CommandError> {
-    let root = &project.root;
-    let set = ShaderSet::load_with(root, project.layout.clone()).map_err(|e| {
-        CommandError::usage(format!("{e} (in the shader folder {})", root.display()))
+    let mut set = project.shader_set().map_err(|e| {
+        CommandError::usage(format!(
+            "{e} (in the shader folder {} or its include folders)",
+            project.root.display()
+        ))
     })?;
-    let mut set = match (&project.file, root.strip_prefix(&project.dir)) {
-        (Some(_), Ok(rel)) if !rel.as_os_str().is_empty() => set.shown_as(rel),
-        _ => set,
-    };
-    for dir in project.include.iter().chain(include_dirs) {
+    for dir in include_dirs {
         set.add_include_dir(dir).map_err(|e| {
             CommandError::usage(format!("{e} (in the include folder {})", dir.display()))
         })?;

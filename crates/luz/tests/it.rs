@@ -2,5 +2,6 @@
 //! `cargo test -p luz --test it project::`.
 
 mod common;
+mod library;
 mod project;
 mod recipes;

@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 pub use axes::{Axis, Rule, Skip};
 pub use error::ProjectError;
 
-use crate::source::Layout;
+use crate::source::{Layout, LoadError, ShaderSet};
 use crate::target::{Targets, VulkanEnv};
 
 /// The project file's name, found by walking up from the current folder.
@@ -182,6 +182,21 @@ impl Project {
             lights: lights.map(|(n, _)| n),
             combinations: axes::crossed(rules),
         })
+    }
+
+    /// The project's shaders, read from disk: the root as its layout says, then its include
+    /// folders. A project file's root is shown relative to the file's folder (`shaders`), a
+    /// folder without one as given.
+    pub fn shader_set(&self) -> Result<ShaderSet, LoadError> {
+        let set = ShaderSet::load_with(&self.root, self.layout.clone())?;
+        let mut set = match (&self.file, self.root.strip_prefix(&self.dir)) {
+            (Some(_), Ok(rel)) if !rel.as_os_str().is_empty() => set.shown_as(rel),
+            _ => set,
+        };
+        for dir in &self.include {
+            set.add_include_dir(dir)?;
+        }
+        Ok(set)
     }
 
     /// The project with `--max-lights N` given: every rule's light counts go up to N.

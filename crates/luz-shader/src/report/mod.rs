@@ -40,6 +40,20 @@ pub struct Report {
 }
 
 impl Report {
+    /// Checks every `planned` permutation of `set` (in parallel; with Khronos' `tools` as
+    /// second opinions when given) and reports them: a library's whole `validate`.
+    pub fn validate(
+        set: &ShaderSet,
+        planned: &[crate::check::Planned],
+        tools: &crate::external::ExternalTools,
+    ) -> Report {
+        let entries = entries(set);
+        let outcomes = crate::check::check_all(set, planned, tools, &|| {});
+        let mut report = Report::for_entries(set, &entries, outcomes);
+        report.other.extend(set.problems().iter().cloned());
+        report
+    }
+
     /// The report of `outcomes`, checked from `set`.
     pub fn new(set: &ShaderSet, outcomes: Vec<Outcome>) -> Report {
         Report::for_entries(set, &entries(set), outcomes)
