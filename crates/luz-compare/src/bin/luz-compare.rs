@@ -1,8 +1,7 @@
 //! `luz-compare A.png B.png`: one RGBA8 image against another, over every pixel, as one JSON
 //! object on stdout (docs/render.md, `comparison`): the pixels compared, how many differ in any
 //! channel, the largest difference of a channel in LSB, and FLIP's mean and maximum of B against
-//! A. `cargo xtask render --backend all` runs this binary through cargo, so that xtask itself
-//! builds without the C++ compiler FLIP needs. Exit codes: 0 compared, 2 usage or an image that
+//! A (`luz render --backend all` makes the same comparison in process). Exit codes: 0 compared, 2 usage or an image that
 //! cannot be read or whose size differs.
 
 use std::path::Path;

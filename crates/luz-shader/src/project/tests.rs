@@ -213,3 +213,56 @@ fn the_project_file_is_found_in_the_folder_or_above() {
     std::fs::write(dir.path().join(FILE_NAME), "").unwrap();
     assert_eq!(find(&deep), Some(dir.path().join(FILE_NAME)));
 }
+
+/// The keys serde takes in the table `table` of a file (read from the refusal of an unknown
+/// one: "expected one of `a`, `b`" or "expected `a` or `b`").
+fn keys_taken(prefix: &str, suffix: &str) -> Vec<String> {
+    let e = refused(&format!("{prefix}zz_unknown = 1\n{suffix}")).to_string();
+    let (_, expected) = e.split_once("expected ").unwrap_or_else(|| panic!("{e}"));
+    let expected = expected.lines().next().unwrap();
+    let mut keys: Vec<String> = expected
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect();
+    keys.sort();
+    keys
+}
+
+#[test]
+fn the_json_schema_has_the_keys_the_parser_takes_table_by_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/luz.schema.json");
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let keys_of = |v: &serde_json::Value| {
+        let mut k: Vec<String> = v["properties"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        k.sort();
+        k
+    };
+    let p = &schema["properties"];
+    let tables = [
+        (keys_of(&schema), keys_taken("", "")),
+        (keys_of(&p["shaders"]), keys_taken("[shaders]\n", "")),
+        (
+            keys_of(&p["permutations"]["items"]),
+            keys_taken("[[permutations]]\n", "shaders = \"*\"\n"),
+        ),
+        (
+            keys_of(&p["snapshots"]),
+            keys_taken("[snapshots]\n", "dir = \"s\"\n"),
+        ),
+        (
+            keys_of(&p["snapshots"]["properties"]["select"]["items"]),
+            keys_taken("[[snapshots.select]]\n", "shader = \"*\"\n"),
+        ),
+    ];
+    for (in_schema, taken) in tables {
+        assert_eq!(in_schema, taken);
+    }
+}
