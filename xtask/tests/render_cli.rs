@@ -597,7 +597,6 @@ const REFUSED: &[(&str, &[&str], &str)] = &[
         "cannot be used multiple times",
     ),
     ("validate", &["--bogus"], "unexpected argument"),
-    ("validate", &["shaders"], "unexpected argument"),
     ("ci", &["--bogus"], "unexpected argument"),
 ];
 

@@ -84,10 +84,19 @@ impl Project {
             self.target_env
                 .unwrap_or(crate::target::VulkanEnv::Vulkan1_1),
         );
-        let mut planned = plan_project(&entries(set), self, extra)?;
+        let entries = entries(set);
+        let paths: Vec<&str> = entries.iter().map(|e| e.path.as_str()).collect();
+        let unmatched = self.unmatched(&paths);
+        if !unmatched.is_empty() {
+            return Err(unmatched.join("; "));
+        }
+        let mut planned = plan_project(&entries, self, extra)?;
         for p in &mut planned {
             p.targets = targets;
-            p.permutation = p.permutation.clone().with_user_defines(&self.defines)?;
+            p.permutation = p
+                .permutation
+                .clone()
+                .with_defines_from("[shaders] defines", &self.defines)?;
         }
         Ok(planned)
     }

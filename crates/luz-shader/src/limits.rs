@@ -66,6 +66,9 @@ pub const MAX_SPIRV_READ_BACK_NESTING: u64 = 100_000_000;
 /// 0..=N and fog, (N + 1)³ × 2 permutations, 9,826 at 16.
 pub const MAX_LIGHTS_AXIS: u32 = 16;
 
+/// The longest value of a define (`-D`, a project's `defines`, an axis value), in bytes.
+pub const MAX_DEFINE_BYTES: usize = 4096;
+
 /// The most values one permutation axis may have (an integer range is its values).
 pub const MAX_AXIS_VALUES: usize = 4096;
 

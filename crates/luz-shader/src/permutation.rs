@@ -140,8 +140,15 @@ impl Permutation {
 
     /// The permutation with the user's `defines` (`-D`) added. A define luz already sets for
     /// it (a light count the matrix spans) is refused: the matrix, not the user, sets it.
-    pub fn with_user_defines(
+    pub fn with_user_defines(self, defines: &[(String, String)]) -> Result<Permutation, String> {
+        self.with_defines_from("-D", defines)
+    }
+
+    /// [`Permutation::with_user_defines`], for defines that `source` gives (`-D`, or a project
+    /// file's `[shaders] defines`), named so in a refusal.
+    pub fn with_defines_from(
         mut self,
+        source: &str,
         defines: &[(String, String)],
     ) -> Result<Permutation, String> {
         for (name, value) in defines {
@@ -154,7 +161,7 @@ impl Permutation {
                     "it is a permutation axis of luz.toml: give its values there".to_string()
                 };
                 return Err(format!(
-                    "-D {name}: luz sets `{name}` in each permutation of {} ({how})",
+                    "{source} {name}: luz sets `{name}` in each permutation of {} ({how})",
                     self.shader
                 ));
             }
@@ -197,6 +204,13 @@ pub fn parse_define(s: &str) -> Result<(String, String), String> {
     if !identifier {
         return Err(format!(
             "`{name}` is not a macro name: NAME[=VALUE] with NAME letters, digits and `_`, not starting with a digit"
+        ));
+    }
+    if value.len() > crate::limits::MAX_DEFINE_BYTES {
+        return Err(format!(
+            "the value of `{name}` is {} bytes, more than a define may be ({})",
+            value.len(),
+            crate::limits::MAX_DEFINE_BYTES
         ));
     }
     if value.chars().any(|c| c.is_control() && c != '\t') {
@@ -294,6 +308,11 @@ mod tests {
         );
         assert!(parse_define("A=1 /*").unwrap_err().contains("/*"));
         assert_eq!(parse_define("A=x // y").unwrap().1, "x // y");
+        assert!(
+            parse_define(&format!("A={}", "1".repeat(5000)))
+                .unwrap_err()
+                .contains("more than a define may be")
+        );
     }
 
     use LightKind::{Directional, Point, Spot};

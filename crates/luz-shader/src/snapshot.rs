@@ -39,10 +39,27 @@ pub fn planned(
         return Ok(Vec::new());
     };
     let mut planned = plan_project(&entries(set), project, &[])?;
+    for select in &snapshots.select {
+        let Some(name) = &select.permutation else {
+            continue;
+        };
+        if !planned
+            .iter()
+            .any(|p| select.selects(&p.permutation.shader, &p.permutation.name))
+        {
+            return Err(format!(
+                "the snapshot selection of line {} of luz.toml names the permutation `{name}` of `{}`, which is not one of its permutations (`luz validate --list` lists them)",
+                select.line, select.shader
+            ));
+        }
+    }
     planned.retain(|p| snapshots.selects(&p.permutation.shader, &p.permutation.name));
     for p in &mut planned {
         p.targets = targets;
-        p.permutation = p.permutation.clone().with_user_defines(&project.defines)?;
+        p.permutation = p
+            .permutation
+            .clone()
+            .with_defines_from("[shaders] defines", &project.defines)?;
     }
     Ok(planned)
 }
@@ -240,15 +257,21 @@ pub struct Stray {
     pub pending: bool,
 }
 
-/// The files of `dir` that are none of the `expected` snapshots (`<name>.snap`), in name order.
+/// The snapshot files (`.snap`, `.snap.new`, `.pending-snap`) of `dir` that are none of the
+/// `expected` snapshots (`<name>.snap`), in name order.
 pub fn strays(dir: &Path, expected: &[String]) -> Vec<Stray> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Vec::new();
     };
+    // Only files shaped as snapshots: whatever else the folder holds is not luz's to report
+    // or remove.
     let mut names: Vec<String> = entries
         .filter_map(|e| e.ok())
         .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
         .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| {
+            n.ends_with(".snap") || n.ends_with(".snap.new") || n.ends_with(".pending-snap")
+        })
         .collect();
     names.sort();
     names
@@ -292,7 +315,13 @@ pub fn check(dir: &Path, cases: &[SnapshotCase], expected: &[String]) -> (Vec<Di
     let mut matched = 0;
     // At the snapshot file, or where it is to be: SARIF consumers (code scanning) take no
     // result without a location.
-    let at = |path: &Path| Location::new(path.display().to_string(), 1, 1, 0..0);
+    // SARIF names the file from its absolute path: the shown one is relative to the current
+    // folder, not to the folder SARIF's relative names are resolved from.
+    let at = |path: &Path| {
+        let mut l = Location::new(path.display().to_string(), 1, 1, 0..0);
+        l.os_path = std::path::absolute(path).ok();
+        l
+    };
     for c in compare(dir, cases) {
         let message = match &c.state {
             State::Matches => {

@@ -83,10 +83,14 @@ pub fn spanned(project: &Project, max_lights: Option<u32>) -> Project {
 /// The project's shaders read, with its include folders and then `include_dirs` (`-I`).
 pub fn shader_set(project: &Project, include_dirs: &[PathBuf]) -> Result<ShaderSet, CommandError> {
     let mut set = project.shader_set().map_err(|e| {
-        CommandError::usage(format!(
-            "{e} (in the shader folder {} or its include folders)",
-            project.root.display()
-        ))
+        let what = match &project.file {
+            Some(file) => format!(
+                "the shader root or an include folder of {} ([shaders] root, include)",
+                file.display()
+            ),
+            None => format!("the shader folder {}", project.root.display()),
+        };
+        CommandError::usage(format!("{e} (in {what})"))
     })?;
     for dir in include_dirs {
         set.add_include_dir(dir).map_err(|e| {
@@ -118,10 +122,15 @@ pub fn scene_files(project: &Project) -> Result<Vec<PathBuf>, CommandError> {
                 let path = entry.path();
                 let name = entry.file_name();
                 let hidden = name.to_string_lossy().starts_with('.') || name == "target";
-                if path.is_dir() && !hidden {
+                // A link to a folder is not followed: links to `..` would make the walk
+                // endless.
+                let folder = entry.file_type().is_ok_and(|t| t.is_dir());
+                if folder && !hidden {
                     stack.push(path);
                 } else if let Ok(rel) = path.strip_prefix(&project.dir)
                     && glob.is_match(rel)
+                    && project.file.as_deref() != Some(path.as_path())
+                    && !folder
                     && !out.contains(&path)
                 {
                     out.push(path);
@@ -131,6 +140,23 @@ pub fn scene_files(project: &Project) -> Result<Vec<PathBuf>, CommandError> {
     }
     out.sort();
     Ok(out)
+}
+
+/// Refuses what of the project file matches no entry point of `set` (exit 2): a rule or a
+/// snapshot selection with a glob that names nothing.
+pub fn check_matches(project: &Project, set: &ShaderSet) -> Result<(), CommandError> {
+    let entries = set.entry_points();
+    let paths: Vec<&str> = entries.iter().map(|(p, _)| p.as_str()).collect();
+    let unmatched = project.unmatched(&paths);
+    if unmatched.is_empty() {
+        return Ok(());
+    }
+    let file = project.file.as_deref().unwrap_or(project.dir.as_path());
+    Err(CommandError::usage(format!(
+        "{}: {}",
+        file.display(),
+        unmatched.join("; ")
+    )))
 }
 
 /// The light configurations that the project's scenes need.

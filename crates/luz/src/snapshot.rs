@@ -62,6 +62,7 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
         )));
     };
     let set = project::shader_set(&project, &args.include_dirs)?;
+    project::check_matches(&project, &set)?;
     let cases = compiled_cases(&set, &project)?;
     let planned_names = expected(&set, &project)?;
     let dir = project::shown(&snapshots.dir);
@@ -205,9 +206,13 @@ fn summary(args: &Args, t: &Tally, cases: usize) -> Result<(), CommandError> {
     if args.accept || open == 0 {
         return Ok(());
     }
-    Err(CommandError::invalid(if args.check {
-        "snapshot --check: the snapshots are not what the shaders emit (diffs above; .snap.new written beside them): review them with `cargo insta review`, or take them with `luz snapshot --accept`"
-    } else {
-        "snapshot: new outputs are written as .snap.new beside their snapshots: review them with `cargo insta review`, or take them with `luz snapshot --accept`"
-    }))
+    Err(CommandError::invalid(
+        if args.check && t.changed + t.missing == 0 {
+            "snapshot --check: snapshot files no permutation refers to (above): remove them, or let `luz snapshot --accept` do it"
+        } else if args.check {
+            "snapshot --check: the snapshots are not what the shaders emit (above; .snap.new written beside them): review them with `cargo insta review`, or take them with `luz snapshot --accept`"
+        } else {
+            "snapshot: new outputs are written as .snap.new beside their snapshots: review them with `cargo insta review`, or take them with `luz snapshot --accept`"
+        },
+    ))
 }

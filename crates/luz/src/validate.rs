@@ -181,18 +181,13 @@ fn planned(
     targets: Targets,
 ) -> Result<Vec<Planned>, CommandError> {
     let mut planned = plan_project(entries, project, extra).map_err(CommandError::usage)?;
-    let defines: Vec<(String, String)> = project
-        .defines
-        .iter()
-        .chain(&args.defines)
-        .cloned()
-        .collect();
     for p in &mut planned {
         p.targets = targets;
         p.permutation = p
             .permutation
             .clone()
-            .with_user_defines(&defines)
+            .with_defines_from("[shaders] defines", &project.defines)
+            .and_then(|p| p.with_user_defines(&args.defines))
             .map_err(CommandError::usage)?;
     }
     Ok(planned)
@@ -220,9 +215,16 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     if let Some(dir) = &args.emit {
         prepare_emit(dir, &project.root)?;
     }
-    let entries = files::selected(&set, luz_shader::entries(&set), &args.files);
-    if entries.is_empty() {
-        // A pre-commit hook's files, none of them a shader of the project.
+    project::check_matches(&project, &set)?;
+    let entries = files::selected(
+        &set,
+        luz_shader::entries(&set),
+        &args.files,
+        project.file.as_deref(),
+    )?;
+    if entries.is_empty() && args.format == Format::Human {
+        // A pre-commit hook's files, none of them a shader of the project (the machine
+        // formats get their empty report).
         println!("nothing to check: no entry point is, or includes, one of the files given");
         return Ok(());
     }

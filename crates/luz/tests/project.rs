@@ -167,3 +167,107 @@ fn render_draws_the_project_s_scene_and_the_built_in_one() {
         text(&o)
     );
 }
+
+/// `snapshot --accept` removes only snapshot files no permutation refers to: whatever else
+/// the folder holds stays (it removed every file that was not an expected `.snap`).
+#[test]
+fn accept_removes_only_stray_snapshot_files() {
+    let c = lantern();
+    let notes = c.project.join("snapshots/README.md");
+    std::fs::write(&notes, "the reviewed outputs\n").unwrap();
+    let stray = c.project.join("snapshots/gone_fs@default.wgsl.snap");
+    std::fs::write(&stray, "---\n---\nx\n").unwrap();
+    let o = c.run(&["snapshot", "--accept"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(notes.exists() && !stray.exists(), "{}", text(&o));
+    // The snapshot folder may not be the shader root: refused before anything is written.
+    c.edit("luz.toml", "dir = \"snapshots\"", "dir = \"shaders\"");
+    let o = c.run(&["snapshot", "--accept"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("nor hold its shaders"), "{}", text(&o));
+    assert!(c.project.join("shaders/lit.fs").exists());
+}
+
+/// Links to `..` in the project folder made the walk for its scenes endless.
+#[test]
+fn links_to_folders_above_are_not_followed() {
+    let c = lantern();
+    std::fs::create_dir_all(c.project.join("assets")).unwrap();
+    std::os::unix::fs::symlink("..", c.project.join("assets/up")).unwrap();
+    std::os::unix::fs::symlink("..", c.project.join("assets/up2")).unwrap();
+    let o = c.run(&["validate", "--external", "off", "--no-cache"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+}
+
+/// Files given to `validate`: a folder selects what is under it, the project file
+/// everything, a missing file is refused; a glob that matches nothing is refused; the
+/// machine formats always print their report.
+#[test]
+fn the_files_given_and_the_globs_written_select_what_they_say() {
+    let c = lantern();
+    let count = |args: &[&str]| {
+        let o = c.run(&[&["validate", "--external", "off", "--format", "json"], args].concat());
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o));
+        json_lines(&o).pop().unwrap()["permutations"].clone()
+    };
+    assert_eq!(count(&["shaders/legacy"]), 1);
+    assert_eq!(count(&["luz.toml"]), 7);
+    assert_eq!(count(&["scenes/room.toml"]), 0);
+    let o = c.run(&["validate", "nope.fs"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    c.edit(
+        "luz.toml",
+        "shaders = \"*.fs\"",
+        "shaders = \"shaders/*.fs\"",
+    );
+    let o = c.run(&["validate", "--external", "off"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains(
+            "the rule of line 16 of luz.toml (shaders = [\"shaders/*.fs\"]) matches no entry point"
+        ),
+        "{}",
+        text(&o)
+    );
+}
+
+/// A snapshot finding in SARIF is named from the repository that holds the project, and its
+/// fingerprint is the same from whichever folder the run starts (both depended on it).
+#[test]
+fn sarif_names_a_snapshot_finding_the_same_from_every_folder() {
+    let c = lantern();
+    let repo = c.project.parent().unwrap().to_path_buf();
+    std::fs::create_dir_all(repo.join(".git")).unwrap();
+    std::fs::write(
+        c.project.join("snapshots/stray_fs@default.wgsl.snap"),
+        "---\n---\nx\n",
+    )
+    .unwrap();
+    let sarif = |dir: &std::path::Path, config: &str| {
+        let o = Command::new(&c.luz)
+            .args([
+                "validate",
+                "--external",
+                "off",
+                "--format",
+                "sarif",
+                "--config",
+                config,
+            ])
+            .current_dir(dir)
+            .env("LUZ_CACHE_DIR", c.project.join("target/cache"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        let log: Value = serde_json::from_slice(&o.stdout).unwrap();
+        let r = log["runs"][0]["results"][0].clone();
+        (
+            r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"].clone(),
+            r["partialFingerprints"]["luz/v1"].clone(),
+        )
+    };
+    let from_repo = sarif(&repo, "lantern/luz.toml");
+    let from_shaders = sarif(&c.project.join("shaders/legacy"), "../../luz.toml");
+    assert_eq!(from_repo.0, "lantern/snapshots/stray_fs@default.wgsl.snap");
+    assert_eq!(from_repo, from_shaders);
+}

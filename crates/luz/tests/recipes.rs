@@ -115,7 +115,10 @@ fn the_pre_commit_hook_validates_the_staged_shaders_it_is_given() {
     let c = lantern();
     let entry = hook("entry");
     // An include selects the entry points that include it; a file that is no shader, nothing.
-    let o = shell(&c, &format!("{entry} shaders/include/frame.glsl README.md"));
+    let o = shell(
+        &c,
+        &format!("{entry} shaders/include/frame.glsl scenes/room.toml"),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     assert!(
         text(&o).contains("6 permutations of 2 shaders"),

@@ -80,6 +80,12 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
                 .iter()
                 .map(|t| t.get_ref().as_str())
                 .collect();
+            if names.is_empty() {
+                return Err(c.error(
+                    list.span(),
+                    "targets: name at least one of spirv, wgsl, glsl",
+                ));
+            }
             Some(
                 Targets::parse(&names.join(","))
                     .map_err(|e| c.error(list.span(), format!("targets: {e}")))?,
@@ -98,7 +104,7 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
     }
     let snapshots = match &raw.snapshots {
         None => None,
-        Some(s) => Some(snapshots(&c, &dir, s.get_ref())?),
+        Some(s) => Some(snapshots(&c, &dir, &root, s.get_ref())?),
     };
     Ok(Project {
         file: Some(file.to_path_buf()),
@@ -186,6 +192,21 @@ fn define_value(
             format!("{field}: a define's value is a string, a number or a bool"),
         )),
     }
+}
+
+/// `path` with `.` and `..` resolved as written, without the file system.
+fn lexical(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for part in path.components() {
+        match part {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir if out.file_name().is_some() => {
+                out.pop();
+            }
+            p => out.push(p),
+        }
+    }
+    out
 }
 
 /// The 1-based line of byte `at`.
@@ -291,9 +312,9 @@ fn axis(
             let (Some(first), Some(last)) = (bounds[0].as_integer(), bounds[1].as_integer()) else {
                 return Err(wrong());
             };
-            let count = last.checked_sub(first).map(|d| d + 1).filter(|n| *n >= 1);
+            let count = (i128::from(last) - i128::from(first) + 1).max(0);
             match count {
-                Some(n) if n as u64 <= MAX_AXIS_VALUES as u64 => {
+                n if (1..=MAX_AXIS_VALUES as i128).contains(&n) => {
                     (first..=last).map(|i| i.to_string()).collect()
                 }
                 _ => {
@@ -319,8 +340,16 @@ fn axis(
                 format!("{field}: the value {v} is given twice"),
             ));
         }
-        parse_define(&format!("{}={v}", name.get_ref()))
-            .map_err(|e| c.error(value.span(), format!("{field}: {e}")))?;
+        if !v
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || "_.+-".contains(ch))
+            || v.contains("..")
+        {
+            return Err(c.error(
+                value.span(),
+                format!("{field}: the value `{v}` is not one token of letters, digits, `_`, `.`, `+` and `-` (a permutation's name and its snapshots' files are made of its values)"),
+            ));
+        }
     }
     Ok(Axis {
         name: name.get_ref().clone(),
@@ -377,13 +406,28 @@ fn skip_rule(
 }
 
 /// `[snapshots]`.
-fn snapshots(c: &Checker, dir: &Path, raw: &RawSnapshots) -> Result<Snapshots, ProjectError> {
+fn snapshots(
+    c: &Checker,
+    dir: &Path,
+    root: &Path,
+    raw: &RawSnapshots,
+) -> Result<Snapshots, ProjectError> {
+    // `luz snapshot --accept` removes the snapshot files no permutation refers to: the folder
+    // is one of the snapshots' own, never the project's or one that holds its shaders.
+    let folder = lexical(&dir.join(raw.dir.get_ref()));
+    if folder == lexical(dir) || lexical(root).starts_with(&folder) {
+        return Err(c.error(
+            raw.dir.span(),
+            "[snapshots] dir: the snapshot folder may not be the project's folder nor hold its shaders: give the snapshots a folder of their own",
+        ));
+    }
     let select = raw
         .select
         .iter()
-        .map(|s| {
-            let s = s.get_ref();
+        .map(|spanned| {
+            let s = spanned.get_ref();
             Ok(Select {
+                line: line_of(c, spanned.span().start),
                 shader: s.shader.get_ref().clone(),
                 matcher: c
                     .glob("[[snapshots.select]] shader", &s.shader)?

@@ -79,6 +79,8 @@ pub struct Snapshots {
 #[derive(Clone, Debug)]
 pub struct Select {
     pub shader: String,
+    /// The line of the project file it is on.
+    pub line: usize,
     pub(crate) matcher: globset::GlobMatcher,
     pub permutation: Option<String>,
 }
@@ -171,11 +173,23 @@ impl Project {
                 "{path}: the axis `{name}` (line {axis_line} of {FILE_NAME}) is a define the light counts set (`lights` of the rule of line {line}): rename it, or take the light counts away from this shader"
             ));
         }
-        let span: u128 = rules.iter().map(|r| r.span()).product();
+        // The light counts multiply the axes: each kind's 0..=N, and fog.
+        let light_span = lights.map_or(1, |(n, _)| {
+            (u128::from(n) + 1).pow(luz_model::KINDS.len() as u32) * 2
+        });
+        let span: u128 = rules.iter().map(|r| r.span()).product::<u128>() * light_span;
         if span > crate::limits::MAX_AXIS_COMBINATIONS as u128 {
+            let lines: Vec<String> = rules.iter().map(|r| r.line.to_string()).collect();
             return Err(format!(
-                "{path}: its axes span {span} combinations, more than luz builds ({}): narrow them, or skip those that never ship",
+                "{path}: the rules of lines {} of {FILE_NAME} span {span} permutations of it, more than luz builds ({}): narrow the axes or the light counts, or skip what never ships",
+                lines.join(", "),
                 crate::limits::MAX_AXIS_COMBINATIONS
+            ));
+        }
+        if let Some(rule) = rules.iter().find(|r| r.combinations().is_empty()) {
+            return Err(format!(
+                "{path}: the skips of the rule of line {} of {FILE_NAME} leave none of its combinations: the shader would not be checked at all",
+                rule.line
             ));
         }
         Ok(ShaderAxes {
@@ -197,6 +211,30 @@ impl Project {
             set.add_include_dir(dir)?;
         }
         Ok(set)
+    }
+
+    /// What of the file matches nothing among the entry points `paths`: a rule whose globs
+    /// match none of them, a snapshot selection whose shader glob matches none. A typo there
+    /// would leave shaders unspanned and snapshots untaken without a word.
+    pub fn unmatched(&self, paths: &[&str]) -> Vec<String> {
+        let mut out = Vec::new();
+        for rule in self.rules.iter().filter(|r| r.line > 0) {
+            if !paths.iter().any(|p| rule.matches(p)) {
+                out.push(format!(
+                    "the rule of line {} of {FILE_NAME} (shaders = {:?}) matches no entry point: its globs are paths under the shader root",
+                    rule.line, rule.patterns
+                ));
+            }
+        }
+        for select in self.snapshots.iter().flat_map(|s| &s.select) {
+            if !paths.iter().any(|p| select.matcher.is_match(p)) {
+                out.push(format!(
+                    "the snapshot selection of line {} of {FILE_NAME} (shader = {:?}) matches no entry point",
+                    select.line, select.shader
+                ));
+            }
+        }
+        out
     }
 
     /// The project with `--max-lights N` given: every rule's light counts go up to N.

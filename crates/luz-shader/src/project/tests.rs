@@ -200,7 +200,7 @@ fn too_many_combinations_are_refused_before_they_are_built() {
     assert!(
         p.axes_for("a.frag")
             .unwrap_err()
-            .contains("1000000 combinations")
+            .contains("span 1000000 permutations")
     );
 }
 
@@ -265,4 +265,86 @@ fn the_json_schema_has_the_keys_the_parser_takes_table_by_table() {
     for (in_schema, taken) in tables {
         assert_eq!(in_schema, taken);
     }
+}
+
+#[test]
+fn what_a_hostile_file_tried_is_refused_with_its_place() {
+    let cases: &[(&str, &str)] = &[
+        // A range of 2^63 values overflowed (a panic in a debug build).
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = { range = [0, 9223372036854775807] } }\n",
+            "is not 1 to 4096 values",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = { range = [-9223372036854775808, -1] } }\n",
+            "is not 1 to 4096 values",
+        ),
+        // Values are file names in the snapshot folder: `/` and `..` wrote outside it, and
+        // `,` and `=` made two permutations one name.
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = [\"x/../../victim\"] }\n",
+            "the value `x/../../victim` is not one token",
+        ),
+        (
+            "[[permutations]]\nshaders = \"*\"\naxes = { A = [\"1,B=2\", \"1\"] }\n",
+            "the value `1,B=2` is not one token",
+        ),
+        // `luz snapshot --accept` removes strays from the snapshot folder.
+        (
+            "[snapshots]\ndir = \".\"\n",
+            "may not be the project's folder",
+        ),
+        (
+            "[shaders]\nroot = \"shaders\"\n[snapshots]\ndir = \"shaders\"\n",
+            "nor hold its shaders",
+        ),
+        (
+            "[shaders]\nroot = \"a/b\"\n[snapshots]\ndir = \"a\"\n",
+            "nor hold its shaders",
+        ),
+        ("targets = []\n", "targets: name at least one"),
+    ];
+    for (text, says) in cases {
+        let e = refused(text);
+        assert!(e.to_string().contains(says), "{text}: {e}");
+        assert!(e.line > 0, "{text}: {e}");
+    }
+    assert!(parse("[shaders]\nroot = \"shaders\"\n[snapshots]\ndir = \"shaders/snap\"\n").is_ok());
+    assert!(
+        parse("[[permutations]]\nshaders = \"*\"\naxes = { A = [\"-1.5\", \"ACES\", \"x+y\"] }\n")
+            .is_ok()
+    );
+}
+
+#[test]
+fn a_skip_of_every_combination_and_too_many_permutations_with_the_light_counts_are_refused() {
+    let p = parse(
+        "[[permutations]]\nshaders = \"*\"\naxes = { A = \"bool\" }\nskip = [{ A = [0, 1] }]\n",
+    )
+    .unwrap();
+    let e = p.axes_for("a.frag").unwrap_err();
+    assert!(e.contains("leave none of its combinations"), "{e}");
+    let p = parse("[[permutations]]\nshaders = \"*\"\nlights = 16\naxes = { A = { range = [0, 99] }, B = { range = [0, 9] } }\n").unwrap();
+    let e = p.axes_for("a.frag").unwrap_err();
+    assert!(e.contains("span 9826000 permutations"), "{e}");
+}
+
+#[test]
+fn a_glob_that_matches_no_entry_point_is_named_with_its_line() {
+    let p = parse(
+        "[[permutations]]\nshaders = \"shaders/*.fs\"\naxes = { A = \"bool\" }\n\n[snapshots]\ndir = \"snap\"\nselect = [{ shader = \"lit.vs\" }, { shader = \"nope.vs\" }]\n",
+    )
+    .unwrap();
+    let unmatched = p.unmatched(&["lit.fs", "lit.vs"]);
+    assert_eq!(unmatched.len(), 2, "{unmatched:?}");
+    assert!(unmatched[0].contains("the rule of line 1"), "{unmatched:?}");
+    assert!(
+        unmatched[1].contains("selection of line 7") && unmatched[1].contains("nope.vs"),
+        "{unmatched:?}"
+    );
+    assert!(
+        Project::of_folder(Path::new("s"), 3)
+            .unmatched(&["a.frag"])
+            .is_empty()
+    );
 }

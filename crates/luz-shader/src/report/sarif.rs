@@ -285,7 +285,8 @@ impl Report {
 
     /// `partialFingerprints`: what tracks a result across commits (GitHub code scanning
     /// matches alerts by it). `luz/v1` hashes the code, the file's URI, the text of the line
-    /// (trimmed, so that moving the line keeps it) and the message, not the line number.
+    /// (trimmed, so that moving the line keeps it) and the message without its paths, not the
+    /// line number nor the folder the run started in.
     fn fingerprints(
         &self,
         d: &Diagnostic,
@@ -305,8 +306,15 @@ impl Report {
             .and_then(|text| text.lines().nth((l.line as usize).saturating_sub(1)))
             .unwrap_or_default()
             .trim();
+        // The message without the paths in it: they are shown relative to the current folder.
+        let message: Vec<&str> = d
+            .message
+            .split_whitespace()
+            .filter(|w| !w.contains(['/', '\\']))
+            .collect();
+        let message = message.join(" ");
         let mut hash = sha2::Sha256::new();
-        for part in [d.code.as_str(), &uri, line, &d.message] {
+        for part in [d.code.as_str(), &uri, line, &message] {
             hash.update(part.as_bytes());
             hash.update([0]);
         }
