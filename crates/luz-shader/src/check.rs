@@ -80,10 +80,7 @@ impl Project {
     /// light configurations `extra` names, as its scenes'), each with the project's defines,
     /// for its targets. A shader two rules span on one axis is refused.
     pub fn plan(&self, set: &ShaderSet, extra: &[LightConfig]) -> Result<Vec<Planned>, String> {
-        let targets = self.targets.unwrap_or_default().with_vulkan(
-            self.target_env
-                .unwrap_or(crate::target::VulkanEnv::Vulkan1_1),
-        );
+        let targets = self.run_targets();
         let entries = entries(set);
         let paths: Vec<&str> = entries.iter().map(|e| e.path.as_str()).collect();
         let unmatched = self.unmatched(&paths);

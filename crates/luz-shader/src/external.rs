@@ -397,7 +397,7 @@ fn run_glslang_on_glsl_out(tool: &Path, stage: Stage, glsl: &str) -> Vec<Diagnos
         Ok((false, text)) => vec![Diagnostic::error(
             Code::GlslangGlslOut,
             format!(
-                "glslangValidator rejects the GLSL ES naga emitted (line numbers are the emitted \
+                "glslangValidator rejects the GLSL naga emitted (line numbers are the emitted \
                  text's):\n{}",
                 text.trim()
             ),

@@ -24,7 +24,7 @@ use crate::permutation::Permutation;
 use crate::reflect::Reflection;
 use crate::source::pragma::narrowed_targets;
 use crate::source::{Expanded, ShaderSet, Stage, expand};
-use crate::target::{Target, Targets};
+use crate::target::{GlslVersion, Target, Targets};
 use crate::valid::validate_module;
 
 /// One permutation, compiled and checked by naga end to end.
@@ -45,8 +45,10 @@ pub struct Compiled {
     pub wgsl: Option<String>,
     /// The SPIR-V, when SPIR-V is a target.
     pub spirv: Option<Vec<u32>>,
-    /// naga's GLSL ES ([`crate::target::GLSL_VERSION`]), when GLSL is a target.
+    /// naga's GLSL (in the version of `targets`), when GLSL is a target.
     pub glsl: Option<String>,
+    /// What it was written for (the GLSL's version, the SPIR-V's Vulkan).
+    pub targets: Targets,
     pub reflection: Reflection,
     /// The targets that cannot express the shader ([`Code::TargetUnsupported`]; the shader is
     /// valid, and the other target's output was still produced and checked), and the warning of
@@ -255,6 +257,7 @@ fn compile_unguarded(
         wgsl: outputs.wgsl,
         spirv: outputs.spirv,
         glsl: outputs.glsl,
+        targets,
         reflection,
         unsupported: outputs.unsupported,
     })
@@ -345,7 +348,7 @@ impl Writing<'_> {
                     false
                 }
                 Target::Glsl => {
-                    out.glsl = self.glsl(&mut out.unsupported)?;
+                    out.glsl = self.glsl(targets.glsl(), &mut out.unsupported)?;
                     true
                 }
             };
@@ -403,14 +406,18 @@ impl Writing<'_> {
         Ok(spirv)
     }
 
-    /// The GLSL ES; `None` when it cannot express the shader.
-    fn glsl(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Option<String>, Failure> {
+    /// The GLSL in `version`; `None` when it cannot express the shader.
+    fn glsl(
+        &self,
+        version: GlslVersion,
+        unsupported: &mut Vec<Diagnostic>,
+    ) -> Result<Option<String>, Failure> {
         if let Some(why) = too_much_text(&self.nesting) {
             unsupported.push(cannot_express(Target::Glsl, &why));
             return Ok(None);
         }
         let (module, info) = with_overrides_at_defaults(self.module, self.info)?;
-        match write_glsl(self.stage, &module, &info) {
+        match write_glsl(self.stage, &module, &info, version) {
             Ok(glsl) => Ok(Some(glsl)),
             Err(f) => expressible(f, unsupported),
         }

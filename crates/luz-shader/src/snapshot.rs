@@ -75,11 +75,7 @@ pub fn check_project(
     let Some(snapshots) = &project.snapshots else {
         return Ok((Vec::new(), 0));
     };
-    let targets = project.targets.unwrap_or_default().with_vulkan(
-        project
-            .target_env
-            .unwrap_or(crate::target::VulkanEnv::Vulkan1_1),
-    );
+    let targets = project.run_targets();
     let planned = planned(set, project, targets)?;
     let outcomes = crate::check::check_all(
         set,
@@ -122,7 +118,7 @@ pub fn expected_names(set: &ShaderSet, planned: &[Planned]) -> Vec<String> {
                 .intersection(p.targets);
             targets
                 .iter()
-                .map(move |t| format!("{base}.{}", t.snapshot_extension()))
+                .map(move |t| format!("{base}.{}", p.targets.snapshot_extension(t)))
         })
         .collect()
 }
@@ -147,7 +143,7 @@ pub fn cases<'a>(
                 None => continue,
             };
             out.push(SnapshotCase {
-                name: format!("{base}.{}", target.snapshot_extension()),
+                name: format!("{base}.{}", c.targets.snapshot_extension(target)),
                 shader: p.shader.clone(),
                 contents,
             });

@@ -52,6 +52,142 @@ impl std::fmt::Display for VulkanEnv {
     }
 }
 
+/// The GLSL the `glsl` target is written in (`--glsl`, luz.toml's `glsl`): GLSL ES 3.00, 3.10
+/// or 3.20 (what wgpu's GL backend writes on this machine's llvmpipe, the default), or desktop
+/// GLSL 3.30 to 4.60.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default, Hash)]
+pub enum GlslVersion {
+    Es300,
+    Es310,
+    #[default]
+    Es320,
+    Gl330,
+    Gl400,
+    Gl410,
+    Gl420,
+    Gl430,
+    Gl440,
+    Gl450,
+    Gl460,
+}
+
+impl GlslVersion {
+    pub const ALL: [GlslVersion; 11] = [
+        GlslVersion::Es300,
+        GlslVersion::Es310,
+        GlslVersion::Es320,
+        GlslVersion::Gl330,
+        GlslVersion::Gl400,
+        GlslVersion::Gl410,
+        GlslVersion::Gl420,
+        GlslVersion::Gl430,
+        GlslVersion::Gl440,
+        GlslVersion::Gl450,
+        GlslVersion::Gl460,
+    ];
+
+    /// Its spelling: `es300` … `es320`, `gl330` … `gl460`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GlslVersion::Es300 => "es300",
+            GlslVersion::Es310 => "es310",
+            GlslVersion::Es320 => "es320",
+            GlslVersion::Gl330 => "gl330",
+            GlslVersion::Gl400 => "gl400",
+            GlslVersion::Gl410 => "gl410",
+            GlslVersion::Gl420 => "gl420",
+            GlslVersion::Gl430 => "gl430",
+            GlslVersion::Gl440 => "gl440",
+            GlslVersion::Gl450 => "gl450",
+            GlslVersion::Gl460 => "gl460",
+        }
+    }
+
+    /// `es300` … `es320`, `gl330` … `gl460`.
+    pub fn parse(name: &str) -> Result<GlslVersion, String> {
+        GlslVersion::ALL
+            .into_iter()
+            .find(|v| v.name() == name.trim())
+            .ok_or_else(|| {
+                let names: Vec<&str> = GlslVersion::ALL.iter().map(|v| v.name()).collect();
+                format!("unknown GLSL version `{name}`: one of {}", names.join(", "))
+            })
+    }
+
+    /// naga's GLSL writer's version.
+    pub fn naga(self) -> naga::back::glsl::Version {
+        use naga::back::glsl::Version;
+        let number = self.name()[2..].parse().expect("three digits");
+        match self {
+            GlslVersion::Es300 | GlslVersion::Es310 | GlslVersion::Es320 => Version::Embedded {
+                version: number,
+                is_webgl: false,
+            },
+            _ => Version::Desktop(number),
+        }
+    }
+
+    /// The language, as messages give it: `GLSL ES 3.20`, `GLSL 4.50`.
+    pub fn language(self) -> String {
+        let n = &self.name()[2..];
+        let es = if self.is_es() { " ES" } else { "" };
+        format!("GLSL{es} {}.{}", &n[..1], &n[1..])
+    }
+
+    pub fn is_es(self) -> bool {
+        matches!(
+            self,
+            GlslVersion::Es300 | GlslVersion::Es310 | GlslVersion::Es320
+        )
+    }
+
+    /// The extension of its snapshots and `--emit` files: `es.glsl` for GLSL ES 3.20 (wgpu's),
+    /// `es300.glsl`, `gl450.glsl` for the others.
+    pub fn extension(self) -> &'static str {
+        match self {
+            GlslVersion::Es300 => "es300.glsl",
+            GlslVersion::Es310 => "es310.glsl",
+            GlslVersion::Es320 => "es.glsl",
+            GlslVersion::Gl330 => "gl330.glsl",
+            GlslVersion::Gl400 => "gl400.glsl",
+            GlslVersion::Gl410 => "gl410.glsl",
+            GlslVersion::Gl420 => "gl420.glsl",
+            GlslVersion::Gl430 => "gl430.glsl",
+            GlslVersion::Gl440 => "gl440.glsl",
+            GlslVersion::Gl450 => "gl450.glsl",
+            GlslVersion::Gl460 => "gl460.glsl",
+        }
+    }
+
+    /// What the version can express beyond naga's defaults: sample shading and cube-map
+    /// arrays from GLSL ES 3.20 and GLSL 4.00; f64 from GLSL 4.00; clip distances and
+    /// dual-source blending in desktop GLSL. Never f16, 16- or 64-bit integers or push
+    /// constants (naga writes them as a uniform).
+    pub fn capabilities(self) -> Capabilities {
+        let modern = !matches!(
+            self,
+            GlslVersion::Es300 | GlslVersion::Es310 | GlslVersion::Gl330
+        );
+        let mut c = Capabilities::empty();
+        if modern {
+            c |= GLSL_CAPABILITIES;
+        }
+        if !self.is_es() {
+            c |= Capabilities::CLIP_DISTANCES | Capabilities::DUAL_SOURCE_BLENDING;
+            if modern {
+                c |= Capabilities::FLOAT64;
+            }
+        }
+        c
+    }
+}
+
+impl std::fmt::Display for GlslVersion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// One target luz writes a shader for. Everything a target is (its `--targets` name, its
 /// language's name, what it can express, the files it is written to) is a method here, matched
 /// exhaustively: a new target is a variant, its writer in `back/`, and what the compiler then
@@ -135,6 +271,8 @@ pub struct Targets {
     bits: u8,
     /// The Vulkan environment the SPIR-V is for.
     vulkan: VulkanEnv,
+    /// The GLSL the `glsl` target is written in.
+    glsl: GlslVersion,
 }
 
 impl Default for Targets {
@@ -221,7 +359,42 @@ impl Targets {
     pub const NONE: Targets = Targets {
         bits: 0,
         vulkan: VulkanEnv::Vulkan1_1,
+        glsl: GlslVersion::Es320,
     };
+
+    /// The same targets, their GLSL in `glsl`.
+    pub fn with_glsl(self, glsl: GlslVersion) -> Targets {
+        Targets { glsl, ..self }
+    }
+
+    /// The GLSL the `glsl` target is written in.
+    pub fn glsl(self) -> GlslVersion {
+        self.glsl
+    }
+
+    /// The extension of `target`'s snapshots in this set (the GLSL's by its version).
+    pub fn snapshot_extension(self, target: Target) -> &'static str {
+        match target {
+            Target::Glsl => self.glsl.extension(),
+            t => t.snapshot_extension(),
+        }
+    }
+
+    /// The extension of `target`'s `--emit` files in this set.
+    pub fn emit_extension(self, target: Target) -> &'static str {
+        match target {
+            Target::Glsl => self.glsl.extension(),
+            t => t.emit_extension(),
+        }
+    }
+
+    /// What `target` can express in this set (the GLSL's by its version).
+    pub fn capabilities_of(self, target: Target) -> Capabilities {
+        match target {
+            Target::Glsl => self.glsl.capabilities(),
+            t => t.capabilities(),
+        }
+    }
 
     /// The same targets, their SPIR-V for `vulkan`.
     pub fn with_vulkan(self, vulkan: VulkanEnv) -> Targets {
@@ -295,7 +468,7 @@ impl Targets {
     /// target's on read-back).
     pub fn capabilities(self) -> Capabilities {
         self.iter()
-            .fold(Capabilities::default(), |c, t| c | t.capabilities())
+            .fold(Capabilities::default(), |c, t| c | self.capabilities_of(t))
     }
 }
 
@@ -315,6 +488,30 @@ mod tests {
             e,
             "unknown target `hlsl`: the targets are `spirv`, `wgsl` and `glsl` (comma-separated)"
         );
+    }
+
+    #[test]
+    fn each_glsl_version_is_its_name_and_naga_s_version() {
+        for v in GlslVersion::ALL {
+            assert_eq!(GlslVersion::parse(v.name()), Ok(v));
+            let naga = v.naga().to_string();
+            assert!(naga.starts_with(&v.name()[2..]), "{v}: {naga}");
+            assert_eq!(naga.ends_with(" es"), v.is_es(), "{v}: {naga}");
+        }
+        assert_eq!(GlslVersion::Es320.language(), "GLSL ES 3.20");
+        assert_eq!(GlslVersion::Gl450.language(), "GLSL 4.50");
+        assert_eq!(GlslVersion::Es320.capabilities(), GLSL_CAPABILITIES);
+        assert!(
+            GlslVersion::Gl450
+                .capabilities()
+                .contains(Capabilities::FLOAT64)
+        );
+        assert!(
+            !GlslVersion::Gl330
+                .capabilities()
+                .contains(Capabilities::FLOAT64)
+        );
+        assert!(GlslVersion::parse("es100").unwrap_err().contains("es300"));
     }
 
     #[test]

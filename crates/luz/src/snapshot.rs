@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use luz_shader::project::Project;
 use luz_shader::snapshot::{self, Compared, SnapshotCase, State};
-use luz_shader::{ExternalTools, Report, ShaderSet, Targets, VulkanEnv, check_streaming};
+use luz_shader::{ExternalTools, Report, ShaderSet, Targets, check_streaming};
 
 use crate::project::{self, Source};
 use crate::{CommandError, progress};
@@ -128,12 +128,9 @@ fn expected(set: &ShaderSet, project: &Project) -> Result<Vec<String>, CommandEr
     Ok(snapshot::expected_names(set, &planned))
 }
 
-/// The project's targets, for Vulkan as it says (else 1.1).
+/// The project's targets.
 fn targets(project: &Project) -> Targets {
-    project
-        .targets
-        .unwrap_or_default()
-        .with_vulkan(project.target_env.unwrap_or(VulkanEnv::Vulkan1_1))
+    project.run_targets()
 }
 
 /// One case settled: a match counted; a difference or a missing snapshot written as the

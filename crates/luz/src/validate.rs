@@ -15,6 +15,7 @@ use luz_shader::project::Project;
 use luz_shader::report::json::permutation_json;
 use luz_shader::report::sarif;
 use luz_shader::snapshot;
+use luz_shader::target::GlslVersion;
 use luz_shader::{
     ExternalMode, ExternalTools, Outcome, Output, Planned, Report, SarifPaths, ShaderSet, Target,
     Targets, VulkanEnv, check_streaming, plan_project,
@@ -104,6 +105,10 @@ pub struct Args {
     /// vulkan1.1].
     #[arg(long, value_name = "ENV", value_parser = VulkanEnv::parse)]
     pub target_env: Option<VulkanEnv>,
+    /// The GLSL the `glsl` target is written in: es300, es310, es320 (wgpu's GL backend), or
+    /// gl330, gl400 … gl460 [default: the project's `glsl`, else es320].
+    #[arg(long, value_name = "VERSION", value_parser = GlslVersion::parse)]
+    pub glsl: Option<GlslVersion>,
     /// Make a valid shader that naga does not carry to a target (`not-transpiled`,
     /// `target-unsupported`: warnings) an error, for a project that needs every target.
     #[arg(long)]
@@ -158,17 +163,13 @@ fn sarif_paths(args: &Args) -> SarifPaths {
     }
 }
 
-/// The targets of the run: `--targets`, else the project's, else all; SPIR-V for
-/// `--target-env`, else the project's, else Vulkan 1.1.
+/// The targets of the run: `--targets`, `--target-env` and `--glsl` over the project's.
 fn targets(args: &Args, project: &Project) -> Targets {
-    let env = args
-        .target_env
-        .or(project.target_env)
-        .unwrap_or(VulkanEnv::Vulkan1_1);
+    let of_project = project.run_targets();
     args.targets
-        .or(project.targets)
-        .unwrap_or_default()
-        .with_vulkan(env)
+        .unwrap_or(of_project)
+        .with_vulkan(args.target_env.unwrap_or(of_project.vulkan()))
+        .with_glsl(args.glsl.unwrap_or(of_project.glsl()))
 }
 
 /// The permutations of the run: the project's rules over `set`, each with the project's
@@ -535,7 +536,11 @@ fn emit(dir: &Path, o: &Outcome) -> Result<(), String> {
             Some(Output::Words(words)) => words.iter().flat_map(|w| w.to_le_bytes()).collect(),
             None => continue,
         };
-        write(file(target.emit_extension()), &bytes)?;
+        let targets = o
+            .compiled
+            .as_ref()
+            .map_or_else(Targets::default, |c| c.targets);
+        write(file(targets.emit_extension(target)), &bytes)?;
     }
     Ok(())
 }

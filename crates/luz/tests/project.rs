@@ -271,3 +271,42 @@ fn sarif_names_a_snapshot_finding_the_same_from_every_folder() {
     assert_eq!(from_repo.0, "lantern/snapshots/stray_fs@default.wgsl.snap");
     assert_eq!(from_repo, from_shaders);
 }
+
+/// The GLSL target in another version: desktop GLSL 3.30, written and checked by
+/// glslangValidator, in files named by the version.
+#[test]
+fn the_glsl_target_is_written_in_the_version_asked() {
+    let c = lantern();
+    let emit = c.project.join("target/emit");
+    let o = c.run(&[
+        "validate",
+        "--glsl",
+        "gl330",
+        "--external",
+        "require",
+        "--emit",
+        emit.to_str().unwrap(),
+        "shaders/lit.vs",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let glsl = std::fs::read_to_string(emit.join("lit.vs/default.gl330.glsl")).unwrap();
+    assert!(glsl.starts_with("#version 330 core"), "{glsl}");
+    let o = c.run(&["validate", "--glsl", "es200"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    c.edit(
+        "luz.toml",
+        "target_env = \"vulkan1.2\"",
+        "target_env = \"vulkan1.2\"\nglsl = \"es310\"",
+    );
+    let o = c.run(&[
+        "validate",
+        "--external",
+        "require",
+        "--emit",
+        emit.to_str().unwrap(),
+        "shaders/lit.vs",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let glsl = std::fs::read_to_string(emit.join("lit.vs/default.es310.glsl")).unwrap();
+    assert!(glsl.starts_with("#version 310 es"), "{glsl}");
+}

@@ -1,5 +1,6 @@
-//! GLSL ES out: naga's GLSL writer, for wgpu's GL backend. naga's GLSL front end reads only
-//! Vulkan GLSL, so there is no read-back: glslangValidator checks the text (`external`).
+//! GLSL out: naga's GLSL writer, in GLSL ES 3.20 for wgpu's GL backend or the version a project
+//! chose. naga's GLSL front end reads only Vulkan GLSL, so there is no read-back:
+//! glslangValidator checks the text (`external`).
 
 use naga::valid::ModuleInfo;
 
@@ -7,9 +8,9 @@ use crate::back::cannot_express;
 use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
-use crate::target::{GLSL_VERSION, Target};
+use crate::target::{GlslVersion, Target};
 
-/// Back end: the module as GLSL ES [`GLSL_VERSION`] for the stage's `main`, with the writer
+/// Back end: the module as GLSL `version` for the stage's `main`, with the writer
 /// flags wgpu's GL backend sets (clip space adjusted to GL's, the point size written). naga's
 /// GLSL front end reads only Vulkan GLSL, so there is no read-back: glslangValidator checks
 /// the text (`external`).
@@ -17,10 +18,11 @@ pub fn write_glsl(
     stage: naga::ShaderStage,
     module: &naga::Module,
     info: &ModuleInfo,
+    version: GlslVersion,
 ) -> Result<String, Failure> {
     use naga::back::glsl::{Error, Options, PipelineOptions, Writer, WriterFlags};
     let options = Options {
-        version: GLSL_VERSION,
+        version: version.naga(),
         writer_flags: WriterFlags::ADJUST_COORDINATE_SPACE | WriterFlags::FORCE_POINT_SIZE,
         ..Options::default()
     };
@@ -39,7 +41,7 @@ pub fn write_glsl(
     if arrays {
         return Err(Failure::one(cannot_express(
             Target::Glsl,
-            "it declares an array of textures, samplers or buffers (a binding array), which GLSL ES has none of",
+            "it declares an array of textures, samplers or buffers (a binding array), which naga's GLSL writer has none of",
         )));
     }
     let mut out = String::new();

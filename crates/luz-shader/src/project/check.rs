@@ -12,7 +12,7 @@ use super::{Axis, Project, ProjectError, Rule, Select, Skip, Snapshots};
 use crate::limits::{MAX_AXIS_VALUES, MAX_LIGHTS_AXIS};
 use crate::permutation::parse_define;
 use crate::source::{Layout, Stage};
-use crate::target::{Targets, VulkanEnv};
+use crate::target::{GlslVersion, Targets, VulkanEnv};
 
 /// What the checks of one file share: the file and its text, for the places of errors.
 struct Checker<'a> {
@@ -99,6 +99,12 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
                 .map_err(|e| c.error(env.span(), format!("target_env: {e}")))?,
         ),
     };
+    let glsl = match &raw.glsl {
+        None => None,
+        Some(v) => Some(
+            GlslVersion::parse(v.get_ref()).map_err(|e| c.error(v.span(), format!("glsl: {e}")))?,
+        ),
+    };
     for scene in &raw.scenes {
         c.glob("scenes", scene)?;
     }
@@ -115,6 +121,7 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
         rules,
         targets,
         target_env,
+        glsl,
         scenes: raw.scenes.iter().map(|s| s.get_ref().clone()).collect(),
         snapshots,
         dir,

@@ -31,7 +31,7 @@ pub use axes::{Axis, Rule, Skip};
 pub use error::ProjectError;
 
 use crate::source::{Layout, LoadError, ShaderSet};
-use crate::target::{Targets, VulkanEnv};
+use crate::target::{GlslVersion, Targets, VulkanEnv};
 
 /// The project file's name, found by walking up from the current folder.
 pub const FILE_NAME: &str = "luz.toml";
@@ -63,6 +63,8 @@ pub struct Project {
     pub rules: Vec<Rule>,
     pub targets: Option<Targets>,
     pub target_env: Option<VulkanEnv>,
+    /// The GLSL of the `glsl` target.
+    pub glsl: Option<GlslVersion>,
     /// Scene files whose light configurations are checked too: globs under `dir`.
     pub scenes: Vec<String>,
     pub snapshots: Option<Snapshots>,
@@ -121,6 +123,7 @@ impl Project {
             rules: vec![check::every_shader(max_lights)],
             targets: None,
             target_env: None,
+            glsl: None,
             scenes: Vec::new(),
             snapshots: None,
         }
@@ -235,6 +238,15 @@ impl Project {
             }
         }
         out
+    }
+
+    /// What the project's shaders are validated for: its targets (all by default), its SPIR-V
+    /// for its Vulkan (1.1 by default), its GLSL in its version (ES 3.20 by default).
+    pub fn run_targets(&self) -> Targets {
+        self.targets
+            .unwrap_or_default()
+            .with_vulkan(self.target_env.unwrap_or_default())
+            .with_glsl(self.glsl.unwrap_or_default())
     }
 
     /// The project with `--max-lights N` given: every rule's light counts go up to N.

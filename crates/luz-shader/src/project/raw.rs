@@ -16,6 +16,8 @@ pub struct RawProject {
     pub targets: Option<Spanned<Vec<Spanned<String>>>>,
     /// The Vulkan environment: `vulkan1.0` … `vulkan1.3`.
     pub target_env: Option<Spanned<String>>,
+    /// The GLSL of the `glsl` target: `es300` … `es320`, `gl330` … `gl460`.
+    pub glsl: Option<Spanned<String>>,
     /// Scene files (globs) whose light configurations are checked too.
     #[serde(default)]
     pub scenes: Vec<Spanned<String>>,
