@@ -164,6 +164,28 @@ fn luz_without_default_features_needs_no_gpu_crate_and_no_cpp() {
     );
 }
 
+/// `cargo install --path crates/luz --no-default-features` builds, with no warning (clippy
+/// sees the default features only).
+#[test]
+fn luz_without_default_features_builds_without_warnings() {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .args([
+            "check",
+            "--package",
+            "luz",
+            "--no-default-features",
+            "--message-format",
+            "short",
+        ])
+        .current_dir(root())
+        .output()
+        .expect("cargo check runs");
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{said}");
+    assert!(!said.contains("warning"), "{said}");
+}
+
 #[test]
 fn crates_depend_only_on_what_the_architecture_allows() {
     let graph = normal_dependency_graph();

@@ -134,7 +134,10 @@ pub fn refused<C: clap::CommandFactory>(e: &clap::Error, args: &[OsString]) -> E
         return ExitCode::SUCCESS;
     }
     let code = 2;
-    let message = with_usage(C::command(), &e.render().to_string(), args);
+    let mut message = with_usage(C::command(), &e.render().to_string(), args);
+    if let Some(missing) = without_feature(args) {
+        message = format!("{message}\n\n{missing}");
+    }
     match asked_format(args) {
         Some("json") => println!("{}", error_json(&message, code)),
         Some("sarif") => {
@@ -149,6 +152,19 @@ pub fn refused<C: clap::CommandFactory>(e: &clap::Error, args: &[OsString]) -> E
     }
     eprintln!("{message}");
     ExitCode::from(code)
+}
+
+/// What a command line that names a command this build lacks is told: the feature it needs.
+fn without_feature(args: &[OsString]) -> Option<String> {
+    let command = args.get(1)?.to_str()?;
+    let feature = match command {
+        "render" | "backends" | "probe" if cfg!(not(feature = "gpu")) => "gpu",
+        "tradeoff" if cfg!(not(feature = "flip")) => "flip",
+        _ => return None,
+    };
+    Some(format!(
+        "`{command}` is in luz's `{feature}` feature, which this luz was built without: install it with its default features (`cargo install --path crates/luz`)"
+    ))
 }
 
 /// clap's message, with the usage of the subcommand (or of the whole `command`) where clap

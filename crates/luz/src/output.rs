@@ -1,7 +1,6 @@
 //! `--format`: the output format of the commands.
 
 use clap::ValueEnum;
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 
 /// What a command prints on stdout.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -23,7 +22,8 @@ impl std::fmt::Display for Format {
 
 /// The parser of a command that prints `human` or `json` only.
 #[cfg(feature = "gpu")]
-pub fn human_or_json() -> impl TypedValueParser<Value = Format> {
+pub fn human_or_json() -> impl clap::builder::TypedValueParser<Value = Format> {
+    use clap::builder::{PossibleValuesParser, TypedValueParser};
     let values = [Format::Human, Format::Json].map(|f| f.to_possible_value().expect("not skipped"));
     PossibleValuesParser::new(values)
         .map(|name| Format::from_str(&name, false).expect("one of the possible values"))
