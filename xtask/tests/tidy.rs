@@ -112,18 +112,14 @@ fn is_gpu(name: &str) -> bool {
 }
 const CPP: &[&str] = &["nv-flip", "nv-flip-sys"];
 
-/// The crates of ours that `luz`, the binary's crate, may depend on.
-const LUZ_DEPENDENCIES: &[&str] = &[
-    "luz-model",
-    "luz-io",
-    "luz-scene",
-    "luz-shader",
-    "luz-reference",
-    "luz-render",
-    "luz-compare",
-    "luz-tradeoff",
-    "luz-probe",
-];
+/// The crates of ours that `luz`, the binary's crate, may depend on: all but itself, the
+/// tests' helpers and xtask.
+fn luz_dependencies() -> Vec<&'static str> {
+    OURS.iter()
+        .copied()
+        .filter(|c| !["luz", "luz-test-support", "xtask"].contains(c))
+        .collect()
+}
 
 #[test]
 fn luz_without_default_features_needs_no_gpu_crate_and_no_cpp() {
@@ -189,6 +185,8 @@ fn luz_without_default_features_builds_without_warnings() {
 #[test]
 fn crates_depend_only_on_what_the_architecture_allows() {
     let graph = normal_dependency_graph();
+    let luz = luz_dependencies();
+    let xtask = [&["luz"], &luz[..]].concat();
     for ours in OURS {
         assert!(graph.contains_key(*ours), "{ours} is not in the workspace");
     }
@@ -247,14 +245,8 @@ fn crates_depend_only_on_what_the_architecture_allows() {
         ),
         // With its default features; without them, see
         // `luz_without_default_features_needs_no_gpu_crate_and_no_cpp`.
-        ("luz", LUZ_DEPENDENCIES, true, true, true),
-        (
-            "xtask",
-            &[&["luz"], LUZ_DEPENDENCIES].concat(),
-            true,
-            true,
-            true,
-        ),
+        ("luz", &luz, true, true, true),
+        ("xtask", &xtask, true, true, true),
     ];
     let mut problems = Vec::new();
     for (krate, allowed, naga, gpu, cpp) in rules {
@@ -455,19 +447,6 @@ fn light_kinds_are_described_in_the_table_only() {
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_tree(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), &target).unwrap();
-        }
-    }
-}
-
 fn files_under(dir: &Path, prefix: &Path, out: &mut BTreeSet<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let entry = entry.unwrap();
@@ -489,7 +468,7 @@ fn the_vendored_naga_is_the_published_one_and_its_patch() {
     let vendor = root().join("vendor");
     let copy = tempfile::tempdir().unwrap();
     let naga = copy.path().join("naga");
-    copy_tree(&vendor.join("naga"), &naga);
+    luz_test_support::copy_tree(&vendor.join("naga"), &naga);
 
     let out = Command::new("git")
         .args(["apply", "-R", "--whitespace=nowarn"])

@@ -80,7 +80,17 @@ impl Project {
     /// light configurations `extra` names, as its scenes'), each with the project's defines,
     /// for its targets. A shader two rules span on one axis is refused.
     pub fn plan(&self, set: &ShaderSet, extra: &[LightConfig]) -> Result<Vec<Planned>, String> {
-        let targets = self.run_targets();
+        self.plan_for(set, extra, self.run_targets())
+    }
+
+    /// [`Project::plan`], each permutation validated for `targets` (a run's, over the
+    /// project's).
+    pub fn plan_for(
+        &self,
+        set: &ShaderSet,
+        extra: &[LightConfig],
+        targets: Targets,
+    ) -> Result<Vec<Planned>, String> {
         let entries = entries(set);
         let paths: Vec<&str> = entries.iter().map(|e| e.path.as_str()).collect();
         let unmatched = self.unmatched(&paths);

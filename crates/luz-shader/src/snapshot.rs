@@ -9,10 +9,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::check::{Planned, plan_project};
+use crate::check::Planned;
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
-use crate::entry::{Entry, entries};
+use crate::entry::Entry;
 use crate::permutation::Permutation;
 use crate::pipeline::{Compiled, Output};
 use crate::project::Project;
@@ -38,7 +38,7 @@ pub fn planned(
     let Some(snapshots) = &project.snapshots else {
         return Ok(Vec::new());
     };
-    let mut planned = plan_project(&entries(set), project, &[])?;
+    let mut planned = project.plan_for(set, &[], targets)?;
     for select in &snapshots.select {
         let Some(name) = &select.permutation else {
             continue;
@@ -54,13 +54,6 @@ pub fn planned(
         }
     }
     planned.retain(|p| snapshots.selects(&p.permutation.shader, &p.permutation.name));
-    for p in &mut planned {
-        p.targets = targets;
-        p.permutation = p
-            .permutation
-            .clone()
-            .with_defines_from("[shaders] defines", &project.defines)?;
-    }
     Ok(planned)
 }
 

@@ -22,6 +22,20 @@ pub fn path(relative: &str) -> PathBuf {
     root().join(relative)
 }
 
+/// The folder `from` copied to `to`, recursively (panics on any failure).
+pub fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target).unwrap();
+        }
+    }
+}
+
 /// The fixtures of `tests/fixtures/<kind>/`, each with its `expect.toml`, sorted by name
 /// ([`expect::fixtures`]).
 pub fn fixtures(kind: &str) -> Vec<Fixture> {

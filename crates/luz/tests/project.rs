@@ -278,18 +278,22 @@ fn sarif_names_a_snapshot_finding_the_same_from_every_folder() {
 fn the_glsl_target_is_written_in_the_version_asked() {
     let c = lantern();
     let emit = c.project.join("target/emit");
-    let o = c.run(&[
-        "validate",
-        "--glsl",
-        "gl330",
-        "--external",
-        "require",
-        "--emit",
-        emit.to_str().unwrap(),
-        "shaders/lit.vs",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let glsl = std::fs::read_to_string(emit.join("lit.vs/default.gl330.glsl")).unwrap();
+    // The vertex shader's GLSL, written with `extra` arguments, in the file of `extension`.
+    let written = |extra: &[&str], extension: &str| {
+        let dir = emit.to_str().unwrap();
+        let fixed = [
+            "validate",
+            "--external",
+            "require",
+            "--emit",
+            dir,
+            "shaders/lit.vs",
+        ];
+        let o = c.run(&[&fixed[..], extra].concat());
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        std::fs::read_to_string(emit.join(format!("lit.vs/default.{extension}"))).unwrap()
+    };
+    let glsl = written(&["--glsl", "gl330"], "gl330.glsl");
     assert!(glsl.starts_with("#version 330 core"), "{glsl}");
     let o = c.run(&["validate", "--glsl", "es200"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
@@ -298,15 +302,6 @@ fn the_glsl_target_is_written_in_the_version_asked() {
         "target_env = \"vulkan1.2\"",
         "target_env = \"vulkan1.2\"\nglsl = \"es310\"",
     );
-    let o = c.run(&[
-        "validate",
-        "--external",
-        "require",
-        "--emit",
-        emit.to_str().unwrap(),
-        "shaders/lit.vs",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let glsl = std::fs::read_to_string(emit.join("lit.vs/default.es310.glsl")).unwrap();
+    let glsl = written(&[], "es310.glsl");
     assert!(glsl.starts_with("#version 310 es"), "{glsl}");
 }

@@ -1,7 +1,7 @@
 //! What the tests of a user's project share: the fixture `tests/fixtures/projects/lantern`
 //! and the built `luz` binary, copied into a folder outside any checkout.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use serde_json::Value;
@@ -13,23 +13,10 @@ pub struct Copy {
     pub project: PathBuf,
 }
 
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_tree(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), &target).unwrap();
-        }
-    }
-}
-
 pub fn lantern() -> Copy {
     let dir = tempfile::tempdir().unwrap();
     let project = dir.path().join("lantern");
-    copy_tree(
+    luz_test_support::copy_tree(
         &luz_test_support::root().join("tests/fixtures/projects/lantern"),
         &project,
     );
