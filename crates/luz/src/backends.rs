@@ -10,7 +10,7 @@ use luz_render::{Backend, GpuTier, OutputKind, RenderError, Tier};
 use luz_scene::Scene;
 use serde_json::{Value, json};
 
-use crate::CommandError;
+use crate::error::CommandError;
 use crate::output::Format;
 use crate::project::root as workspace_root;
 use crate::render::{

@@ -7,6 +7,7 @@
 //! Without them (`--no-default-features`) luz validates and snapshots, with no wgpu.
 
 pub mod cli;
+pub mod error;
 mod output;
 mod progress;
 pub mod project;
@@ -22,4 +23,5 @@ mod render;
 #[cfg(feature = "flip")]
 mod tradeoff;
 
-pub use cli::{Command, CommandError, error_json};
+pub use cli::Command;
+pub use error::{CommandError, error_json};

@@ -9,7 +9,7 @@
 use luz_probe::Report;
 use luz_render::Gpu;
 
-use crate::CommandError;
+use crate::error::CommandError;
 use crate::output::{self, Format};
 
 #[derive(clap::Args, Debug)]

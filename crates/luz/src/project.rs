@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use luz_shader::project::{self, Project};
 use luz_shader::{DEFAULT_MAX_LIGHTS, LightConfig, ShaderSet};
 
-use crate::CommandError;
+use crate::error::CommandError;
 
 /// The current folder (`.` if it cannot be read).
 pub fn current_dir() -> PathBuf {

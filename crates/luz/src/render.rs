@@ -14,9 +14,10 @@ use luz_render::{
 use luz_scene::{Scene, SceneError, SceneErrorKind};
 use serde_json::{Value, json};
 
+use crate::error::{CommandError, error_json};
 use crate::output::{self, Format};
+use crate::progress;
 use crate::project::root as workspace_root;
-use crate::{CommandError, error_json, progress};
 
 /// `--tier`'s parser: a tier's name, or the list of names.
 pub fn parse_tier(s: &str) -> Result<Tier, String> {

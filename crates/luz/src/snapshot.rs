@@ -14,8 +14,9 @@ use luz_shader::project::Project;
 use luz_shader::snapshot::{self, Compared, SnapshotCase, State};
 use luz_shader::{ExternalTools, Report, ShaderSet, Targets, check_streaming};
 
+use crate::error::CommandError;
+use crate::progress;
 use crate::project::{self, Source};
-use crate::{CommandError, progress};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {

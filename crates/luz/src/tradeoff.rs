@@ -7,7 +7,8 @@ use std::io::IsTerminal;
 
 use luz_tradeoff::run::Args;
 
-use crate::{CommandError, error_json, project};
+use crate::error::{CommandError, error_json};
+use crate::project;
 
 pub fn run(args: &Args) -> Result<(), CommandError> {
     match luz_tradeoff::run::run(args, &project::root()) {

@@ -21,9 +21,10 @@ use luz_shader::{
     Targets, VulkanEnv, check_streaming, plan_project,
 };
 
+use crate::error::{CommandError, error_json};
 use crate::output::Format;
+use crate::progress;
 use crate::project::{self, Source};
-use crate::{CommandError, error_json, progress};
 
 /// `--external`'s values: each one's name, its [`ExternalMode`] and its help.
 const EXTERNAL_MODES: [(&str, ExternalMode, &str); 3] = [
@@ -249,22 +250,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     if args.deny_not_transpiled {
         outcomes.iter_mut().for_each(Outcome::deny_not_transpiled);
     }
-    // spirv-val reads naga's SPIR-V, and glslang's where naga rejected a shader (the second
-    // opinion, the fallback) or has no stage for it: without any of those it never ran.
-    let spirv_val_ran = targets.contains(Target::Spirv)
-        || outcomes
-            .iter()
-            .any(|o| o.second_opinion || o.through_fallback || o.stage.naga().is_none());
-    let mut report = Report::for_entries(&set, &entries, outcomes);
-    report.external = tools
-        .names()
-        .into_iter()
-        .filter(|&tool| tool != "spirv-val" || spirv_val_ran)
-        .collect();
-    report.other.extend(set.problems().iter().cloned());
-    report.add_sources(&set);
-    report.tool_cache =
-        luz_shader::tool::cache::folder().map(|_| luz_shader::tool::cache::counts());
+    let mut report = reported_on(&set, &entries, outcomes, &tools, targets);
     if project.snapshots.is_some() && args.files.is_empty() {
         check_snapshots(&set, &project, targets, &mut report)?;
     }
@@ -282,6 +268,34 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
         run_cache::keep(&key, &run_cache::Kept { text, code });
     }
     exit_result(code)
+}
+
+/// The report of `outcomes`: the tools that ran, the set's problems and sources, the cache's
+/// counts.
+fn reported_on(
+    set: &ShaderSet,
+    entries: &[luz_shader::Entry],
+    outcomes: Vec<Outcome>,
+    tools: &ExternalTools,
+    targets: Targets,
+) -> Report {
+    // spirv-val reads naga's SPIR-V, and glslang's where naga rejected a shader (the second
+    // opinion, the fallback) or has no stage for it: without any of those it never ran.
+    let spirv_val_ran = targets.contains(Target::Spirv)
+        || outcomes
+            .iter()
+            .any(|o| o.second_opinion || o.through_fallback || o.stage.naga().is_none());
+    let mut report = Report::for_entries(set, entries, outcomes);
+    report.external = tools
+        .names()
+        .into_iter()
+        .filter(|&tool| tool != "spirv-val" || spirv_val_ran)
+        .collect();
+    report.other.extend(set.problems().iter().cloned());
+    report.add_sources(set);
+    report.tool_cache =
+        luz_shader::tool::cache::folder().map(|_| luz_shader::tool::cache::counts());
+    report
 }
 
 /// The command's result for a report's exit code.

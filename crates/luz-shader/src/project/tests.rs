@@ -77,6 +77,7 @@ fn an_unknown_key_is_refused_with_its_line_and_column() {
     assert!(e.to_string().contains("unknown field `tragets`"), "{e}");
 }
 
+// Long: a table of cases, one a line.
 #[test]
 fn bad_values_are_refused_with_their_field_and_place() {
     let cases: &[(&str, (usize, usize), &str)] = &[

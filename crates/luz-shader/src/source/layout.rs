@@ -6,7 +6,7 @@
 
 use globset::{Glob, GlobBuilder, GlobMatcher, GlobSet, GlobSetBuilder};
 
-use super::set::Stage;
+use super::stage::Stage;
 
 /// The stage rules and exclusions of a folder of shaders.
 #[derive(Clone, Debug, Default)]

@@ -13,8 +13,10 @@ pub mod layout;
 pub mod pragma;
 pub mod scan;
 pub mod set;
+pub mod stage;
 
 pub use expand::expand;
 pub use expanded::{Expanded, LineOrigin};
 pub use layout::Layout;
-pub use set::{LoadError, SOURCE_EXTENSIONS, ShaderSet, Stage, normalized};
+pub use set::{LoadError, SOURCE_EXTENSIONS, ShaderSet, normalized};
+pub use stage::Stage;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use luz_shader::source::expand;
 use luz_shader::{Entry, ShaderSet};
 
-use crate::CommandError;
+use crate::error::CommandError;
 
 /// The entries of `set` that `files` select: every entry when none is given.
 pub fn selected(
