@@ -293,3 +293,30 @@ fn a_report_in_sarif_is_made_again_when_a_repository_appears_above_the_current_f
     let after = sarif(&work);
     assert_ne!(before, after);
 }
+
+/// With no `LUZ_CACHE_DIR`, the cache is the project's (luz.toml's folder, else the current
+/// one), never inside a `--shaders` folder: it was written as `DIR/target/luz-cache`, among the
+/// shaders of every folder validated.
+#[test]
+fn the_default_cache_is_never_written_among_the_shaders() {
+    let (_dir, shaders, _) = fresh(false);
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--shaders"])
+        .arg(&shaders)
+        .args(["--external", "require", "--format", "json"])
+        .current_dir(root())
+        .env_remove("CI")
+        .env_remove("LUZ_CACHE_DIR")
+        .output()
+        .expect("xtask runs");
+    let summary = json_lines(&out).pop().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{summary}");
+    // The tools' answers were kept or taken (in the repository's cache, not the folder's).
+    let cache = &summary["tool_cache"];
+    let used = cache["hits"].as_u64().unwrap() + cache["runs"].as_u64().unwrap();
+    assert!(used > 0, "{summary}");
+    assert!(
+        !shaders.join("target").exists(),
+        "the cache went into the shader folder"
+    );
+}

@@ -203,7 +203,9 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
         max_lights: args.max_lights,
     };
     let project = project::load(&source)?;
-    tool_cache::configure(!args.no_cache, &project.dir);
+    // The project's folder (luz.toml's, else the current one), never a `--shaders` folder:
+    // the cache is not written among the shaders.
+    tool_cache::configure(!args.no_cache, &project::root());
     let set = project::shader_set(&project, &args.include_dirs)?;
     let extra = project::scene_configs(&project)?;
     // A run that writes files, or only lists, is made whatever was kept.
