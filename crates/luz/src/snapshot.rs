@@ -10,9 +10,8 @@
 
 use std::path::PathBuf;
 
-use luz_shader::project::Project;
 use luz_shader::snapshot::{self, Compared, SnapshotCase, State};
-use luz_shader::{ExternalTools, Report, ShaderSet, Targets, check_streaming};
+use luz_shader::{ExternalTools, Planned, Report, ShaderSet, check_streaming};
 
 use crate::error::CommandError;
 use crate::progress;
@@ -64,8 +63,10 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
     };
     let set = project::shader_set(&project, &args.include_dirs)?;
     project::check_matches(&project, &set)?;
-    let cases = compiled_cases(&set, &project)?;
-    let planned_names = expected(&set, &project)?;
+    let planned =
+        snapshot::planned(&set, &project, project.run_targets()).map_err(CommandError::usage)?;
+    let cases = compiled_cases(&set, &planned)?;
+    let planned_names = snapshot::expected_names(&set, &planned);
     let dir = project::shown(&snapshots.dir);
     std::fs::create_dir_all(&dir)
         .map_err(|e| CommandError::usage(format!("cannot create {}: {e}", dir.display())))?;
@@ -98,12 +99,11 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
 
 /// The selected permutations compiled (naga alone), their outputs as cases; a permutation
 /// that does not compile fails the run, with its diagnostics.
-fn compiled_cases(set: &ShaderSet, project: &Project) -> Result<Vec<SnapshotCase>, CommandError> {
-    let planned = snapshot::planned(set, project, targets(project)).map_err(CommandError::usage)?;
+fn compiled_cases(set: &ShaderSet, planned: &[Planned]) -> Result<Vec<SnapshotCase>, CommandError> {
     let bar = progress::bar(planned.len() as u64, "compiling");
     let outcomes = check_streaming(
         set,
-        &planned,
+        planned,
         &ExternalTools::default(),
         &|_| bar.inc(1),
         &|_| true,
@@ -121,17 +121,6 @@ fn compiled_cases(set: &ShaderSet, project: &Project) -> Result<Vec<SnapshotCase
         good.iter().filter_map(|o| o.compiled.as_ref()),
         |_| true,
     ))
-}
-
-/// The snapshot names the project calls for.
-fn expected(set: &ShaderSet, project: &Project) -> Result<Vec<String>, CommandError> {
-    let planned = snapshot::planned(set, project, targets(project)).map_err(CommandError::usage)?;
-    Ok(snapshot::expected_names(set, &planned))
-}
-
-/// The project's targets.
-fn targets(project: &Project) -> Targets {
-    project.run_targets()
 }
 
 /// One case settled: a match counted; a difference or a missing snapshot written as the
