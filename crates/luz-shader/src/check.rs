@@ -8,6 +8,7 @@ use crate::diagnostic::{Cause, Diagnostic, Severity, SourceDb};
 use crate::entry::{Entry, entries};
 use crate::external::{self, ExternalTools, SecondOpinion};
 use crate::front::{self, opengl};
+use crate::limits::CHECK_BATCH;
 use crate::permutation::{Permutation, UsedDefines, permutations_of};
 use crate::pipeline::{Compiled, compile_for_targets, compile_through};
 use crate::project::Project;
@@ -252,18 +253,28 @@ pub fn check_streaming(
     done: &(dyn Fn(&Outcome) + Sync),
     keep: &(dyn Fn(&Outcome) -> bool + Sync),
 ) -> Vec<Outcome> {
-    planned
-        .par_iter()
-        .map(|p| {
-            let outcome = check_one(set, p, tools);
+    let mut all = Vec::with_capacity(planned.len());
+    // A batch at a time, so that glslangValidator checks a batch's GLSL outputs in a process
+    // or two rather than one each, and only a batch is held whole at once.
+    for batch in planned.chunks(CHECK_BATCH) {
+        let mut outcomes: Vec<Outcome> = batch
+            .par_iter()
+            .map(|p| check_but_glsl_out(set, p, tools))
+            .collect();
+        let share = outcomes.len().div_ceil(rayon::current_num_threads().max(1));
+        outcomes
+            .par_chunks_mut(share.max(1))
+            .for_each(|part| check_glsl_out(set, tools, part));
+        for outcome in outcomes {
             done(&outcome);
-            if keep(&outcome) {
+            all.push(if keep(&outcome) {
                 outcome
             } else {
                 outcome.slimmed()
-            }
-        })
-        .collect()
+            });
+        }
+    }
+    all
 }
 
 /// Compiles and checks one permutation. When naga rejects a Vulkan GLSL permutation that the
@@ -271,6 +282,69 @@ pub fn check_streaming(
 /// fails too, naga's rejections are `not-transpiled` warnings, each with a note of why the
 /// fallback failed.
 pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> Outcome {
+    let mut outcome = check_but_glsl_out(set, planned, tools);
+    check_glsl_out(set, tools, std::slice::from_mut(&mut outcome));
+    outcome
+}
+
+/// glslangValidator on the GLSL naga wrote for each of `outcomes` (that has some), in as few
+/// processes as it allows; its diagnostics join each outcome's as
+/// [`ExternalTools::check`]'s would.
+fn check_glsl_out(set: &ShaderSet, tools: &ExternalTools, outcomes: &mut [Outcome]) {
+    let with_glsl: Vec<usize> = (0..outcomes.len())
+        .filter(|&i| {
+            outcomes[i]
+                .compiled
+                .as_ref()
+                .is_some_and(|c| c.glsl.is_some())
+        })
+        .collect();
+    let inputs: Vec<(Stage, &str)> = with_glsl
+        .iter()
+        .filter_map(|&i| {
+            let compiled = outcomes[i].compiled.as_ref()?;
+            Some((compiled.stage, compiled.glsl.as_deref()?))
+        })
+        .collect();
+    let answers = tools.check_glsl_out(&inputs);
+    for (i, checked) in with_glsl.into_iter().zip(answers) {
+        let outcome = &mut outcomes[i];
+        let Some(compiled) = &outcome.compiled else {
+            continue;
+        };
+        let accepted = source_accepted(tools, compiled, &outcome.diagnostics);
+        let p = &outcome.permutation;
+        for mut d in checked {
+            d = d.in_permutation(&p.shader, &p.name, &p.defines);
+            placed(set, compiled, &mut d, accepted);
+            outcome.diagnostics.push(d);
+        }
+    }
+}
+
+/// Whether glslang accepted the source of `compiled`: on a glslang way in, or as the
+/// independent check (whose diagnostics are among `diagnostics`).
+fn source_accepted(tools: &ExternalTools, compiled: &Compiled, diagnostics: &[Diagnostic]) -> bool {
+    compiled.front.through_glslang()
+        || (tools.glslang.is_some()
+            && !diagnostics
+                .iter()
+                .any(|d| d.code == Code::Glslang && d.severity == Severity::Error))
+}
+
+/// A Khronos tool's rejection of what naga wrote is the shader's: shown at `main`; and when
+/// glslang accepted the source, the shader is valid but not transpiled to that target.
+fn placed(set: &ShaderSet, compiled: &Compiled, d: &mut Diagnostic, source_accepted: bool) {
+    if d.location.is_none() {
+        d.location = Some(compiled.expanded.best_place(set));
+    }
+    if source_accepted {
+        writer_not_transpiled(d);
+    }
+}
+
+/// [`check_one`] but for glslangValidator on naga's GLSL output ([`check_glsl_out`]).
+fn check_but_glsl_out(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> Outcome {
     let mut failure =
         match compile_for_targets(set, planned.stage, &planned.permutation, planned.targets) {
             Ok(compiled) => return compiled_outcome(set, planned, tools, compiled, false),
@@ -335,21 +409,10 @@ fn compiled_outcome(
     for d in &mut diagnostics {
         *d = d.clone().in_permutation(&p.shader, &p.name, &p.defines);
     }
-    let mut checked = tools.check(set, &compiled, planned.targets.vulkan());
-    // glslang accepted the source: on a glslang way in, or as the independent check.
-    let source_accepted = compiled.front.through_glslang()
-        || (tools.glslang.is_some()
-            && !checked
-                .iter()
-                .any(|d| d.code == Code::Glslang && d.severity == Severity::Error));
+    let mut checked = tools.check_but_glsl_out(set, &compiled, planned.targets.vulkan());
+    let accepted = source_accepted(tools, &compiled, &checked);
     for d in &mut checked {
-        // A Khronos tool's rejection of what naga wrote is the shader's: shown at `main`.
-        if d.location.is_none() {
-            d.location = Some(compiled.expanded.best_place(set));
-        }
-        if source_accepted {
-            writer_not_transpiled(d);
-        }
+        placed(set, &compiled, d, accepted);
     }
     diagnostics.extend(checked);
     Outcome {

@@ -17,6 +17,7 @@ use crate::tool::glslang::{
     compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
     without_line_directives,
 };
+use crate::tool::glslang_many;
 use crate::tool::process::{cannot_run, find_on_path, run_with_input};
 use crate::tool::spirv_val;
 
@@ -88,6 +89,40 @@ impl ExternalTools {
         compiled: &Compiled,
         vulkan: VulkanEnv,
     ) -> Vec<Diagnostic> {
+        let mut out = self.check_but_glsl_out(set, compiled, vulkan);
+        if let Some(glsl) = &compiled.glsl {
+            let p = &compiled.permutation;
+            out.extend(
+                self.check_glsl_out(&[(compiled.stage, glsl)])
+                    .remove(0)
+                    .into_iter()
+                    .map(|d| d.in_permutation(&p.shader, &p.name, &p.defines)),
+            );
+        }
+        out
+    }
+
+    /// glslangValidator on naga's GLSL output of each (stage, text), in as few processes as
+    /// it allows ([`glslang_many`]); nothing when glslangValidator is not there. The
+    /// diagnostics are not yet placed in a permutation.
+    pub fn check_glsl_out(&self, outputs: &[(Stage, &str)]) -> Vec<Vec<Diagnostic>> {
+        let Some(tool) = &self.glslang else {
+            return vec![Vec::new(); outputs.len()];
+        };
+        glslang_many::check_many(tool, outputs)
+            .into_iter()
+            .map(|answer| glsl_out_verdict(tool, answer))
+            .collect()
+    }
+
+    /// [`ExternalTools::check`] but for glslangValidator on naga's GLSL output, which
+    /// [`ExternalTools::check_glsl_out`] runs on many permutations at once.
+    pub fn check_but_glsl_out(
+        &self,
+        set: &ShaderSet,
+        compiled: &Compiled,
+        vulkan: VulkanEnv,
+    ) -> Vec<Diagnostic> {
         let mut out = Vec::new();
         // A shader that glslang compiled itself (a glslang front end) is not compiled again:
         // for an f16 one it would repeat the front end; an OpenGL one's loose uniforms its
@@ -114,13 +149,9 @@ impl ExternalTools {
                         out.extend(run_spirv_val(tool, spirv, vulkan));
                     }
                 }
-                Target::Glsl => {
-                    if let (Some(tool), Some(glsl)) = (&self.glslang, &compiled.glsl) {
-                        out.extend(run_glslang_on_glsl_out(tool, compiled.stage, glsl));
-                    }
-                }
-                // No Khronos tool reads WGSL: naga's read-back is its check.
-                Target::Wgsl => {}
+                // No Khronos tool reads WGSL: naga's read-back is its check. The GLSL
+                // output's check is `check_glsl_out`.
+                Target::Glsl | Target::Wgsl => {}
             }
         }
         let p = &compiled.permutation;
@@ -387,12 +418,16 @@ fn run_spirv_val(tool: &Path, spirv: &[u32], vulkan: VulkanEnv) -> Vec<Diagnosti
     }
 }
 
-/// glslangValidator on naga's GLSL ES output, with the rules of its `#version 320 es` (no `-V`:
-/// OpenGL ES semantics, as a GL driver compiles it).
+/// glslangValidator on naga's GLSL output, with the rules of its `#version` (no `-V`: OpenGL
+/// or OpenGL ES semantics, as a GL driver compiles it).
+#[cfg(test)]
 fn run_glslang_on_glsl_out(tool: &Path, stage: Stage, glsl: &str) -> Vec<Diagnostic> {
-    let mut command = Command::new(tool);
-    command.args(["--stdin", "-S", stage.extension()]);
-    match run_with_input(command, glsl.as_bytes()) {
+    glsl_out_verdict(tool, glslang_many::check_one(tool, stage, glsl))
+}
+
+/// The diagnostics of glslangValidator's answer on naga's GLSL output.
+fn glsl_out_verdict(tool: &Path, answer: std::io::Result<(bool, String)>) -> Vec<Diagnostic> {
+    match answer {
         Ok((true, _)) => Vec::new(),
         Ok((false, text)) => vec![Diagnostic::error(
             Code::GlslangGlslOut,

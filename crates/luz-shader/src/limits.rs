@@ -83,6 +83,11 @@ pub const MAX_AXIS_COMBINATIONS: u64 = 100_000;
 /// is room enough (docs/robustness.md). Only the pages used are committed.
 pub const COMPILE_STACK_BYTES: usize = 1 << 30;
 
+/// Permutations checked as one batch: compiled and checked in parallel, then glslangValidator
+/// on their GLSL outputs in one process per core (its start-up is most of a run), before the
+/// next batch. Only a batch's outcomes are held whole at once.
+pub const CHECK_BATCH: usize = 64;
+
 /// How long an external tool may run on one input before luz stops it: generous, so that a
 /// tool that hangs cannot hang a run (`LUZ_TOOL_TIMEOUT_SECS` overrides it).
 pub const TOOL_TIMEOUT: Duration = Duration::from_secs(60);

@@ -76,6 +76,33 @@ pub fn through(parts: &[&[u8]], run: impl FnOnce() -> io::Result<Answer>) -> io:
     Ok(answer)
 }
 
+/// [`through`] for many keys at once: the kept answers, and for the others `run`'s, given
+/// their indices in `keys` and answering each of them in that order (each kept when it ran).
+pub fn through_many(
+    keys: &[Vec<&[u8]>],
+    run: impl FnOnce(&[usize]) -> Vec<io::Result<Answer>>,
+) -> Vec<io::Result<Answer>> {
+    let mut answers: Vec<Option<io::Result<Answer>>> = keys
+        .iter()
+        .map(|parts| folder().and_then(|_| lookup(parts)).map(Ok))
+        .collect();
+    let missing: Vec<usize> = (0..keys.len()).filter(|&i| answers[i].is_none()).collect();
+    let cached = keys.len() - missing.len();
+    if folder().is_some() {
+        HITS.fetch_add(cached, Ordering::Relaxed);
+        MISSES.fetch_add(missing.len(), Ordering::Relaxed);
+    }
+    let ran = run(&missing);
+    assert_eq!(ran.len(), missing.len(), "one answer per missing key");
+    for (i, answer) in missing.into_iter().zip(ran) {
+        if let Ok(answer) = &answer {
+            keep(&keys[i], answer);
+        }
+        answers[i] = Some(answer);
+    }
+    answers.into_iter().map(|a| a.expect("answered")).collect()
+}
+
 /// The answer kept for the key made of `parts`, if any (not counted: a command's own use).
 pub fn lookup(parts: &[&[u8]]) -> Option<Answer> {
     let file = entry_path(folder()?, parts);

@@ -4,5 +4,6 @@
 
 pub mod cache;
 pub mod glslang;
+pub mod glslang_many;
 pub mod process;
 pub mod spirv_val;

@@ -65,6 +65,21 @@ fn with_stack_room(command: Command) -> Command {
 /// through the [tool cache](crate::tool::cache) (keyed on the program, its arguments, the
 /// environment and folder it is given and inherits, and `input`).
 pub fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
+    let parts = cache_key(&command, input);
+    let parts: Vec<&[u8]> = parts.iter().map(Vec::as_slice).collect();
+    let answer = crate::tool::cache::through(&parts, || {
+        let (ok, output) = run_uncached(command, input)?;
+        Ok(crate::tool::cache::Answer {
+            ok,
+            output,
+            data: Vec::new(),
+        })
+    })?;
+    Ok((answer.ok, answer.output))
+}
+
+/// The [tool cache](crate::tool::cache)'s key of [`run_with_input`]`(command, input)`.
+pub fn cache_key(command: &Command, input: &[u8]) -> Vec<Vec<u8>> {
     let mut parts: Vec<Vec<u8>> = vec![
         b"run".to_vec(),
         crate::tool::cache::identity(Path::new(command.get_program())),
@@ -82,16 +97,7 @@ pub fn run_with_input(command: Command, input: &[u8]) -> std::io::Result<(bool, 
             .unwrap_or_default(),
     );
     parts.push(input.to_vec());
-    let parts: Vec<&[u8]> = parts.iter().map(Vec::as_slice).collect();
-    let answer = crate::tool::cache::through(&parts, || {
-        let (ok, output) = run_uncached(command, input)?;
-        Ok(crate::tool::cache::Answer {
-            ok,
-            output,
-            data: Vec::new(),
-        })
-    })?;
-    Ok((answer.ok, answer.output))
+    parts
 }
 
 /// The bytes of an OS string, for a cache key.

@@ -1,0 +1,195 @@
+//! glslangValidator's OpenGL and OpenGL ES rules (no `-V`) on many sources in one process.
+//!
+//! Most of a glslangValidator run is its start-up (it builds the built-in symbols of a version
+//! and stage first), so one process per source is most of what `validate --external` costs.
+//! Given several files and neither `-V` nor `-l`, glslangValidator compiles and links each one
+//! on its own and prints each one's log under the file's name. [`check_many`] splits that log
+//! back into one answer per source, the answer [`check_one`] gives for it, kept in the
+//! [tool cache](crate::tool::cache) under the same key. A batch that crashes, times out, or
+//! prints what does not split into one log per file (in order, an `ERROR:` line in a log
+//! exactly when the exit status is a failure) is run again one source at a time.
+
+use std::io;
+use std::path::Path;
+use std::process::Command;
+
+use crate::source::Stage;
+use crate::tool::cache::{self, Answer};
+use crate::tool::process::{cache_key, run_uncached, run_with_input};
+
+/// glslangValidator, with the rules of the source's `#version`, on one source of `stage`: its
+/// success and output.
+pub fn check_one(tool: &Path, stage: Stage, source: &str) -> io::Result<(bool, String)> {
+    run_with_input(one(tool, stage), source.as_bytes())
+}
+
+/// [`check_one`] of each source, in order, with as few processes as the batch allows.
+pub fn check_many(tool: &Path, sources: &[(Stage, &str)]) -> Vec<io::Result<(bool, String)>> {
+    let keys: Vec<Vec<Vec<u8>>> = sources
+        .iter()
+        .map(|(stage, source)| cache_key(&one(tool, *stage), source.as_bytes()))
+        .collect();
+    let keys: Vec<Vec<&[u8]>> = keys
+        .iter()
+        .map(|k| k.iter().map(Vec::as_slice).collect())
+        .collect();
+    let answers = cache::through_many(&keys, |missing| {
+        let wanted: Vec<(Stage, &str)> = missing.iter().map(|&i| sources[i]).collect();
+        if wanted.len() > 1
+            && let Some(answers) = batch(tool, &wanted)
+        {
+            return answers.into_iter().map(Ok).collect();
+        }
+        wanted
+            .iter()
+            .map(|(stage, source)| {
+                let (ok, output) = run_uncached(one(tool, *stage), source.as_bytes())?;
+                Ok(Answer {
+                    ok,
+                    output,
+                    data: Vec::new(),
+                })
+            })
+            .collect()
+    });
+    answers
+        .into_iter()
+        .map(|a| a.map(|a| (a.ok, a.output)))
+        .collect()
+}
+
+/// The command of [`check_one`]: the source on standard input.
+fn one(tool: &Path, stage: Stage) -> Command {
+    let mut command = Command::new(tool);
+    command.args(["--stdin", "-S", stage.extension()]);
+    command
+}
+
+/// The header line glslangValidator prints before the log of a source it read from stdin.
+const STDIN: &str = "stdin";
+
+/// One glslangValidator process on every source (files in a scratch folder, named by index
+/// and stage); `None` when it cannot be run or its log does not split (see the module).
+fn batch(tool: &Path, sources: &[(Stage, &str)]) -> Option<Vec<Answer>> {
+    let scratch = luz_io::Scratch::new("luz-glslang-many-", "unused").ok()?;
+    let names: Vec<String> = sources
+        .iter()
+        .enumerate()
+        .map(|(i, (stage, _))| format!("luz-{i}.{}", stage.extension()))
+        .collect();
+    for (name, (_, source)) in names.iter().zip(sources) {
+        std::fs::write(scratch.path().join(name), source).ok()?;
+    }
+    let mut command = Command::new(tool);
+    command.args(&names).current_dir(scratch.path());
+    let (ok, output) = run_uncached(command, b"").ok()?;
+    let logs = split(&output, &names)?;
+    let answers: Vec<Answer> = logs
+        .into_iter()
+        .map(|log| Answer {
+            ok: !log.lines().any(|l| l.starts_with("ERROR")),
+            // Alone, glslangValidator prints a header only before a log.
+            output: if log.trim().is_empty() {
+                String::new()
+            } else {
+                format!("{STDIN}\n{log}")
+            },
+            data: Vec::new(),
+        })
+        .collect();
+    // The exit status is a failure exactly when some source failed: else the split is wrong.
+    (ok == answers.iter().all(|a| a.ok)).then_some(answers)
+}
+
+/// `output` cut at the lines that are exactly each name, in order: the log after each name.
+fn split<'a>(output: &'a str, names: &[String]) -> Option<Vec<&'a str>> {
+    let mut starts = Vec::with_capacity(names.len());
+    let mut offset = 0;
+    for line in output.split_inclusive('\n') {
+        if starts.len() < names.len() && line.trim_end() == names[starts.len()] {
+            starts.push((offset, offset + line.len()));
+        }
+        offset += line.len();
+    }
+    if starts.len() != names.len() || starts.first().is_some_and(|&(at, _)| at != 0) {
+        return None;
+    }
+    Some(
+        (0..starts.len())
+            .map(|k| {
+                let end = starts.get(k + 1).map_or(output.len(), |&(at, _)| at);
+                &output[starts[k].1..end]
+            })
+            .collect(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tool::process::find_on_path;
+
+    fn glslang() -> std::path::PathBuf {
+        find_on_path("glslangValidator").expect(
+            "glslangValidator on PATH (Debian package glslang-tools; `.ci/run` installs it)",
+        )
+    }
+
+    const GOOD: &str = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+    const BAD: &str = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(x); }\n";
+    const WARNS: &str = "#version 320 es\n#extension GL_LUZ_NONE : warn\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+    const VERTEX: &str = "#version 300 es\nvoid main() { gl_Position = vec4(0.0); }\n";
+
+    #[test]
+    fn a_batch_answers_each_source_as_a_process_of_its_own_would() {
+        let tool = glslang();
+        let sources = [
+            (Stage::Fragment, GOOD),
+            (Stage::Fragment, BAD),
+            (Stage::Fragment, WARNS),
+            (Stage::Vertex, VERTEX),
+            (Stage::Fragment, BAD),
+        ];
+        let batched = batch(&tool, &sources).expect("the batch splits");
+        for ((stage, source), answer) in sources.iter().zip(&batched) {
+            let (ok, output) = check_one(&tool, *stage, source).unwrap();
+            assert_eq!(answer.ok, ok, "{source}");
+            assert_eq!(answer.output.trim(), output.trim(), "{source}");
+        }
+        assert_eq!(
+            batched.iter().map(|a| a.ok).collect::<Vec<_>>(),
+            [true, false, true, true, false]
+        );
+        assert!(batched[1].output.contains("0:4:"), "{}", batched[1].output);
+    }
+
+    #[test]
+    fn check_many_keeps_the_order_of_its_sources() {
+        let tool = glslang();
+        let answers = check_many(&tool, &[(Stage::Fragment, BAD), (Stage::Fragment, GOOD)]);
+        assert!(!answers[0].as_ref().unwrap().0);
+        assert!(answers[1].as_ref().unwrap().0);
+    }
+
+    #[test]
+    fn a_log_that_does_not_split_by_name_is_no_answer() {
+        let names = ["luz-0.frag".to_string(), "luz-1.frag".to_string()];
+        assert_eq!(
+            split("luz-0.frag\nluz-1.frag\nERROR: 0:1: x\n", &names),
+            Some(vec!["", "ERROR: 0:1: x\n"])
+        );
+        // A name missing, out of order, or output before the first name.
+        assert_eq!(split("luz-0.frag\n", &names), None);
+        assert_eq!(split("luz-1.frag\nluz-0.frag\n", &names), None);
+        assert_eq!(split("oops\nluz-0.frag\nluz-1.frag\n", &names), None);
+    }
+
+    #[test]
+    fn a_tool_that_is_not_glslang_falls_back_to_one_process_a_source() {
+        // `true` accepts anything and prints nothing: the batch's log does not split.
+        let tool = find_on_path("true").expect("true on PATH");
+        assert!(batch(&tool, &[(Stage::Fragment, GOOD), (Stage::Fragment, BAD)]).is_none());
+        let answers = check_many(&tool, &[(Stage::Fragment, GOOD), (Stage::Fragment, BAD)]);
+        assert!(answers.iter().all(|a| a.as_ref().unwrap().0));
+    }
+}
