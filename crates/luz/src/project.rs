@@ -85,7 +85,7 @@ pub fn shader_set(project: &Project, include_dirs: &[PathBuf]) -> Result<ShaderS
     let mut set = project.shader_set().map_err(|e| {
         let what = match &project.file {
             Some(file) => format!(
-                "the shader root or an include folder of {} ([shaders] root, include)",
+                "a shader root or an include folder of {} ([shaders] root or roots, include)",
                 file.display()
             ),
             None => format!("the shader folder {}", project.root.display()),

@@ -217,7 +217,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
         return exit_result(kept.code);
     }
     if let Some(dir) = &args.emit {
-        prepare_emit(dir, &project.root)?;
+        prepare_emit(dir, &project.shader_folders())?;
     }
     project::check_matches(&project, &set)?;
     let entries = files::selected(
@@ -501,14 +501,17 @@ fn with_quiet_panics<T>(work: impl FnOnce() -> T) -> T {
 /// `--emit DIR`, before the run: DIR must not be the shader folder or inside it (the emitted
 /// `<shader>/` folders would collide with the shaders, and their `.glsl` be read as shaders
 /// the next run), and it must be creatable. Both fail now, not after the whole run.
-fn prepare_emit(dir: &Path, shader_dir: &Path) -> Result<(), CommandError> {
-    let shaders = std::fs::canonicalize(shader_dir).unwrap_or_else(|_| shader_dir.to_path_buf());
-    if real_path(dir).starts_with(&shaders) {
-        return Err(CommandError::usage(format!(
-            "--emit {}: that is inside the shader folder {}: the emitted files would be mixed with the shaders; choose a folder outside it",
-            dir.display(),
-            shader_dir.display()
-        )));
+fn prepare_emit(dir: &Path, shader_dirs: &[&Path]) -> Result<(), CommandError> {
+    for shader_dir in shader_dirs {
+        let shaders =
+            std::fs::canonicalize(shader_dir).unwrap_or_else(|_| shader_dir.to_path_buf());
+        if real_path(dir).starts_with(&shaders) {
+            return Err(CommandError::usage(format!(
+                "--emit {}: that is inside the shader folder {}: the emitted files would be mixed with the shaders; choose a folder outside it",
+                dir.display(),
+                shader_dir.display()
+            )));
+        }
     }
     std::fs::create_dir_all(dir).map_err(|e| {
         CommandError::usage(format!("--emit {}: cannot create it: {e}", dir.display()))

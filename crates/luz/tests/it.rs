@@ -5,3 +5,4 @@ mod common;
 mod library;
 mod project;
 mod recipes;
+mod roots;

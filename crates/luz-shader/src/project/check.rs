@@ -66,7 +66,12 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let (root, layout, include, defines) = shaders(&c, &dir, &raw.shaders)?;
+    let (roots, layout, include, defines) = shaders(&c, &dir, &raw.shaders)?;
+    // Several roots: names are paths under the project's folder.
+    let root = match roots.as_slice() {
+        [one] => one.clone(),
+        _ => dir.clone(),
+    };
     let rules = raw
         .permutations
         .iter()
@@ -110,11 +115,12 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
     }
     let snapshots = match &raw.snapshots {
         None => None,
-        Some(s) => Some(snapshots(&c, &dir, &root, s.get_ref())?),
+        Some(s) => Some(snapshots(&c, &dir, &roots, s.get_ref())?),
     };
     Ok(Project {
         file: Some(file.to_path_buf()),
         root,
+        roots: if roots.len() > 1 { roots } else { Vec::new() },
         layout,
         include,
         defines,
@@ -128,14 +134,21 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
     })
 }
 
-type ShaderParts = (PathBuf, Layout, Vec<PathBuf>, Vec<(String, String)>);
+type ShaderParts = (Vec<PathBuf>, Layout, Vec<PathBuf>, Vec<(String, String)>);
 
-/// `[shaders]`: the root, the layout, the include folders and the defines.
+/// `[shaders]`: the roots, the layout, the include folders and the defines.
 fn shaders(c: &Checker, dir: &Path, raw: &RawShaders) -> Result<ShaderParts, ProjectError> {
-    let root = raw
-        .root
-        .as_ref()
-        .map_or_else(|| dir.to_path_buf(), |r| dir.join(r.get_ref()));
+    let roots = match (&raw.root, &raw.roots) {
+        (Some(_), Some(roots)) => {
+            return Err(c.error(
+                roots.span(),
+                "[shaders] roots: give `root` (one folder) or `roots` (several), not both",
+            ));
+        }
+        (Some(root), None) => vec![dir.join(root.get_ref())],
+        (None, Some(roots)) => several_roots(c, dir, roots)?,
+        (None, None) => vec![dir.to_path_buf()],
+    };
     let mut layout = Layout::default();
     for (pattern, stage) in &raw.stages.0 {
         let Some(s) = stage_named(stage.get_ref()) else {
@@ -168,7 +181,50 @@ fn shaders(c: &Checker, dir: &Path, raw: &RawShaders) -> Result<ShaderParts, Pro
             .map_err(|e| c.error(name.span(), format!("[shaders] defines: {e}")))?;
         defines.push(define);
     }
-    Ok((root, layout, include, defines))
+    Ok((roots, layout, include, defines))
+}
+
+/// `[shaders] roots`: folders under the project's, none inside another (its files would be
+/// read twice).
+fn several_roots(
+    c: &Checker,
+    dir: &Path,
+    roots: &Spanned<Vec<Spanned<String>>>,
+) -> Result<Vec<PathBuf>, ProjectError> {
+    if roots.get_ref().is_empty() {
+        return Err(c.error(roots.span(), "[shaders] roots: name at least one folder"));
+    }
+    let mut out: Vec<(PathBuf, &Spanned<String>)> = Vec::new();
+    for root in roots.get_ref() {
+        let rel = lexical(Path::new(root.get_ref()));
+        if rel.as_os_str().is_empty()
+            || rel.is_absolute()
+            || rel.components().next() == Some(std::path::Component::ParentDir)
+        {
+            return Err(c.error(
+                root.span(),
+                format!(
+                    "[shaders] roots: `{}` is not a folder under the project's: with several roots, files are named by their path under the folder of luz.toml",
+                    root.get_ref()
+                ),
+            ));
+        }
+        if let Some((other, _)) = out
+            .iter()
+            .find(|(o, _)| o.starts_with(&rel) || rel.starts_with(o))
+        {
+            return Err(c.error(
+                root.span(),
+                format!(
+                    "[shaders] roots: `{}` and `{}` overlap: name each folder of shaders once",
+                    root.get_ref(),
+                    other.display()
+                ),
+            ));
+        }
+        out.push((rel, root));
+    }
+    Ok(out.into_iter().map(|(rel, _)| dir.join(rel)).collect())
 }
 
 /// A stage by its extension (`vert`) or its name (`vertex`, `tess-control`).
@@ -416,13 +472,13 @@ fn skip_rule(
 fn snapshots(
     c: &Checker,
     dir: &Path,
-    root: &Path,
+    roots: &[PathBuf],
     raw: &RawSnapshots,
 ) -> Result<Snapshots, ProjectError> {
     // `luz snapshot --accept` removes the snapshot files no permutation refers to: the folder
     // is one of the snapshots' own, never the project's or one that holds its shaders.
     let folder = lexical(&dir.join(raw.dir.get_ref()));
-    if folder == lexical(dir) || lexical(root).starts_with(&folder) {
+    if folder == lexical(dir) || roots.iter().any(|r| lexical(r).starts_with(&folder)) {
         return Err(c.error(
             raw.dir.span(),
             "[snapshots] dir: the snapshot folder may not be the project's folder nor hold its shaders: give the snapshots a folder of their own",

@@ -51,8 +51,11 @@ pub struct Project {
     pub file: Option<PathBuf>,
     /// The folder every path of the file is relative to.
     pub dir: PathBuf,
-    /// The folder of shaders (`[shaders] root`, else `dir`).
+    /// The folder of shaders (`[shaders] root`, else `dir`): what a file's name is the path
+    /// under.
     pub root: PathBuf,
+    /// `[shaders] roots`, when there are several: each is read, and `root` is `dir`.
+    pub roots: Vec<PathBuf>,
     /// The stage of a file by glob, and the entry points left out.
     pub layout: Layout,
     /// The include folders, searched in order.
@@ -117,6 +120,7 @@ impl Project {
             file: None,
             dir: root.to_path_buf(),
             root: root.to_path_buf(),
+            roots: Vec::new(),
             layout: Layout::default(),
             include: Vec::new(),
             defines: Vec::new(),
@@ -201,19 +205,32 @@ impl Project {
         })
     }
 
-    /// The project's shaders, read from disk: the root as its layout says, then its include
-    /// folders. A project file's root is shown relative to the file's folder (`shaders`), a
-    /// folder without one as given.
+    /// The project's shaders, read from disk: the roots as its layout says, then its include
+    /// folders. A project file's files are shown by their path under the file's folder
+    /// (`shaders/a.frag`), a folder's without one as given.
     pub fn shader_set(&self) -> Result<ShaderSet, LoadError> {
-        let set = ShaderSet::load_with(&self.root, self.layout.clone())?;
+        let set = if self.roots.is_empty() {
+            ShaderSet::load_with(&self.root, self.layout.clone())?
+        } else {
+            ShaderSet::load_roots(&self.dir, &self.roots, self.layout.clone())?
+        };
         let mut set = match (&self.file, self.root.strip_prefix(&self.dir)) {
-            (Some(_), Ok(rel)) if !rel.as_os_str().is_empty() => set.shown_as(rel),
+            (Some(_), Ok(rel)) => set.shown_as(rel),
             _ => set,
         };
         for dir in &self.include {
             set.add_include_dir(dir)?;
         }
         Ok(set)
+    }
+
+    /// The folders whose shaders are read: the roots, or the one root.
+    pub fn shader_folders(&self) -> Vec<&Path> {
+        if self.roots.is_empty() {
+            vec![&self.root]
+        } else {
+            self.roots.iter().map(PathBuf::as_path).collect()
+        }
     }
 
     /// What of the file matches nothing among the entry points `paths`: a rule whose globs

@@ -33,6 +33,7 @@ pub struct RawProject {
 #[serde(deny_unknown_fields)]
 pub struct RawShaders {
     pub root: Option<Spanned<String>>,
+    pub roots: Option<Spanned<Vec<Spanned<String>>>>,
     #[serde(default)]
     pub exclude: Vec<Spanned<String>>,
     #[serde(default)]

@@ -172,6 +172,41 @@ impl ShaderSet {
         Ok(set)
     }
 
+    /// [`ShaderSet::load_with`] for several shader roots, each a folder under `base`: the files
+    /// of each, keyed (and matched by the layout's globs) by their path under `base`
+    /// (`shaders/a.frag`, `assets/glsl/b.frag`), and nothing else of `base`.
+    pub fn load_roots(
+        base: &Path,
+        roots: &[PathBuf],
+        layout: Layout,
+    ) -> Result<ShaderSet, LoadError> {
+        let mut set = ShaderSet::from_files(base, Vec::<(String, Vec<u8>)>::new());
+        set.layout = layout;
+        for root in roots {
+            let prefix = root
+                .strip_prefix(base)
+                .ok()
+                .and_then(|rel| {
+                    rel.components()
+                        .map(|c| c.as_os_str().to_str())
+                        .collect::<Option<Vec<_>>>()
+                })
+                .map(|parts| parts.join("/"))
+                .filter(|prefix| !prefix.is_empty())
+                .ok_or_else(|| LoadError {
+                    path: root.clone(),
+                    error: std::io::Error::other(format!(
+                        "a shader root is a folder under {}",
+                        base.display()
+                    )),
+                })?;
+            set.read_folder(root, &|rel| format!("{prefix}/{rel}"))?;
+        }
+        let real = std::fs::canonicalize(base).map_err(at(base))?;
+        set.real_roots.push((None, real));
+        Ok(set)
+    }
+
     /// Adds an include folder (`-I DIR`): its GLSL files, read as [`ShaderSet::load`] reads
     /// the root's, are what `#include <file>` finds, and what `#include "file"` finds when the
     /// including file's folder has no such file. Folders are searched in the order added.
@@ -237,7 +272,7 @@ impl ShaderSet {
                 } else if name
                     .rsplit_once('.')
                     .is_some_and(|(_, ext)| SOURCE_EXTENSIONS.contains(&ext))
-                    || self.staged_by_glob(dir, &path)
+                    || self.staged_by_glob(dir, &path, key)
                 {
                     self.add_file(dir, &real_root, &path, kind.is_symlink(), key)?;
                 }
@@ -246,14 +281,22 @@ impl ShaderSet {
         Ok(())
     }
 
-    /// Whether a stage glob of the layout names the file at `path` of the root `dir`.
-    fn staged_by_glob(&self, dir: &Path, path: &Path) -> bool {
+    /// Whether a stage glob of the layout names the file at `path` of the root `dir`, whose
+    /// files are keyed by `key` (a file of an include folder: by its path there).
+    fn staged_by_glob(&self, dir: &Path, path: &Path, key: &dyn Fn(&str) -> String) -> bool {
         !self.layout.is_default()
             && path
                 .strip_prefix(dir)
                 .ok()
                 .and_then(|rel| rel.to_str())
-                .is_some_and(|rel| self.layout.stage_by_glob(&rel.replace('\\', "/")).is_some())
+                .is_some_and(|rel| {
+                    let rel = rel.replace('\\', "/");
+                    let name = match split_key(&key(&rel)) {
+                        (None, name) => name.to_string(),
+                        (Some(_), _) => rel,
+                    };
+                    self.layout.stage_by_glob(&name).is_some()
+                })
     }
 
     /// Adds the file at `path` (under `dir`, whose real path is `real_root`).

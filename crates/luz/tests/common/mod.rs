@@ -1,5 +1,5 @@
-//! What the tests of a user's project share: the fixture `tests/fixtures/projects/lantern`
-//! and the built `luz` binary, copied into a folder outside any checkout.
+//! What the tests of a user's project share: a fixture project of `tests/fixtures/projects`
+//! (`lantern` most of all) and the built `luz` binary, copied into a folder outside any checkout.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -14,10 +14,17 @@ pub struct Copy {
 }
 
 pub fn lantern() -> Copy {
+    project("lantern")
+}
+
+/// The fixture project `tests/fixtures/projects/NAME` and the binary, copied.
+pub fn project(name: &str) -> Copy {
     let dir = tempfile::tempdir().unwrap();
-    let project = dir.path().join("lantern");
+    let project = dir.path().join(name);
     luz_test_support::copy_tree(
-        &luz_test_support::root().join("tests/fixtures/projects/lantern"),
+        &luz_test_support::root()
+            .join("tests/fixtures/projects")
+            .join(name),
         &project,
     );
     let luz = dir.path().join("bin/luz");
