@@ -160,6 +160,53 @@ fn luz_without_default_features_needs_no_gpu_crate_and_no_cpp() {
     );
 }
 
+/// Each package of a `cargo tree` (`args`), with the feature sets it is built with (one for
+/// the target, one for build scripts and proc macros when they differ).
+fn features_of(args: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .arg("tree")
+        .args(args)
+        .args(["--locked", "--prefix", "none", "--format", "{p}|{f}"])
+        .current_dir(root())
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        out.status.success(),
+        "cargo tree: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut packages: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Some((package, features)) = line.split_once('|') else {
+            continue;
+        };
+        let features = features.trim_end_matches(" (*)").to_string();
+        let name = package.split(" (").next().unwrap_or(package).to_string();
+        packages.entry(name).or_default().insert(features);
+    }
+    packages
+}
+
+/// `cargo xtask ci` builds xtask, then the tests, whose dev-dependencies turn on features of
+/// their own; a crate built with other features is built again, with all above it. xtask's
+/// manifest turns those features on too: this holds it to the tests' build.
+#[test]
+fn the_xtask_build_and_the_test_build_give_each_dependency_the_same_features() {
+    let xtask = features_of(&["--package", "xtask", "--edges", "normal,build"]);
+    let tests = features_of(&["--workspace", "--edges", "normal,build,dev"]);
+    let differ: Vec<String> = xtask
+        .iter()
+        .filter(|(name, sets)| tests.get(*name) != Some(sets))
+        .map(|(name, sets)| format!("{name}: xtask {sets:?}, tests {:?}", tests.get(name)))
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "turn these features on in xtask/Cargo.toml's [dependencies] too:\n{}",
+        differ.join("\n")
+    );
+}
+
 /// `cargo install --path crates/luz --no-default-features` builds, with no warning (clippy
 /// sees the default features only).
 #[test]

@@ -11,7 +11,9 @@ use crate::common::text;
 fn the_fixture_s_own_xtask_validates_it_through_the_library() {
     let root = luz_test_support::root();
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    // The workspace's target folder: what the xtask shares with luz's build is not built twice.
+    // The workspace's target folder, where a second run finds the first's build. The xtask is
+    // built as a project builds its own (cargo's default profile, its own features): nothing
+    // of luz's build is shared, and at opt-level 0 it is built in about a third of the time.
     let target = std::env::var_os("CARGO_TARGET_DIR").unwrap_or_else(|| root.join("target").into());
     let o = Command::new(cargo)
         .args([
