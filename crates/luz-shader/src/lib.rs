@@ -85,6 +85,7 @@ pub mod failure;
 pub mod front;
 pub mod limits;
 pub mod nesting;
+pub mod paths;
 pub mod permutation;
 pub mod pipeline;
 pub mod project;

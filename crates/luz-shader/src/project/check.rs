@@ -10,6 +10,7 @@ use toml::Spanned;
 use super::raw::{Ordered, RawProject, RawRule, RawShaders, RawSnapshots};
 use super::{Axis, Project, ProjectError, Rule, Select, Skip, Snapshots};
 use crate::limits::{MAX_AXIS_VALUES, MAX_LIGHTS_AXIS};
+use crate::paths::lexical;
 use crate::permutation::parse_define;
 use crate::source::{Layout, Stage};
 use crate::target::{GlslVersion, Targets, VulkanEnv};
@@ -255,21 +256,6 @@ fn define_value(
             format!("{field}: a define's value is a string, a number or a bool"),
         )),
     }
-}
-
-/// `path` with `.` and `..` resolved as written, without the file system.
-fn lexical(path: &Path) -> PathBuf {
-    let mut out = PathBuf::new();
-    for part in path.components() {
-        match part {
-            std::path::Component::CurDir => {}
-            std::path::Component::ParentDir if out.file_name().is_some() => {
-                out.pop();
-            }
-            p => out.push(p),
-        }
-    }
-    out
 }
 
 /// The 1-based line of byte `at`.

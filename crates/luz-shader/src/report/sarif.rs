@@ -6,7 +6,7 @@
 //! it ran in outside one. GitHub resolves relative URIs from the repository root.
 
 use std::collections::BTreeMap;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 
 use serde_json::json;
 use serde_sarif::sarif;
@@ -14,6 +14,7 @@ use url::Url;
 
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location, Severity};
+use crate::paths::lexical;
 use crate::report::Report;
 use crate::source::ShaderSet;
 
@@ -37,7 +38,7 @@ impl SarifPaths {
     pub fn new(cwd: &Path, files_relative_to: &Path) -> SarifPaths {
         SarifPaths {
             srcroot: srcroot(cwd),
-            files_relative_to: normalize(files_relative_to),
+            files_relative_to: lexical(files_relative_to),
             shader_root: String::new(),
         }
     }
@@ -77,7 +78,7 @@ impl SarifPaths {
     }
 
     fn artifact_location_of(&self, file: &str, os_path: &Path) -> sarif::ArtifactLocation {
-        let path = normalize(&self.files_relative_to.join(os_path));
+        let path = lexical(&self.files_relative_to.join(os_path));
         let file_url = Url::from_file_path(&path).ok();
         // Through a symbolic link the path may name a file under SRCROOT by another way:
         // compare the real paths too.
@@ -118,7 +119,7 @@ fn relative_uri(root: &Path, path: &Path) -> Option<String> {
 /// The root of the git repository that contains `dir` (the nearest folder upwards with a `.git`
 /// folder or file), if any.
 pub fn repository_root(dir: &Path) -> Option<PathBuf> {
-    let dir = normalize(dir);
+    let dir = lexical(dir);
     dir.ancestors()
         .find(|d| d.join(".git").exists())
         .map(Path::to_path_buf)
@@ -126,22 +127,7 @@ pub fn repository_root(dir: &Path) -> Option<PathBuf> {
 
 /// The folder `SRCROOT` names for a run in `cwd`: the repository root, else `cwd` itself.
 pub fn srcroot(cwd: &Path) -> PathBuf {
-    repository_root(cwd).unwrap_or_else(|| normalize(cwd))
-}
-
-/// `a/./b/../c` as `a/c`, without touching the file system.
-fn normalize(path: &Path) -> PathBuf {
-    let mut out = PathBuf::new();
-    for c in path.components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir => {
-                out.pop();
-            }
-            other => out.push(other),
-        }
-    }
-    out
+    repository_root(cwd).unwrap_or_else(|| lexical(cwd))
 }
 
 /// Where a location's byte range ends, as SARIF's 1-based `endLine` and exclusive `endColumn`
