@@ -5,9 +5,10 @@
 //! Given several files and neither `-V` nor `-l`, glslangValidator compiles and links each one
 //! on its own and prints each one's log under the file's name. [`check_many`] splits that log
 //! back into one answer per source, the answer [`check_one`] gives for it, kept in the
-//! [tool cache](crate::tool::cache) under the same key. A batch that crashes, times out, or
-//! prints what does not split into one log per file (in order, an `ERROR:` line in a log
-//! exactly when the exit status is a failure) is run again one source at a time.
+//! [tool cache](crate::tool::cache) under the same key. A batch that crashes, times out,
+//! writes to its standard error, or prints what does not split into one log per file (in
+//! order; each log a failure's, with an `ERROR` line, or warnings only; a failure among them
+//! exactly when the exit status is one) is run again one source at a time.
 
 use std::io;
 use std::path::Path;
@@ -15,7 +16,7 @@ use std::process::Command;
 
 use crate::source::Stage;
 use crate::tool::cache::{self, Answer};
-use crate::tool::process::{cache_key, run_uncached, run_with_input};
+use crate::tool::process::{cache_key, run_uncached, run_uncached_apart, run_with_input};
 
 /// glslangValidator, with the rules of the source's `#version`, on one source of `stage`: its
 /// success and output.
@@ -82,8 +83,22 @@ fn batch(tool: &Path, sources: &[(Stage, &str)]) -> Option<Vec<Answer>> {
     }
     let mut command = Command::new(tool);
     command.args(&names).current_dir(scratch.path());
-    let (ok, output) = run_uncached(command, b"").ok()?;
+    let (ok, output, errors) = run_uncached_apart(command, b"").ok()?;
+    // glslangValidator writes every log to its standard output.
+    if !errors.trim().is_empty() {
+        return None;
+    }
     let logs = split(&output, &names)?;
+    // A log is a failure's (an `ERROR` line) or only warnings: anything else is not a log
+    // this split can judge.
+    if logs.iter().any(|log| {
+        !log.lines().any(|l| l.starts_with("ERROR"))
+            && log
+                .lines()
+                .any(|l| !l.trim().is_empty() && !l.starts_with("WARNING: "))
+    }) {
+        return None;
+    }
     let answers: Vec<Answer> = logs
         .into_iter()
         .map(|log| Answer {
@@ -182,6 +197,42 @@ mod tests {
         assert_eq!(split("luz-0.frag\n", &names), None);
         assert_eq!(split("luz-1.frag\nluz-0.frag\n", &names), None);
         assert_eq!(split("oops\nluz-0.frag\nluz-1.frag\n", &names), None);
+    }
+
+    /// A fake glslangValidator: `script` run by /bin/sh, in a folder that lives as long as
+    /// the returned guard.
+    fn fake(script: &str) -> (tempfile::TempDir, std::path::PathBuf) {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let tool = dir.path().join("glslangValidator");
+        std::fs::write(&tool, format!("#!/bin/sh\n{script}\n")).unwrap();
+        std::fs::set_permissions(&tool, std::fs::Permissions::from_mode(0o755)).unwrap();
+        (dir, tool)
+    }
+
+    #[test]
+    fn a_log_in_words_glslang_does_not_write_or_on_standard_error_is_no_batch() {
+        let real = glslang();
+        let sources = [
+            (Stage::Fragment, GOOD),
+            (Stage::Fragment, BAD),
+            (Stage::Fragment, BAD),
+        ];
+        // The real tool, the second file's `ERROR` lines written in lower case: its log, with
+        // no `ERROR` line, must not pass for a success (the third fails as glslang says).
+        let lowered = format!(
+            "out=$({} \"$@\"); rc=$?; printf '%s\\n' \"$out\" | awk '/^luz-[0-9]+[.]frag$/ {{ cur = $0 }} cur == \"luz-1.frag\" {{ sub(/^ERROR/, \"error\") }} {{ print }}'; exit $rc",
+            real.display()
+        );
+        let (_keep, tool) = fake(&lowered);
+        assert!(batch(&tool, &sources).is_none());
+        // The real tool, its output on standard error.
+        let (_keep2, tool) = fake(&format!("{} \"$@\" 1>&2", real.display()));
+        assert!(batch(&tool, &sources).is_none());
+        // One process a source then: the second fails.
+        let answers = check_many(&tool, &sources);
+        assert!(answers[0].as_ref().unwrap().0);
+        assert!(!answers[1].as_ref().unwrap().0);
     }
 
     #[test]

@@ -108,6 +108,16 @@ pub fn os_bytes(s: &std::ffi::OsStr) -> Vec<u8> {
 /// [`run_with_input`] without the cache. A tool killed by a signal (a crash) or that runs
 /// longer than [`tool_timeout`] (it is then killed) is an error, not a verdict on the input.
 pub fn run_uncached(command: Command, input: &[u8]) -> std::io::Result<(bool, String)> {
+    let (ok, mut out, err) = run_uncached_apart(command, input)?;
+    out.push_str(&err);
+    Ok((ok, out))
+}
+
+/// [`run_uncached`], its standard output and error apart.
+pub fn run_uncached_apart(
+    command: Command,
+    input: &[u8],
+) -> std::io::Result<(bool, String, String)> {
     use std::io::Read;
     use wait_timeout::ChildExt;
     let mut command = with_stack_room(command);
@@ -157,8 +167,9 @@ pub fn run_uncached(command: Command, input: &[u8]) -> std::io::Result<(bool, St
     };
     // The tool may stop reading early (a broken pipe is then not our error to report).
     let _ = writer.join();
-    let mut text = String::from_utf8_lossy(&stdout.join().unwrap_or_default()).into_owned();
-    text.push_str(&String::from_utf8_lossy(&stderr.join().unwrap_or_default()));
+    let out = String::from_utf8_lossy(&stdout.join().unwrap_or_default()).into_owned();
+    let err = String::from_utf8_lossy(&stderr.join().unwrap_or_default()).into_owned();
+    let text = format!("{out}{err}");
     #[cfg(unix)]
     {
         use std::os::unix::process::ExitStatusExt;
@@ -177,7 +188,7 @@ pub fn run_uncached(command: Command, input: &[u8]) -> std::io::Result<(bool, St
             &text,
         ));
     }
-    Ok((status.success(), text))
+    Ok((status.success(), out, err))
 }
 
 /// A run that is no verdict: `what` happened, with the tool's output when it said anything.
