@@ -100,7 +100,7 @@ pub fn shader_set(project: &Project, include_dirs: &[PathBuf]) -> Result<ShaderS
     if set.entry_points().is_empty() {
         return Err(CommandError::usage(format!(
             "no shaders in {}: entry points are files named *.vert, *.frag, *.comp, … or matched by a stage glob of [shaders] stages",
-            set.root().display()
+            set.root_shown()
         )));
     }
     Ok(set)

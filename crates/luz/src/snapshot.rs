@@ -81,6 +81,20 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
         settle(args, &set, &c, &mut tally)?;
     }
     for stray in strays {
+        // A file the project reads as a shader (a stage glob may name `*.snap`) is never a
+        // stray to remove.
+        let is_shader = std::fs::canonicalize(&stray.path).is_ok_and(|real| {
+            set.keys_of_real(&real)
+                .iter()
+                .any(|k| set.file(k).is_some())
+        });
+        if is_shader {
+            println!(
+                "kept {}: a shader of the project, in the snapshot folder",
+                stray.path.display()
+            );
+            continue;
+        }
         tally.strays += 1;
         if args.accept {
             std::fs::remove_file(&stray.path).map_err(|e| {

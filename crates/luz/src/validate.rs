@@ -519,13 +519,23 @@ fn prepare_emit(dir: &Path, shader_dirs: &[&Path]) -> Result<(), CommandError> {
 }
 
 /// The real path of `path`, which may not exist yet: its longest existing ancestor resolved,
-/// the rest joined as written.
+/// the rest folded onto it as written.
 fn real_path(path: &Path) -> PathBuf {
     let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
     for ancestor in absolute.ancestors() {
-        if let Ok(real) = std::fs::canonicalize(ancestor) {
+        if let Ok(mut real) = std::fs::canonicalize(ancestor) {
+            // What does not exist yet is no link: its `..` folds as written.
             let rest = absolute.strip_prefix(ancestor).unwrap_or(Path::new(""));
-            return real.join(rest);
+            for part in rest.components() {
+                match part {
+                    std::path::Component::ParentDir => {
+                        real.pop();
+                    }
+                    std::path::Component::Normal(name) => real.push(name),
+                    _ => {}
+                }
+            }
+            return real;
         }
     }
     absolute

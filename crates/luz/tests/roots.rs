@@ -101,3 +101,131 @@ fn roots_that_overlap_leave_the_folder_or_come_with_root_are_refused_where_writt
         assert!(text(&o).contains(says), "{roots}: {}", text(&o));
     }
 }
+
+#[test]
+fn a_root_through_a_symbolic_link_is_named_by_its_link_and_selected_by_it() {
+    let c = project("atlas");
+    std::os::unix::fs::symlink("game/shaders", c.project.join("g")).unwrap();
+    c.edit(
+        "luz.toml",
+        r#"roots = ["engine/shaders", "game/shaders"]"#,
+        r#"roots = ["engine/shaders", "g"]"#,
+    );
+    c.edit(
+        "luz.toml",
+        r#"exclude = ["game/shaders/wip/**"]"#,
+        r#"exclude = ["g/wip/**"]"#,
+    );
+    c.edit(
+        "luz.toml",
+        r#"shaders = "game/shaders/*.frag""#,
+        r#"shaders = "g/*.frag""#,
+    );
+    let count = |args: &[&str]| {
+        let o = c.run(&[&["validate", "--external", "off", "--format", "json"], args].concat());
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o));
+        json_lines(&o).pop().unwrap()["permutations"].clone()
+    };
+    assert_eq!(count(&[]), 5);
+    // The file given by the link's path or by its own: the same two permutations.
+    assert_eq!(count(&["g/terrain.frag"]), 2);
+    assert_eq!(count(&["game/shaders/terrain.frag"]), 2);
+    assert_eq!(count(&["g"]), 3);
+}
+
+#[test]
+fn a_link_out_of_the_project_onto_another_root_or_onto_the_project_is_refused() {
+    let outside = tempfile::tempdir().unwrap();
+    for (link, to, roots, says) in [
+        (
+            "ext",
+            outside.path().to_path_buf(),
+            r#"roots = ["engine/shaders", "ext"]"#,
+            "not a folder under the project's",
+        ),
+        (
+            "alias",
+            "game/shaders".into(),
+            r#"roots = ["game/shaders", "alias"]"#,
+            "`alias` and `game/shaders` overlap (through a symbolic link)",
+        ),
+        (
+            "self",
+            ".".into(),
+            r#"roots = ["self"]"#,
+            "not a folder under the project's",
+        ),
+    ] {
+        let c = project("atlas");
+        std::os::unix::fs::symlink(&to, c.project.join(link)).unwrap();
+        c.edit(
+            "luz.toml",
+            r#"roots = ["engine/shaders", "game/shaders"]"#,
+            roots,
+        );
+        let o = c.run(&["validate"]);
+        assert_eq!(o.status.code(), Some(2), "{roots}: {}", text(&o));
+        assert!(text(&o).contains("luz.toml:7:"), "{roots}: {}", text(&o));
+        assert!(text(&o).contains(says), "{roots}: {}", text(&o));
+    }
+}
+
+#[test]
+fn one_root_in_roots_names_files_under_the_project_folder_too() {
+    let c = project("atlas");
+    c.edit(
+        "luz.toml",
+        r#"roots = ["engine/shaders", "game/shaders"]"#,
+        r#"roots = ["game/shaders"]"#,
+    );
+    let o = c.run(&["validate", "--list", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let shaders: Vec<String> = json_lines(&o)
+        .iter()
+        .map(|p| p["shader"].as_str().unwrap().to_string())
+        .collect();
+    assert!(
+        shaders.contains(&"game/shaders/terrain.frag".to_string()),
+        "{shaders:?}"
+    );
+}
+
+#[test]
+fn accept_never_removes_a_shader_from_a_snapshot_folder_among_the_shaders() {
+    let c = project("atlas");
+    let mut toml = std::fs::read_to_string(c.project.join("luz.toml")).unwrap();
+    toml = toml.replace(
+        r#"stages = { "*.vs" = "vert", "*.fs" = "frag" }"#,
+        r#"stages = { "*.vs" = "vert", "*.fs" = "frag", "*.snap" = "frag" }"#,
+    );
+    toml += "\n[snapshots]\ndir = \"game/shaders/snaps\"\nselect = [{ shader = \"game/shaders/terrain.vert\" }]\n";
+    std::fs::write(c.project.join("luz.toml"), toml).unwrap();
+    let precious = c.project.join("game/shaders/snaps/precious.snap");
+    std::fs::create_dir_all(precious.parent().unwrap()).unwrap();
+    std::fs::copy(c.project.join("game/shaders/terrain.frag"), &precious).unwrap();
+    let o = c.run(&["snapshot", "--accept"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(text(&o).contains("kept "), "{}", text(&o));
+    assert!(precious.exists(), "{}", text(&o));
+}
+
+#[test]
+fn emitted_files_inside_a_root_are_refused_through_a_folder_not_made_yet() {
+    let c = project("atlas");
+    // `..` after a folder that does not exist yet lands in a root all the same.
+    let o = c.run(&[
+        "validate",
+        "--external",
+        "off",
+        "--emit",
+        "game/nothere/../shaders/out",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("inside the shader folder"),
+        "{}",
+        text(&o)
+    );
+    assert!(!c.project.join("game/shaders/out").exists());
+    assert!(!c.project.join("game/nothere").exists());
+}

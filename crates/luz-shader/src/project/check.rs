@@ -68,10 +68,12 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
         _ => PathBuf::from("."),
     };
     let (roots, layout, include, defines) = shaders(&c, &dir, &raw.shaders)?;
-    // Several roots: names are paths under the project's folder.
-    let root = match roots.as_slice() {
-        [one] => one.clone(),
-        _ => dir.clone(),
+    // `roots`: names are paths under the project's folder.
+    let named_under_dir = raw.shaders.roots.is_some();
+    let root = if named_under_dir {
+        dir.clone()
+    } else {
+        roots[0].clone()
     };
     let rules = raw
         .permutations
@@ -121,7 +123,7 @@ pub(super) fn project(text: &str, file: &Path) -> Result<Project, ProjectError> 
     Ok(Project {
         file: Some(file.to_path_buf()),
         root,
-        roots: if roots.len() > 1 { roots } else { Vec::new() },
+        roots: if named_under_dir { roots } else { Vec::new() },
         layout,
         include,
         defines,
@@ -224,6 +226,39 @@ fn several_roots(
             ));
         }
         out.push((rel, root));
+    }
+    // The same, of the folders a link stands for: one outside the project's folder, the folder
+    // itself, or one that another root reaches too.
+    let real_dir = std::fs::canonicalize(dir).ok();
+    let mut reals: Vec<(PathBuf, &Spanned<String>)> = Vec::new();
+    for (rel, root) in &out {
+        let (Some(real_dir), Ok(real)) = (&real_dir, std::fs::canonicalize(dir.join(rel))) else {
+            continue;
+        };
+        if !real.starts_with(real_dir) || &real == real_dir {
+            return Err(c.error(
+                root.span(),
+                format!(
+                    "[shaders] roots: `{}` is {}, not a folder under the project's: with several roots, files are named by their path under the folder of luz.toml",
+                    root.get_ref(),
+                    real.display()
+                ),
+            ));
+        }
+        if let Some((_, other)) = reals
+            .iter()
+            .find(|(o, _)| o.starts_with(&real) || real.starts_with(o))
+        {
+            return Err(c.error(
+                root.span(),
+                format!(
+                    "[shaders] roots: `{}` and `{}` overlap (through a symbolic link): name each folder of shaders once",
+                    root.get_ref(),
+                    other.get_ref()
+                ),
+            ));
+        }
+        reals.push((real, root));
     }
     Ok(out.into_iter().map(|(rel, _)| dir.join(rel)).collect())
 }

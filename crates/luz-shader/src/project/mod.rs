@@ -238,10 +238,15 @@ impl Project {
     /// would leave shaders unspanned and snapshots untaken without a word.
     pub fn unmatched(&self, paths: &[&str]) -> Vec<String> {
         let mut out = Vec::new();
+        let under = if self.roots.is_empty() {
+            "the shader root"
+        } else {
+            "the folder of luz.toml (with `roots`)"
+        };
         for rule in self.rules.iter().filter(|r| r.line > 0) {
             if !paths.iter().any(|p| rule.matches(p)) {
                 out.push(format!(
-                    "the rule of line {} of {FILE_NAME} (shaders = {:?}) matches no entry point: its globs are paths under the shader root",
+                    "the rule of line {} of {FILE_NAME} (shaders = {:?}) matches no entry point: its globs are paths under {under}",
                     rule.line, rule.patterns
                 ));
             }

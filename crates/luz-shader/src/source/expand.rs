@@ -197,7 +197,7 @@ fn open_include<'s>(
                 (false, Some(i)) => {
                     format!("the include folder `{}`", set.include_dirs()[i].display())
                 }
-                (false, None) => format!("the shader root `{}`", set.root().display()),
+                (false, None) => set.root_shown(),
             };
             format!(
                 "`#include {}` leaves {left}: includes must stay inside it{or_folders}",
@@ -316,10 +316,10 @@ fn outside_root(
     included_at: Option<Location>,
 ) -> Diagnostic {
     let message = format!(
-        "`{}` is a symbolic link to `{}`, outside the shader root `{}`: files must stay inside it",
+        "`{}` is a symbolic link to `{}`, outside {}: files must stay inside it",
         set.display_path(file),
         real.display(),
-        set.root().display()
+        set.root_shown()
     );
     let d = Diagnostic::error(Code::Include, message);
     match included_at {

@@ -27,7 +27,10 @@ pub struct ShaderSet {
     include_dirs: Vec<PathBuf>,
     /// The real path of the shader root and of each include folder after it, when read from
     /// disk: where a `..` that leaves one root lands in another.
+    /// With several roots, each one's real path and the name its files are keyed under, ahead
+    /// of the folder that holds them (the key of a file a root links to is under the root).
     real_roots: Vec<(Option<usize>, PathBuf)>,
+    real_named_roots: Vec<(PathBuf, String)>,
     /// The highest binding of each descriptor set in the shaders, by the defines they were
     /// expanded with ([`Self::cached_ceilings`]).
     ceilings: CeilingCache,
@@ -201,6 +204,8 @@ impl ShaderSet {
                     )),
                 })?;
             set.read_folder(root, &|rel| format!("{prefix}/{rel}"))?;
+            let real = std::fs::canonicalize(root).map_err(at(root))?;
+            set.real_named_roots.push((real, prefix));
         }
         let real = std::fs::canonicalize(base).map_err(at(base))?;
         set.real_roots.push((None, real));
@@ -228,6 +233,22 @@ impl ShaderSet {
     /// Every key the file at the real path `real` has: one per root it is under (a file of an
     /// include folder inside the shader root has two).
     pub fn keys_of_real(&self, real: &Path) -> Vec<String> {
+        let named = self.real_named_roots.iter().filter_map(|(dir, prefix)| {
+            let rel = real.strip_prefix(dir).ok()?;
+            let rel: Vec<&str> = std::iter::once(Some(prefix.as_str()))
+                .chain(rel.components().map(|c| c.as_os_str().to_str()))
+                .collect::<Option<_>>()?;
+            Some(rel.join("/"))
+        });
+        let named: Vec<String> = named.collect();
+        named
+            .into_iter()
+            .chain(self.keys_under_roots(real))
+            .collect()
+    }
+
+    /// [`ShaderSet::keys_of_real`] by the shader root's and include folders' real paths.
+    fn keys_under_roots(&self, real: &Path) -> Vec<String> {
         self.real_roots
             .iter()
             .filter_map(|(root, dir)| {
@@ -367,6 +388,7 @@ impl ShaderSet {
             problems: Vec::new(),
             include_dirs: Vec::new(),
             real_roots: Vec::new(),
+            real_named_roots: Vec::new(),
             ceilings: Default::default(),
             layout: Layout::default(),
         }
@@ -389,6 +411,7 @@ impl ShaderSet {
             problems: Vec::new(),
             include_dirs: Vec::new(),
             real_roots: Vec::new(),
+            real_named_roots: Vec::new(),
             ceilings: Default::default(),
             layout: Layout::default(),
         }
@@ -435,6 +458,20 @@ impl ShaderSet {
 
     pub fn root(&self) -> &Path {
         &self.root
+    }
+
+    /// The shader root as messages name it: "the shader root `shaders`", or with several,
+    /// "the shader roots `engine/shaders`, `game/shaders`".
+    pub fn root_shown(&self) -> String {
+        if self.real_named_roots.is_empty() {
+            return format!("the shader root `{}`", self.root.display());
+        }
+        let roots: Vec<String> = self
+            .real_named_roots
+            .iter()
+            .map(|(_, prefix)| format!("`{}`", self.display_path(prefix)))
+            .collect();
+        format!("the shader roots {}", roots.join(", "))
     }
 
     /// The entry points, sorted by path: every file whose extension or stage glob names a
