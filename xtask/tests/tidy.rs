@@ -123,27 +123,19 @@ fn luz_dependencies() -> Vec<&'static str> {
 
 #[test]
 fn luz_without_default_features_needs_no_gpu_crate_and_no_cpp() {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let out = Command::new(cargo)
-        .args([
-            "tree",
-            "--package",
-            "luz",
-            "--no-default-features",
-            "--edges",
-            "normal",
-        ])
-        .args(["--prefix", "none", "--format", "{p}", "--target"])
-        .arg(host_triple())
-        .current_dir(root())
-        .output()
-        .expect("cargo tree runs");
-    assert!(
-        out.status.success(),
-        "cargo tree: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let tree = String::from_utf8_lossy(&out.stdout);
+    let tree = cargo_tree(&[
+        "--package",
+        "luz",
+        "--no-default-features",
+        "--edges",
+        "normal",
+        "--prefix",
+        "none",
+        "--format",
+        "{p}",
+        "--target",
+        &host_triple(),
+    ]);
     let names: BTreeSet<&str> = tree.lines().filter_map(|l| l.split(' ').next()).collect();
     assert!(names.contains("luz-shader"), "{tree}");
     let bad: Vec<&&str> = names
@@ -160,14 +152,12 @@ fn luz_without_default_features_needs_no_gpu_crate_and_no_cpp() {
     );
 }
 
-/// Each package of a `cargo tree` (`args`), with the feature sets it is built with (one for
-/// the target, one for build scripts and proc macros when they differ).
-fn features_of(args: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+/// `cargo tree --locked ARGS` of the workspace: its output.
+fn cargo_tree(args: &[&str]) -> String {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .arg("tree")
+        .args(["tree", "--locked"])
         .args(args)
-        .args(["--locked", "--prefix", "none", "--format", "{p}|{f}"])
         .current_dir(root())
         .output()
         .expect("cargo tree runs");
@@ -176,8 +166,15 @@ fn features_of(args: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
         "cargo tree: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Each package of a `cargo tree` (`args`), with the feature sets it is built with (one for
+/// the target, one for build scripts and proc macros when they differ).
+fn features_of(args: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+    let tree = cargo_tree(&[args, &["--prefix", "none", "--format", "{p}|{f}"]].concat());
     let mut packages: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    for line in String::from_utf8_lossy(&out.stdout).lines() {
+    for line in tree.lines() {
         let Some((package, features)) = line.split_once('|') else {
             continue;
         };

@@ -2,7 +2,19 @@
 //! and a game's in two folders (`[shaders] roots`), beside a tool's scratch shader that is in
 //! neither. Files are named by their path under the project's folder.
 
-use crate::common::{json_lines, project, text};
+use crate::common::{Copy, json_lines, project, text};
+
+/// What `validate` says, refusing the project with `roots` in place of the fixture's (exit 2).
+fn refused(c: &Copy, roots: &str) -> String {
+    c.edit(
+        "luz.toml",
+        r#"roots = ["engine/shaders", "game/shaders"]"#,
+        roots,
+    );
+    let o = c.run(&["validate"]);
+    assert_eq!(o.status.code(), Some(2), "{roots}: {}", text(&o));
+    text(&o)
+}
 
 #[test]
 fn both_roots_are_read_and_nothing_else_of_the_folder() {
@@ -90,15 +102,9 @@ fn roots_that_overlap_leave_the_folder_or_come_with_root_are_refused_where_writt
         ),
     ] {
         let c = project("atlas");
-        c.edit(
-            "luz.toml",
-            r#"roots = ["engine/shaders", "game/shaders"]"#,
-            roots,
-        );
-        let o = c.run(&["validate"]);
-        assert_eq!(o.status.code(), Some(2), "{roots}: {}", text(&o));
-        assert!(text(&o).contains(at), "{roots}: {}", text(&o));
-        assert!(text(&o).contains(says), "{roots}: {}", text(&o));
+        let said = refused(&c, roots);
+        assert!(said.contains(at), "{roots}: {said}");
+        assert!(said.contains(says), "{roots}: {said}");
     }
 }
 
@@ -158,15 +164,9 @@ fn a_link_out_of_the_project_onto_another_root_or_onto_the_project_is_refused() 
     ] {
         let c = project("atlas");
         std::os::unix::fs::symlink(&to, c.project.join(link)).unwrap();
-        c.edit(
-            "luz.toml",
-            r#"roots = ["engine/shaders", "game/shaders"]"#,
-            roots,
-        );
-        let o = c.run(&["validate"]);
-        assert_eq!(o.status.code(), Some(2), "{roots}: {}", text(&o));
-        assert!(text(&o).contains("luz.toml:7:"), "{roots}: {}", text(&o));
-        assert!(text(&o).contains(says), "{roots}: {}", text(&o));
+        let said = refused(&c, roots);
+        assert!(said.contains("luz.toml:7:"), "{roots}: {said}");
+        assert!(said.contains(says), "{roots}: {said}");
     }
 }
 
