@@ -289,23 +289,16 @@ pub fn check_one(set: &ShaderSet, planned: &Planned, tools: &ExternalTools) -> O
 
 /// glslangValidator on the GLSL naga wrote for each of `outcomes` (that has some), in as few
 /// processes as it allows; its diagnostics join each outcome's as
-/// [`ExternalTools::check`]'s would.
+/// the other tools' do ([`compiled_outcome`]).
 fn check_glsl_out(set: &ShaderSet, tools: &ExternalTools, outcomes: &mut [Outcome]) {
-    let with_glsl: Vec<usize> = (0..outcomes.len())
-        .filter(|&i| {
-            outcomes[i]
-                .compiled
-                .as_ref()
-                .is_some_and(|c| c.glsl.is_some())
-        })
-        .collect();
-    let inputs: Vec<(Stage, &str)> = with_glsl
+    let (with_glsl, inputs): (Vec<usize>, Vec<(Stage, &str)>) = outcomes
         .iter()
-        .filter_map(|&i| {
-            let compiled = outcomes[i].compiled.as_ref()?;
-            Some((compiled.stage, compiled.glsl.as_deref()?))
+        .enumerate()
+        .filter_map(|(i, o)| {
+            let compiled = o.compiled.as_ref()?;
+            Some((i, (compiled.stage, compiled.glsl.as_deref()?)))
         })
-        .collect();
+        .unzip();
     let answers = tools.check_glsl_out(&inputs);
     for (i, checked) in with_glsl.into_iter().zip(answers) {
         let outcome = &mut outcomes[i];

@@ -82,26 +82,6 @@ impl ExternalTools {
         out
     }
 
-    /// Runs every available tool on one compiled permutation, for Vulkan `vulkan`.
-    pub fn check(
-        &self,
-        set: &ShaderSet,
-        compiled: &Compiled,
-        vulkan: VulkanEnv,
-    ) -> Vec<Diagnostic> {
-        let mut out = self.check_but_glsl_out(set, compiled, vulkan);
-        if let Some(glsl) = &compiled.glsl {
-            let p = &compiled.permutation;
-            out.extend(
-                self.check_glsl_out(&[(compiled.stage, glsl)])
-                    .remove(0)
-                    .into_iter()
-                    .map(|d| d.in_permutation(&p.shader, &p.name, &p.defines)),
-            );
-        }
-        out
-    }
-
     /// glslangValidator on naga's GLSL output of each (stage, text), in as few processes as
     /// it allows ([`glslang_many`]); nothing when glslangValidator is not there. The
     /// diagnostics are not yet placed in a permutation.
@@ -115,8 +95,9 @@ impl ExternalTools {
             .collect()
     }
 
-    /// [`ExternalTools::check`] but for glslangValidator on naga's GLSL output, which
-    /// [`ExternalTools::check_glsl_out`] runs on many permutations at once.
+    /// Runs every available tool on one compiled permutation, for Vulkan `vulkan`, but
+    /// glslangValidator on naga's GLSL output, which [`ExternalTools::check_glsl_out`] runs on
+    /// many permutations at once.
     pub fn check_but_glsl_out(
         &self,
         set: &ShaderSet,

@@ -188,7 +188,7 @@ fn shaders(c: &Checker, dir: &Path, raw: &RawShaders) -> Result<ShaderParts, Pro
 }
 
 /// `[shaders] roots`: folders under the project's, none inside another (its files would be
-/// read twice).
+/// read twice), as written and as the links among them resolve.
 fn several_roots(
     c: &Checker,
     dir: &Path,
@@ -197,70 +197,62 @@ fn several_roots(
     if roots.get_ref().is_empty() {
         return Err(c.error(roots.span(), "[shaders] roots: name at least one folder"));
     }
-    let mut out: Vec<(PathBuf, &Spanned<String>)> = Vec::new();
+    let not_under = |root: &Spanned<String>, is: String| {
+        c.error(
+            root.span(),
+            format!(
+                "[shaders] roots: `{}`{is} is not a folder under the project's: with several roots, files are named by their path under the folder of luz.toml",
+                root.get_ref()
+            ),
+        )
+    };
+    let overlap = |root: &Spanned<String>, other: &Spanned<String>, how: &str| {
+        c.error(
+            root.span(),
+            format!(
+                "[shaders] roots: `{}` and `{}` overlap{how}: name each folder of shaders once",
+                root.get_ref(),
+                other.get_ref()
+            ),
+        )
+    };
+    /// The root of `seen` whose folder `path` is inside or holds.
+    fn overlapping<'r>(
+        seen: &[(PathBuf, &'r Spanned<String>)],
+        path: &Path,
+    ) -> Option<&'r Spanned<String>> {
+        seen.iter()
+            .find(|(o, _)| o.starts_with(path) || path.starts_with(o))
+            .map(|(_, root)| *root)
+    }
+    let real_dir = std::fs::canonicalize(dir).ok();
+    let mut written: Vec<(PathBuf, &Spanned<String>)> = Vec::new();
+    let mut reals: Vec<(PathBuf, &Spanned<String>)> = Vec::new();
     for root in roots.get_ref() {
         let rel = lexical(Path::new(root.get_ref()));
         if rel.as_os_str().is_empty()
             || rel.is_absolute()
             || rel.components().next() == Some(std::path::Component::ParentDir)
         {
-            return Err(c.error(
-                root.span(),
-                format!(
-                    "[shaders] roots: `{}` is not a folder under the project's: with several roots, files are named by their path under the folder of luz.toml",
-                    root.get_ref()
-                ),
-            ));
+            return Err(not_under(root, String::new()));
         }
-        if let Some((other, _)) = out
-            .iter()
-            .find(|(o, _)| o.starts_with(&rel) || rel.starts_with(o))
-        {
-            return Err(c.error(
-                root.span(),
-                format!(
-                    "[shaders] roots: `{}` and `{}` overlap: name each folder of shaders once",
-                    root.get_ref(),
-                    other.display()
-                ),
-            ));
+        if let Some(other) = overlapping(&written, &rel) {
+            return Err(overlap(root, other, ""));
         }
-        out.push((rel, root));
+        // A link stands for its folder: one outside the project's folder, the folder itself,
+        // or one another root reaches too.
+        if let (Some(real_dir), Ok(real)) = (&real_dir, std::fs::canonicalize(dir.join(&rel))) {
+            if !real.starts_with(real_dir) || &real == real_dir {
+                return Err(not_under(root, format!(" ({})", real.display())));
+            }
+            if let Some(other) = overlapping(&reals, &real) {
+                return Err(overlap(root, other, " (through a symbolic link)"));
+            }
+            reals.push((real, root));
+        }
+        written.push((rel, root));
     }
-    // The same, of the folders a link stands for: one outside the project's folder, the folder
-    // itself, or one that another root reaches too.
-    let real_dir = std::fs::canonicalize(dir).ok();
-    let mut reals: Vec<(PathBuf, &Spanned<String>)> = Vec::new();
-    for (rel, root) in &out {
-        let (Some(real_dir), Ok(real)) = (&real_dir, std::fs::canonicalize(dir.join(rel))) else {
-            continue;
-        };
-        if !real.starts_with(real_dir) || &real == real_dir {
-            return Err(c.error(
-                root.span(),
-                format!(
-                    "[shaders] roots: `{}` is {}, not a folder under the project's: with several roots, files are named by their path under the folder of luz.toml",
-                    root.get_ref(),
-                    real.display()
-                ),
-            ));
-        }
-        if let Some((_, other)) = reals
-            .iter()
-            .find(|(o, _)| o.starts_with(&real) || real.starts_with(o))
-        {
-            return Err(c.error(
-                root.span(),
-                format!(
-                    "[shaders] roots: `{}` and `{}` overlap (through a symbolic link): name each folder of shaders once",
-                    root.get_ref(),
-                    other.get_ref()
-                ),
-            ));
-        }
-        reals.push((real, root));
-    }
-    Ok(out.into_iter().map(|(rel, _)| dir.join(rel)).collect())
+    Ok(written.into_iter().map(|(rel, _)| dir.join(rel)).collect())
 }
 
 /// A stage by its extension (`vert`) or its name (`vertex`, `tess-control`).

@@ -240,11 +240,7 @@ impl ShaderSet {
                 .collect::<Option<_>>()?;
             Some(rel.join("/"))
         });
-        let named: Vec<String> = named.collect();
-        named
-            .into_iter()
-            .chain(self.keys_under_roots(real))
-            .collect()
+        named.chain(self.keys_under_roots(real)).collect()
     }
 
     /// [`ShaderSet::keys_of_real`] by the shader root's and include folders' real paths.
