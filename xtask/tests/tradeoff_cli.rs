@@ -19,6 +19,8 @@ fn a_run_writes_the_table_the_json_the_charts_and_the_images() {
         "--frames",
         "2",
         "--no-scaling",
+        "--sequence-length",
+        "4",
         "--format",
         "json",
         "--out",
@@ -50,6 +52,9 @@ fn a_run_writes_the_table_the_json_the_charts_and_the_images() {
             "lights",
             "frame_ms",
             "pipeline_ms",
+            "compile_ms",
+            "first_frame_ms",
+            "to_first_frame_ms",
             "mean_abs_lsb",
             "max_abs_lsb",
             "image_mean_abs_lsb",
@@ -66,16 +71,30 @@ fn a_run_writes_the_table_the_json_the_charts_and_the_images() {
             (Some(160), Some(120))
         );
         assert!(row["frame_ms"].as_f64().unwrap() > 0.0, "{row}");
+        // The time to a first frame is its three parts, each measured.
+        let part = |k: &str| row[k].as_f64().unwrap();
+        let sum = part("compile_ms") + part("pipeline_ms") + part("first_frame_ms");
+        assert!((part("to_first_frame_ms") - sum).abs() < 1e-9, "{row}");
+        assert!(part("first_frame_ms") > 0.0, "{row}");
+        if row["shader"].is_string() {
+            assert!(
+                part("compile_ms") > 0.0 && part("pipeline_ms") > 0.0,
+                "{row}"
+            );
+        }
     }
-    // The per-pixel tiers are also drawn by the uber-shader, to the same image.
+    // The per-pixel tiers are also drawn by the uber-shader and the override-specialized
+    // shader, to the same image.
     for tier in ["fragment", "msaa4"] {
         let of = |shader: &str| {
             rows.iter()
                 .find(|r| r["tier"] == tier && r["shader"] == shader)
                 .unwrap_or_else(|| panic!("no {shader} {tier} row"))
         };
-        let (s, u) = (of("specialized"), of("uber"));
-        assert_eq!(s["image_mean_abs_lsb"], u["image_mean_abs_lsb"], "{s}\n{u}");
+        let s = of("specialized");
+        for u in [of("uber"), of("override")] {
+            assert_eq!(s["image_mean_abs_lsb"], u["image_mean_abs_lsb"], "{s}\n{u}");
+        }
     }
     assert!(
         rows.iter().all(|r| r["study"] == "tiers"),
@@ -100,6 +119,56 @@ fn a_run_writes_the_table_the_json_the_charts_and_the_images() {
     }
     let md = std::fs::read_to_string(out.path().join("tradeoff.md")).unwrap();
     assert!(md.contains("| practica2 | msaa4 |"), "{md}");
+    sequence_rows(&report, out.path(), &md);
+}
+
+/// The sequence study of a run on practica2 alone, 4 configurations: each strategy drawn the
+/// first time and again, with the parts that add up to each total, where they cross, a chart.
+fn sequence_rows(report: &serde_json::Value, out: &std::path::Path, md: &str) {
+    let rows = report["sequence"].as_array().unwrap();
+    let drawn: Vec<(bool, &str)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r["repeat"].as_bool().unwrap(),
+                r["shader"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    let strategies = ["specialized", "override", "uber"];
+    let expected: Vec<(bool, &str)> = [false, true]
+        .into_iter()
+        .flat_map(|repeat| strategies.map(|s| (repeat, s)))
+        .collect();
+    assert_eq!(drawn, expected);
+    for r in rows {
+        assert_eq!(r["configurations"], 4, "{r}");
+        let part = |k: &str| r[k].as_f64().unwrap();
+        let pipelines = if r["shader"] == "uber" { 1 } else { 4 };
+        assert_eq!(r["pipelines"], pipelines, "{r}");
+        let totals = r["totals"].as_array().unwrap();
+        let frames: Vec<u64> = totals
+            .iter()
+            .map(|t| t["frames"].as_u64().unwrap())
+            .collect();
+        assert_eq!(frames, [1, 10, 100, 1000]);
+        let at_one = part("compile_ms") + part("pipeline_ms") + part("first_frames_ms");
+        assert!(
+            (totals[0]["ms"].as_f64().unwrap() - at_one).abs() < 1e-6,
+            "{r}"
+        );
+        let at_ten = at_one + 9.0 * part("warm_frames_ms");
+        assert!(
+            (totals[1]["ms"].as_f64().unwrap() - at_ten).abs() < 1e-6,
+            "{r}"
+        );
+    }
+    // Each pair of strategies, each pass: where they cross, or which is faster throughout.
+    assert_eq!(report["crossovers"].as_array().unwrap().len(), 6);
+    assert!(md.contains("## The sequence study"), "{md}");
+    for file in ["practica2-sequence.png", "practica2-sequence.svg"] {
+        assert!(out.join(file).is_file(), "{file} not written");
+    }
 }
 
 #[test]
@@ -109,6 +178,9 @@ fn bad_arguments_are_usage_errors() {
         &["--size", "640"],
         &["--frames", "0"],
         &["--bogus"],
+        &["--sequence-length", "0"],
+        &["--sequence-length", "65"],
+        &["--no-sequence", "--sequence-length", "4"],
         // The reference is rendered at every size: a huge one is refused before any work.
         &["--size", "100000x100000"],
     ] {

@@ -31,8 +31,9 @@ pub use luz_model::{Approximation, CULL_EPSILON, GpuTier, Shading, Tier, Unknown
 pub use output::{OutputKind, Saved, encode, save};
 pub use pixels::{Image, ImageData};
 pub use render::{
-    CheckedScene, ColorFormat, FRAGMENT_TIER, Frame, FrameTime, FrameTimer, MeshLights,
-    PendingShaders, Rendered, Renderer, SceneBuffers, SceneDraw, Shaders, Specialization, Target,
-    Timings, UBER_MAX, bounding_sphere, check_scene, format_for, lights_per_mesh, render_scene,
-    render_scene_tier, render_scene_with, render_to_file, render_to_file_with, scene_tier,
+    CheckedScene, ColorFormat, FRAGMENT_TIER, Frame, FrameTime, FrameTimer, MeshLights, Modules,
+    OVERRIDE_FOG_ID, OVERRIDE_SHADER, PendingShaders, Rendered, Renderer, SceneBuffers, SceneDraw,
+    Shaders, Specialization, Target, Timings, UBER_MAX, bounding_sphere, check_scene, format_for,
+    lights_per_mesh, override_constants, render_scene, render_scene_tier, render_scene_with,
+    render_to_file, render_to_file_with, scene_tier,
 };

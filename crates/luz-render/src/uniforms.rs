@@ -157,10 +157,30 @@ pub fn uber_lights_size(max: LightConfig) -> usize {
     lights_size(max.with_fog(true)) + UBER_COUNTS_BYTES
 }
 
-/// The bytes of the uber-shader's `Lights` block compiled at `max`: each kind's array at its
-/// maximum (the scene's lights first, zeros after), the fog (zeros without), then the counts
-/// (point, directional, spot, fog on) as i32. `None` when the lights exceed `max`.
+/// The bytes of the uber-shader's `Lights` block compiled at `max`: the
+/// [`maxima_lights_bytes`], then the counts (point, directional, spot, fog on) as i32. `None`
+/// when the lights exceed `max`.
 pub fn uber_lights_bytes(
+    ambient: DVec3,
+    lights: &ViewLights,
+    fog: Option<&Fog>,
+    max: LightConfig,
+) -> Option<Vec<u8>> {
+    let mut out = maxima_lights_bytes(ambient, lights, fog, max)?;
+    let mut counts = [0i32; 4];
+    for (i, k) in KINDS.iter().enumerate() {
+        counts[i] = lights.count(k.kind) as i32;
+    }
+    counts[3] = i32::from(fog.is_some());
+    out.extend(counts.iter().flat_map(|c| c.to_le_bytes()));
+    Some(out)
+}
+
+/// The bytes of a `Lights` block compiled at `max` with fog declared (the override-specialized
+/// shader's; the uber-shader's before its counts): each kind's array at its maximum (the
+/// scene's lights first, zeros after), then the fog (zeros without). `None` when the lights
+/// exceed `max`.
+pub fn maxima_lights_bytes(
     ambient: DVec3,
     lights: &ViewLights,
     fog: Option<&Fog>,
@@ -173,22 +193,18 @@ pub fn uber_lights_bytes(
     out.extend(uniform_bytes(&LightsHeader {
         ambient: v3(ambient),
     }));
-    let mut counts = [0i32; 4];
-    for (i, k) in KINDS.iter().enumerate() {
+    for k in KINDS.iter() {
         let n = lights.count(k.kind);
         let room = max.count(k.kind) as usize;
         for light in lights.of_kind(k.kind) {
             out.extend(light.gpu_bytes());
         }
         out.resize(out.len() + (room - n) * k.gpu_size, 0);
-        counts[i] = n as i32;
     }
     match fog {
         Some(f) => out.extend(uniform_bytes(&FogUniform::of(f))),
         None => out.resize(out.len() + uniform_size::<FogUniform>(), 0),
     }
-    counts[3] = i32::from(fog.is_some());
-    out.extend(counts.iter().flat_map(|c| c.to_le_bytes()));
     Some(out)
 }
 

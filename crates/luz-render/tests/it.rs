@@ -12,6 +12,7 @@ mod f32_limits;
 mod formats;
 mod golden;
 mod limits;
+mod overrides;
 mod probe;
 mod reference;
 mod sampling;

@@ -11,7 +11,9 @@ use crate::back::spirv::{
     read_back_skipped, read_back_skipped_for_nesting, read_back_spirv, write_spirv,
 };
 use crate::back::wgsl::{read_back_wgsl, too_nested_for_wgsl, write_wgsl};
-use crate::back::{cannot_express, expressible, too_much_text, with_overrides_at_defaults};
+use crate::back::{
+    cannot_express, expressible, overrides_fixed_line, too_much_text, with_overrides_at_defaults,
+};
 use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
@@ -418,7 +420,10 @@ impl Writing<'_> {
         }
         let (module, info) = with_overrides_at_defaults(self.module, self.info)?;
         match write_glsl(self.stage, &module, &info, version) {
-            Ok(glsl) => Ok(Some(glsl)),
+            Ok(glsl) => Ok(Some(match overrides_fixed_line(self.module) {
+                Some(line) => after_first_line(&glsl, &line),
+                None => glsl,
+            })),
             Err(f) => expressible(f, unsupported),
         }
     }
@@ -464,6 +469,14 @@ impl Writing<'_> {
                 )
             });
         }
+    }
+}
+
+/// `text` with `line` after its first line (a GLSL output's `#version`, which must come first).
+fn after_first_line(text: &str, line: &str) -> String {
+    match text.split_once('\n') {
+        Some((first, rest)) => format!("{first}\n{line}\n{rest}"),
+        None => format!("{text}\n{line}\n"),
     }
 }
 

@@ -12,11 +12,11 @@ fn the_default_matrix_has_the_permutations_of_its_shaders() {
     let planned = plan(&set, DEFAULT_MAX_LIGHTS, &[]);
     assert_eq!(
         planned.len(),
-        771,
+        772,
         "128 permutations each of phong.frag, its approximations phong_cull.frag, \
          phong_blinn.frag and phong_half.frag, gouraud.vert (the vertex tier) and the lighting probe; one each of \
-         phong.vert and gouraud.frag, which use no light define, and of uber.frag, which fixes \
-         its own counts"
+         phong.vert and gouraud.frag, which use no light define, and of uber.frag and \
+         override.frag, which fix their own maxima"
     );
 }
 
@@ -85,4 +85,38 @@ fn the_half_shader_lights_in_f16() {
         "f32 arithmetic in the half shader: {f32_ops:#?}"
     );
     assert!(f16_ops > 40, "only {f16_ops} f16 operations");
+}
+
+/// `override.frag` (the override-specialized variant of the trade) keeps its specialization
+/// constants as WGSL `override`s, and its GLSL, which has none, is written at their defaults
+/// and says so after its `#version`; SPIR-V takes the defaults too (naga's writer has no
+/// specialization constants), and spirv-val's and naga's read-back accept it.
+#[test]
+fn the_override_shader_keeps_its_constants_in_wgsl_and_names_their_defaults_in_glsl() {
+    let set = ShaderSet::builtin();
+    let c = luz_shader::compile_for(&set, "override.frag", luz_shader::LightConfig::none())
+        .unwrap_or_else(|r| panic!("{r:?}"));
+    assert_eq!(c.module.overrides.len(), 4);
+    let wgsl = c.wgsl.as_deref().unwrap();
+    for line in [
+        "@id(0) override FOG_ON: bool = false;",
+        "@id(1) override POINT_LIGHTS: i32 = 0i;",
+        "@id(2) override DIRECTIONAL_LIGHTS: i32 = 0i;",
+        "@id(3) override SPOT_LIGHTS: i32 = 0i;",
+    ] {
+        assert!(wgsl.contains(line), "{line}");
+    }
+    let glsl = c.glsl.as_deref().unwrap();
+    let second = glsl.lines().nth(1).unwrap();
+    assert_eq!(
+        second,
+        "// luz: GLSL has no specialization constants; written at their defaults: FOG_ON (id 0) \
+         = false, POINT_LIGHTS (id 1) = 0, DIRECTIONAL_LIGHTS (id 2) = 0, SPOT_LIGHTS (id 3) = 0"
+    );
+    assert!(glsl.starts_with("#version"));
+    assert!(c.spirv.is_some());
+    // A shader without overrides has no such line.
+    let plain = luz_shader::compile_for(&set, "uber.frag", luz_shader::LightConfig::none())
+        .unwrap_or_else(|r| panic!("{r:?}"));
+    assert!(!plain.glsl.unwrap().contains("specialization constants"));
 }

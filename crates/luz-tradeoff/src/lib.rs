@@ -19,12 +19,14 @@
 
 pub mod chart;
 pub mod errors;
+pub mod labels;
 pub mod measure;
 pub mod pareto;
 pub mod plan;
 pub mod report;
 pub mod run;
 pub mod scaling;
+pub mod sequence;
 
 pub use plan::{Plan, Size};
 pub use report::{Report, Row};

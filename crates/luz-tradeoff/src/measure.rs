@@ -45,6 +45,17 @@ pub struct Measured {
     pub compile_ms: f64,
     /// Copying the image back and mapping it, beyond the frame, ms (0 for the reference).
     pub readback_ms: f64,
+    /// The first frame after the pipeline was made, drawn and read back, ms (its first use:
+    /// neither warm nor timed with the others); the whole render for the reference.
+    pub first_frame_ms: f64,
+}
+
+impl Measured {
+    /// The time to a first frame: the shader crate's compile, the pipeline's creation and the
+    /// first frame, summed, ms.
+    pub fn to_first_frame_ms(&self) -> f64 {
+        self.compile_ms + self.pipeline_ms + self.first_frame_ms
+    }
 }
 
 fn ms(d: Duration) -> f64 {
@@ -85,14 +96,18 @@ pub enum ShaderChoice {
     Specialized,
     /// The uber-shader (per-pixel tiers only).
     Uber,
+    /// The override-specialized shader: one module at the uber-shader's maxima, the scene's
+    /// counts and fog switch fixed as pipeline constants (per-pixel tiers only).
+    Override,
 }
 
 impl ShaderChoice {
-    /// `specialized` or `uber`.
+    /// `specialized`, `uber` or `override`.
     pub fn name(self) -> &'static str {
         match self {
             ShaderChoice::Specialized => "specialized",
             ShaderChoice::Uber => "uber",
+            ShaderChoice::Override => "override",
         }
     }
 }
@@ -104,6 +119,7 @@ pub struct Prepared {
     target: Target,
     compile_ms: f64,
     image: Vec<u8>,
+    first_frame: Duration,
     warm: Duration,
 }
 
@@ -119,6 +135,7 @@ pub fn prepare(
     let shaders = match choice {
         ShaderChoice::Specialized => Shaders::compile_tier(checked.config(), tier)?,
         ShaderChoice::Uber => Shaders::compile_uber(tier.samples)?,
+        ShaderChoice::Override => Shaders::compile_override(checked.config(), tier.samples)?,
     };
     // Under culling per object, the other permutations are compiled by SceneDraw::new.
     let draw = SceneDraw::new(gpu, &checked, shaders, format)?;
@@ -131,6 +148,7 @@ pub fn prepare(
             .as_rgba8()
             .map(<[u8]>::to_vec)
             .unwrap_or_default(),
+        first_frame: first.time,
         warm: first.time,
         draw,
         target,
@@ -189,6 +207,7 @@ pub fn interleaved(
             pipeline_ms: ms(c.draw.pipeline_time()),
             compile_ms: c.compile_ms,
             readback_ms: (ms(read.time) - wall).max(0.0),
+            first_frame_ms: ms(c.first_frame),
         });
     }
     Ok(out)
@@ -232,6 +251,7 @@ pub fn reference_tier(image: &ReferenceImage, time: Duration) -> Measured {
         pipeline_ms: 0.0,
         compile_ms: 0.0,
         readback_ms: 0.0,
+        first_frame_ms: ms(time),
     }
 }
 

@@ -84,6 +84,9 @@ pub struct Plan {
     pub warm_up: usize,
     /// Whether the scaling studies run (on the first scene for the pixel counts).
     pub scaling: bool,
+    /// The sequence study's length, when it runs (on every scene within the uber-shader's
+    /// maxima); longer than the 64 configurations means all of them.
+    pub sequence: Option<usize>,
 }
 
 impl Plan {

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use crate::errors::Errors;
 use crate::measure::Measured;
+use crate::sequence::{Crossover, FRAMES_PER_CONFIGURATION, SequenceRow};
 
 /// One measurement.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -22,6 +23,10 @@ pub struct Row {
     pub compile_ms: f64,
     /// Readback beyond the frame, ms.
     pub readback_ms: f64,
+    /// The first frame after the pipeline was made (drawn and read back), ms.
+    pub first_frame_ms: f64,
+    /// The time to a first frame: `compile_ms` + `pipeline_ms` + `first_frame_ms`.
+    pub to_first_frame_ms: f64,
     /// Shading error: mean absolute, LSB, interior pixels, against the reference at the pixel
     /// centres.
     pub mean_abs_lsb: f64,
@@ -60,8 +65,8 @@ pub struct RowKey {
     pub tier: String,
     /// The approximation on top of the tier, if any.
     pub approximation: Option<String>,
-    /// `specialized` (the permutation the scene needs) or `uber`; `null` for the CPU
-    /// reference, which runs no shader.
+    /// `specialized` (the permutation the scene needs), `uber` or `override`; `null` for the
+    /// CPU reference, which runs no shader.
     pub shader: Option<&'static str>,
     pub width: u32,
     pub height: u32,
@@ -79,6 +84,8 @@ impl Row {
             pipeline_ms: m.pipeline_ms,
             compile_ms: m.compile_ms,
             readback_ms: m.readback_ms,
+            first_frame_ms: m.first_frame_ms,
+            to_first_frame_ms: m.to_first_frame_ms(),
             mean_abs_lsb: e.shading.mean_abs_lsb,
             max_abs_lsb: e.shading.max_abs_lsb,
             image_mean_abs_lsb: e.image.map(|i| i.stats.mean_abs_lsb),
@@ -93,15 +100,16 @@ impl Row {
         }
     }
 
-    /// `tier`, or `tier + approximation`, with `(uber)` for the uber-shader.
+    /// `tier`, or `tier + approximation`, with `(uber)` for the uber-shader and `(override)`
+    /// for the override-specialized shader.
     pub fn label(&self) -> String {
         let k = &self.key;
         let mut s = k.tier.clone();
         if let Some(a) = &k.approximation {
             s = format!("{s} + {a}");
         }
-        if k.shader == Some("uber") {
-            s.push_str(" (uber)");
+        if let Some(shader @ ("uber" | "override")) = k.shader {
+            s = format!("{s} ({shader})");
         }
         s
     }
@@ -120,6 +128,10 @@ pub struct Report {
     pub shader_f16: bool,
     /// Every row.
     pub rows: Vec<Row>,
+    /// The sequence study: each strategy's sequence on each scene (empty with `--no-sequence`).
+    pub sequence: Vec<SequenceRow>,
+    /// Where the strategies' totals cross, per scene.
+    pub crossovers: Vec<Crossover>,
     /// The approximations that could not be measured, and why.
     pub unavailable: Vec<Unavailable>,
 }
@@ -131,7 +143,7 @@ pub struct Unavailable {
     pub reason: String,
 }
 
-const HEADER: [&str; 13] = [
+const HEADER: [&str; 14] = [
     "scene",
     "tier",
     "shader",
@@ -139,6 +151,7 @@ const HEADER: [&str; 13] = [
     "lights",
     "frame ms",
     "pipeline ms",
+    "to 1st frame ms",
     "shading mean/max LSB",
     "image mean/max LSB",
     "PSNR dB",
@@ -147,7 +160,7 @@ const HEADER: [&str; 13] = [
     "pareto",
 ];
 
-fn cells(r: &Row) -> [String; 13] {
+fn cells(r: &Row) -> [String; 14] {
     [
         r.key.scene.clone(),
         r.label(),
@@ -156,6 +169,7 @@ fn cells(r: &Row) -> [String; 13] {
         r.key.lights.to_string(),
         format!("{:.3}", r.frame_ms),
         format!("{:.1}", r.pipeline_ms),
+        format!("{:.1}", r.to_first_frame_ms),
         format!("{:.3} / {}", r.mean_abs_lsb, r.max_abs_lsb),
         match (r.image_mean_abs_lsb, r.image_max_abs_lsb) {
             (Some(mean), Some(max)) => format!("{mean:.3} / {max}"),
@@ -200,6 +214,55 @@ impl Report {
             out.push_str(&format!("| {} |\n", cells(r).join(" | ")));
         }
         out.push_str(&self.unavailable_lines());
+        if !self.sequence.is_empty() {
+            out.push_str("\n## The sequence study\n\n");
+            out.push_str(&self.sequence_table());
+        }
+        out
+    }
+
+    /// The sequence study as text: a line per scene and strategy (its parts, then its totals
+    /// in seconds at each frame count), then where the strategies cross.
+    pub fn sequence_table(&self) -> String {
+        let mut header = vec![
+            "scene".to_string(),
+            "drawn".into(),
+            "shader".into(),
+            "configurations".into(),
+            "pipelines".into(),
+            "compile ms".into(),
+            "pipeline ms".into(),
+            "first frames ms".into(),
+            "warm frames ms".into(),
+        ];
+        header.extend(FRAMES_PER_CONFIGURATION.map(|f| format!("total at {f}, s")));
+        let mut out = format!(
+            "| {} |\n|{}\n",
+            header.join(" | "),
+            " --- |".repeat(header.len())
+        );
+        for r in &self.sequence {
+            out.push_str(&format!(
+                "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |",
+                r.scene,
+                if r.repeat { "again" } else { "first time" },
+                r.shader,
+                r.configurations,
+                r.pipelines,
+                r.compile_ms,
+                r.pipeline_ms,
+                r.first_frames_ms,
+                r.warm_frames_ms
+            ));
+            for t in &r.totals {
+                out.push_str(&format!(" {:.2} |", t.ms / 1e3));
+            }
+            out.push('\n');
+        }
+        for c in &self.crossovers {
+            out.push_str(&format!("\n- {}", c.sentence()));
+        }
+        out.push('\n');
         out
     }
 
@@ -213,7 +276,7 @@ impl Report {
 
     /// The rows as an aligned text table for a terminal.
     pub fn table(&self) -> String {
-        let rows: Vec<[String; 13]> = self.rows.iter().map(cells).collect();
+        let rows: Vec<[String; 14]> = self.rows.iter().map(cells).collect();
         let width = |i: usize| {
             rows.iter()
                 .map(|r| r[i].chars().count())

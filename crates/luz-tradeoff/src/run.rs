@@ -20,6 +20,7 @@ use crate::pareto;
 use crate::plan::{Plan, PlannedScene, Size, scene_name, scenes_in};
 use crate::report::{Report, Row, RowKey, Unavailable};
 use crate::scaling::{self, LIGHT_STEPS, LIGHTS_SCENE, PIXEL_STEPS};
+use crate::sequence::{self, Crossover, SequenceError, SequenceRow};
 
 /// How long the timed frames of one measurement may take before it stops (after at least
 /// [`measure::MIN_FRAMES`]).
@@ -62,6 +63,14 @@ pub struct Args {
     /// 320x240 to 1920x1080 pixels, specialized and uber).
     #[arg(long)]
     pub no_scaling: bool,
+    /// Leave out the sequence study (each scene drawn under a sequence of light
+    /// configurations: a permutation each, the override-specialized shader, the uber-shader).
+    #[arg(long, conflicts_with = "sequence_length")]
+    pub no_sequence: bool,
+    /// How many configurations the sequence study draws: the first N of its 64 (0 to 3 lights
+    /// of each kind).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub sequence_length: Option<u32>,
     /// The adapter: a case-insensitive part of its name (else WGPU_ADAPTER_NAME).
     #[arg(long, value_name = "NAME")]
     pub adapter: Option<String>,
@@ -98,15 +107,17 @@ pub enum TradeoffError {
     Chart(String),
     /// Variants of a tier that nothing measures (a bug in luz-tradeoff).
     Unmeasured(String),
+    /// The sequence study's strategies drew a configuration differently.
+    Disagree(String),
 }
 
 impl TradeoffError {
-    /// 1: a scene or shader is invalid; 2: usage, I/O, no adapter.
+    /// 1: a scene or shader is invalid, or two shaders disagree; 2: usage, I/O, no adapter.
     pub fn exit_code(&self) -> u8 {
         match self {
             TradeoffError::Render(e) => e.exit_code(),
             TradeoffError::Scene(e) if e.kind == SceneErrorKind::Io => 2,
-            TradeoffError::Scene(_) => 1,
+            TradeoffError::Scene(_) | TradeoffError::Disagree(_) => 1,
             TradeoffError::TooLarge(_)
             | TradeoffError::Io { .. }
             | TradeoffError::Chart(_)
@@ -124,7 +135,7 @@ impl TradeoffError {
                  at most 3840x2160 ({MAX_PIXELS} pixels)"
             ),
             TradeoffError::Io { path, reason } => format!("{}: {reason}", path.display()),
-            TradeoffError::Chart(m) => m.clone(),
+            TradeoffError::Chart(m) | TradeoffError::Disagree(m) => m.clone(),
             TradeoffError::Unmeasured(variants) => {
                 format!("internal error: nothing measures {variants}")
             }
@@ -218,6 +229,8 @@ pub fn plan(args: &Args, root: &Path) -> Result<Plan, TradeoffError> {
         frames: args.frames as usize,
         warm_up: 3,
         scaling: !args.no_scaling,
+        sequence: (!args.no_sequence)
+            .then(|| args.sequence_length.map_or(usize::MAX, |n| n as usize)),
     })
 }
 
@@ -241,8 +254,9 @@ pub struct Session {
     pub frames: Frames,
 }
 
-/// One thing to measure on a scene: a tier, drawn by the specialized shaders or the
-/// uber-shader (`None` for the reference, which runs no shader), with an approximation or not.
+/// One thing to measure on a scene: a tier, drawn by the specialized shaders, the uber-shader
+/// or the override-specialized shader (`None` for the reference, which runs no shader), with an
+/// approximation or not.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Variant {
     pub tier: Tier,
@@ -252,7 +266,7 @@ pub struct Variant {
 
 impl Variant {
     /// The variants of `tier`, measured together (frame by frame interleaved): specialized;
-    /// for the per-pixel tiers the uber-shader too; for the fragment tier each approximation
+    /// for the per-pixel tiers the uber-shader and the override-specialized shader too; for the fragment tier each approximation
     /// (those the device cannot draw are filtered out by the caller, [`unavailable`]). The
     /// reference alone.
     pub fn of(tier: Tier) -> Vec<Variant> {
@@ -267,6 +281,7 @@ impl Variant {
         let mut out = vec![plain(Some(ShaderChoice::Specialized))];
         if g.shading == Shading::Fragment {
             out.push(plain(Some(ShaderChoice::Uber)));
+            out.push(plain(Some(ShaderChoice::Override)));
         }
         if tier == Tier::Fragment {
             for a in Approximation::ALL {
@@ -279,11 +294,15 @@ impl Variant {
         out
     }
 
-    /// The stem of the variant's image file: `fragment`, `fragment-uber`, `fragment-cull`.
+    /// The stem of the variant's image file: `fragment`, `fragment-uber`, `fragment-override`,
+    /// `fragment-cull`.
     fn stem(self) -> String {
         let mut s = self.tier.name().to_string();
-        if self.shader == Some(ShaderChoice::Uber) {
-            s.push_str("-uber");
+        match self.shader {
+            Some(c @ (ShaderChoice::Uber | ShaderChoice::Override)) => {
+                s = format!("{s}-{}", c.name());
+            }
+            Some(ShaderChoice::Specialized) | None => {}
         }
         if let Some(a) = self.approximation {
             s = format!("{s}-{a}");
@@ -292,7 +311,8 @@ impl Variant {
     }
 }
 
-/// Whether the uber-shader (compiled at [`UBER_MAX`]) can draw `scene`.
+/// Whether the uber-shader and the override-specialized shader (compiled at [`UBER_MAX`]) can
+/// draw `scene`.
 pub fn fits_uber(scene: &luz_scene::Scene) -> bool {
     scene.light_config().within(UBER_MAX)
 }
@@ -413,7 +433,9 @@ fn scene_rows(
         bar.set_message(format!("{} {size}: {tier}", planned.name));
         let variants = Variant::of(tier)
             .into_iter()
-            .filter(|v| v.shader != Some(ShaderChoice::Uber) || fits_uber(&scene))
+            .filter(|v| {
+                v.shader.is_none_or(|c| c == ShaderChoice::Specialized) || fits_uber(&scene)
+            })
             .filter(|v| v.approximation.is_none_or(|a| session.gpu.can_draw(a)))
             .collect();
         for (variant, mut row, m) in
@@ -547,6 +569,35 @@ pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, TradeoffE
     Ok(rows)
 }
 
+/// The sequence study, its first `length` configurations, on every scene of the plan at its
+/// first size.
+fn sequence_all(
+    session: &Session,
+    plan: &Plan,
+    length: usize,
+) -> Result<(Vec<SequenceRow>, Vec<Crossover>), TradeoffError> {
+    let sized: Vec<(&str, luz_scene::Scene)> = plan
+        .scenes
+        .iter()
+        .filter(|s| fits_uber(&s.scene))
+        .map(|s| (s.name.as_str(), s.at(plan.sizes_of(s)[0])))
+        .collect();
+    let scenes: Vec<(&str, &luz_scene::Scene)> = sized.iter().map(|(n, s)| (*n, s)).collect();
+    let mut configs = sequence::configurations();
+    configs.truncate(length);
+    let passes = scenes.len() + usize::from(!scenes.is_empty());
+    let bar = progress((passes * sequence::STRATEGIES.len()) as u64);
+    let studied = sequence::study(&session.gpu, &scenes, &configs, &|step| {
+        bar.set_message(step.to_string());
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    studied.map_err(|e| match e {
+        SequenceError::Render(e) => TradeoffError::Render(e),
+        differs => TradeoffError::Disagree(differs.to_string()),
+    })
+}
+
 /// Writes tradeoff.json, tradeoff.md and each scene's chart (at its first size).
 pub fn write_files(
     report: &Report,
@@ -606,6 +657,26 @@ pub fn write_files(
             written.extend(paths);
         }
     }
+    for planned in &plan.scenes {
+        let name = &planned.name;
+        let rows: Vec<&SequenceRow> = report
+            .sequence
+            .iter()
+            .filter(|r| &r.scene == name)
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let crossings: Vec<&Crossover> = report
+            .crossovers
+            .iter()
+            .filter(|c| &c.scene == name)
+            .collect();
+        let c = chart::sequence_chart(name, &rows, &crossings);
+        let paths =
+            chart::write(out, &format!("{name}-sequence"), &c).map_err(TradeoffError::Chart)?;
+        written.extend(paths);
+    }
     Ok(written)
 }
 
@@ -625,6 +696,11 @@ pub fn run(args: &Args, root: &Path) -> Result<Report, TradeoffError> {
         out: out.clone(),
         gpu,
     };
+    // The sequence first: its first pass is the run's first draw of its configurations.
+    let (sequence, crossovers) = match plan.sequence {
+        Some(length) => sequence_all(&session, &plan, length)?,
+        None => Default::default(),
+    };
     let rows = measure_all(&session, &plan)?;
     let adapter = session.gpu.adapter();
     let report = Report {
@@ -633,6 +709,8 @@ pub fn run(args: &Args, root: &Path) -> Result<Report, TradeoffError> {
         timing: session.timing().name(),
         shader_f16: session.gpu.has_shader_f16(),
         rows,
+        sequence,
+        crossovers,
         unavailable: unavailable(&session.gpu),
     };
     write_files(&report, &plan, &out)?;

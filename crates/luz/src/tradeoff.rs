@@ -17,6 +17,9 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
             println!("{}", report.heading());
             println!("{}", report.table());
             print!("{}", report.unavailable_lines());
+            if !report.sequence.is_empty() {
+                print!("\nthe sequence study\n{}", report.sequence_table());
+            }
         }
         Err(e) => {
             let (code, message) = (e.exit_code(), e.message(std::io::stderr().is_terminal()));

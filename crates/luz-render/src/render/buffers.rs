@@ -12,7 +12,7 @@ use super::checked::CheckedScene;
 use super::format::ColorFormat;
 use super::pipeline::Renderer;
 use super::scope::scoped;
-use super::shaders::Specialization;
+use super::shaders::{Specialization, UBER_MAX};
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 use crate::pixels::quantize;
@@ -126,7 +126,8 @@ fn check_size(block: &'static str, actual: usize, expected: u64) -> Result<(), R
 }
 
 /// The bytes of the `Lights` block `renderer` reads for `scene`: the scene's permutation must
-/// be the pipeline's, or within the uber-shader's maxima.
+/// be the pipeline's (the override-specialized shader's constants), or within the uber-shader's
+/// maxima.
 fn lights_for(renderer: &Renderer, scene: &CheckedScene<'_>) -> Result<Vec<u8>, RenderError> {
     let mismatch = || RenderError::PermutationMismatch {
         scene: scene.config().name(),
@@ -144,6 +145,16 @@ fn lights_for(renderer: &Renderer, scene: &CheckedScene<'_>) -> Result<Vec<u8>, 
             renderer.config,
         )
         .ok_or_else(mismatch),
+        Specialization::Override if scene.config() == renderer.config => {
+            uniforms::maxima_lights_bytes(
+                scene.ambient,
+                &scene.lights_in_view_space(),
+                scene.fog.as_ref(),
+                UBER_MAX,
+            )
+            .ok_or_else(mismatch)
+        }
+        Specialization::Override => Err(mismatch()),
     }
 }
 

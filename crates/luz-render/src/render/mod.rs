@@ -49,10 +49,12 @@ pub use draw::SceneDraw;
 pub use format::ColorFormat;
 pub use frame::{Frame, FrameTime, FrameTimer};
 pub use objects::{MeshLights, bounding_sphere, lights_per_mesh};
-pub use pipeline::{BlockSizes, DEPTH_FORMAT, Renderer};
+pub use pipeline::{
+    BlockSizes, DEPTH_FORMAT, Modules, OVERRIDE_FOG_ID, Renderer, override_constants,
+};
 pub use shaders::{
-    FRAGMENT_SHADER, FRAGMENT_TIER, PendingShaders, Shaders, Specialization, UBER_MAX, UBER_SHADER,
-    VERTEX_SHADER,
+    FRAGMENT_SHADER, FRAGMENT_TIER, OVERRIDE_SHADER, PendingShaders, Shaders, Specialization,
+    UBER_MAX, UBER_SHADER, VERTEX_SHADER,
 };
 pub use target::{Target, padded_bytes_per_row};
 pub use timings::Timings;

@@ -12,7 +12,7 @@ use luz_shader::{Compiled, LightConfig};
 use super::checked::CheckedScene;
 use super::format::ColorFormat;
 use super::scope::scoped;
-use super::shaders::{Shaders, Specialization};
+use super::shaders::{Shaders, Specialization, UBER_MAX};
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 
@@ -45,6 +45,77 @@ pub struct Renderer {
     compile_time: Duration,
     pipeline_time: Duration,
 }
+
+/// The shader modules of one [`Shaders`], made once: a permutation's or the uber-shader's
+/// pipeline is created from them at their own configuration; the override-specialized
+/// shader's, at any configuration within [`UBER_MAX`] ([`Renderer::from_modules`]).
+#[derive(Debug)]
+pub struct Modules {
+    config: LightConfig,
+    tier: GpuTier,
+    specialization: Specialization,
+    sizes: BlockSizes,
+    lights_stage: wgpu::ShaderStages,
+    vertex: wgpu::ShaderModule,
+    fragment: wgpu::ShaderModule,
+    compile_time: Duration,
+    module_time: Duration,
+}
+
+impl Modules {
+    /// Hands the shaders' naga modules to wgpu (no second parse).
+    pub fn new(gpu: &Gpu, shaders: Shaders) -> Result<Modules, RenderError> {
+        let start = Instant::now();
+        check_features(gpu, shaders.tier)?;
+        let sizes = block_sizes(&shaders)?;
+        let lights_stage = shaders.lights_stage();
+        let device = &gpu.device;
+        let (vertex, fragment) = scoped(gpu, "creating the shader modules", || {
+            let module = |compiled: Compiled| {
+                device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(&compiled.permutation.label()),
+                    source: wgpu::ShaderSource::Naga(Cow::Owned(compiled.module)),
+                })
+            };
+            (module(shaders.vertex), module(shaders.fragment))
+        })?;
+        Ok(Modules {
+            config: shaders.config,
+            tier: shaders.tier,
+            specialization: shaders.specialization,
+            sizes,
+            lights_stage,
+            vertex,
+            fragment,
+            compile_time: shaders.compile_time,
+            module_time: start.elapsed(),
+        })
+    }
+
+    /// The time wgpu took to make the modules.
+    pub fn module_time(&self) -> Duration {
+        self.module_time
+    }
+
+    /// The time the shader crate took to compile the shaders.
+    pub fn compile_time(&self) -> Duration {
+        self.compile_time
+    }
+}
+
+/// The pipeline constants of the override-specialized shader (`override.frag`) for `config`:
+/// the fog switch at constant id 0, each kind's count at 1 + its index in luz-model's table.
+pub fn override_constants(config: LightConfig) -> Vec<(String, f64)> {
+    let fog = (OVERRIDE_FOG_ID.to_string(), f64::from(u8::from(config.fog)));
+    let counts = luz_model::LightKind::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, k)| ((i + 1).to_string(), f64::from(config.count(*k))));
+    std::iter::once(fog).chain(counts).collect()
+}
+
+/// The constant id of `override.frag`'s fog switch.
+pub const OVERRIDE_FOG_ID: u16 = 0;
 
 fn uniform_entry(
     binding: u32,
@@ -89,35 +160,53 @@ impl Renderer {
         Renderer::from_shaders(gpu, Shaders::compile_tier(scene.config(), tier)?, format)
     }
 
-    /// Creates the pipeline from shaders already compiled.
+    /// Creates the pipeline from shaders already compiled, at their own configuration.
     pub fn from_shaders(
         gpu: &Gpu,
         shaders: Shaders,
         format: ColorFormat,
     ) -> Result<Renderer, RenderError> {
+        let config = shaders.config;
+        let modules = Modules::new(gpu, shaders)?;
+        let mut renderer = Renderer::from_modules(gpu, &modules, config, format)?;
+        renderer.pipeline_time += modules.module_time;
+        Ok(renderer)
+    }
+
+    /// Creates the pipeline of `config` from shader modules already made: the modules'
+    /// own configuration for a permutation or the uber-shader, any configuration within
+    /// [`UBER_MAX`] for the override-specialized shader, whose constants are fixed here.
+    pub fn from_modules(
+        gpu: &Gpu,
+        modules: &Modules,
+        config: LightConfig,
+        format: ColorFormat,
+    ) -> Result<Renderer, RenderError> {
         let start = Instant::now();
-        let (config, tier, compile_time) = (shaders.config, shaders.tier, shaders.compile_time);
-        let specialization = shaders.specialization;
+        let (tier, sizes) = (modules.tier, modules.sizes);
+        let fits = match modules.specialization {
+            Specialization::Override => config.within(UBER_MAX),
+            Specialization::Specialized | Specialization::Uber => config == modules.config,
+        };
+        if !fits {
+            return Err(RenderError::PermutationMismatch {
+                scene: config.name(),
+                pipeline: modules.config.name(),
+            });
+        }
         check_samples(gpu, tier, format)?;
-        check_features(gpu, tier)?;
-        let sizes = block_sizes(&shaders)?;
-        let lights_stage = shaders.lights_stage();
+        let constants = match modules.specialization {
+            Specialization::Override => override_constants(config),
+            Specialization::Specialized | Specialization::Uber => Vec::new(),
+        };
+        let keyed: Vec<(&str, f64)> = constants.iter().map(|(k, v)| (k.as_str(), *v)).collect();
         let device = &gpu.device;
         let built = scoped(gpu, "creating the render pipeline", || {
-            let module = |label: &str, compiled: Compiled| {
-                device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some(label),
-                    source: wgpu::ShaderSource::Naga(Cow::Owned(compiled.module)),
-                })
-            };
-            let (vs, fs) = (shaders.vertex, shaders.fragment);
-            let vs = module(&vs.permutation.label(), vs);
-            let fs = module(&fs.permutation.label(), fs);
             let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("set 0: camera, lights"),
                 entries: &[
                     uniform_entry(0, wgpu::ShaderStages::VERTEX, sizes.camera),
-                    uniform_entry(1, lights_stage, sizes.lights),
+                    uniform_entry(1, modules.lights_stage, sizes.lights),
                 ],
             });
             let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -133,20 +222,21 @@ impl Renderer {
                 bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
                 immediate_size: 0,
             });
-            let pipeline = render_pipeline(device, &layout, (&vs, &fs), format, tier.samples);
+            let stages = (&modules.vertex, &modules.fragment, keyed.as_slice());
+            let pipeline = render_pipeline(device, &layout, stages, format, tier.samples);
             (pipeline, frame_layout, object_layout)
         })?;
         let (pipeline, frame_layout, object_layout) = built;
         Ok(Renderer {
             config,
             tier,
-            specialization,
+            specialization: modules.specialization,
             format,
             pipeline,
             frame_layout,
             object_layout,
             sizes,
-            compile_time,
+            compile_time: modules.compile_time,
             pipeline_time: start.elapsed(),
         })
     }
@@ -247,7 +337,7 @@ fn check_features(gpu: &Gpu, tier: GpuTier) -> Result<(), RenderError> {
 fn render_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
-    (vs, fs): (&wgpu::ShaderModule, &wgpu::ShaderModule),
+    (vs, fs, constants): (&wgpu::ShaderModule, &wgpu::ShaderModule, &[(&str, f64)]),
     format: ColorFormat,
     samples: u32,
 ) -> wgpu::RenderPipeline {
@@ -284,7 +374,10 @@ fn render_pipeline(
         fragment: Some(wgpu::FragmentState {
             module: fs,
             entry_point: Some("main"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants,
+                ..Default::default()
+            },
             targets: &[Some(wgpu::ColorTargetState {
                 format: format.wgpu(),
                 blend: None,

@@ -18,6 +18,10 @@ pub const VERTEX_SHADER: &str = "phong.vert";
 /// uniform block.
 pub const UBER_SHADER: &str = "uber.frag";
 
+/// The override-specialized shader: every kind's array at the uber-shader's maxima, the counts
+/// and the fog switch specialization constants that the pipeline fixes when it is created.
+pub const OVERRIDE_SHADER: &str = "override.frag";
+
 /// The maxima the uber-shader is compiled at: 256 point lights (the largest step of the
 /// scaling study), 16 directional and 16 spot lights, fog declared.
 pub const UBER_MAX: LightConfig = LightConfig::none()
@@ -33,6 +37,9 @@ pub enum Specialization {
     Specialized,
     /// The uber-shader ([`UBER_SHADER`]) compiled at [`UBER_MAX`], for every scene within it.
     Uber,
+    /// The override-specialized shader ([`OVERRIDE_SHADER`]) compiled once at [`UBER_MAX`];
+    /// each pipeline fixes a configuration's counts and fog switch as constants.
+    Override,
 }
 
 impl Specialization {
@@ -41,6 +48,7 @@ impl Specialization {
         match self {
             Specialization::Specialized => "specialized",
             Specialization::Uber => "uber",
+            Specialization::Override => "override",
         }
     }
 }
@@ -56,7 +64,8 @@ pub const FRAGMENT_TIER: GpuTier = GpuTier {
 /// crate.
 #[derive(Debug)]
 pub struct Shaders {
-    /// The light configuration the shaders were compiled for.
+    /// The light configuration the shaders were compiled for; for the override-specialized
+    /// shader, the one its pipeline fixes by constants.
     pub config: LightConfig,
     /// The tier: which entry points, and the samples a pixel the pipeline draws with.
     pub tier: GpuTier,
@@ -117,18 +126,34 @@ impl Shaders {
     /// Compiles `phong.vert` and the uber-shader at [`UBER_MAX`] for per-pixel shading with
     /// `samples` a pixel: one pipeline for every scene within the maxima.
     pub fn compile_uber(samples: u32) -> Result<Shaders, RenderError> {
+        Shaders::compile_at_maxima(UBER_SHADER, Specialization::Uber, UBER_MAX, samples)
+    }
+
+    /// Compiles `phong.vert` and the override-specialized shader at [`UBER_MAX`] for
+    /// per-pixel shading with `samples` a pixel, to be specialized to `config` (within the
+    /// maxima) when its pipeline is created.
+    pub fn compile_override(config: LightConfig, samples: u32) -> Result<Shaders, RenderError> {
+        Shaders::compile_at_maxima(OVERRIDE_SHADER, Specialization::Override, config, samples)
+    }
+
+    fn compile_at_maxima(
+        fragment: &str,
+        specialization: Specialization,
+        config: LightConfig,
+        samples: u32,
+    ) -> Result<Shaders, RenderError> {
         let start = Instant::now();
         let set = ShaderSet::builtin();
         let vertex = compile_builtin(&set, VERTEX_SHADER, UBER_MAX)?;
-        let fragment = compile_builtin(&set, UBER_SHADER, UBER_MAX)?;
+        let fragment = compile_builtin(&set, fragment, UBER_MAX)?;
         Ok(Shaders {
-            config: UBER_MAX,
+            config,
             tier: GpuTier {
                 shading: Shading::Fragment,
                 samples,
                 approximation: None,
             },
-            specialization: Specialization::Uber,
+            specialization,
             vertex,
             fragment,
             compile_time: start.elapsed(),

@@ -143,6 +143,7 @@ const BUILTIN: &[(&str, &[u8])] = builtin_files![
     "lights_block.glsl",
     "material.glsl",
     "object.glsl",
+    "override.frag",
     "phong.frag",
     "phong.vert",
     "phong_blinn.frag",
