@@ -120,6 +120,38 @@ fn a_run_writes_the_table_the_json_the_charts_and_the_images() {
     let md = std::fs::read_to_string(out.path().join("tradeoff.md")).unwrap();
     assert!(md.contains("| practica2 | msaa4 |"), "{md}");
     sequence_rows(&report, out.path(), &md);
+    html_page(rows, out.path());
+}
+
+/// tradeoff.html shows every file it names, each variant's image beside its difference from
+/// the reference, and needs no script.
+fn html_page(rows: &[serde_json::Value], out: &std::path::Path) {
+    let html = std::fs::read_to_string(out.join("tradeoff.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"), "{html}");
+    assert!(!html.contains("<script"), "{html}");
+    let sources: Vec<&str> = html
+        .split("src=\"")
+        .skip(1)
+        .filter_map(|rest| rest.split('"').next())
+        .collect();
+    for src in &sources {
+        assert!(
+            out.join(src).is_file(),
+            "tradeoff.html shows {src}, not written"
+        );
+    }
+    for file in ["practica2-chart.svg", "practica2-sequence.svg"] {
+        assert!(sources.contains(&file), "{file} not on the page");
+    }
+    for row in rows.iter().filter(|r| r["shader"].is_string()) {
+        let image = row["image"].as_str().unwrap();
+        let difference = row["difference_image"].as_str().unwrap();
+        assert_eq!(difference, image.replace(".png", "-difference.png"));
+        assert!(
+            sources.contains(&image) && sources.contains(&difference),
+            "{row}"
+        );
+    }
 }
 
 /// The sequence study of a run on practica2 alone, 4 configurations: each strategy drawn the

@@ -19,6 +19,7 @@
 
 pub mod chart;
 pub mod errors;
+pub mod html;
 pub mod labels;
 pub mod measure;
 pub mod pareto;

@@ -52,6 +52,8 @@ pub struct Row {
     pub bound_lsb: Option<f64>,
     /// The rendered image's file in the output folder, if written.
     pub image: Option<String>,
+    /// Its difference from the supersampled reference (each channel × 8), if written.
+    pub difference_image: Option<String>,
 }
 
 /// What identifies a row besides its figures.
@@ -97,6 +99,7 @@ impl Row {
             against_exact_max_lsb: None,
             bound_lsb: None,
             image: None,
+            difference_image: None,
         }
     }
 

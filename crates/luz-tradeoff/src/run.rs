@@ -15,6 +15,7 @@ use luz_scene::{SceneError, SceneErrorKind};
 
 use crate::chart;
 use crate::errors::{References, errors_of};
+use crate::html;
 use crate::measure::{self, Frames, Measured, ShaderChoice, Timing};
 use crate::pareto;
 use crate::plan::{Plan, PlannedScene, Size, scene_name, scenes_in};
@@ -415,11 +416,12 @@ impl Session {
     }
 }
 
-/// The rows of one scene's tiers at one size; images written at the scene's own size.
+/// The rows of one scene's tiers at one size; the images written with `images` (the scene's
+/// first size).
 fn scene_rows(
     session: &Session,
     planned: &PlannedScene,
-    size: Size,
+    (size, images): (Size, bool),
     tiers: &[Tier],
     bar: &ProgressBar,
 ) -> Result<Vec<Row>, TradeoffError> {
@@ -441,10 +443,25 @@ fn scene_rows(
         for (variant, mut row, m) in
             session.rows("tiers", &planned.name, &scene, variants, &refs)?
         {
-            if size == planned.size() {
-                let name = format!("{}-{}.png", planned.name, variant.stem());
+            if images {
+                let stem = format!("{}-{}", planned.name, variant.stem());
+                let name = format!("{stem}.png");
                 write_png(&session.out.join(&name), size, &m.image)?;
                 row.image = Some(name);
+                // The reference's difference from itself shows nothing.
+                if let (Some(truth), Some(_)) = (&refs.truth, variant.shader) {
+                    let diff = luz_compare::difference_image(
+                        &m.image,
+                        &truth.rgba,
+                        None,
+                        size.width,
+                        size.height,
+                        html::DIFFERENCE_GAIN,
+                    );
+                    let name = format!("{stem}-difference.png");
+                    write_png(&session.out.join(&name), size, &diff)?;
+                    row.difference_image = Some(name);
+                }
             }
             rows.push(row);
         }
@@ -558,7 +575,14 @@ pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, TradeoffE
     let mut rows = Vec::new();
     for planned in &plan.scenes {
         for size in plan.sizes_of(planned) {
-            rows.extend(scene_rows(session, planned, size, &plan.tiers, &bar)?);
+            let images = size == plan.sizes_of(planned)[0];
+            rows.extend(scene_rows(
+                session,
+                planned,
+                (size, images),
+                &plan.tiers,
+                &bar,
+            )?);
         }
     }
     if let Some(p) = pixels_scene {
@@ -598,21 +622,37 @@ fn sequence_all(
     })
 }
 
-/// Writes tradeoff.json, tradeoff.md and each scene's chart (at its first size).
+/// Writes tradeoff.json, tradeoff.md, each scene's charts (at its first size) and
+/// tradeoff.html, which shows them.
 pub fn write_files(
     report: &Report,
     plan: &Plan,
     out: &Path,
 ) -> Result<Vec<PathBuf>, TradeoffError> {
     let mut written = Vec::new();
-    let mut put = |name: &str, bytes: &[u8]| -> Result<(), TradeoffError> {
+    let put = |name: &str, bytes: &[u8]| -> Result<PathBuf, TradeoffError> {
         let path = out.join(name);
         luz_io::write_atomic(&path, bytes).map_err(|e| io_failure(&path, e))?;
-        written.push(path);
-        Ok(())
+        Ok(path)
     };
-    put("tradeoff.json", report.json().as_bytes())?;
-    put("tradeoff.md", report.markdown().as_bytes())?;
+    written.push(put("tradeoff.json", report.json().as_bytes())?);
+    written.push(put("tradeoff.md", report.markdown().as_bytes())?);
+    written.extend(write_charts(report, plan, out)?);
+    let charts: Vec<String> = written
+        .iter()
+        .filter_map(|p| p.file_name()?.to_str().map(str::to_string))
+        .collect();
+    let scenes: Vec<String> = plan.scenes.iter().map(|s| s.name.clone()).collect();
+    written.push(put(
+        "tradeoff.html",
+        html::page(report, &scenes, &charts).as_bytes(),
+    )?);
+    Ok(written)
+}
+
+/// Writes each scene's chart, the scaling charts and each scene's sequence chart.
+fn write_charts(report: &Report, plan: &Plan, out: &Path) -> Result<Vec<PathBuf>, TradeoffError> {
+    let mut written = Vec::new();
     for planned in &plan.scenes {
         let size = plan.sizes_of(planned)[0];
         let rows: Vec<&Row> = report
