@@ -232,4 +232,25 @@ fn bad_arguments_are_usage_errors() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/scene.toml"));
+    // Two scenes of one name would mix their rows, fronts, crossovers and files: refused
+    // before anything is measured.
+    let scene = root().join("scenes/practica2.toml");
+    let copy = tempfile::tempdir().unwrap();
+    std::fs::copy(&scene, copy.path().join("practica2.toml")).unwrap();
+    let other = copy.path().join("practica2.toml");
+    let out = copy.path().join("out");
+    for second in [&scene, &other] {
+        let o = tradeoff(&[
+            "--scene",
+            scene.to_str().unwrap(),
+            "--scene",
+            second.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("both are named `practica2`"), "{stderr}");
+        assert!(!out.join("tradeoff.json").exists());
+    }
 }

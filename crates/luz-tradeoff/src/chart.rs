@@ -28,6 +28,10 @@ pub struct Series {
     pub points: Vec<(f64, f64, String)>,
     /// Joined by a line (a front or a scaling curve), or points only.
     pub line: bool,
+    /// A dot at each point (a line's measured points; a line drawn through samples has none).
+    pub dots: bool,
+    /// Its colour, else the next of the chart's.
+    pub colour: Option<RGBColor>,
 }
 
 /// What a chart shows.
@@ -89,6 +93,57 @@ fn range(values: impl Iterator<Item = f64> + Clone, log: bool) -> (f64, f64) {
     }
 }
 
+/// Draws each series: its line, its dots, its legend entry.
+fn plot_series<DB: DrawingBackend, X, Y>(
+    c: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    chart: &Chart,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    for (i, s) in chart.series.iter().enumerate() {
+        let colour = s.colour.unwrap_or(COLOURS[i % COLOURS.len()]);
+        let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.1)).collect();
+        if s.line {
+            c.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+                .map_err(e)?
+                .label(s.name.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+        }
+        let dotted = pts.iter().filter(|_| s.dots);
+        let dots = c
+            .draw_series(dotted.map(|&p| Circle::new(p, DOT_RADIUS, colour.filled())))
+            .map_err(e)?;
+        if !s.line {
+            dots.label(s.name.as_str())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour.filled()));
+        }
+    }
+    Ok(())
+}
+
+/// About how many numbers an axis carries.
+const TICKS: usize = 8;
+
+/// An axis number: three significant digits at most, no float noise (`0.3`, not
+/// `0.30000000000000004`), no trailing zeros.
+pub fn tick(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{v:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
 /// Where a drawn chart put its points and their labels, in pixels: what the label test reads.
 #[derive(Debug, Clone, Default)]
 pub struct Layout {
@@ -128,30 +183,14 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &Chart) -> Resu
             c.configure_mesh()
                 .x_desc(chart.x_desc.as_str())
                 .y_desc(chart.y_desc.as_str())
+                .x_labels(TICKS)
+                .y_labels(TICKS)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
+                .max_light_lines(4)
                 .draw()
                 .map_err(e)?;
-            for (i, s) in chart.series.iter().enumerate() {
-                let colour = COLOURS[i % COLOURS.len()];
-                let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.1)).collect();
-                if s.line {
-                    c.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-                        .map_err(e)?
-                        .label(s.name.as_str())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                        });
-                }
-                let dots = c
-                    .draw_series(
-                        pts.iter()
-                            .map(|&p| Circle::new(p, DOT_RADIUS, colour.filled())),
-                    )
-                    .map_err(e)?;
-                if !s.line {
-                    dots.label(s.name.as_str())
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour.filled()));
-                }
-            }
+            plot_series(&mut c, chart)?;
             c.configure_series_labels()
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
@@ -163,11 +202,18 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &Chart) -> Resu
                 .draw()
                 .map_err(e)?;
             layout.bounds = rect_of(c.plotting_area().get_pixel_range());
-            layout.dots = points().map(|p| c.backend_coord(&(p.0, p.1))).collect();
+            layout.dots = chart
+                .series
+                .iter()
+                .filter(|s| s.dots)
+                .flat_map(|s| s.points.iter())
+                .map(|p| c.backend_coord(&(p.0, p.1)))
+                .collect();
             let mut labels = Vec::new();
             for (i, s) in chart.series.iter().enumerate() {
                 for p in s.points.iter().filter(|p| !p.2.is_empty()) {
-                    labels.push((i, p.2.clone(), c.backend_coord(&(p.0, p.1))));
+                    let colour = s.colour.unwrap_or(COLOURS[i % COLOURS.len()]);
+                    labels.push((colour, p.2.clone(), c.backend_coord(&(p.0, p.1))));
                 }
             }
             labels
@@ -199,7 +245,7 @@ fn rect_of((x, y): (std::ops::Range<i32>, std::ops::Range<i32>)) -> Rect {
 /// had to move away from it; records them in `layout`.
 fn draw_labels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    labels: Vec<(usize, String, (i32, i32))>,
+    labels: Vec<(RGBColor, String, (i32, i32))>,
     layout: &mut Layout,
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
@@ -212,8 +258,7 @@ fn draw_labels<DB: DrawingBackend>(
         sized.push((*anchor, size));
     }
     let rects = labels::place(&sized, &layout.dots, &layout.keep_out, layout.bounds);
-    for ((series, text, anchor), rect) in labels.into_iter().zip(rects) {
-        let colour = COLOURS[series % COLOURS.len()];
+    for ((colour, text, anchor), rect) in labels.into_iter().zip(rects) {
         let near = (
             anchor.0.clamp(rect.x0, rect.x1),
             anchor.1.clamp(rect.y0, rect.y1),
@@ -342,11 +387,15 @@ pub fn scene_chart(scene: &str, rows: &[&Row]) -> Chart {
                 name: "tiers".into(),
                 points: measured().map(|r| point(r, true)).collect(),
                 line: false,
+                dots: true,
+                colour: None,
             },
             Series {
                 name: "Pareto front".into(),
                 points: front,
                 line: true,
+                dots: true,
+                colour: None,
             },
         ],
     }
@@ -365,6 +414,8 @@ pub fn scaling_chart(title: &str, x_desc: &str, rows: &[&Row], x: fn(&Row) -> f6
                 .map(|r| (x(r), r.frame_ms.max(1e-6), String::new()))
                 .collect(),
             line: true,
+            dots: true,
+            colour: None,
         })
         .collect();
     Chart {
@@ -376,6 +427,13 @@ pub fn scaling_chart(title: &str, x_desc: &str, rows: &[&Row], x: fn(&Row) -> f6
         log_y: true,
         series,
     }
+}
+
+/// Frames a configuration from 1 to the largest of [`FRAMES_PER_CONFIGURATION`], 8 a decade.
+fn samples() -> impl Iterator<Item = f64> {
+    let top = f64::from(FRAMES_PER_CONFIGURATION[FRAMES_PER_CONFIGURATION.len() - 1]);
+    let n = (top.log10() * 8.0).round() as i32;
+    (0..=n).map(move |i| 10f64.powf(f64::from(i) / 8.0).min(top))
 }
 
 /// How a series or label of the first-time sequence is marked.
@@ -390,11 +448,14 @@ pub fn sequence_chart(scene: &str, rows: &[&SequenceRow], crossings: &[&Crossove
         .iter()
         .map(|r| Series {
             name: format!("{}{}", r.shader, first_time(r.repeat)),
-            points: FRAMES_PER_CONFIGURATION
-                .iter()
-                .map(|&f| (f64::from(f), r.total_ms(f64::from(f)) / 1e3, String::new()))
+            // The total is linear in the frames: sampled finely, its curve on the log axes
+            // passes through the crossovers.
+            points: samples()
+                .map(|f| (f, r.total_ms(f) / 1e3, String::new()))
                 .collect(),
             line: true,
+            dots: false,
+            colour: None,
         })
         .collect();
     let total = |c: &Crossover, f: f64| {
@@ -419,6 +480,8 @@ pub fn sequence_chart(scene: &str, rows: &[&SequenceRow], crossings: &[&Crossove
             })
             .collect(),
         line: false,
+        dots: true,
+        colour: Some(RGBColor(0, 0, 0)),
     });
     let configurations = rows.first().map_or(0, |r| r.configurations);
     Chart {
@@ -448,6 +511,8 @@ mod tests {
                 name: "s".into(),
                 points: vec![(1.0, 2.0, "a".into()), (10.0, 0.0, "b".into())],
                 line: true,
+                dots: true,
+                colour: None,
             }],
         }
     }
@@ -489,6 +554,8 @@ mod tests {
                 name: "tiers".into(),
                 points,
                 line: false,
+                dots: true,
+                colour: None,
             }],
             ..chart()
         };
@@ -508,6 +575,17 @@ mod tests {
                 assert!(!a.overlaps(b), "{text} on {other}");
             }
         }
+    }
+
+    #[test]
+    fn axis_numbers_have_no_float_noise() {
+        assert_eq!(tick(0.30000000000000004), "0.3");
+        assert_eq!(tick(0.7000000000000001), "0.7");
+        assert_eq!(tick(1.0), "1");
+        assert_eq!(tick(1000.0), "1000");
+        assert_eq!(tick(0.00123456), "0.00123");
+        assert_eq!(tick(12.5), "12.5");
+        assert_eq!(tick(0.0), "0");
     }
 
     #[test]

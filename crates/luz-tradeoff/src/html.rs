@@ -25,6 +25,21 @@ pub fn escape(text: &str) -> String {
     out
 }
 
+/// A file name as a relative URL: every byte but the unreserved ones (letters, digits, `-`,
+/// `.`, `_`, `~`) percent-encoded, so that `#`, `?`, `%` or a space in a scene's name stay
+/// part of the file's name.
+pub fn url_of(file: &str) -> String {
+    let mut out = String::with_capacity(file.len());
+    for b in file.bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~".contains(&b) {
+            out.push(char::from(b));
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
 const STYLE: &str = "body{font-family:sans-serif;margin:2em;max-width:1400px}\
 table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:2px 8px;\
 text-align:right}td:first-child,th:first-child{text-align:left}\
@@ -48,7 +63,7 @@ pub fn page(report: &Report, scenes: &[String], charts: &[String]) -> String {
             let _ = writeln!(
                 out,
                 "<p><img class=\"chart\" src=\"{}\" alt=\"{}\"></p>",
-                escape(&file),
+                url_of(&file),
                 escape(alt)
             );
         }
@@ -128,19 +143,20 @@ fn gallery(rows: &[&Row]) -> String {
         let _ = write!(
             out,
             "<figure><img src=\"{}\" alt=\"{label}\">",
-            escape(image)
+            url_of(image)
         );
-        if let Some(diff) = &r.difference_image {
-            let _ = write!(
-                out,
-                "<img src=\"{}\" alt=\"{label}: difference from the reference\">",
-                escape(diff)
-            );
-        }
-        let _ = writeln!(
-            out,
-            "<figcaption>{label} (difference × {DIFFERENCE_GAIN})</figcaption></figure>"
-        );
+        let caption = match &r.difference_image {
+            Some(diff) => {
+                let _ = write!(
+                    out,
+                    "<img src=\"{}\" alt=\"{label}: difference from the reference\">",
+                    url_of(diff)
+                );
+                format!("{label} (difference × {DIFFERENCE_GAIN})")
+            }
+            None => label,
+        };
+        let _ = writeln!(out, "<figcaption>{caption}</figcaption></figure>");
     }
     out
 }
@@ -184,6 +200,12 @@ fn sequence_table(report: &Report) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_file_name_is_a_url_that_names_it() {
+        assert_eq!(url_of("a#b?c%41 d-e_f.png"), "a%23b%3Fc%2541%20d-e_f.png");
+        assert_eq!(url_of("é.svg"), "%C3%A9.svg");
+    }
 
     #[test]
     fn text_is_escaped() {

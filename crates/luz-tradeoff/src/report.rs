@@ -214,7 +214,9 @@ impl Report {
         out.push_str(&format!("| {} |\n", HEADER.join(" | ")));
         out.push_str(&format!("|{}\n", " --- |".repeat(HEADER.len())));
         for r in &self.rows {
-            out.push_str(&format!("| {} |\n", cells(r).join(" | ")));
+            // A `|` in a scene's name would end its cell.
+            let cells = cells(r).map(|c| c.replace('|', "\\|"));
+            out.push_str(&format!("| {} |\n", cells.join(" | ")));
         }
         out.push_str(&self.unavailable_lines());
         if !self.sequence.is_empty() {

@@ -61,7 +61,7 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Leave out the scaling studies (frame time against 1 to 256 point lights and against
-    /// 320x240 to 1920x1080 pixels, specialized and uber).
+    /// 320x240 to 1920x1080 pixels, specialized, uber and override).
     #[arg(long)]
     pub no_scaling: bool,
     /// Leave out the sequence study (each scene drawn under a sequence of light
@@ -110,6 +110,12 @@ pub enum TradeoffError {
     Unmeasured(String),
     /// The sequence study's strategies drew a configuration differently.
     Disagree(String),
+    /// Two `--scene` files with one name (file stem).
+    SameName {
+        name: String,
+        first: PathBuf,
+        second: PathBuf,
+    },
 }
 
 impl TradeoffError {
@@ -120,6 +126,7 @@ impl TradeoffError {
             TradeoffError::Scene(e) if e.kind == SceneErrorKind::Io => 2,
             TradeoffError::Scene(_) | TradeoffError::Disagree(_) => 1,
             TradeoffError::TooLarge(_)
+            | TradeoffError::SameName { .. }
             | TradeoffError::Io { .. }
             | TradeoffError::Chart(_)
             | TradeoffError::Unmeasured(_) => 2,
@@ -136,6 +143,16 @@ impl TradeoffError {
                  at most 3840x2160 ({MAX_PIXELS} pixels)"
             ),
             TradeoffError::Io { path, reason } => format!("{}: {reason}", path.display()),
+            TradeoffError::SameName {
+                name,
+                first,
+                second,
+            } => format!(
+                "--scene {} and --scene {}: both are named `{name}` (a scene's rows and files \
+                 are named by its file's stem): give each scene once, under a name of its own",
+                first.display(),
+                second.display()
+            ),
             TradeoffError::Chart(m) | TradeoffError::Disagree(m) => m.clone(),
             TradeoffError::Unmeasured(variants) => {
                 format!("internal error: nothing measures {variants}")
@@ -183,10 +200,21 @@ fn io_failure(path: &Path, e: impl std::fmt::Display) -> TradeoffError {
 /// supersampled.
 pub const MAX_PIXELS: u64 = 3840 * 2160;
 
-/// The scene files at `paths`, read and checked.
+/// The scene files at `paths`, read and checked. Two with one name (their file stem, which
+/// names their rows and files) are refused: their results would be mixed.
 fn loaded(paths: &[PathBuf]) -> Result<Vec<PlannedScene>, TradeoffError> {
     let mut scenes = Vec::with_capacity(paths.len());
-    for path in paths {
+    for (i, path) in paths.iter().enumerate() {
+        if let Some(first) = paths[..i]
+            .iter()
+            .find(|p| scene_name(p) == scene_name(path))
+        {
+            return Err(TradeoffError::SameName {
+                name: scene_name(path),
+                first: first.clone(),
+                second: path.clone(),
+            });
+        }
         scenes.push(PlannedScene {
             name: scene_name(path),
             scene: luz_scene::load_scene(path)?,
