@@ -203,6 +203,50 @@ fn sequence_rows(report: &serde_json::Value, out: &std::path::Path, md: &str) {
     }
 }
 
+/// A scene beyond the uber-shader's maxima has no sequence study, and the report says why.
+#[test]
+fn a_scene_the_uber_shader_cannot_draw_is_left_out_of_the_sequence_saying_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from(
+        "[image]\nwidth = 32\nheight = 24\n[[mesh]]\nshape = \"cube\"\ntranslate = [0, 0, -5]\n\
+         [mesh.material]\nkd = [1, 1, 1]\n",
+    );
+    for _ in 0..17 {
+        text.push_str(
+            "[[directional_light]]\ndirection = [0, 0, -1]\nintensity = [0.01, 0.01, 0.01]\n",
+        );
+    }
+    let scene = dir.path().join("many.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("out");
+    let o = tradeoff(&[
+        "--scene",
+        scene.to_str().unwrap(),
+        "--tiers",
+        "vertex",
+        "--frames",
+        "1",
+        "--no-scaling",
+        "--sequence-length",
+        "1",
+        "--format",
+        "json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["sequence"], serde_json::json!([]));
+    assert_eq!(report["sequence_skipped"], serde_json::json!(["many"]));
+    let md = std::fs::read_to_string(out.join("tradeoff.md")).unwrap();
+    assert!(md.contains("many: no sequence study"), "{md}");
+}
+
 #[test]
 fn bad_arguments_are_usage_errors() {
     for args in [

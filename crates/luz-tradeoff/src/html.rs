@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use crate::report::{Report, Row};
+use crate::report::{Report, Row, SKIPPED};
 
 /// How much a difference image multiplies each channel's difference (1 LSB shows as 8).
 pub const DIFFERENCE_GAIN: u8 = 8;
@@ -90,7 +90,7 @@ pub fn page(report: &Report, scenes: &[String], charts: &[String]) -> String {
         "frame time against point lights",
     );
     chart(&mut out, "scaling-pixels", "frame time against pixels");
-    if !report.sequence.is_empty() {
+    if !report.sequence.is_empty() || !report.sequence_skipped.is_empty() {
         out.push_str("<h2 id=\"sequence\">The sequence study</h2>\n");
         for scene in scenes {
             chart(
@@ -192,6 +192,9 @@ fn sequence_table(report: &Report) -> String {
     out.push_str("</table>\n<ul>\n");
     for c in &report.crossovers {
         let _ = writeln!(out, "<li>{}</li>", escape(&c.sentence()));
+    }
+    for name in &report.sequence_skipped {
+        let _ = writeln!(out, "<li>{}: {}</li>", escape(name), escape(SKIPPED));
     }
     out.push_str("</ul>\n");
     out

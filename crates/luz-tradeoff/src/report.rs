@@ -135,6 +135,9 @@ pub struct Report {
     pub sequence: Vec<SequenceRow>,
     /// Where the strategies' totals cross, per scene.
     pub crossovers: Vec<Crossover>,
+    /// The scenes the sequence study leaves out: more lights of a kind than the uber-shader's
+    /// maxima, which the uber and override strategies cannot draw.
+    pub sequence_skipped: Vec<String>,
     /// The approximations that could not be measured, and why.
     pub unavailable: Vec<Unavailable>,
 }
@@ -145,6 +148,10 @@ pub struct Unavailable {
     pub approximation: &'static str,
     pub reason: String,
 }
+
+/// Why a scene has no sequence study.
+pub const SKIPPED: &str = "no sequence study: it has more lights of a kind than the uber-shader's \
+                           maxima (luz-render's UBER_MAX)";
 
 const HEADER: [&str; 14] = [
     "scene",
@@ -219,7 +226,7 @@ impl Report {
             out.push_str(&format!("| {} |\n", cells.join(" | ")));
         }
         out.push_str(&self.unavailable_lines());
-        if !self.sequence.is_empty() {
+        if !self.sequence.is_empty() || !self.sequence_skipped.is_empty() {
             out.push_str("\n## The sequence study\n\n");
             out.push_str(&self.sequence_table());
         }
@@ -266,6 +273,9 @@ impl Report {
         }
         for c in &self.crossovers {
             out.push_str(&format!("\n- {}", c.sentence()));
+        }
+        for name in &self.sequence_skipped {
+            out.push_str(&format!("\n- {name}: {SKIPPED}"));
         }
         out.push('\n');
         out

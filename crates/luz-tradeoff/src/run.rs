@@ -779,6 +779,15 @@ pub fn run(args: &Args, root: &Path) -> Result<Report, TradeoffError> {
         rows,
         sequence,
         crossovers,
+        sequence_skipped: match plan.sequence {
+            Some(_) => plan
+                .scenes
+                .iter()
+                .filter(|s| !fits_uber(&s.scene))
+                .map(|s| s.name.clone())
+                .collect(),
+            None => Vec::new(),
+        },
         unavailable: unavailable(&session.gpu),
     };
     write_files(&report, &plan, &out)?;

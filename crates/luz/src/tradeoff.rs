@@ -17,7 +17,7 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
             println!("{}", report.heading());
             println!("{}", report.table());
             print!("{}", report.unavailable_lines());
-            if !report.sequence.is_empty() {
+            if !report.sequence.is_empty() || !report.sequence_skipped.is_empty() {
                 print!("\nthe sequence study\n{}", report.sequence_table());
             }
         }
