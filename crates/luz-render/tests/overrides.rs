@@ -5,29 +5,16 @@
 
 use crate::common;
 
-use luz_compare::compare_rgba8;
 use luz_render::{
     ColorFormat, Modules, OVERRIDE_FOG_ID, RenderError, Renderer, SceneBuffers, Shaders,
-    Specialization, Target, UBER_MAX, check_scene, override_constants, render_scene,
-    render_scene_with,
+    Specialization, Target, UBER_MAX, check_scene, override_constants,
 };
 use luz_scene::{LightConfig, LightKind, Scene};
 
 fn override_matches_specialized(name: &str, scene: &Scene) {
-    let gpu = common::gpu();
-    let format = ColorFormat::Rgba8Unorm;
-    let specialized = render_scene(gpu, scene, format).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let checked = check_scene(gpu, scene).unwrap();
-    let shaders = Shaders::compile_override(checked.config(), 1).unwrap();
-    let over =
-        render_scene_with(gpu, &checked, format, shaders).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let (a, b) = (
-        specialized.image.as_rgba8().unwrap(),
-        over.image.as_rgba8().unwrap(),
-    );
-    let stats = compare_rgba8(b, a, None, scene.width, scene.height);
-    eprintln!("{name}: override against specialized: {stats}");
-    assert!(stats.max_difference <= 1, "{name}: {stats}");
+    common::matches_specialized(name, scene, |checked| {
+        Shaders::compile_override(checked.config(), 1).unwrap()
+    });
 }
 
 #[test]

@@ -4,26 +4,11 @@
 
 use crate::common;
 
-use luz_compare::compare_rgba8;
-use luz_render::{
-    ColorFormat, RenderError, Shaders, UBER_MAX, check_scene, render_scene, render_scene_with,
-};
+use luz_render::{ColorFormat, RenderError, Shaders, UBER_MAX, check_scene, render_scene_with};
 use luz_scene::{LightKind, Scene};
 
 fn uber_matches_specialized(name: &str, scene: &Scene) {
-    let gpu = common::gpu();
-    let format = ColorFormat::Rgba8Unorm;
-    let specialized = render_scene(gpu, scene, format).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let checked = check_scene(gpu, scene).unwrap();
-    let uber = render_scene_with(gpu, &checked, format, Shaders::compile_uber(1).unwrap())
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
-    let (a, b) = (
-        specialized.image.as_rgba8().unwrap(),
-        uber.image.as_rgba8().unwrap(),
-    );
-    let stats = compare_rgba8(b, a, None, scene.width, scene.height);
-    eprintln!("{name}: uber against specialized: {stats}");
-    assert!(stats.max_difference <= 1, "{name}: {stats}");
+    common::matches_specialized(name, scene, |_| Shaders::compile_uber(1).unwrap());
 }
 
 #[test]

@@ -162,32 +162,17 @@ fn gallery(rows: &[&Row]) -> String {
 }
 
 fn sequence_table(report: &Report) -> String {
-    let mut out = String::from(
-        "<table>\n<tr><th>scene</th><th>drawn</th><th>strategy</th><th>pipelines</th>\
-         <th>compile ms</th><th>pipeline ms</th><th>first frames ms</th><th>warm frames ms</th>",
-    );
-    for f in crate::sequence::FRAMES_PER_CONFIGURATION {
-        let _ = write!(out, "<th>at {f}, s</th>");
-    }
-    out.push_str("</tr>\n");
+    let row = |tag: &str, cells: &[String]| {
+        let cells: String = cells
+            .iter()
+            .map(|c| format!("<{tag}>{}</{tag}>", escape(c)))
+            .collect();
+        format!("<tr>{cells}</tr>\n")
+    };
+    let mut out = String::from("<table>\n");
+    out.push_str(&row("th", &crate::sequence::header()));
     for r in &report.sequence {
-        let _ = write!(
-            out,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.1}</td>\
-             <td>{:.1}</td><td>{:.1}</td>",
-            escape(&r.scene),
-            if r.repeat { "again" } else { "first time" },
-            r.shader,
-            r.pipelines,
-            r.compile_ms,
-            r.pipeline_ms,
-            r.first_frames_ms,
-            r.warm_frames_ms
-        );
-        for t in &r.totals {
-            let _ = write!(out, "<td>{:.2}</td>", t.ms / 1e3);
-        }
-        out.push_str("</tr>\n");
+        out.push_str(&row("td", &r.cells()));
     }
     out.push_str("</table>\n<ul>\n");
     for c in &report.crossovers {

@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::errors::Errors;
 use crate::measure::Measured;
-use crate::sequence::{Crossover, FRAMES_PER_CONFIGURATION, SequenceRow};
+use crate::sequence::{self, Crossover, SequenceRow};
 
 /// One measurement.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -236,40 +236,15 @@ impl Report {
     /// The sequence study as text: a line per scene and strategy (its parts, then its totals
     /// in seconds at each frame count), then where the strategies cross.
     pub fn sequence_table(&self) -> String {
-        let mut header = vec![
-            "scene".to_string(),
-            "drawn".into(),
-            "shader".into(),
-            "configurations".into(),
-            "pipelines".into(),
-            "compile ms".into(),
-            "pipeline ms".into(),
-            "first frames ms".into(),
-            "warm frames ms".into(),
-        ];
-        header.extend(FRAMES_PER_CONFIGURATION.map(|f| format!("total at {f}, s")));
+        let header = sequence::header();
         let mut out = format!(
             "| {} |\n|{}\n",
             header.join(" | "),
             " --- |".repeat(header.len())
         );
         for r in &self.sequence {
-            out.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |",
-                r.scene,
-                if r.repeat { "again" } else { "first time" },
-                r.shader,
-                r.configurations,
-                r.pipelines,
-                r.compile_ms,
-                r.pipeline_ms,
-                r.first_frames_ms,
-                r.warm_frames_ms
-            ));
-            for t in &r.totals {
-                out.push_str(&format!(" {:.2} |", t.ms / 1e3));
-            }
-            out.push('\n');
+            let cells: Vec<String> = r.cells().iter().map(|c| c.replace('|', "\\|")).collect();
+            out.push_str(&format!("| {} |\n", cells.join(" | ")));
         }
         for c in &self.crossovers {
             out.push_str(&format!("\n- {}", c.sentence()));

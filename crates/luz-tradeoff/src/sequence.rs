@@ -139,7 +139,43 @@ pub struct Total {
     pub ms: f64,
 }
 
+/// The columns of a sequence table ([`SequenceRow::cells`]).
+pub fn header() -> Vec<String> {
+    let mut header: Vec<String> = [
+        "scene",
+        "drawn",
+        "shader",
+        "configurations",
+        "pipelines",
+        "compile ms",
+        "pipeline ms",
+        "first frames ms",
+        "warm frames ms",
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend(FRAMES_PER_CONFIGURATION.map(|f| format!("total at {f}, s")));
+    header
+}
+
 impl SequenceRow {
+    /// The row's cells under [`header`], as text.
+    pub fn cells(&self) -> Vec<String> {
+        let mut cells = vec![
+            self.scene.clone(),
+            if self.repeat { "again" } else { "first time" }.into(),
+            self.shader.into(),
+            self.configurations.to_string(),
+            self.pipelines.to_string(),
+            format!("{:.1}", self.compile_ms),
+            format!("{:.1}", self.pipeline_ms),
+            format!("{:.1}", self.first_frames_ms),
+            format!("{:.1}", self.warm_frames_ms),
+        ];
+        cells.extend(self.totals.iter().map(|t| format!("{:.2}", t.ms / 1e3)));
+        cells
+    }
+
     /// What the sequence costs before its frames: luz's compiles and the pipelines.
     pub fn setup_ms(&self) -> f64 {
         self.compile_ms + self.pipeline_ms

@@ -172,3 +172,28 @@ attenuation = [1, 0.05, 0.05]
 pub fn shapes() -> Scene {
     parse(SHAPES, "shapes.toml")
 }
+
+/// Renders `scene` with the shaders `shaders` makes for it (the uber-shader, the
+/// override-specialized shader) and holds the image within 1 LSB of the specialized shader's.
+pub fn matches_specialized(
+    name: &str,
+    scene: &Scene,
+    shaders: impl FnOnce(&luz_render::CheckedScene<'_>) -> luz_render::Shaders,
+) {
+    use luz_render::{ColorFormat, check_scene, render_scene, render_scene_with};
+    let gpu = gpu();
+    let format = ColorFormat::Rgba8Unorm;
+    let specialized = render_scene(gpu, scene, format).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let checked = check_scene(gpu, scene).unwrap();
+    let made = shaders(&checked);
+    let what = made.specialization.name();
+    let other =
+        render_scene_with(gpu, &checked, format, made).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let (a, b) = (
+        specialized.image.as_rgba8().unwrap(),
+        other.image.as_rgba8().unwrap(),
+    );
+    let stats = luz_compare::compare_rgba8(b, a, None, scene.width, scene.height);
+    eprintln!("{name}: {what} against specialized: {stats}");
+    assert!(stats.max_difference <= 1, "{name}: {what}: {stats}");
+}
