@@ -299,24 +299,23 @@ fn legend_area(chart: &Chart, bounds: Rect) -> Result<Rect, String> {
 
 /// Where the chart's points and labels go, as drawing it lays them out.
 pub fn layout(chart: &Chart) -> Result<Layout, String> {
-    font()?;
-    let mut out = String::new();
-    draw(
-        SVGBackend::with_string(&mut out, SIZE).into_drawing_area(),
-        chart,
-    )
+    svg_with_layout(chart).map(|(_, layout)| layout)
 }
 
 /// The chart as SVG text.
 pub fn svg(chart: &Chart) -> Result<String, String> {
+    svg_with_layout(chart).map(|(text, _)| text)
+}
+
+fn svg_with_layout(chart: &Chart) -> Result<(String, Layout), String> {
     // The SVG backend measures text with the same font.
     font()?;
     let mut out = String::new();
-    draw(
+    let layout = draw(
         SVGBackend::with_string(&mut out, SIZE).into_drawing_area(),
         chart,
     )?;
-    Ok(out)
+    Ok((out, layout))
 }
 
 /// The chart as an RGB bitmap, encoded as PNG.

@@ -153,6 +153,21 @@ pub struct Unavailable {
 pub const SKIPPED: &str = "no sequence study: it has more lights of a kind than the uber-shader's \
                            maxima (luz-render's UBER_MAX)";
 
+/// A Markdown table of `rows` under `header`; a `|` in a cell (a scene's name) is escaped, as
+/// it would end the cell.
+fn markdown_table(header: &[&str], rows: impl IntoIterator<Item = Vec<String>>) -> String {
+    let mut out = format!(
+        "| {} |\n|{}\n",
+        header.join(" | "),
+        " --- |".repeat(header.len())
+    );
+    for cells in rows {
+        let cells: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
+        out.push_str(&format!("| {} |\n", cells.join(" | ")));
+    }
+    out
+}
+
 const HEADER: [&str; 14] = [
     "scene",
     "tier",
@@ -218,13 +233,10 @@ impl Report {
     /// The rows as a Markdown table, with the heading above it.
     pub fn markdown(&self) -> String {
         let mut out = format!("# cargo xtask tradeoff\n\n{}\n\n", self.heading());
-        out.push_str(&format!("| {} |\n", HEADER.join(" | ")));
-        out.push_str(&format!("|{}\n", " --- |".repeat(HEADER.len())));
-        for r in &self.rows {
-            // A `|` in a scene's name would end its cell.
-            let cells = cells(r).map(|c| c.replace('|', "\\|"));
-            out.push_str(&format!("| {} |\n", cells.join(" | ")));
-        }
+        out.push_str(&markdown_table(
+            &HEADER,
+            self.rows.iter().map(|r| cells(r).to_vec()),
+        ));
         out.push_str(&self.unavailable_lines());
         if !self.sequence.is_empty() || !self.sequence_skipped.is_empty() {
             out.push_str("\n## The sequence study\n\n");
@@ -237,15 +249,8 @@ impl Report {
     /// in seconds at each frame count), then where the strategies cross.
     pub fn sequence_table(&self) -> String {
         let header = sequence::header();
-        let mut out = format!(
-            "| {} |\n|{}\n",
-            header.join(" | "),
-            " --- |".repeat(header.len())
-        );
-        for r in &self.sequence {
-            let cells: Vec<String> = r.cells().iter().map(|c| c.replace('|', "\\|")).collect();
-            out.push_str(&format!("| {} |\n", cells.join(" | ")));
-        }
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        let mut out = markdown_table(&header, self.sequence.iter().map(SequenceRow::cells));
         for c in &self.crossovers {
             out.push_str(&format!("\n- {}", c.sentence()));
         }

@@ -621,17 +621,17 @@ pub fn measure_all(session: &Session, plan: &Plan) -> Result<Vec<Row>, TradeoffE
     Ok(rows)
 }
 
+/// The sequence study's rows, crossovers and the names of the scenes it leaves out.
+type Studied = (Vec<SequenceRow>, Vec<Crossover>, Vec<String>);
+
 /// The sequence study, its first `length` configurations, on every scene of the plan at its
-/// first size.
-fn sequence_all(
-    session: &Session,
-    plan: &Plan,
-    length: usize,
-) -> Result<(Vec<SequenceRow>, Vec<Crossover>), TradeoffError> {
-    let sized: Vec<(&str, luz_scene::Scene)> = plan
-        .scenes
+/// first size that the uber-shader can draw; the others are left out, by name.
+fn sequence_all(session: &Session, plan: &Plan, length: usize) -> Result<Studied, TradeoffError> {
+    let (fit, beyond): (Vec<&PlannedScene>, Vec<&PlannedScene>) =
+        plan.scenes.iter().partition(|s| fits_uber(&s.scene));
+    let skipped = beyond.iter().map(|s| s.name.clone()).collect();
+    let sized: Vec<(&str, luz_scene::Scene)> = fit
         .iter()
-        .filter(|s| fits_uber(&s.scene))
         .map(|s| (s.name.as_str(), s.at(plan.sizes_of(s)[0])))
         .collect();
     let scenes: Vec<(&str, &luz_scene::Scene)> = sized.iter().map(|(n, s)| (*n, s)).collect();
@@ -644,10 +644,11 @@ fn sequence_all(
         bar.inc(1);
     });
     bar.finish_and_clear();
-    studied.map_err(|e| match e {
+    let (rows, crossovers) = studied.map_err(|e| match e {
         SequenceError::Render(e) => TradeoffError::Render(e),
         differs => TradeoffError::Disagree(differs.to_string()),
-    })
+    })?;
+    Ok((rows, crossovers, skipped))
 }
 
 /// Writes tradeoff.json, tradeoff.md, each scene's charts (at its first size) and
@@ -765,7 +766,7 @@ pub fn run(args: &Args, root: &Path) -> Result<Report, TradeoffError> {
         gpu,
     };
     // The sequence first: its first pass is the run's first draw of its configurations.
-    let (sequence, crossovers) = match plan.sequence {
+    let (sequence, crossovers, sequence_skipped) = match plan.sequence {
         Some(length) => sequence_all(&session, &plan, length)?,
         None => Default::default(),
     };
@@ -779,15 +780,7 @@ pub fn run(args: &Args, root: &Path) -> Result<Report, TradeoffError> {
         rows,
         sequence,
         crossovers,
-        sequence_skipped: match plan.sequence {
-            Some(_) => plan
-                .scenes
-                .iter()
-                .filter(|s| !fits_uber(&s.scene))
-                .map(|s| s.name.clone())
-                .collect(),
-            None => Vec::new(),
-        },
+        sequence_skipped,
         unavailable: unavailable(&session.gpu),
     };
     write_files(&report, &plan, &out)?;
