@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use criterion::{Criterion, criterion_group, criterion_main};
 use luz_shader::tool::glslang_many::{check_many, check_one};
 use luz_shader::tool::process::find_on_path;
-use luz_shader::{DEFAULT_MAX_LIGHTS, ExternalTools, ShaderSet, Stage, check_all, plan};
+use luz_shader::{DEFAULT_MAX_LIGHTS, ExternalTools, ShaderSet, Stage, Target, check_all, plan};
 
 /// The batch's least advantage over a process per source.
 const MIN_RATIO: f64 = 4.0;
@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
         .iter()
         .filter_map(|o| {
             let compiled = o.compiled.as_ref()?;
-            Some((compiled.stage, compiled.glsl.clone()?))
+            Some((compiled.stage, compiled.text(Target::Glsl)?.to_string()))
         })
         .collect();
     let sources: Vec<(Stage, &str)> = outputs.iter().map(|(s, g)| (*s, g.as_str())).collect();

@@ -296,7 +296,7 @@ fn check_glsl_out(set: &ShaderSet, tools: &ExternalTools, outcomes: &mut [Outcom
         .enumerate()
         .filter_map(|(i, o)| {
             let compiled = o.compiled.as_ref()?;
-            Some((i, (compiled.stage, compiled.glsl.as_deref()?)))
+            Some((i, (compiled.stage, compiled.text(Target::Glsl)?)))
         })
         .unzip();
     let answers = tools.check_glsl_out(&inputs);

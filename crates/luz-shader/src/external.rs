@@ -112,7 +112,7 @@ impl ExternalTools {
             && !compiled.front.through_glslang()
         {
             let (verdict, theirs) = run_glslang(glslang, set, compiled, vulkan);
-            if let (Some(theirs), Some(ours)) = (theirs, &compiled.spirv) {
+            if let (Some(theirs), Some(ours)) = (theirs, compiled.spirv()) {
                 out.extend(layout_mismatches(
                     set,
                     compiled,
@@ -126,7 +126,7 @@ impl ExternalTools {
         for target in Target::ALL {
             match target {
                 Target::Spirv => {
-                    if let (Some(tool), Some(spirv)) = (&self.spirv_val, &compiled.spirv) {
+                    if let (Some(tool), Some(spirv)) = (&self.spirv_val, compiled.spirv()) {
                         out.extend(run_spirv_val(tool, spirv, vulkan));
                     }
                 }

@@ -14,7 +14,8 @@
 //! - [`entry`]: what each entry point says of itself, read once;
 //! - [`valid`]: naga's validator; [`nesting`], [`reflect`], [`spirv_layout`]: what is read off
 //!   a module;
-//! - [`back`]: one writer and read-back per target (WGSL, SPIR-V, GLSL ES);
+//! - [`back`]: one [`back::Writer`] per target (WGSL, SPIR-V, GLSL), each writing and reading
+//!   back;
 //! - [`pipeline`]: one permutation through the layers; [`external`]: glslangValidator and
 //!   spirv-val as independent checks; [`check`]: a run's permutations, checked in parallel;
 //! - [`report`]: the run as text, JSON lines or SARIF; [`snapshot`]: the reviewed snapshots;

@@ -2,31 +2,24 @@
 //! ([`crate::front`]), validate ([`crate::valid`]), reflect, and each target's writer and
 //! read-back ([`crate::back`]).
 
+use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use naga::valid::ModuleInfo;
 
-use crate::back::glsl::write_glsl;
-use crate::back::spirv::{
-    read_back_skipped, read_back_skipped_for_nesting, read_back_spirv, write_spirv,
-};
-use crate::back::wgsl::{read_back_wgsl, too_nested_for_wgsl, write_wgsl};
-use crate::back::{
-    cannot_express, expressible, overrides_fixed_line, too_much_text, with_overrides_at_defaults,
-};
+use crate::back::write_all;
+use crate::back::writer::{Emitted, Writing};
 use crate::code::Code;
-use crate::diagnostic::{Cause, Diagnostic};
+use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
-use crate::front::naga_glsl::declaration;
-use crate::front::spirv::spirv_for_read_back;
 use crate::front::{self, FrontEnd};
-use crate::limits::{COMPILE_STACK_BYTES, MAX_BLOCKS, MAX_SPIRV_READ_BACK_NESTING};
-use crate::nesting::{self, Nesting};
+use crate::limits::COMPILE_STACK_BYTES;
+use crate::nesting;
 use crate::permutation::Permutation;
 use crate::reflect::Reflection;
 use crate::source::pragma::narrowed_targets;
 use crate::source::{Expanded, ShaderSet, Stage, expand};
-use crate::target::{GlslVersion, Target, Targets};
+use crate::target::{Target, Targets};
 use crate::valid::validate_module;
 
 /// One permutation, compiled and checked by naga end to end.
@@ -43,12 +36,9 @@ pub struct Compiled {
     /// The module naga built from the GLSL: what the render crate hands to wgpu.
     pub module: naga::Module,
     pub info: ModuleInfo,
-    /// The WGSL, when WGSL is a target.
-    pub wgsl: Option<String>,
-    /// The SPIR-V, when SPIR-V is a target.
-    pub spirv: Option<Vec<u32>>,
-    /// naga's GLSL (in the version of `targets`), when GLSL is a target.
-    pub glsl: Option<String>,
+    /// What each target's writer wrote, for the targets of the run that could express the
+    /// shader ([`Compiled::output`]).
+    pub emitted: BTreeMap<Target, Emitted>,
     /// What it was written for (the GLSL's version, the SPIR-V's Vulkan).
     pub targets: Targets,
     pub reflection: Reflection,
@@ -69,10 +59,25 @@ impl Compiled {
     /// What was written for `target`, when it is a target of the run and could express the
     /// shader.
     pub fn output(&self, target: Target) -> Option<Output<'_>> {
-        match target {
-            Target::Spirv => self.spirv.as_deref().map(Output::Words),
-            Target::Wgsl => self.wgsl.as_deref().map(Output::Text),
-            Target::Glsl => self.glsl.as_deref().map(Output::Text),
+        self.emitted.get(&target).map(|e| match e {
+            Emitted::Text(text) => Output::Text(text),
+            Emitted::Words(words) => Output::Words(words),
+        })
+    }
+
+    /// The text written for `target`, when it is a text target that was written.
+    pub fn text(&self, target: Target) -> Option<&str> {
+        match self.output(target)? {
+            Output::Text(text) => Some(text),
+            Output::Words(_) => None,
+        }
+    }
+
+    /// The SPIR-V, when SPIR-V is a target of the run.
+    pub fn spirv(&self) -> Option<&[u32]> {
+        match self.output(Target::Spirv)? {
+            Output::Words(words) => Some(words),
+            Output::Text(_) => None,
         }
     }
 }
@@ -246,8 +251,9 @@ fn compile_unguarded(
         module: &module,
         info: &info,
         nesting: nesting::of(&module),
+        targets,
     };
-    let outputs = writing.write(targets).map_err(with_source)?;
+    let outputs = write_all(&writing).map_err(with_source)?;
     Ok(Compiled {
         permutation: permutation.clone(),
         stage,
@@ -256,9 +262,7 @@ fn compile_unguarded(
         fallback,
         module,
         info,
-        wgsl: outputs.wgsl,
-        spirv: outputs.spirv,
-        glsl: outputs.glsl,
+        emitted: outputs.emitted,
         targets,
         reflection,
         unsupported: outputs.unsupported,
@@ -291,193 +295,6 @@ fn read_and_validate(
             )
         })?;
     Ok((read, info, targets))
-}
-
-/// The order the targets are written in: the text targets' limits (WGSL's first) are found
-/// before SPIR-V's read-back.
-const WRITE_ORDER: [Target; 3] = [Target::Wgsl, Target::Spirv, Target::Glsl];
-
-/// What the writers produced, and the targets that could not take the shader.
-#[derive(Default)]
-struct Outputs {
-    wgsl: Option<String>,
-    spirv: Option<Vec<u32>>,
-    glsl: Option<String>,
-    unsupported: Vec<Diagnostic>,
-}
-
-/// A validated module on its way to the targets.
-struct Writing<'a> {
-    set: &'a ShaderSet,
-    stage: naga::ShaderStage,
-    permutation: &'a Permutation,
-    expanded: &'a Expanded,
-    front: &'a dyn FrontEnd,
-    module: &'a naga::Module,
-    info: &'a ModuleInfo,
-    /// How deeply the module nests: naga's text writers indent each level.
-    nesting: Nesting,
-}
-
-impl Writing<'_> {
-    /// Every target of `targets`, each written and read back; a target that cannot express
-    /// the shader is kept in `unsupported` with a note naming the targets left.
-    fn write(&self, targets: Targets) -> Result<Outputs, Failure> {
-        if self.nesting.blocks > MAX_BLOCKS {
-            let d = Diagnostic::error(
-                Code::Limit,
-                format!(
-                    "this shader has {} blocks (each `{{}}`, `if`, loop and `switch`), past luz's limit of {MAX_BLOCKS}: naga's writers hold several hundred bytes for each block",
-                    self.nesting.blocks,
-                ),
-            )
-            .at(self.expanded.best_place(self.set));
-            return Err(Failure::one(d));
-        }
-        let mut out = Outputs::default();
-        // The targets that cannot express the shader, for the notes that say which are left.
-        let mut unexpressible: Vec<Target> = Vec::new();
-        for target in WRITE_ORDER.into_iter().filter(|&t| targets.contains(t)) {
-            let before = out.unsupported.len();
-            // What SPIR-V adds is a read-back warning: SPIR-V expresses every valid module.
-            let may_not_express = match target {
-                Target::Wgsl => {
-                    out.wgsl = self.wgsl(&mut out.unsupported)?;
-                    true
-                }
-                Target::Spirv => {
-                    out.spirv = Some(self.spirv(&mut out.unsupported)?);
-                    false
-                }
-                Target::Glsl => {
-                    out.glsl = self.glsl(targets.glsl(), &mut out.unsupported)?;
-                    true
-                }
-            };
-            if may_not_express && out.unsupported.len() > before {
-                unexpressible.push(target);
-            }
-        }
-        self.say_targets_left(targets, &unexpressible, &mut out.unsupported);
-        Ok(out)
-    }
-
-    /// The WGSL, read back; `None` when WGSL cannot express the shader.
-    fn wgsl(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Option<String>, Failure> {
-        if let Some(why) =
-            too_nested_for_wgsl(&self.nesting).or_else(|| too_much_text(&self.nesting))
-        {
-            unsupported.push(cannot_express(Target::Wgsl, &why));
-            return Ok(None);
-        }
-        let name = format!(
-            "{} [{}].wgsl (emitted)",
-            self.set.display_path(&self.permutation.shader),
-            self.permutation.name
-        );
-        // Where a global is declared in the user's file: its span on naga's GLSL path; the
-        // module of a glslang path holds SPIR-V spans, so there it is the line that chose the
-        // path.
-        let place_global = |h: naga::Handle<naga::GlobalVariable>, d: Diagnostic| match self
-            .front
-            .path_line(self.set, self.expanded)
-        {
-            None => d.at(declaration(self.set, self.expanded, self.module, Some(h))),
-            Some(_) => front::place_on_module(self.front, self.set, self.expanded, d),
-        };
-        let checked = write_wgsl(self.module, self.info).and_then(|wgsl| {
-            read_back_wgsl(&name, &wgsl, self.module, &place_global).map(|()| wgsl)
-        });
-        match checked {
-            Ok(wgsl) => Ok(Some(wgsl)),
-            Err(f) => expressible(f, unsupported),
-        }
-    }
-
-    /// The SPIR-V, read back unless the module is past the read-back's bounds.
-    fn spirv(&self, unsupported: &mut Vec<Diagnostic>) -> Result<Vec<u32>, Failure> {
-        let (module, info) = with_overrides_at_defaults(self.module, self.info)?;
-        let spirv = write_spirv(self.stage, &module, &info)?;
-        match spirv_for_read_back(&spirv) {
-            Ok(_) if self.nesting.depth_sum > MAX_SPIRV_READ_BACK_NESTING => {
-                unsupported.push(read_back_skipped_for_nesting(&self.nesting))
-            }
-            Ok(words) => read_back_spirv(&words)?,
-            Err(cost) => unsupported.push(read_back_skipped(cost)),
-        }
-        Ok(spirv)
-    }
-
-    /// The GLSL in `version`; `None` when it cannot express the shader.
-    fn glsl(
-        &self,
-        version: GlslVersion,
-        unsupported: &mut Vec<Diagnostic>,
-    ) -> Result<Option<String>, Failure> {
-        if let Some(why) = too_much_text(&self.nesting) {
-            unsupported.push(cannot_express(Target::Glsl, &why));
-            return Ok(None);
-        }
-        let (module, info) = with_overrides_at_defaults(self.module, self.info)?;
-        match write_glsl(self.stage, &module, &info, version) {
-            Ok(glsl) => Ok(Some(match overrides_fixed_line(self.module) {
-                Some(line) => after_first_line(&glsl, &line),
-                None => glsl,
-            })),
-            Err(f) => expressible(f, unsupported),
-        }
-    }
-
-    /// Each target that cannot express the shader is placed in the user's file (at least at
-    /// `main`; a built-in the target lacks where the shader first names it) and says which of
-    /// the run's targets are left.
-    fn say_targets_left(
-        &self,
-        targets: Targets,
-        unexpressible: &[Target],
-        unsupported: &mut [Diagnostic],
-    ) {
-        let left: Vec<&str> = targets
-            .iter()
-            .filter(|t| !unexpressible.contains(t))
-            .map(Target::name)
-            .collect();
-        for d in unsupported
-            .iter_mut()
-            .filter(|d| d.code == Code::TargetUnsupported)
-        {
-            if d.location.is_none() {
-                let named = match &d.cause {
-                    Some(Cause::UnsupportedBuiltin(name)) => {
-                        self.expanded.find_token(self.set, |t| t == name)
-                    }
-                    _ => None,
-                };
-                d.location = Some(named.unwrap_or_else(|| self.expanded.best_place(self.set)));
-            }
-            d.notes.push(if left.is_empty() {
-                "none of the targets of this run can express it".to_string()
-            } else {
-                format!(
-                    "the shader may be valid for the other targets: if you do not target {}, validate with `--targets {}`",
-                    unexpressible
-                        .iter()
-                        .map(|t| t.name())
-                        .collect::<Vec<_>>()
-                        .join(" or "),
-                    left.join(",")
-                )
-            });
-        }
-    }
-}
-
-/// `text` with `line` after its first line (a GLSL output's `#version`, which must come first).
-fn after_first_line(text: &str, line: &str) -> String {
-    match text.split_once('\n') {
-        Some((first, rest)) => format!("{first}\n{line}\n{rest}"),
-        None => format!("{text}\n{line}\n"),
-    }
 }
 
 #[cfg(test)]
@@ -519,20 +336,13 @@ mod tests {
     }
 
     #[test]
-    fn every_target_is_written() {
-        let mut written = WRITE_ORDER.to_vec();
-        written.sort();
-        assert_eq!(written, Target::ALL);
-    }
-
-    #[test]
     fn the_read_back_cost_is_functions_times_module_scope_constants_and_globals() {
         let spirv_only = Targets::NONE.with(Target::Spirv);
         let p = Permutation::default_for("m.frag");
         let cost_of = |n| {
             let c =
                 compile_for_targets(&many_functions(n), Stage::Fragment, &p, spirv_only).unwrap();
-            let spirv = c.spirv.unwrap();
+            let spirv = c.spirv().unwrap().to_vec();
             let merged = merge_null_constants(&spirv).unwrap();
             (spirv_read_back_cost(&spirv), spirv_read_back_cost(&merged))
         };
@@ -549,7 +359,7 @@ mod tests {
     fn merged_nulls_are_read_back_and_validate() {
         let set = many_functions(30);
         let c = compile(&set, Stage::Fragment, &Permutation::default_for("m.frag")).unwrap();
-        let spirv = c.spirv.unwrap();
+        let spirv = c.spirv().unwrap().to_vec();
         let merged = merge_null_constants(&spirv).unwrap();
         assert!(merged.len() < spirv.len());
         read_back_spirv(&merged).unwrap();
@@ -561,7 +371,7 @@ mod tests {
     fn past_the_cost_limit_even_with_nulls_merged_the_read_back_is_skipped() {
         let set = many_functions(30);
         let c = compile(&set, Stage::Fragment, &Permutation::default_for("m.frag")).unwrap();
-        let spirv = c.spirv.unwrap();
+        let spirv = c.spirv().unwrap().to_vec();
         assert!(matches!(
             spirv_for_read_back(&spirv),
             Ok(std::borrow::Cow::Borrowed(_))

@@ -190,8 +190,8 @@ impl std::fmt::Display for GlslVersion {
 
 /// One target luz writes a shader for. Everything a target is (its `--targets` name, its
 /// language's name, what it can express, the files it is written to) is a method here, matched
-/// exhaustively: a new target is a variant, its writer in `back/`, and what the compiler then
-/// points at.
+/// exhaustively: a new target is a variant, the arms the compiler then asks for here, and its
+/// [`crate::back::writer::Writer`] in `back/`, registered in [`crate::back::WRITERS`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Target {

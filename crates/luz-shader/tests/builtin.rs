@@ -4,7 +4,7 @@
 //! user runs, with the snapshots) and by `cargo xtask validate --external require` in CI, not
 //! a third time here.
 
-use luz_shader::{DEFAULT_MAX_LIGHTS, ShaderSet, compile, plan};
+use luz_shader::{DEFAULT_MAX_LIGHTS, ShaderSet, Target, compile, plan};
 
 #[test]
 fn the_default_matrix_has_the_permutations_of_its_shaders() {
@@ -34,9 +34,12 @@ fn the_half_shader_lights_in_f16() {
         .expect("phong_half.frag in the matrix");
     let c = compile(&set, planned.stage, &planned.permutation)
         .unwrap_or_else(|f| panic!("{:?}", f.diagnostics));
-    assert!(c.wgsl.as_deref().unwrap().contains("enable f16;"));
-    assert!(c.spirv.is_some());
-    assert!(c.glsl.is_none(), "GLSL ES is not a target of the file");
+    assert!(c.text(Target::Wgsl).unwrap().contains("enable f16;"));
+    assert!(c.spirv().is_some());
+    assert!(
+        c.text(Target::Glsl).is_none(),
+        "GLSL ES is not a target of the file"
+    );
     assert!(c.unsupported.is_empty(), "{:?}", c.unsupported);
     let module = &c.module;
     let (mut f16_ops, mut f32_ops) = (0, Vec::new());
@@ -97,7 +100,7 @@ fn the_override_shader_keeps_its_constants_in_wgsl_and_names_their_defaults_in_g
     let c = luz_shader::compile_for(&set, "override.frag", luz_shader::LightConfig::none())
         .unwrap_or_else(|r| panic!("{r:?}"));
     assert_eq!(c.module.overrides.len(), 4);
-    let wgsl = c.wgsl.as_deref().unwrap();
+    let wgsl = c.text(Target::Wgsl).unwrap();
     for line in [
         "@id(0) override FOG_ON: bool = false;",
         "@id(1) override POINT_LIGHTS: i32 = 0i;",
@@ -106,7 +109,7 @@ fn the_override_shader_keeps_its_constants_in_wgsl_and_names_their_defaults_in_g
     ] {
         assert!(wgsl.contains(line), "{line}");
     }
-    let glsl = c.glsl.as_deref().unwrap();
+    let glsl = c.text(Target::Glsl).unwrap();
     let second = glsl.lines().nth(1).unwrap();
     assert_eq!(
         second,
@@ -114,9 +117,14 @@ fn the_override_shader_keeps_its_constants_in_wgsl_and_names_their_defaults_in_g
          = false, POINT_LIGHTS (id 1) = 0, DIRECTIONAL_LIGHTS (id 2) = 0, SPOT_LIGHTS (id 3) = 0"
     );
     assert!(glsl.starts_with("#version"));
-    assert!(c.spirv.is_some());
+    assert!(c.spirv().is_some());
     // A shader without overrides has no such line.
     let plain = luz_shader::compile_for(&set, "uber.frag", luz_shader::LightConfig::none())
         .unwrap_or_else(|r| panic!("{r:?}"));
-    assert!(!plain.glsl.unwrap().contains("specialization constants"));
+    assert!(
+        !plain
+            .text(Target::Glsl)
+            .unwrap()
+            .contains("specialization constants")
+    );
 }

@@ -2,7 +2,7 @@
 //! practical's lights, written in that style (`tests/fixtures/opengl/lights`), validate and
 //! transpile, and the WGSL emitted reads back. Two glslang runs per compiled permutation.
 use luz_shader::{
-    LightConfig, LightKind, Permutation, ShaderSet, Stage, UsedDefines, compile, define_use,
+    LightConfig, LightKind, Permutation, ShaderSet, Stage, Target, UsedDefines, compile, define_use,
 };
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 
@@ -32,14 +32,14 @@ fn the_practicals_lights_in_glsl_330_validate_and_their_wgsl_reads_back() {
         compiled.unsupported
     );
 
-    let wgsl = compiled.wgsl.as_deref().expect("WGSL emitted");
+    let wgsl = compiled.text(Target::Wgsl).expect("WGSL emitted");
     let reread = naga::front::wgsl::parse_str(wgsl).expect("the WGSL reads back");
     Validator::new(ValidationFlags::all(), Capabilities::default())
         .validate(&reread)
         .expect("the WGSL read back validates");
     assert_eq!(reread.entry_points.len(), 1);
     assert_eq!(reread.entry_points[0].stage, naga::ShaderStage::Fragment);
-    assert!(compiled.spirv.as_ref().is_some_and(|s| !s.is_empty()));
+    assert!(compiled.spirv().is_some_and(|s| !s.is_empty()));
 
     // The loose uniforms are glslang's default uniform block, at the binding glslang chose,
     // with the light arrays at the permutation's lengths.
@@ -77,8 +77,7 @@ fn the_vertex_stage_in_glsl_330_validates() {
     .unwrap_or_else(|f| panic!("{:#?}", f.diagnostics));
     assert!(
         compiled
-            .wgsl
-            .as_deref()
+            .text(Target::Wgsl)
             .is_some_and(|w| w.contains("@vertex"))
     );
 }

@@ -4,11 +4,51 @@
 
 use naga::valid::ModuleInfo;
 
-use crate::back::cannot_express;
+use crate::back::writer::{
+    Emitted, Writer, Writing, cannot_express, expressible, overrides_fixed_line, too_much_text,
+    with_overrides_at_defaults,
+};
 use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
 use crate::target::{GlslVersion, Target};
+
+/// The GLSL target's writer: naga's GLSL in the run's version, overrides at their defaults
+/// and the line that says so after `#version`.
+pub struct Glsl;
+
+impl Writer for Glsl {
+    fn target(&self) -> Target {
+        Target::Glsl
+    }
+
+    fn write(
+        &self,
+        w: &Writing<'_>,
+        unsupported: &mut Vec<Diagnostic>,
+    ) -> Result<Option<Emitted>, Failure> {
+        if let Some(why) = too_much_text(&w.nesting) {
+            unsupported.push(cannot_express(Target::Glsl, &why));
+            return Ok(None);
+        }
+        let (module, info) = with_overrides_at_defaults(w.module, w.info)?;
+        match write_glsl(w.stage, &module, &info, w.targets.glsl()) {
+            Ok(glsl) => Ok(Some(Emitted::Text(match overrides_fixed_line(w.module) {
+                Some(line) => after_first_line(&glsl, &line),
+                None => glsl,
+            }))),
+            Err(f) => expressible(f, unsupported),
+        }
+    }
+}
+
+/// `text` with `line` after its first line (a GLSL output's `#version`, which must come first).
+fn after_first_line(text: &str, line: &str) -> String {
+    match text.split_once('\n') {
+        Some((first, rest)) => format!("{first}\n{line}\n{rest}"),
+        None => format!("{text}\n{line}\n"),
+    }
+}
 
 /// Back end: the module as GLSL `version` for the stage's `main`, with the writer
 /// flags wgpu's GL backend sets (clip space adjusted to GL's, the point size written). naga's

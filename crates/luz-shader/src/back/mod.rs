@@ -1,126 +1,114 @@
-//! The back ends: one writer and read-back per target ([`crate::target::Targets`]), and what the
-//! writers share: a target that cannot express a shader is reported as exactly that
-//! ([`Code::TargetUnsupported`]), not as an invalid shader.
+//! The back ends: one [`Writer`] per target, registered in [`WRITERS`], each writing a
+//! validated module and reading back what it wrote ([`writer`]: what they share). A new target
+//! is a [`Target`] variant (with what the compiler then points at in `target.rs`), its module
+//! here, and one entry in [`WRITERS`].
 
 pub mod glsl;
 pub mod spirv;
 pub mod wgsl;
+pub mod writer;
 
+use std::collections::BTreeMap;
+
+use crate::back::glsl::Glsl;
+use crate::back::spirv::Spirv;
+use crate::back::wgsl::Wgsl;
+use crate::back::writer::{Emitted, Writer, Writing};
 use crate::code::Code;
-use crate::diagnostic::{Diagnostic, Severity};
+use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
-use crate::limits::MAX_EMITTED_INDENTATION;
-use crate::nesting::Nesting;
+use crate::limits::MAX_BLOCKS;
 use crate::target::Target;
 
-/// `module` with its overrides (`layout(constant_id = N) const`, WGSL's `override`) replaced by
-/// their default values, for the writers that take no overrides (naga's SPIR-V and GLSL
-/// writers refuse them: "overrides should not be present at this stage"); `module` itself when
-/// it has none.
-pub fn with_overrides_at_defaults<'a>(
-    module: &'a naga::Module,
-    info: &'a naga::valid::ModuleInfo,
-) -> Result<
-    (
-        std::borrow::Cow<'a, naga::Module>,
-        std::borrow::Cow<'a, naga::valid::ModuleInfo>,
-    ),
-    Failure,
-> {
-    use std::borrow::Cow;
-    if module.overrides.is_empty() {
-        return Ok((Cow::Borrowed(module), Cow::Borrowed(info)));
-    }
-    naga::back::pipeline_constants::process_overrides(module, info, None, &Default::default())
-        .map_err(|e| {
-            Failure::one(Diagnostic::error(
-                Code::Validate,
-                format!("naga cannot give the shader's specialization constants their default values: {e}"),
-            ))
-        })
+/// Every target's writer, in the order they run: the text targets' limits (WGSL's first) are
+/// found before SPIR-V's read-back.
+pub static WRITERS: &[&dyn Writer] = &[&Wgsl, &Spirv, &Glsl];
+
+/// What the writers produced, by target, and the targets that could not take the shader.
+#[derive(Default)]
+pub struct Outputs {
+    pub emitted: BTreeMap<Target, Emitted>,
+    /// [`Code::TargetUnsupported`] of the targets that cannot express the shader, and the
+    /// warnings of a read-back skipped.
+    pub unsupported: Vec<Diagnostic>,
 }
 
-/// The line a GLSL output carries after its `#version` when the module has overrides: GLSL
-/// (the ES and desktop profiles naga writes) has no specialization constants, so each one is
-/// written at its default value, and the output says which and at what.
-pub fn overrides_fixed_line(module: &naga::Module) -> Option<String> {
-    if module.overrides.is_empty() {
-        return None;
-    }
-    let fixed: Vec<String> = module
-        .overrides
-        .iter()
-        .map(|(_, o)| {
-            let name = o.name.clone().unwrap_or_else(|| "(unnamed)".into());
-            let id = o.id.map(|id| format!(" (id {id})")).unwrap_or_default();
-            let value = match o.init.map(|h| &module.global_expressions[h]) {
-                Some(naga::Expression::Literal(l)) => literal(l),
-                Some(_) => "its initializer".into(),
-                None => "none (the pipeline must set it)".into(),
-            };
-            format!("{name}{id} = {value}")
-        })
-        .collect();
-    Some(format!(
-        "// luz: GLSL has no specialization constants; written at their defaults: {}",
-        fixed.join(", ")
-    ))
-}
-
-fn literal(l: &naga::Literal) -> String {
-    use naga::Literal as L;
-    match *l {
-        L::Bool(b) => b.to_string(),
-        L::I32(v) => v.to_string(),
-        L::U32(v) => format!("{v}u"),
-        L::F32(v) => format!("{v:?}"),
-        L::F64(v) | L::AbstractFloat(v) => format!("{v:?}"),
-        L::I64(v) | L::AbstractInt(v) => v.to_string(),
-        L::U64(v) => v.to_string(),
-        L::F16(v) => format!("{v}"),
-        L::U16(v) => v.to_string(),
-        L::I16(v) => v.to_string(),
-    }
-}
-
-/// A writer's failure that only says its target cannot express the shader: kept in
-/// `unsupported` (reported as `target-unsupported`, the other targets still checked), and no
-/// output for that target. Any other failure is the permutation's.
-pub fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<Option<T>, Failure> {
-    if f.diagnostics
-        .iter()
-        .all(|d| d.code == Code::TargetUnsupported)
-    {
-        unsupported.extend(f.diagnostics);
-        Ok(None)
-    } else {
-        Err(f)
-    }
-}
-
-/// A target that cannot express a shader: a warning (the shader is valid, not transpiled to
-/// that target).
-pub fn cannot_express(target: Target, why: &str) -> Diagnostic {
-    let mut d = Diagnostic::error(
-        Code::TargetUnsupported,
-        format!("{} cannot express this shader: {why}", target.language()),
-    );
-    d.severity = Severity::Warning;
-    d.target = Some(target);
-    d
-}
-
-/// Why a text target is not written for a module whose indentation alone is past
-/// [`crate::nesting::MAX_EMITTED_INDENTATION`], if it is.
-pub fn too_much_text(nesting: &Nesting) -> Option<String> {
-    let bytes = nesting.indentation_bytes();
-    (bytes > MAX_EMITTED_INDENTATION).then(|| {
-        format!(
-            "naga's writer indents every nested block, and this shader's {} statements, nested up to {} levels, would be written with {} MiB of indentation alone, past luz's limit of {} MiB for an emitted text (a long `else if` or `?:` chain costs about n²/2 levels for n arms)",
-            nesting.statements,
-            nesting.max_depth,
-            bytes >> 20,
-            MAX_EMITTED_INDENTATION >> 20
+/// Every target of `w.targets`, each written and read back; a target that cannot express the
+/// shader is kept in `unsupported` with a note naming the targets left.
+pub fn write_all(w: &Writing<'_>) -> Result<Outputs, Failure> {
+    if w.nesting.blocks > MAX_BLOCKS {
+        let d = Diagnostic::error(
+            Code::Limit,
+            format!(
+                "this shader has {} blocks (each `{{}}`, `if`, loop and `switch`), past luz's limit of {MAX_BLOCKS}: naga's writers hold several hundred bytes for each block",
+                w.nesting.blocks,
+            ),
         )
-    })
+        .at(w.expanded.best_place(w.set));
+        return Err(Failure::one(d));
+    }
+    let mut out = Outputs::default();
+    // The targets that cannot express the shader, for the notes that say which are left.
+    let mut unexpressible: Vec<Target> = Vec::new();
+    for writer in WRITERS.iter().filter(|x| w.targets.contains(x.target())) {
+        match writer.write(w, &mut out.unsupported)? {
+            Some(emitted) => {
+                out.emitted.insert(writer.target(), emitted);
+            }
+            None => unexpressible.push(writer.target()),
+        }
+    }
+    say_targets_left(w, &unexpressible, &mut out.unsupported);
+    Ok(out)
+}
+
+/// Each target that cannot express the shader is placed in the user's file (at least at
+/// `main`; a built-in the target lacks where the shader first names it) and says which of the
+/// run's targets are left.
+fn say_targets_left(w: &Writing<'_>, unexpressible: &[Target], unsupported: &mut [Diagnostic]) {
+    let left: Vec<&str> = w
+        .targets
+        .iter()
+        .filter(|t| !unexpressible.contains(t))
+        .map(Target::name)
+        .collect();
+    for d in unsupported
+        .iter_mut()
+        .filter(|d| d.code == Code::TargetUnsupported)
+    {
+        if d.location.is_none() {
+            let named = match &d.cause {
+                Some(Cause::UnsupportedBuiltin(name)) => {
+                    w.expanded.find_token(w.set, |t| t == name)
+                }
+                _ => None,
+            };
+            d.location = Some(named.unwrap_or_else(|| w.expanded.best_place(w.set)));
+        }
+        d.notes.push(if left.is_empty() {
+            "none of the targets of this run can express it".to_string()
+        } else {
+            format!(
+                "the shader may be valid for the other targets: if you do not target {}, validate with `--targets {}`",
+                unexpressible
+                    .iter()
+                    .map(|t| t.name())
+                    .collect::<Vec<_>>()
+                    .join(" or "),
+                left.join(",")
+            )
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_target_has_one_writer() {
+        let mut written: Vec<Target> = WRITERS.iter().map(|w| w.target()).collect();
+        written.sort();
+        assert_eq!(written, Target::ALL);
+    }
 }

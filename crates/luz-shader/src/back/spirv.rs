@@ -3,14 +3,43 @@
 
 use naga::valid::ModuleInfo;
 
+use crate::back::writer::{Emitted, Writer, Writing, with_overrides_at_defaults};
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity};
 use crate::failure::Failure;
-use crate::front::spirv::{spirv_bytes, spirv_in_options};
+use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options};
 use crate::limits::{MAX_SPIRV_READ_BACK_COST, MAX_SPIRV_READ_BACK_NESTING};
 use crate::nesting::Nesting;
-use crate::target::SPIRV_CAPABILITIES;
+use crate::target::{SPIRV_CAPABILITIES, Target};
 use crate::valid::validator;
+
+/// The SPIR-V target's writer: naga's SPIR-V, its overrides at their defaults, read back
+/// unless the module is past the read-back's bounds. SPIR-V expresses every valid module: what
+/// it adds to `unsupported` is a read-back skipped, a warning.
+pub struct Spirv;
+
+impl Writer for Spirv {
+    fn target(&self) -> Target {
+        Target::Spirv
+    }
+
+    fn write(
+        &self,
+        w: &Writing<'_>,
+        unsupported: &mut Vec<Diagnostic>,
+    ) -> Result<Option<Emitted>, Failure> {
+        let (module, info) = with_overrides_at_defaults(w.module, w.info)?;
+        let spirv = write_spirv(w.stage, &module, &info)?;
+        match spirv_for_read_back(&spirv) {
+            Ok(_) if w.nesting.depth_sum > MAX_SPIRV_READ_BACK_NESTING => {
+                unsupported.push(read_back_skipped_for_nesting(&w.nesting))
+            }
+            Ok(words) => read_back_spirv(&words)?,
+            Err(cost) => unsupported.push(read_back_skipped(cost)),
+        }
+        Ok(Some(Emitted::Words(spirv)))
+    }
+}
 
 /// The SPIR-V writer's options: fixed (not dependent on the build profile) so that the output,
 /// and its snapshots, are the same in debug and release builds.

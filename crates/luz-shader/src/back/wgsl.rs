@@ -5,15 +5,59 @@ use std::ops::Range;
 
 use naga::valid::{Capabilities, ModuleInfo};
 
-use crate::back::cannot_express;
+use crate::back::writer::{Emitted, Writer, Writing, cannot_express, expressible, too_much_text};
 use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, error_chain, error_with_cause, locate_in};
 use crate::failure::Failure;
+use crate::front;
+use crate::front::naga_glsl::declaration;
 use crate::limits::WGSL_MAX_BRACE_NESTING;
 use crate::nesting::Nesting;
 use crate::target::{Target, WGSL_CAPABILITIES};
 use crate::valid::validator;
 
+/// The WGSL target's writer: naga's WGSL, read back.
+pub struct Wgsl;
+
+impl Writer for Wgsl {
+    fn target(&self) -> Target {
+        Target::Wgsl
+    }
+
+    fn write(
+        &self,
+        w: &Writing<'_>,
+        unsupported: &mut Vec<Diagnostic>,
+    ) -> Result<Option<Emitted>, Failure> {
+        if let Some(why) = too_nested_for_wgsl(&w.nesting).or_else(|| too_much_text(&w.nesting)) {
+            unsupported.push(cannot_express(Target::Wgsl, &why));
+            return Ok(None);
+        }
+        let name = format!(
+            "{} [{}].wgsl (emitted)",
+            w.set.display_path(&w.permutation.shader),
+            w.permutation.name
+        );
+        // Where a global is declared in the user's file: its span on naga's GLSL path; the
+        // module of a glslang path holds SPIR-V spans, so there it is the line that chose the
+        // path.
+        let place_global = |h: naga::Handle<naga::GlobalVariable>, d: Diagnostic| match w
+            .front
+            .path_line(w.set, w.expanded)
+        {
+            None => d.at(declaration(w.set, w.expanded, w.module, Some(h))),
+            Some(_) => front::place_on_module(w.front, w.set, w.expanded, d),
+        };
+        let checked = write_wgsl(w.module, w.info)
+            .and_then(|wgsl| read_back_wgsl(&name, &wgsl, w.module, &place_global).map(|()| wgsl));
+        match checked {
+            Ok(wgsl) => Ok(Some(Emitted::Text(wgsl))),
+            Err(f) => expressible(f, unsupported),
+        }
+    }
+}
+
+/// naga's WGSL of a validated module.
 pub fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Failure> {
     use naga::back::wgsl::Error;
     naga::back::wgsl::write_string(module, info, naga::back::wgsl::WriterFlags::empty()).map_err(

@@ -1,0 +1,165 @@
+//! What every target's writer is and shares: the [`Writer`] trait, the [`Writing`] it reads,
+//! and a target that cannot express a shader reported as exactly that
+//! ([`Code::TargetUnsupported`]), not as an invalid shader.
+
+use naga::valid::ModuleInfo;
+
+use crate::code::Code;
+use crate::diagnostic::{Diagnostic, Severity};
+use crate::failure::Failure;
+use crate::front::FrontEnd;
+use crate::limits::MAX_EMITTED_INDENTATION;
+use crate::nesting::Nesting;
+use crate::permutation::Permutation;
+use crate::source::{Expanded, ShaderSet};
+use crate::target::{Target, Targets};
+
+/// A validated module on its way to the targets: what every writer reads.
+pub struct Writing<'a> {
+    pub set: &'a ShaderSet,
+    pub stage: naga::ShaderStage,
+    pub permutation: &'a Permutation,
+    pub expanded: &'a Expanded,
+    pub front: &'a dyn FrontEnd,
+    pub module: &'a naga::Module,
+    pub info: &'a ModuleInfo,
+    /// How deeply the module nests: naga's text writers indent each level.
+    pub nesting: Nesting,
+    /// The run's targets, with the GLSL version and the Vulkan environment they are written
+    /// for.
+    pub targets: Targets,
+}
+
+/// What one target's writer produced: a text, or SPIR-V's words.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Emitted {
+    Text(String),
+    Words(Vec<u32>),
+}
+
+/// One target's writer and read-back.
+pub trait Writer: Sync {
+    /// The target it writes.
+    fn target(&self) -> Target;
+
+    /// The module written for the target and read back. `Ok(None)` when the target cannot
+    /// express it, with why in `unsupported` ([`cannot_express`]); a warning that leaves the
+    /// output (a read-back skipped) goes there too. Any other failure is the permutation's.
+    fn write(
+        &self,
+        w: &Writing<'_>,
+        unsupported: &mut Vec<Diagnostic>,
+    ) -> Result<Option<Emitted>, Failure>;
+}
+
+/// `module` with its overrides (`layout(constant_id = N) const`, WGSL's `override`) replaced by
+/// their default values, for the writers that take no overrides (naga's SPIR-V and GLSL
+/// writers refuse them: "overrides should not be present at this stage"); `module` itself when
+/// it has none.
+pub fn with_overrides_at_defaults<'a>(
+    module: &'a naga::Module,
+    info: &'a naga::valid::ModuleInfo,
+) -> Result<
+    (
+        std::borrow::Cow<'a, naga::Module>,
+        std::borrow::Cow<'a, naga::valid::ModuleInfo>,
+    ),
+    Failure,
+> {
+    use std::borrow::Cow;
+    if module.overrides.is_empty() {
+        return Ok((Cow::Borrowed(module), Cow::Borrowed(info)));
+    }
+    naga::back::pipeline_constants::process_overrides(module, info, None, &Default::default())
+        .map_err(|e| {
+            Failure::one(Diagnostic::error(
+                Code::Validate,
+                format!("naga cannot give the shader's specialization constants their default values: {e}"),
+            ))
+        })
+}
+
+/// The line a GLSL output carries after its `#version` when the module has overrides: GLSL
+/// (the ES and desktop profiles naga writes) has no specialization constants, so each one is
+/// written at its default value, and the output says which and at what.
+pub fn overrides_fixed_line(module: &naga::Module) -> Option<String> {
+    if module.overrides.is_empty() {
+        return None;
+    }
+    let fixed: Vec<String> = module
+        .overrides
+        .iter()
+        .map(|(_, o)| {
+            let name = o.name.clone().unwrap_or_else(|| "(unnamed)".into());
+            let id = o.id.map(|id| format!(" (id {id})")).unwrap_or_default();
+            let value = match o.init.map(|h| &module.global_expressions[h]) {
+                Some(naga::Expression::Literal(l)) => literal(l),
+                Some(_) => "its initializer".into(),
+                None => "none (the pipeline must set it)".into(),
+            };
+            format!("{name}{id} = {value}")
+        })
+        .collect();
+    Some(format!(
+        "// luz: GLSL has no specialization constants; written at their defaults: {}",
+        fixed.join(", ")
+    ))
+}
+
+fn literal(l: &naga::Literal) -> String {
+    use naga::Literal as L;
+    match *l {
+        L::Bool(b) => b.to_string(),
+        L::I32(v) => v.to_string(),
+        L::U32(v) => format!("{v}u"),
+        L::F32(v) => format!("{v:?}"),
+        L::F64(v) | L::AbstractFloat(v) => format!("{v:?}"),
+        L::I64(v) | L::AbstractInt(v) => v.to_string(),
+        L::U64(v) => v.to_string(),
+        L::F16(v) => format!("{v}"),
+        L::U16(v) => v.to_string(),
+        L::I16(v) => v.to_string(),
+    }
+}
+
+/// A writer's failure that only says its target cannot express the shader: kept in
+/// `unsupported` (reported as `target-unsupported`, the other targets still checked), and no
+/// output for that target. Any other failure is the permutation's.
+pub fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<Option<T>, Failure> {
+    if f.diagnostics
+        .iter()
+        .all(|d| d.code == Code::TargetUnsupported)
+    {
+        unsupported.extend(f.diagnostics);
+        Ok(None)
+    } else {
+        Err(f)
+    }
+}
+
+/// A target that cannot express a shader: a warning (the shader is valid, not transpiled to
+/// that target).
+pub fn cannot_express(target: Target, why: &str) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        Code::TargetUnsupported,
+        format!("{} cannot express this shader: {why}", target.language()),
+    );
+    d.severity = Severity::Warning;
+    d.target = Some(target);
+    d
+}
+
+/// Why a text target is not written for a module whose indentation alone is past
+/// [`crate::nesting::MAX_EMITTED_INDENTATION`], if it is.
+pub fn too_much_text(nesting: &Nesting) -> Option<String> {
+    let bytes = nesting.indentation_bytes();
+    (bytes > MAX_EMITTED_INDENTATION).then(|| {
+        format!(
+            "naga's writer indents every nested block, and this shader's {} statements, nested up to {} levels, would be written with {} MiB of indentation alone, past luz's limit of {} MiB for an emitted text (a long `else if` or `?:` chain costs about n²/2 levels for n arms)",
+            nesting.statements,
+            nesting.max_depth,
+            bytes >> 20,
+            MAX_EMITTED_INDENTATION >> 20
+        )
+    })
+}
