@@ -2,7 +2,8 @@
 // The uber-shader: the alternative to specialization that a user would otherwise write. One
 // shader for every scene, compiled once at the maximum count of each light kind (NUM_PLIGHTS,
 // NUM_DLIGHTS, NUM_SLIGHTS) with fog (FOG 1); the scene's own counts and its fog switch are
-// read from the uniform block at run time (`counts`: point, directional, spot, fog on). The
+// read from the uniform block at run time (`counts`: each kind's count, kind k at
+// counts[k / 4][k % 4] in luz-model's table order, then the fog switch). The
 // lighting is the same lighting.glsl and shade.glsl as phong.frag's: only the loop bounds and
 // the fog test differ. cargo xtask tradeoff times it against the specialized phong.frag.
 //
@@ -14,10 +15,12 @@
 #define NUM_SLIGHTS 16
 #define FOG 1
 
-#define PLIGHTS_COUNT min(lights.counts.x, NUM_PLIGHTS)
-#define DLIGHTS_COUNT min(lights.counts.y, NUM_DLIGHTS)
-#define SLIGHTS_COUNT min(lights.counts.z, NUM_SLIGHTS)
-#define FOG_APPLY if (lights.counts.w != 0) { c = applyFog(lights.fog, c, P); }
+#define PLIGHTS_COUNT min(lights.counts[0].x, NUM_PLIGHTS)
+#define DLIGHTS_COUNT min(lights.counts[0].y, NUM_DLIGHTS)
+#define SLIGHTS_COUNT min(lights.counts[0].z, NUM_SLIGHTS)
+#define FOG_APPLY if (lights.counts[0].w != 0) { c = applyFog(lights.fog, c, P); }
+// The kinds and the fog switch in vectors of four (luz-render's UBER_COUNTS_BYTES / 16).
+#define COUNT_VECTORS 1
 
 #include "lighting.glsl"
 #include "object.glsl"
@@ -31,7 +34,7 @@ layout(set = 0, binding = 1) uniform Lights {
 #if FOG
     Fog fog;
 #endif
-    ivec4 counts;
+    ivec4 counts[COUNT_VECTORS];
 } lights;
 
 #include "shade.glsl"

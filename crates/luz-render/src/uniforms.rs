@@ -143,14 +143,12 @@ pub fn lights_bytes(ambient: DVec3, lights: &ViewLights, fog: Option<&Fog>) -> V
     out
 }
 
-/// Bytes of the uber-shader's `ivec4 counts` after its lights and fog.
-pub const UBER_COUNTS_BYTES: usize = 16;
-// `counts` holds a count per kind and the fog switch: a fourth kind needs a wider block in
-// uber.frag and here.
-const _: () = assert!(
-    luz_model::LightKind::COUNT < 4,
-    "uber.frag's ivec4 counts holds three kinds and the fog switch"
-);
+/// How many i32 the uber-shader's `counts` carries after its lights and fog: each kind's count
+/// in the table's order, then the fog switch.
+pub const UBER_COUNTS: usize = luz_model::LightKind::COUNT + 1;
+
+/// Bytes of the uber-shader's `ivec4 counts[N]`: [`UBER_COUNTS`] i32 in vectors of four.
+pub const UBER_COUNTS_BYTES: usize = UBER_COUNTS.div_ceil(4) * 16;
 
 /// The size of the uber-shader's `Lights` block compiled at `max` (fog always declared).
 pub fn uber_lights_size(max: LightConfig) -> usize {
@@ -158,8 +156,8 @@ pub fn uber_lights_size(max: LightConfig) -> usize {
 }
 
 /// The bytes of the uber-shader's `Lights` block compiled at `max`: the
-/// [`maxima_lights_bytes`], then the counts (point, directional, spot, fog on) as i32. `None`
-/// when the lights exceed `max`.
+/// [`maxima_lights_bytes`], then the counts (each kind's in the table's order, then fog on) as
+/// i32, the last vector padded. `None` when the lights exceed `max`.
 pub fn uber_lights_bytes(
     ambient: DVec3,
     lights: &ViewLights,
@@ -167,11 +165,11 @@ pub fn uber_lights_bytes(
     max: LightConfig,
 ) -> Option<Vec<u8>> {
     let mut out = maxima_lights_bytes(ambient, lights, fog, max)?;
-    let mut counts = [0i32; 4];
+    let mut counts = [0i32; UBER_COUNTS_BYTES / 4];
     for (i, k) in KINDS.iter().enumerate() {
         counts[i] = lights.count(k.kind) as i32;
     }
-    counts[3] = i32::from(fog.is_some());
+    counts[KINDS.len()] = i32::from(fog.is_some());
     out.extend(counts.iter().flat_map(|c| c.to_le_bytes()));
     Some(out)
 }

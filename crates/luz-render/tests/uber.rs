@@ -64,4 +64,12 @@ fn the_uber_shader_fixes_the_maxima_the_renderer_lays_its_block_out_for() {
     assert_eq!(shaders.fragment.permutation.lights, Some(UBER_MAX));
     assert_eq!(shaders.fragment.permutation.name, "default");
     assert_eq!(shaders.fragment.permutation.fixed.len(), 4);
+    // ... and its Lights block is as long as the bytes written for it, the counts included.
+    let block = shaders.fragment.reflection.binding(0, 1).expect("Lights");
+    let size = block.size as usize;
+    assert_eq!(size, luz_render::uniforms::uber_lights_size(UBER_MAX));
+    assert_eq!(
+        block.field("counts[0]").map(|f| f.offset as usize),
+        Some(size - luz_render::uniforms::UBER_COUNTS_BYTES)
+    );
 }
