@@ -1,6 +1,7 @@
-//! tradeoff.html in a real browser: headless Chromium, driven through chromedriver (WebDriver),
-//! with JavaScript turned off, shows every chart and every variant's image and difference
-//! (each decoded: a natural width), the scene's table, and runs no script.
+//! tradeoff.html in a real browser: headless Chromium, driven through chromedriver (W3C
+//! WebDriver, spoken over HTTP with ureq), with JavaScript turned off, shows every chart and
+//! every variant's image and difference (each decoded: a natural width), the scene's table, and
+//! runs no script.
 //!
 //! Needs Debian's `chromium` and `chromium-driver`; without them the test fails under CI and is
 //! skipped, saying so, elsewhere.
@@ -10,8 +11,8 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
-use fantoccini::{ClientBuilder, Locator, wd::Capabilities};
 use luz_tradeoff::run::{Args, run};
+use serde_json::{Value, json};
 
 #[derive(Parser)]
 struct Cli {
@@ -87,18 +88,99 @@ fn tradeoff_run(out: &Path) {
     run(&cli.args, &luz_test_support::root()).unwrap_or_else(|e| panic!("{e}"));
 }
 
-/// An image's `naturalWidth`: 0 until it is decoded. fantoccini reads a property as a string;
-/// a number comes back as `NotW3C` with its value.
-async fn natural_width(img: &fantoccini::elements::Element) -> Option<f64> {
-    match img.prop("naturalWidth").await {
-        Ok(Some(text)) => text.parse().ok(),
-        Err(fantoccini::error::CmdError::NotW3C(serde_json::Value::Number(n))) => n.as_f64(),
-        _ => None,
+/// A WebDriver session (W3C WebDriver over HTTP, JSON in and out), synchronous, on ureq: the few
+/// commands this test sends. Deleted when dropped.
+struct Session {
+    agent: ureq::Agent,
+    base: String,
+}
+
+/// W3C WebDriver's key of an element reference in a JSON answer.
+const ELEMENT: &str = "element-6066-11e4-a52e-4f735466cecf";
+
+impl Session {
+    /// A new session of the driver at `driver` (`http://127.0.0.1:PORT`).
+    fn new(driver: &str, capabilities: Value) -> Session {
+        let agent = ureq::AgentBuilder::new()
+            .timeout(Duration::from_secs(120))
+            .build();
+        let body = json!({ "capabilities": { "alwaysMatch": capabilities } });
+        let answer = answer(agent.post(&format!("{driver}/session")).send_json(body));
+        let id = answer["sessionId"].as_str().expect("a session id");
+        Session {
+            base: format!("{driver}/session/{id}"),
+            agent,
+        }
+    }
+
+    fn get(&self, path: &str) -> Value {
+        answer(self.agent.get(&format!("{}{path}", self.base)).call())
+    }
+
+    fn post(&self, path: &str, body: Value) -> Value {
+        answer(
+            self.agent
+                .post(&format!("{}{path}", self.base))
+                .send_json(body),
+        )
+    }
+
+    fn goto(&self, url: &str) {
+        self.post("/url", json!({ "url": url }));
+    }
+
+    /// The ids of the elements a CSS selector finds.
+    fn find_all(&self, css: &str) -> Vec<String> {
+        let found = self.post(
+            "/elements",
+            json!({ "using": "css selector", "value": css }),
+        );
+        found
+            .as_array()
+            .expect("a list of elements")
+            .iter()
+            .map(|e| e[ELEMENT].as_str().expect("an element id").to_string())
+            .collect()
+    }
+
+    fn attribute(&self, element: &str, name: &str) -> Value {
+        self.get(&format!("/element/{element}/attribute/{name}"))
+    }
+
+    fn property(&self, element: &str, name: &str) -> Value {
+        self.get(&format!("/element/{element}/property/{name}"))
+    }
+
+    /// Whether the element is displayed (the displayedness of WebDriver's appendix, which
+    /// chromedriver answers at `displayed`).
+    fn is_displayed(&self, element: &str) -> bool {
+        self.get(&format!("/element/{element}/displayed"))
+            .as_bool()
+            .expect("a boolean")
     }
 }
 
-#[tokio::test(flavor = "current_thread")]
-async fn the_report_page_shows_every_image_in_a_browser_without_javascript() {
+impl Drop for Session {
+    fn drop(&mut self) {
+        let _ = self.agent.delete(&self.base).call();
+    }
+}
+
+/// A command's `value`, or a panic with the driver's error.
+fn answer(response: Result<ureq::Response, ureq::Error>) -> Value {
+    let body: Value = match response {
+        Ok(r) => r.into_json().expect("a JSON answer"),
+        Err(ureq::Error::Status(code, r)) => {
+            let body: Value = r.into_json().unwrap_or(Value::Null);
+            panic!("WebDriver answered {code}: {}", body["value"]);
+        }
+        Err(e) => panic!("WebDriver: {e}"),
+    };
+    body["value"].clone()
+}
+
+#[test]
+fn the_report_page_shows_every_image_in_a_browser_without_javascript() {
     let Some((_driver, url)) = chromedriver() else {
         assert!(
             std::env::var_os("CI").is_none(),
@@ -111,39 +193,35 @@ async fn the_report_page_shows_every_image_in_a_browser_without_javascript() {
     };
     let out = tempfile::tempdir().unwrap();
     tradeoff_run(out.path());
-    let mut caps = Capabilities::new();
-    caps.insert(
-        "goog:chromeOptions".into(),
-        serde_json::json!({
-            "args": ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
-            "prefs": { "profile.managed_default_content_settings.javascript": 2 },
+    let browser = Session::new(
+        &url,
+        json!({
+            "browserName": "chrome",
+            "goog:chromeOptions": {
+                "args": ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+                "prefs": { "profile.managed_default_content_settings.javascript": 2 },
+            },
         }),
     );
-    let client = ClientBuilder::new(hyper_util::client::legacy::connect::HttpConnector::new())
-        .capabilities(caps)
-        .connect(&url)
-        .await
-        .expect("a WebDriver session");
     let page = format!("file://{}", out.path().join("tradeoff.html").display());
-    client.goto(&page).await.unwrap();
-    assert_eq!(client.title().await.unwrap(), "luz tradeoff");
-    assert!(
-        client
-            .find_all(Locator::Css("script"))
-            .await
-            .unwrap()
-            .is_empty()
-    );
-    let images = client.find_all(Locator::Css("img")).await.unwrap();
+    browser.goto(&page);
+    assert_eq!(browser.get("/title"), "luz tradeoff");
+    assert!(browser.find_all("script").is_empty());
+    let images = browser.find_all("img");
+    assert!(!images.is_empty(), "no image on the page");
     let mut shown = Vec::new();
     for img in &images {
-        let src = img.attr("src").await.unwrap().unwrap_or_default();
-        let width = natural_width(img).await;
+        let src = browser
+            .attribute(img, "src")
+            .as_str()
+            .unwrap_or_default()
+            .to_string();
+        let width = browser.property(img, "naturalWidth").as_f64();
         assert!(
             width.is_some_and(|w| w > 0.0),
             "{src}: not decoded (naturalWidth {width:?})"
         );
-        assert!(img.is_displayed().await.unwrap(), "{src} hidden");
+        assert!(browser.is_displayed(img), "{src} hidden");
         shown.push(src);
     }
     for file in [
@@ -161,9 +239,6 @@ async fn the_report_page_shows_every_image_in_a_browser_without_javascript() {
         );
     }
     // The tiers' table: a header and a row per variant (fragment's 6, the reference).
-    let rows = client
-        .find_all(Locator::Css("h2#practica2 ~ table:first-of-type tr"))
-        .await;
-    assert_eq!(rows.unwrap().len(), 1 + 7);
-    client.close().await.unwrap();
+    let rows = browser.find_all("h2#practica2 ~ table:first-of-type tr");
+    assert_eq!(rows.len(), 1 + 7);
 }
