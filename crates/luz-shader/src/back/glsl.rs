@@ -5,7 +5,7 @@
 use naga::valid::ModuleInfo;
 
 use crate::back::writer::{
-    Emitted, Writer, Writing, cannot_express, expressible, overrides_fixed_line, too_much_text,
+    Emitted, Writer, Writing, cannot_express, expressible, too_much_text,
     with_overrides_at_defaults,
 };
 use crate::code::Code;
@@ -39,6 +39,49 @@ impl Writer for Glsl {
             }))),
             Err(f) => expressible(f, unsupported),
         }
+    }
+}
+
+/// The line a GLSL output carries after its `#version` when the module has overrides: GLSL
+/// (the ES and desktop profiles naga writes) has no specialization constants, so each one is
+/// written at its default value, and the output says which and at what.
+pub fn overrides_fixed_line(module: &naga::Module) -> Option<String> {
+    if module.overrides.is_empty() {
+        return None;
+    }
+    let fixed: Vec<String> = module
+        .overrides
+        .iter()
+        .map(|(_, o)| {
+            let name = o.name.clone().unwrap_or_else(|| "(unnamed)".into());
+            let id = o.id.map(|id| format!(" (id {id})")).unwrap_or_default();
+            let value = match o.init.map(|h| &module.global_expressions[h]) {
+                Some(naga::Expression::Literal(l)) => literal(l),
+                Some(_) => "its initializer".into(),
+                None => "none (the pipeline must set it)".into(),
+            };
+            format!("{name}{id} = {value}")
+        })
+        .collect();
+    Some(format!(
+        "// luz: GLSL has no specialization constants; written at their defaults: {}",
+        fixed.join(", ")
+    ))
+}
+
+fn literal(l: &naga::Literal) -> String {
+    use naga::Literal as L;
+    match *l {
+        L::Bool(b) => b.to_string(),
+        L::I32(v) => v.to_string(),
+        L::U32(v) => format!("{v}u"),
+        L::F32(v) => format!("{v:?}"),
+        L::F64(v) | L::AbstractFloat(v) => format!("{v:?}"),
+        L::I64(v) | L::AbstractInt(v) => v.to_string(),
+        L::U64(v) => v.to_string(),
+        L::F16(v) => format!("{v}"),
+        L::U16(v) => v.to_string(),
+        L::I16(v) => v.to_string(),
     }
 }
 
