@@ -219,7 +219,7 @@ fn a_tool_that_cannot_be_started_is_a_tool_failure_and_is_not_kept() {
     let real = system_tool("glslangValidator");
     let script = format!("#!/bin/sh\nexec {real} \"$@\"\n");
     let path = tools_first(dir.path(), &[("glslangValidator", &script)], false);
-    let env = [("PATH", path.as_str())];
+    let env = [("PATH", path.as_str()), ("LUZ_KHRONOS", "binaries")];
     let (code, diagnostics, _) = outcome(&run_with_env(&shaders, &cache, &[], &env));
     assert_eq!(code, Some(2), "{diagnostics:?}");
     assert!(
@@ -256,7 +256,11 @@ fn a_tool_s_answers_are_asked_for_again_in_another_environment() {
     let good = sdk("sdk-good");
     let bad = format!("{}/bin", sdk("sdk-bad"));
     let with = |sdk: &str| {
-        let env = [("PATH", path.as_str()), ("SDK", sdk)];
+        let env = [
+            ("PATH", path.as_str()),
+            ("SDK", sdk),
+            ("LUZ_KHRONOS", "binaries"),
+        ];
         outcome(&run_with_env(&shaders, &cache, &[], &env)).0
     };
     assert_eq!(with(&good), Some(0));

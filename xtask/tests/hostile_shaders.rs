@@ -105,6 +105,7 @@ fn diagnose_with_path(name: &str, text: &str, args: &[&str], path: Option<&str>)
             .args(&all)
             .current_dir(crate::common::root())
             .env("PATH", path)
+            .env("LUZ_KHRONOS", "binaries")
             .env_remove("CI")
             .output()
             .expect("xtask runs"),

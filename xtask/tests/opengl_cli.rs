@@ -160,6 +160,7 @@ fn without_glslang_an_opengl_shader_is_a_missing_prerequisite_naming_its_package
         ])
         .current_dir(common::root())
         .env("PATH", empty.path())
+        .env("LUZ_KHRONOS", "binaries")
         .env_remove("CI")
         .output()
         .unwrap();
@@ -184,6 +185,7 @@ fn validate_with_fake_glslang(dir: &str, tool: &str, env: &[(&str, &str)]) -> Ou
         .args(["validate", "--shaders", dir, "--external", "off"])
         .current_dir(common::root())
         .env("PATH", path)
+        .env("LUZ_KHRONOS", "binaries")
         .env_remove("CI");
     for (k, v) in env {
         command.env(k, v);

@@ -102,6 +102,7 @@ const OURS: &[&str] = &[
     "luz-tradeoff",
     "luz-probe",
     "luz-test-support",
+    "luz-khronos",
     "xtask",
 ];
 
@@ -239,7 +240,15 @@ fn crates_depend_only_on_what_the_architecture_allows() {
         ("luz-model", &[], false, false, false),
         ("luz-io", &[], false, false, false),
         ("luz-scene", &["luz-model"], false, false, false),
-        ("luz-shader", &["luz-model", "luz-io"], true, false, false),
+        // C++ only when the system's glslang is there, else none: it is not needed to build.
+        ("luz-khronos", &[], false, false, false),
+        (
+            "luz-shader",
+            &["luz-model", "luz-io", "luz-khronos"],
+            true,
+            false,
+            false,
+        ),
         (
             "luz-reference",
             &["luz-model", "luz-scene"],
@@ -249,7 +258,13 @@ fn crates_depend_only_on_what_the_architecture_allows() {
         ),
         (
             "luz-render",
-            &["luz-model", "luz-io", "luz-scene", "luz-shader"],
+            &[
+                "luz-model",
+                "luz-io",
+                "luz-scene",
+                "luz-shader",
+                "luz-khronos",
+            ],
             true,
             true,
             false,
@@ -264,6 +279,7 @@ fn crates_depend_only_on_what_the_architecture_allows() {
                 "luz-io",
                 "luz-scene",
                 "luz-shader",
+                "luz-khronos",
                 "luz-reference",
                 "luz-render",
                 "luz-compare",
@@ -280,6 +296,7 @@ fn crates_depend_only_on_what_the_architecture_allows() {
                 "luz-io",
                 "luz-scene",
                 "luz-shader",
+                "luz-khronos",
                 "luz-reference",
                 "luz-render",
             ],
@@ -481,7 +498,9 @@ fn light_kinds_are_described_in_the_table_only() {
             }
         }
         for hand in ["_pad0", "#[repr(C)]"] {
-            if code.contains(hand) {
+            // luz-khronos' `#[repr(C)]` structs are the C++ side's, not GPU data.
+            let ffi = p.starts_with("crates/luz-khronos/") && hand == "#[repr(C)]";
+            if code.contains(hand) && !ffi {
                 problems.push(format!(
                     "{p} lays out GPU data by hand ({hand}): derive it with encase"
                 ));

@@ -111,6 +111,7 @@ fn half_precision_without_glslang_is_a_missing_prerequisite_named_with_its_packa
         .current_dir(common::root())
         .env_remove("CI")
         .env("PATH", dir.path())
+        .env("LUZ_KHRONOS", "binaries")
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);

@@ -266,6 +266,8 @@ fn external_require_without_the_tools_says_what_to_install() {
         .args(["validate", "--external", "require"])
         .current_dir(root())
         .env("PATH", "/nonexistent")
+        // The binaries, which PATH decides (the libraries would need none).
+        .env("LUZ_KHRONOS", "binaries")
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

@@ -439,7 +439,7 @@ fn outcome_without_naga(
             planned.stage,
             expanded,
             planned.targets.vulkan(),
-            tools.spirv_val.as_deref(),
+            tools.spirv_val.as_ref(),
         );
         match verdict {
             Err(errors) => failure.diagnostics = errors,

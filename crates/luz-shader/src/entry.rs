@@ -8,7 +8,7 @@ use crate::permutation::{UsedDefines, light_defines};
 use crate::source::pragma::file_targets;
 use crate::source::{ShaderSet, Stage, expand};
 use crate::target::Targets;
-use crate::tool::glslang::glslang;
+use crate::tool::khronos::glslang;
 
 /// An entry point of a shader set and what it says of itself.
 #[derive(Clone, Debug)]

@@ -2,9 +2,6 @@
 //! `spirv-val` on every SPIR-V module naga emits, and `glslangValidator` (OpenGL ES rules) on
 //! every GLSL ES module naga emits.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
 use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::front::naga_glsl::declaration;
@@ -14,11 +11,11 @@ use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::{Target, VulkanEnv};
 use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
-    without_line_directives,
+    compile_to_spirv, errors as glslang_errors, or_whole, strict_vulkan, without_line_directives,
 };
 use crate::tool::glslang_many;
-use crate::tool::process::{cannot_run, find_on_path, run_with_input};
+use crate::tool::khronos::cannot_run;
+use crate::tool::khronos::{self, Tool, glslang};
 use crate::tool::spirv_val;
 
 /// When the external validators run.
@@ -33,24 +30,25 @@ pub enum ExternalMode {
     Off,
 }
 
-/// The external tools found for this run.
+/// The external tools found for this run: linked in, or binaries on PATH ([`khronos`]).
 #[derive(Clone, Debug, Default)]
 pub struct ExternalTools {
-    pub spirv_val: Option<PathBuf>,
-    pub glslang: Option<PathBuf>,
+    pub spirv_val: Option<Tool>,
+    pub glslang: Option<Tool>,
 }
 
 impl ExternalTools {
-    /// Looks the tools up on PATH. With `Require`, a missing tool is an error that says which
-    /// Debian package brings it.
+    /// The tools linked in, or looked up on PATH. With `Require`, a missing tool is an error
+    /// that says which Debian package brings it.
     pub fn find(mode: ExternalMode) -> Result<ExternalTools, String> {
         if mode == ExternalMode::Off {
             return Ok(ExternalTools::default());
         }
+        khronos::form()?;
         let tools = ExternalTools {
-            spirv_val: find_on_path("spirv-val"),
-            // The one lookup of glslangValidator, which the glslang front ends share.
-            glslang: crate::tool::glslang::glslang().ok().map(Path::to_path_buf),
+            spirv_val: khronos::spirv_val()?.cloned(),
+            // The one lookup of glslang, which the glslang front ends share.
+            glslang: glslang().ok().cloned(),
         };
         if mode == ExternalMode::Require {
             let mut missing = Vec::new();
@@ -80,6 +78,12 @@ impl ExternalTools {
             out.push("spirv-val");
         }
         out
+    }
+
+    /// Whether the tools are the libraries linked in (else the binaries), for the summary.
+    pub fn linked(&self) -> bool {
+        matches!(self.glslang, Some(Tool::Linked(_)))
+            || matches!(self.spirv_val, Some(Tool::Linked(_)))
     }
 
     /// glslangValidator on naga's GLSL output of each (stage, text), in as few processes as
@@ -156,7 +160,7 @@ impl ExternalTools {
         let glslang = self.glslang.as_ref()?;
         Some(khronos_opinion(
             glslang,
-            self.spirv_val.as_deref(),
+            self.spirv_val.as_ref(),
             stage,
             expanded,
             vulkan,
@@ -174,20 +178,18 @@ pub fn without_naga(
     stage: Stage,
     expanded: &Expanded,
     vulkan: VulkanEnv,
-    spirv_val: Option<&Path>,
+    spirv_val: Option<&Tool>,
 ) -> Result<String, Vec<Diagnostic>> {
     let at_main = || expanded.best_place(set);
-    let unrunnable = |tool: &Path, e: &dyn std::fmt::Display| {
+    let unrunnable = |tool: &Tool, e: &dyn std::fmt::Display| {
         let d = cannot_run(tool, e);
         vec![d.at(at_main())]
     };
     let glslang = glslang().map_err(|e| vec![Diagnostic::error(Code::Tool, e).at(at_main())])?;
     let input = without_line_directives(&expanded.text);
     if opengl::is_opengl(expanded) {
-        let mut command = Command::new(glslang);
-        command.args(["--stdin", "-S", stage.extension()]);
         let (ok, text) =
-            run_with_input(command, input.as_bytes()).map_err(|e| unrunnable(glslang, &e))?;
+            glslang_many::check_one(glslang, stage, &input).map_err(|e| unrunnable(glslang, &e))?;
         let errors = glslang_errors(set, expanded, Code::OpenglGlsl, &text);
         if !ok || !errors.is_empty() {
             return Err(or_whole(errors, Code::OpenglGlsl, &text));
@@ -195,7 +197,7 @@ pub fn without_naga(
         return Ok("glslangValidator's OpenGL rules accept it".to_string());
     }
     let vulkan = vulkan.max(stage.min_vulkan());
-    let compiled = compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input)
+    let compiled = compile_to_spirv(glslang, strict_vulkan(vulkan), stage, &input)
         .map_err(|e| unrunnable(glslang, &e))?;
     if !compiled.ok {
         let errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
@@ -272,17 +274,17 @@ impl SecondOpinion {
 
 /// [`ExternalTools::second_opinion`] with the tools found.
 fn khronos_opinion(
-    glslang: &Path,
-    spirv_val: Option<&Path>,
+    glslang: &Tool,
+    spirv_val: Option<&Tool>,
     stage: Stage,
     expanded: &Expanded,
     vulkan: VulkanEnv,
 ) -> Result<SecondOpinion, Box<Diagnostic>> {
-    let unrunnable = |tool: &Path, e: &dyn std::fmt::Display| Box::new(cannot_run(tool, e));
+    let unrunnable = |tool: &Tool, e: &dyn std::fmt::Display| Box::new(cannot_run(tool, e));
     // glslang's SPIR-V goes to a scratch folder of luz_io's (compile_to_spirv): removed when
     // done, and when a signal stops the run.
     let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(glslang, &strict_vulkan_args(vulkan), stage, &input)
+    let compiled = compile_to_spirv(glslang, strict_vulkan(vulkan), stage, &input)
         .map_err(|e| unrunnable(glslang, &e))?;
     if !compiled.ok {
         return Ok(SecondOpinion::GlslangRejects {
@@ -365,15 +367,14 @@ fn one_line(text: &str) -> String {
 /// `glslangValidator -V` on the expanded source (its SPIR-V in a scratch folder of
 /// luz_io's, removed when done and on a signal): no diagnostic and its SPIR-V when it accepts.
 fn run_glslang(
-    tool: &Path,
+    tool: &Tool,
     set: &ShaderSet,
     compiled: &Compiled,
     vulkan: VulkanEnv,
 ) -> (Vec<Diagnostic>, Option<Vec<u8>>) {
     let expanded = &compiled.expanded;
     let input = without_line_directives(&expanded.text);
-    let args = strict_vulkan_args(vulkan);
-    let compiled = match compile_to_spirv(tool, &args, compiled.stage, &input) {
+    let compiled = match compile_to_spirv(tool, strict_vulkan(vulkan), compiled.stage, &input) {
         Ok(compiled) => compiled,
         Err(e) => {
             let d = cannot_run(tool, &e);
@@ -387,7 +388,7 @@ fn run_glslang(
     (or_whole(errors, Code::Glslang, &compiled.output), None)
 }
 
-fn run_spirv_val(tool: &Path, spirv: &[u32], vulkan: VulkanEnv) -> Vec<Diagnostic> {
+fn run_spirv_val(tool: &Tool, spirv: &[u32], vulkan: VulkanEnv) -> Vec<Diagnostic> {
     let bytes = spirv_bytes(spirv);
     match spirv_val::verdict(tool, &bytes, vulkan) {
         Ok(Ok(())) => Vec::new(),
@@ -402,12 +403,12 @@ fn run_spirv_val(tool: &Path, spirv: &[u32], vulkan: VulkanEnv) -> Vec<Diagnosti
 /// glslangValidator on naga's GLSL output, with the rules of its `#version` (no `-V`: OpenGL
 /// or OpenGL ES semantics, as a GL driver compiles it).
 #[cfg(test)]
-fn run_glslang_on_glsl_out(tool: &Path, stage: Stage, glsl: &str) -> Vec<Diagnostic> {
+fn run_glslang_on_glsl_out(tool: &Tool, stage: Stage, glsl: &str) -> Vec<Diagnostic> {
     glsl_out_verdict(tool, glslang_many::check_one(tool, stage, glsl))
 }
 
 /// The diagnostics of glslangValidator's answer on naga's GLSL output.
-fn glsl_out_verdict(tool: &Path, answer: std::io::Result<(bool, String)>) -> Vec<Diagnostic> {
+fn glsl_out_verdict(tool: &Tool, answer: std::io::Result<(bool, String)>) -> Vec<Diagnostic> {
     match answer {
         Ok((true, _)) => Vec::new(),
         Ok((false, text)) => vec![Diagnostic::error(
@@ -427,14 +428,29 @@ mod tests {
     use super::*;
 
     /// glslangValidator is installed wherever the tests run (`.ci/run`): not found is a failure.
-    fn glslang() -> PathBuf {
-        find_on_path("glslangValidator").expect(
-            "glslangValidator on PATH (Debian package glslang-tools; `.ci/run` installs it)",
+    fn binary() -> Tool {
+        Tool::Binary(
+            crate::tool::process::find_on_path("glslangValidator").expect(
+                "glslangValidator on PATH (Debian package glslang-tools; `.ci/run` installs it)",
+            ),
         )
+    }
+
+    /// glslang as linked in (`.ci/run` installs glslang-dev): not linked is a failure.
+    fn linked() -> Tool {
+        let tool = khronos::glslang().expect("glslang linked in").clone();
+        assert!(matches!(tool, Tool::Linked(_)), "{tool}");
+        tool
     }
 
     #[test]
     fn glslang_holds_naga_s_glsl_es_output_to_the_es_rules() {
+        for glslang in [binary, linked] {
+            es_rules(glslang);
+        }
+    }
+
+    fn es_rules(glslang: fn() -> Tool) {
         let good = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
         let d = run_glslang_on_glsl_out(&glslang(), Stage::Fragment, good);
         assert!(d.is_empty(), "{d:?}");

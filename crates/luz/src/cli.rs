@@ -20,11 +20,28 @@ use crate::{backends, probe, render};
 #[command(
     name = "luz",
     version,
+    long_version = long_version(),
     about = "luz: GLSL shaders validated in every permutation, transpiled and read back; scenes rendered and held against f64"
 )]
 pub struct Luz {
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// `luz --version`: the version, and whether glslang and SPIRV-Tools are linked in.
+fn long_version() -> &'static str {
+    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TEXT.get_or_init(|| {
+        let khronos = match luz_shader::tool::khronos::linked_versions() {
+            Ok(v) => format!("glslang {} and {} linked in", v.glslang, v.spirv_tools),
+            Err(why) => format!("glslang and SPIRV-Tools not linked in: {why}"),
+        };
+        format!(
+            "{}
+{khronos}",
+            env!("CARGO_PKG_VERSION")
+        )
+    })
 }
 
 /// luz's commands.

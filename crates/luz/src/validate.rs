@@ -293,6 +293,7 @@ fn reported_on(
         .into_iter()
         .filter(|&tool| tool != "spirv-val" || spirv_val_ran)
         .collect();
+    report.external_linked = tools.linked();
     report.other.extend(set.problems().iter().cloned());
     report.add_sources(set);
     report.tool_cache =

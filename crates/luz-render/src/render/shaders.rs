@@ -108,7 +108,7 @@ impl Shaders {
         // The half shader reaches naga through glslangValidator (luz-shader's glslang_front):
         // without it, a missing prerequisite (exit 2), not a broken shader.
         if tier.approximation == Some(luz_model::Approximation::Half) {
-            luz_shader::tool::glslang::glslang()
+            luz_shader::tool::khronos::glslang()
                 .map_err(|e| RenderError::Approximation(format!("the half approximation: {e}")))?;
         }
         let vertex = compile_builtin(&set, vertex, config)?;

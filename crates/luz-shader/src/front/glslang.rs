@@ -17,10 +17,10 @@ use crate::limits::MAX_SPIRV_READ_BACK_COST;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
 use crate::tool::glslang::{
-    compile_to_spirv, errors as glslang_errors, glslang, or_whole, strict_vulkan_args,
-    without_line_directives,
+    compile_to_spirv, errors as glslang_errors, or_whole, strict_vulkan, without_line_directives,
 };
-use crate::tool::process::cannot_run;
+use crate::tool::khronos::cannot_run;
+use crate::tool::khronos::glslang;
 use crate::valid::validator;
 
 /// `d` shown at the line that chose the path (the `#version` of OpenGL GLSL, the f16
@@ -52,7 +52,7 @@ pub fn strict_vulkan_front_end(
     let at = |d: Diagnostic| Failure::many(vec![d.at(place.clone())]);
     let tool = glslang().map_err(|e| at(Diagnostic::error(missing, e)))?;
     let input = without_line_directives(&expanded.text);
-    let compiled = compile_to_spirv(tool, &strict_vulkan_args(vulkan), stage, &input)
+    let compiled = compile_to_spirv(tool, strict_vulkan(vulkan), stage, &input)
         .map_err(|e| at(cannot_run(tool, &e)))?;
     let mut errors = glslang_errors(set, expanded, Code::Glslang, &compiled.output);
     // The link step's "Missing entry point" after a compile error is a follow-on of it.

@@ -12,10 +12,8 @@
 //! a struct of samplers passed to a function) is [`Code::OpenglPath`]: a
 //! limitation of the path, not an error in the shader.
 //!
-//! glslangValidator is required for this path (Debian package [`crate::tool::glslang::GLSLANG_PACKAGE`]), whatever
+//! glslangValidator is required for this path (Debian package [`crate::tool::khronos::GLSLANG_PACKAGE`]), whatever
 //! `--external` says: it is the front end here, not an independent check.
-
-use std::process::Command;
 
 use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic};
@@ -27,15 +25,21 @@ use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
 use crate::tool::glslang::{
-    GlslangError, compile_to_spirv, errors as glslang_errors, glslang, or_whole, parse_errors,
+    GlslangError, compile_to_spirv, errors as glslang_errors, or_whole, parse_errors,
     without_line_directives,
 };
-use crate::tool::process::{cannot_run, run_with_input};
+use crate::tool::glslang_many::check_one;
+use crate::tool::khronos::cannot_run;
+use crate::tool::khronos::glslang;
 
-/// glslangValidator's arguments for the relaxed Vulkan path: OpenGL-style GLSL to SPIR-V, with
-/// the default uniform block, locations and bindings assigned by glslang.
-pub const RELAXED_VULKAN_ARGS: &[&str] =
-    &["-V", "-R", "--auto-map-locations", "--auto-map-bindings"];
+/// glslang's rules for the relaxed Vulkan path: OpenGL-style GLSL to SPIR-V (for Vulkan 1.0,
+/// glslangValidator's default), with the default uniform block, locations and bindings
+/// assigned by glslang.
+pub const RELAXED_VULKAN: luz_khronos::Rules = luz_khronos::Rules {
+    vulkan: Some("vulkan1.0"),
+    relaxed: true,
+    auto_map: true,
+};
 
 /// The `#version` line of a shader that is OpenGL (or OpenGL ES) GLSL rather than the Vulkan
 /// GLSL naga reads (440, 450 or 460, no profile or `core`).
@@ -152,16 +156,12 @@ pub fn front_end(
     })?;
     let input = without_line_directives(&expanded.text);
     let (opengl, vulkan) = std::thread::scope(|s| {
-        let opengl = s.spawn(|| {
-            let mut c = Command::new(tool);
-            c.args(["--stdin", "-S", stage.extension()]);
-            run_with_input(c, input.as_bytes())
-        });
+        let opengl = s.spawn(|| check_one(tool, stage, &input));
         // Samplers inside uniform structs hoisted out: glslang's SPIR-V would keep them in the
         // default uniform block.
         let hoisted = hoist_opaque_members(&input);
         let vulkan_input = hoisted.as_deref().unwrap_or(&input);
-        let vulkan = compile_to_spirv(tool, RELAXED_VULKAN_ARGS, stage, vulkan_input);
+        let vulkan = compile_to_spirv(tool, RELAXED_VULKAN, stage, vulkan_input);
         (opengl.join().expect("glslang's thread"), vulkan)
     });
     // At the `#version` line: the failure is of this shader's run (not merged with another

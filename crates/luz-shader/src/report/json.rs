@@ -56,6 +56,7 @@ impl Report {
                 .collect::<serde_json::Map<String, Value>>(),
             "errors": self.error_count(),
             "external": self.external,
+            "external_form": (!self.external.is_empty()).then_some(if self.external_linked { "library" } else { "binaries" }),
             "file_targets": self
                 .file_targets
                 .iter()

@@ -24,6 +24,8 @@ pub struct Report {
     pub sources: SourceDb,
     /// The external validators that ran.
     pub external: Vec<&'static str>,
+    /// Whether they ran as the libraries linked in (else as binaries).
+    pub external_linked: bool,
     /// Snapshots checked and matched, when they were checked.
     pub snapshots: Option<(usize, usize)>,
     /// An I/O error after the checks (a failed `--emit`): the run's exit code is then 2.
@@ -310,8 +312,13 @@ impl Report {
             } else {
                 format!(", and asked about the {rejected} it rejected")
             };
+            let form = if self.external_linked {
+                " (their libraries, linked in)"
+            } else {
+                ""
+            };
             format!(
-                "{front}, and by {} on the {accepted} naga accepted{asked}",
+                "{front}, and by {}{form} on the {accepted} naga accepted{asked}",
                 self.external.join(" and ")
             )
         };

@@ -1,82 +1,85 @@
-//! glslangValidator, Khronos' reference front end: found once, run on an expanded source, its
-//! SPIR-V read back from a scratch folder, and its `ERROR:` lines parsed once for every path.
+//! glslang, Khronos' reference front end, on an expanded source: linked in, or glslangValidator
+//! with its SPIR-V read back from a scratch folder; its `ERROR:` lines parsed once for every
+//! path.
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
+
+use luz_khronos::Rules;
 
 use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, Location};
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
-use crate::tool::process::{find_on_path, run_uncached};
-
-/// The Debian package that brings glslangValidator.
-pub const GLSLANG_PACKAGE: &str = "glslang-tools";
+use crate::tool::khronos::{Tool, stack_bytes};
+use crate::tool::process::run_uncached;
 
 /// glslangValidator's strict Vulkan rules, for the environment spirv-val checks against.
-pub fn strict_vulkan_args(env: VulkanEnv) -> [&'static str; 3] {
-    ["-V", "--target-env", env.name()]
+pub fn strict_vulkan(env: VulkanEnv) -> Rules {
+    Rules::vulkan(env.name())
 }
 
-/// glslangValidator on PATH (looked up once per process).
-pub fn glslang() -> Result<&'static Path, String> {
-    static FOUND: OnceLock<Option<PathBuf>> = OnceLock::new();
-    FOUND
-        .get_or_init(|| find_on_path("glslangValidator"))
-        .as_deref()
-        .ok_or_else(|| {
-            format!(
-                "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like), for Vulkan GLSL with f16 arithmetic and for the stages naga has none of (geometry, tessellation, mesh, ray tracing), and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
-            )
-        })
-}
-
-/// One glslangValidator compile to SPIR-V: whether it succeeded, its output, and the SPIR-V
-/// (empty when it wrote none).
+/// One glslang compile to SPIR-V: whether it succeeded, its output, and the SPIR-V (empty when
+/// it wrote none).
 pub struct GlslangSpirv {
     pub ok: bool,
     pub output: String,
     pub spirv: Vec<u8>,
 }
 
-/// Runs glslangValidator with `args` on `input` (the stage given by `-S`), writing its SPIR-V
-/// into a scratch file, and reads it; through the [tool cache](crate::tool::cache), keyed on
-/// all of that but the scratch file's name.
+/// glslang under `rules` on `input` (of `stage`) with its SPIR-V, through the
+/// [tool cache](crate::tool::cache): linked in, a call; else glslangValidator writing its
+/// SPIR-V into a scratch file, keyed on all of that but the scratch file's name.
 pub fn compile_to_spirv(
-    tool: &Path,
-    args: &[&str],
+    tool: &Tool,
+    rules: Rules,
     stage: Stage,
     input: &str,
 ) -> std::io::Result<GlslangSpirv> {
-    let mut parts: Vec<&[u8]> = Vec::new();
-    let identity = crate::tool::cache::identity(tool);
-    parts.extend([
-        b"glslang -o".as_slice(),
-        &identity,
-        crate::tool::cache::inherited(),
-    ]);
+    let args = rules.args();
+    let identity = tool.identity();
+    let mut parts: Vec<&[u8]> = vec![b"glslang -o".as_slice(), &identity];
+    if let Tool::Binary(_) = tool {
+        parts.push(crate::tool::cache::inherited());
+    }
     parts.extend(args.iter().map(|a| a.as_bytes()));
     parts.extend([stage.extension().as_bytes(), input.as_bytes()]);
-    let answer = crate::tool::cache::through(&parts, || {
-        let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
-        let mut c = Command::new(tool);
-        c.args(args)
-            .args(["--stdin", "-S", stage.extension(), "-o"])
-            .arg(scratch.file());
-        let (ok, output) = run_uncached(c, input.as_bytes())?;
-        let data = if ok {
-            std::fs::read(scratch.file())?
-        } else {
-            Vec::new()
-        };
-        Ok(crate::tool::cache::Answer { ok, output, data })
+    let answer = crate::tool::cache::through(&parts, || match tool {
+        Tool::Linked(_) => linked(stage, rules, input),
+        Tool::Binary(path) => {
+            let scratch = luz_io::Scratch::new("luz-glslang-", "out.spv")?;
+            let mut c = Command::new(path);
+            c.args(&args)
+                .args(["--stdin", "-S", stage.extension(), "-o"])
+                .arg(scratch.file());
+            let (ok, output) = run_uncached(c, input.as_bytes())?;
+            let data = if ok {
+                std::fs::read(scratch.file())?
+            } else {
+                Vec::new()
+            };
+            Ok(crate::tool::cache::Answer { ok, output, data })
+        }
     })?;
     Ok(GlslangSpirv {
         ok: answer.ok,
         output: answer.output,
         spirv: answer.data,
+    })
+}
+
+/// The linked-in glslang on `input` under `rules`: its success, log and SPIR-V.
+pub fn linked(
+    stage: Stage,
+    rules: Rules,
+    input: &str,
+) -> std::io::Result<crate::tool::cache::Answer> {
+    let answer = luz_khronos::glslang(stage.extension(), rules, input, stack_bytes())
+        .map_err(std::io::Error::other)?;
+    Ok(crate::tool::cache::Answer {
+        ok: answer.ok,
+        output: answer.log,
+        data: answer.spirv,
     })
 }
 

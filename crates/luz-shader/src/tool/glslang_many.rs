@@ -1,4 +1,5 @@
-//! glslangValidator's OpenGL and OpenGL ES rules (no `-V`) on many sources in one process.
+//! glslang's OpenGL and OpenGL ES rules (no `-V`) on many sources: linked in, a call each on
+//! both cores; else glslangValidator, many sources in one process.
 //!
 //! Most of a glslangValidator run is its start-up (it builds the built-in symbols of a version
 //! and stage first), so one process per source is most of what `validate --external` costs.
@@ -14,21 +15,45 @@ use std::io;
 use std::path::Path;
 use std::process::Command;
 
+use luz_khronos::Rules;
+
 use crate::source::Stage;
 use crate::tool::cache::{self, Answer};
+use crate::tool::khronos::Tool;
 use crate::tool::process::{cache_key, run_uncached, run_uncached_apart, run_with_input};
 
-/// glslangValidator, with the rules of the source's `#version`, on one source of `stage`: its
-/// success and output.
-pub fn check_one(tool: &Path, stage: Stage, source: &str) -> io::Result<(bool, String)> {
-    run_with_input(one(tool, stage), source.as_bytes())
+/// glslang, with the rules of the source's `#version`, on one source of `stage`: its success
+/// and output.
+pub fn check_one(tool: &Tool, stage: Stage, source: &str) -> io::Result<(bool, String)> {
+    match tool {
+        Tool::Linked(_) => {
+            let parts = linked_key(tool, stage, source);
+            let parts: Vec<&[u8]> = parts.iter().map(Vec::as_slice).collect();
+            let answer = cache::through(&parts, || {
+                crate::tool::glslang::linked(stage, Rules::own_version(), source)
+            })?;
+            Ok((answer.ok, answer.output))
+        }
+        Tool::Binary(path) => run_with_input(one(path, stage), source.as_bytes()),
+    }
 }
 
-/// [`check_one`] of each source, in order, with as few processes as the batch allows.
-pub fn check_many(tool: &Path, sources: &[(Stage, &str)]) -> Vec<io::Result<(bool, String)>> {
+/// [`check_one`] of each source, in order: linked in, on both cores; else with as few
+/// processes as the batch allows.
+pub fn check_many(tool: &Tool, sources: &[(Stage, &str)]) -> Vec<io::Result<(bool, String)>> {
+    let path = match tool {
+        Tool::Linked(_) => {
+            use rayon::prelude::*;
+            return sources
+                .par_iter()
+                .map(|(stage, source)| check_one(tool, *stage, source))
+                .collect();
+        }
+        Tool::Binary(path) => path,
+    };
     let keys: Vec<Vec<Vec<u8>>> = sources
         .iter()
-        .map(|(stage, source)| cache_key(&one(tool, *stage), source.as_bytes()))
+        .map(|(stage, source)| cache_key(&one(path, *stage), source.as_bytes()))
         .collect();
     let keys: Vec<Vec<&[u8]>> = keys
         .iter()
@@ -37,14 +62,14 @@ pub fn check_many(tool: &Path, sources: &[(Stage, &str)]) -> Vec<io::Result<(boo
     let answers = cache::through_many(&keys, |missing| {
         let wanted: Vec<(Stage, &str)> = missing.iter().map(|&i| sources[i]).collect();
         if wanted.len() > 1
-            && let Some(answers) = batch(tool, &wanted)
+            && let Some(answers) = batch(path, &wanted)
         {
             return answers.into_iter().map(Ok).collect();
         }
         wanted
             .iter()
             .map(|(stage, source)| {
-                let (ok, output) = run_uncached(one(tool, *stage), source.as_bytes())?;
+                let (ok, output) = run_uncached(one(path, *stage), source.as_bytes())?;
                 Ok(Answer {
                     ok,
                     output,
@@ -57,6 +82,16 @@ pub fn check_many(tool: &Path, sources: &[(Stage, &str)]) -> Vec<io::Result<(boo
         .into_iter()
         .map(|a| a.map(|a| (a.ok, a.output)))
         .collect()
+}
+
+/// The cache key of the linked-in glslang's [`check_one`].
+fn linked_key(tool: &Tool, stage: Stage, source: &str) -> Vec<Vec<u8>> {
+    vec![
+        b"glslang own version".to_vec(),
+        tool.identity(),
+        stage.extension().as_bytes().to_vec(),
+        source.as_bytes().to_vec(),
+    ]
 }
 
 /// The command of [`check_one`]: the source on standard input.
@@ -150,6 +185,10 @@ mod tests {
         )
     }
 
+    fn binary(path: &Path) -> Tool {
+        Tool::Binary(path.to_path_buf())
+    }
+
     const GOOD: &str = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
     const BAD: &str = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(x); }\n";
     const WARNS: &str = "#version 320 es\n#extension GL_LUZ_NONE : warn\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n";
@@ -167,7 +206,7 @@ mod tests {
         ];
         let batched = batch(&tool, &sources).expect("the batch splits");
         for ((stage, source), answer) in sources.iter().zip(&batched) {
-            let (ok, output) = check_one(&tool, *stage, source).unwrap();
+            let (ok, output) = check_one(&binary(&tool), *stage, source).unwrap();
             assert_eq!(answer.ok, ok, "{source}");
             assert_eq!(answer.output.trim(), output.trim(), "{source}");
         }
@@ -180,10 +219,38 @@ mod tests {
 
     #[test]
     fn check_many_keeps_the_order_of_its_sources() {
-        let tool = glslang();
+        let tool = binary(&glslang());
         let answers = check_many(&tool, &[(Stage::Fragment, BAD), (Stage::Fragment, GOOD)]);
         assert!(!answers[0].as_ref().unwrap().0);
         assert!(answers[1].as_ref().unwrap().0);
+    }
+
+    #[test]
+    fn the_linked_glslang_answers_as_the_binary_does() {
+        let linked =
+            crate::tool::khronos::glslang().expect("glslang linked in (CI installs glslang-dev)");
+        assert!(matches!(linked, Tool::Linked(_)), "{linked}");
+        let sources = [
+            (Stage::Fragment, GOOD),
+            (Stage::Fragment, BAD),
+            (Stage::Fragment, WARNS),
+            (Stage::Vertex, VERTEX),
+        ];
+        let ours: Vec<_> = check_many(linked, &sources)
+            .into_iter()
+            .map(Result::unwrap)
+            .collect();
+        let theirs: Vec<_> = sources
+            .iter()
+            .map(|(stage, source)| {
+                run_uncached(one(&glslang(), *stage), source.as_bytes()).unwrap()
+            })
+            .collect();
+        assert_eq!(ours, theirs);
+        assert_eq!(
+            ours.iter().map(|a| a.0).collect::<Vec<_>>(),
+            [true, false, true, true]
+        );
     }
 
     #[test]
@@ -230,7 +297,7 @@ mod tests {
         let (_keep2, tool) = fake(&format!("{} \"$@\" 1>&2", real.display()));
         assert!(batch(&tool, &sources).is_none());
         // One process a source then: the second fails.
-        let answers = check_many(&tool, &sources);
+        let answers = check_many(&binary(&tool), &sources);
         assert!(answers[0].as_ref().unwrap().0);
         assert!(!answers[1].as_ref().unwrap().0);
     }
@@ -240,7 +307,10 @@ mod tests {
         // `true` accepts anything and prints nothing: the batch's log does not split.
         let tool = find_on_path("true").expect("true on PATH");
         assert!(batch(&tool, &[(Stage::Fragment, GOOD), (Stage::Fragment, BAD)]).is_none());
-        let answers = check_many(&tool, &[(Stage::Fragment, GOOD), (Stage::Fragment, BAD)]);
+        let answers = check_many(
+            &binary(&tool),
+            &[(Stage::Fragment, GOOD), (Stage::Fragment, BAD)],
+        );
         assert!(answers.iter().all(|a| a.as_ref().unwrap().0));
     }
 }

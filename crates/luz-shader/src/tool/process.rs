@@ -5,15 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use crate::code::Code;
-use crate::diagnostic::Diagnostic;
 use crate::limits::{TOOL_STACK_KIB, TOOL_TIMEOUT};
-
-/// A tool that could not be run (or crashed, or timed out): a `tool` diagnostic, not a verdict
-/// on the shader.
-pub fn cannot_run(tool: &Path, e: &dyn std::fmt::Display) -> Diagnostic {
-    Diagnostic::error(Code::Tool, format!("cannot run {}: {e}", tool.display()))
-}
 
 /// A program on PATH.
 pub fn find_on_path(name: &str) -> Option<PathBuf> {

@@ -1,0 +1,224 @@
+//! Khronos' glslang and SPIRV-Tools in process: one compile or one validation is a function
+//! call of a millisecond or two, where glslangValidator and spirv-val cost a process each.
+//!
+//! The libraries are linked from the system's (Debian's `glslang-dev` and `spirv-tools`) when
+//! the build finds them (`build.rs`); [`linked`] says whether it did. They are called as the
+//! command-line tools call them (`cpp/khronos.cpp`): the same rules, the same SPIR-V, and the
+//! log the tools print, so that what luz reads of it is the same either way.
+
+use std::ffi::{c_char, c_int};
+
+/// The versions linked in.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Versions {
+    /// glslang's, as its `build_info.h` gives it (`12.0.0`).
+    pub glslang: &'static str,
+    /// SPIRV-Tools', as it reports itself (`SPIRV-Tools v2023.1 …`).
+    pub spirv_tools: String,
+}
+
+/// The versions linked in, or why there are none (the build did not find the libraries).
+pub fn linked() -> Result<Versions, &'static str> {
+    imp::linked()
+}
+
+/// How glslang is to read a source: the options of glslangValidator that luz uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rules {
+    /// `-V --target-env ENV`: Vulkan's rules, SPIR-V out; `None`: the rules of the source's
+    /// `#version` (OpenGL, OpenGL ES), no SPIR-V.
+    pub vulkan: Option<&'static str>,
+    /// `-R`: Vulkan's relaxed rules (loose uniforms and the like).
+    pub relaxed: bool,
+    /// `--auto-map-locations --auto-map-bindings`.
+    pub auto_map: bool,
+}
+
+impl Rules {
+    /// glslangValidator's strict Vulkan rules for the environment `vulkan` (`vulkan1.1`).
+    pub fn vulkan(vulkan: &'static str) -> Rules {
+        Rules {
+            vulkan: Some(vulkan),
+            relaxed: false,
+            auto_map: false,
+        }
+    }
+
+    /// The rules of the source's own `#version`: glslangValidator without `-V`.
+    pub fn own_version() -> Rules {
+        Rules {
+            vulkan: None,
+            relaxed: false,
+            auto_map: false,
+        }
+    }
+
+    /// These rules as glslangValidator's arguments (before `--stdin -S STAGE`).
+    pub fn args(&self) -> Vec<&'static str> {
+        let mut out = Vec::new();
+        if let Some(env) = self.vulkan {
+            out.extend(["-V", "--target-env", env]);
+        }
+        if self.relaxed {
+            out.push("-R");
+        }
+        if self.auto_map {
+            out.extend(["--auto-map-locations", "--auto-map-bindings"]);
+        }
+        out
+    }
+}
+
+/// What glslang or spirv-val said: success, the log as the tool prints it, and (from glslang
+/// with Vulkan rules) the SPIR-V's bytes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Answer {
+    pub ok: bool,
+    pub log: String,
+    pub spirv: Vec<u8>,
+}
+
+/// Why a call could not be made: the libraries are not linked in, or an argument is not one
+/// the tool knows (a stage's extension, a target environment).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Unavailable(pub String);
+
+impl std::error::Error for Unavailable {}
+
+impl std::fmt::Display for Unavailable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// glslang on one source of the stage glslangValidator names `stage` (`frag`, `vert`, `rgen`,
+/// …) under `rules`: `glslangValidator ARGS --stdin -S STAGE`, with `-o` when the rules are
+/// Vulkan's. Runs on a thread of its own with `stack_bytes` of stack, since glslang recurses
+/// over the source's nesting.
+pub fn glslang(
+    stage: &str,
+    rules: Rules,
+    source: &str,
+    stack_bytes: usize,
+) -> Result<Answer, Unavailable> {
+    let stage = stage_number(stage)?;
+    let vulkan = rules.vulkan.map(versions_of).transpose()?;
+    on_own_stack(stack_bytes, || imp::glslang(stage, vulkan, rules, source))?
+}
+
+/// spirv-val on one module's bytes for the environment `env` (`vulkan1.1`):
+/// `spirv-val --target-env ENV -`.
+pub fn spirv_val(env: &str, bytes: &[u8], stack_bytes: usize) -> Result<Answer, Unavailable> {
+    if !bytes.len().is_multiple_of(4) {
+        return Ok(Answer {
+            ok: false,
+            log: format!(
+                "error: the module's size, {} bytes, is not a multiple of 4\n",
+                bytes.len()
+            ),
+            spirv: Vec::new(),
+        });
+    }
+    let words: Vec<u32> = bytes
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect();
+    on_own_stack(stack_bytes, || imp::spirv_val(env, &words))?
+}
+
+fn on_own_stack<T: Send>(
+    stack_bytes: usize,
+    run: impl FnOnce() -> Result<T, Unavailable> + Send,
+) -> Result<Result<T, Unavailable>, Unavailable> {
+    std::thread::scope(|scope| {
+        let spawned = std::thread::Builder::new()
+            .name("luz-khronos".into())
+            .stack_size(stack_bytes)
+            .spawn_scoped(scope, run)
+            .map_err(|e| Unavailable(format!("cannot start a thread for the tool: {e}")))?;
+        spawned
+            .join()
+            .map_err(|_| Unavailable("the tool's thread panicked".into()))
+    })
+}
+
+/// glslang's `EShLanguage` of glslangValidator's name of a stage.
+fn stage_number(stage: &str) -> Result<c_int, Unavailable> {
+    const STAGES: &[&str] = &[
+        "vert", "tesc", "tese", "geom", "frag", "comp", "rgen", "rint", "rahit", "rchit", "rmiss",
+        "rcall", "task", "mesh",
+    ];
+    STAGES
+        .iter()
+        .position(|s| *s == stage)
+        .map(|i| i as c_int)
+        .ok_or_else(|| Unavailable(format!("glslang has no stage `{stage}`")))
+}
+
+/// glslang's client version and SPIR-V version for a Vulkan environment, as glslangValidator's
+/// `--target-env` sets them.
+fn versions_of(env: &'static str) -> Result<(c_int, c_int), Unavailable> {
+    let minor = match env {
+        "vulkan1.0" => 0,
+        "vulkan1.1" => 1,
+        "vulkan1.2" => 2,
+        "vulkan1.3" => 3,
+        _ => {
+            return Err(Unavailable(format!(
+                "glslang has no target environment `{env}`"
+            )));
+        }
+    };
+    let spirv_minor = [0, 3, 5, 6][minor as usize];
+    Ok(((1 << 22) | (minor << 12), (1 << 16) | (spirv_minor << 8)))
+}
+
+#[repr(C)]
+#[allow(dead_code)]
+struct Request {
+    stage: c_int,
+    spirv: c_int,
+    client_version: c_int,
+    target_version: c_int,
+    relaxed: c_int,
+    auto_map: c_int,
+    source: *const c_char,
+    source_len: usize,
+}
+
+#[repr(C)]
+#[allow(dead_code)]
+struct RawAnswer {
+    ok: c_int,
+    log: *mut c_char,
+    words: *mut u32,
+    word_count: usize,
+}
+
+#[cfg(luz_khronos_linked)]
+mod imp;
+
+#[cfg(not(luz_khronos_linked))]
+mod imp {
+    use super::{Answer, Rules, Unavailable, Versions};
+    use std::ffi::c_int;
+
+    const NOT_LINKED: &str = "luz was built without glslang's and SPIRV-Tools' libraries (Debian: `apt-get install -y glslang-dev spirv-tools`, then rebuild)";
+
+    pub fn linked() -> Result<Versions, &'static str> {
+        Err(NOT_LINKED)
+    }
+
+    pub fn glslang(
+        _: c_int,
+        _: Option<(c_int, c_int)>,
+        _: Rules,
+        _: &str,
+    ) -> Result<Answer, Unavailable> {
+        Err(Unavailable(NOT_LINKED.into()))
+    }
+
+    pub fn spirv_val(_: &str, _: &[u32]) -> Result<Answer, Unavailable> {
+        Err(Unavailable(NOT_LINKED.into()))
+    }
+}

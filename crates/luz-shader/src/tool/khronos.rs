@@ -1,0 +1,113 @@
+//! Which form of the Khronos tools a run calls: glslang and SPIRV-Tools linked in (crate
+//! `luz-khronos`, a function call each), or glslangValidator and spirv-val found on PATH (a
+//! process each). `LUZ_KHRONOS=library` or `binaries` chooses; unset, the libraries when the
+//! build linked them in. Both give the same verdicts and logs (`luz-khronos`'s parity tests).
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use crate::code::Code;
+use crate::diagnostic::Diagnostic;
+use crate::tool::process::find_on_path;
+
+/// The Debian package that brings glslangValidator.
+pub const GLSLANG_PACKAGE: &str = "glslang-tools";
+
+/// One Khronos tool as this run calls it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Tool {
+    /// Linked in: the library and its version (`glslang 12.0.0`).
+    Linked(String),
+    /// A binary at this path.
+    Binary(PathBuf),
+}
+
+impl Tool {
+    /// What identifies the tool in a cache key: the library's version, or the binary's path,
+    /// size and modification time.
+    pub fn identity(&self) -> Vec<u8> {
+        match self {
+            Tool::Linked(version) => format!("linked\0{version}").into_bytes(),
+            Tool::Binary(path) => crate::tool::cache::identity(path),
+        }
+    }
+}
+
+impl std::fmt::Display for Tool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Tool::Linked(version) => write!(f, "{version} (linked in)"),
+            Tool::Binary(path) => write!(f, "{}", path.display()),
+        }
+    }
+}
+
+/// A tool that could not be run (or crashed, or timed out): a `tool` diagnostic, not a verdict
+/// on the shader.
+pub fn cannot_run(tool: &Tool, e: &dyn std::fmt::Display) -> Diagnostic {
+    Diagnostic::error(Code::Tool, format!("cannot run {tool}: {e}"))
+}
+
+/// The two forms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    Library,
+    Binaries,
+}
+
+/// The form `LUZ_KHRONOS` asks for; unset, the libraries when linked in, else the binaries.
+pub fn form() -> Result<Form, String> {
+    match std::env::var("LUZ_KHRONOS").as_deref() {
+        Ok("library") => Ok(Form::Library),
+        Ok("binaries") => Ok(Form::Binaries),
+        Ok(other) => Err(format!(
+            "LUZ_KHRONOS={other:?}: say `library` (glslang and SPIRV-Tools linked in) or `binaries` (glslangValidator and spirv-val on PATH)"
+        )),
+        Err(_) if luz_khronos::linked().is_ok() => Ok(Form::Library),
+        Err(_) => Ok(Form::Binaries),
+    }
+}
+
+/// The libraries' versions, or why there are none (`luz --version`).
+pub fn linked_versions() -> Result<luz_khronos::Versions, &'static str> {
+    luz_khronos::linked()
+}
+
+/// The libraries' versions, or why they cannot be used (for `LUZ_KHRONOS=library`).
+fn linked() -> Result<luz_khronos::Versions, String> {
+    luz_khronos::linked().map_err(|why| format!("LUZ_KHRONOS=library: {why}"))
+}
+
+/// glslang as this run calls it (decided once per process).
+pub fn glslang() -> Result<&'static Tool, String> {
+    static FOUND: OnceLock<Result<Tool, String>> = OnceLock::new();
+    FOUND
+        .get_or_init(|| match form()? {
+            Form::Library => Ok(Tool::Linked(format!("glslang {}", linked()?.glslang))),
+            Form::Binaries => find_on_path("glslangValidator").map(Tool::Binary).ok_or_else(|| {
+                format!(
+                    "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like), for Vulkan GLSL with f16 arithmetic and for the stages naga has none of (geometry, tessellation, mesh, ray tracing), and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
+                )
+            }),
+        })
+        .as_ref()
+        .map_err(Clone::clone)
+}
+
+/// spirv-val as this run calls it, when there is one (decided once per process).
+pub fn spirv_val() -> Result<Option<&'static Tool>, String> {
+    static FOUND: OnceLock<Result<Option<Tool>, String>> = OnceLock::new();
+    FOUND
+        .get_or_init(|| match form()? {
+            Form::Library => Ok(Some(Tool::Linked(linked()?.spirv_tools))),
+            Form::Binaries => Ok(find_on_path("spirv-val").map(Tool::Binary)),
+        })
+        .as_ref()
+        .map(Option::as_ref)
+        .map_err(Clone::clone)
+}
+
+/// The stack a linked tool's call runs on: the room a tool's process is given.
+pub fn stack_bytes() -> usize {
+    crate::limits::TOOL_STACK_KIB as usize * 1024
+}
