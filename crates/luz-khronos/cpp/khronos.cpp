@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -55,7 +56,7 @@ struct luz_answer {
 };
 
 // glslangValidator's compile and link of one source read from stdin (`--stdin -S stage`).
-void luz_glslang(const luz_glslang_request* request, luz_answer* answer) {
+static void glslang_unguarded(const luz_glslang_request* request, luz_answer* answer) {
     static std::once_flag initialized;
     std::call_once(initialized, [] { glslang::InitializeProcess(); });
 
@@ -140,7 +141,7 @@ void luz_glslang(const luz_glslang_request* request, luz_answer* answer) {
 
 // spirv-val's check of one module (`spirv-val --target-env ENV -`), its messages as it prints
 // them. ok is -1 when ENV is not an environment SPIRV-Tools knows.
-void luz_spirv_val(const char* env_name, const uint32_t* words, size_t word_count, luz_answer* answer) {
+static void spirv_val_unguarded(const char* env_name, const uint32_t* words, size_t word_count, luz_answer* answer) {
     spv_target_env env;
     answer->words = nullptr;
     answer->word_count = 0;
@@ -173,6 +174,35 @@ void luz_spirv_val(const char* env_name, const uint32_t* words, size_t word_coun
     const bool ok = tools.Validate(words, word_count, options);
     answer->ok = ok ? 1 : 0;
     answer->log = copy_out(log.str());
+}
+
+// A C++ exception (std::bad_alloc on a source that makes glslang allocate without bound) must
+// not cross into Rust, which aborts on one: it is answered as `ok = -2`, its words the log.
+static void threw(luz_answer* answer, const char* what) {
+    answer->ok = -2;
+    answer->log = copy_out(std::string("the tool threw a C++ exception: ") + what);
+    answer->words = nullptr;
+    answer->word_count = 0;
+}
+
+void luz_glslang(const luz_glslang_request* request, luz_answer* answer) {
+    try {
+        glslang_unguarded(request, answer);
+    } catch (const std::exception& e) {
+        threw(answer, e.what());
+    } catch (...) {
+        threw(answer, "unknown");
+    }
+}
+
+void luz_spirv_val(const char* env_name, const uint32_t* words, size_t word_count, luz_answer* answer) {
+    try {
+        spirv_val_unguarded(env_name, words, word_count, answer);
+    } catch (const std::exception& e) {
+        threw(answer, e.what());
+    } catch (...) {
+        threw(answer, "unknown");
+    }
 }
 
 void luz_answer_free(luz_answer* answer) {

@@ -46,7 +46,7 @@ pub fn glslang(
     // SAFETY: the request points at `source`, alive for the call; the C++ side fills `raw`
     // with buffers it allocated, which `take` copies and frees.
     unsafe { luz_glslang(&request, &mut raw) };
-    Ok(take(raw))
+    checked(raw)
 }
 
 pub fn spirv_val(env: &str, words: &[u32]) -> Result<Answer, Unavailable> {
@@ -54,11 +54,17 @@ pub fn spirv_val(env: &str, words: &[u32]) -> Result<Answer, Unavailable> {
     let mut raw = empty();
     // SAFETY: `env_c` and `words` live for the call; `raw` as in `glslang`.
     unsafe { luz_spirv_val(env_c.as_ptr(), words.as_ptr(), words.len(), &mut raw) };
-    if raw.ok < 0 {
-        let answer = take(raw);
+    checked(raw)
+}
+
+/// The answer, or (`ok` below 0: an unknown environment, a C++ exception) why there is none.
+fn checked(raw: RawAnswer) -> Result<Answer, Unavailable> {
+    let failed = raw.ok < 0;
+    let answer = take(raw);
+    if failed {
         return Err(Unavailable(answer.log));
     }
-    Ok(take(raw))
+    Ok(answer)
 }
 
 fn empty() -> RawAnswer {
