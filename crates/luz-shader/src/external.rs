@@ -44,7 +44,7 @@ impl ExternalTools {
         if mode == ExternalMode::Off {
             return Ok(ExternalTools::default());
         }
-        khronos::form()?;
+        // `spirv_val` is where a bad `LUZ_KHRONOS` is refused.
         let tools = ExternalTools {
             spirv_val: khronos::spirv_val()?.cloned(),
             // The one lookup of glslang, which the glslang front ends share.

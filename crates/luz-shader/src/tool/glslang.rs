@@ -69,7 +69,7 @@ pub fn compile_to_spirv(
 }
 
 /// The linked-in glslang on `input` under `rules`: its success, log and SPIR-V.
-pub fn linked(
+fn linked(
     stage: Stage,
     rules: Rules,
     input: &str,

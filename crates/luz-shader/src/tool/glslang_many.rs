@@ -19,6 +19,7 @@ use luz_khronos::Rules;
 
 use crate::source::Stage;
 use crate::tool::cache::{self, Answer};
+use crate::tool::glslang::compile_to_spirv;
 use crate::tool::khronos::Tool;
 use crate::tool::process::{cache_key, run_uncached, run_uncached_apart, run_with_input};
 
@@ -26,12 +27,9 @@ use crate::tool::process::{cache_key, run_uncached, run_uncached_apart, run_with
 /// and output.
 pub fn check_one(tool: &Tool, stage: Stage, source: &str) -> io::Result<(bool, String)> {
     match tool {
+        // The source's own rules make no SPIR-V: the compile's success and log are the answer.
         Tool::Linked(_) => {
-            let parts = linked_key(tool, stage, source);
-            let parts: Vec<&[u8]> = parts.iter().map(Vec::as_slice).collect();
-            let answer = cache::through(&parts, || {
-                crate::tool::glslang::linked(stage, Rules::own_version(), source)
-            })?;
+            let answer = compile_to_spirv(tool, Rules::own_version(), stage, source)?;
             Ok((answer.ok, answer.output))
         }
         Tool::Binary(path) => run_with_input(one(path, stage), source.as_bytes()),
@@ -82,16 +80,6 @@ pub fn check_many(tool: &Tool, sources: &[(Stage, &str)]) -> Vec<io::Result<(boo
         .into_iter()
         .map(|a| a.map(|a| (a.ok, a.output)))
         .collect()
-}
-
-/// The cache key of the linked-in glslang's [`check_one`].
-fn linked_key(tool: &Tool, stage: Stage, source: &str) -> Vec<Vec<u8>> {
-    vec![
-        b"glslang own version".to_vec(),
-        tool.identity(),
-        stage.extension().as_bytes().to_vec(),
-        source.as_bytes().to_vec(),
-    ]
 }
 
 /// The command of [`check_one`]: the source on standard input.
