@@ -69,11 +69,7 @@ pub fn compile_to_spirv(
 }
 
 /// The linked-in glslang on `input` under `rules`: its success, log and SPIR-V.
-fn linked(
-    stage: Stage,
-    rules: Rules,
-    input: &str,
-) -> std::io::Result<crate::tool::cache::Answer> {
+fn linked(stage: Stage, rules: Rules, input: &str) -> std::io::Result<crate::tool::cache::Answer> {
     let answer = luz_khronos::glslang(stage.extension(), rules, input, stack_bytes())
         .map_err(std::io::Error::other)?;
     Ok(crate::tool::cache::Answer {
