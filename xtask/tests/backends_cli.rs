@@ -151,7 +151,7 @@ fn all_writes_an_image_per_backend_and_compares_them() {
                 .ends_with(&format!("scene.{backend}.png"))
         );
         assert_eq!(
-            image::open(&file).unwrap().to_rgba8().dimensions(),
+            luz_io::image::read_png(&file).unwrap().dimensions(),
             (160, 120)
         );
     }

@@ -28,11 +28,11 @@ fn renders_the_default_scene_to_a_png_and_says_where_with_what_and_how_long() {
     assert!(text.contains("adapter: "), "{text}");
     assert!(text.contains("time: "), "{text}");
     assert!(text.contains("practica2.png (640×480 PNG"), "{text}");
-    let image = image::open(&png).unwrap().to_rgba8();
+    let image = luz_io::image::read_png(&png).unwrap();
     assert_eq!(image.dimensions(), (640, 480));
     // The cube is lit in the middle and the background (no fog colour: black) in the corner.
-    assert_eq!(image.get_pixel(0, 0).0, [0, 0, 0, 255]);
-    assert!(image.get_pixel(320, 240).0[0] > 0);
+    assert_eq!(image.pixel(0, 0), [0, 0, 0, 255]);
+    assert!(image.pixel(320, 240)[0] > 0);
 }
 
 #[test]
@@ -57,10 +57,10 @@ fn the_reference_renders_the_same_scene_within_one_lsb_in_the_middle() {
     assert_eq!(a.status.code(), Some(0), "{}", stdout(&a));
     assert_eq!(b.status.code(), Some(0), "{}", stdout(&b));
     assert!(stdout(&b).contains("f64 reference"));
-    let a = image::open(&gpu).unwrap().to_rgba8();
-    let b = image::open(&reference).unwrap().to_rgba8();
+    let a = luz_io::image::read_png(&gpu).unwrap();
+    let b = luz_io::image::read_png(&reference).unwrap();
     for (x, y) in [(80, 60), (70, 50), (90, 70)] {
-        let (p, q) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
+        let (p, q) = (a.pixel(x, y), b.pixel(x, y));
         for c in 0..4 {
             assert!(
                 p[c].abs_diff(q[c]) <= 1,
@@ -204,7 +204,10 @@ fn json_a_render_is_one_render_object_with_the_path_adapter_and_timings() {
         );
     }
     assert!(r["total_ms"].as_f64().unwrap() > 0.0, "{r}");
-    assert_eq!(image::open(&png).unwrap().to_rgba8().dimensions(), (64, 48));
+    assert_eq!(
+        luz_io::image::read_png(&png).unwrap().dimensions(),
+        (64, 48)
+    );
 
     let exr = dir.path().join("small.exr");
     let out = xtask(

@@ -36,7 +36,7 @@ fn each_tier_renders_and_says_which_it_was() {
         assert_eq!(code, Some(0), "{tier}: {json}");
         assert_eq!(json["tier"], tier, "{json}");
         assert_eq!(json["renderer"], renderer, "{json}");
-        assert_eq!(image::open(&png).unwrap().width(), 64);
+        assert_eq!(luz_io::image::read_png(&png).unwrap().width, 64);
     }
 }
 

@@ -244,12 +244,8 @@ pub fn test_output_dir() -> PathBuf {
 
 /// An RGBA8 PNG in memory.
 pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, String> {
-    use image::ImageEncoder;
-    let mut out = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut out)
-        .write_image(rgba, width, height, image::ExtendedColorType::Rgba8)
-        .map_err(|e| format!("cannot encode PNG: {e}"))?;
-    Ok(out)
+    luz_io::image::encode_png(width, height, luz_io::image::Channels::Rgba, rgba)
+        .map_err(|e| format!("cannot encode PNG: {e}"))
 }
 
 fn write_png(path: &Path, width: u32, height: u32, rgba: Vec<u8>) -> Result<PathBuf, String> {
@@ -411,28 +407,21 @@ pub fn compare_images(a: &[u8], b: &[u8], width: u32, height: u32) -> Comparison
 /// [`Comparison`] of two image files (PNG), which must have the same size.
 pub fn compare_files(a: &Path, b: &Path) -> Result<Comparison, String> {
     let read = |p: &Path| {
-        image::open(p)
-            .map(|i| i.to_rgba8())
-            .map_err(|e| format!("cannot read {}: {e}", p.display()))
+        luz_io::image::read_png(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
     };
     let (x, y) = (read(a)?, read(b)?);
-    if x.dimensions() != y.dimensions() {
+    if (x.width, x.height) != (y.width, y.height) {
         return Err(format!(
             "{} is {}×{} and {} is {}×{}: only images of one size compare",
             a.display(),
-            x.width(),
-            x.height(),
+            x.width,
+            x.height,
             b.display(),
-            y.width(),
-            y.height()
+            y.width,
+            y.height
         ));
     }
-    Ok(compare_images(
-        x.as_raw(),
-        y.as_raw(),
-        x.width(),
-        x.height(),
-    ))
+    Ok(compare_images(&x.pixels, &y.pixels, x.width, x.height))
 }
 
 /// The FLIP error map as an RGBA8 picture with FLIP's magma colour map.
@@ -503,21 +492,20 @@ pub fn check_golden(
             golden.display()
         ));
     }
-    let expected = image::open(golden)
-        .map_err(|e| format!("cannot read the golden image {}: {e}", golden.display()))?
-        .into_rgba8();
-    if expected.dimensions() != (width, height) {
+    let expected = luz_io::image::read_png(golden)
+        .map_err(|e| format!("cannot read the golden image {}: {e}", golden.display()))?;
+    if (expected.width, expected.height) != (width, height) {
         if bless {
             return write_golden();
         }
         return Err(format!(
             "the golden image {} is {}×{} but the render is {width}×{height}",
             golden.display(),
-            expected.width(),
-            expected.height()
+            expected.width,
+            expected.height
         ));
     }
-    let (stats, map) = flip(expected.as_raw(), actual, width, height);
+    let (stats, map) = flip(&expected.pixels, actual, width, height);
     if stats.within(tolerance) {
         return Ok(GoldenOutcome::Matched(stats));
     }
@@ -546,7 +534,7 @@ fn write_failure_images(
     out_dir: &Path,
     (width, height): (u32, u32),
     actual: &[u8],
-    expected: &image::RgbaImage,
+    expected: &luz_io::image::Rgba8,
     map: &[f32],
 ) -> Result<[PathBuf; 3], String> {
     std::fs::create_dir_all(out_dir)
@@ -562,7 +550,7 @@ fn write_failure_images(
             &out_dir.join(format!("{name}-expected.png")),
             width,
             height,
-            expected.as_raw().clone(),
+            expected.pixels.clone(),
         )?,
         write_png(
             &out_dir.join(format!("{name}-difference.png")),

@@ -14,6 +14,9 @@
 //! run; other systems keep them). Each folder is listed once per process, so that writing many
 //! files into one folder (`validate --emit`) stays linear.
 
+#[cfg(feature = "images")]
+pub mod image;
+
 use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};

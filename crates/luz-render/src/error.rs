@@ -204,7 +204,7 @@ pub enum RenderError {
         format: &'static str,
         /// The encoder's error.
         #[source]
-        source: image::ImageError,
+        source: luz_io::image::ImageError,
     },
 
     /// The output could not be written.
@@ -345,9 +345,8 @@ mod tests {
                 wgpu::BufferAsyncError
             )
         );
-        let image_error = image::ImageError::Limits(image::error::LimitError::from_kind(
-            image::error::LimitErrorKind::DimensionError,
-        ));
+        let image_error =
+            luz_io::image::encode_png(1, 1, luz_io::image::Channels::Rgba, &[]).unwrap_err();
         let err = RenderError::Encode {
             format: "PNG",
             source: image_error,
@@ -355,7 +354,7 @@ mod tests {
         assert!(err.to_string().starts_with("cannot encode PNG: "), "{err}");
         assert!(
             err.source()
-                .and_then(|s| s.downcast_ref::<image::ImageError>())
+                .and_then(|s| s.downcast_ref::<luz_io::image::ImageError>())
                 .is_some()
         );
         assert_eq!(err.exit_code(), 1);

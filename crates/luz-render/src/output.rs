@@ -7,8 +7,6 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use image::ImageEncoder;
-
 use luz_io::write_atomic;
 
 use crate::error::RenderError;
@@ -50,37 +48,15 @@ impl OutputKind {
 /// Encodes `image` as a PNG (8-bit RGBA; f32 images are quantized) or an EXR (f32 RGBA; 8-bit
 /// images are divided by 255), in memory.
 pub fn encode(image: &Image, kind: OutputKind) -> Result<Vec<u8>, RenderError> {
-    let fail = |e: image::ImageError| RenderError::Encode {
-        format: kind.name(),
-        source: e,
+    use luz_io::image::{Channels, encode_exr, encode_png};
+    let encoded = match kind {
+        OutputKind::Png => encode_png(image.width, image.height, Channels::Rgba, &image.to_rgba8()),
+        OutputKind::Exr => encode_exr(image.width, image.height, &image.to_rgba32f()),
     };
-    let mut out = Vec::new();
-    match kind {
-        OutputKind::Png => {
-            let rgba = image.to_rgba8();
-            image::codecs::png::PngEncoder::new(&mut out)
-                .write_image(
-                    &rgba,
-                    image.width,
-                    image.height,
-                    image::ExtendedColorType::Rgba8,
-                )
-                .map_err(fail)?;
-        }
-        OutputKind::Exr => {
-            let rgba = image.to_rgba32f();
-            let mut cursor = std::io::Cursor::new(&mut out);
-            image::codecs::openexr::OpenExrEncoder::new(&mut cursor)
-                .write_image(
-                    bytemuck::cast_slice(&rgba),
-                    image.width,
-                    image.height,
-                    image::ExtendedColorType::Rgba32F,
-                )
-                .map_err(fail)?;
-        }
-    }
-    Ok(out)
+    encoded.map_err(|source| RenderError::Encode {
+        format: kind.name(),
+        source,
+    })
 }
 
 /// What [`save`] did.
@@ -146,12 +122,12 @@ mod tests {
         let exr = dir.path().join("a.exr");
         let saved = save(&img, &exr).unwrap();
         assert_eq!(saved.kind, OutputKind::Exr);
-        let back = image::open(&exr).unwrap().into_rgba32f();
-        assert_eq!(back.as_raw(), &values);
+        let back = luz_io::image::read_exr(&exr).unwrap();
+        assert_eq!(back.pixels, values);
         let png = dir.path().join("a.png");
         save(&img, &png).unwrap();
-        let back = image::open(&png).unwrap().into_rgba8();
-        assert_eq!(back.as_raw(), &img.to_rgba8());
+        let back = luz_io::image::read_png(&png).unwrap();
+        assert_eq!(back.pixels, img.to_rgba8());
     }
 
     #[test]

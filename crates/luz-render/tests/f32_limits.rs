@@ -81,9 +81,9 @@ fn holds_against_the_reference(name: &str, scene: &Scene) -> usize {
     let dir = tempfile::tempdir().unwrap();
     let exr = dir.path().join(format!("{name}.exr"));
     luz_render::render_to_file(gpu, scene, &exr).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let image = image::open(&exr).unwrap().to_rgba32f();
+    let image = luz_io::image::read_exr(&exr).unwrap();
     assert_eq!(image.dimensions(), (scene.width, scene.height));
-    let floats = image.as_raw();
+    let floats = &image.pixels;
     let bad = floats
         .iter()
         .filter(|c| !c.is_finite() || !(0.0..=1.0).contains(*c))

@@ -20,20 +20,17 @@ fn exr_holds_the_f32_output_and_quantizes_to_the_png() {
     let png = dir.path().join("practica2.png");
     render_to_file(gpu, &scene, &exr).unwrap_or_else(|e| panic!("{e}"));
     render_to_file(gpu, &scene, &png).unwrap_or_else(|e| panic!("{e}"));
-    let floats = image::open(&exr).unwrap().into_rgba32f();
-    let bytes = image::open(&png).unwrap().into_rgba8();
+    let floats = luz_io::image::read_exr(&exr).unwrap();
+    let bytes = luz_io::image::read_png(&png).unwrap();
     assert_eq!(floats.dimensions(), (scene.width, scene.height));
 
     // The file holds exactly what the f32 target held.
     let direct = render_scene(gpu, &scene, ColorFormat::Rgba32Float).unwrap();
-    assert_eq!(
-        floats.as_raw().as_slice(),
-        direct.image.as_rgba32f().unwrap()
-    );
+    assert_eq!(floats.pixels.as_slice(), direct.image.as_rgba32f().unwrap());
 
     // Quantized as the spec says, the f32 output is the 8-bit output.
-    let quantized: Vec<u8> = floats.as_raw().iter().map(|&x| quantize(x)).collect();
-    let stats = compare_rgba8(&quantized, bytes.as_raw(), None, scene.width, scene.height);
+    let quantized: Vec<u8> = floats.pixels.iter().map(|&x| quantize(x)).collect();
+    let stats = compare_rgba8(&quantized, &bytes.pixels, None, scene.width, scene.height);
     eprintln!("EXR quantized against PNG: {stats}");
     assert!(stats.meets(0.9999, 1), "{stats}");
 
@@ -43,7 +40,7 @@ fn exr_holds_the_f32_output_and_quantizes_to_the_png() {
     let worst = reference
         .color
         .iter()
-        .zip(floats.as_raw().chunks_exact(4))
+        .zip(floats.pixels.chunks_exact(4))
         .zip(&mask)
         .filter(|(_, m)| **m)
         .map(|((r, g), _)| {

@@ -78,15 +78,14 @@ fn three_shapes_match_their_golden_image() {
 
 fn golden_rgba8(name: &str) -> Vec<u8> {
     let path = golden_path(name);
-    image::open(&path)
+    luz_io::image::read_png(&path)
         .unwrap_or_else(|e| {
             panic!(
                 "cannot read {}: {e} (create it with LUZ_BLESS=1 cargo test -p luz-render --test it golden::)",
                 path.display()
             )
         })
-        .into_rgba8()
-        .into_raw()
+        .pixels
 }
 
 /// The bounds admit a correct renderer that rounds differently: the f64 reference.

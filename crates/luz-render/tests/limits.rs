@@ -121,7 +121,7 @@ fn the_most_lights_the_device_holds_render() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("most.png");
     render_to_file(common::gpu(), &scene, &out).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(image::open(&out).unwrap().into_rgba8().dimensions(), (4, 4));
+    assert_eq!(luz_io::image::read_png(&out).unwrap().dimensions(), (4, 4));
 }
 
 #[test]

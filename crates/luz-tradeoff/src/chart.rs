@@ -8,7 +8,6 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use image::ImageEncoder;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -326,11 +325,8 @@ pub fn png(chart: &Chart) -> Result<Vec<u8>, String> {
         BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area(),
         chart,
     )?;
-    let mut bytes = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut bytes)
-        .write_image(&rgb, SIZE.0, SIZE.1, image::ExtendedColorType::Rgb8)
-        .map_err(|e| format!("encoding the chart: {e}"))?;
-    Ok(bytes)
+    luz_io::image::encode_png(SIZE.0, SIZE.1, luz_io::image::Channels::Rgb, &rgb)
+        .map_err(|e| format!("encoding the chart: {e}"))
 }
 
 /// Writes `<stem>.png` and `<stem>.svg` into `dir`, atomically; returns their paths.
@@ -590,7 +586,7 @@ mod tests {
     #[test]
     fn a_chart_draws_as_png() {
         let bytes = png(&chart()).unwrap_or_else(|e| panic!("{e}"));
-        let img = image::load_from_memory(&bytes).unwrap();
-        assert_eq!((img.width(), img.height()), SIZE);
+        let img = luz_io::image::decode_png(&bytes).unwrap();
+        assert_eq!((img.width, img.height), SIZE);
     }
 }
