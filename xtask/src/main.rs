@@ -33,6 +33,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    luz::cli::serve_tool_worker_if_asked();
     let args: Vec<OsString> = std::env::args_os().collect();
     let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,

@@ -8,6 +8,10 @@
 
 use std::ffi::{c_char, c_int};
 
+mod worker;
+
+pub use worker::serve_if_asked;
+
 /// The versions linked in.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Versions {
@@ -91,11 +95,33 @@ impl std::fmt::Display for Unavailable {
     }
 }
 
+/// The room a call is given: the stack of the thread it runs on (glslang recurses over the
+/// source's nesting), and, in a [worker](serve_if_asked), the time after which it is stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Room {
+    pub stack_bytes: usize,
+    pub timeout: std::time::Duration,
+}
+
 /// glslang on one source of the stage glslangValidator names `stage` (`frag`, `vert`, `rgen`,
 /// …) under `rules`: `glslangValidator ARGS --stdin -S STAGE`, with `-o` when the rules are
-/// Vulkan's. Runs on a thread of its own with `stack_bytes` of stack, since glslang recurses
-/// over the source's nesting.
-pub fn glslang(
+/// Vulkan's. In a worker process when the program called [`serve_if_asked`], else here.
+pub fn glslang(stage: &str, rules: Rules, source: &str, room: Room) -> Result<Answer, Unavailable> {
+    let call = worker::Call::Glslang {
+        stage,
+        rules,
+        source,
+    };
+    if worker::isolating()
+        && let Some(answer) = worker::call(&call, room)
+    {
+        return answer;
+    }
+    glslang_here(stage, rules, source, room.stack_bytes)
+}
+
+/// [`glslang`] in this process, on a thread of its own with `stack_bytes` of stack.
+fn glslang_here(
     stage: &str,
     rules: Rules,
     source: &str,
@@ -107,8 +133,18 @@ pub fn glslang(
 }
 
 /// spirv-val on one module's bytes for the environment `env` (`vulkan1.1`):
-/// `spirv-val --target-env ENV -`.
-pub fn spirv_val(env: &str, bytes: &[u8], stack_bytes: usize) -> Result<Answer, Unavailable> {
+/// `spirv-val --target-env ENV -`. In a worker process as [`glslang`] is.
+pub fn spirv_val(env: &str, bytes: &[u8], room: Room) -> Result<Answer, Unavailable> {
+    if worker::isolating()
+        && let Some(answer) = worker::call(&worker::Call::SpirvVal { env, bytes }, room)
+    {
+        return answer;
+    }
+    spirv_val_here(env, bytes, room.stack_bytes)
+}
+
+/// [`spirv_val`] in this process.
+fn spirv_val_here(env: &str, bytes: &[u8], stack_bytes: usize) -> Result<Answer, Unavailable> {
     if !bytes.len().is_multiple_of(4) {
         return Ok(Answer {
             ok: false,
@@ -153,6 +189,18 @@ fn stage_number(stage: &str) -> Result<c_int, Unavailable> {
         .position(|s| *s == stage)
         .map(|i| i as c_int)
         .ok_or_else(|| Unavailable(format!("glslang has no stage `{stage}`")))
+}
+
+/// The target environments glslang knows, by name: `""` is none (the source's own rules).
+fn known_env(env: &str) -> Result<Option<&'static str>, Unavailable> {
+    const ENVS: [&str; 4] = ["vulkan1.0", "vulkan1.1", "vulkan1.2", "vulkan1.3"];
+    if env.is_empty() {
+        return Ok(None);
+    }
+    ENVS.iter()
+        .find(|e| **e == env)
+        .map(|e| Some(*e))
+        .ok_or_else(|| Unavailable(format!("glslang has no target environment `{env}`")))
 }
 
 /// glslang's client version and SPIR-V version for a Vulkan environment, as glslangValidator's

@@ -5,9 +5,12 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-use luz_khronos::{Answer, Rules};
+use luz_khronos::{Answer, Room, Rules};
 
-const STACK: usize = 64 << 20;
+const STACK: Room = Room {
+    stack_bytes: 64 << 20,
+    timeout: std::time::Duration::from_secs(60),
+};
 
 /// `program args` with `input` on stdin: success, and stdout then stderr.
 fn run(program: &str, args: &[&str], input: &[u8]) -> (bool, String) {

@@ -87,11 +87,19 @@ pub fn run(command: Command) -> Result<(), CommandError> {
 
 /// The whole `luz` binary: the command line parsed, the command run, its exit code.
 pub fn main() -> ExitCode {
+    serve_tool_worker_if_asked();
     let args: Vec<OsString> = std::env::args_os().collect();
     match Luz::try_parse_from(&args) {
         Ok(cli) => exit(run(cli.command)),
         Err(e) => refused::<Luz>(&e, &args),
     }
+}
+
+/// First thing in a binary's `main`: serves as a worker of the linked-in Khronos tools when
+/// started as one (and exits), else has the run's calls to them go to workers
+/// (`luz_shader::tool::khronos::serve_worker_if_asked`).
+pub fn serve_tool_worker_if_asked() {
+    luz_shader::tool::khronos::serve_worker_if_asked();
 }
 
 /// A command's result as the process's exit code, its message on stderr.

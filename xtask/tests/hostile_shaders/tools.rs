@@ -192,3 +192,38 @@ fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
         "{text}"
     );
 }
+
+/// glslang 12 segfaults on an atomic whose first operand is an expression
+/// (`tests/fixtures/tools/glslang-crash`). Linked in, it runs in a worker process: the crash
+/// is a `tool` error of that file, exit 2, and the other file keeps its result; as a binary,
+/// the same.
+#[test]
+fn a_crash_of_glslang_is_a_tool_error_of_its_file_in_either_form() {
+    let dir = crate::common::root().join("tests/fixtures/tools/glslang-crash");
+    for form in ["library", "binaries"] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(["validate", "--shaders", dir.to_str().unwrap()])
+            .args(["--external", "require", "--format", "json"])
+            .current_dir(crate::common::root())
+            .env("LUZ_KHRONOS", form)
+            .env_remove("CI")
+            .output()
+            .expect("xtask runs");
+        let lines = crate::common::json_lines(&out);
+        assert_eq!(out.status.code(), Some(2), "{form}: {lines:?}");
+        let tools: Vec<_> = super::diagnostics(&lines)
+            .into_iter()
+            .filter(|d| d["code"] == "tool")
+            .collect();
+        assert_eq!(tools.len(), 1, "{form}: {lines:?}");
+        assert_eq!(tools[0]["shader"], "particles/bin_count.comp", "{form}");
+        let message = tools[0]["message"].as_str().unwrap();
+        assert!(message.contains("killed by signal 11"), "{form}: {message}");
+        assert!(
+            lines.iter().any(|v| v["kind"] == "permutation"
+                && v["shader"] == "particles/integrate.comp"
+                && v["valid"] == true),
+            "{form}: {lines:?}"
+        );
+    }
+}

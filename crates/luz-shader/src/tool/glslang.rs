@@ -11,7 +11,7 @@ use crate::diagnostic::{Cause, Diagnostic, Location};
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
-use crate::tool::khronos::{Tool, stack_bytes};
+use crate::tool::khronos::{Tool, room};
 use crate::tool::process::run_uncached;
 
 /// glslangValidator's strict Vulkan rules, for the environment spirv-val checks against.
@@ -70,7 +70,7 @@ pub fn compile_to_spirv(
 
 /// The linked-in glslang on `input` under `rules`: its success, log and SPIR-V.
 fn linked(stage: Stage, rules: Rules, input: &str) -> std::io::Result<crate::tool::cache::Answer> {
-    let answer = luz_khronos::glslang(stage.extension(), rules, input, stack_bytes())
+    let answer = luz_khronos::glslang(stage.extension(), rules, input, room())
         .map_err(std::io::Error::other)?;
     Ok(crate::tool::cache::Answer {
         ok: answer.ok,

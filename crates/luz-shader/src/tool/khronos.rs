@@ -111,3 +111,19 @@ pub fn spirv_val() -> Result<Option<&'static Tool>, String> {
 pub fn stack_bytes() -> usize {
     crate::limits::TOOL_STACK_KIB as usize * 1024
 }
+
+/// The room a linked tool's call is given: a tool process's stack and time-out.
+pub fn room() -> luz_khronos::Room {
+    luz_khronos::Room {
+        stack_bytes: stack_bytes(),
+        timeout: crate::tool::process::tool_timeout(),
+    }
+}
+
+/// First thing in a program's `main`: when the program was started as a worker of the
+/// linked-in tools, serves their calls and exits; otherwise has this run's calls to them go to
+/// such workers, so that a crash or a hang in glslang ends a worker, not the run. A program
+/// that never calls it calls the libraries in its own process.
+pub fn serve_worker_if_asked() {
+    luz_khronos::serve_if_asked();
+}

@@ -17,7 +17,7 @@ pub fn find_on_path(name: &str) -> Option<PathBuf> {
 
 /// [`TOOL_TIMEOUT`], or the whole seconds of `LUZ_TOOL_TIMEOUT_SECS` when it is set (the
 /// tests' hanging tool is stopped after 1 s).
-fn tool_timeout() -> std::time::Duration {
+pub fn tool_timeout() -> std::time::Duration {
     std::env::var("LUZ_TOOL_TIMEOUT_SECS")
         .ok()
         .and_then(|s| s.trim().parse().ok())

@@ -3,7 +3,7 @@
 use std::process::Command;
 
 use crate::target::VulkanEnv;
-use crate::tool::khronos::{Tool, stack_bytes};
+use crate::tool::khronos::{Tool, room};
 use crate::tool::process::run_with_input;
 
 /// `spirv-val --target-env ENV` on a module's bytes: `Ok(Err(output))` when it rejects the
@@ -15,7 +15,7 @@ pub fn verdict(tool: &Tool, bytes: &[u8], env: VulkanEnv) -> std::io::Result<Res
             let identity = tool.identity();
             let parts: [&[u8]; 4] = [b"spirv-val", &identity, env.name().as_bytes(), bytes];
             let answer = crate::tool::cache::through(&parts, || {
-                let answer = luz_khronos::spirv_val(env.name(), bytes, stack_bytes())
+                let answer = luz_khronos::spirv_val(env.name(), bytes, room())
                     .map_err(std::io::Error::other)?;
                 Ok(crate::tool::cache::Answer {
                     ok: answer.ok,

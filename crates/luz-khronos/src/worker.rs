@@ -1,0 +1,426 @@
+//! glslang and SPIRV-Tools in worker processes: a crash (glslang segfaults on some inputs) or a
+//! hang in them ends a worker, not the program, and becomes an [`Unavailable`] that says what
+//! happened, as a crashed or stopped glslangValidator process does.
+//!
+//! A worker is the program itself, started again with `LUZ_KHRONOS_WORKER=1`: a program that
+//! calls [`serve_if_asked`] first thing in `main` serves calls on its standard input and
+//! output when started so, and otherwise has its calls go to such workers. A program that
+//! does not call it (a library user's) calls the libraries in its own process. Workers are
+//! kept and reused, one per thread calling at a time; one that crashed or was stopped is
+//! replaced.
+
+use std::io::{BufReader, Read, Write};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+use crate::{Answer, Room, Rules, Unavailable};
+
+/// The variable that makes a program started by [`call`] a worker.
+const WORKER_VAR: &str = "LUZ_KHRONOS_WORKER";
+
+/// Whether this program's calls go to workers: set by [`serve_if_asked`].
+static ISOLATING: AtomicBool = AtomicBool::new(false);
+
+/// In a program started as a worker, serves calls until its input ends and exits; otherwise
+/// has this program's calls go to workers from now on. Call it first thing in `main`.
+pub fn serve_if_asked() {
+    if std::env::var_os(WORKER_VAR).is_some_and(|v| v == "1") {
+        let code = match serve(&mut std::io::stdin().lock(), &mut std::io::stdout().lock()) {
+            Ok(()) => 0,
+            Err(_) => 3,
+        };
+        std::process::exit(code);
+    }
+    ISOLATING.store(true, Ordering::Relaxed);
+}
+
+/// Whether calls go to workers.
+pub(crate) fn isolating() -> bool {
+    ISOLATING.load(Ordering::Relaxed)
+}
+
+/// One call, as a worker receives it.
+pub(crate) enum Call<'a> {
+    Glslang {
+        stage: &'a str,
+        rules: Rules,
+        source: &'a str,
+    },
+    SpirvVal {
+        env: &'a str,
+        bytes: &'a [u8],
+    },
+}
+
+impl Call<'_> {
+    fn encode(&self, stack_bytes: usize) -> Vec<u8> {
+        let mut out = Vec::new();
+        match self {
+            Call::Glslang {
+                stage,
+                rules,
+                source,
+            } => {
+                out.push(1);
+                out.extend((stack_bytes as u64).to_le_bytes());
+                field(&mut out, stage.as_bytes());
+                field(&mut out, rules.vulkan.unwrap_or("").as_bytes());
+                out.extend([u8::from(rules.relaxed), u8::from(rules.auto_map)]);
+                field(&mut out, source.as_bytes());
+            }
+            Call::SpirvVal { env, bytes } => {
+                out.push(2);
+                out.extend((stack_bytes as u64).to_le_bytes());
+                field(&mut out, env.as_bytes());
+                field(&mut out, bytes);
+            }
+        }
+        let mut framed = (out.len() as u64).to_le_bytes().to_vec();
+        framed.extend(out);
+        framed
+    }
+}
+
+fn field(out: &mut Vec<u8>, bytes: &[u8]) {
+    out.extend((bytes.len() as u64).to_le_bytes());
+    out.extend(bytes);
+}
+
+/// A frame's fields, read in order.
+struct Fields<'a>(&'a [u8]);
+
+impl<'a> Fields<'a> {
+    fn take(&mut self, n: usize) -> std::io::Result<&'a [u8]> {
+        if self.0.len() < n {
+            return Err(std::io::Error::other("a frame shorter than its fields"));
+        }
+        let (head, rest) = self.0.split_at(n);
+        self.0 = rest;
+        Ok(head)
+    }
+
+    fn u64(&mut self) -> std::io::Result<u64> {
+        let bytes = self.take(8)?;
+        Ok(u64::from_le_bytes(bytes.try_into().expect("8 bytes")))
+    }
+
+    fn u8(&mut self) -> std::io::Result<u8> {
+        Ok(self.take(1)?[0])
+    }
+
+    fn bytes(&mut self) -> std::io::Result<&'a [u8]> {
+        let n = self.u64()?;
+        self.take(usize::try_from(n).map_err(std::io::Error::other)?)
+    }
+
+    fn text(&mut self) -> std::io::Result<&'a str> {
+        std::str::from_utf8(self.bytes()?).map_err(std::io::Error::other)
+    }
+}
+
+fn read_frame(input: &mut impl Read) -> std::io::Result<Option<Vec<u8>>> {
+    let mut len = [0; 8];
+    match input.read_exact(&mut len) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
+        Err(e) => return Err(e),
+    }
+    let len = usize::try_from(u64::from_le_bytes(len)).map_err(std::io::Error::other)?;
+    let mut frame = vec![0; len];
+    input.read_exact(&mut frame)?;
+    Ok(Some(frame))
+}
+
+/// The worker's loop: a call in, its answer out, until the input ends.
+fn serve(input: &mut impl Read, output: &mut impl Write) -> std::io::Result<()> {
+    while let Some(frame) = read_frame(input)? {
+        let answer = answer(&frame)?;
+        let mut out = Vec::new();
+        match answer {
+            Ok(answer) => {
+                out.extend([0, u8::from(answer.ok)]);
+                field(&mut out, answer.log.as_bytes());
+                field(&mut out, &answer.spirv);
+            }
+            Err(Unavailable(why)) => {
+                out.push(1);
+                field(&mut out, why.as_bytes());
+            }
+        }
+        output.write_all(&(out.len() as u64).to_le_bytes())?;
+        output.write_all(&out)?;
+        output.flush()?;
+    }
+    Ok(())
+}
+
+/// The answer to one frame, computed in this process.
+fn answer(frame: &[u8]) -> std::io::Result<Result<Answer, Unavailable>> {
+    let mut fields = Fields(frame);
+    let kind = fields.u8()?;
+    let stack_bytes = usize::try_from(fields.u64()?).map_err(std::io::Error::other)?;
+    Ok(match kind {
+        1 => {
+            let stage = fields.text()?;
+            let env = fields.text()?;
+            let (relaxed, auto_map) = (fields.u8()? != 0, fields.u8()? != 0);
+            let source = fields.text()?;
+            crate::known_env(env).and_then(|vulkan| {
+                let rules = Rules {
+                    vulkan,
+                    relaxed,
+                    auto_map,
+                };
+                crate::glslang_here(stage, rules, source, stack_bytes)
+            })
+        }
+        2 => {
+            let env = fields.text()?;
+            let bytes = fields.bytes()?;
+            crate::spirv_val_here(env, bytes, stack_bytes)
+        }
+        _ => return Err(std::io::Error::other("a frame of no known kind")),
+    })
+}
+
+/// A worker process and its pipes.
+struct Worker {
+    child: Arc<Mutex<Child>>,
+    stdin: ChildStdin,
+    stdout: BufReader<ChildStdout>,
+    stopped: Arc<AtomicBool>,
+}
+
+impl Worker {
+    /// This program, started as a worker.
+    fn start() -> std::io::Result<Worker> {
+        let mut command = Command::new(std::env::current_exe()?);
+        command.env(WORKER_VAR, "1");
+        Worker::start_as(command)
+    }
+
+    fn start_as(mut command: Command) -> std::io::Result<Worker> {
+        let mut child = command
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            // What a crashing library prints (Rust's note of a stack overflow) is not the
+            // program's output; what happened is said in the answer.
+            .stderr(Stdio::null())
+            .spawn()?;
+        let stdin = child.stdin.take().expect("piped stdin");
+        let stdout = BufReader::new(child.stdout.take().expect("piped stdout"));
+        Ok(Worker {
+            child: Arc::new(Mutex::new(child)),
+            stdin,
+            stdout,
+            stopped: Arc::new(AtomicBool::new(false)),
+        })
+    }
+
+    fn exchange(&mut self, request: &[u8]) -> std::io::Result<Vec<u8>> {
+        self.stdin.write_all(request)?;
+        self.stdin.flush()?;
+        read_frame(&mut self.stdout)?
+            .ok_or_else(|| std::io::Error::other("the worker ended before it answered"))
+    }
+
+    /// What ended the worker, as glslangValidator's crashes and time-outs are told.
+    fn what_ended_it(self, timeout: Duration) -> Unavailable {
+        drop(self.stdin);
+        let status = self.child.lock().expect("worker lock").wait();
+        if self.stopped.load(Ordering::Relaxed) {
+            return Unavailable(format!(
+                "it ran for more than {} s and was stopped (the tool hangs)",
+                timeout.as_secs()
+            ));
+        }
+        match status {
+            #[cfg(unix)]
+            Ok(status) if std::os::unix::process::ExitStatusExt::signal(&status).is_some() => {
+                let signal = std::os::unix::process::ExitStatusExt::signal(&status);
+                Unavailable(format!(
+                    "it crashed in its worker process (killed by signal {})",
+                    signal.unwrap_or_default()
+                ))
+            }
+            Ok(status) => Unavailable(format!("its worker process ended ({status})")),
+            Err(e) => Unavailable(format!("its worker process was lost: {e}")),
+        }
+    }
+}
+
+/// Workers waiting for a call.
+static IDLE: Mutex<Vec<Worker>> = Mutex::new(Vec::new());
+
+/// `call` in a worker, or `None` when no worker can be started (the program's file is gone):
+/// the caller then calls in process.
+pub(crate) fn call(call: &Call, room: Room) -> Option<Result<Answer, Unavailable>> {
+    let request = call.encode(room.stack_bytes);
+    // A worker that waited may have been ended meanwhile (by the system, out of memory): one
+    // that fails at once is replaced and the call made again in a new one.
+    let waited = IDLE.lock().expect("idle workers").pop();
+    let mut fresh = waited.is_none();
+    let mut worker = match waited {
+        Some(w) => w,
+        None => Worker::start().ok()?,
+    };
+    loop {
+        let watch = watch(&worker, room.timeout);
+        let result = worker.exchange(&request);
+        drop(watch);
+        match result {
+            Ok(frame) => {
+                // Its time ran out as it answered: the answer stands, the worker is gone.
+                if worker.stopped.load(Ordering::Relaxed) {
+                    let _ = worker.what_ended_it(room.timeout);
+                } else {
+                    IDLE.lock().expect("idle workers").push(worker);
+                }
+                return Some(decode(&frame));
+            }
+            Err(_) if !fresh && !worker.stopped.load(Ordering::Relaxed) => {
+                let _ = worker.what_ended_it(room.timeout);
+                worker = Worker::start().ok()?;
+                fresh = true;
+            }
+            Err(_) => return Some(Err(worker.what_ended_it(room.timeout))),
+        }
+    }
+}
+
+fn decode(frame: &[u8]) -> Result<Answer, Unavailable> {
+    let bad = |e: std::io::Error| Unavailable(format!("its worker answered badly: {e}"));
+    let mut fields = Fields(frame);
+    match fields.u8().map_err(bad)? {
+        0 => Ok(Answer {
+            ok: fields.u8().map_err(bad)? != 0,
+            log: String::from_utf8_lossy(fields.bytes().map_err(bad)?).into_owned(),
+            spirv: fields.bytes().map_err(bad)?.to_vec(),
+        }),
+        _ => Err(Unavailable(
+            String::from_utf8_lossy(fields.bytes().map_err(bad)?).into_owned(),
+        )),
+    }
+}
+
+/// A call being watched: when its time is up, its worker is killed.
+struct Watched {
+    id: u64,
+    deadline: Instant,
+    child: Arc<Mutex<Child>>,
+    stopped: Arc<AtomicBool>,
+}
+
+static WATCHED: Mutex<Vec<Watched>> = Mutex::new(Vec::new());
+
+/// Stops watching when dropped.
+struct Watch(u64);
+
+impl Drop for Watch {
+    fn drop(&mut self) {
+        WATCHED
+            .lock()
+            .expect("watched calls")
+            .retain(|w| w.id != self.0);
+    }
+}
+
+fn watch(worker: &Worker, timeout: Duration) -> Watch {
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    static WATCHDOG: OnceLock<()> = OnceLock::new();
+    WATCHDOG.get_or_init(|| {
+        std::thread::Builder::new()
+            .name("luz-khronos-watchdog".into())
+            .spawn(watchdog)
+            .expect("the watchdog thread starts");
+    });
+    let id = NEXT.fetch_add(1, Ordering::Relaxed);
+    WATCHED.lock().expect("watched calls").push(Watched {
+        id,
+        deadline: Instant::now() + timeout,
+        child: Arc::clone(&worker.child),
+        stopped: Arc::clone(&worker.stopped),
+    });
+    Watch(id)
+}
+
+/// Kills the workers of the calls past their deadline, checking every 50 ms.
+fn watchdog() {
+    loop {
+        std::thread::sleep(Duration::from_millis(50));
+        let now = Instant::now();
+        for w in WATCHED.lock().expect("watched calls").iter() {
+            if now >= w.deadline && !w.stopped.swap(true, Ordering::Relaxed) {
+                let _ = w.child.lock().expect("worker lock").kill();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_call_survives_its_frame_and_a_short_frame_is_an_error() {
+        let call = Call::SpirvVal {
+            env: "vulkan1.1",
+            bytes: &[1, 2, 3, 4],
+        };
+        let framed = call.encode(4096);
+        let frame = read_frame(&mut &framed[..]).unwrap().unwrap();
+        let mut fields = Fields(&frame);
+        assert_eq!(fields.u8().unwrap(), 2);
+        assert_eq!(fields.u64().unwrap(), 4096);
+        assert_eq!(fields.text().unwrap(), "vulkan1.1");
+        assert_eq!(fields.bytes().unwrap(), [1, 2, 3, 4]);
+        assert!(fields.u8().is_err());
+        assert!(read_frame(&mut &framed[..framed.len() - 1]).is_err());
+        assert!(read_frame(&mut &[][..]).unwrap().is_none());
+    }
+
+    /// `script` run by sh as a worker, and what ended it after one call with `timeout`.
+    fn ended(script: &str, timeout: Duration) -> Unavailable {
+        let mut command = Command::new("sh");
+        command.args(["-c", script]);
+        let mut worker = Worker::start_as(command).unwrap();
+        let request = Call::SpirvVal {
+            env: "vulkan1.1",
+            bytes: &[],
+        }
+        .encode(1 << 20);
+        let watch = watch(&worker, timeout);
+        let result = worker.exchange(&request);
+        drop(watch);
+        assert!(result.is_err());
+        worker.what_ended_it(timeout)
+    }
+
+    #[test]
+    fn a_worker_that_crashes_or_hangs_is_told_apart() {
+        let crashed = ended("kill -SEGV $$", Duration::from_secs(60));
+        assert_eq!(
+            crashed.0,
+            "it crashed in its worker process (killed by signal 11)"
+        );
+        let start = Instant::now();
+        let hung = ended("exec sleep 30", Duration::from_millis(200));
+        assert!(start.elapsed() < Duration::from_secs(10));
+        assert_eq!(
+            hung.0,
+            "it ran for more than 0 s and was stopped (the tool hangs)"
+        );
+        let quit = ended("exit 4", Duration::from_secs(60));
+        assert_eq!(quit.0, "its worker process ended (exit status: 4)");
+    }
+
+    #[test]
+    fn an_unavailable_answer_comes_back_as_one() {
+        let mut out = vec![1];
+        field(&mut out, b"no such stage");
+        assert_eq!(decode(&out), Err(Unavailable("no such stage".into())));
+        assert!(decode(&[0]).is_err());
+    }
+}
