@@ -112,10 +112,8 @@ pub fn glslang(stage: &str, rules: Rules, source: &str, room: Room) -> Result<An
         rules,
         source,
     };
-    if worker::isolating()
-        && let Some(answer) = worker::call(&call, room)
-    {
-        return answer;
+    if worker::isolating() {
+        return worker::call(&call, room);
     }
     glslang_here(stage, rules, source, room.stack_bytes)
 }
@@ -135,10 +133,8 @@ fn glslang_here(
 /// spirv-val on one module's bytes for the environment `env` (`vulkan1.1`):
 /// `spirv-val --target-env ENV -`. In a worker process as [`glslang`] is.
 pub fn spirv_val(env: &str, bytes: &[u8], room: Room) -> Result<Answer, Unavailable> {
-    if worker::isolating()
-        && let Some(answer) = worker::call(&worker::Call::SpirvVal { env, bytes }, room)
-    {
-        return answer;
+    if worker::isolating() {
+        return worker::call(&worker::Call::SpirvVal { env, bytes }, room);
     }
     spirv_val_here(env, bytes, room.stack_bytes)
 }

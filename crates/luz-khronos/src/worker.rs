@@ -17,8 +17,12 @@ use std::time::{Duration, Instant};
 
 use crate::{Answer, Room, Rules, Unavailable};
 
-/// The variable that makes a program started by [`call`] a worker.
+/// The variable that makes a program started by [`call`] a worker: it holds the starting
+/// program's process id, so that the variable left in a shell makes no program a worker.
 const WORKER_VAR: &str = "LUZ_KHRONOS_WORKER";
+
+/// The exit code of a worker that stopped itself at its call's deadline.
+const STOPPED: i32 = 124;
 
 /// Whether this program's calls go to workers: set by [`serve_if_asked`].
 static ISOLATING: AtomicBool = AtomicBool::new(false);
@@ -26,7 +30,7 @@ static ISOLATING: AtomicBool = AtomicBool::new(false);
 /// In a program started as a worker, serves calls until its input ends and exits; otherwise
 /// has this program's calls go to workers from now on. Call it first thing in `main`.
 pub fn serve_if_asked() {
-    if std::env::var_os(WORKER_VAR).is_some_and(|v| v == "1") {
+    if std::env::var_os(WORKER_VAR).is_some_and(|v| v == parent_id().as_str()) {
         let code = match serve(&mut std::io::stdin().lock(), &mut std::io::stdout().lock()) {
             Ok(()) => 0,
             Err(_) => 3,
@@ -34,6 +38,14 @@ pub fn serve_if_asked() {
         std::process::exit(code);
     }
     ISOLATING.store(true, Ordering::Relaxed);
+}
+
+/// This process's parent's id (on Unix; elsewhere a constant).
+fn parent_id() -> String {
+    #[cfg(unix)]
+    return std::os::unix::process::parent_id().to_string();
+    #[cfg(not(unix))]
+    return "1".to_string();
 }
 
 /// Whether calls go to workers.
@@ -55,8 +67,10 @@ pub(crate) enum Call<'a> {
 }
 
 impl Call<'_> {
-    fn encode(&self, stack_bytes: usize) -> Vec<u8> {
-        let mut out = Vec::new();
+    fn encode(&self, room: Room) -> Vec<u8> {
+        let stack_bytes = room.stack_bytes;
+        let millis = u64::try_from(room.timeout.as_millis()).unwrap_or(u64::MAX);
+        let mut out = millis.to_le_bytes().to_vec();
         match self {
             Call::Glslang {
                 stage,
@@ -122,21 +136,58 @@ impl<'a> Fields<'a> {
 
 fn read_frame(input: &mut impl Read) -> std::io::Result<Option<Vec<u8>>> {
     let mut len = [0; 8];
-    match input.read_exact(&mut len) {
-        Ok(()) => {}
-        Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
-        Err(e) => return Err(e),
+    // The input's end between frames ends the worker; anywhere else it is an error.
+    if input.read(&mut len[..1])? == 0 {
+        return Ok(None);
     }
+    input.read_exact(&mut len[1..])?;
     let len = usize::try_from(u64::from_le_bytes(len)).map_err(std::io::Error::other)?;
     let mut frame = vec![0; len];
     input.read_exact(&mut frame)?;
     Ok(Some(frame))
 }
 
+/// In a worker: the deadline of the call it is making, if any. A worker whose starting
+/// program died (killed, so that it could not stop it) stops itself there.
+static DEADLINE: Mutex<Option<Instant>> = Mutex::new(None);
+
+/// In a worker: stop the process `after` from now (`None`: no call is being made).
+fn stop_after(after: Option<Duration>) {
+    static CLOCK: OnceLock<()> = OnceLock::new();
+    CLOCK.get_or_init(|| {
+        let _ = std::thread::Builder::new()
+            .name("luz-khronos-deadline".into())
+            .spawn(|| {
+                loop {
+                    std::thread::sleep(Duration::from_millis(50));
+                    let past = DEADLINE
+                        .lock()
+                        .map(|d| d.is_some_and(|d| Instant::now() >= d))
+                        .unwrap_or(true);
+                    if past {
+                        std::process::exit(STOPPED);
+                    }
+                }
+            });
+    });
+    let deadline = after.map(later);
+    if let Ok(mut d) = DEADLINE.lock() {
+        *d = deadline;
+    }
+}
+
+/// `after` from now, or a time too far to come when that is past what a clock holds.
+fn later(after: Duration) -> Instant {
+    let now = Instant::now();
+    now.checked_add(after)
+        .unwrap_or_else(|| now + Duration::from_secs(1 << 32))
+}
+
 /// The worker's loop: a call in, its answer out, until the input ends.
 fn serve(input: &mut impl Read, output: &mut impl Write) -> std::io::Result<()> {
     while let Some(frame) = read_frame(input)? {
         let answer = answer(&frame)?;
+        stop_after(None);
         let mut out = Vec::new();
         match answer {
             Ok(answer) => {
@@ -159,6 +210,8 @@ fn serve(input: &mut impl Read, output: &mut impl Write) -> std::io::Result<()> 
 /// The answer to one frame, computed in this process.
 fn answer(frame: &[u8]) -> std::io::Result<Result<Answer, Unavailable>> {
     let mut fields = Fields(frame);
+    let millis = fields.u64()?;
+    stop_after(Some(Duration::from_millis(millis)));
     let kind = fields.u8()?;
     let stack_bytes = usize::try_from(fields.u64()?).map_err(std::io::Error::other)?;
     Ok(match kind {
@@ -196,8 +249,14 @@ struct Worker {
 impl Worker {
     /// This program, started as a worker.
     fn start() -> std::io::Result<Worker> {
-        let mut command = Command::new(std::env::current_exe()?);
-        command.env(WORKER_VAR, "1");
+        // On Linux the running program's file even when it was replaced or deleted since it
+        // started (a rebuild, an upgrade); `current_exe` names the path, which may be gone.
+        #[cfg(target_os = "linux")]
+        let program = std::path::PathBuf::from("/proc/self/exe");
+        #[cfg(not(target_os = "linux"))]
+        let program = std::env::current_exe()?;
+        let mut command = Command::new(program);
+        command.env(WORKER_VAR, std::process::id().to_string());
         Worker::start_as(command)
     }
 
@@ -219,18 +278,25 @@ impl Worker {
         })
     }
 
-    fn exchange(&mut self, request: &[u8]) -> std::io::Result<Vec<u8>> {
-        self.stdin.write_all(request)?;
-        self.stdin.flush()?;
-        read_frame(&mut self.stdout)?
-            .ok_or_else(|| std::io::Error::other("the worker ended before it answered"))
+    /// The answer to `request`; `Err(true)` when the request could not even be sent (the
+    /// worker had ended before), `Err(false)` when the worker ended on it.
+    fn exchange(&mut self, request: &[u8]) -> Result<Vec<u8>, bool> {
+        self.stdin
+            .write_all(request)
+            .and_then(|()| self.stdin.flush())
+            .map_err(|_| true)?;
+        match read_frame(&mut self.stdout) {
+            Ok(Some(frame)) => Ok(frame),
+            _ => Err(false),
+        }
     }
 
     /// What ended the worker, as glslangValidator's crashes and time-outs are told.
     fn what_ended_it(self, timeout: Duration) -> Unavailable {
         drop(self.stdin);
         let status = self.child.lock().expect("worker lock").wait();
-        if self.stopped.load(Ordering::Relaxed) {
+        let stopped_itself = status.as_ref().is_ok_and(|s| s.code() == Some(STOPPED));
+        if self.stopped.load(Ordering::Relaxed) || stopped_itself {
             return Unavailable(format!(
                 "it ran for more than {} s and was stopped (the tool hangs)",
                 timeout.as_secs()
@@ -254,17 +320,22 @@ impl Worker {
 /// Workers waiting for a call.
 static IDLE: Mutex<Vec<Worker>> = Mutex::new(Vec::new());
 
-/// `call` in a worker, or `None` when no worker can be started (the program's file is gone):
-/// the caller then calls in process.
-pub(crate) fn call(call: &Call, room: Room) -> Option<Result<Answer, Unavailable>> {
-    let request = call.encode(room.stack_bytes);
+/// `call` in a worker. One that cannot be started is an [`Unavailable`]: the call is never
+/// made in this process instead, where a crash would end the program.
+pub(crate) fn call(call: &Call, room: Room) -> Result<Answer, Unavailable> {
+    let request = call.encode(room);
+    let start = || {
+        Worker::start()
+            .map_err(|e| Unavailable(format!("its worker process could not be started: {e}")))
+    };
     // A worker that waited may have been ended meanwhile (by the system, out of memory): one
-    // that fails at once is replaced and the call made again in a new one.
+    // that cannot be sent the call is replaced and the call sent to a new one. A worker that
+    // ends on the call ended because of it: the call is not made again.
     let waited = IDLE.lock().expect("idle workers").pop();
     let mut fresh = waited.is_none();
     let mut worker = match waited {
         Some(w) => w,
-        None => Worker::start().ok()?,
+        None => start()?,
     };
     loop {
         let watch = watch(&worker, room.timeout);
@@ -278,14 +349,14 @@ pub(crate) fn call(call: &Call, room: Room) -> Option<Result<Answer, Unavailable
                 } else {
                     IDLE.lock().expect("idle workers").push(worker);
                 }
-                return Some(decode(&frame));
+                return decode(&frame);
             }
-            Err(_) if !fresh && !worker.stopped.load(Ordering::Relaxed) => {
+            Err(true) if !fresh => {
                 let _ = worker.what_ended_it(room.timeout);
-                worker = Worker::start().ok()?;
+                worker = start()?;
                 fresh = true;
             }
-            Err(_) => return Some(Err(worker.what_ended_it(room.timeout))),
+            Err(_) => return Err(worker.what_ended_it(room.timeout)),
         }
     }
 }
@@ -339,7 +410,7 @@ fn watch(worker: &Worker, timeout: Duration) -> Watch {
     let id = NEXT.fetch_add(1, Ordering::Relaxed);
     WATCHED.lock().expect("watched calls").push(Watched {
         id,
-        deadline: Instant::now() + timeout,
+        deadline: later(timeout),
         child: Arc::clone(&worker.child),
         stopped: Arc::clone(&worker.stopped),
     });
@@ -369,9 +440,13 @@ mod tests {
             env: "vulkan1.1",
             bytes: &[1, 2, 3, 4],
         };
-        let framed = call.encode(4096);
+        let framed = call.encode(Room {
+            stack_bytes: 4096,
+            timeout: Duration::from_secs(u64::MAX),
+        });
         let frame = read_frame(&mut &framed[..]).unwrap().unwrap();
         let mut fields = Fields(&frame);
+        assert_eq!(fields.u64().unwrap(), u64::MAX);
         assert_eq!(fields.u8().unwrap(), 2);
         assert_eq!(fields.u64().unwrap(), 4096);
         assert_eq!(fields.text().unwrap(), "vulkan1.1");
@@ -390,7 +465,10 @@ mod tests {
             env: "vulkan1.1",
             bytes: &[],
         }
-        .encode(1 << 20);
+        .encode(Room {
+            stack_bytes: 1 << 20,
+            timeout,
+        });
         let watch = watch(&worker, timeout);
         let result = worker.exchange(&request);
         drop(watch);

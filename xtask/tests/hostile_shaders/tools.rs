@@ -196,7 +196,7 @@ fn the_summary_says_the_khronos_tools_were_asked_about_what_naga_rejected() {
 /// glslang 12 segfaults on an atomic whose first operand is an expression
 /// (`tests/fixtures/tools/glslang-crash`). Linked in, it runs in a worker process: the crash
 /// is a `tool` error of that file, exit 2, and the other file keeps its result; as a binary,
-/// the same.
+/// the same. The variable that marks a worker, left in the environment, makes no worker.
 #[test]
 fn a_crash_of_glslang_is_a_tool_error_of_its_file_in_either_form() {
     let dir = crate::common::root().join("tests/fixtures/tools/glslang-crash");
@@ -206,6 +206,7 @@ fn a_crash_of_glslang_is_a_tool_error_of_its_file_in_either_form() {
             .args(["--external", "require", "--format", "json"])
             .current_dir(crate::common::root())
             .env("LUZ_KHRONOS", form)
+            .env("LUZ_KHRONOS_WORKER", "1")
             .env_remove("CI")
             .output()
             .expect("xtask runs");
@@ -225,5 +226,33 @@ fn a_crash_of_glslang_is_a_tool_error_of_its_file_in_either_form() {
                 && v["valid"] == true),
             "{form}: {lines:?}"
         );
+    }
+}
+
+/// `LUZ_KHRONOS` chooses the form: `library`, `binaries`, or empty (as unset); another value,
+/// or one that is not UTF-8, is refused with exit 2 and says what to write.
+#[test]
+fn luz_khronos_is_library_binaries_or_empty() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = folder(&[]);
+    let run = |value: &std::ffi::OsStr| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(["validate", "--shaders", dir.path().to_str().unwrap()])
+            .args(["--external", "require"])
+            .current_dir(crate::common::root())
+            .env("LUZ_KHRONOS", value)
+            .env_remove("CI")
+            .output()
+            .expect("xtask runs")
+    };
+    for good in ["library", "binaries", ""] {
+        let out = run(good.as_ref());
+        assert_eq!(out.status.code(), Some(0), "{good:?}: {out:?}");
+    }
+    for bad in [&b"frog"[..], b"\xff"] {
+        let out = run(std::ffi::OsStr::from_bytes(bad));
+        assert_eq!(out.status.code(), Some(2), "{bad:?}: {out:?}");
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert!(said.contains("say `library`"), "{bad:?}: {said}");
     }
 }

@@ -55,16 +55,18 @@ pub enum Form {
     Binaries,
 }
 
-/// The form `LUZ_KHRONOS` asks for; unset, the libraries when linked in, else the binaries.
+/// The form `LUZ_KHRONOS` asks for; unset or empty, the libraries when linked in, else the
+/// binaries.
 pub fn form() -> Result<Form, String> {
-    match std::env::var("LUZ_KHRONOS").as_deref() {
-        Ok("library") => Ok(Form::Library),
-        Ok("binaries") => Ok(Form::Binaries),
-        Ok(other) => Err(format!(
-            "LUZ_KHRONOS={other:?}: say `library` (glslang and SPIRV-Tools linked in) or `binaries` (glslangValidator and spirv-val on PATH)"
+    let asked = std::env::var_os("LUZ_KHRONOS").unwrap_or_default();
+    match asked.to_str() {
+        Some("library") => Ok(Form::Library),
+        Some("binaries") => Ok(Form::Binaries),
+        Some("") if luz_khronos::linked().is_ok() => Ok(Form::Library),
+        Some("") => Ok(Form::Binaries),
+        _ => Err(format!(
+            "LUZ_KHRONOS={asked:?}: say `library` (glslang and SPIRV-Tools linked in) or `binaries` (glslangValidator and spirv-val on PATH)"
         )),
-        Err(_) if luz_khronos::linked().is_ok() => Ok(Form::Library),
-        Err(_) => Ok(Form::Binaries),
     }
 }
 
