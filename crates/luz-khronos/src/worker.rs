@@ -2,7 +2,9 @@
 //! hang in them ends a worker, not the program, and becomes an [`Unavailable`] that says what
 //! happened, as a crashed or stopped glslangValidator process does.
 //!
-//! A worker is the program itself, started again with `LUZ_KHRONOS_WORKER=1`: a program that
+//! A worker is the program itself, started again (from `/proc/self/exe` on Linux, which is
+//! there even when the file was replaced since) with `LUZ_KHRONOS_WORKER` holding the starting
+//! program's process id; past the call's time-out it stops itself. A program that
 //! calls [`serve_if_asked`] first thing in `main` serves calls on its standard input and
 //! output when started so, and otherwise has its calls go to such workers. A program that
 //! does not call it (a library user's) calls the libraries in its own process. Workers are
