@@ -187,33 +187,37 @@ fn stage_number(stage: &str) -> Result<c_int, Unavailable> {
         .ok_or_else(|| Unavailable(format!("glslang has no stage `{stage}`")))
 }
 
-/// The target environments glslang knows, by name: `""` is none (the source's own rules).
+/// The Vulkan environments glslang knows, by minor version, with the SPIR-V minor version
+/// glslangValidator's `--target-env` gives each.
+const ENVS: [(&str, c_int); 4] = [
+    ("vulkan1.0", 0),
+    ("vulkan1.1", 3),
+    ("vulkan1.2", 5),
+    ("vulkan1.3", 6),
+];
+
+/// `env`'s index in [`ENVS`] and its name there.
+fn env_of(env: &str) -> Result<(usize, &'static str), Unavailable> {
+    ENVS.iter()
+        .position(|(name, _)| *name == env)
+        .map(|i| (i, ENVS[i].0))
+        .ok_or_else(|| Unavailable(format!("glslang has no target environment `{env}`")))
+}
+
+/// A target environment by name, `""` being none (the source's own rules).
 fn known_env(env: &str) -> Result<Option<&'static str>, Unavailable> {
-    const ENVS: [&str; 4] = ["vulkan1.0", "vulkan1.1", "vulkan1.2", "vulkan1.3"];
     if env.is_empty() {
         return Ok(None);
     }
-    ENVS.iter()
-        .find(|e| **e == env)
-        .map(|e| Some(*e))
-        .ok_or_else(|| Unavailable(format!("glslang has no target environment `{env}`")))
+    env_of(env).map(|(_, name)| Some(name))
 }
 
 /// glslang's client version and SPIR-V version for a Vulkan environment, as glslangValidator's
 /// `--target-env` sets them.
 fn versions_of(env: &'static str) -> Result<(c_int, c_int), Unavailable> {
-    let minor = match env {
-        "vulkan1.0" => 0,
-        "vulkan1.1" => 1,
-        "vulkan1.2" => 2,
-        "vulkan1.3" => 3,
-        _ => {
-            return Err(Unavailable(format!(
-                "glslang has no target environment `{env}`"
-            )));
-        }
-    };
-    let spirv_minor = [0, 3, 5, 6][minor as usize];
+    let (minor, _) = env_of(env)?;
+    let spirv_minor = ENVS[minor].1;
+    let minor = minor as c_int;
     Ok(((1 << 22) | (minor << 12), (1 << 16) | (spirv_minor << 8)))
 }
 
