@@ -9,6 +9,8 @@ use crate::entry::{Entry, entries};
 use crate::external::{self, ExternalTools, SecondOpinion};
 use crate::front::{self, opengl};
 use crate::limits::CHECK_BATCH;
+use crate::message::{Message, NagaPart, Unwritten};
+use crate::note::Note;
 use crate::permutation::{Permutation, UsedDefines, permutations_of};
 use crate::pipeline::{Compiled, compile_for_targets, compile_through};
 use crate::project::Project;
@@ -190,10 +192,10 @@ impl Outcome {
             || self.diagnostics.iter().any(|d| {
                 let for_target = d.target.is_none_or(|t| t == target);
                 (matches!(
-                    d.code,
+                    d.code(),
                     Code::NotTranspiled | Code::OpenglPath | Code::F16Path
                 ) && for_target)
-                    || (d.code == Code::TargetUnsupported && d.target == Some(target))
+                    || (d.code() == Code::TargetUnsupported && d.target == Some(target))
             })
         {
             Verdict::NotTranspiled
@@ -206,7 +208,7 @@ impl Outcome {
     pub fn deny_not_transpiled(&mut self) {
         for d in &mut self.diagnostics {
             if matches!(
-                d.code,
+                d.code(),
                 Code::NotTranspiled | Code::TargetUnsupported | Code::OpenglPath | Code::F16Path
             ) {
                 d.severity = Severity::Error;
@@ -322,7 +324,7 @@ fn source_accepted(tools: &ExternalTools, compiled: &Compiled, diagnostics: &[Di
         || (tools.glslang.is_some()
             && !diagnostics
                 .iter()
-                .any(|d| d.code == Code::Glslang && d.severity == Severity::Error))
+                .any(|d| d.code() == Code::Glslang && d.severity == Severity::Error))
 }
 
 /// A Khronos tool's rejection of what naga wrote is the shader's: shown at `main`; and when
@@ -355,20 +357,30 @@ fn check_but_glsl_out(set: &ShaderSet, planned: &Planned, tools: &ExternalTools)
         match compile_through(set, planned.stage, p, planned.targets, front::FALLBACK) {
             Ok(compiled) => return compiled_outcome(set, planned, tools, compiled, true),
             Err(fallback) => {
-                let why: Vec<&str> = fallback.diagnostics.iter().map(|d| &*d.message).collect();
+                let why: Vec<Message> = fallback
+                    .diagnostics
+                    .into_iter()
+                    .map(|d| d.message)
+                    .collect();
                 // The first of naga's rejections says what stopped the fallback: the part of
                 // naga that could not carry the shader by either way in.
                 let headline = failure.diagnostics.first().and_then(|d| {
-                    let part = naga_part(d.code)?;
-                    let both = format!("{} (and {part}: {})", why.join("; "), d.message);
-                    Some(valid_not_transpiled(targets, &both))
+                    let part = NagaPart::of(d.code())?;
+                    Some(valid_not_transpiled(
+                        targets,
+                        Unwritten::BothWays {
+                            fallback: why,
+                            part,
+                            naga: d.message.clone(),
+                        },
+                    ))
                 });
                 for d in &mut failure.diagnostics {
                     not_transpiled(d, targets);
                 }
                 if let (Some(first), Some(headline)) = (failure.diagnostics.first_mut(), headline) {
                     first.message = headline;
-                    first.notes.push(FALLBACK_TRIED.to_string());
+                    first.notes.push(Note::Help(FALLBACK_TRIED));
                 }
             }
         }
@@ -445,7 +457,7 @@ fn outcome_without_naga(
             Err(errors) => failure.diagnostics = errors,
             Ok(accepted) => {
                 for d in &mut failure.diagnostics {
-                    d.message = valid_not_transpiled(targets, &d.message);
+                    d.wrap(|said| valid_not_transpiled(targets, Unwritten::Said(said)));
                     d.notes.push(accepted.clone());
                 }
             }
@@ -507,7 +519,7 @@ fn second_opinion(
         || opengl::is_opengl(expanded)
         || !diagnostics
             .iter()
-            .all(|d| NAGA_REJECTIONS.contains(&d.code))
+            .all(|d| NAGA_REJECTIONS.contains(&d.code()))
     {
         return None;
     }
@@ -515,7 +527,7 @@ fn second_opinion(
     let opinion = match tools.second_opinion(planned.stage, expanded, vulkan) {
         None => {
             for d in diagnostics {
-                d.notes.push(NO_SECOND_OPINION.to_string());
+                d.notes.push(Note::Help(NO_SECOND_OPINION));
             }
             return None;
         }
@@ -557,7 +569,7 @@ fn second_opinion(
     for d in diagnostics.iter_mut() {
         d.notes.push(note.clone());
         if vulkan_by_version {
-            d.notes.push(VULKAN_BY_VERSION.to_string());
+            d.notes.push(Note::Help(VULKAN_BY_VERSION));
         }
     }
     let p = &planned.permutation;
@@ -594,11 +606,12 @@ fn glslang_errors_elsewhere(
         .collect()
 }
 
-/// `valid, not transpiled to SPIR-V, WGSL: {why}`, the message of a valid shader no target
-/// was written for.
-fn valid_not_transpiled(targets: Targets, why: &str) -> String {
-    let languages: Vec<&str> = targets.iter().map(Target::language).collect();
-    format!("valid, not transpiled to {}: {why}", languages.join(", "))
+/// The message of a valid shader no target of `targets` was written for, and why.
+fn valid_not_transpiled(targets: Targets, why: Unwritten) -> Message {
+    Message::ValidNotTranspiled {
+        to: targets.iter().collect(),
+        why: Box::new(why),
+    }
 }
 
 /// Why naga's rejection is an error when no Khronos tool could say otherwise.
@@ -607,27 +620,13 @@ const NO_SECOND_OPINION: &str = "naga's verdict alone: no Khronos tool gave a se
 /// The note of a shader neither of naga's ways in carried.
 const FALLBACK_TRIED: &str = "luz went on through glslang's SPIR-V (glslangValidator -V, then naga's SPIR-V front end) when naga's GLSL way refused it";
 
-/// The part of naga that refused a shader, by the code of its rejection.
-fn naga_part(code: Code) -> Option<&'static str> {
-    Some(match code {
-        Code::Glsl => "naga's GLSL front end cannot read it",
-        Code::Validate => "naga's validator refuses the module it read",
-        Code::WgslOut | Code::SpirvOut => "a naga writer cannot write the module",
-        Code::WgslReparse | Code::WgslRevalidate | Code::SpirvReparse | Code::SpirvRevalidate => {
-            "naga cannot read back what it wrote"
-        }
-        _ => return None,
-    })
-}
-
 /// One of naga's rejections of a shader the Khronos tools accept, as the warning it is: valid,
 /// not transpiled to `targets`, with the part of naga that refused it and its words.
 fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
-    let Some(part) = naga_part(d.code) else {
+    let Some(part) = NagaPart::of(d.code()) else {
         return;
     };
-    d.message = valid_not_transpiled(targets, &format!("{part}: {}", d.message));
-    d.code = Code::NotTranspiled;
+    d.wrap(|naga| valid_not_transpiled(targets, Unwritten::Refused { part, naga }));
     d.severity = Severity::Warning;
 }
 
@@ -636,19 +635,12 @@ fn not_transpiled(d: &mut Diagnostic, targets: Targets) {
 /// 12 knows no `GL_NV_image_formats`), so the shader is valid and not transpiled to that
 /// target. luz's own CI validates with `--deny-not-transpiled`.
 fn writer_not_transpiled(d: &mut Diagnostic) {
-    let target = match d.code {
+    let target = match d.code() {
         Code::SpirvVal => Target::Spirv,
         Code::GlslangGlslOut => Target::Glsl,
         _ => return,
     };
-    d.message = valid_not_transpiled(
-        Targets::NONE.with(target),
-        &format!(
-            "naga's writer wrote what a Khronos tool rejects: {}",
-            d.message
-        ),
-    );
-    d.code = Code::NotTranspiled;
+    d.wrap(|tool| valid_not_transpiled(Targets::NONE.with(target), Unwritten::Writer(tool)));
     d.severity = Severity::Warning;
     d.target = Some(target);
 }

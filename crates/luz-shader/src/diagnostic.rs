@@ -10,6 +10,8 @@ use serde::Serialize;
 
 use crate::code::Code;
 use crate::limits::SHOWN_LINE_BYTES;
+use crate::message::Message;
+use crate::note::Note;
 use crate::target::Target;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -45,26 +47,24 @@ impl Location {
     }
 }
 
-/// One finding. `code` names the check that made it ([`Code`]: stable, documented in
-/// docs/validate.md).
-#[derive(Clone, Debug, Serialize)]
+/// One finding: what it says ([`Message`], a value put into words where it is shown), where,
+/// and of which permutation. Its [`Diagnostic::code`] names the check that made it ([`Code`]:
+/// stable, documented in docs/validate.md).
+#[derive(Clone, Debug)]
 pub struct Diagnostic {
     pub severity: Severity,
-    pub code: Code,
-    pub message: String,
+    pub message: Message,
     pub location: Option<Location>,
     /// Further places, each with a message (naga's secondary spans).
     pub labels: Vec<(Location, String)>,
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
     /// The entry point (path relative to the shader root) and permutation it came from.
     pub shader: Option<String>,
     pub permutation: Option<String>,
     pub defines: Vec<(String, String)>,
     /// What the pipeline acts on beyond the code, classified where a tool's output is read.
-    #[serde(skip)]
     pub cause: Option<Cause>,
     /// The target the finding is of, when it is one target's (it cannot express the shader).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub target: Option<Target>,
 }
 
@@ -90,11 +90,11 @@ pub enum Cause {
 }
 
 impl Diagnostic {
-    pub fn error(code: Code, message: impl Into<String>) -> Diagnostic {
+    /// An error that says `message`.
+    pub fn error(message: Message) -> Diagnostic {
         Diagnostic {
             severity: Severity::Error,
-            code,
-            message: message.into(),
+            message,
             location: None,
             labels: Vec::new(),
             notes: Vec::new(),
@@ -104,6 +104,17 @@ impl Diagnostic {
             cause: None,
             target: None,
         }
+    }
+
+    /// The check that made the finding (its message's).
+    pub fn code(&self) -> Code {
+        self.message.code()
+    }
+
+    /// The finding with its message wrapped by `wrap` (naga's refusal of a shader the Khronos
+    /// tools accept, read as the shader valid and not transpiled).
+    pub fn wrap(&mut self, wrap: impl FnOnce(Message) -> Message) {
+        self.message = wrap(self.message.clone());
     }
 
     /// The same finding as a warning: it does not fail the run.
@@ -127,7 +138,7 @@ impl Diagnostic {
         self
     }
 
-    pub fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
+    pub fn with_note(mut self, note: impl Into<Note>) -> Diagnostic {
         self.notes.push(note.into());
         self
     }
@@ -246,8 +257,8 @@ impl SourceDb {
             Severity::Error => CsDiagnostic::error(),
             Severity::Warning => CsDiagnostic::warning(),
         }
-        .with_code(diagnostic.code.as_str())
-        .with_message(&diagnostic.message);
+        .with_code(diagnostic.code().as_str())
+        .with_message(diagnostic.message.to_string());
         let mut labels = Vec::new();
         let mut notes = Vec::new();
         if let Some(loc) = &diagnostic.location {
@@ -265,11 +276,15 @@ impl SourceDb {
                 )),
             }
         }
-        notes.extend(diagnostic.notes.iter().cloned());
+        notes.extend(diagnostic.notes.iter().map(Note::to_string));
         notes.extend(diagnostic.permutation_summary());
         cs = cs.with_labels(labels).with_notes(notes);
         term::emit_into_string(&term::Config::default(), &files, &cs).unwrap_or_else(|e| {
-            format!("error[{}]: {} ({e})\n", diagnostic.code, diagnostic.message)
+            format!(
+                "error[{}]: {} ({e})\n",
+                diagnostic.code(),
+                diagnostic.message
+            )
         })
     }
 }
@@ -529,9 +544,10 @@ mod cause_tests {
         }
     }
 
-    /// What a step decides from a finding, it decides from its code and cause: no code outside
-    /// tests reads a diagnostic's message (`d.message.contains(…)` and the like). Another
-    /// tool's words are read where its output is parsed, into a [`super::Cause`].
+    /// What a step decides from a finding, it decides from its message's variant, its code and
+    /// its cause: no code outside tests reads a diagnostic's words (`d.message.to_string()
+    /// .contains(…)` and the like; a [`crate::message::Message`] is no string). Another tool's
+    /// words are read where its output is parsed, into a [`super::Cause`].
     #[test]
     fn no_step_reads_a_diagnostics_message_to_decide() {
         let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -559,6 +575,7 @@ mod cause_tests {
             let squashed: String = code.chars().filter(|c| !c.is_whitespace()).collect();
             for (at, m) in squashed.match_indices(".message.") {
                 let after = &squashed[at + m.len()..];
+                let after = after.strip_prefix("to_string().").unwrap_or(after);
                 if readers.iter().any(|r| after.starts_with(r)) {
                     let end = after.char_indices().nth(40).map_or(after.len(), |(i, _)| i);
                     found.push(format!("{}: …{m}{}", file.display(), &after[..end]));
@@ -568,6 +585,31 @@ mod cause_tests {
         assert!(
             found.is_empty(),
             "a message read to decide:\n{}",
+            found.join("\n")
+        );
+    }
+
+    /// A finding is put into words at the edge only: the rendering here and the reports
+    /// (text, JSON lines, SARIF). Every other step passes the [`super::Message`] on as a value.
+    #[test]
+    fn messages_are_put_into_words_only_where_they_are_shown() {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+        let mut files = Vec::new();
+        sources(&src, &mut files);
+        let edge =
+            |file: &Path| file.starts_with(src.join("report")) || file.ends_with("diagnostic.rs");
+        let mut found = Vec::new();
+        for file in files.iter().filter(|f| !edge(f)) {
+            let text = std::fs::read_to_string(file).unwrap();
+            let code = text.split("#[cfg(test)]").next().unwrap_or_default();
+            let squashed: String = code.chars().filter(|c| !c.is_whitespace()).collect();
+            if squashed.contains(".message.to_string()") {
+                found.push(file.display().to_string());
+            }
+        }
+        assert!(
+            found.is_empty(),
+            "a message put into words:\n{}",
             found.join("\n")
         );
     }

@@ -7,6 +7,8 @@ use crate::diagnostic::Diagnostic;
 use crate::front::naga_glsl::declaration;
 use crate::front::opengl;
 use crate::front::spirv::{spirv_bytes, spirv_words};
+use crate::message::{Message, SpirvOf};
+use crate::note::{self, Accepted, Note};
 use crate::pipeline::Compiled;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::{Target, VulkanEnv};
@@ -46,7 +48,7 @@ impl ExternalTools {
         }
         // `spirv_val` is where a bad `LUZ_KHRONOS` is refused.
         let tools = ExternalTools {
-            spirv_val: khronos::spirv_val()?.cloned(),
+            spirv_val: khronos::spirv_val().map_err(|e| e.to_string())?.cloned(),
             // The one lookup of glslang, which the glslang front ends share.
             glslang: glslang().ok().cloned(),
         };
@@ -179,13 +181,21 @@ pub fn without_naga(
     expanded: &Expanded,
     vulkan: VulkanEnv,
     spirv_val: Option<&Tool>,
-) -> Result<String, Vec<Diagnostic>> {
+) -> Result<Note, Vec<Diagnostic>> {
     let at_main = || expanded.best_place(set);
     let unrunnable = |tool: &Tool, e: &dyn std::fmt::Display| {
         let d = cannot_run(tool, e);
         vec![d.at(at_main())]
     };
-    let glslang = glslang().map_err(|e| vec![Diagnostic::error(Code::Tool, e).at(at_main())])?;
+    let glslang = glslang().map_err(|why| {
+        vec![
+            Diagnostic::error(Message::ToolUnavailable {
+                code: Code::Tool,
+                why: why.clone(),
+            })
+            .at(at_main()),
+        ]
+    })?;
     let input = without_line_directives(&expanded.text);
     if opengl::is_opengl(expanded) {
         let (ok, text) =
@@ -194,7 +204,7 @@ pub fn without_naga(
         if !ok || !errors.is_empty() {
             return Err(or_whole(errors, Code::OpenglGlsl, &text));
         }
-        return Ok("glslangValidator's OpenGL rules accept it".to_string());
+        return Ok(Note::Accepted(Accepted::OpenGl));
     }
     let vulkan = vulkan.max(stage.min_vulkan());
     let compiled = compile_to_spirv(glslang, strict_vulkan(vulkan), stage, &input)
@@ -204,21 +214,24 @@ pub fn without_naga(
         return Err(or_whole(errors, Code::Glslang, &compiled.output));
     }
     let Some(spirv_val) = spirv_val else {
-        return Ok(format!(
-            "glslangValidator -V --target-env {vulkan} accepts it (spirv-val, not run, did not check its SPIR-V)"
-        ));
+        return Ok(Note::Accepted(Accepted::Vulkan {
+            vulkan,
+            spirv_val: false,
+        }));
     };
     match spirv_val::verdict(spirv_val, &compiled.spirv, vulkan) {
-        Ok(Ok(())) => Ok(format!(
-            "glslangValidator -V and spirv-val --target-env {vulkan} accept it"
-        )),
+        Ok(Ok(())) => Ok(Note::Accepted(Accepted::Vulkan {
+            vulkan,
+            spirv_val: true,
+        })),
         Ok(Err(text)) => Err(vec![
-            Diagnostic::error(
-                Code::SpirvVal,
-                format!(
-                    "spirv-val --target-env {vulkan} rejects the SPIR-V glslangValidator compiled this {stage} shader to:\n{text}"
-                ),
-            )
+            Diagnostic::error(Message::SpirvValRejects {
+                vulkan,
+                of: SpirvOf::Glslang {
+                    stage: stage.to_string(),
+                },
+                output: text,
+            })
             .at(at_main()),
         ]),
         Err(e) => Err(unrunnable(spirv_val, &e)),
@@ -250,25 +263,14 @@ impl SecondOpinion {
     }
 
     /// The note each of naga's diagnostics gets (spirv-val ran for `vulkan`).
-    pub fn note(&self, vulkan: VulkanEnv) -> String {
-        const LIMITATION: &str =
-            "this may be a limitation of naga rather than an error in the shader";
-        match self {
-            SecondOpinion::GlslangRejects { .. } => "glslangValidator rejects it too".to_string(),
-            SecondOpinion::GlslangAccepts { spirv_val: None } => format!(
-                "naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V): {LIMITATION}"
-            ),
-            SecondOpinion::GlslangAccepts {
-                spirv_val: Some(Ok(())),
-            } => format!(
-                "naga rejects; glslangValidator accepts and spirv-val --target-env {vulkan} accepts its SPIR-V: {LIMITATION}"
-            ),
-            SecondOpinion::GlslangAccepts {
-                spirv_val: Some(Err(message)),
-            } => format!(
-                "naga rejects; glslangValidator accepts, but spirv-val --target-env {vulkan} rejects glslang's SPIR-V: {message}"
-            ),
-        }
+    pub fn note(&self, vulkan: VulkanEnv) -> Note {
+        Note::SecondOpinion(match self {
+            SecondOpinion::GlslangRejects { .. } => note::SecondOpinion::GlslangRejects,
+            SecondOpinion::GlslangAccepts { spirv_val } => note::SecondOpinion::GlslangAccepts {
+                vulkan,
+                spirv_val: spirv_val.clone(),
+            },
+        })
     }
 }
 
@@ -320,15 +322,10 @@ fn layout_mismatches(
         else {
             continue;
         };
-        let shown = if buffer.name.is_empty() {
-            "a buffer".to_string()
-        } else {
-            format!("`{}`", buffer.name)
-        };
-        let mut d = Diagnostic::error(
-            Code::LayoutMismatch,
-            format!("naga and glslangValidator lay out {shown} differently: {diff}"),
-        )
+        let mut d = Diagnostic::error(Message::LayoutMismatch {
+            block: buffer.name.clone(),
+            diff,
+        })
         .with_note(
             "naga's GLSL front end computes the block's layout itself: data laid out as glslangValidator, the Khronos reference front end, lays it out is misread through naga's SPIR-V (spirv-val checks each module alone and cannot see this)",
         );
@@ -392,10 +389,11 @@ fn run_spirv_val(tool: &Tool, spirv: &[u32], vulkan: VulkanEnv) -> Vec<Diagnosti
     let bytes = spirv_bytes(spirv);
     match spirv_val::verdict(tool, &bytes, vulkan) {
         Ok(Ok(())) => Vec::new(),
-        Ok(Err(text)) => vec![Diagnostic::error(
-            Code::SpirvVal,
-            format!("spirv-val --target-env {vulkan} rejects the SPIR-V naga emitted:\n{text}"),
-        )],
+        Ok(Err(output)) => vec![Diagnostic::error(Message::SpirvValRejects {
+            vulkan,
+            of: SpirvOf::Naga,
+            output,
+        })],
         Err(e) => vec![cannot_run(tool, &e)],
     }
 }
@@ -411,14 +409,9 @@ fn run_glslang_on_glsl_out(tool: &Tool, stage: Stage, glsl: &str) -> Vec<Diagnos
 fn glsl_out_verdict(tool: &Tool, answer: std::io::Result<(bool, String)>) -> Vec<Diagnostic> {
     match answer {
         Ok((true, _)) => Vec::new(),
-        Ok((false, text)) => vec![Diagnostic::error(
-            Code::GlslangGlslOut,
-            format!(
-                "glslangValidator rejects the GLSL naga emitted (line numbers are the emitted \
-                 text's):\n{}",
-                text.trim()
-            ),
-        )],
+        Ok((false, text)) => vec![Diagnostic::error(Message::GlslangRejectsGlslOut {
+            output: text.trim().to_string(),
+        })],
         Err(e) => vec![cannot_run(tool, &e)],
     }
 }
@@ -458,7 +451,9 @@ mod tests {
         let bad = "#version 320 es\nprecision highp float;\nlayout(location = 0) out vec4 c;\nvoid main() { double d = 1.0; c = vec4(float(d)); }\n";
         let d = run_glslang_on_glsl_out(&glslang(), Stage::Fragment, bad);
         assert_eq!(d.len(), 1, "{d:?}");
-        assert_eq!(d[0].code, Code::GlslangGlslOut);
-        assert!(d[0].message.contains("0:4:"), "{}", d[0].message);
+        let Message::GlslangRejectsGlslOut { output } = &d[0].message else {
+            panic!("{:?}", d[0].message);
+        };
+        assert!(output.contains("0:4:"), "{output}");
     }
 }

@@ -1,8 +1,10 @@
 //! luz-shader: the GLSL light shaders, checked end to end.
 //!
 //! The modules, in layers; each depends only on those above it in this list:
-//! - foundation: [`code`] and [`diagnostic`] (what a finding is), [`target`] (the targets and
-//!   what each can express), [`limits`] (every bound luz holds a shader to);
+//! - foundation: [`code`], [`message`], [`note`] and [`diagnostic`] (what a finding is and
+//!   says),
+//!   [`target`] (the targets and what each can express), [`limits`] (every bound luz holds a
+//!   shader to);
 //! - [`source`]: a folder of shaders, `#include` expansion and the line map back to the
 //!   files, the lexical scans made before naga, `#pragma luz`; [`failure`], what a stage
 //!   returns when it fails; [`permutation`]: which define sets each shader is compiled with;
@@ -25,12 +27,14 @@
 //!
 //! A project file ([`project::Project`]) names the shaders and how each is spanned; the plan
 //! is every permutation; [`Report::validate`] checks them and gives the findings as values
-//! ([`Diagnostic`]: code, severity, message, file, line and column); [`snapshot::check_project`]
+//! ([`Diagnostic`]: severity, file, line and column, and a [`Message`] that is a value: its
+//! variant says what was found, its [`Code`] follows, and its words are made only when it is
+//! shown); [`snapshot::check_project`]
 //! compares the snapshots.
 //!
 //! ```
 //! use luz_shader::project::Project;
-//! use luz_shader::{Code, ExternalTools, Report, Severity};
+//! use luz_shader::{Code, ExternalTools, Message, Report, Severity};
 //!
 //! let dir = std::env::temp_dir().join(format!("luz-doc-{}", std::process::id()));
 //! std::fs::create_dir_all(dir.join("shaders")).unwrap();
@@ -60,7 +64,8 @@
 //! let report = Report::validate(&set, &planned, &ExternalTools::default());
 //! let errors: Vec<_> = report.diagnostics().filter(|d| d.severity == Severity::Error).collect();
 //! assert_eq!(errors.len(), 1);
-//! assert_eq!(errors[0].code, Code::Glsl);
+//! assert_eq!(errors[0].code(), Code::Glsl);
+//! assert!(matches!(errors[0].message, Message::NagaGlsl { .. }));
 //! let at = errors[0].location.as_ref().unwrap();
 //! assert_eq!((at.file.as_str(), at.line), ("shaders/flat.frag", 5));
 //! assert_eq!(report.exit_code(), 1);
@@ -85,7 +90,9 @@ pub mod external;
 pub mod failure;
 pub mod front;
 pub mod limits;
+pub mod message;
 pub mod nesting;
+pub mod note;
 pub mod paths;
 pub mod permutation;
 pub mod pipeline;
@@ -110,6 +117,7 @@ pub use entry::{Entry, entries, require_glslang};
 pub use external::{ExternalMode, ExternalTools, SecondOpinion};
 pub use failure::Failure;
 pub use luz_model::{LightConfig, LightKind};
+pub use message::Message;
 pub use permutation::{Permutation, UsedDefines, light_defines, parse_define, permutations_of};
 pub use pipeline::{Compiled, Output, compile, compile_for_targets};
 pub use reflect::Reflection;

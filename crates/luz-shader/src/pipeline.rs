@@ -9,11 +9,11 @@ use naga::valid::ModuleInfo;
 
 use crate::back::write_all;
 use crate::back::writer::{Emitted, Writing};
-use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
 use crate::front::{self, FrontEnd};
 use crate::limits::COMPILE_STACK_BYTES;
+use crate::message::Message;
 use crate::nesting;
 use crate::permutation::Permutation;
 use crate::reflect::Reflection;
@@ -131,12 +131,9 @@ fn compile_with(
                 compile_here(set, stage, permutation, targets, forced)
             });
         match spawned {
-            Ok(handle) => handle.join().unwrap_or_else(|_| {
-                Err(Failure::many(vec![Diagnostic::error(
-                    Code::Internal,
-                    "internal error: the compiling thread stopped without an answer",
-                )]))
-            }),
+            Ok(handle) => handle
+                .join()
+                .unwrap_or_else(|_| Err(Failure::one(Diagnostic::error(Message::ThreadLost)))),
             // No thread to be had (the system's limit): on this one.
             Err(_) => compile_here(set, stage, permutation, targets, forced),
         }
@@ -180,14 +177,11 @@ pub fn guarded<T>(
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "(no message)".to_string());
             Err(Failure::many(vec![
-                Diagnostic::error(
-                    Code::Internal,
-                    format!(
-                        "internal error: naga panicked on {} ({}): {what}",
-                        set.display_path(&permutation.shader),
-                        permutation.name
-                    ),
-                )
+                Diagnostic::error(Message::NagaPanicked {
+                    shader: set.display_path(&permutation.shader),
+                    permutation: permutation.name.clone(),
+                    what,
+                })
                 .with_note("this is a bug in naga or in luz, not in the shader: please report it with the expanded source (`--emit DIR`)"),
             ]))
         }
@@ -197,12 +191,9 @@ pub fn guarded<T>(
 /// A stage naga has no IR for (geometry, tessellation, ray tracing …): not transpiled, a
 /// warning at `main` until the Khronos tools say whether the shader is valid.
 fn no_naga_stage(set: &ShaderSet, expanded: &Expanded, stage: Stage) -> Diagnostic {
-    Diagnostic::error(
-        Code::NotTranspiled,
-        format!(
-            "naga has no {stage} stage: its GLSL front end reads vertex, fragment and compute shaders"
-        ),
-    )
+    Diagnostic::error(Message::NoNagaStage {
+        stage: stage.to_string(),
+    })
     .as_warning()
     .at(expanded.best_place(set))
 }
@@ -240,7 +231,7 @@ fn compile_unguarded(
     let module = read.module;
     let fallback = read.fallback || forced.is_some();
     let reflection = Reflection::of(&module)
-        .map_err(|e| with_source(Failure::one(Diagnostic::error(Code::Internal, e))))?
+        .map_err(|why| with_source(Failure::one(Diagnostic::error(Message::Reflection { why }))))?
         .with_split(&read.split);
     let writing = Writing {
         set,
@@ -315,9 +306,15 @@ mod tests {
         let failure = result.unwrap_err();
         assert_eq!(failure.diagnostics.len(), 1);
         let d = &failure.diagnostics[0];
-        assert_eq!(d.code, "internal");
-        assert!(d.message.contains("s/a.frag (default)"), "{}", d.message);
-        assert!(d.message.contains("index out of bounds"), "{}", d.message);
+        assert_eq!(
+            d.message,
+            Message::NagaPanicked {
+                shader: "s/a.frag".to_string(),
+                permutation: "default".to_string(),
+                what: "index out of bounds".to_string(),
+            }
+        );
+        assert_eq!(d.code(), "internal");
     }
 
     /// `n` functions of one local each (naga spills the parameter), all using the constant

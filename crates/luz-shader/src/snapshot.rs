@@ -10,9 +10,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::check::Planned;
-use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::entry::Entry;
+use crate::message::{Message, SnapshotProblem};
 use crate::permutation::Permutation;
 use crate::pipeline::{Compiled, Output};
 use crate::project::Project;
@@ -312,40 +312,33 @@ pub fn check(dir: &Path, cases: &[SnapshotCase], expected: &[String]) -> (Vec<Di
         l
     };
     for c in compare(dir, cases) {
-        let message = match &c.state {
+        let (case, path) = (c.case.name.clone(), c.path.display().to_string());
+        let problem = match &c.state {
             State::Matches => {
                 matched += 1;
                 continue;
             }
-            State::Differs { .. } => format!(
-                "{} differs from its reviewed snapshot {}",
-                c.case.name,
-                c.path.display()
-            ),
-            State::Missing { why } => format!(
-                "no reviewed snapshot for {} ({}: {why})",
-                c.case.name,
-                c.path.display()
-            ),
+            State::Differs { .. } => SnapshotProblem::Differs { case, path },
+            State::Missing { why } => SnapshotProblem::Missing {
+                case,
+                path,
+                why: why.to_string(),
+            },
         };
         out.push(
-            Diagnostic::error(Code::Snapshot, message)
+            Diagnostic::error(Message::Snapshot(problem))
                 .with_note(HINT)
                 .at(at(&c.path)),
         );
     }
     for stray in strays(dir, expected) {
-        let shown = stray.path.display();
-        let message = if stray.pending {
-            format!(
-                "{shown} is an unreviewed snapshot: accept it with `luz snapshot --accept` or `cargo insta review`, or delete it"
-            )
+        let path = stray.path.display().to_string();
+        let problem = if stray.pending {
+            SnapshotProblem::Unreviewed { path }
         } else {
-            format!(
-                "{shown} is not referenced by any snapshotted permutation: delete it (`luz snapshot --accept` does)"
-            )
+            SnapshotProblem::Unreferenced { path }
         };
-        out.push(Diagnostic::error(Code::Snapshot, message).at(at(&stray.path)));
+        out.push(Diagnostic::error(Message::Snapshot(problem)).at(at(&stray.path)));
     }
     (out, matched)
 }
@@ -366,7 +359,12 @@ mod tests {
         assert_eq!(matched, 0);
         let missing = diagnostics
             .iter()
-            .find(|d| d.message.starts_with("no reviewed snapshot"))
+            .find(|d| {
+                matches!(
+                    d.message,
+                    Message::Snapshot(SnapshotProblem::Missing { .. })
+                )
+            })
             .expect("the missing snapshot is reported");
         let location = missing.location.as_ref().expect("a location");
         assert!(

@@ -4,7 +4,7 @@ use naga::valid::Capabilities;
 
 /// The Vulkan environment glslangValidator compiles for and spirv-val validates against
 /// (`--target-env`; Vulkan 1.1 unless the user chose).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default, Hash)]
 pub enum VulkanEnv {
     Vulkan1_0,
     #[default]

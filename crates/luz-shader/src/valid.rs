@@ -5,9 +5,10 @@ use std::ops::Range;
 
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 
-use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location, error_chain};
 use crate::failure::Failure;
+use crate::message::Message;
+use crate::note::Note;
 use crate::source::{Expanded, ShaderSet};
 
 pub fn validator(capabilities: Capabilities) -> Validator {
@@ -47,18 +48,20 @@ fn validation_diagnostic(
     if let Some(cause) = causes.last() {
         message = format!("{message}: {cause}");
     }
-    let mut d = Diagnostic::error(Code::Validate, message);
+    let mut d = Diagnostic::error(Message::Validate { naga: message });
     let ranges: Vec<Range<usize>> = spans.iter().map(|(r, _)| r.clone()).collect();
     if let Some(primary) = primary_span(&ranges) {
         let (range, label) = spans.remove(primary);
         d = d.at(locate(range));
-        d = d.with_note(format!("at {}", readable_label(&label)));
+        d = d.with_note(Note::NagaAt {
+            what: readable_label(&label),
+        });
     }
     for (range, label) in spans {
         d = d.with_label(locate(range), readable_label(&label));
     }
     for cause in causes.iter().rev().skip(1) {
-        d = d.with_note(cause.clone());
+        d = d.with_note(Note::NagaCause(cause.clone()));
     }
     d
 }
@@ -144,10 +147,11 @@ mod tests {
         let d = validation_diagnostic(&error, spans, |r| {
             Location::new("a.frag", r.start as u32, 1, r)
         });
-        assert_eq!(d.code, Code::Validate);
         assert_eq!(
             d.message,
-            "Function 'main' is invalid: The type of [5] doesn't match"
+            Message::Validate {
+                naga: "Function 'main' is invalid: The type of [5] doesn't match".to_string()
+            }
         );
         assert_eq!(d.location.as_ref().map(|l| l.range.clone()), Some(120..123));
         let labels: Vec<_> = d
@@ -159,7 +163,15 @@ mod tests {
             labels,
             [(100..140, "function main"), (10..12, "globalVariable [0]")]
         );
-        assert_eq!(d.notes, ["at expression [5]", "Expression [7] is invalid"]);
+        assert_eq!(
+            d.notes,
+            [
+                Note::NagaAt {
+                    what: "expression [5]".to_string()
+                },
+                Note::NagaCause("Expression [7] is invalid".to_string())
+            ]
+        );
     }
 
     #[test]
@@ -167,7 +179,7 @@ mod tests {
         let d = validation_diagnostic(&Chain("Bad module", None), Vec::new(), |r| {
             Location::new("a.frag", 1, 1, r)
         });
-        assert_eq!(d.message, "Bad module");
+        assert_eq!(d.message.to_string(), "Bad module");
         assert!(d.location.is_none() && d.labels.is_empty() && d.notes.is_empty());
     }
 }

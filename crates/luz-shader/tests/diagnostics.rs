@@ -64,7 +64,7 @@ fn place(d: &Diagnostic) -> Place {
         .location
         .as_ref()
         .map(|l| (l.file.clone(), l.line, l.column));
-    (d.code, at)
+    (d.code(), at)
 }
 
 /// Every fixture of `kind` reports what its `expect.toml` says: as many diagnostics, each an

@@ -203,8 +203,8 @@ proptest! {
         let diagnostics = diagnostics.map_err(|_| TestCaseError::fail("a panic escaped check_one"))?;
         for d in &diagnostics {
             prop_assert!(
-                !PLACED.contains(&d.code) || d.location.is_some(),
-                "no place: {} {}", d.code, d.message
+                !PLACED.contains(&d.code()) || d.location.is_some(),
+                "no place: {} {}", d.code(), d.message
             );
             prop_assert!(
                 d.location.as_ref().is_none_or(|l| !l.file.starts_with('<')),

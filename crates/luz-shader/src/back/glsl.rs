@@ -8,9 +8,9 @@ use crate::back::writer::{
     Emitted, Writer, Writing, cannot_express, expressible, too_much_text,
     with_overrides_at_defaults,
 };
-use crate::code::Code;
 use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
+use crate::message::Message;
 use crate::target::{GlslVersion, Target};
 
 /// The GLSL target's writer: naga's GLSL in the run's version, overrides at their defaults
@@ -139,7 +139,10 @@ pub fn write_glsl(
                 | Error::ImageMultipleSamplers
                 | Error::FirstSamplingNotSupported
                 | Error::UnsupportedExternal(_) => cannot_express(Target::Glsl, &e.to_string()),
-                _ => Diagnostic::error(Code::GlslOut, format!("naga's GLSL back end failed: {e}")),
+                _ => Diagnostic::error(Message::WriterFailed {
+                    target: Target::Glsl,
+                    naga: e.to_string(),
+                }),
             }])
         })?;
     Ok(out)

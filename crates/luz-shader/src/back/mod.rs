@@ -18,6 +18,8 @@ use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic};
 use crate::failure::Failure;
 use crate::limits::MAX_BLOCKS;
+use crate::message::{Limit, Message};
+use crate::note::Note;
 use crate::target::Target;
 
 /// Every target's writer, in the order they run: the text targets' limits (WGSL's first) are
@@ -37,13 +39,9 @@ pub struct Outputs {
 /// shader is kept in `unsupported` with a note naming the targets left.
 pub fn write_all(w: &Writing<'_>) -> Result<Outputs, Failure> {
     if w.nesting.blocks > MAX_BLOCKS {
-        let d = Diagnostic::error(
-            Code::Limit,
-            format!(
-                "this shader has {} blocks (each `{{}}`, `if`, loop and `switch`), past luz's limit of {MAX_BLOCKS}: naga's writers hold several hundred bytes for each block",
-                w.nesting.blocks,
-            ),
-        )
+        let d = Diagnostic::error(Message::Limit(Limit::Blocks {
+            blocks: w.nesting.blocks,
+        }))
         .at(w.expanded.best_place(w.set));
         return Err(Failure::one(d));
     }
@@ -74,7 +72,7 @@ fn say_targets_left(w: &Writing<'_>, unexpressible: &[Target], unsupported: &mut
         .collect();
     for d in unsupported
         .iter_mut()
-        .filter(|d| d.code == Code::TargetUnsupported)
+        .filter(|d| d.code() == Code::TargetUnsupported)
     {
         if d.location.is_none() {
             let named = match &d.cause {
@@ -85,18 +83,9 @@ fn say_targets_left(w: &Writing<'_>, unexpressible: &[Target], unsupported: &mut
             };
             d.location = Some(named.unwrap_or_else(|| w.expanded.best_place(w.set)));
         }
-        d.notes.push(if left.is_empty() {
-            "none of the targets of this run can express it".to_string()
-        } else {
-            format!(
-                "the shader may be valid for the other targets: if you do not target {}, validate with `--targets {}`",
-                unexpressible
-                    .iter()
-                    .map(|t| t.name())
-                    .collect::<Vec<_>>()
-                    .join(" or "),
-                left.join(",")
-            )
+        d.notes.push(Note::OtherTargets {
+            cannot: unexpressible.iter().map(|t| t.name()).collect(),
+            can: left.clone(),
         });
     }
 }

@@ -4,11 +4,11 @@
 use naga::valid::ModuleInfo;
 
 use crate::back::writer::{Emitted, Writer, Writing, with_overrides_at_defaults};
-use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity};
 use crate::failure::Failure;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options};
-use crate::limits::{MAX_SPIRV_READ_BACK_COST, MAX_SPIRV_READ_BACK_NESTING};
+use crate::limits::MAX_SPIRV_READ_BACK_NESTING;
+use crate::message::{Message, SkippedReadBack};
 use crate::nesting::Nesting;
 use crate::target::{SPIRV_CAPABILITIES, Target};
 use crate::valid::validator;
@@ -69,10 +69,10 @@ pub fn write_spirv(
     };
     let mut words = naga::back::spv::write_vec(module, info, &spirv_options(), Some(&pipeline))
         .map_err(|e| {
-            Failure::many(vec![Diagnostic::error(
-                Code::SpirvOut,
-                format!("naga's SPIR-V back end failed: {e}"),
-            )])
+            Failure::one(Diagnostic::error(Message::WriterFailed {
+                target: Target::Spirv,
+                naga: e.to_string(),
+            }))
         })?;
     at_subgroup_version(&mut words);
     Ok(words)
@@ -104,10 +104,9 @@ pub fn read_back_spirv(spirv: &[u32]) -> Result<(), Failure> {
     let bytes = spirv_bytes(spirv);
     let mut reparsed =
         naga::front::spv::parse_u8_slice(&bytes, &spirv_in_options()).map_err(|e| {
-            Failure::many(vec![Diagnostic::error(
-                Code::SpirvReparse,
-                format!("naga cannot read back the SPIR-V it emitted: {e}"),
-            )])
+            Failure::one(Diagnostic::error(Message::SpirvReparse {
+                naga: e.to_string(),
+            }))
         })?;
     // naga's SPIR-V front end leaves a compared sampler parameter a plain sampler, in its own
     // SPIR-V as in glslang's.
@@ -116,38 +115,30 @@ pub fn read_back_spirv(spirv: &[u32]) -> Result<(), Failure> {
         .validate(&reparsed)
         .map(drop)
         .map_err(|e| {
-            Failure::many(vec![Diagnostic::error(
-                Code::SpirvRevalidate,
-                format!(
-                    "the emitted SPIR-V does not validate in naga: {}",
-                    e.as_inner()
-                ),
-            )])
+            Failure::one(Diagnostic::error(Message::SpirvRevalidate {
+                naga: e.as_inner().to_string(),
+            }))
         })
 }
 
 /// The warning of a SPIR-V read-back skipped for the size of the module.
 pub fn read_back_skipped(cost: u64) -> Diagnostic {
-    skipped_read_back(format!(
-        "its SPIR-V front end gives every function an expression for each module-scope constant and global, and this shader's functions × (constants + globals) are {cost}, past luz's limit of {MAX_SPIRV_READ_BACK_COST} (time and memory grow with that product: many functions with distinct constants)"
-    ))
+    skipped_read_back(SkippedReadBack::Cost { cost })
 }
 
 /// The `read-back-skipped` warning, saying `why`.
-fn skipped_read_back(why: String) -> Diagnostic {
-    let mut d = Diagnostic::error(
-        Code::ReadBackSkipped,
-        format!("the SPIR-V of this shader was not read back by naga: {why}"),
-    )
-    .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
+fn skipped_read_back(why: SkippedReadBack) -> Diagnostic {
+    let mut d = Diagnostic::error(Message::ReadBackSkipped(why))
+        .with_note("spirv-val still checks the SPIR-V (when it runs: --external auto or require)");
     d.severity = Severity::Warning;
     d
 }
 
 /// The warning of a SPIR-V read-back skipped for the nesting of the module.
 pub fn read_back_skipped_for_nesting(nesting: &Nesting) -> Diagnostic {
-    skipped_read_back(format!(
-        "its SPIR-V front end walks up the enclosing blocks for each value a nested block uses, and this shader's {} statements nest up to {} levels (a sum of depths of {}, past luz's limit of {MAX_SPIRV_READ_BACK_NESTING}: a long `else if` or `?:` chain)",
-        nesting.statements, nesting.max_depth, nesting.depth_sum
-    ))
+    skipped_read_back(SkippedReadBack::Nesting {
+        statements: nesting.statements,
+        depth: nesting.max_depth as u64,
+        depth_sum: nesting.depth_sum,
+    })
 }

@@ -6,12 +6,12 @@ use std::ops::Range;
 use naga::valid::{Capabilities, ModuleInfo};
 
 use crate::back::writer::{Emitted, Writer, Writing, cannot_express, expressible, too_much_text};
-use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, error_chain, error_with_cause, locate_in};
 use crate::failure::Failure;
 use crate::front;
 use crate::front::naga_glsl::declaration;
 use crate::limits::WGSL_MAX_BRACE_NESTING;
+use crate::message::Message;
 use crate::nesting::Nesting;
 use crate::target::{Target, WGSL_CAPABILITIES};
 use crate::valid::validator;
@@ -73,7 +73,10 @@ pub fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Fa
                 Error::Unsupported { .. } | Error::UnsupportedRelationalFunction(_) => {
                     cannot_express(Target::Wgsl, &e.to_string())
                 }
-                _ => Diagnostic::error(Code::WgslOut, format!("naga's WGSL back end failed: {e}")),
+                _ => Diagnostic::error(Message::WriterFailed {
+                    target: Target::Wgsl,
+                    naga: e.to_string(),
+                }),
             }])
         },
     )
@@ -123,10 +126,9 @@ pub fn read_back_wgsl(
         if e.message().contains("brace nesting limit reached") {
             return Failure::one(cannot_express(Target::Wgsl, &wgsl_brace_limit(None)));
         }
-        let mut d = Diagnostic::error(
-            Code::WgslReparse,
-            format!("naga cannot read back the WGSL it emitted: {}", e.message()),
-        );
+        let mut d = Diagnostic::error(Message::WgslReparse {
+            naga: e.message().to_string(),
+        });
         for (span, label) in e.labels() {
             if let Some(range) = span.to_range() {
                 d = d.with_label(locate_in(name, wgsl, range), label.to_string());
@@ -159,11 +161,9 @@ pub fn read_back_wgsl(
                 )]);
             }
             // The cause, not only naga's outermost "Global variable [2] 'u' is invalid".
-            let message = error_with_cause(e.as_inner());
-            let mut d = Diagnostic::error(
-                Code::WgslRevalidate,
-                format!("the emitted WGSL does not validate: {message}"),
-            )
+            let mut d = Diagnostic::error(Message::WgslRevalidate {
+                naga: error_with_cause(e.as_inner()),
+            })
             .with_note(
                 "the module validated before it was written as WGSL, with the same layouts: a bug in naga's WGSL round trip, or a rule of WGSL its writer does not meet",
             );

@@ -9,6 +9,7 @@ use crate::diagnostic::{Diagnostic, Severity};
 use crate::failure::Failure;
 use crate::front::FrontEnd;
 use crate::limits::MAX_EMITTED_INDENTATION;
+use crate::message::Message;
 use crate::nesting::Nesting;
 use crate::permutation::Permutation;
 use crate::source::{Expanded, ShaderSet};
@@ -72,10 +73,9 @@ pub fn with_overrides_at_defaults<'a>(
     }
     naga::back::pipeline_constants::process_overrides(module, info, None, &Default::default())
         .map_err(|e| {
-            Failure::one(Diagnostic::error(
-                Code::Validate,
-                format!("naga cannot give the shader's specialization constants their default values: {e}"),
-            ))
+            Failure::one(Diagnostic::error(Message::Overrides {
+                naga: e.to_string(),
+            }))
         })
 }
 
@@ -85,7 +85,7 @@ pub fn with_overrides_at_defaults<'a>(
 pub fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<Option<T>, Failure> {
     if f.diagnostics
         .iter()
-        .all(|d| d.code == Code::TargetUnsupported)
+        .all(|d| d.code() == Code::TargetUnsupported)
     {
         unsupported.extend(f.diagnostics);
         Ok(None)
@@ -97,10 +97,10 @@ pub fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<O
 /// A target that cannot express a shader: a warning (the shader is valid, not transpiled to
 /// that target).
 pub fn cannot_express(target: Target, why: &str) -> Diagnostic {
-    let mut d = Diagnostic::error(
-        Code::TargetUnsupported,
-        format!("{} cannot express this shader: {why}", target.language()),
-    );
+    let mut d = Diagnostic::error(Message::CannotExpress {
+        target,
+        why: why.to_string(),
+    });
     d.severity = Severity::Warning;
     d.target = Some(target);
     d

@@ -10,6 +10,7 @@ use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
 use crate::front::Read;
 use crate::front::glslang::strict_vulkan_front_end;
+use crate::message::{GlslangPath, Message, PathLimit};
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
 
@@ -23,10 +24,13 @@ pub fn fallback_front_end(
     vulkan: VulkanEnv,
 ) -> Result<Read, Failure> {
     let at_main = || fallback_line(set, expanded);
-    let limitation = |message: String| {
-        Diagnostic::error(Code::NotTranspiled, message)
-            .as_warning()
-            .at(at_main())
+    let limitation = |why: PathLimit| {
+        Diagnostic::error(Message::PathLimitation {
+            path: GlslangPath::Fallback,
+            why,
+        })
+        .as_warning()
+        .at(at_main())
     };
     let through = |env| {
         strict_vulkan_front_end(

@@ -13,7 +13,8 @@ use crate::failure::Failure;
 use crate::front::Read;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
 use crate::front::{combined, compare, flat, lower, varyings};
-use crate::limits::MAX_SPIRV_READ_BACK_COST;
+use crate::message::{Message, PathLimit};
+use crate::note::Note;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
 use crate::tool::glslang::{
@@ -29,13 +30,13 @@ use crate::valid::validator;
 pub fn at_path_line(place: Location, what: &str, mut d: Diagnostic) -> Diagnostic {
     d.labels.clear();
     d.location = Some(place);
-    d.with_note(format!(
-        "shown at the {what} line: naga read this module from glslang's SPIR-V, which holds no positions in the GLSL"
-    ))
+    d.with_note(Note::AtPathLine {
+        what: what.to_string(),
+    })
 }
 
-/// How a path words its limitations: a diagnostic for a message.
-pub type Limitation<'a> = &'a dyn Fn(String) -> Diagnostic;
+/// How a path reports its limitations: a diagnostic for what it cannot carry.
+pub type Limitation<'a> = &'a dyn Fn(PathLimit) -> Diagnostic;
 
 /// glslangValidator -V for `vulkan` (its strict Vulkan rules) on the expanded source, then
 /// [`read_glslang_spirv`]: the f16 path's and the fallback's way. glslang's errors are errors
@@ -50,7 +51,12 @@ pub fn strict_vulkan_front_end(
     limitation: Limitation,
 ) -> Result<Read, Failure> {
     let at = |d: Diagnostic| Failure::many(vec![d.at(place.clone())]);
-    let tool = glslang().map_err(|e| at(Diagnostic::error(missing, e)))?;
+    let tool = glslang().map_err(|why| {
+        at(Diagnostic::error(Message::ToolUnavailable {
+            code: missing,
+            why: why.clone(),
+        }))
+    })?;
     let input = without_line_directives(&expanded.text);
     let compiled = compile_to_spirv(tool, strict_vulkan(vulkan), stage, &input)
         .map_err(|e| at(cannot_run(tool, &e)))?;
@@ -87,28 +93,26 @@ pub fn read_glslang_spirv(
     limitation: Limitation,
 ) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
-    let (words, split) =
-        prepared(set, defines, &words).map_err(|why| Failure::many(vec![limitation(why)]))?;
+    let (words, split) = prepared(set, defines, &words)
+        .map_err(|why| Failure::one(limitation(PathLimit::Rewrite { why })))?;
     // naga's SPIR-V front end grows with functions × module-scope constants and globals: the
     // bound of the read-back (compile::spirv_for_read_back), duplicate null constants merged.
-    let readable = spirv_for_read_back(&words).map_err(|cost| {
-        Failure::many(vec![limitation(format!(
-            "glslang's SPIR-V of this shader is too large for naga's SPIR-V front end, whose time and memory grow with functions × (module-scope constants + globals): {cost} here, past luz's limit of {MAX_SPIRV_READ_BACK_COST}"
-        ))])
-    })?;
+    let readable = spirv_for_read_back(&words)
+        .map_err(|cost| Failure::one(limitation(PathLimit::TooLarge { cost })))?;
     let mut module = naga::front::spv::parse_u8_slice(&spirv_bytes(&readable), &spirv_in_options())
         .map_err(|e| {
-            Failure::many(vec![limitation(format!(
-                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {e}"
-            ))
-            .with_note("naga's SPIR-V front end does not read every construct glslang emits")])
+            Failure::many(vec![
+                limitation(PathLimit::NagaCannotRead {
+                    naga: e.to_string(),
+                })
+                .with_note("naga's SPIR-V front end does not read every construct glslang emits"),
+            ])
         })?;
     compare::comparison_samplers(&mut module, &split);
     if let Err(e) = validator(Capabilities::all()).validate(&module) {
-        let message = error_with_cause(e.as_inner());
-        let mut d = limitation(format!(
-            "naga's validator rejects the module naga read from glslang's SPIR-V: {message}"
-        ));
+        let mut d = limitation(PathLimit::NagaRejects {
+            naga: error_with_cause(e.as_inner()),
+        });
         if is_location_collision(e.as_inner()) {
             d = d.with_note(PARTIAL_LOCATIONS);
         }

@@ -12,6 +12,7 @@ use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::failure::Failure;
 use crate::front::glslang::strict_vulkan_front_end;
+use crate::message::{GlslangPath, Message, PathLimit};
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
@@ -66,9 +67,12 @@ pub fn half_front_end(
 ) -> Result<crate::front::Read, Failure> {
     let at_extension = || extension_line(set, expanded);
     // A shader glslang accepts that the path does not carry to naga: not transpiled, a warning.
-    let limitation = |message: String| {
-        Diagnostic::error(Code::F16Path, message)
-            .as_warning()
+    let limitation = |why: PathLimit| {
+        Diagnostic::error(Message::PathLimitation {
+            path: GlslangPath::F16,
+            why,
+        })
+        .as_warning()
             .at(at_extension())
             .with_note(
                 "glslangValidator -V accepts the shader: this is a limitation of luz's f16 path (glslang to SPIR-V, then naga), not an error in the shader",

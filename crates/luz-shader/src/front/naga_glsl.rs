@@ -4,9 +4,9 @@
 use naga::front::glsl::ErrorKind;
 use pp_rs::token::PreprocessorError;
 
-use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, Location};
 use crate::failure::Failure;
+use crate::message::Message;
 use crate::source::{Expanded, ShaderSet, Stage};
 
 /// Front end: naga's GLSL parser on the expanded source; each error at its place in the
@@ -17,10 +17,9 @@ pub fn parse_glsl(
     expanded: &Expanded,
 ) -> Result<naga::Module, Failure> {
     let Some(naga_stage) = stage.naga() else {
-        let d = Diagnostic::error(
-            Code::Internal,
-            format!("naga's GLSL front end has no {stage} stage"),
-        );
+        let d = Diagnostic::error(Message::NoNagaFrontEnd {
+            stage: stage.to_string(),
+        });
         return Err(Failure::one(d.at(expanded.best_place(set))));
     };
     let mut frontend = naga::front::glsl::Frontend::default();
@@ -39,9 +38,11 @@ pub fn parse_glsl(
                 .filter(|e| !(literal_64 && is_literal_suffix_error(&e.kind)))
                 .map(|e| {
                     let mut d = if is_literal_64(&e.kind) {
-                        Diagnostic::error(Code::Glsl, LITERAL_64)
+                        Diagnostic::error(Message::Literal64)
                     } else {
-                        Diagnostic::error(Code::Glsl, readable_glsl_message(&e.kind.to_string()))
+                        Diagnostic::error(Message::NagaGlsl {
+                            naga: readable_glsl_message(&e.kind.to_string()),
+                        })
                     };
                     d.cause = cause_of(&e.kind);
                     match e.meta.to_range() {
@@ -68,10 +69,6 @@ fn cause_of(kind: &ErrorKind) -> Option<Cause> {
         _ => None,
     }
 }
-
-/// What luz says of a 64-bit literal, which naga's preprocessor refuses.
-const LITERAL_64: &str =
-    "a 64-bit literal (`1ul`, `1.0lf`): naga's GLSL front end does not read them";
 
 /// The suffixes of 64-bit literals (`1ul`, `1.0lf`), which naga's preprocessor refuses.
 const LITERAL_64_SUFFIXES: [&str; 8] = ["l", "L", "lf", "LF", "ul", "UL", "uL", "Ul"];

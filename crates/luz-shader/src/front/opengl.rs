@@ -21,6 +21,7 @@ use crate::failure::Failure;
 use crate::front::fallback::fallback_front_end;
 use crate::front::glslang::read_glslang_spirv;
 use crate::front::hoist::hoist_opaque_members;
+use crate::message::{GlslangPath, Message, PathLimit, Unwritten};
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
@@ -141,18 +142,25 @@ pub fn front_end(
     let version = GlVersion::of(&expanded.text).expect("an OpenGL shader");
     let at_version = || expanded.version_line(set);
     // Valid OpenGL GLSL that the path does not carry to naga: not transpiled, a warning.
-    let limitation = |message: String| {
-        Diagnostic::error(Code::OpenglPath, message)
-            .as_warning()
+    let limitation = |why: PathLimit| {
+        Diagnostic::error(Message::PathLimitation {
+            path: GlslangPath::OpenGl,
+            why,
+        })
+        .as_warning()
             .at(at_version())
             .with_note(
                 "glslangValidator's OpenGL rules accept the shader: this is a limitation of luz's OpenGL path (glslang to SPIR-V, then naga), not an error in the shader"
             )
     };
-    let tool = glslang().map_err(|e| {
-        Failure::many(vec![
-            Diagnostic::error(Code::OpenglPath, e).at(at_version()),
-        ])
+    let tool = glslang().map_err(|why| {
+        Failure::one(
+            Diagnostic::error(Message::ToolUnavailable {
+                code: Code::OpenglPath,
+                why: why.clone(),
+            })
+            .at(at_version()),
+        )
     })?;
     let input = without_line_directives(&expanded.text);
     let (opengl, vulkan) = std::thread::scope(|s| {
@@ -185,8 +193,11 @@ pub fn front_end(
             })
             .map_err(|mut f| {
                 for d in &mut f.diagnostics {
-                    if d.code == Code::NotTranspiled {
-                        d.message = format!("valid, not transpiled: {}", d.message);
+                    if d.code() == Code::NotTranspiled {
+                        d.wrap(|said| Message::ValidNotTranspiled {
+                            to: Vec::new(),
+                            why: Box::new(Unwritten::Said(said)),
+                        });
                     }
                 }
                 f
@@ -211,7 +222,7 @@ fn relaxed_vulkan_verdict(
     expanded: &Expanded,
     version: &GlVersion,
     compiled: (bool, &str),
-    limitation: &dyn Fn(String) -> Diagnostic,
+    limitation: &dyn Fn(PathLimit) -> Diagnostic,
 ) -> Result<(), Failure> {
     let (ok, text) = compiled;
     let mut errors = parse_errors(set, expanded, text);
@@ -229,10 +240,9 @@ fn relaxed_vulkan_verdict(
         })
     {
         return Err(Failure::many(vec![
-            Diagnostic::error(
-                Code::OpenglGlsl,
-                format!("the shader has no `main` function ({})", missing.message),
-            )
+            Diagnostic::error(Message::NoMain {
+                glslang: missing.message.clone(),
+            })
             .at(expanded.version_line(set)),
         ]));
     }
@@ -243,23 +253,22 @@ fn relaxed_vulkan_verdict(
         errors.retain(of_version);
     }
     if !ok || !errors.is_empty() {
-        let refused = |message: &str| {
-            limitation(format!(
-                "glslang's relaxed Vulkan rules (-V -R) do not compile this {version} shader to SPIR-V: {message}"
-            ))
+        let refused = |glslang: &str, whole: bool| {
+            limitation(PathLimit::RelaxedVulkan {
+                version: version.to_string(),
+                glslang: glslang.to_string(),
+                whole,
+            })
         };
         if errors.is_empty() {
             // glslang failed without a line luz can read: its whole output.
-            return Err(Failure::one(refused(&format!(
-                "glslangValidator rejected the shader:\n{}",
-                text.trim()
-            ))));
+            return Err(Failure::one(refused(text.trim(), true)));
         }
         return Err(Failure::many(
             errors
                 .into_iter()
                 .map(|e| {
-                    let mut l = refused(&e.message);
+                    let mut l = refused(&e.message, false);
                     l.location = e.location.or(l.location);
                     l
                 })

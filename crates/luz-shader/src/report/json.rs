@@ -92,8 +92,8 @@ impl Report {
         let mut v = json!({
             "kind": "diagnostic",
             "severity": d.severity,
-            "code": d.code,
-            "message": d.message,
+            "code": d.code(),
+            "message": d.message.to_string(),
             "file": Value::Null,
             "line": Value::Null,
             "column": Value::Null,
@@ -101,7 +101,7 @@ impl Report {
             "shader": d.shader,
             "permutation": d.permutation,
             "defines": defines_json(&d.defines),
-            "notes": d.notes,
+            "notes": d.notes.iter().map(ToString::to_string).collect::<Vec<_>>(),
             "labels": d.labels.iter().map(|(l, m)| {
                 let mut v = loc(l);
                 v["message"] = json!(m);

@@ -2,13 +2,14 @@
 //! lines in [`json`], SARIF 2.1.0 in [`sarif`]. The JSON and SARIF fields are documented in
 //! docs/validate.md.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use crate::check::{Outcome, Verdict};
 use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Severity, SourceDb};
 use crate::entry::{Entry, entries};
 use crate::front::FrontEnd;
+use crate::message::Message;
 use crate::source::ShaderSet;
 use crate::target::{Target, Targets};
 
@@ -202,7 +203,7 @@ impl Report {
     /// 0 when everything is valid, 1 otherwise, 2 after an I/O error ([`Report::io_error`];
     /// for usage errors before a report, 2 is the caller's).
     pub fn exit_code(&self) -> i32 {
-        if self.io_error.is_some() || self.diagnostics().any(|d| d.code == Code::Tool) {
+        if self.io_error.is_some() || self.diagnostics().any(|d| d.code() == Code::Tool) {
             2
         } else if self.error_count() == 0 {
             0
@@ -214,10 +215,10 @@ impl Report {
     /// The diagnostics to show: one per distinct (code, position, message); the same mistake in
     /// a shared file fails many permutations, and is shown once with the count.
     pub(crate) fn distinct(&self) -> Vec<(&Diagnostic, usize)> {
-        let mut seen: BTreeMap<(String, Option<String>, String), usize> = BTreeMap::new();
+        let mut seen: HashMap<(Code, Option<String>, &Message), usize> = HashMap::new();
         let mut order = Vec::new();
         for d in self.diagnostics() {
-            let key = (d.code.to_string(), d.position(), d.message.clone());
+            let key = (d.code(), d.position(), &d.message);
             match seen.get(&key) {
                 Some(&i) => {
                     let entry: &mut (&Diagnostic, usize) = &mut order[i];

@@ -215,7 +215,7 @@ impl Report {
     /// distinct diagnostic, with its labels as related locations and its notes in the message
     /// (and in `properties.notes`).
     pub fn to_sarif(&self, paths: &SarifPaths) -> String {
-        let mut codes: Vec<Code> = self.diagnostics().map(|d| d.code).collect();
+        let mut codes: Vec<Code> = self.diagnostics().map(|d| d.code()).collect();
         codes.sort_by_key(|c| c.as_str());
         codes.dedup();
         let rules = codes.iter().map(|&c| rule(c)).collect();
@@ -293,14 +293,14 @@ impl Report {
             .unwrap_or_default()
             .trim();
         // The message without the paths in it: they are shown relative to the current folder.
-        let message: Vec<&str> = d
-            .message
+        let text = d.message.to_string();
+        let message: Vec<&str> = text
             .split_whitespace()
             .filter(|w| !w.contains(['/', '\\']))
             .collect();
         let message = message.join(" ");
         let mut hash = sha2::Sha256::new();
-        for part in [d.code.as_str(), &uri, line, &message] {
+        for part in [d.code().as_str(), &uri, line, &message] {
             hash.update(part.as_bytes());
             hash.update([0]);
         }
@@ -312,7 +312,7 @@ impl Report {
     }
 
     fn sarif_result(&self, d: &Diagnostic, count: usize, paths: &SarifPaths) -> sarif::Result {
-        let mut text = d.message.clone();
+        let mut text = d.message.to_string();
         if let Some(p) = d.permutation_summary() {
             text.push_str(&format!(" ({p}"));
             if count > 1 {
@@ -324,7 +324,7 @@ impl Report {
             text.push_str(&format!("\nnote: {note}"));
         }
         let mut result = sarif::Result::builder()
-            .rule_id(d.code.to_string())
+            .rule_id(d.code().to_string())
             .level(match d.severity {
                 Severity::Error => sarif::ResultLevel::Error,
                 Severity::Warning => sarif::ResultLevel::Warning,
@@ -363,7 +363,8 @@ impl Report {
         }
         let mut properties = BTreeMap::new();
         if !d.notes.is_empty() {
-            properties.insert("notes".to_string(), json!(d.notes));
+            let notes: Vec<String> = d.notes.iter().map(ToString::to_string).collect();
+            properties.insert("notes".to_string(), json!(notes));
         }
         if let (Some(shader), Some(permutation)) = (&d.shader, &d.permutation) {
             properties.insert("shader".to_string(), json!(shader));
@@ -407,6 +408,7 @@ pub fn failure_log(failure: &str, exit_code: i32, paths: &SarifPaths) -> String 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::message::{Message, SnapshotProblem, SpirvOf};
 
     fn paths(srcroot: &str, relative_to: &str) -> SarifPaths {
         SarifPaths {
@@ -522,15 +524,19 @@ mod tests {
         let set = ShaderSet::from_files("shaders", [("phong.frag", "#version 450\n")]);
         let mut report = Report::default();
         report.other.push(
-            Diagnostic::error(Code::SpirvVal, "spirv-val rejects it").in_permutation(
-                "phong.frag",
-                "default",
-                &[],
-            ),
+            Diagnostic::error(Message::SpirvValRejects {
+                vulkan: crate::target::VulkanEnv::Vulkan1_1,
+                of: SpirvOf::Naga,
+                output: "bad".to_string(),
+            })
+            .in_permutation("phong.frag", "default", &[]),
         );
-        report
-            .other
-            .push(Diagnostic::error(Code::Snapshot, "x differs"));
+        report.other.push(Diagnostic::error(Message::Snapshot(
+            SnapshotProblem::Differs {
+                case: "x".to_string(),
+                path: "x.snap".to_string(),
+            },
+        )));
         let log: serde_json::Value =
             serde_json::from_str(&report.to_sarif(&paths("/r", "/r").for_set(&set))).unwrap();
         let results = &log["runs"][0]["results"];

@@ -3,9 +3,10 @@
 
 use std::path::{Component, Path};
 
-use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::limits::{MAX_EXPANDED_BYTES, MAX_INCLUDES};
+use crate::message::{IncludeProblem, Limit, Message};
+use crate::note::Note;
 use crate::source::expanded::{Expanded, Run, column_of, mark_line, push_line};
 use crate::source::scan;
 use crate::source::set::{ShaderSet, include_key, split_key};
@@ -29,13 +30,9 @@ pub fn expand(
         .reserve(text.bytes().filter(|&b| b == b'\n').count() + 1);
     if text.trim().is_empty() {
         return Err(Box::new(
-            Diagnostic::error(
-                Code::EmptyFile,
-                format!(
-                    "`{}` is empty: a shader needs at least `#version 450` and a `main` function",
-                    set.display_path(entry)
-                ),
-            )
+            Diagnostic::error(Message::EmptyFile {
+                file: set.display_path(entry),
+            })
             .at(Location::new(set.display_path(entry), 1, 1, 0..0)),
         ));
     }
@@ -140,11 +137,10 @@ fn expand_into(
                 }
             }
             Some(Err(col)) => {
-                return Err(Box::new(Diagnostic::error(
-                    Code::Include,
-                    "malformed `#include`: expected `#include \"file\"` (a path in double quotes, relative to the including file, then to the include folders) or `#include <file>` (in the include folders)",
-                )
-                .at(here(col, line.len() - col))));
+                return Err(Box::new(
+                    Diagnostic::error(Message::Include(IncludeProblem::Malformed))
+                        .at(here(col, line.len() - col)),
+                ));
             }
             Some(Ok(include)) => {
                 let at = here(include.column, include.path.len() + 2);
@@ -179,17 +175,11 @@ fn open_include<'s>(
         .iter()
         .find(|p| set.file(p).is_some() || set.outside_root(p).is_some());
     let Some(target) = found.or(places.first()).cloned() else {
-        let message = if include.angled && set.include_dirs().is_empty() {
-            format!(
-                "`#include {}` looks in the include folders only, and none is given: name one with `-I DIR`",
-                include.written()
-            )
+        let problem = if include.angled && set.include_dirs().is_empty() {
+            IncludeProblem::NoIncludeFolders {
+                written: include.written(),
+            }
         } else {
-            let or_folders = if set.include_dirs().is_empty() {
-                ""
-            } else {
-                " (or an include folder)"
-            };
             // The root the include left: the include folders for `<…>`, else the including
             // file's.
             let left = match (include.angled, split_key(file).0) {
@@ -199,36 +189,31 @@ fn open_include<'s>(
                 }
                 (false, None) => set.root_shown(),
             };
-            format!(
-                "`#include {}` leaves {left}: includes must stay inside it{or_folders}",
-                include.written(),
-            )
+            IncludeProblem::Leaves {
+                written: include.written(),
+                left,
+                include_folders: !set.include_dirs().is_empty(),
+            }
         };
-        return Err(Box::new(Diagnostic::error(Code::Include, message).at(at)));
+        return Err(Box::new(
+            Diagnostic::error(Message::Include(problem)).at(at),
+        ));
     };
     if let Some(pos) = stack.iter().position(|f| *f == target) {
         let mut chain: Vec<String> = stack[pos..].iter().map(|f| set.display_path(f)).collect();
         chain.push(set.display_path(&target));
         return Err(Box::new(
-            Diagnostic::error(
-                Code::IncludeCycle,
-                format!("include cycle: {}", chain.join(" → ")),
-            )
-            .at(at),
+            Diagnostic::error(Message::IncludeCycle { chain }).at(at),
         ));
     }
     if let Some(real) = set.outside_root(&target) {
         return Err(Box::new(outside_root(set, &target, real, Some(at))));
     }
     if set.file(&target).is_none() {
-        let mut d = Diagnostic::error(
-            Code::Include,
-            format!(
-                "cannot find `{}` (included as {})",
-                set.display_path(&target),
-                include.written()
-            ),
-        )
+        let mut d = Diagnostic::error(Message::Include(IncludeProblem::NotFound {
+            file: set.display_path(&target),
+            written: include.written(),
+        }))
         .at(at);
         let mut looked: Vec<String> = Vec::new();
         for shown in places.iter().map(|p| set.display_path(p)) {
@@ -237,7 +222,7 @@ fn open_include<'s>(
             }
         }
         if looked.len() > 1 {
-            d = d.with_note(format!("looked for it as {}", looked.join(", ")));
+            d = d.with_note(Note::LookedFor { places: looked });
         }
         return Err(Box::new(d));
     }
@@ -294,17 +279,11 @@ fn mark_plain_lines(
 /// The error of an expansion past [`MAX_EXPANDED_BYTES`], at the line it passed it on.
 fn too_large(set: &ShaderSet, stack: &[String], at: Location) -> Diagnostic {
     let chain: Vec<String> = stack.iter().map(|f| set.display_path(f)).collect();
-    Diagnostic::error(
-        Code::Limit,
-        format!(
-            "the expansion of `{}` passes luz's limit of {} MiB or {} includes here: a file included again and again without a guard (`#ifndef`) repeats its text each time",
-            chain[0],
-            MAX_EXPANDED_BYTES >> 20,
-            MAX_INCLUDES
-        ),
-    )
+    Diagnostic::error(Message::Limit(Limit::Expansion {
+        entry: chain[0].clone(),
+    }))
     .at(at)
-    .with_note(format!("included as {}", chain.join(" → ")))
+    .with_note(Note::IncludedAs { chain })
 }
 
 /// The error of a file that is a symbolic link out of the root: its text is not read, so that
@@ -315,13 +294,11 @@ fn outside_root(
     real: &Path,
     included_at: Option<Location>,
 ) -> Diagnostic {
-    let message = format!(
-        "`{}` is a symbolic link to `{}`, outside {}: files must stay inside it",
-        set.display_path(file),
-        real.display(),
-        set.root_shown()
-    );
-    let d = Diagnostic::error(Code::Include, message);
+    let d = Diagnostic::error(Message::Include(IncludeProblem::OutsideRoot {
+        file: set.display_path(file),
+        real: real.display().to_string(),
+        root: set.root_shown(),
+    }));
     match included_at {
         Some(at) => d.at(at),
         None => d.at(Location::new(set.display_path(file), 1, 1, 0..0)),
@@ -481,14 +458,12 @@ fn read_utf8<'s>(
             let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
             let prefix = std::str::from_utf8(&valid[line_start..]).unwrap_or_default();
             let column = prefix.chars().count() as u32 + 1;
-            let mut d = Diagnostic::error(
-                Code::NotUtf8,
-                format!(
-                    "`{}` is not valid UTF-8: byte 0x{:02x} at line {line}, column {column}; GLSL sources must be UTF-8 (or ASCII)",
-                    set.display_path(file),
-                    bytes[e.valid_up_to()],
-                ),
-            )
+            let mut d = Diagnostic::error(Message::NotUtf8 {
+                file: set.display_path(file),
+                byte: bytes[e.valid_up_to()],
+                line,
+                column,
+            })
             .at(Location::new(
                 set.display_path(file),
                 line,
@@ -496,10 +471,11 @@ fn read_utf8<'s>(
                 e.valid_up_to()..e.valid_up_to() + 1,
             ));
             if let Some(at) = included_at {
-                d = d.with_note(format!(
-                    "included from {}:{}:{}",
-                    at.file, at.line, at.column
-                ));
+                d = d.with_note(Note::IncludedFrom {
+                    file: at.file,
+                    line: at.line,
+                    column: at.column,
+                });
             }
             Err(Box::new(d))
         }
@@ -519,20 +495,24 @@ fn forbidden(
     let line = before.matches('\n').count() as u32 + 1;
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     let column = before[line_start..].chars().count() as u32 + 1;
-    let mut d = Diagnostic::error(
-        Code::BadCharacter,
-        format!(
-            "`{}` contains the control character U+{:04X} at line {line}, column {column}: GLSL sources may hold no control characters but tab and line ends",
-            set.display_path(file),
-            u32::from(c)
-        ),
-    )
-    .at(Location::new(set.display_path(file), line, column, offset..offset + c.len_utf8()));
+    let mut d = Diagnostic::error(Message::ControlCharacter {
+        file: set.display_path(file),
+        character: u32::from(c),
+        line,
+        column,
+    })
+    .at(Location::new(
+        set.display_path(file),
+        line,
+        column,
+        offset..offset + c.len_utf8(),
+    ));
     if let Some(at) = included_at {
-        d = d.with_note(format!(
-            "included from {}:{}:{}",
-            at.file, at.line, at.column
-        ));
+        d = d.with_note(Note::IncludedFrom {
+            file: at.file,
+            line: at.line,
+            column: at.column,
+        });
     }
     d
 }
@@ -662,7 +642,7 @@ mod tests {
         );
         let s = set(&[("l.frag", long.as_str())]);
         let d = expand(&s, "l.frag", &[]).unwrap_err();
-        assert_eq!(d.code, "limit");
+        assert_eq!(d.code(), "limit");
         assert_eq!(d.location.unwrap().line, 3);
     }
 
@@ -678,42 +658,41 @@ mod tests {
             ("angled.frag", "#version 450\n#include <x.glsl>\n"),
         ]);
         let d = expand(&s, "main.frag", &[]).unwrap_err();
-        assert_eq!(d.code, "include-cycle");
+        assert_eq!(d.code(), "include-cycle");
         let loc = d.location.unwrap();
         assert_eq!(
             (loc.file.as_str(), loc.line, loc.column),
             ("s/b.glsl", 2, 12)
         );
-        assert!(
-            d.message.contains("s/a.glsl → s/b.glsl → s/a.glsl"),
-            "{}",
-            d.message
-        );
+        let chain = ["s/a.glsl", "s/b.glsl", "s/a.glsl"]
+            .map(String::from)
+            .to_vec();
+        assert_eq!(d.message, Message::IncludeCycle { chain });
         let d = expand(&s, "up.frag", &[]).unwrap_err();
         assert!(
-            d.message.contains("leaves the shader root"),
-            "{}",
+            matches!(&d.message, Message::Include(IncludeProblem::Leaves { left, .. }) if left == "the shader root `s`"),
+            "{:?}",
             d.message
         );
         let d = expand(&s, "missing.frag", &[]).unwrap_err();
-        assert!(
-            d.message.contains("cannot find `s/nope.glsl`"),
-            "{}",
-            d.message
+        assert_eq!(
+            d.message,
+            Message::Include(IncludeProblem::NotFound {
+                file: "s/nope.glsl".to_string(),
+                written: "\"nope.glsl\"".to_string(),
+            })
         );
         let d = expand(&s, "bad.frag", &[]).unwrap_err();
-        assert!(
-            d.message.starts_with("malformed `#include`"),
-            "{}",
-            d.message
-        );
+        assert_eq!(d.message, Message::Include(IncludeProblem::Malformed));
         assert_eq!(d.location.unwrap().column, 10);
         let d = expand(&s, "angled.frag", &[]).unwrap_err();
-        assert!(
-            d.message.contains("name one with `-I DIR`"),
-            "{}",
-            d.message
+        assert_eq!(
+            d.message,
+            Message::Include(IncludeProblem::NoIncludeFolders {
+                written: "<x.glsl>".to_string(),
+            })
         );
+        assert!(d.message.to_string().contains("name one with `-I DIR`"));
         assert_eq!(d.location.unwrap().column, 10);
     }
 
@@ -814,26 +793,28 @@ mod tests {
             "leaves the include folder `{}`",
             dir.path().join("sub").display()
         );
-        assert!(d.message.contains(&left), "{}", d.message);
+        assert!(d.message.to_string().contains(&left), "{}", d.message);
     }
 
     #[test]
     fn include_folders_keep_the_refusals_of_cycles_and_missing_files() {
         let (_dir, s) = project();
         let d = expand(&s, "loop.frag", &[]).unwrap_err();
-        assert_eq!(d.code, "include-cycle");
-        assert!(
-            d.message
-                .contains("include/cycle.glsl → include/cycle.glsl"),
-            "{}",
-            d.message
+        assert_eq!(d.code(), "include-cycle");
+        let chain = ["include/cycle.glsl", "include/cycle.glsl"].map(String::from);
+        assert_eq!(
+            d.message,
+            Message::IncludeCycle {
+                chain: chain.to_vec()
+            }
         );
         let d = expand(&s, "gone.frag", &[]).unwrap_err();
-        assert!(
-            d.message
-                .contains("cannot find `include/nope.glsl` (included as <nope.glsl>)"),
-            "{}",
-            d.message
+        assert_eq!(
+            d.message,
+            Message::Include(IncludeProblem::NotFound {
+                file: "include/nope.glsl".to_string(),
+                written: "<nope.glsl>".to_string(),
+            })
         );
         assert_eq!(d.position().as_deref(), Some("shaders/gone.frag:2:10"));
     }
@@ -851,7 +832,7 @@ mod tests {
         let loc = d.location.unwrap();
         assert_eq!((loc.line, loc.column), (2, 7));
         let d = expand(&s, "e.frag", &[]).unwrap_err();
-        assert_eq!(d.code, "empty-file");
+        assert_eq!(d.code(), "empty-file");
     }
 
     #[test]

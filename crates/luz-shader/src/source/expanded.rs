@@ -3,9 +3,9 @@
 use std::ops::Range;
 use std::sync::OnceLock;
 
-use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
-use crate::limits::{MAX_BRACES, MAX_MACRO_TOKENS, MAX_NESTING, MAX_OPERANDS};
+use crate::limits::{MAX_MACRO_TOKENS, MAX_NESTING, MAX_OPERANDS};
+use crate::message::{Limit, Message};
 use crate::source::scan;
 use crate::source::set::ShaderSet;
 
@@ -200,49 +200,19 @@ impl Expanded {
             let start = self.line_start(line) + col;
             self.locate(set, start..start + 1)
         };
-        let refuse = |message: String, place| {
+        let refuse = |limit: Limit, place| {
             Err(Box::new(
-                Diagnostic::error(Code::Limit, message).at(at(place)),
+                Diagnostic::error(Message::Limit(limit)).at(at(place)),
             ))
         };
         match scan::excess(code, MAX_NESTING, MAX_OPERANDS) {
-            Some((scan::Excess::Nesting, place)) => {
-                return refuse(
-                    format!(
-                        "brackets nest deeper than luz's limit of {} levels here (naga's parser recurses once per level): split the expression",
-                        MAX_NESTING
-                    ),
-                    place,
-                );
-            }
-            Some((scan::Excess::Operands, place)) => {
-                return refuse(
-                    format!(
-                        "this statement passes luz's limit of {} operands here (naga recurses once per operand): split it into several",
-                        MAX_OPERANDS
-                    ),
-                    place,
-                );
-            }
-            Some((scan::Excess::Braces, place)) => {
-                return refuse(
-                    format!(
-                        "this shader opens more than luz's limit of {} braces here (naga holds several hundred bytes for each block): split it",
-                        MAX_BRACES
-                    ),
-                    place,
-                );
-            }
+            Some((scan::Excess::Nesting, place)) => return refuse(Limit::Nesting, place),
+            Some((scan::Excess::Operands, place)) => return refuse(Limit::Operands, place),
+            Some((scan::Excess::Braces, place)) => return refuse(Limit::Braces, place),
             None => {}
         }
         if let Some(line) = scan::macro_bomb(code, MAX_MACRO_TOKENS) {
-            return refuse(
-                format!(
-                    "macro expansion adds more than luz's limit of {} tokens (beyond those written) by this line: a macro that uses another twice doubles with each level",
-                    MAX_MACRO_TOKENS
-                ),
-                (line, 0),
-            );
+            return refuse(Limit::MacroTokens, (line, 0));
         }
         Ok(())
     }

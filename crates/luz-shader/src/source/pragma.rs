@@ -11,15 +11,15 @@
 
 use std::ops::Range;
 
-use crate::code::Code;
 use crate::diagnostic::Diagnostic;
+use crate::message::{Message, PragmaProblem};
 use crate::source::expanded::Expanded;
 use crate::source::scan;
 use crate::source::set::ShaderSet;
 use crate::target::Targets;
 
-/// A message and the byte range of the line it is about.
-pub type PragmaError = (String, Range<usize>);
+/// What is wrong with a `#pragma luz` line, and the byte range of that line.
+pub type PragmaError = (PragmaProblem, Range<usize>);
 
 /// The targets of the file's `#pragma luz targets(...)` and the byte range of that line in
 /// the expansion; `Ok(None)` when it has none. Every `#pragma luz` line outside comments is
@@ -48,10 +48,7 @@ pub fn file_targets(text: &str) -> Result<Option<(Targets, Range<usize>)>, Pragm
         }
         let targets = one_pragma(luz.trim()).map_err(|m| (m, range.clone()))?;
         if found.is_some() {
-            return Err((
-                "a second `#pragma luz targets(...)`: a file names its targets once".to_string(),
-                range,
-            ));
+            return Err((PragmaProblem::Second, range));
         }
         found = Some((targets, range));
     }
@@ -59,24 +56,21 @@ pub fn file_targets(text: &str) -> Result<Option<(Targets, Range<usize>)>, Pragm
 }
 
 /// The targets of one `#pragma luz` line's words after `luz`.
-fn one_pragma(luz: &str) -> Result<Targets, String> {
+fn one_pragma(luz: &str) -> Result<Targets, PragmaProblem> {
     let Some(list) = luz
         .strip_prefix("targets")
         .map(str::trim_start)
         .and_then(|l| l.strip_prefix('('))
         .and_then(|l| l.trim_end().strip_suffix(')'))
     else {
-        return Err(format!(
-            "unknown `#pragma luz {luz}`: the one luz reads is `#pragma luz targets(spirv, wgsl)` (any of spirv, wgsl, glsl, comma-separated)"
-        ));
+        return Err(PragmaProblem::Unknown {
+            words: luz.to_string(),
+        });
     };
     if list.trim().is_empty() {
-        return Err(
-            "`#pragma luz targets()` names no target: name at least one of spirv, wgsl, glsl"
-                .to_string(),
-        );
+        return Err(PragmaProblem::NoTarget);
     }
-    Targets::parse(list).map_err(|e| format!("in `#pragma luz targets(...)`: {e}"))
+    Targets::parse(list).map_err(|why| PragmaProblem::BadTargets { why })
 }
 
 /// The targets `requested` narrowed by the file's pragma: those to write and check, and those
@@ -95,8 +89,8 @@ pub fn narrowed_targets(
             let validate_for = if both.is_empty() { file } else { both };
             Ok((both, validate_for))
         }
-        Err((message, range)) => Err(Box::new(
-            Diagnostic::error(Code::Pragma, message).at(expanded.locate(set, range)),
+        Err((problem, range)) => Err(Box::new(
+            Diagnostic::error(Message::Pragma(problem)).at(expanded.locate(set, range)),
         )),
     }
 }
@@ -106,7 +100,7 @@ mod tests {
     use super::*;
     use crate::target::Target;
 
-    fn targets(text: &str) -> Result<Option<(bool, bool, bool)>, String> {
+    fn targets(text: &str) -> Result<Option<(bool, bool, bool)>, PragmaProblem> {
         file_targets(text)
             .map(|o| {
                 o.map(|(t, _)| {
@@ -144,27 +138,29 @@ mod tests {
     #[test]
     fn a_pragma_luz_cannot_read_is_an_error_at_its_line() {
         let text = "#version 450\n#pragma luz targets(spirv, hlsl)\n";
-        let (message, range) = file_targets(text).unwrap_err();
-        assert!(message.contains("unknown target `hlsl`"), "{message}");
+        let (problem, range) = file_targets(text).unwrap_err();
+        let PragmaProblem::BadTargets { why } = &problem else {
+            panic!("{problem:?}");
+        };
+        assert!(why.contains("unknown target `hlsl`"), "{why}");
         assert_eq!(&text[range], "#pragma luz targets(spirv, hlsl)");
-        assert!(
-            targets("#pragma luz fast\n")
-                .unwrap_err()
-                .contains("unknown `#pragma luz fast`")
-        );
-        assert!(
-            targets("#pragma luz targets()\n")
-                .unwrap_err()
-                .contains("names no target")
+        let fast = PragmaProblem::Unknown {
+            words: "fast".to_string(),
+        };
+        assert_eq!(targets("#pragma luz fast\n"), Err(fast.clone()));
+        assert!(fast.to_string().contains("unknown `#pragma luz fast`"));
+        assert_eq!(
+            targets("#pragma luz targets()\n"),
+            Err(PragmaProblem::NoTarget)
         );
         // Every line is read: a later one luz cannot read, or a second `targets`, is an error.
         let text = "#pragma luz targets(spirv)\n#pragma luz fast\n";
-        let (message, range) = file_targets(text).unwrap_err();
-        assert!(message.contains("unknown `#pragma luz fast`"), "{message}");
+        let (problem, range) = file_targets(text).unwrap_err();
+        assert_eq!(problem, fast);
         assert_eq!(&text[range], "#pragma luz fast");
-        let (message, _) =
+        let (problem, _) =
             file_targets("#pragma luz targets(spirv)\n#pragma luz targets(wgsl)\n").unwrap_err();
-        assert!(message.contains("a second"), "{message}");
+        assert_eq!(problem, PragmaProblem::Second);
         assert!(targets("#pragma luz targets(spirv\n").is_err());
     }
 }

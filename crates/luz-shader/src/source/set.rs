@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use super::layout::Layout;
 use super::stage::Stage;
-use crate::code::Code;
 use crate::diagnostic::{Diagnostic, Location};
+use crate::message::Message;
 
 /// A folder of shader files, read into memory: entry points (`.vert`, `.frag`, `.comp`) and the
 /// files they include (`.glsl`, or any other file an include names).
@@ -358,13 +358,7 @@ impl ShaderSet {
         let shown = self.display_path(&escaped(rel.as_os_str().as_encoded_bytes()));
         let mut location = Location::new(shown.clone(), 1, 1, 0..0);
         location.os_path = Some(dir.join(rel));
-        Diagnostic::error(
-            Code::NotUtf8,
-            format!(
-                "the file name `{shown}` is not valid UTF-8: luz names every file in its reports, so it does not read this one; rename it"
-            ),
-        )
-        .at(location)
+        Diagnostic::error(Message::FileNameNotUtf8 { shown }).at(location)
     }
 
     /// What the set could not take, as diagnostics for the report (a file name that is not

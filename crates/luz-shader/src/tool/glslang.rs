@@ -8,6 +8,7 @@ use luz_khronos::Rules;
 
 use crate::code::Code;
 use crate::diagnostic::{Cause, Diagnostic, Location};
+use crate::message::Message;
 use crate::source::scan;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
@@ -155,7 +156,10 @@ pub struct GlslangError {
 impl GlslangError {
     /// As a diagnostic of `code`: `glslangValidator: <its message>`.
     pub fn into_diagnostic(self, code: Code) -> Diagnostic {
-        let mut d = Diagnostic::error(code, format!("glslangValidator: {}", self.message));
+        let mut d = Diagnostic::error(Message::Glslang {
+            code,
+            glslang: self.message,
+        });
         d.location = self.location;
         d.cause = self.cause;
         d
@@ -273,10 +277,10 @@ pub fn or_whole(errors: Vec<Diagnostic>, code: Code, text: &str) -> Vec<Diagnost
     if !errors.is_empty() {
         return errors;
     }
-    vec![Diagnostic::error(
+    vec![Diagnostic::error(Message::GlslangRejected {
         code,
-        format!("glslangValidator rejected the shader:\n{}", text.trim()),
-    )]
+        output: text.trim().to_string(),
+    })]
 }
 
 #[cfg(test)]
@@ -301,7 +305,7 @@ mod tests {
         let text = "stdin\nERROR: 0:4: '=' :  cannot convert\nERROR: 0:4: '' : missing #endif \nERROR: 0:4: '' : compilation terminated \nERROR: 3 compilation errors.  No code generated.\n";
         let d = errors(&set, &e, Code::OpenglGlsl, text);
         assert_eq!(d.len(), 1, "{d:?}");
-        assert_eq!(d[0].code, Code::OpenglGlsl);
+        assert_eq!(d[0].code(), Code::OpenglGlsl);
         assert_eq!(d[0].position().as_deref(), Some("s/b.glsl:2:9"));
         // An error without a line: at the `#version` line.
         let d = errors(
@@ -312,7 +316,12 @@ mod tests {
         );
         assert_eq!(
             d[0].message,
-            "glslangValidator: #version: compilation for SPIR-V does not support the compatibility profile"
+            Message::Glslang {
+                code: Code::OpenglPath,
+                glslang:
+                    "#version: compilation for SPIR-V does not support the compatibility profile"
+                        .to_string()
+            }
         );
         assert_eq!(d[0].position().as_deref(), Some("s/a.frag:1:1"));
         assert_eq!(d[0].location.as_ref().unwrap().range, 0..17);

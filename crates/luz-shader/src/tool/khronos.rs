@@ -6,8 +6,8 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use crate::code::Code;
 use crate::diagnostic::Diagnostic;
+use crate::message::{Message, Unavailable};
 use crate::tool::process::find_on_path;
 
 /// The Debian package that brings glslangValidator.
@@ -45,7 +45,10 @@ impl std::fmt::Display for Tool {
 /// A tool that could not be run (or crashed, or timed out): a `tool` diagnostic, not a verdict
 /// on the shader.
 pub fn cannot_run(tool: &Tool, e: &dyn std::fmt::Display) -> Diagnostic {
-    Diagnostic::error(Code::Tool, format!("cannot run {tool}: {e}"))
+    Diagnostic::error(Message::CannotRun {
+        tool: tool.to_string(),
+        why: e.to_string(),
+    })
 }
 
 /// The two forms.
@@ -57,16 +60,16 @@ pub enum Form {
 
 /// The form `LUZ_KHRONOS` asks for; unset or empty, the libraries when linked in, else the
 /// binaries.
-pub fn form() -> Result<Form, String> {
+pub fn form() -> Result<Form, Unavailable> {
     let asked = std::env::var_os("LUZ_KHRONOS").unwrap_or_default();
     match asked.to_str() {
         Some("library") => Ok(Form::Library),
         Some("binaries") => Ok(Form::Binaries),
         Some("") if luz_khronos::linked().is_ok() => Ok(Form::Library),
         Some("") => Ok(Form::Binaries),
-        _ => Err(format!(
-            "LUZ_KHRONOS={asked:?}: say `library` (glslang and SPIRV-Tools linked in) or `binaries` (glslangValidator and spirv-val on PATH)"
-        )),
+        _ => Err(Unavailable::Form {
+            asked: format!("{asked:?}"),
+        }),
     }
 }
 
@@ -76,29 +79,29 @@ pub fn linked_versions() -> Result<luz_khronos::Versions, &'static str> {
 }
 
 /// The libraries' versions, or why they cannot be used (for `LUZ_KHRONOS=library`).
-fn linked() -> Result<luz_khronos::Versions, String> {
-    luz_khronos::linked().map_err(|why| format!("LUZ_KHRONOS=library: {why}"))
+fn linked() -> Result<luz_khronos::Versions, Unavailable> {
+    luz_khronos::linked().map_err(|why| Unavailable::NotLinked { why })
 }
 
 /// glslang as this run calls it (decided once per process).
-pub fn glslang() -> Result<&'static Tool, String> {
-    static FOUND: OnceLock<Result<Tool, String>> = OnceLock::new();
+pub fn glslang() -> Result<&'static Tool, Unavailable> {
+    static FOUND: OnceLock<Result<Tool, Unavailable>> = OnceLock::new();
     FOUND
         .get_or_init(|| match form()? {
             Form::Library => Ok(Tool::Linked(format!("glslang {}", linked()?.glslang))),
-            Form::Binaries => find_on_path("glslangValidator").map(Tool::Binary).ok_or_else(|| {
-                format!(
-                    "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like), for Vulkan GLSL with f16 arithmetic and for the stages naga has none of (geometry, tessellation, mesh, ray tracing), and is not on PATH; install it with `apt-get install -y {GLSLANG_PACKAGE}` (Debian package `{GLSLANG_PACKAGE}`)"
-                )
-            }),
+            Form::Binaries => find_on_path("glslangValidator").map(Tool::Binary).ok_or(
+                Unavailable::NoGlslangValidator {
+                    package: GLSLANG_PACKAGE,
+                },
+            ),
         })
         .as_ref()
         .map_err(Clone::clone)
 }
 
 /// spirv-val as this run calls it, when there is one (decided once per process).
-pub fn spirv_val() -> Result<Option<&'static Tool>, String> {
-    static FOUND: OnceLock<Result<Option<Tool>, String>> = OnceLock::new();
+pub fn spirv_val() -> Result<Option<&'static Tool>, Unavailable> {
+    static FOUND: OnceLock<Result<Option<Tool>, Unavailable>> = OnceLock::new();
     FOUND
         .get_or_init(|| match form()? {
             Form::Library => Ok(Some(Tool::Linked(linked()?.spirv_tools))),
