@@ -10,7 +10,7 @@ use crate::back::writer::{
 };
 use crate::diagnostic::Diagnostic;
 use crate::failure::Failure;
-use crate::message::Message;
+use crate::message::{Message, Unexpressible};
 use crate::target::{GlslVersion, Target};
 
 /// The GLSL target's writer: naga's GLSL in the run's version, overrides at their defaults
@@ -28,7 +28,7 @@ impl Writer for Glsl {
         unsupported: &mut Vec<Diagnostic>,
     ) -> Result<Option<Emitted>, Failure> {
         if let Some(why) = too_much_text(&w.nesting) {
-            unsupported.push(cannot_express(Target::Glsl, &why));
+            unsupported.push(cannot_express(Target::Glsl, why));
             return Ok(None);
         }
         let (module, info) = with_overrides_at_defaults(w.module, w.info)?;
@@ -124,7 +124,7 @@ pub fn write_glsl(
     if arrays {
         return Err(Failure::one(cannot_express(
             Target::Glsl,
-            "it declares an array of textures, samplers or buffers (a binding array), which naga's GLSL writer has none of",
+            Unexpressible::BindingArray,
         )));
     }
     let mut out = String::new();
@@ -138,7 +138,9 @@ pub fn write_glsl(
                 | Error::MultipleImmediateData
                 | Error::ImageMultipleSamplers
                 | Error::FirstSamplingNotSupported
-                | Error::UnsupportedExternal(_) => cannot_express(Target::Glsl, &e.to_string()),
+                | Error::UnsupportedExternal(_) => {
+                    cannot_express(Target::Glsl, Unexpressible::Naga(e.to_string()))
+                }
                 _ => Diagnostic::error(Message::WriterFailed {
                     target: Target::Glsl,
                     naga: e.to_string(),

@@ -11,7 +11,7 @@ use crate::failure::Failure;
 use crate::front;
 use crate::front::naga_glsl::declaration;
 use crate::limits::WGSL_MAX_BRACE_NESTING;
-use crate::message::Message;
+use crate::message::{Message, Unexpressible};
 use crate::nesting::Nesting;
 use crate::target::{Target, WGSL_CAPABILITIES};
 use crate::valid::validator;
@@ -30,7 +30,7 @@ impl Writer for Wgsl {
         unsupported: &mut Vec<Diagnostic>,
     ) -> Result<Option<Emitted>, Failure> {
         if let Some(why) = too_nested_for_wgsl(&w.nesting).or_else(|| too_much_text(&w.nesting)) {
-            unsupported.push(cannot_express(Target::Wgsl, &why));
+            unsupported.push(cannot_express(Target::Wgsl, why));
             return Ok(None);
         }
         let name = format!(
@@ -68,10 +68,10 @@ pub fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Fa
                 Error::Unsupported {
                     kind: "builtin value",
                     ref value,
-                } => cannot_express(Target::Wgsl, &e.to_string())
+                } => cannot_express(Target::Wgsl, Unexpressible::Naga(e.to_string()))
                     .because(Cause::UnsupportedBuiltin(format!("gl_{value}"))),
                 Error::Unsupported { .. } | Error::UnsupportedRelationalFunction(_) => {
-                    cannot_express(Target::Wgsl, &e.to_string())
+                    cannot_express(Target::Wgsl, Unexpressible::Naga(e.to_string()))
                 }
                 _ => Diagnostic::error(Message::WriterFailed {
                     target: Target::Wgsl,
@@ -82,25 +82,12 @@ pub fn write_wgsl(module: &naga::Module, info: &ModuleInfo) -> Result<String, Fa
     )
 }
 
-/// WGSL's brace limit, passed by a shader that nests `depth` levels (when measured).
-pub fn wgsl_brace_limit(depth: Option<usize>) -> String {
-    let nests = depth.map_or(String::new(), |d| {
-        format!(": this shader's statements nest {d} levels, in a function's braces")
-    });
-    format!(
-        "WGSL allows at most {} levels of brace-enclosed statements in a function (a limit of its specification, which naga's WGSL front end enforces as it reads the WGSL back), and naga writes at least one level for each nested block: each `else if` arm, each `?:` (which it writes as an `if`), each loop, `switch` and `{{}}`{nests}",
-        WGSL_MAX_BRACE_NESTING
-    )
-}
-
 /// Why WGSL cannot take a module nested past its brace limit, if it is.
-pub fn too_nested_for_wgsl(nesting: &Nesting) -> Option<String> {
-    (nesting.max_depth + 1 > WGSL_MAX_BRACE_NESTING)
-        .then(|| wgsl_brace_limit(Some(nesting.max_depth + 1)))
+pub fn too_nested_for_wgsl(nesting: &Nesting) -> Option<Unexpressible> {
+    (nesting.max_depth + 1 > WGSL_MAX_BRACE_NESTING).then_some(Unexpressible::BraceLimit {
+        depth: Some(nesting.max_depth + 1),
+    })
 }
-
-/// Why naga's WGSL front end cannot read back a long expression.
-const RECURSION_LIMIT: &str = "naga's WGSL front end cannot read back what its WGSL back end wrote: it stops at 200 levels of recursion, and the emitted WGSL nests one level of parentheses per operator of a long expression (a sum of more than about 200 terms, say)";
 
 /// Read-back: the emitted WGSL through naga's WGSL front end and the validator again. Its
 /// diagnostics point into the emitted text, which the failure carries as `name`. A buffer whose
@@ -121,10 +108,13 @@ pub fn read_back_wgsl(
         // naga's WGSL front end stops at its own limits: what WGSL (as naga reads it) cannot
         // take, not a broken round trip. Its parse errors carry no kind, only their message.
         if e.message().contains("internal WGSL front end error") {
-            return Failure::one(cannot_express(Target::Wgsl, RECURSION_LIMIT));
+            return Failure::one(cannot_express(Target::Wgsl, Unexpressible::RecursionLimit));
         }
         if e.message().contains("brace nesting limit reached") {
-            return Failure::one(cannot_express(Target::Wgsl, &wgsl_brace_limit(None)));
+            return Failure::one(cannot_express(
+                Target::Wgsl,
+                Unexpressible::BraceLimit { depth: None },
+            ));
         }
         let mut d = Diagnostic::error(Message::WgslReparse {
             naga: e.message().to_string(),
@@ -142,7 +132,7 @@ pub fn read_back_wgsl(
     if !lost.is_empty() {
         return Err(Failure::many(
             lost.into_iter()
-                .map(|(h, why)| place(h, cannot_express(Target::Wgsl, &why)))
+                .map(|(h, why)| place(h, cannot_express(Target::Wgsl, why)))
                 .collect(),
         ));
     }
@@ -155,10 +145,10 @@ pub fn read_back_wgsl(
                 let cause = error_chain(e.as_inner())
                     .pop()
                     .unwrap_or_else(|| e.as_inner().to_string());
-                return Failure::many(vec![cannot_express(
+                return Failure::one(cannot_express(
                     Target::Wgsl,
-                    &format!("it needs a capability WGSL lacks: {cause}"),
-                )]);
+                    Unexpressible::Capability { naga: cause },
+                ));
             }
             // The cause, not only naga's outermost "Global variable [2] 'u' is invalid".
             let mut d = Diagnostic::error(Message::WgslRevalidate {
@@ -183,7 +173,7 @@ pub fn read_back_wgsl(
 pub fn lost_layouts(
     original: &naga::Module,
     written: &naga::Module,
-) -> Vec<(naga::Handle<naga::GlobalVariable>, String)> {
+) -> Vec<(naga::Handle<naga::GlobalVariable>, Unexpressible)> {
     use naga::AddressSpace as Space;
     let (mut lo, mut lw) = (
         naga::proc::Layouter::default(),
@@ -226,14 +216,13 @@ pub fn lost_layouts(
         if let Some(diff) = sides.first_difference(g.ty, w.ty, &root) {
             // naga lays a push-constant block out by std140, where Vulkan GLSL's default is
             // std430: then it is naga's module that differs from the shader, not the WGSL.
-            let push = if matches!(g.space, Space::Immediate) {
-                " (a push-constant block is std430 unless it says otherwise, and naga lays it out by std140: with the Khronos tools, `layout-mismatch` says which layout glslangValidator gives it)"
-            } else {
-                ""
-            };
             out.push((
                 h,
-                format!("naga's WGSL writer does not keep the layout of {shown}: {diff}{push}"),
+                Unexpressible::Layout {
+                    buffer: shown,
+                    diff,
+                    push: matches!(g.space, Space::Immediate),
+                },
             ));
         }
     }

@@ -9,7 +9,7 @@ use crate::diagnostic::{Diagnostic, Severity};
 use crate::failure::Failure;
 use crate::front::FrontEnd;
 use crate::limits::MAX_EMITTED_INDENTATION;
-use crate::message::Message;
+use crate::message::{Message, Unexpressible};
 use crate::nesting::Nesting;
 use crate::permutation::Permutation;
 use crate::source::{Expanded, ShaderSet};
@@ -96,11 +96,8 @@ pub fn expressible<T>(f: Failure, unsupported: &mut Vec<Diagnostic>) -> Result<O
 
 /// A target that cannot express a shader: a warning (the shader is valid, not transpiled to
 /// that target).
-pub fn cannot_express(target: Target, why: &str) -> Diagnostic {
-    let mut d = Diagnostic::error(Message::CannotExpress {
-        target,
-        why: why.to_string(),
-    });
+pub fn cannot_express(target: Target, why: Unexpressible) -> Diagnostic {
+    let mut d = Diagnostic::error(Message::CannotExpress { target, why });
     d.severity = Severity::Warning;
     d.target = Some(target);
     d
@@ -108,15 +105,11 @@ pub fn cannot_express(target: Target, why: &str) -> Diagnostic {
 
 /// Why a text target is not written for a module whose indentation alone is past
 /// [`crate::nesting::MAX_EMITTED_INDENTATION`], if it is.
-pub fn too_much_text(nesting: &Nesting) -> Option<String> {
+pub fn too_much_text(nesting: &Nesting) -> Option<Unexpressible> {
     let bytes = nesting.indentation_bytes();
-    (bytes > MAX_EMITTED_INDENTATION).then(|| {
-        format!(
-            "naga's writer indents every nested block, and this shader's {} statements, nested up to {} levels, would be written with {} MiB of indentation alone, past luz's limit of {} MiB for an emitted text (a long `else if` or `?:` chain costs about n²/2 levels for n arms)",
-            nesting.statements,
-            nesting.max_depth,
-            bytes >> 20,
-            MAX_EMITTED_INDENTATION >> 20
-        )
+    (bytes > MAX_EMITTED_INDENTATION).then_some(Unexpressible::Indentation {
+        statements: nesting.statements,
+        depth: nesting.max_depth,
+        bytes,
     })
 }

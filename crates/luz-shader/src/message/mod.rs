@@ -7,11 +7,15 @@
 use std::fmt;
 
 use crate::code::Code;
-use crate::limits::{
-    MAX_BLOCKS, MAX_BRACES, MAX_EXPANDED_BYTES, MAX_INCLUDES, MAX_MACRO_TOKENS, MAX_NESTING,
-    MAX_OPERANDS, MAX_SPIRV_READ_BACK_COST, MAX_SPIRV_READ_BACK_NESTING,
-};
 use crate::target::{Target, VulkanEnv};
+
+mod back;
+mod source;
+mod tool;
+
+pub use back::{SkippedReadBack, Unexpressible};
+pub use source::{IncludeProblem, Limit, PragmaProblem};
+pub use tool::{GlslangPath, PathLimit, SpirvOf, Unavailable};
 
 /// What a finding says. Each variant is one kind of finding, with what it is about.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -104,7 +108,7 @@ pub enum Message {
     /// A target that cannot express the shader, and why.
     CannotExpress {
         target: Target,
-        why: String,
+        why: Unexpressible,
     },
     /// naga cannot parse the WGSL it emitted.
     WgslReparse {
@@ -158,128 +162,6 @@ pub enum Message {
         to: Vec<Target>,
         why: Box<Unwritten>,
     },
-}
-
-/// Why this run cannot have glslang or SPIRV-Tools.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum Unavailable {
-    /// `LUZ_KHRONOS` names neither form (`asked`, quoted).
-    Form { asked: String },
-    /// `LUZ_KHRONOS=library`, and the libraries are not linked in.
-    NotLinked { why: &'static str },
-    /// The binaries asked for, and no glslangValidator on PATH (`package` brings it).
-    NoGlslangValidator { package: &'static str },
-}
-
-/// What an `#include` cannot do.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum IncludeProblem {
-    Malformed,
-    /// `#include <file>` with no include folder given.
-    NoIncludeFolders {
-        written: String,
-    },
-    /// A path that leaves its root (`left`: the root as messages name it).
-    Leaves {
-        written: String,
-        left: String,
-        include_folders: bool,
-    },
-    NotFound {
-        file: String,
-        written: String,
-    },
-    /// A symbolic link out of the root.
-    OutsideRoot {
-        file: String,
-        real: String,
-        root: String,
-    },
-}
-
-/// A bound of luz's on a shader, passed ([`crate::limits`]).
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum Limit {
-    /// The expansion of `entry` passes its size or its number of includes.
-    Expansion {
-        entry: String,
-    },
-    Nesting,
-    Operands,
-    Braces,
-    MacroTokens,
-    /// The blocks of the module naga built.
-    Blocks {
-        blocks: u64,
-    },
-}
-
-/// A `#pragma luz` line luz cannot read.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum PragmaProblem {
-    /// `#pragma luz <words>`, not `targets(...)`.
-    Unknown {
-        words: String,
-    },
-    NoTarget,
-    /// A target list that does not parse, and why.
-    BadTargets {
-        why: String,
-    },
-    Second,
-}
-
-/// The ways from GLSL to a naga module through glslang's SPIR-V.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum GlslangPath {
-    /// OpenGL GLSL.
-    OpenGl,
-    /// Vulkan GLSL with f16 arithmetic.
-    F16,
-    /// A shader naga's GLSL front end refused and the Khronos tools accept.
-    Fallback,
-}
-
-/// Why a glslang path does not carry a shader to naga.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum PathLimit {
-    /// luz's rewrites of glslang's SPIR-V for naga failed, and why.
-    Rewrite { why: String },
-    /// glslang's SPIR-V is past the bound of naga's SPIR-V front end.
-    TooLarge { cost: u64 },
-    /// naga's SPIR-V front end cannot read glslang's SPIR-V.
-    NagaCannotRead { naga: String },
-    /// naga's validator rejects the module read from glslang's SPIR-V.
-    NagaRejects { naga: String },
-    /// glslang's relaxed Vulkan rules refuse an OpenGL shader of `version` its OpenGL rules
-    /// accept, in glslang's words (a line's message, or the whole output when `whole`).
-    RelaxedVulkan {
-        version: String,
-        glslang: String,
-        whole: bool,
-    },
-}
-
-/// Why naga did not read back its SPIR-V.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum SkippedReadBack {
-    /// functions × (constants + globals).
-    Cost { cost: u64 },
-    Nesting {
-        statements: u64,
-        depth: u64,
-        depth_sum: u64,
-    },
-}
-
-/// Whose SPIR-V spirv-val rejected.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum SpirvOf {
-    /// glslang's, of a shader of `stage`.
-    Glslang {
-        stage: String,
-    },
-    Naga,
 }
 
 /// A snapshot that does not match (`path` as shown).
@@ -534,170 +416,6 @@ impl fmt::Display for Message {
                 }
                 write!(f, ": {why}")
             }
-        }
-    }
-}
-
-impl fmt::Display for Unavailable {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Unavailable::Form { asked } => write!(
-                f,
-                "LUZ_KHRONOS={asked}: say `library` (glslang and SPIRV-Tools linked in) or `binaries` (glslangValidator and spirv-val on PATH)"
-            ),
-            Unavailable::NotLinked { why } => write!(f, "LUZ_KHRONOS=library: {why}"),
-            Unavailable::NoGlslangValidator { package } => write!(
-                f,
-                "glslangValidator is required for OpenGL GLSL (`#version 330 core` and the like), for Vulkan GLSL with f16 arithmetic and for the stages naga has none of (geometry, tessellation, mesh, ray tracing), and is not on PATH; install it with `apt-get install -y {package}` (Debian package `{package}`)"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for Unavailable {}
-
-impl fmt::Display for IncludeProblem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            IncludeProblem::Malformed => f.write_str(
-                "malformed `#include`: expected `#include \"file\"` (a path in double quotes, relative to the including file, then to the include folders) or `#include <file>` (in the include folders)",
-            ),
-            IncludeProblem::NoIncludeFolders { written } => write!(
-                f,
-                "`#include {written}` looks in the include folders only, and none is given: name one with `-I DIR`"
-            ),
-            IncludeProblem::Leaves {
-                written,
-                left,
-                include_folders,
-            } => {
-                let or_folders = if *include_folders {
-                    " (or an include folder)"
-                } else {
-                    ""
-                };
-                write!(
-                    f,
-                    "`#include {written}` leaves {left}: includes must stay inside it{or_folders}"
-                )
-            }
-            IncludeProblem::NotFound { file, written } => {
-                write!(f, "cannot find `{file}` (included as {written})")
-            }
-            IncludeProblem::OutsideRoot { file, real, root } => write!(
-                f,
-                "`{file}` is a symbolic link to `{real}`, outside {root}: files must stay inside it"
-            ),
-        }
-    }
-}
-
-impl fmt::Display for Limit {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Limit::Expansion { entry } => write!(
-                f,
-                "the expansion of `{entry}` passes luz's limit of {} MiB or {MAX_INCLUDES} includes here: a file included again and again without a guard (`#ifndef`) repeats its text each time",
-                MAX_EXPANDED_BYTES >> 20,
-            ),
-            Limit::Nesting => write!(
-                f,
-                "brackets nest deeper than luz's limit of {MAX_NESTING} levels here (naga's parser recurses once per level): split the expression"
-            ),
-            Limit::Operands => write!(
-                f,
-                "this statement passes luz's limit of {MAX_OPERANDS} operands here (naga recurses once per operand): split it into several"
-            ),
-            Limit::Braces => write!(
-                f,
-                "this shader opens more than luz's limit of {MAX_BRACES} braces here (naga holds several hundred bytes for each block): split it"
-            ),
-            Limit::MacroTokens => write!(
-                f,
-                "macro expansion adds more than luz's limit of {MAX_MACRO_TOKENS} tokens (beyond those written) by this line: a macro that uses another twice doubles with each level"
-            ),
-            Limit::Blocks { blocks } => write!(
-                f,
-                "this shader has {blocks} blocks (each `{{}}`, `if`, loop and `switch`), past luz's limit of {MAX_BLOCKS}: naga's writers hold several hundred bytes for each block"
-            ),
-        }
-    }
-}
-
-impl fmt::Display for PragmaProblem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            PragmaProblem::Unknown { words } => write!(
-                f,
-                "unknown `#pragma luz {words}`: the one luz reads is `#pragma luz targets(spirv, wgsl)` (any of spirv, wgsl, glsl, comma-separated)"
-            ),
-            PragmaProblem::NoTarget => f.write_str(
-                "`#pragma luz targets()` names no target: name at least one of spirv, wgsl, glsl",
-            ),
-            PragmaProblem::BadTargets { why } => {
-                write!(f, "in `#pragma luz targets(...)`: {why}")
-            }
-            PragmaProblem::Second => {
-                f.write_str("a second `#pragma luz targets(...)`: a file names its targets once")
-            }
-        }
-    }
-}
-
-impl fmt::Display for PathLimit {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            PathLimit::Rewrite { why } => f.write_str(why),
-            PathLimit::TooLarge { cost } => write!(
-                f,
-                "glslang's SPIR-V of this shader is too large for naga's SPIR-V front end, whose time and memory grow with functions × (module-scope constants + globals): {cost} here, past luz's limit of {MAX_SPIRV_READ_BACK_COST}"
-            ),
-            PathLimit::NagaCannotRead { naga } => write!(
-                f,
-                "naga's SPIR-V front end cannot read the SPIR-V glslang produced for this shader: {naga}"
-            ),
-            PathLimit::NagaRejects { naga } => write!(
-                f,
-                "naga's validator rejects the module naga read from glslang's SPIR-V: {naga}"
-            ),
-            PathLimit::RelaxedVulkan {
-                version,
-                glslang,
-                whole,
-            } => {
-                write!(
-                    f,
-                    "glslang's relaxed Vulkan rules (-V -R) do not compile this {version} shader to SPIR-V: "
-                )?;
-                if *whole {
-                    write!(
-                        f,
-                        "glslangValidator rejected the shader:\n{}",
-                        glslang.trim()
-                    )
-                } else {
-                    f.write_str(glslang)
-                }
-            }
-        }
-    }
-}
-
-impl fmt::Display for SkippedReadBack {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SkippedReadBack::Cost { cost } => write!(
-                f,
-                "its SPIR-V front end gives every function an expression for each module-scope constant and global, and this shader's functions × (constants + globals) are {cost}, past luz's limit of {MAX_SPIRV_READ_BACK_COST} (time and memory grow with that product: many functions with distinct constants)"
-            ),
-            SkippedReadBack::Nesting {
-                statements,
-                depth,
-                depth_sum,
-            } => write!(
-                f,
-                "its SPIR-V front end walks up the enclosing blocks for each value a nested block uses, and this shader's {statements} statements nest up to {depth} levels (a sum of depths of {depth_sum}, past luz's limit of {MAX_SPIRV_READ_BACK_NESTING}: a long `else if` or `?:` chain)"
-            ),
         }
     }
 }
