@@ -132,6 +132,50 @@ fn a_second_run_takes_the_tools_answers_from_the_cache_and_an_edited_include_is_
 }
 
 #[test]
+fn a_run_that_only_reads_the_cache_leaves_it_and_one_that_writes_prunes_it_as_it_ends() {
+    let (_dir, shaders, cache) = fresh(true);
+    let bound = [("LUZ_CACHE_MAX_MB", "1")];
+    let (code, first, _) = outcome(&run_with_env(&shaders, &cache, &[], &bound));
+    assert_eq!(code, Some(1), "{first:?}");
+    // Entries of other runs, long unused, past the bound: 48 of 64 KiB.
+    let old: Vec<std::path::PathBuf> = (0..48u32)
+        .map(|i| cache.join(format!("{i:02x}")).join(format!("{i:062x}")))
+        .collect();
+    let long_ago = std::time::UNIX_EPOCH + std::time::Duration::from_secs(86_400);
+    for file in &old {
+        std::fs::create_dir_all(file.parent().unwrap()).unwrap();
+        std::fs::write(file, vec![0; 64 << 10]).unwrap();
+        let f = std::fs::File::options().append(true).open(file).unwrap();
+        f.set_modified(long_ago).unwrap();
+    }
+    // Nothing changed: the report from the cache, and the folder left as it was (walking a
+    // large one cost the cached run its speed).
+    let (code, again, counts) = outcome(&run_with_env(&shaders, &cache, &[], &bound));
+    assert_eq!((code, &again), (Some(1), &first));
+    assert_eq!(counts["whole_report"], true, "{counts}");
+    assert!(
+        old.iter().all(|f| f.exists()),
+        "a run that wrote nothing pruned"
+    );
+    // The include fixed: this run writes, and prunes as it ends.
+    project(&shaders, false);
+    let (code, fixed, counts) = outcome(&run_with_env(&shaders, &cache, &[], &bound));
+    assert_eq!(code, Some(0), "{fixed:?}");
+    assert!(counts["runs"].as_u64() > Some(0), "{counts}");
+    // Down to three quarters of the bound, the old entries going first.
+    let kept: u64 = files(&cache)
+        .iter()
+        .map(|f| f.metadata().unwrap().len())
+        .sum();
+    assert!(kept <= 3 << 18, "{kept} bytes kept");
+    assert!(old.iter().filter(|f| f.exists()).count() < 12);
+    // What it wrote is kept: the same command again takes the report from the cache.
+    let (code, _, counts) = outcome(&run_with_env(&shaders, &cache, &[], &bound));
+    assert_eq!(code, Some(0));
+    assert_eq!(counts["whole_report"], true, "{counts}");
+}
+
+#[test]
 fn runs_sharing_a_cache_agree_with_a_run_without_one() {
     let (_dir, shaders, cache) = fresh(true);
     let uncached = run(&shaders, &cache, &["--no-cache"]);
@@ -323,4 +367,18 @@ fn the_default_cache_is_never_written_among_the_shaders() {
         !shaders.join("target").exists(),
         "the cache went into the shader folder"
     );
+}
+
+/// The files under `dir`.
+fn files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            out.extend(files(&path));
+        } else {
+            out.push(path);
+        }
+    }
+    out
 }

@@ -205,7 +205,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     let project = project::load(&source)?;
     // The project's folder (luz.toml's, else the current one), never a `--shaders` folder:
     // the cache is not written among the shaders.
-    tool_cache::configure(!args.no_cache, &project::root());
+    let _settled = tool_cache::configure(!args.no_cache, &project::root());
     let set = project::shader_set(&project, &args.include_dirs)?;
     let extra = project::scene_configs(&project)?;
     // A run that writes files, or only lists, is made whatever was kept.

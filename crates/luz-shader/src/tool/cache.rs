@@ -9,12 +9,14 @@
 //! The folder is the run's to choose ([`configure`]); with none, nothing is kept. Entries are
 //! written to a temporary file and renamed into place, so two runs sharing the folder each
 //! see a whole entry or none; an entry that cannot be read is a miss. The folder is bounded:
-//! past its limit when a run starts, the entries used longest ago go first.
+//! when a run that wrote to it ends ([`settle`]) and it is past its limit, the entries used
+//! longest ago go first. A run that only read it does not walk it (a walk of 75,000 entries
+//! took 0.3–0.4 s, and one that removed 45,000 of them 3.7 s).
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use sha2::{Digest, Sha256};
 
@@ -39,16 +41,29 @@ pub struct Answer {
 
 /// The cache's folder, once [`configure`]d; `None`: nothing is kept.
 static FOLDER: OnceLock<Option<PathBuf>> = OnceLock::new();
+/// The folder's bound, once [`configure`]d.
+static MAX_BYTES: OnceLock<u64> = OnceLock::new();
+/// The bytes of the entries this process wrote.
+static WRITTEN: AtomicU64 = AtomicU64::new(0);
 static HITS: AtomicUsize = AtomicUsize::new(0);
 static MISSES: AtomicUsize = AtomicUsize::new(0);
 
-/// Keep the tools' answers in `folder` for this process (`None`: keep none), pruned to
-/// `max_bytes` first. The first call decides; later ones change nothing.
+/// Keep the tools' answers in `folder` for this process (`None`: keep none), bounded by
+/// `max_bytes` ([`settle`]). The first call decides; later ones change nothing.
 pub fn configure(folder: Option<PathBuf>, max_bytes: u64) {
-    if let Some(dir) = &folder {
+    let _ = MAX_BYTES.set(max_bytes);
+    let _ = FOLDER.set(folder);
+}
+
+/// The folder pruned to its bound, when this process wrote to it: what a run calls as it
+/// ends. A run that only read the folder leaves it as it is.
+pub fn settle() {
+    if WRITTEN.swap(0, Ordering::Relaxed) == 0 {
+        return;
+    }
+    if let (Some(dir), Some(&max_bytes)) = (folder(), MAX_BYTES.get()) {
         prune(dir, max_bytes);
     }
-    let _ = FOLDER.set(folder);
 }
 
 /// The cache's folder, when there is one.
@@ -117,8 +132,10 @@ pub fn lookup(parts: &[&[u8]]) -> Option<Answer> {
 /// `answer` kept for the key made of `parts`. A cache that cannot be written is no cache:
 /// nothing is said.
 pub fn keep(parts: &[&[u8]], answer: &Answer) {
-    if let Some(dir) = folder() {
-        let _ = write_entry(&entry_path(dir, parts), answer);
+    if let Some(dir) = folder()
+        && let Ok(bytes) = write_entry(&entry_path(dir, parts), answer)
+    {
+        WRITTEN.fetch_add(bytes, Ordering::Relaxed);
     }
 }
 
@@ -197,7 +214,8 @@ fn take(bytes: &[u8]) -> Option<(&[u8], &[u8])> {
 }
 
 /// `answer` written to `file` atomically: a temporary file beside it, renamed into place.
-fn write_entry(file: &Path, answer: &Answer) -> io::Result<()> {
+/// The bytes written.
+fn write_entry(file: &Path, answer: &Answer) -> io::Result<u64> {
     let dir = file.parent().ok_or_else(|| io::Error::other("no folder"))?;
     std::fs::create_dir_all(dir)?;
     let mut bytes = MAGIC.to_vec();
@@ -218,7 +236,7 @@ fn write_entry(file: &Path, answer: &Answer) -> io::Result<()> {
             .set_permissions(std::fs::Permissions::from_mode(0o644))?;
     }
     tmp.persist(file).map_err(|e| e.error)?;
-    Ok(())
+    Ok(bytes.len() as u64)
 }
 
 /// Whether `name` is `len` lowercase hexadecimal digits (an entry's folder, 2, or file, 62).

@@ -18,10 +18,21 @@ fn folder(root: &Path) -> PathBuf {
     target.join("luz-cache")
 }
 
-/// The tool cache on (`enabled`) or off for this process. A folder that cannot be made, or a
-/// bound that is no number, is said on stderr, and the run goes on without the cache or with
-/// the default bound.
-pub fn configure(enabled: bool, root: &Path) {
+/// The cache pruned to its bound when it is dropped, as the run ends however it ends
+/// ([`cache::settle`]: only when the run wrote to it).
+#[must_use = "the cache is pruned when this is dropped"]
+pub struct Settle;
+
+impl Drop for Settle {
+    fn drop(&mut self) {
+        cache::settle();
+    }
+}
+
+/// The tool cache on (`enabled`) or off for this process, until the [`Settle`] returned is
+/// dropped. A folder that cannot be made, or a bound that is no number, is said on stderr,
+/// and the run goes on without the cache or with the default bound.
+pub fn configure(enabled: bool, root: &Path) -> Settle {
     let max_bytes = match std::env::var("LUZ_CACHE_MAX_MB") {
         Ok(mb) => match mb.trim().parse::<u64>() {
             Ok(mb) => mb.saturating_mul(1 << 20),
@@ -46,4 +57,5 @@ pub fn configure(enabled: bool, root: &Path) {
         made.is_ok()
     });
     cache::configure(dir, max_bytes);
+    Settle
 }
