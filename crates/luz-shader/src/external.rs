@@ -43,10 +43,13 @@ impl ExternalTools {
     /// The tools linked in, or looked up on PATH. With `Require`, a missing tool is an error
     /// that says which Debian package brings it.
     pub fn find(mode: ExternalMode) -> Result<ExternalTools, String> {
+        // What the environment asks of the tools is checked whatever the mode: a bad value is
+        // an error even in a run that calls no tool.
+        khronos::form().map_err(|e| e.to_string())?;
+        crate::tool::process::timeout_setting()?;
         if mode == ExternalMode::Off {
             return Ok(ExternalTools::default());
         }
-        // `spirv_val` is where a bad `LUZ_KHRONOS` is refused.
         let tools = ExternalTools {
             spirv_val: khronos::spirv_val().map_err(|e| e.to_string())?.cloned(),
             // The one lookup of glslang, which the glslang front ends share.

@@ -73,7 +73,8 @@
 //! ```
 //!
 //! luz's workspace builds naga with a patch of its own (`vendor/naga`; the GLSL front end was
-//! quadratic in the operands of one statement). `[patch]` applies only in the workspace that
+//! quadratic in the operands of one statement, and the WGSL parser lexed each operand again at
+//! every precedence level). `[patch]` applies only in the workspace that
 //! declares it: a crate that depends on luz-shader by path or git gets the published naga
 //! unless it declares the same patch (docs/config.md, "Using luz as a library").
 //!

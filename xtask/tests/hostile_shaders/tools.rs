@@ -255,4 +255,47 @@ fn luz_khronos_is_library_binaries_or_empty() {
         let said = String::from_utf8_lossy(&out.stderr);
         assert!(said.contains("say `library`"), "{bad:?}: {said}");
     }
+    // Refused in a run that calls no tool too (it passed as if unset).
+    let out = run_validate(&dir, &["--external", "off"], &[("LUZ_KHRONOS", "frog")]);
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("LUZ_KHRONOS=\"frog\""));
+}
+
+/// `validate --shaders DIR` with `args` and `env`, in the repository, CI unset.
+fn run_validate(
+    dir: &tempfile::TempDir,
+    args: &[&str],
+    env: &[(&str, &str)],
+) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--shaders", dir.path().to_str().unwrap()])
+        .args(args)
+        .current_dir(crate::common::root())
+        .envs(env.iter().copied())
+        .env_remove("CI")
+        .output()
+        .expect("xtask runs")
+}
+
+#[test]
+fn a_tool_time_out_is_a_whole_number_of_seconds_from_one() {
+    let dir = folder(&[]);
+    for good in ["1", " 30 "] {
+        let out = run_validate(
+            &dir,
+            &["--external", "require"],
+            &[("LUZ_TOOL_TIMEOUT_SECS", good)],
+        );
+        assert_eq!(out.status.code(), Some(0), "{good:?}: {out:?}");
+    }
+    // 0 stopped every tool before it answered; a word was taken as unset. Either mode.
+    for bad in ["0", "soon", "-1", "1.5"] {
+        for mode in ["require", "off"] {
+            let env = [("LUZ_TOOL_TIMEOUT_SECS", bad)];
+            let out = run_validate(&dir, &["--external", mode], &env);
+            assert_eq!(out.status.code(), Some(2), "{bad:?} {mode}: {out:?}");
+            let said = String::from_utf8_lossy(&out.stderr);
+            assert!(said.contains("LUZ_TOOL_TIMEOUT_SECS"), "{bad:?}: {said}");
+        }
+    }
 }

@@ -16,12 +16,25 @@ pub fn find_on_path(name: &str) -> Option<PathBuf> {
 }
 
 /// [`TOOL_TIMEOUT`], or the whole seconds of `LUZ_TOOL_TIMEOUT_SECS` when it is set (the
-/// tests' hanging tool is stopped after 1 s).
+/// tests' hanging tool is stopped after 1 s). A value [`timeout_setting`] refuses is the
+/// default here; a run checks it first.
 pub fn tool_timeout() -> std::time::Duration {
-    std::env::var("LUZ_TOOL_TIMEOUT_SECS")
-        .ok()
-        .and_then(|s| s.trim().parse().ok())
-        .map_or(TOOL_TIMEOUT, std::time::Duration::from_secs)
+    timeout_setting().ok().flatten().unwrap_or(TOOL_TIMEOUT)
+}
+
+/// `LUZ_TOOL_TIMEOUT_SECS`, when it is set: a whole number of seconds, at least 1 (0 would
+/// stop every call of a tool before it answered), or why it is not one.
+pub fn timeout_setting() -> Result<Option<std::time::Duration>, String> {
+    let Some(value) = std::env::var_os("LUZ_TOOL_TIMEOUT_SECS") else {
+        return Ok(None);
+    };
+    match value.to_str().map(str::trim).map(str::parse::<u64>) {
+        Some(Ok(secs)) if secs > 0 => Ok(Some(std::time::Duration::from_secs(secs))),
+        _ => Err(format!(
+            "LUZ_TOOL_TIMEOUT_SECS={value:?}: say how many seconds a Khronos tool may take, a whole number from 1 (unset: {} s)",
+            TOOL_TIMEOUT.as_secs()
+        )),
+    }
 }
 
 /// `command` run through `/bin/sh` with its stack limit raised to [`TOOL_STACK_KIB`] (as far as
