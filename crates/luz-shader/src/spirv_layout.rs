@@ -11,6 +11,8 @@ use std::collections::HashMap;
 use rspirv::dr::{Instruction, Operand};
 use rspirv::spirv::{Decoration, Op, StorageClass};
 
+use crate::message::LayoutDifference;
+
 /// One buffer of a module: what binds it, its name, and its layout flattened in declaration
 /// order: (member path, what, value), e.g. (`b.w`, "a stride of", 16).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -182,7 +184,7 @@ fn without_naga_wrapper(
 /// The first difference between naga's and glslang's layout of the same buffer, if their
 /// layouts have the same shape (the same members and arrays) and differ in a value. Buffers of
 /// another shape are not compared: the two front ends may declare them differently.
-pub fn first_difference(naga: &Buffer, glslang: &Buffer) -> Option<String> {
+pub fn first_difference(naga: &Buffer, glslang: &Buffer) -> Option<LayoutDifference> {
     if naga.layout.len() != glslang.layout.len()
         || naga
             .layout
@@ -196,11 +198,11 @@ pub fn first_difference(naga: &Buffer, glslang: &Buffer) -> Option<String> {
         .iter()
         .zip(&glslang.layout)
         .find(|(a, b)| a.2 != b.2)
-        .map(|(a, b)| {
-            format!(
-                "`{}` has {} {} in naga's SPIR-V, {} in glslangValidator's",
-                a.0, a.1, a.2, b.2
-            )
+        .map(|(a, b)| LayoutDifference {
+            path: a.0.clone(),
+            what: a.1,
+            naga: a.2,
+            glslang: b.2,
         })
 }
 

@@ -11,7 +11,7 @@ use crate::failure::Failure;
 use crate::front;
 use crate::front::naga_glsl::declaration;
 use crate::limits::WGSL_MAX_BRACE_NESTING;
-use crate::message::{Message, Unexpressible};
+use crate::message::{Message, Unexpressible, WgslLayoutDifference};
 use crate::nesting::Nesting;
 use crate::target::{Target, WGSL_CAPABILITIES};
 use crate::valid::validator;
@@ -246,9 +246,8 @@ impl Sides<'_> {
         a: naga::Handle<naga::Type>,
         b: naga::Handle<naga::Type>,
         path: &str,
-    ) -> Option<String> {
+    ) -> Option<WgslLayoutDifference> {
         use naga::TypeInner as T;
-        const IN_WGSL: &str = "in naga's module of the shader, but the WGSL naga writes has";
         match (&self.original.types[a].inner, &self.written.types[b].inner) {
             (T::Struct { members: ma, .. }, T::Struct { members: mb, .. })
                 if ma.len() == mb.len() =>
@@ -256,10 +255,11 @@ impl Sides<'_> {
                 for (x, y) in ma.iter().zip(mb) {
                     let member = format!("{path}.{}", x.name.as_deref().unwrap_or("?"));
                     if x.offset != y.offset {
-                        return Some(format!(
-                            "`{member}` is at offset {} {IN_WGSL} it at {} (WGSL lays out a struct by its members' own sizes and alignments)",
-                            x.offset, y.offset
-                        ));
+                        return Some(WgslLayoutDifference::Offset {
+                            member,
+                            naga: x.offset,
+                            wgsl: y.offset,
+                        });
                     }
                     if let Some(d) = self.first_difference(x.ty, y.ty, &member) {
                         return Some(d);
@@ -279,9 +279,11 @@ impl Sides<'_> {
                 },
             ) => {
                 if sa != sb {
-                    return Some(format!(
-                        "`{path}` has a stride of {sa} {IN_WGSL} {sb} (WGSL has no stride attribute: an array's stride is its element's size rounded up to its alignment, and naga writes no padded element struct)"
-                    ));
+                    return Some(WgslLayoutDifference::Stride {
+                        path: path.to_string(),
+                        naga: *sa,
+                        wgsl: *sb,
+                    });
                 }
                 if let Some(d) = self.first_difference(*ba, *bb, &format!("{path}[]")) {
                     return Some(d);
@@ -290,7 +292,11 @@ impl Sides<'_> {
             _ => {}
         }
         let (x, y) = (self.lo[a].size, self.lw[b].size);
-        (x != y).then(|| format!("`{path}` is {x} bytes {IN_WGSL} {y}"))
+        (x != y).then(|| WgslLayoutDifference::Size {
+            path: path.to_string(),
+            naga: x,
+            wgsl: y,
+        })
     }
 }
 

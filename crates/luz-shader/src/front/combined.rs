@@ -18,6 +18,8 @@ use rspirv::dr::{Instruction, Module, Operand};
 use rspirv::spirv::{Decoration, Op, Word};
 use serde::Serialize;
 
+use crate::message::Unsplit;
+
 /// One combined image sampler the split took apart.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct SplitSampler {
@@ -42,7 +44,7 @@ pub fn sampler_name(name: &str) -> String {
 pub fn split(
     module: &mut Module,
     ceilings: &BTreeMap<u32, u32>,
-) -> Result<Option<Vec<SplitSampler>>, String> {
+) -> Result<Option<Vec<SplitSampler>>, Unsplit> {
     let mut splitter = Splitter::new(module);
     if splitter.sampled.is_empty() {
         return Ok(None);
@@ -129,7 +131,7 @@ impl Splitter {
 
     /// Rewrites the module's types and global variables: each type that holds a combined
     /// sampler is followed by its halves, each such variable by its sampler half.
-    fn types_and_globals(&mut self, module: &mut Module) -> Result<(), String> {
+    fn types_and_globals(&mut self, module: &mut Module) -> Result<(), Unsplit> {
         let mut old = std::mem::take(&mut module.types_global_values);
         self.sampler_type_first(&mut old);
         let mut out = Vec::with_capacity(old.len() + 8);
@@ -194,9 +196,7 @@ impl Splitter {
                     ));
                 }
                 Op::TypeStruct if ids.iter().any(|m| self.halves.contains_key(m)) => {
-                    return Err(
-                        "it declares a combined image sampler inside a struct, which the split does not take apart".to_string(),
-                    );
+                    return Err(Unsplit::InStruct);
                 }
                 Op::Variable if self.halves.contains_key(&inst.result_type.unwrap_or(0)) => {
                     out.extend(self.split_value(inst)?);
@@ -230,7 +230,7 @@ impl Splitter {
         &mut self,
         module: &mut Module,
         ceilings: &BTreeMap<u32, u32>,
-    ) -> Result<Vec<SplitSampler>, String> {
+    ) -> Result<Vec<SplitSampler>, Unsplit> {
         let places = places_of(module);
         let mut highest: BTreeMap<u32, u32> = BTreeMap::new();
         for (set, binding) in places.values() {
@@ -255,7 +255,7 @@ impl Splitter {
             let ceiling = highest.get(&set).max(ceilings.get(&set)).copied();
             let sampler_binding = binding
                 .checked_add(ceiling.map_or(0, |c| c.saturating_add(1)))
-                .ok_or("a binding number past u32's range")?;
+                .ok_or(Unsplit::BindingOverflow)?;
             let name = names.get(&variable).cloned().unwrap_or_default();
             if !name.is_empty() {
                 let free = free_name(&names, &sampler_name(&name));
@@ -295,7 +295,7 @@ impl Splitter {
 
     /// One function rewritten: its type, its split parameters, and each access chain, load and
     /// call of a split value.
-    fn function(&mut self, function: &mut rspirv::dr::Function) -> Result<(), String> {
+    fn function(&mut self, function: &mut rspirv::dr::Function) -> Result<(), Unsplit> {
         if let Some(def) = &mut function.def
             && let Some(Operand::IdRef(ty)) = def.operands.get_mut(1)
             && let Some(new) = self.function_types.get(ty)
@@ -335,7 +335,7 @@ impl Splitter {
         &mut self,
         mut inst: Instruction,
         out: &mut Vec<Instruction>,
-    ) -> Result<(), String> {
+    ) -> Result<(), Unsplit> {
         for o in &mut inst.operands {
             if let Operand::IdRef(id) = o
                 && let Some(&copied) = self.copies.get(id)
@@ -367,7 +367,7 @@ impl Splitter {
             (Op::Load, Some(sampler_pointer)) => {
                 let combined = inst.result_type.unwrap_or(0);
                 let Some(&image) = self.sampled.get(&combined) else {
-                    return Err("it loads a whole array of combined image samplers".to_string());
+                    return Err(Unsplit::WholeArray);
                 };
                 let (texture, sampler) = (self.fresh(), self.fresh());
                 let access = inst.operands[1..].to_vec();
@@ -406,7 +406,7 @@ impl Splitter {
 
     /// A value that points at a combined sampler (a variable, an access chain) as its texture
     /// half (its id) and its sampler half (a new id, recorded in `sampler_of`).
-    fn split_value(&mut self, mut inst: Instruction) -> Result<[Instruction; 2], String> {
+    fn split_value(&mut self, mut inst: Instruction) -> Result<[Instruction; 2], Unsplit> {
         let (t, s) = self.halves_of(inst.result_type)?;
         let sampler = self.fresh();
         let mut half = inst.clone();
@@ -417,16 +417,14 @@ impl Splitter {
         Ok([inst, half])
     }
 
-    fn halves_of(&self, ty: Option<Word>) -> Result<(Word, Word), String> {
+    fn halves_of(&self, ty: Option<Word>) -> Result<(Word, Word), Unsplit> {
         ty.and_then(|t| self.halves.get(&t).copied())
-            .ok_or_else(|| {
-                "it takes a part of a combined image sampler the split does not know".to_string()
-            })
+            .ok_or(Unsplit::UnknownPart)
     }
 
     /// That no instruction left uses a pointer to a combined sampler other than as the split
     /// rewrote it (a store, a copy, a select of two): the split would have changed its meaning.
-    fn no_other_use(&self, module: &Module) -> Result<(), String> {
+    fn no_other_use(&self, module: &Module) -> Result<(), Unsplit> {
         for function in &module.functions {
             for inst in function.blocks.iter().flat_map(|b| &b.instructions) {
                 let handled = matches!(
@@ -438,10 +436,9 @@ impl Splitter {
                         .iter()
                         .any(|id| self.sampler_of.contains_key(id))
                 {
-                    return Err(format!(
-                        "it uses a combined image sampler in an `Op{:?}`, which the split does not take apart",
-                        inst.class.opcode
-                    ));
+                    return Err(Unsplit::OtherUse {
+                        op: format!("{:?}", inst.class.opcode),
+                    });
                 }
             }
         }

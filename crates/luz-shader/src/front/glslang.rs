@@ -13,7 +13,7 @@ use crate::failure::Failure;
 use crate::front::Read;
 use crate::front::spirv::{spirv_bytes, spirv_for_read_back, spirv_in_options, spirv_words};
 use crate::front::{combined, compare, flat, lower, varyings};
-use crate::message::{Message, PathLimit};
+use crate::message::{Message, PathLimit, Rewrite};
 use crate::note::Note;
 use crate::source::{Expanded, ShaderSet, Stage};
 use crate::target::VulkanEnv;
@@ -94,7 +94,7 @@ pub fn read_glslang_spirv(
 ) -> Result<Read, Failure> {
     let words = spirv_words(bytes);
     let (words, split) = prepared(set, defines, &words)
-        .map_err(|why| Failure::one(limitation(PathLimit::Rewrite { why })))?;
+        .map_err(|why| Failure::one(limitation(PathLimit::Rewrite(why))))?;
     // naga's SPIR-V front end grows with functions × module-scope constants and globals: the
     // bound of the read-back (compile::spirv_for_read_back), duplicate null constants merged.
     let readable = spirv_for_read_back(&words)
@@ -133,12 +133,13 @@ fn prepared<'w>(
     set: &ShaderSet,
     defines: &[(String, String)],
     words: &'w [u32],
-) -> Result<(std::borrow::Cow<'w, [u32]>, Vec<combined::SplitSampler>), String> {
+) -> Result<(std::borrow::Cow<'w, [u32]>, Vec<combined::SplitSampler>), Rewrite> {
     use rspirv::binary::Assemble;
     let literal = lower::literal_local_size(words);
-    let mut module = rspirv::dr::load_words(literal.as_deref().unwrap_or(words)).map_err(|e| {
-        format!("luz cannot rewrite glslang's SPIR-V for naga's SPIR-V front end: rspirv cannot load it: {e}")
-    })?;
+    let mut module =
+        rspirv::dr::load_words(literal.as_deref().unwrap_or(words)).map_err(|e| Rewrite::Load {
+            rspirv: e.to_string(),
+        })?;
     let lowered = lower::lower(&mut module);
     let flat = flat::flat_outputs(&mut module);
     let varyings = varyings::split_varyings(&mut module);
@@ -151,9 +152,7 @@ fn prepared<'w>(
         .cloned()
         .collect();
     let ceilings = crate::source::bindings::ceilings(set, &given);
-    let split = combined::split(&mut module, &ceilings).map_err(|why| {
-        format!("luz cannot split the combined image samplers (`sampler2D` and the like) of glslang's SPIR-V into the texture and sampler naga reads: {why}")
-    })?;
+    let split = combined::split(&mut module, &ceilings).map_err(Rewrite::Split)?;
     let lowered = lowered || literal.is_some();
     Ok(
         match (lowered || flat || varyings || split.is_some(), split) {

@@ -30,8 +30,29 @@ pub enum Unexpressible {
     /// difference, and whether it is a push-constant block.
     Layout {
         buffer: String,
-        diff: String,
+        diff: WgslLayoutDifference,
         push: bool,
+    },
+}
+
+/// The first place where the WGSL naga writes lays a buffer out otherwise than naga's module
+/// of the shader: naga's value, and the WGSL's.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum WgslLayoutDifference {
+    Offset {
+        member: String,
+        naga: u32,
+        wgsl: u32,
+    },
+    Stride {
+        path: String,
+        naga: u32,
+        wgsl: u32,
+    },
+    Size {
+        path: String,
+        naga: u32,
+        wgsl: u32,
     },
 }
 
@@ -92,6 +113,25 @@ impl fmt::Display for Unexpressible {
                     f.write_str(" (a push-constant block is std430 unless it says otherwise, and naga lays it out by std140: with the Khronos tools, `layout-mismatch` says which layout glslangValidator gives it)")?;
                 }
                 Ok(())
+            }
+        }
+    }
+}
+
+impl fmt::Display for WgslLayoutDifference {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        const IN_WGSL: &str = "in naga's module of the shader, but the WGSL naga writes has";
+        match self {
+            WgslLayoutDifference::Offset { member, naga, wgsl } => write!(
+                f,
+                "`{member}` is at offset {naga} {IN_WGSL} it at {wgsl} (WGSL lays out a struct by its members' own sizes and alignments)"
+            ),
+            WgslLayoutDifference::Stride { path, naga, wgsl } => write!(
+                f,
+                "`{path}` has a stride of {naga} {IN_WGSL} {wgsl} (WGSL has no stride attribute: an array's stride is its element's size rounded up to its alignment, and naga writes no padded element struct)"
+            ),
+            WgslLayoutDifference::Size { path, naga, wgsl } => {
+                write!(f, "`{path}` is {naga} bytes {IN_WGSL} {wgsl}")
             }
         }
     }

@@ -13,9 +13,9 @@ mod back;
 mod source;
 mod tool;
 
-pub use back::{SkippedReadBack, Unexpressible};
+pub use back::{SkippedReadBack, Unexpressible, WgslLayoutDifference};
 pub use source::{IncludeProblem, Limit, PragmaProblem};
-pub use tool::{GlslangPath, PathLimit, SpirvOf, Unavailable};
+pub use tool::{GlslangPath, LayoutDifference, PathLimit, Rewrite, SpirvOf, Unavailable, Unsplit};
 
 /// What a finding says. Each variant is one kind of finding, with what it is about.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -141,7 +141,7 @@ pub enum Message {
     /// naga and glslang lay a block out differently (`block` named, or empty).
     LayoutMismatch {
         block: String,
-        diff: String,
+        diff: LayoutDifference,
     },
     /// glslang's rejection of the GLSL naga wrote, in its words.
     GlslangRejectsGlslOut {
