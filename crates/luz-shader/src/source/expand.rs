@@ -470,16 +470,19 @@ fn read_utf8<'s>(
                 column,
                 e.valid_up_to()..e.valid_up_to() + 1,
             ));
-            if let Some(at) = included_at {
-                d = d.with_note(Note::IncludedFrom {
-                    file: at.file,
-                    line: at.line,
-                    column: at.column,
-                });
-            }
+            d.notes.extend(included_from(included_at));
             Err(Box::new(d))
         }
     }
+}
+
+/// The note of a file read through the include at `at`, if it was.
+fn included_from(at: Option<Location>) -> Option<Note> {
+    at.map(|at| Note::IncludedFrom {
+        file: at.file,
+        line: at.line,
+        column: at.column,
+    })
 }
 
 /// The error of a control character GLSL cannot contain (a NUL byte), at its place.
@@ -507,13 +510,7 @@ fn forbidden(
         column,
         offset..offset + c.len_utf8(),
     ));
-    if let Some(at) = included_at {
-        d = d.with_note(Note::IncludedFrom {
-            file: at.file,
-            line: at.line,
-            column: at.column,
-        });
-    }
+    d.notes.extend(included_from(included_at));
     d
 }
 
@@ -817,6 +814,33 @@ mod tests {
             })
         );
         assert_eq!(d.position().as_deref(), Some("shaders/gone.frag:2:10"));
+    }
+
+    #[test]
+    fn a_bad_byte_in_an_included_file_notes_the_include() {
+        let s = ShaderSet::from_files(
+            "s",
+            [
+                ("x.frag", b"#version 450\n#include \"h.glsl\"\n".to_vec()),
+                ("h.glsl", b"// caf\xe9\n".to_vec()),
+                (
+                    "n.frag",
+                    b"#version 450\n  #include \"nul.glsl\"\n".to_vec(),
+                ),
+                ("nul.glsl", b"int a;\0\n".to_vec()),
+            ],
+        );
+        let d = expand(&s, "x.frag", &[]).unwrap_err();
+        assert_eq!(d.code(), "not-utf8");
+        let from = |file: &str, column| Note::IncludedFrom {
+            file: file.to_string(),
+            line: 2,
+            column,
+        };
+        assert_eq!(d.notes, [from("s/x.frag", 10)]);
+        let d = expand(&s, "n.frag", &[]).unwrap_err();
+        assert_eq!(d.code(), "bad-character");
+        assert_eq!(d.notes, [from("s/n.frag", 12)]);
     }
 
     #[test]
