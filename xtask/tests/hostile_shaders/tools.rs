@@ -280,7 +280,7 @@ fn run_validate(
 #[test]
 fn a_tool_time_out_is_a_whole_number_of_seconds_from_one() {
     let dir = folder(&[]);
-    for good in ["1", " 30 "] {
+    for good in ["1", " 30 ", ""] {
         let out = run_validate(
             &dir,
             &["--external", "require"],

@@ -22,10 +22,10 @@ pub fn tool_timeout() -> std::time::Duration {
     timeout_setting().ok().flatten().unwrap_or(TOOL_TIMEOUT)
 }
 
-/// `LUZ_TOOL_TIMEOUT_SECS`, when it is set: a whole number of seconds, at least 1 (0 would
-/// stop every call of a tool before it answered), or why it is not one.
+/// `LUZ_TOOL_TIMEOUT_SECS`, when it is set and not empty: a whole number of seconds, at least
+/// 1 (0 would stop every call of a tool before it answered), or why it is not one.
 pub fn timeout_setting() -> Result<Option<std::time::Duration>, String> {
-    let Some(value) = std::env::var_os("LUZ_TOOL_TIMEOUT_SECS") else {
+    let Some(value) = std::env::var_os("LUZ_TOOL_TIMEOUT_SECS").filter(|v| !v.is_empty()) else {
         return Ok(None);
     };
     match value.to_str().map(str::trim).map(str::parse::<u64>) {
