@@ -45,8 +45,7 @@ impl ExternalTools {
     pub fn find(mode: ExternalMode) -> Result<ExternalTools, String> {
         // What the environment asks of the tools is checked whatever the mode: a bad value is
         // an error even in a run that calls no tool.
-        khronos::form().map_err(|e| e.to_string())?;
-        crate::tool::process::timeout_setting()?;
+        khronos::check_environment()?;
         if mode == ExternalMode::Off {
             return Ok(ExternalTools::default());
         }

@@ -71,6 +71,11 @@ pub enum Command {
 
 /// Runs one command.
 pub fn run(command: Command) -> Result<(), CommandError> {
+    // Every command compiles shaders and may call the Khronos tools: what the environment asks
+    // of them is checked first (`validate` checks it itself, to answer in its format).
+    if !matches!(command, Command::Validate(_)) {
+        luz_shader::tool::khronos::check_environment().map_err(CommandError::usage)?;
+    }
     match command {
         Command::Validate(args) => validate::run(&args),
         Command::Snapshot(args) => crate::snapshot::run(&args),

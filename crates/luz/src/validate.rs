@@ -197,6 +197,7 @@ fn planned(
 
 /// The run; `reported` is set once the report is on stdout.
 fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
+    luz_shader::tool::khronos::check_environment().map_err(CommandError::usage)?;
     let source = Source {
         config: args.config.as_deref(),
         shaders: args.shaders.as_deref(),

@@ -298,4 +298,17 @@ fn a_tool_time_out_is_a_whole_number_of_seconds_from_one() {
             assert!(said.contains("LUZ_TOOL_TIMEOUT_SECS"), "{bad:?}: {said}");
         }
     }
+    // A run that lists, and `snapshot`, which compiles the shaders too (it took 0 as 60 s).
+    let env = [("LUZ_TOOL_TIMEOUT_SECS", "0")];
+    let out = run_validate(&dir, &["--list"], &env);
+    assert_eq!(out.status.code(), Some(2), "--list: {out:?}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["snapshot", "--check"])
+        .current_dir(crate::common::root())
+        .envs(env)
+        .env_remove("CI")
+        .output()
+        .expect("xtask runs");
+    assert_eq!(out.status.code(), Some(2), "snapshot: {out:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("LUZ_TOOL_TIMEOUT_SECS"));
 }

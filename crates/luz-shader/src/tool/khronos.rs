@@ -73,6 +73,13 @@ pub fn form() -> Result<Form, Unavailable> {
     }
 }
 
+/// What the environment asks of the Khronos tools (`LUZ_KHRONOS`, `LUZ_TOOL_TIMEOUT_SECS`),
+/// checked: a bad value is an error of the run whatever it runs (a command calls this first).
+pub fn check_environment() -> Result<(), String> {
+    form().map_err(|e| e.to_string())?;
+    crate::tool::process::timeout_setting().map(drop)
+}
+
 /// The libraries' versions, or why there are none (`luz --version`).
 pub fn linked_versions() -> Result<luz_khronos::Versions, &'static str> {
     luz_khronos::linked()
