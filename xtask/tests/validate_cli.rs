@@ -1122,3 +1122,29 @@ fn a_shader_not_transpiled_is_so_for_the_targets_its_pragma_leaves() {
     let summary = lines.last().unwrap();
     assert_eq!(summary["not_transpiled"], serde_json::json!({"spirv": 1}));
 }
+
+/// A report that cannot be written (standard output on a full disk) is exit 2, said on stderr:
+/// it was lost in silence, exit 0.
+#[test]
+fn a_report_that_cannot_be_written_is_an_error() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .expect("/dev/full");
+    for format in ["human", "json", "sarif"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(["validate", "--shaders", "tests/fixtures/shaders/bom"])
+            .args(["--external", "off", "--no-cache", "--format", format])
+            .current_dir(root())
+            .env_remove("CI")
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .expect("xtask runs");
+        assert_eq!(out.status.code(), Some(2), "{format}: {out:?}");
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            said.contains("could not be written to standard output"),
+            "{said}"
+        );
+    }
+}

@@ -132,11 +132,12 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
         match args.format {
             // After the report, its summary already carries the failure and its exit code.
             Format::Json if !reported => {
-                print_out(&format!("{}\n", error_json(&f.message, f.code)));
+                // The failure is said on stderr too, whether or not this is written.
+                let _ = print_out(&format!("{}\n", error_json(&f.message, f.code)));
             }
             Format::Sarif if !reported => {
                 let log = sarif::failure_log(&f.message, i32::from(f.code), &sarif_paths(args));
-                print_out(&format!("{log}\n"));
+                let _ = print_out(&format!("{log}\n"));
             }
             _ => {}
         }
@@ -213,7 +214,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     let kept_key = (!args.no_cache && args.emit.is_none() && !args.list)
         .then(|| run_cache::key(&set, &project));
     if let Some(kept) = kept_key.as_deref().and_then(run_cache::lookup) {
-        print_out(&from_the_cache(args.format, &kept.text));
+        print_out(&from_the_cache(args.format, &kept.text))?;
         *reported = true;
         return exit_result(kept.code);
     }
@@ -260,7 +261,7 @@ fn check(args: &Args, reported: &mut bool) -> Result<(), CommandError> {
     // The report (its summary's exit code, the SARIF invocation) tells of a failed write.
     report.io_error = emit_error.map(String::into_boxed_str);
     let text = rendered(args, &set, &report);
-    print_out(&text);
+    print_out(&text)?;
     *reported = true;
     if let Some(e) = &report.io_error {
         return Err(CommandError::usage(e.to_string()));
@@ -425,8 +426,7 @@ fn list(args: &Args, planned: &[Planned]) -> Result<(), CommandError> {
             }
         }
     }
-    print_out(&out);
-    Ok(())
+    print_out(&out)
 }
 
 /// The snapshot check, added to `report`. The snapshotted permutations are checked whatever
@@ -482,12 +482,17 @@ fn reflection_text(report: &Report) -> String {
     out
 }
 
-fn print_out(text: &str) {
-    let stdout = std::io::stdout();
-    let mut lock = stdout.lock();
-    // A closed pipe (`| head`) is not an error worth a panic.
-    let _ = lock.write_all(text.as_bytes());
-    let _ = lock.flush();
+/// `text` on standard output; a report that could not be written there (a full disk) is an
+/// error, exit 2: it would be lost.
+fn print_out(text: &str) -> Result<(), CommandError> {
+    let mut lock = std::io::stdout().lock();
+    match lock.write_all(text.as_bytes()).and_then(|()| lock.flush()) {
+        // A closed pipe (`| head`): the reader wanted no more.
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(CommandError::usage(format!(
+            "the report could not be written to standard output: {e}"
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// Runs `work` with the panic hook silenced: a naga panic is caught and reported as a
