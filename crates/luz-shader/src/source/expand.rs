@@ -3,7 +3,7 @@
 
 use std::path::{Component, Path};
 
-use crate::diagnostic::{Diagnostic, Location};
+use crate::diagnostic::{Diagnostic, Location, locate_in};
 use crate::limits::{MAX_EXPANDED_BYTES, MAX_INCLUDES};
 use crate::message::{IncludeProblem, Limit, Message};
 use crate::note::Note;
@@ -453,23 +453,17 @@ fn read_utf8<'s>(
             Some((offset, c)) => Err(Box::new(forbidden(set, file, text, offset, c, included_at))),
         },
         Err(e) => {
-            let valid = &bytes[..e.valid_up_to()];
-            let line = valid.iter().filter(|&&b| b == b'\n').count() as u32 + 1;
-            let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-            let prefix = std::str::from_utf8(&valid[line_start..]).unwrap_or_default();
-            let column = prefix.chars().count() as u32 + 1;
+            let at = e.valid_up_to();
+            // The bytes before the first bad one are UTF-8.
+            let valid = std::str::from_utf8(&bytes[..at]).unwrap_or_default();
+            let place = locate_in(&set.display_path(file), valid, at..at + 1);
             let mut d = Diagnostic::error(Message::NotUtf8 {
                 file: set.display_path(file),
-                byte: bytes[e.valid_up_to()],
-                line,
-                column,
+                byte: bytes[at],
+                line: place.line,
+                column: place.column,
             })
-            .at(Location::new(
-                set.display_path(file),
-                line,
-                column,
-                e.valid_up_to()..e.valid_up_to() + 1,
-            ));
+            .at(place);
             d.notes.extend(included_from(included_at));
             Err(Box::new(d))
         }
@@ -494,22 +488,14 @@ fn forbidden(
     c: char,
     included_at: Option<Location>,
 ) -> Diagnostic {
-    let before = &text[..offset];
-    let line = before.matches('\n').count() as u32 + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let column = before[line_start..].chars().count() as u32 + 1;
+    let place = locate_in(&set.display_path(file), text, offset..offset + c.len_utf8());
     let mut d = Diagnostic::error(Message::ControlCharacter {
         file: set.display_path(file),
         character: u32::from(c),
-        line,
-        column,
+        line: place.line,
+        column: place.column,
     })
-    .at(Location::new(
-        set.display_path(file),
-        line,
-        column,
-        offset..offset + c.len_utf8(),
-    ));
+    .at(place);
     d.notes.extend(included_from(included_at));
     d
 }
