@@ -18,6 +18,17 @@ pub fn error_json(message: &str, exit_code: u8) -> serde_json::Value {
     })
 }
 
+/// `text` on standard output. A reader that went away (`| head`) is no error: it wanted no
+/// more. Any other failure (a full disk) is the caller's to report: the text is lost.
+pub fn write_stdout(text: &str) -> std::io::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
+    }
+}
+
 impl CommandError {
     /// Exit 2: usage, I/O, a missing prerequisite.
     pub fn usage(message: impl Into<String>) -> CommandError {

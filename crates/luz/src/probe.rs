@@ -9,7 +9,7 @@
 use luz_probe::Report;
 use luz_render::Gpu;
 
-use crate::error::CommandError;
+use crate::error::{CommandError, write_stdout};
 use crate::output::{self, Format};
 
 #[derive(clap::Args, Debug)]
@@ -27,18 +27,6 @@ pub struct Args {
     /// The seed of the sampling (the same seed gives the same inputs).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-}
-
-/// Writes `text` to stdout; a reader that went away (`probe | head`) is not an error.
-fn write_stdout(text: &str) -> Result<(), CommandError> {
-    use std::io::Write as _;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(CommandError::usage(format!(
-            "probe: writing the report: {e}"
-        ))),
-        _ => Ok(()),
-    }
 }
 
 pub fn run(args: &Args) -> Result<(), CommandError> {
@@ -60,7 +48,8 @@ pub fn run(args: &Args) -> Result<(), CommandError> {
         Format::Json => report.json_lines(),
         Format::Sarif => unreachable!("probe's --format parser takes human or json"),
     };
-    write_stdout(&text)?;
+    write_stdout(&text)
+        .map_err(|e| CommandError::usage(format!("probe: writing the report: {e}")))?;
     if report.failed_cases() > 0 {
         return Err(CommandError::invalid(format!(
             "probe: {} of {} cases broke a bound or gave an output that is not finite or not in range",

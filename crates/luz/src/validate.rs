@@ -5,7 +5,6 @@ mod files;
 mod run_cache;
 mod tool_cache;
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -21,7 +20,7 @@ use luz_shader::{
     Targets, VulkanEnv, check_streaming, plan_project,
 };
 
-use crate::error::{CommandError, error_json};
+use crate::error::{CommandError, error_json, write_stdout};
 use crate::output::Format;
 use crate::progress;
 use crate::project::{self, Source};
@@ -485,14 +484,11 @@ fn reflection_text(report: &Report) -> String {
 /// `text` on standard output; a report that could not be written there (a full disk) is an
 /// error, exit 2: it would be lost.
 fn print_out(text: &str) -> Result<(), CommandError> {
-    let mut lock = std::io::stdout().lock();
-    match lock.write_all(text.as_bytes()).and_then(|()| lock.flush()) {
-        // A closed pipe (`| head`): the reader wanted no more.
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(CommandError::usage(format!(
+    write_stdout(text).map_err(|e| {
+        CommandError::usage(format!(
             "the report could not be written to standard output: {e}"
-        ))),
-        _ => Ok(()),
-    }
+        ))
+    })
 }
 
 /// Runs `work` with the panic hook silenced: a naga panic is caught and reported as a
