@@ -382,3 +382,18 @@ fn files(dir: &Path) -> Vec<std::path::PathBuf> {
     }
     out
 }
+
+#[test]
+fn an_empty_cache_bound_is_as_unset_and_a_bad_one_is_said() {
+    let (_dir, shaders, cache) = fresh(false);
+    for (value, warned) in [("", false), ("  ", false), ("many", true)] {
+        let out = run_with_env(&shaders, &cache, &[], &[("LUZ_CACHE_MAX_MB", value)]);
+        assert_eq!(out.status.code(), Some(0), "{value:?}: {out:?}");
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            said.contains("LUZ_CACHE_MAX_MB"),
+            warned,
+            "{value:?}: {said}"
+        );
+    }
+}

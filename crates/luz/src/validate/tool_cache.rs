@@ -1,7 +1,7 @@
 //! Where `validate` keeps the Khronos tools' answers between runs
 //! ([`luz_shader::tool::cache`]): `LUZ_CACHE_DIR`, else `luz-cache` in the Cargo target folder
 //! (`CARGO_TARGET_DIR`, else the workspace's `target`), bounded by `LUZ_CACHE_MAX_MB`
-//! megabytes (512 when not set).
+//! megabytes (512 when not set or empty).
 
 use std::path::{Path, PathBuf};
 
@@ -34,6 +34,8 @@ impl Drop for Settle {
 /// and the run goes on without the cache or with the default bound.
 pub fn configure(enabled: bool, root: &Path) -> Settle {
     let max_bytes = match std::env::var("LUZ_CACHE_MAX_MB") {
+        // Empty is as unset, as it is for the other variables luz reads.
+        Ok(mb) if mb.trim().is_empty() => cache::DEFAULT_MAX_BYTES,
         Ok(mb) => match mb.trim().parse::<u64>() {
             Ok(mb) => mb.saturating_mul(1 << 20),
             Err(_) => {
