@@ -32,6 +32,9 @@ enum Command {
     Ci,
 }
 
+#[global_allocator]
+static ALLOCATOR: luz::Allocator = luz::Allocator;
+
 fn main() -> ExitCode {
     luz::cli::serve_tool_worker_if_asked();
     let args: Vec<OsString> = std::env::args_os().collect();

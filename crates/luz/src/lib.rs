@@ -25,3 +25,8 @@ mod tradeoff;
 
 pub use cli::Command;
 pub use error::{CommandError, error_json};
+
+/// The allocator the `luz` and `cargo xtask` binaries use (`#[global_allocator]`): mimalloc.
+/// On two cores, `validate` spent a tenth of its time waiting in the system allocator, whose
+/// threads contended for it; the library itself sets no allocator.
+pub use mimalloc::MiMalloc as Allocator;

@@ -412,6 +412,11 @@ pub fn excess(
     None
 }
 
+/// The macros defined so far, by name. Every token of a line that follows a `#define` is
+/// looked up, so the hash is foldhash's, several times faster than SipHash on short names and
+/// seeded at random as SipHash is.
+type Macros = HashMap<String, Macro, foldhash::fast::RandomState>;
+
 /// A macro as `#define` writes it: its parameters (none for an object-like macro) and body.
 #[derive(Clone, Debug)]
 struct Macro {
@@ -424,7 +429,7 @@ struct Macro {
 /// to beyond the tokens written on it (a line without a macro adds none). Returns the
 /// (0-based) line where the count passed `limit`, if it did.
 pub fn macro_bomb(code: &str, limit: u64) -> Option<usize> {
-    let mut macros: HashMap<String, Macro> = HashMap::new();
+    let mut macros = Macros::default();
     let mut added = 0u64;
     for (n, line) in nonblank_lines(code) {
         if let Some((name, rest)) = directive(line) {
@@ -440,10 +445,11 @@ pub fn macro_bomb(code: &str, limit: u64) -> Option<usize> {
         if macros.is_empty() {
             continue;
         }
-        let toks: Vec<&str> = token_iter(line).map(|(_, t)| t).collect();
-        if !toks.iter().any(|t| macros.contains_key(*t)) {
+        // Most lines use no macro: asked token by token before the line's tokens are kept.
+        if !token_iter(line).any(|(_, t)| macros.contains_key(t)) {
             continue;
         }
+        let toks: Vec<&str> = token_iter(line).map(|(_, t)| t).collect();
         let written = toks.len() as u64;
         // Sizes are exact up to the cap and past it once they pass it, so whether the line
         // adds more than `limit` is decided exactly.
@@ -490,7 +496,7 @@ fn parse_define(rest: &str) -> Option<(String, Macro)> {
 }
 
 struct Sizer<'a> {
-    macros: &'a HashMap<String, Macro>,
+    macros: &'a Macros,
     limit: u64,
     /// The macros being expanded (a macro does not expand inside itself).
     active: Vec<&'a str>,
@@ -641,6 +647,10 @@ pub fn substitute_defines<'a>(
             Some(("ifdef" | "ifndef" | "define" | "undef", _))
         )
     {
+        return Cow::Borrowed(line);
+    }
+    // Most lines name no define: a substring search says so before the line is tokenized.
+    if !defines.iter().any(|(n, _)| code.contains(n.as_str())) {
         return Cow::Borrowed(line);
     }
     let toks = tokens(code);
