@@ -36,7 +36,7 @@ enum Command {
 static ALLOCATOR: luz::Allocator = luz::Allocator;
 
 fn main() -> ExitCode {
-    luz::cli::serve_tool_worker_if_asked();
+    let _workers = luz::cli::serve_tool_worker_if_asked();
     let args: Vec<OsString> = std::env::args_os().collect();
     let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,

@@ -10,7 +10,7 @@ use std::ffi::{c_char, c_int};
 
 mod worker;
 
-pub use worker::serve_if_asked;
+pub use worker::{RETIRE_BYTES, Workers, serve_if_asked};
 
 /// The versions linked in.
 #[derive(Clone, Debug, PartialEq, Eq)]

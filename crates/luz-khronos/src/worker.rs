@@ -9,7 +9,14 @@
 //! output when started so, and otherwise has its calls go to such workers. A program that
 //! does not call it (a library user's) calls the libraries in its own process. Workers are
 //! kept and reused, one per thread calling at a time; one that crashed or was stopped is
-//! replaced.
+//! replaced, and one that grew past [`RETIRE_BYTES`] on a call says so in its answer and ends,
+//! so that an idle worker does not keep a large source's memory. The [`Workers`] that
+//! [`serve_if_asked`] returns closes the idle workers' input and waits for them when dropped.
+//!
+//! A worker is not given `PR_SET_PDEATHSIG`: Linux sends that signal when the *thread* that
+//! started the worker ends, and workers are started from compiling threads that end after a
+//! permutation. A worker whose program died sees its input end between calls, and stops itself
+//! at its call's deadline during one.
 
 use std::io::{BufReader, Read, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
@@ -29,9 +36,15 @@ const STOPPED: i32 = 124;
 /// Whether this program's calls go to workers: set by [`serve_if_asked`].
 static ISOLATING: AtomicBool = AtomicBool::new(false);
 
+/// The resident memory past which a worker ends after answering (it says so in the answer):
+/// glslang's pools and the allocator keep what a large source took, and a worker is idle
+/// most of its life.
+pub const RETIRE_BYTES: u64 = 256 << 20;
+
 /// In a program started as a worker, serves calls until its input ends and exits; otherwise
-/// has this program's calls go to workers from now on. Call it first thing in `main`.
-pub fn serve_if_asked() {
+/// has this program's calls go to workers from now on. Call it first thing in `main`, and
+/// keep what it returns until `main` returns.
+pub fn serve_if_asked() -> Workers {
     if std::env::var_os(WORKER_VAR).is_some_and(|v| v == parent_id().as_str()) {
         let code = match serve(&mut std::io::stdin().lock(), &mut std::io::stdout().lock()) {
             Ok(()) => 0,
@@ -40,6 +53,24 @@ pub fn serve_if_asked() {
         std::process::exit(code);
     }
     ISOLATING.store(true, Ordering::Relaxed);
+    Workers(())
+}
+
+/// The program's workers: when dropped, the idle ones are sent the end of their input and
+/// waited for, so that none outlives the program (a call still being made is not waited for).
+#[must_use = "the workers are waited for when this is dropped"]
+pub struct Workers(());
+
+impl Drop for Workers {
+    fn drop(&mut self) {
+        let idle = IDLE.lock().map(|mut w| std::mem::take(&mut *w));
+        for worker in idle.unwrap_or_default() {
+            drop(worker.stdin);
+            if let Ok(mut child) = worker.child.lock() {
+                let _ = child.wait();
+            }
+        }
+    }
 }
 
 /// This process's parent's id (on Unix; elsewhere a constant).
@@ -190,7 +221,8 @@ fn serve(input: &mut impl Read, output: &mut impl Write) -> std::io::Result<()> 
     while let Some(frame) = read_frame(input)? {
         let answer = answer(&frame)?;
         stop_after(None);
-        let mut out = Vec::new();
+        let retiring = resident_bytes().is_some_and(|b| b > RETIRE_BYTES);
+        let mut out = vec![u8::from(retiring)];
         match answer {
             Ok(answer) => {
                 out.extend([0, u8::from(answer.ok)]);
@@ -205,8 +237,19 @@ fn serve(input: &mut impl Read, output: &mut impl Write) -> std::io::Result<()> 
         output.write_all(&(out.len() as u64).to_le_bytes())?;
         output.write_all(&out)?;
         output.flush()?;
+        if retiring {
+            break;
+        }
     }
     Ok(())
+}
+
+/// This process's resident memory (`VmRSS` of `/proc/self/status`; `None` elsewhere).
+fn resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find_map(|l| l.strip_prefix("VmRSS:"))?;
+    let kib: u64 = line.trim().strip_suffix("kB")?.trim().parse().ok()?;
+    Some(kib << 10)
 }
 
 /// The answer to one frame, computed in this process.
@@ -345,8 +388,10 @@ pub(crate) fn call(call: &Call, room: Room) -> Result<Answer, Unavailable> {
         drop(watch);
         match result {
             Ok(frame) => {
-                // Its time ran out as it answered: the answer stands, the worker is gone.
-                if worker.stopped.load(Ordering::Relaxed) {
+                // Its time ran out as it answered, or it grew too large and ends: the answer
+                // stands, the worker is gone.
+                let retiring = frame.first() == Some(&1);
+                if retiring || worker.stopped.load(Ordering::Relaxed) {
                     let _ = worker.what_ended_it(room.timeout);
                 } else {
                     IDLE.lock().expect("idle workers").push(worker);
@@ -366,6 +411,7 @@ pub(crate) fn call(call: &Call, room: Room) -> Result<Answer, Unavailable> {
 fn decode(frame: &[u8]) -> Result<Answer, Unavailable> {
     let bad = |e: std::io::Error| Unavailable(format!("its worker answered badly: {e}"));
     let mut fields = Fields(frame);
+    let _retiring = fields.u8().map_err(bad)?;
     match fields.u8().map_err(bad)? {
         0 => Ok(Answer {
             ok: fields.u8().map_err(bad)? != 0,
@@ -498,9 +544,9 @@ mod tests {
 
     #[test]
     fn an_unavailable_answer_comes_back_as_one() {
-        let mut out = vec![1];
+        let mut out = vec![0, 1];
         field(&mut out, b"no such stage");
         assert_eq!(decode(&out), Err(Unavailable("no such stage".into())));
-        assert!(decode(&[0]).is_err());
+        assert!(decode(&[0, 0]).is_err());
     }
 }

@@ -92,7 +92,7 @@ pub fn run(command: Command) -> Result<(), CommandError> {
 
 /// The whole `luz` binary: the command line parsed, the command run, its exit code.
 pub fn main() -> ExitCode {
-    serve_tool_worker_if_asked();
+    let _workers = serve_tool_worker_if_asked();
     let args: Vec<OsString> = std::env::args_os().collect();
     match Luz::try_parse_from(&args) {
         Ok(cli) => exit(run(cli.command)),
@@ -102,9 +102,10 @@ pub fn main() -> ExitCode {
 
 /// First thing in a binary's `main`: serves as a worker of the linked-in Khronos tools when
 /// started as one (and exits), else has the run's calls to them go to workers
-/// (`luz_shader::tool::khronos::serve_worker_if_asked`).
-pub fn serve_tool_worker_if_asked() {
-    luz_shader::tool::khronos::serve_worker_if_asked();
+/// (`luz_shader::tool::khronos::serve_worker_if_asked`), which are waited for when what it
+/// returns is dropped: keep it until `main` returns.
+pub fn serve_tool_worker_if_asked() -> luz_shader::tool::khronos::Workers {
+    luz_shader::tool::khronos::serve_worker_if_asked()
 }
 
 /// A command's result as the process's exit code, its message on stderr.

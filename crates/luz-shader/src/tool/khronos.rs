@@ -10,6 +10,8 @@ use crate::diagnostic::Diagnostic;
 use crate::message::{Message, Unavailable};
 use crate::tool::process::find_on_path;
 
+pub use luz_khronos::Workers;
+
 /// The Debian package that brings glslangValidator.
 pub const GLSLANG_PACKAGE: &str = "glslang-tools";
 
@@ -136,6 +138,6 @@ pub fn room() -> luz_khronos::Room {
 /// linked-in tools, serves their calls and exits; otherwise has this run's calls to them go to
 /// such workers, so that a crash or a hang in glslang ends a worker, not the run. A program
 /// that never calls it calls the libraries in its own process.
-pub fn serve_worker_if_asked() {
-    luz_khronos::serve_if_asked();
+pub fn serve_worker_if_asked() -> luz_khronos::Workers {
+    luz_khronos::serve_if_asked()
 }
