@@ -654,11 +654,13 @@ fn the_summary_says_which_shaders_were_read_from_glslang_s_spirv() {
     let text = String::from_utf8_lossy(&out.stdout);
     let summary = text.lines().last().unwrap_or_default();
     assert!(
-        summary.contains("(blur.frag ×1, read from glslangValidator's SPIR-V, composition.frag ×1, read from glslangValidator's SPIR-V,"),
+        summary.contains("(blur.frag ×1, read from glslang's SPIR-V, composition.frag ×1, read from glslang's SPIR-V,"),
         "{summary}"
     );
     assert!(
-        summary.contains("checked by naga (Vulkan GLSL that naga's GLSL front end refuses through glslangValidator first)"),
+        summary.contains(
+            "checked by naga (Vulkan GLSL that naga's GLSL front end refuses through glslang first)"
+        ),
         "{summary}"
     );
 }

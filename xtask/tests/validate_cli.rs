@@ -762,7 +762,7 @@ fn the_summary_names_only_the_external_tools_that_ran() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
     assert!(
-        text.contains("by glslangValidator") && !text.contains("spirv-val"),
+        text.contains("by glslang (their libraries, linked in)") && !text.contains("spirv-val"),
         "{text}"
     );
 }
@@ -822,10 +822,7 @@ fn a_file_narrows_its_targets_with_a_pragma() {
         ["default.glsl", "default.spv", "default.wgsl"],
         "{text}"
     );
-    assert!(
-        text.contains("f16 arithmetic through glslangValidator"),
-        "{text}"
-    );
+    assert!(text.contains("f16 arithmetic through glslang"), "{text}");
     // The file's choice is said (hostile test D4): in the summary and in the JSON.
     assert!(
         text.contains("for spirv and wgsl only (its #pragma luz targets)"),
@@ -969,10 +966,10 @@ fn the_target_environment_is_what_glslang_and_spirv_val_check_for() {
     // A subgroup operation needs SPIR-V 1.3: Vulkan 1.0 has none.
     let (code, n) = notes("vulkan1.0");
     assert_eq!(code, Some(1));
-    assert!(n.contains("glslangValidator rejects it too"), "{n}");
+    assert!(n.contains("glslang rejects it too"), "{n}");
     let (_, n) = notes("vulkan1.2");
     assert!(
-        n.contains("glslangValidator accepts and spirv-val --target-env vulkan1.2 accepts"),
+        n.contains("glslang accepts and spirv-val --target-env vulkan1.2 accepts"),
         "{n}"
     );
     let out = xtask(&["validate", "--target-env", "vulkan9"]);
@@ -1038,7 +1035,7 @@ fn every_stage_is_checked_by_the_khronos_tools_and_none_is_skipped() {
     assert!(
         rgen["notes"]
             .to_string()
-            .contains("glslangValidator -V and spirv-val --target-env vulkan1.2 accept it"),
+            .contains("glslang -V and spirv-val --target-env vulkan1.2 accept it"),
         "{rgen}"
     );
     // An OpenGL geometry shader (a loose uniform) is held to glslang's OpenGL rules, not Vulkan's.
@@ -1064,7 +1061,7 @@ fn every_stage_is_checked_by_the_khronos_tools_and_none_is_skipped() {
     assert!(
         gl_lines[1]["notes"]
             .to_string()
-            .contains("glslangValidator's OpenGL rules accept it")
+            .contains("glslang's OpenGL rules accept it")
     );
     // An error in a geometry shader is at its line; the run fails.
     let broken = xtask(&[

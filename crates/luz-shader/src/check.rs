@@ -615,10 +615,10 @@ fn valid_not_transpiled(targets: Targets, why: Unwritten) -> Message {
 }
 
 /// Why naga's rejection is an error when no Khronos tool could say otherwise.
-const NO_SECOND_OPINION: &str = "naga's verdict alone: no Khronos tool gave a second opinion (glslangValidator did not run), so a limitation of naga would show as this error too";
+const NO_SECOND_OPINION: &str = "naga's verdict alone: no Khronos tool gave a second opinion (glslang did not run), so a limitation of naga would show as this error too";
 
 /// The note of a shader neither of naga's ways in carried.
-const FALLBACK_TRIED: &str = "luz went on through glslang's SPIR-V (glslangValidator -V, then naga's SPIR-V front end) when naga's GLSL way refused it";
+const FALLBACK_TRIED: &str = "luz went on through glslang's SPIR-V (glslang -V, then naga's SPIR-V front end) when naga's GLSL way refused it";
 
 /// One of naga's rejections of a shader the Khronos tools accept, as the warning it is: valid,
 /// not transpiled to `targets`, with the part of naga that refused it and its words.
@@ -646,4 +646,4 @@ fn writer_not_transpiled(d: &mut Diagnostic) {
 }
 
 /// The help note for a `#version 440`–`460` shader that declares loose uniforms.
-const VULKAN_BY_VERSION: &str = "luz reads #version 440, 450 and 460 (no profile or `core`) as Vulkan GLSL, where every uniform needs layout(set, binding): for OpenGL semantics (loose uniforms, no layouts) give the file an OpenGL version, e.g. `#version 430 core` or below, which luz takes through glslangValidator (its OpenGL path)";
+const VULKAN_BY_VERSION: &str = "luz reads #version 440, 450 and 460 (no profile or `core`) as Vulkan GLSL, where every uniform needs layout(set, binding): for OpenGL semantics (loose uniforms, no layouts) give the file an OpenGL version, e.g. `#version 430 core` or below, which luz takes through glslang (its OpenGL path)";

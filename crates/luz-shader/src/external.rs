@@ -329,7 +329,7 @@ fn layout_mismatches(
             diff,
         })
         .with_note(
-            "naga's GLSL front end computes the block's layout itself: data laid out as glslangValidator, the Khronos reference front end, lays it out is misread through naga's SPIR-V (spirv-val checks each module alone and cannot see this)",
+            "naga's GLSL front end computes the block's layout itself: data laid out as glslang, the Khronos reference front end, lays it out is misread through naga's SPIR-V (spirv-val checks each module alone and cannot see this)",
         );
         // The block's declaration: the global naga bound the same way.
         let declared = compiled

@@ -90,22 +90,20 @@ impl fmt::Display for Note {
                 f,
                 "shown at the {what} line: naga read this module from glslang's SPIR-V, which holds no positions in the GLSL"
             ),
-            Note::Accepted(Accepted::OpenGl) => {
-                f.write_str("glslangValidator's OpenGL rules accept it")
-            }
+            Note::Accepted(Accepted::OpenGl) => f.write_str("glslang's OpenGL rules accept it"),
             Note::Accepted(Accepted::Vulkan {
                 vulkan,
                 spirv_val: false,
             }) => write!(
                 f,
-                "glslangValidator -V --target-env {vulkan} accepts it (spirv-val, not run, did not check its SPIR-V)"
+                "glslang -V --target-env {vulkan} accepts it (spirv-val, not run, did not check its SPIR-V)"
             ),
             Note::Accepted(Accepted::Vulkan {
                 vulkan,
                 spirv_val: true,
             }) => write!(
                 f,
-                "glslangValidator -V and spirv-val --target-env {vulkan} accept it"
+                "glslang -V and spirv-val --target-env {vulkan} accept it"
             ),
             Note::SecondOpinion(opinion) => opinion.fmt(f),
         }
@@ -117,26 +115,26 @@ impl fmt::Display for SecondOpinion {
         const LIMITATION: &str =
             "this may be a limitation of naga rather than an error in the shader";
         match self {
-            SecondOpinion::GlslangRejects => f.write_str("glslangValidator rejects it too"),
+            SecondOpinion::GlslangRejects => f.write_str("glslang rejects it too"),
             SecondOpinion::GlslangAccepts {
                 spirv_val: None, ..
             } => write!(
                 f,
-                "naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V): {LIMITATION}"
+                "naga rejects; glslang accepts (spirv-val, not on PATH, was not run on its SPIR-V): {LIMITATION}"
             ),
             SecondOpinion::GlslangAccepts {
                 vulkan,
                 spirv_val: Some(Ok(())),
             } => write!(
                 f,
-                "naga rejects; glslangValidator accepts and spirv-val --target-env {vulkan} accepts its SPIR-V: {LIMITATION}"
+                "naga rejects; glslang accepts and spirv-val --target-env {vulkan} accepts its SPIR-V: {LIMITATION}"
             ),
             SecondOpinion::GlslangAccepts {
                 vulkan,
                 spirv_val: Some(Err(message)),
             } => write!(
                 f,
-                "naga rejects; glslangValidator accepts, but spirv-val --target-env {vulkan} rejects glslang's SPIR-V: {message}"
+                "naga rejects; glslang accepts, but spirv-val --target-env {vulkan} rejects glslang's SPIR-V: {message}"
             ),
         }
     }

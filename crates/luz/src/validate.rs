@@ -30,7 +30,7 @@ const EXTERNAL_MODES: [(&str, ExternalMode, &str); 3] = [
     (
         "auto",
         ExternalMode::Auto,
-        "Run glslangValidator and spirv-val when they are on PATH",
+        "Run glslang and spirv-val when they are there (linked in, or on PATH)",
     ),
     (
         "require",

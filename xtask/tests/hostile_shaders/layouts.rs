@@ -102,7 +102,7 @@ fn a_buffer_naga_lays_out_otherwise_than_glslang_is_a_layout_mismatch_at_its_blo
         d[0]["message"]
             .as_str()
             .unwrap()
-            .contains("`bb.b` has an offset of 4 in naga's SPIR-V, 16 in glslangValidator's"),
+            .contains("`bb.b` has an offset of 4 in naga's SPIR-V, 16 in glslang's"),
         "{d:?}"
     );
     let push = "#version 450\nlayout(location = 0) out vec4 o;\nlayout(push_constant) uniform P { vec3 tint; float w[3]; } pc;\nvoid main() { o = vec4(pc.tint * pc.w[1], 1.0); }\n";
@@ -118,7 +118,7 @@ fn a_buffer_naga_lays_out_otherwise_than_glslang_is_a_layout_mismatch_at_its_blo
         d[0]["message"]
             .as_str()
             .unwrap()
-            .contains("`pc.w` has an offset of 16 in naga's SPIR-V, 12 in glslangValidator's"),
+            .contains("`pc.w` has an offset of 16 in naga's SPIR-V, 12 in glslang's"),
         "{d:?}"
     );
     // Where both agree (std430, explicit), nothing is said.

@@ -78,7 +78,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
         );
         assert_eq!(
             d["notes"][0],
-            "naga rejects; glslangValidator accepts and spirv-val --target-env vulkan1.1 accepts \
+            "naga rejects; glslang accepts and spirv-val --target-env vulkan1.1 accepts \
              its SPIR-V: this may be a limitation of naga rather than an error in the shader",
             "{d:?}"
         );
@@ -111,7 +111,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     assert_eq!(code, Some(1), "{d:?}");
     assert_eq!(
         d[0]["notes"][0],
-        "naga rejects; glslangValidator accepts, but spirv-val --target-env vulkan1.1 rejects \
+        "naga rejects; glslang accepts, but spirv-val --target-env vulkan1.1 rejects \
          glslang's SPIR-V: error: magic 03022307",
         "{d:?}"
     );
@@ -140,10 +140,9 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     );
     assert_eq!(code, Some(0), "{d:?}");
     assert!(
-        d[0]["notes"][0]
-            .as_str()
-            .unwrap()
-            .starts_with("naga rejects; glslangValidator accepts (spirv-val, not on PATH, was not run on its SPIR-V)"),
+        d[0]["notes"][0].as_str().unwrap().starts_with(
+            "naga rejects; glslang accepts (spirv-val, not on PATH, was not run on its SPIR-V)"
+        ),
         "{d:?}"
     );
     // `off`: neither is asked, and naga's rejection stands as an error, saying so.
@@ -163,9 +162,7 @@ fn glslang_says_whether_it_agrees_with_a_naga_rejection() {
     let text = format!("{HEAD}void main() {{ fragColor = vec4(nope); }}\n");
     let (_, _, d) = diagnose("s.frag", &text, &["--external", "require"]);
     assert!(
-        d[0]["notes"]
-            .to_string()
-            .contains("glslangValidator rejects it too"),
+        d[0]["notes"].to_string().contains("glslang rejects it too"),
         "{d:?}"
     );
 }

@@ -75,7 +75,7 @@ pub fn half_front_end(
         .as_warning()
             .at(at_extension())
             .with_note(
-                "glslangValidator -V accepts the shader: this is a limitation of luz's f16 path (glslang to SPIR-V, then naga), not an error in the shader",
+                "glslang -V accepts the shader: this is a limitation of luz's f16 path (glslang to SPIR-V, then naga), not an error in the shader",
             )
     };
     strict_vulkan_front_end(

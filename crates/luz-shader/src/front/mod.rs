@@ -72,7 +72,7 @@ pub trait FrontEnd: Sync + std::fmt::Debug {
 
     /// What the summary says of a shader this front end read, when it is a glslang path.
     fn described(&self) -> String {
-        format!("{} through glslangValidator", self.what())
+        format!("{} through glslang", self.what())
     }
 }
 
@@ -211,7 +211,7 @@ impl FrontEnd for Fallback {
         "Vulkan GLSL that naga's GLSL front end refuses"
     }
     fn described(&self) -> String {
-        "read from glslangValidator's SPIR-V".to_string()
+        "read from glslang's SPIR-V".to_string()
     }
     fn claims(&self, _: &Expanded) -> bool {
         false

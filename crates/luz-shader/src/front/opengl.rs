@@ -150,7 +150,7 @@ pub fn front_end(
         .as_warning()
             .at(at_version())
             .with_note(
-                "glslangValidator's OpenGL rules accept the shader: this is a limitation of luz's OpenGL path (glslang to SPIR-V, then naga), not an error in the shader"
+                "glslang's OpenGL rules accept the shader: this is a limitation of luz's OpenGL path (glslang to SPIR-V, then naga), not an error in the shader"
             )
     };
     let tool = glslang().map_err(|why| {

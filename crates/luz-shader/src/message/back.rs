@@ -110,7 +110,7 @@ impl fmt::Display for Unexpressible {
                     "naga's WGSL writer does not keep the layout of {buffer}: {diff}"
                 )?;
                 if *push {
-                    f.write_str(" (a push-constant block is std430 unless it says otherwise, and naga lays it out by std140: with the Khronos tools, `layout-mismatch` says which layout glslangValidator gives it)")?;
+                    f.write_str(" (a push-constant block is std430 unless it says otherwise, and naga lays it out by std140: with the Khronos tools, `layout-mismatch` says which layout glslang gives it)")?;
                 }
                 Ok(())
             }

@@ -323,13 +323,9 @@ impl fmt::Display for Message {
                 f,
                 "naga has no {stage} stage: its GLSL front end reads vertex, fragment and compute shaders"
             ),
-            Message::Glslang { glslang, .. } => write!(f, "glslangValidator: {glslang}"),
+            Message::Glslang { glslang, .. } => write!(f, "glslang: {glslang}"),
             Message::GlslangRejected { output, .. } => {
-                write!(
-                    f,
-                    "glslangValidator rejected the shader:\n{}",
-                    output.trim()
-                )
+                write!(f, "glslang rejected the shader:\n{}", output.trim())
             }
             Message::NoMain { glslang } => {
                 write!(f, "the shader has no `main` function ({glslang})")
@@ -373,7 +369,7 @@ impl fmt::Display for Message {
             Message::SpirvValRejects { vulkan, of, output } => match of {
                 SpirvOf::Glslang { stage } => write!(
                     f,
-                    "spirv-val --target-env {vulkan} rejects the SPIR-V glslangValidator compiled this {stage} shader to:\n{output}"
+                    "spirv-val --target-env {vulkan} rejects the SPIR-V glslang compiled this {stage} shader to:\n{output}"
                 ),
                 SpirvOf::Naga => write!(
                     f,
@@ -386,14 +382,11 @@ impl fmt::Display for Message {
                 } else {
                     format!("`{block}`")
                 };
-                write!(
-                    f,
-                    "naga and glslangValidator lay out {shown} differently: {diff}"
-                )
+                write!(f, "naga and glslang lay out {shown} differently: {diff}")
             }
             Message::GlslangRejectsGlslOut { output } => write!(
                 f,
-                "glslangValidator rejects the GLSL naga emitted (line numbers are the emitted text's):\n{}",
+                "glslang rejects the GLSL naga emitted (line numbers are the emitted text's):\n{}",
                 output.trim()
             ),
             Message::ThreadLost => {

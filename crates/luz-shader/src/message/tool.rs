@@ -155,7 +155,7 @@ impl fmt::Display for LayoutDifference {
         } = self;
         write!(
             f,
-            "`{path}` has {what} {naga} in naga's SPIR-V, {glslang} in glslangValidator's"
+            "`{path}` has {what} {naga} in naga's SPIR-V, {glslang} in glslang's"
         )
     }
 }
@@ -186,11 +186,7 @@ impl fmt::Display for PathLimit {
                     "glslang's relaxed Vulkan rules (-V -R) do not compile this {version} shader to SPIR-V: "
                 )?;
                 if *whole {
-                    write!(
-                        f,
-                        "glslangValidator rejected the shader:\n{}",
-                        glslang.trim()
-                    )
+                    write!(f, "glslang rejected the shader:\n{}", glslang.trim())
                 } else {
                     f.write_str(glslang)
                 }

@@ -168,11 +168,34 @@ impl Report {
             return String::new();
         }
         let tools = if self.external.contains(&"spirv-val") {
-            "glslangValidator and spirv-val"
+            format!("{} and spirv-val", self.glslang_name())
         } else {
-            "glslangValidator"
+            self.glslang_name().to_string()
         };
         format!("; the {n} of stages naga has none of by {tools} alone")
+    }
+
+    /// The external tools that ran, by the names the summary gives them (`glslang and
+    /// spirv-val`).
+    fn external_words(&self) -> String {
+        let names: Vec<&str> = self
+            .external
+            .iter()
+            .map(|&t| match t {
+                "glslangValidator" => self.glslang_name(),
+                t => t,
+            })
+            .collect();
+        names.join(" and ")
+    }
+
+    /// glslang's name in the summary: its command's when the binaries ran, else the library's.
+    fn glslang_name(&self) -> &'static str {
+        if self.external_linked {
+            "glslang"
+        } else {
+            "glslangValidator"
+        }
     }
 
     /// `3 valid but not transpiled (3 to WGSL, 1 to GLSL)`, when any is.
@@ -293,10 +316,7 @@ impl Report {
         let front = if paths.is_empty() {
             "naga".to_string()
         } else {
-            format!(
-                "naga ({} through glslangValidator first)",
-                paths.join(" and ")
-            )
+            format!("naga ({} through glslang first)", paths.join(" and "))
         };
         let external = if self.external.is_empty() {
             if paths.is_empty() {
@@ -320,7 +340,7 @@ impl Report {
             };
             format!(
                 "{front}, and by {}{form} on the {accepted} naga accepted{asked}",
-                self.external.join(" and ")
+                self.external_words()
             )
         };
         let snapshots = match self.snapshots {
