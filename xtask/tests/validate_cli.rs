@@ -767,6 +767,33 @@ fn the_summary_names_only_the_external_tools_that_ran() {
     );
 }
 
+/// The summary names glslang as the run has it, also where it is only the way in (a stage
+/// naga lacks, `--external off`): `glslang`, the library, unless `LUZ_KHRONOS=binaries`. With
+/// `off` it said glslangValidator whatever ran.
+#[test]
+fn the_summary_names_glslang_as_it_ran_with_external_off_too() {
+    let path = "tests/fixtures/projects/stages/shaders";
+    for (form, name) in [("", "glslang"), ("binaries", "glslangValidator")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args([
+                "validate",
+                "--shaders",
+                path,
+                "--external",
+                "off",
+                "--no-cache",
+            ])
+            .current_dir(root())
+            .env_remove("CI")
+            .env("LUZ_KHRONOS", form)
+            .output()
+            .expect("xtask runs");
+        let text = String::from_utf8_lossy(&out.stdout);
+        let said = format!("none of by {name} alone");
+        assert!(text.contains(&said), "{form:?}: {text}");
+    }
+}
+
 /// An f16 shader that says `#pragma luz targets(spirv, wgsl)`: valid under the default targets
 /// (naga cannot write f16 as GLSL ES, and the file left it out), written for its own targets
 /// only; under `--targets glsl` still validated and written for none. Without the pragma the

@@ -294,7 +294,10 @@ fn reported_on(
         .into_iter()
         .filter(|&tool| tool != "spirv-val" || spirv_val_ran)
         .collect();
-    report.external_linked = tools.linked();
+    // The form the run's tools take, the validators' and the glslang paths' alike; with
+    // `--external off` no validator runs, but a glslang path may.
+    report.external_linked =
+        luz_shader::tool::khronos::form() == Ok(luz_shader::tool::khronos::Form::Library);
     report.other.extend(set.problems().iter().cloned());
     report.add_sources(set);
     report.tool_cache =

@@ -25,7 +25,8 @@ pub struct Report {
     pub sources: SourceDb,
     /// The external validators that ran.
     pub external: Vec<&'static str>,
-    /// Whether they ran as the libraries linked in (else as binaries).
+    /// Whether the Khronos tools are the libraries linked in (else the binaries): the
+    /// validators that ran, and glslang where it is a way in (with `--external off` too).
     pub external_linked: bool,
     /// Snapshots checked and matched, when they were checked.
     pub snapshots: Option<(usize, usize)>,
