@@ -37,7 +37,11 @@ const EXTERNAL_MODES: [(&str, ExternalMode, &str); 3] = [
         ExternalMode::Require,
         "Run them; their absence is an error (CI uses this)",
     ),
-    ("off", ExternalMode::Off, "naga alone"),
+    (
+        "off",
+        ExternalMode::Off,
+        "No validator: naga, with glslang only as the way in for what naga cannot read (f16, OpenGL GLSL, stages naga lacks)",
+    ),
 ];
 
 /// The parser of `--external`: one of [`EXTERNAL_MODES`], as its [`ExternalMode`].
