@@ -396,4 +396,20 @@ fn an_empty_cache_bound_is_as_unset_and_a_bad_one_is_said() {
             "{value:?}: {said}"
         );
     }
+    // Not UTF-8: said too (it was used as unset, in silence).
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--shaders"])
+        .arg(&shaders)
+        .args(["--external", "require"])
+        .current_dir(root())
+        .env_remove("CI")
+        .env("LUZ_CACHE_DIR", &cache)
+        .env(
+            "LUZ_CACHE_MAX_MB",
+            <std::ffi::OsStr as std::os::unix::ffi::OsStrExt>::from_bytes(b"\xff"),
+        )
+        .output()
+        .expect("xtask runs");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("LUZ_CACHE_MAX_MB"));
 }

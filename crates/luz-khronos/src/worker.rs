@@ -302,6 +302,19 @@ impl Worker {
         let program = std::env::current_exe()?;
         let mut command = Command::new(program);
         command.env(WORKER_VAR, std::process::id().to_string());
+        // Named after this program (`luz (khronos worker)`), so that `ps` and `pgrep -f` find
+        // it by the name the user ran; started as `/proc/self/exe`, it would show as `exe`.
+        #[cfg(unix)]
+        {
+            use std::os::unix::process::CommandExt;
+            let me = std::env::args_os().next().unwrap_or_default();
+            let mut name = std::path::Path::new(&me)
+                .file_name()
+                .unwrap_or_default()
+                .to_os_string();
+            name.push(" (khronos worker)");
+            command.arg0(name);
+        }
         Worker::start_as(command)
     }
 

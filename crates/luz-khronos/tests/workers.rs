@@ -61,7 +61,10 @@ fn quick_source() -> String {
 }
 
 /// A fragment shader of 2^`doublings` statements, written with macros that double: glslang
-/// takes about 3 s and 0.7 GB for 18 on the 2-core machine, four times that for 20.
+/// takes about 3 s and 0.7 GB for 18 on the 2-core machine, four times that for 20. (A worker
+/// of this binary keeps much of it resident after the call; the luz binary's workers were
+/// back at 34–116 MB after calls that peaked at 330–730 MB, so there the bound is a safety
+/// net.)
 fn statements(doublings: u32) -> String {
     let mut s = String::from("#version 450\n#define S0 x = x * 1.5 + 0.25;\n");
     for i in 1..=doublings {
@@ -163,6 +166,11 @@ fn a_worker_that_grew_large_ends_after_answering_and_is_replaced() {
     glslang(&quick_source(), Duration::from_secs(60)).expect("a quick call");
     let first = children();
     assert_eq!(first.len(), 1, "one idle worker: {first:?}");
+    // Named after the program that started it (it runs as /proc/self/exe, `exe`).
+    let cmdline = std::fs::read(format!("/proc/{}/cmdline", first[0])).unwrap();
+    let cmdline = String::from_utf8_lossy(&cmdline);
+    assert!(cmdline.starts_with("workers-"), "{cmdline:?}");
+    assert!(cmdline.contains(" (khronos worker)"), "{cmdline:?}");
     // About 1.5 s and past RETIRE_BYTES (0.7 GB for 18 doublings, half that here).
     let big = glslang(&statements(17), Duration::from_secs(60)).expect("a large call");
     assert!(big.ok, "{}", big.log);

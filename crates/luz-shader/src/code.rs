@@ -139,12 +139,12 @@ impl Code {
                 "the Khronos tools accept the shader, and naga cannot carry it to the targets"
             }
             Code::ReadBackSkipped => "a warning: the SPIR-V of a large module was not read back",
-            Code::Glslang => "glslangValidator -V rejects the expanded source",
+            Code::Glslang => "glslang -V rejects the expanded source",
             Code::SpirvVal => "spirv-val rejects the emitted SPIR-V",
             Code::LayoutMismatch => {
-                "naga's SPIR-V lays out a buffer otherwise than glslangValidator's for the same GLSL"
+                "naga's SPIR-V lays out a buffer otherwise than glslang's for the same GLSL"
             }
-            Code::OpenglGlsl => "glslangValidator's OpenGL rules reject an OpenGL GLSL shader",
+            Code::OpenglGlsl => "glslang's OpenGL rules reject an OpenGL GLSL shader",
             Code::OpenglPath => {
                 "the OpenGL path (glslang to SPIR-V, then naga) cannot carry an OpenGL GLSL shader"
             }
@@ -152,7 +152,7 @@ impl Code {
                 "the f16 path (glslang to SPIR-V, then naga) cannot carry a Vulkan GLSL shader with f16 arithmetic"
             }
             Code::Pragma => "a `#pragma luz` line luz cannot read",
-            Code::GlslangGlslOut => "glslangValidator rejects the GLSL ES naga emitted",
+            Code::GlslangGlslOut => "glslang rejects the GLSL ES naga emitted",
             Code::Tool => "an external tool crashed, hung or could not be run (exit 2)",
             Code::Internal => "naga or luz panicked (a bug, not the shader's fault)",
             Code::Snapshot => "the emitted code differs from its reviewed snapshot",
@@ -237,7 +237,7 @@ impl Code {
                  validate in naga (a naga bug)."
             }
             Code::NotTranspiled => {
-                "A warning, not an error: naga rejects the shader, and glslangValidator -V \
+                "A warning, not an error: naga rejects the shader, and glslang -V \
                  accepts it (and spirv-val its SPIR-V, when it is there): the shader is valid, \
                  and naga cannot read, validate or write it, so no target was written for it. \
                  The message names the part of naga (its GLSL front end, its validator, a \
@@ -262,7 +262,7 @@ impl Code {
                  Its SPIR-V was not read back by naga; spirv-val still checks it when it runs."
             }
             Code::Glslang => {
-                "Khronos' reference compiler, glslangValidator -V, rejects the expanded source \
+                "Khronos' reference compiler, glslang -V, rejects the expanded source \
                  that naga accepted: the shader relies on something naga allows and the \
                  specification does not. The line is mapped back to the original file; the \
                  column is that of the token glslang quotes."
@@ -274,7 +274,7 @@ impl Code {
             Code::LayoutMismatch => {
                 "naga's GLSL front end computes std140 and std430 layouts itself, and for this \
                  buffer its SPIR-V has another member offset or stride than the SPIR-V \
-                 glslangValidator (the Khronos reference front end) compiles from the same \
+                 glslang (the Khronos reference front end) compiles from the same \
                  source: data laid out as the one expects is misread by the other. spirv-val \
                  checks each module on its own and cannot see it. naga's layout is the one \
                  luz emits (and wgpu runs); until naga agrees, reorder or pad the block's \
@@ -283,30 +283,30 @@ impl Code {
             }
             Code::OpenglGlsl => {
                 "The shader is OpenGL GLSL (#version 330 core and the like: a version naga's \
-                 GLSL front end does not read), and glslangValidator, with its OpenGL rules, \
+                 GLSL front end does not read), and glslang, with its OpenGL rules, \
                  rejects it: an error in the shader. The line is mapped back to the original \
                  file; the column is that of the token glslang quotes."
             }
             Code::OpenglPath => {
-                "glslangValidator's OpenGL rules accept the OpenGL GLSL shader, but luz's path \
+                "glslang's OpenGL rules accept the OpenGL GLSL shader, but luz's path \
                  for it cannot carry it on: glslang's relaxed Vulkan rules (-V -R) do not \
                  compile it to SPIR-V (desktop GLSL before 140, the compatibility profile, ES \
                  before 310), naga's SPIR-V front end cannot read what glslang produced \
                  (samplers inside structs), or naga's validator rejects that module. A \
                  limitation of the path, not an error in the shader. Also reported when \
-                 glslangValidator (Debian package glslang-tools), which the path needs, cannot \
-                 be run."
+                 glslang (linked in, or glslangValidator from the Debian package glslang-tools), \
+                 which the path needs, cannot be run."
             }
             Code::F16Path => {
                 "The shader is Vulkan GLSL with f16 arithmetic (it enables \
                  GL_EXT_shader_explicit_arithmetic_types_float16): naga's GLSL front end reads \
                  the f16 types but has no f16 overloads of the built-in functions, so luz \
-                 compiles it with glslangValidator -V to SPIR-V and reads that with naga's \
+                 compiles it with glslang -V to SPIR-V and reads that with naga's \
                  SPIR-V front end. glslang accepts the shader (an error there is `glslang`), \
                  but naga cannot read glslang's SPIR-V, or naga's validator rejects what it \
                  read: a limitation of the path, not an error in the shader. Also reported \
-                 when glslangValidator (Debian package glslang-tools), which the path needs, \
-                 cannot be run."
+                 when glslang (linked in, or glslangValidator from the Debian package \
+                 glslang-tools), which the path needs, cannot be run."
             }
             Code::Pragma => {
                 "A `#pragma luz` line names what luz does not know. The one luz reads is \
@@ -315,13 +315,13 @@ impl Code {
                  left to the compilers, which ignore what they do not know."
             }
             Code::GlslangGlslOut => {
-                "Khronos' glslangValidator, with the OpenGL ES rules of the #version naga wrote \
+                "Khronos' glslang, with the OpenGL ES rules of the #version naga wrote \
                  (320 es), rejects the GLSL ES that naga emitted for wgpu's GL backend: a GL \
                  driver would refuse it too (a naga bug). The message quotes glslang's lines \
                  of the emitted GLSL (--emit DIR writes it)."
             }
             Code::Tool => {
-                "An external tool luz runs (glslangValidator, spirv-val) could not be run, \
+                "An external tool luz runs (glslang, spirv-val: linked in, or binaries) could not be run, \
                  crashed (was killed by a signal) or ran longer than luz's timeout (60 s) and \
                  was stopped: a failure of the tool, not a verdict on the shader. The run exits \
                  with 2."

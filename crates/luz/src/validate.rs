@@ -104,7 +104,7 @@ pub struct Args {
     /// light counts and FOG).
     #[arg(short = 'D', long = "define", value_name = "NAME[=VALUE]", value_parser = luz_shader::parse_define)]
     pub defines: Vec<(String, String)>,
-    /// The Vulkan environment glslangValidator compiles for and spirv-val validates against:
+    /// The Vulkan environment glslang compiles for and spirv-val validates against:
     /// vulkan1.0, vulkan1.1, vulkan1.2 or vulkan1.3 [default: the project's `target_env`, else
     /// vulkan1.1].
     #[arg(long, value_name = "ENV", value_parser = VulkanEnv::parse)]

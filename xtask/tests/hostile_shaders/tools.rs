@@ -242,7 +242,7 @@ fn luz_khronos_is_library_binaries_or_empty() {
             .output()
             .expect("xtask runs")
     };
-    for good in ["library", "binaries", ""] {
+    for good in ["library", "binaries", "", " ", " binaries "] {
         let out = run(good.as_ref());
         assert_eq!(out.status.code(), Some(0), "{good:?}: {out:?}");
     }
@@ -277,7 +277,7 @@ fn run_validate(
 #[test]
 fn a_tool_time_out_is_a_whole_number_of_seconds_from_one() {
     let dir = folder(&[]);
-    for good in ["1", " 30 ", ""] {
+    for good in ["1", " 30 ", "", "  "] {
         let out = run_validate(
             &dir,
             &["--external", "require"],

@@ -60,11 +60,11 @@ pub enum Form {
     Binaries,
 }
 
-/// The form `LUZ_KHRONOS` asks for; unset or empty, the libraries when linked in, else the
-/// binaries.
+/// The form `LUZ_KHRONOS` asks for (spaces around it ignored); unset or blank, the libraries
+/// when linked in, else the binaries.
 pub fn form() -> Result<Form, Unavailable> {
     let asked = std::env::var_os("LUZ_KHRONOS").unwrap_or_default();
-    match asked.to_str() {
+    match asked.to_str().map(str::trim) {
         Some("library") => Ok(Form::Library),
         Some("binaries") => Ok(Form::Binaries),
         Some("") if luz_khronos::linked().is_ok() => Ok(Form::Library),

@@ -46,7 +46,14 @@ pub fn configure(enabled: bool, root: &Path) -> Settle {
                 cache::DEFAULT_MAX_BYTES
             }
         },
-        Err(_) => cache::DEFAULT_MAX_BYTES,
+        Err(std::env::VarError::NotUnicode(mb)) => {
+            eprintln!(
+                "luz: LUZ_CACHE_MAX_MB={mb:?} is not a number of megabytes; the cache is bounded by {} MB",
+                cache::DEFAULT_MAX_BYTES >> 20
+            );
+            cache::DEFAULT_MAX_BYTES
+        }
+        Err(std::env::VarError::NotPresent) => cache::DEFAULT_MAX_BYTES,
     };
     let dir = enabled.then(|| folder(root)).filter(|dir| {
         let made = std::fs::create_dir_all(dir);
