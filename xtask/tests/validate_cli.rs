@@ -762,7 +762,7 @@ fn the_summary_names_only_the_external_tools_that_ran() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
     assert!(
-        text.contains("by glslang (their libraries, linked in)") && !text.contains("spirv-val"),
+        text.contains("by glslang (linked in)") && !text.contains("spirv-val"),
         "{text}"
     );
 }

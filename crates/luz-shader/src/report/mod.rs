@@ -335,7 +335,7 @@ impl Report {
                 format!(", and asked about the {rejected} it rejected")
             };
             let form = if self.external_linked {
-                " (their libraries, linked in)"
+                " (linked in)"
             } else {
                 ""
             };
