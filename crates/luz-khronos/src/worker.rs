@@ -37,8 +37,8 @@ const STOPPED: i32 = 124;
 static ISOLATING: AtomicBool = AtomicBool::new(false);
 
 /// The resident memory past which a worker ends after answering (it says so in the answer):
-/// glslang's pools and the allocator keep what a large source took, and a worker is idle
-/// most of its life.
+/// what a large source took may stay resident (it does in a program on the system's
+/// allocator alone), and a worker is idle most of its life.
 pub const RETIRE_BYTES: u64 = 256 << 20;
 
 /// In a program started as a worker, serves calls until its input ends and exits; otherwise

@@ -84,12 +84,6 @@ impl ExternalTools {
         out
     }
 
-    /// Whether the tools are the libraries linked in (else the binaries), for the summary.
-    pub fn linked(&self) -> bool {
-        matches!(self.glslang, Some(Tool::Linked(_)))
-            || matches!(self.spirv_val, Some(Tool::Linked(_)))
-    }
-
     /// glslangValidator on naga's GLSL output of each (stage, text), in as few processes as
     /// it allows ([`glslang_many`]); nothing when glslangValidator is not there. The
     /// diagnostics are not yet placed in a permutation.
