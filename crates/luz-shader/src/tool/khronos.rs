@@ -63,7 +63,7 @@ pub enum Form {
 /// The form `LUZ_KHRONOS` asks for (spaces around it ignored); unset or blank, the libraries
 /// when linked in, else the binaries.
 pub fn form() -> Result<Form, Unavailable> {
-    let asked = std::env::var_os("LUZ_KHRONOS").unwrap_or_default();
+    let asked = crate::tool::setting("LUZ_KHRONOS").unwrap_or_default();
     match asked.to_str().map(str::trim) {
         Some("library") => Ok(Form::Library),
         Some("binaries") => Ok(Form::Binaries),

@@ -25,10 +25,7 @@ pub fn tool_timeout() -> std::time::Duration {
 /// `LUZ_TOOL_TIMEOUT_SECS`, when it is set and not empty: a whole number of seconds, at least
 /// 1 (0 would stop every call of a tool before it answered), or why it is not one.
 pub fn timeout_setting() -> Result<Option<std::time::Duration>, String> {
-    // Empty or blank is as unset.
-    let Some(value) = std::env::var_os("LUZ_TOOL_TIMEOUT_SECS")
-        .filter(|v| v.to_str().is_none_or(|s| !s.trim().is_empty()))
-    else {
+    let Some(value) = crate::tool::setting("LUZ_TOOL_TIMEOUT_SECS") else {
         return Ok(None);
     };
     match value.to_str().map(str::trim).map(str::parse::<u64>) {

@@ -33,27 +33,18 @@ impl Drop for Settle {
 /// dropped. A folder that cannot be made, or a bound that is no number, is said on stderr,
 /// and the run goes on without the cache or with the default bound.
 pub fn configure(enabled: bool, root: &Path) -> Settle {
-    let max_bytes = match std::env::var("LUZ_CACHE_MAX_MB") {
-        // Empty is as unset, as it is for the other variables luz reads.
-        Ok(mb) if mb.trim().is_empty() => cache::DEFAULT_MAX_BYTES,
-        Ok(mb) => match mb.trim().parse::<u64>() {
-            Ok(mb) => mb.saturating_mul(1 << 20),
-            Err(_) => {
+    let max_bytes = match luz_shader::tool::setting("LUZ_CACHE_MAX_MB") {
+        None => cache::DEFAULT_MAX_BYTES,
+        Some(mb) => match mb.to_str().map(|mb| mb.trim().parse::<u64>()) {
+            Some(Ok(mb)) => mb.saturating_mul(1 << 20),
+            _ => {
                 eprintln!(
-                    "luz: LUZ_CACHE_MAX_MB={mb} is not a number of megabytes luz can use (a whole number, at most 2^64 - 1); the cache is bounded by {} MB",
+                    "luz: LUZ_CACHE_MAX_MB={mb:?} is not a number of megabytes luz can use (a whole number, at most 2^64 - 1); the cache is bounded by {} MB",
                     cache::DEFAULT_MAX_BYTES >> 20
                 );
                 cache::DEFAULT_MAX_BYTES
             }
         },
-        Err(std::env::VarError::NotUnicode(mb)) => {
-            eprintln!(
-                "luz: LUZ_CACHE_MAX_MB={mb:?} is not a number of megabytes; the cache is bounded by {} MB",
-                cache::DEFAULT_MAX_BYTES >> 20
-            );
-            cache::DEFAULT_MAX_BYTES
-        }
-        Err(std::env::VarError::NotPresent) => cache::DEFAULT_MAX_BYTES,
     };
     let dir = enabled.then(|| folder(root)).filter(|dir| {
         let made = std::fs::create_dir_all(dir);
