@@ -65,10 +65,7 @@ impl Drop for Workers {
     fn drop(&mut self) {
         let idle = IDLE.lock().map(|mut w| std::mem::take(&mut *w));
         for worker in idle.unwrap_or_default() {
-            drop(worker.stdin);
-            if let Ok(mut child) = worker.child.lock() {
-                let _ = child.wait();
-            }
+            let _ = worker.close();
         }
     }
 }
@@ -349,12 +346,22 @@ impl Worker {
         }
     }
 
+    /// Closes the worker's input and waits for it to end: an idle worker ends at once.
+    fn close(self) -> std::io::Result<std::process::ExitStatus> {
+        drop(self.stdin);
+        let mut child = self
+            .child
+            .lock()
+            .map_err(|_| std::io::Error::other("its lock was poisoned"))?;
+        child.wait()
+    }
+
     /// What ended the worker, as glslangValidator's crashes and time-outs are told.
     fn what_ended_it(self, timeout: Duration) -> Unavailable {
-        drop(self.stdin);
-        let status = self.child.lock().expect("worker lock").wait();
+        let stopped = self.stopped.load(Ordering::Relaxed);
+        let status = self.close();
         let stopped_itself = status.as_ref().is_ok_and(|s| s.code() == Some(STOPPED));
-        if self.stopped.load(Ordering::Relaxed) || stopped_itself {
+        if stopped || stopped_itself {
             return Unavailable(format!(
                 "it ran for more than {} s and was stopped (the tool hangs)",
                 timeout.as_secs()
