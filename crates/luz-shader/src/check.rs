@@ -14,6 +14,7 @@ use crate::note::Note;
 use crate::permutation::{Permutation, UsedDefines, permutations_of};
 use crate::pipeline::{Compiled, compile_for_targets, compile_through};
 use crate::project::Project;
+use crate::roomy;
 use crate::source::pragma::narrowed_targets;
 use crate::source::{self, ShaderSet, Stage};
 use crate::target::{Target, Targets};
@@ -249,6 +250,17 @@ pub fn check_all(
 /// its files, say), and only the outcomes `keep` chooses keep their compiled code and source;
 /// the others are [`Outcome::slimmed`] at once, so that memory stays flat whatever the matrix.
 pub fn check_streaming(
+    set: &ShaderSet,
+    planned: &[Planned],
+    tools: &ExternalTools,
+    done: &(dyn Fn(&Outcome) + Sync),
+    keep: &(dyn Fn(&Outcome) -> bool + Sync),
+) -> Vec<Outcome> {
+    roomy::install(|| check_batches(set, planned, tools, done, keep))
+}
+
+/// [`check_streaming`] on the current pool.
+fn check_batches(
     set: &ShaderSet,
     planned: &[Planned],
     tools: &ExternalTools,

@@ -100,6 +100,7 @@ pub mod pipeline;
 pub mod project;
 pub mod reflect;
 pub mod report;
+mod roomy;
 pub mod select;
 pub mod snapshot;
 pub mod source;

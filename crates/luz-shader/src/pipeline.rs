@@ -17,6 +17,7 @@ use crate::message::Message;
 use crate::nesting;
 use crate::permutation::Permutation;
 use crate::reflect::Reflection;
+use crate::roomy;
 use crate::source::pragma::narrowed_targets;
 use crate::source::{Expanded, ShaderSet, Stage, expand};
 use crate::target::{Target, Targets};
@@ -123,6 +124,9 @@ fn compile_with(
     targets: Targets,
     forced: Option<&'static dyn FrontEnd>,
 ) -> Result<Compiled, Failure> {
+    if roomy::here() {
+        return compile_here(set, stage, permutation, targets, forced);
+    }
     std::thread::scope(|scope| {
         let spawned = std::thread::Builder::new()
             .name("luz-compile".to_string())
