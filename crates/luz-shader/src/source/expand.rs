@@ -448,8 +448,12 @@ fn read_utf8<'s>(
 ) -> Result<&'s str, Box<Diagnostic>> {
     let bytes = set.file(file).unwrap_or_default();
     match std::str::from_utf8(bytes) {
+        Ok(text) if set.memo().is_clean(file) => Ok(text),
         Ok(text) => match scan::forbidden_character(text) {
-            None => Ok(text),
+            None => {
+                set.memo().clean(file);
+                Ok(text)
+            }
             Some((offset, c)) => Err(Box::new(forbidden(set, file, text, offset, c, included_at))),
         },
         Err(e) => {

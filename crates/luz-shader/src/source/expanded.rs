@@ -130,7 +130,7 @@ impl Expanded {
     }
 
     /// The text with comments blanked, byte for byte ([`scan::code_text`]).
-    fn code(&self) -> &str {
+    pub(crate) fn code(&self) -> &str {
         self.code.get_or_init(|| scan::code_text(&self.text))
     }
 
@@ -141,18 +141,33 @@ impl Expanded {
         if self.defines.is_empty() {
             return self.text.clone();
         }
+        let code = self.code();
+        // Where a define's name is written: one search of the text per define, so that only
+        // the lines holding one are looked at token by token.
+        let mut named: Vec<usize> = self
+            .defines
+            .iter()
+            .flat_map(|(name, _)| code.match_indices(name.as_str()).map(|(at, _)| at))
+            .collect();
+        named.sort_unstable();
+        let mut named = named.into_iter().peekable();
         let mut out = String::with_capacity(self.text.len());
         let mut run = 0;
-        for (i, (line, code)) in scan::lines(&self.text)
-            .zip(scan::lines(self.code()))
+        for (i, ((start, line), code_line)) in scan::lines_at(&self.text)
+            .zip(scan::lines(code))
             .enumerate()
         {
             while self.runs.get(run + 1).is_some_and(|r| r.first <= i) {
                 run += 1;
             }
+            let end = start + line.len();
+            while named.next_if(|&at| at < start).is_some() {}
+            let names_one = named.peek().is_some_and(|&at| at < end);
             match self.runs[run].origin {
-                None => out.push_str(line),
-                Some(_) => out.push_str(&scan::substitute_defines(line, code, &self.defines)),
+                Some(_) if names_one => {
+                    out.push_str(&scan::substitute_defines(line, code_line, &self.defines))
+                }
+                _ => out.push_str(line),
             }
             out.push('\n');
         }
@@ -194,7 +209,48 @@ impl Expanded {
 
     /// The stated bounds of [`scan`]: nesting depth, operands of one expression, macro
     /// expansion. The first one exceeded, as an error at the place it was exceeded.
+    /// A text whose [`Expanded::bounds_key`] passed before passes without a scan.
     pub fn check_bounds(&self, set: &ShaderSet) -> Result<(), Box<Diagnostic>> {
+        let key = self.bounds_key();
+        if set.memo().is_in_bounds(&key) {
+            return Ok(());
+        }
+        self.scan_bounds(set)?;
+        set.memo().in_bounds(key);
+        Ok(())
+    }
+
+    /// [`Expanded::code`] with the value of each `#define` luz wrote that is a decimal number
+    /// written as `0`: permutations that differ only in their light counts have one key. The
+    /// bounds' scans read a number as one token whatever its digits (and a number is no
+    /// macro's name), and the rest of the key is the text itself, so texts of one key pass or
+    /// fail the bounds alike.
+    pub(crate) fn bounds_key(&self) -> String {
+        let code = self.code();
+        let mut key = String::with_capacity(code.len());
+        let mut copied = 0;
+        for (r, run) in self.runs.iter().enumerate() {
+            if run.origin.is_some() {
+                continue;
+            }
+            let end = self.runs.get(r + 1).map_or(self.line_count(), |n| n.first);
+            for i in run.first..end {
+                let (start, line) = (self.line_start(i), self.line_text(i));
+                let digits = line.len() - line.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+                let value_at = start + line.len() - digits;
+                if line.starts_with("#define ") && digits > 0 && code[..value_at].ends_with(' ') {
+                    key.push_str(&code[copied..value_at]);
+                    key.push('0');
+                    copied = value_at + digits;
+                }
+            }
+        }
+        key.push_str(&code[copied..]);
+        key
+    }
+
+    /// The scans of [`Expanded::check_bounds`].
+    fn scan_bounds(&self, set: &ShaderSet) -> Result<(), Box<Diagnostic>> {
         let code = self.code();
         let at = |(line, col): (usize, usize)| {
             let start = self.line_start(line) + col;

@@ -10,6 +10,7 @@ pub mod bindings;
 pub mod expand;
 pub mod expanded;
 pub mod layout;
+mod memo;
 pub mod pragma;
 pub mod scan;
 pub mod set;

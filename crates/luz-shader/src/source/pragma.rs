@@ -25,19 +25,28 @@ pub type PragmaError = (PragmaProblem, Range<usize>);
 /// the expansion; `Ok(None)` when it has none. Every `#pragma luz` line outside comments is
 /// read: one luz cannot read, or a second `targets`, is an error at its line.
 pub fn file_targets(text: &str) -> Result<Option<(Targets, Range<usize>)>, PragmaError> {
-    // A text that never says `pragma` has none: answered without going through its lines.
+    // A text that never says `pragma` has none: answered without blanking its comments.
     if !text.contains("pragma") {
         return Ok(None);
     }
-    let mut in_block = false;
-    let mut start = 0;
+    code_targets(&scan::code_text(text))
+}
+
+/// [`file_targets`] of a text's code ([`scan::code_text`]: comments blanked, byte for byte):
+/// only the lines that say `pragma` are read.
+pub fn code_targets(code: &str) -> Result<Option<(Targets, Range<usize>)>, PragmaError> {
     let mut found: Option<(Targets, Range<usize>)> = None;
-    for line in text.split_inclusive('\n') {
-        let code = scan::blank_comments(line, &mut in_block);
-        let indent = code.len() - code.trim_start().len();
-        let range = start + indent..start + line.trim_end_matches(['\n', '\r']).len();
-        start += line.len();
-        let Some(("pragma", rest)) = scan::directive(&code) else {
+    let mut past = 0;
+    for (at, _) in code.match_indices("pragma") {
+        if at < past {
+            continue; // a line already read
+        }
+        let start = code[..at].rfind('\n').map_or(0, |i| i + 1);
+        past = code[at..].find('\n').map_or(code.len(), |i| at + i);
+        let line = &code[start..past];
+        let indent = line.len() - line.trim_start().len();
+        let range = start + indent..start + line.trim_end_matches('\r').len();
+        let Some(("pragma", rest)) = scan::directive(line) else {
             continue;
         };
         let Some(luz) = rest.trim().strip_prefix("luz") else {
@@ -82,7 +91,7 @@ pub fn narrowed_targets(
     expanded: &Expanded,
     requested: Targets,
 ) -> Result<(Targets, Targets), Box<Diagnostic>> {
-    match file_targets(&expanded.text) {
+    match code_targets(expanded.code()) {
         Ok(None) => Ok((requested, requested)),
         Ok(Some((file, _))) => {
             let both = requested.intersection(file);

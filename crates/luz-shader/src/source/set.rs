@@ -5,6 +5,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use super::layout::Layout;
+use super::memo::Memo;
 use super::stage::Stage;
 use crate::diagnostic::{Diagnostic, Location};
 use crate::message::Message;
@@ -34,6 +35,8 @@ pub struct ShaderSet {
     /// The highest binding of each descriptor set in the shaders, by the defines they were
     /// expanded with ([`Self::cached_ceilings`]).
     ceilings: CeilingCache,
+    /// The checks a run makes once rather than per permutation.
+    memo: Memo,
     /// The stage of a file by glob, and the entry points left out.
     layout: Layout,
 }
@@ -381,6 +384,7 @@ impl ShaderSet {
             real_roots: Vec::new(),
             real_named_roots: Vec::new(),
             ceilings: Default::default(),
+            memo: Memo::default(),
             layout: Layout::default(),
         }
     }
@@ -404,8 +408,14 @@ impl ShaderSet {
             real_roots: Vec::new(),
             real_named_roots: Vec::new(),
             ceilings: Default::default(),
+            memo: Memo::default(),
             layout: Layout::default(),
         }
+    }
+
+    /// What the run has checked once ([`Memo`]).
+    pub(super) fn memo(&self) -> &Memo {
+        &self.memo
     }
 
     /// The highest binding of each descriptor set in the set's shaders expanded with `defines`
