@@ -6,8 +6,10 @@
 //! [`Expanded::check_bounds`]: crate::source::Expanded::check_bounds
 //! [`Expanded::bounds_key`]: crate::source::Expanded::bounds_key
 
-use std::collections::HashSet;
 use std::sync::{Mutex, MutexGuard};
+
+/// A set hashed with foldhash: a bounds key is a whole expanded text.
+type HashSet<T> = std::collections::HashSet<T, foldhash::fast::RandomState>;
 
 /// The largest expanded text whose pass is kept: beyond it a key costs more memory than its
 /// scan costs time (a large text is rarely one of many permutations).
