@@ -22,7 +22,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 const REQUIRE_GOAL: Duration = Duration::from_secs(10);
 const MIN_LIBRARY_RATIO: f64 = 5.0;
-const MIN_OFF_RATIO: f64 = 15.0;
+const MIN_OFF_RATIO: f64 = 25.0;
 
 /// `validate --no-cache` with `args` and `env`; how long it took.
 fn validate(args: &[&str], env: &[(&str, &str)]) -> Duration {
