@@ -8,7 +8,10 @@
 
 use std::ffi::{c_char, c_int};
 
+mod helper;
 mod worker;
+
+use helper::on_own_stack;
 
 pub use worker::{RETIRE_BYTES, Workers, serve_if_asked};
 
@@ -118,7 +121,7 @@ pub fn glslang(stage: &str, rules: Rules, source: &str, room: Room) -> Result<An
     glslang_here(stage, rules, source, room.stack_bytes)
 }
 
-/// [`glslang`] in this process, on a thread of its own with `stack_bytes` of stack.
+/// [`glslang`] in this process, on a thread with `stack_bytes` of stack ([`helper`]).
 fn glslang_here(
     stage: &str,
     rules: Rules,
@@ -127,7 +130,10 @@ fn glslang_here(
 ) -> Result<Answer, Unavailable> {
     let stage = stage_number(stage)?;
     let vulkan = rules.vulkan.map(versions_of).transpose()?;
-    on_own_stack(stack_bytes, || imp::glslang(stage, vulkan, rules, source))?
+    let source = source.to_owned();
+    on_own_stack(stack_bytes, move || {
+        imp::glslang(stage, vulkan, rules, &source)
+    })?
 }
 
 /// spirv-val on one module's bytes for the environment `env` (`vulkan1.1`):
@@ -155,23 +161,8 @@ fn spirv_val_here(env: &str, bytes: &[u8], stack_bytes: usize) -> Result<Answer,
         .chunks_exact(4)
         .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
         .collect();
-    on_own_stack(stack_bytes, || imp::spirv_val(env, &words))?
-}
-
-fn on_own_stack<T: Send>(
-    stack_bytes: usize,
-    run: impl FnOnce() -> Result<T, Unavailable> + Send,
-) -> Result<Result<T, Unavailable>, Unavailable> {
-    std::thread::scope(|scope| {
-        let spawned = std::thread::Builder::new()
-            .name("luz-khronos".into())
-            .stack_size(stack_bytes)
-            .spawn_scoped(scope, run)
-            .map_err(|e| Unavailable(format!("cannot start a thread for the tool: {e}")))?;
-        spawned
-            .join()
-            .map_err(|_| Unavailable("the tool's thread panicked".into()))
-    })
+    let env = env.to_owned();
+    on_own_stack(stack_bytes, move || imp::spirv_val(&env, &words))?
 }
 
 /// glslang's `EShLanguage` of glslangValidator's name of a stage.
