@@ -396,6 +396,15 @@ fn an_empty_cache_bound_is_as_unset_and_a_bad_one_is_said() {
             "{value:?}: {said}"
         );
     }
+    // Under `--no-cache` the bound is not read, so not said (it was).
+    let out = run_with_env(
+        &shaders,
+        &cache,
+        &["--no-cache"],
+        &[("LUZ_CACHE_MAX_MB", "many")],
+    );
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("LUZ_CACHE_MAX_MB"));
     // Not UTF-8: said too (it was used as unset, in silence).
     let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
         .args(["validate", "--shaders"])
@@ -412,4 +421,25 @@ fn an_empty_cache_bound_is_as_unset_and_a_bad_one_is_said() {
         .expect("xtask runs");
     assert_eq!(out.status.code(), Some(0), "{out:?}");
     assert!(String::from_utf8_lossy(&out.stderr).contains("LUZ_CACHE_MAX_MB"));
+}
+
+#[test]
+fn a_blank_cache_folder_is_as_unset() {
+    let (dir, shaders, _) = fresh(false);
+    let target = dir.path().join("target");
+    let blank = "  ";
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--shaders"])
+        .arg(&shaders)
+        .args(["--external", "require"])
+        .current_dir(dir.path())
+        .env_remove("CI")
+        .env("LUZ_CACHE_DIR", blank)
+        .env("CARGO_TARGET_DIR", &target)
+        .output()
+        .expect("xtask runs");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    // The cache went where it goes unset, not into a folder named by the blanks (it did).
+    assert!(target.join("luz-cache").is_dir(), "{out:?}");
+    assert!(!dir.path().join(blank).exists());
 }

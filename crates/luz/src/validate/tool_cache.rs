@@ -1,7 +1,8 @@
 //! Where `validate` keeps the Khronos tools' answers between runs
 //! ([`luz_shader::tool::cache`]): `LUZ_CACHE_DIR`, else `luz-cache` in the Cargo target folder
 //! (`CARGO_TARGET_DIR`, else the workspace's `target`), bounded by `LUZ_CACHE_MAX_MB`
-//! megabytes (512 when not set or empty).
+//! megabytes (512 when not set or blank). A blank `LUZ_CACHE_DIR` is as unset; the bound is
+//! not read under `--no-cache`.
 
 use std::path::{Path, PathBuf};
 
@@ -9,7 +10,7 @@ use luz_shader::tool::cache;
 
 /// The cache folder for a run in the workspace at `root`.
 fn folder(root: &Path) -> PathBuf {
-    if let Some(dir) = std::env::var_os("LUZ_CACHE_DIR").filter(|d| !d.is_empty()) {
+    if let Some(dir) = luz_shader::tool::setting("LUZ_CACHE_DIR") {
         return PathBuf::from(dir);
     }
     let target = std::env::var_os("CARGO_TARGET_DIR")
@@ -33,7 +34,7 @@ impl Drop for Settle {
 /// dropped. A folder that cannot be made, or a bound that is no number, is said on stderr,
 /// and the run goes on without the cache or with the default bound.
 pub fn configure(enabled: bool, root: &Path) -> Settle {
-    let max_bytes = match luz_shader::tool::setting("LUZ_CACHE_MAX_MB") {
+    let max_bytes = match luz_shader::tool::setting("LUZ_CACHE_MAX_MB").filter(|_| enabled) {
         None => cache::DEFAULT_MAX_BYTES,
         Some(mb) => match mb.to_str().map(|mb| mb.trim().parse::<u64>()) {
             Some(Ok(mb)) => mb.saturating_mul(1 << 20),
