@@ -72,18 +72,18 @@ pub(crate) fn on_own_stack<T: Send + 'static>(
 mod tests {
     use super::*;
 
-    fn thread_name() -> Result<String, Unavailable> {
+    fn thread_id() -> Result<String, Unavailable> {
         Ok(format!("{:?}", std::thread::current().id()))
     }
 
     #[test]
     fn a_thread_keeps_its_helper_until_a_call_needs_more_stack() {
-        let first = on_own_stack(1 << 20, thread_name).unwrap().unwrap();
-        let again = on_own_stack(1 << 20, thread_name).unwrap().unwrap();
-        let smaller = on_own_stack(1 << 16, thread_name).unwrap().unwrap();
+        let first = on_own_stack(1 << 20, thread_id).unwrap().unwrap();
+        let again = on_own_stack(1 << 20, thread_id).unwrap().unwrap();
+        let smaller = on_own_stack(1 << 16, thread_id).unwrap().unwrap();
         assert_eq!(first, again);
         assert_eq!(first, smaller);
-        let bigger = on_own_stack(4 << 20, thread_name).unwrap().unwrap();
+        let bigger = on_own_stack(4 << 20, thread_id).unwrap().unwrap();
         assert_ne!(first, bigger);
         let here = format!("{:?}", std::thread::current().id());
         assert_ne!(here, bigger);
