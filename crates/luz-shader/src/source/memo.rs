@@ -125,4 +125,22 @@ mod tests {
         assert!(check("B40").is_err());
         assert!(check("7").is_ok());
     }
+
+    #[test]
+    fn a_define_named_by_a_number_is_no_macro_so_light_counts_pass_alike() {
+        // A hostile review's shader: `#define 2 B40` made the light count 2 a bomb, and the
+        // count checked first (by the threads' timing) decided for the others of its key.
+        let mut text = "#version 450\n#define B0 x\n".to_string();
+        for k in 1..=40 {
+            text.push_str(&format!("#define B{k} B{} B{}\n", k - 1, k - 1));
+        }
+        text.push_str("#define 2 B40\nvoid main() { int y = N; }\n");
+        for order in [["2", "0"], ["0", "2"]] {
+            let s = set(&text);
+            for v in order {
+                let e = expand(&s, "a.frag", &n(v)).unwrap();
+                assert!(e.check_bounds(&s).is_ok(), "N={v} after {order:?}");
+            }
+        }
+    }
 }

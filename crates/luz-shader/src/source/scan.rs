@@ -472,7 +472,9 @@ fn parse_define(rest: &str) -> Option<(String, Macro)> {
         .find(|c: char| !c.is_ascii_alphanumeric() && c != '_')
         .unwrap_or(rest.len());
     let name = rest[..end].to_string();
-    if name.is_empty() {
+    // A macro's name is an identifier: `#define 2 …` defines none (the preprocessor refuses
+    // it), and a number is never expanded.
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
         return None;
     }
     let after = &rest[end..];
