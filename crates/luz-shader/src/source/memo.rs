@@ -110,14 +110,19 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_define_whose_value_is_a_macro_is_not_passed_by_a_number_before_it() {
-        // B0 is one token and each B doubles the one before: B40 expands past any bound.
+    /// `#version`, macros B0 to B40 (B0 is one token and each B doubles the one before, so
+    /// B40 expands past any bound), then `rest`.
+    fn bomb_then(rest: &str) -> String {
         let mut text = "#version 450\n#define B0 x\n".to_string();
         for k in 1..=40 {
             text.push_str(&format!("#define B{k} B{} B{}\n", k - 1, k - 1));
         }
-        text.push_str("void main() { float y = N; }\n");
+        text + rest
+    }
+
+    #[test]
+    fn a_define_whose_value_is_a_macro_is_not_passed_by_a_number_before_it() {
+        let text = bomb_then("void main() { float y = N; }\n");
         const { assert!(1u64 << 40 > MAX_MACRO_TOKENS) };
         let s = set(&text);
         let check = |v: &str| expand(&s, "a.frag", &n(v)).unwrap().check_bounds(&s);
@@ -130,11 +135,7 @@ mod tests {
     fn a_define_named_by_a_number_is_no_macro_so_light_counts_pass_alike() {
         // A hostile review's shader: `#define 2 B40` made the light count 2 a bomb, and the
         // count checked first (by the threads' timing) decided for the others of its key.
-        let mut text = "#version 450\n#define B0 x\n".to_string();
-        for k in 1..=40 {
-            text.push_str(&format!("#define B{k} B{} B{}\n", k - 1, k - 1));
-        }
-        text.push_str("#define 2 B40\nvoid main() { int y = N; }\n");
+        let text = bomb_then("#define 2 B40\nvoid main() { int y = N; }\n");
         for order in [["2", "0"], ["0", "2"]] {
             let s = set(&text);
             for v in order {
