@@ -637,7 +637,10 @@ pub fn fixed_defines(code: &str, names: &[&str]) -> Vec<(String, String)> {
 /// the name's length so that every column stays where it was: naga then places an error on the
 /// user's line, not on the `#define` line luz wrote. Names in `#ifdef`, `#ifndef`, `#define`,
 /// `#undef` lines and after `defined` are left alone (they ask whether a name is defined). A
-/// value longer than its name is left to the preprocessor.
+/// value longer than its name is left to the preprocessor. [`Expanded::naga_text`] asks only of
+/// the lines that hold a define's name (it finds them by one search of the text).
+///
+/// [`Expanded::naga_text`]: crate::source::Expanded::naga_text
 pub fn substitute_defines<'a>(
     line: &'a str,
     code: &str,
@@ -649,10 +652,6 @@ pub fn substitute_defines<'a>(
             Some(("ifdef" | "ifndef" | "define" | "undef", _))
         )
     {
-        return Cow::Borrowed(line);
-    }
-    // Most lines name no define: a substring search says so before the line is tokenized.
-    if !defines.iter().any(|(n, _)| code.contains(n.as_str())) {
         return Cow::Borrowed(line);
     }
     let toks = tokens(code);

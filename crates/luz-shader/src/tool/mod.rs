@@ -10,8 +10,8 @@ pub mod process;
 pub mod spirv_val;
 
 /// A setting of the tools from the environment (`LUZ_KHRONOS`, `LUZ_TOOL_TIMEOUT_SECS`,
-/// `LUZ_CACHE_MAX_MB`): `None` when unset, empty or blank, so that the three read alike; a value
-/// that is not UTF-8 is kept, for its reader to refuse.
+/// `LUZ_CACHE_DIR`, `LUZ_CACHE_MAX_MB`): `None` when unset, empty or blank, so that they read
+/// alike; a value that is not UTF-8 is kept, for its reader to refuse.
 pub fn setting(name: &str) -> Option<std::ffi::OsString> {
     std::env::var_os(name).filter(|v| v.to_str().is_none_or(|s| !s.trim().is_empty()))
 }
